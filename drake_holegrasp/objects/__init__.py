@@ -1,0 +1,17 @@
+"""Objects with holes: procedural meshes, surface sampling, and file input."""
+
+from .io import ResolvedInput, load_mesh, load_point_cloud, resolve_input
+from .sampling import sample_surface
+from .shapes import BUILTIN_OBJECTS, EXPECTED_HOLES, make_object, tube_mesh
+
+__all__ = [
+    "BUILTIN_OBJECTS",
+    "EXPECTED_HOLES",
+    "ResolvedInput",
+    "load_mesh",
+    "load_point_cloud",
+    "make_object",
+    "resolve_input",
+    "sample_surface",
+    "tube_mesh",
+]

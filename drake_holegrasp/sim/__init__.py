@@ -1,0 +1,1 @@
+"""Diagram wiring, Meshcat drawing and HTML recordings (imports Drake)."""

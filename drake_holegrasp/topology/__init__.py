@@ -1,0 +1,32 @@
+"""Topology core: complexes, exact shortest homology bases, winding and linking.
+
+Pure numpy/scipy; nothing here imports Drake.
+"""
+
+from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay, validate_points
+from .errors import ComplexParameterError, HolegraspError, InputFileError, PointCloudError
+from .homology import HomologyBasis, Loop, resample_loop, shortest_homology_basis
+from .linking import gauss_linking, gauss_linking_matrix
+from .loops import LoopResult, compute_loops
+from .winding import winding_number, winding_number_gradient
+
+__all__ = [
+    "DEFAULT_MAX_EDGE",
+    "ComplexParameterError",
+    "HolegraspError",
+    "HomologyBasis",
+    "InputFileError",
+    "Loop",
+    "LoopResult",
+    "PointCloudError",
+    "SimplicialComplex",
+    "compute_loops",
+    "filtered_delaunay",
+    "gauss_linking",
+    "gauss_linking_matrix",
+    "resample_loop",
+    "shortest_homology_basis",
+    "validate_points",
+    "winding_number",
+    "winding_number_gradient",
+]

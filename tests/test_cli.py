@@ -1,0 +1,69 @@
+"""The holegrasp command: JSON contract of DESIGN.md section 7 and exit codes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.cli import main
+
+
+def test_loops_json_and_html(tmp_path, capsys):
+    out, html = tmp_path / "l.json", tmp_path / "l.html"
+    assert main(["loops", "cup", "--points", "1500", "--noise", "0.003", "--json", str(out),
+                 "--html", str(html)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["num_points"] == 1500 and doc["max_edge"] == 0.04
+    assert doc["betti"] == [1, 1, 0]
+    assert set(doc["complex"]) == {"vertices", "edges", "triangles", "tetrahedra"}
+    (lp,) = doc["loops"]
+    pts = np.array(lp["points"])
+    assert pts.shape == (len(lp["vertices"]), 3)
+    assert lp["length"] == pytest.approx(np.linalg.norm(np.roll(pts, -1, 0) - pts, axis=1).sum())
+    birth, death = lp["persistence"]
+    assert birth <= 0.04 < death
+    assert {"complex", "loops"} <= set(doc["timings"])
+    text = html.read_text()
+    assert len(text) > 100_000 and "three" in text.lower()
+
+
+def test_point_cloud_file_input(tmp_path, capsys):
+    from drake_holegrasp.objects import make_object, sample_surface
+
+    pts = sample_surface(make_object("torus"), 1200, 0.002, seed=1)
+    np.save(tmp_path / "t.npy", pts)
+    assert main(["loops", str(tmp_path / "t.npy"), "--json", str(tmp_path / "t.json")]) == 0
+    doc = json.loads((tmp_path / "t.json").read_text())
+    assert doc["num_points"] == 1200 and len(doc["loops"]) == 1
+
+
+def test_no_loop_is_reported_not_an_error(capsys):
+    assert main(["loops", "cup_no_handle"]) == 0
+    assert "no loop found" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["loops", "missing_file.npy"], "no such file"),
+        (["loops", "cup", "--max-edge", "0"], "max_edge"),
+        (["loops", "cup", "--max-edge", "-1"], "max_edge"),
+    ],
+)
+def test_errors_exit_2_with_one_line(argv, needle, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and "\n" not in err and "Traceback" not in err
+
+
+def test_degenerate_file_exit_code(tmp_path):
+    np.save(tmp_path / "flat.npy", np.c_[np.random.default_rng(0).uniform(size=(30, 2)),
+                                          np.zeros(30)])
+    proc = subprocess.run([sys.executable, "-m", "drake_holegrasp.cli", "loops",
+                           str(tmp_path / "flat.npy")], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "coplanar" in proc.stderr and "Traceback" not in proc.stderr

@@ -1,0 +1,83 @@
+"""Filtered Delaunay complexes: Betti numbers against gudhi, and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import ring, torus_points
+from oracle import gudhi_betti
+
+from drake_holegrasp.topology import (
+    ComplexParameterError,
+    PointCloudError,
+    filtered_delaunay,
+)
+
+
+def _cases():
+    rng = np.random.default_rng(7)
+    yield "solid torus", torus_points(600, 0.08, 0.012, seed=1), 0.03
+    yield "hollow torus", torus_points(1500, 0.08, 0.03, seed=2), 0.03
+    yield "two rings", np.vstack([ring(14, 0.05, jitter=0.002, rng=rng),
+                                  ring(14, 0.05, (0.2, 0, 0), 1, 0.002, rng)]), 0.03
+    yield "random cube", rng.uniform(0, 0.2, (150, 3)), 0.045
+    yield "sphere shell", _sphere(500, 0.1, rng), 0.04
+
+
+def _sphere(n, r, rng):
+    v = rng.normal(size=(n, 3))
+    return r * v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("name,points,max_edge", list(_cases()), ids=lambda x: x if
+                         isinstance(x, str) else "")
+def test_betti_numbers_match_gudhi(name, points, max_edge):
+    cx = filtered_delaunay(points, max_edge)
+    assert list(cx.betti) == gudhi_betti(cx)
+
+
+def test_known_betti_numbers():
+    assert filtered_delaunay(torus_points(600, 0.08, 0.012, seed=1), 0.03).betti == (1, 1, 0)
+    assert filtered_delaunay(torus_points(1500, 0.08, 0.03, seed=2), 0.03).betti == (1, 2, 1)
+    rng = np.random.default_rng(3)
+    assert filtered_delaunay(_sphere(1500, 0.1, rng), 0.04).betti == (1, 0, 1)
+
+
+def test_faces_respect_max_edge():
+    pts = torus_points(500, 0.08, 0.02, seed=4)
+    cx = filtered_delaunay(pts, 0.03)
+    assert cx.edge_lengths.max() <= 0.03
+    # Every triangle's edges are edges of the complex, and match its vertices.
+    for tri, te in zip(cx.triangles[:200], cx.triangle_edges[:200]):
+        verts = set(cx.edges[te].reshape(-1).tolist())
+        assert verts == set(tri.tolist())
+    assert cx.euler_characteristic == cx.betti[0] - cx.betti[1] + cx.betti[2]
+
+
+def test_default_max_edge_is_four_centimetres():
+    cx = filtered_delaunay(torus_points(300, 0.08, 0.015, seed=5))
+    assert cx.max_edge == 0.04
+
+
+@pytest.mark.parametrize(
+    "points,match",
+    [
+        (np.zeros((0, 3)), "empty"),
+        (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [np.nan, 0, 1]]), "NaN"),
+        (np.array([[0, 0, 0], [1, 0, 0], [0, np.inf, 0], [0, 0, 1]]), "NaN or infinite"),
+        (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]]), "at least 4"),
+        (np.c_[np.random.default_rng(0).uniform(size=(50, 2)), np.zeros(50)], "coplanar"),
+        (np.vstack([np.eye(3), np.zeros((1, 3)), np.eye(3)[:1]]), "duplicates"),
+        (np.zeros((10, 2)), "N x 3"),
+        ([["a", "b", "c"]] * 4, "numbers"),
+    ],
+)
+def test_bad_point_clouds_raise_clear_errors(points, match):
+    with pytest.raises(PointCloudError, match=match):
+        filtered_delaunay(points)
+
+
+@pytest.mark.parametrize("max_edge", [0.0, -0.01, float("nan"), float("inf"), "abc"])
+def test_bad_max_edge(max_edge):
+    with pytest.raises(ComplexParameterError, match="max_edge"):
+        filtered_delaunay(torus_points(100, 0.08, 0.015), max_edge)
