@@ -11,6 +11,8 @@ import numpy as np
 from pydrake.geometry import Meshcat, Rgba
 from pydrake.perception import BaseField, Fields, PointCloud
 
+from ..objects.shapes import tube_mesh
+
 # Distinct loop colours (matplotlib's tab10), as RGB in [0, 1].
 LOOP_COLOURS = np.array([
     [0.12, 0.47, 0.71], [1.00, 0.50, 0.05], [0.17, 0.63, 0.17], [0.84, 0.15, 0.16],
@@ -57,13 +59,29 @@ def draw_polyline(meshcat: Meshcat, path: str, points: np.ndarray, rgba: Rgba,
     meshcat.SetLine(path, np.asfortranarray(pts.T), line_width=line_width, rgba=rgba)
 
 
-def look_at(meshcat: Meshcat, points: np.ndarray, distance_factor: float = 2.2) -> None:
-    """Point the default camera at a set of points from an oblique view."""
+def draw_tube(meshcat: Meshcat, path: str, points: np.ndarray, radius: float, rgba: Rgba,
+              closed: bool = True) -> None:
+    """Draw a polyline as a tube mesh (WebGL ignores line widths, tubes stay visible)."""
+    pts = np.asarray(points, dtype=float)
+    if not closed:
+        # A thin closed tube that runs out and back traces an open curve.
+        pts = np.vstack([pts, pts[-2:0:-1] + 1e-6])
+    mesh = tube_mesh(pts, radius, sides=8)
+    meshcat.SetTriangleMesh(path, np.asfortranarray(mesh.vertices.T),
+                            np.asfortranarray(mesh.faces.T.astype(np.int32)), rgba=rgba)
+
+
+def look_at(meshcat: Meshcat, points: np.ndarray, distance_factor: float = 1.1,
+            direction=(1.0, -1.2, 0.8)) -> None:
+    """Point the default camera at a set of points from an oblique view; hide grid and axes."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     centre = (lo + hi) / 2
     size = max(float(np.linalg.norm(hi - lo)), 0.05)
-    eye = centre + distance_factor * size * np.array([0.6, -0.7, 0.45])
+    d = np.asarray(direction, dtype=float)
+    eye = centre + distance_factor * size * d / np.linalg.norm(d)
     meshcat.SetCameraPose(eye, centre)
+    meshcat.SetProperty("/Grid", "visible", False)
+    meshcat.SetProperty("/Axes", "visible", False)
 
 
 def draw_loops_scene(meshcat: Meshcat, points: np.ndarray, complex_, loops) -> None:
@@ -71,9 +89,9 @@ def draw_loops_scene(meshcat: Meshcat, points: np.ndarray, complex_, loops) -> N
     draw_points(meshcat, "/holegrasp/points", points)
     draw_triangles(meshcat, "/holegrasp/complex", complex_.points,
                    complex_.boundary_triangles(), Rgba(0.55, 0.65, 0.8, 0.25))
+    size = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
     for i, lp in enumerate(loops):
-        draw_polyline(meshcat, f"/holegrasp/loops/{i}", lp.points, loop_colour(i), closed=True,
-                      line_width=6.0)
+        draw_tube(meshcat, f"/holegrasp/loops/{i}", lp.points, 0.006 * size, loop_colour(i))
     look_at(meshcat, points)
 
 
