@@ -1,0 +1,256 @@
+# ruff: noqa: E501  (XML templates read better unwrapped)
+"""The Barrett BH8-280 hand as SDFormat (with Drake extensions), from its public facts.
+
+Kinematics (palm frame: z is the palm normal / approach direction, the palm
+surface at z = 80 mm):
+
+* F1 and F2 knuckles at x = +-25 mm on vertical spread axes, with opposite
+  axis signs so one positive spread angle opens both symmetrically; F2's
+  spread mimics F1's (one actuator). F3 is fixed, opposite them.
+* Each finger's proximal joint sits 50 mm radially out from its knuckle and
+  33.9 mm up (75.4 mm above the base); the proximal link is 70 mm long; the
+  distal link carries a 42 degree zero offset towards the palm and reaches the
+  tip 50 mm out. Ranges: spread 0..180 deg, proximal 0..140 deg, distal 0..48 deg.
+* Distal = proximal / 3 through ``drake:mimic`` (the BH8's 125:1 / 93.75:1
+  gearing). The TorqueSwitch (distal closing on after the proximal is
+  blocked) is not modelled.
+
+Collision geometry is compliant hydroelastic primitives (box palm, capsule
+links with resolution hints); the palm, knuckles and proximal links do not
+collide with each other (they overlap at rest), fingertips and distal links do.
+
+``python -m drake_holegrasp.hand.barrett_sdf`` rewrites ``models/barrett_bh8_280.sdf``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+MODEL_DIR = Path(__file__).resolve().parent.parent / "models"
+MODEL_PATH = MODEL_DIR / "barrett_bh8_280.sdf"
+
+PALM_SURFACE_Z = 0.080
+KNUCKLE_X = 0.025
+KNUCKLE_Z = 0.0754 - 0.0339
+PROXIMAL_RADIAL = 0.050
+PROXIMAL_UP = 0.0339
+PROXIMAL_LENGTH = 0.070
+DISTAL_LENGTH = 0.050
+DISTAL_ZERO_OFFSET = np.deg2rad(42.0)
+SPREAD_RANGE = (0.0, np.pi)
+PROXIMAL_RANGE = (0.0, np.deg2rad(140.0))
+DISTAL_RANGE = (0.0, np.deg2rad(48.0))
+DISTAL_RATIO = 1.0 / 3.0
+FINGER_RADIUS = 0.009
+PALM_PAD = (0.076, 0.046, 0.012)  # x, y, z extents of the pad; its top is the palm surface
+BASE_BOX = (0.090, 0.090, PALM_SURFACE_Z - 0.012)  # the motor housing below it
+
+MASS = {"palm": 0.66, "knuckle": 0.03, "proximal": 0.09, "distal": 0.06}
+EFFORT = {"spread": 1.0, "proximal": 2.5}  # N m
+HYDROELASTIC_MODULUS = 5e6  # Pa: a stiff rubber skin
+MU = 0.6
+
+
+@dataclass(frozen=True)
+class FingerLayout:
+    """Where a finger's knuckle sits and which way it points at zero spread."""
+
+    name: str
+    knuckle_xyz: tuple[float, float, float]
+    yaw: float  # radial direction of the finger in the palm plane
+    spread_sign: float  # +1 / -1 spread axis along palm z; 0 for the fixed F3
+
+
+FINGERS = (
+    FingerLayout("f1", (KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, +1.0),
+    FingerLayout("f2", (-KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, -1.0),
+    FingerLayout("f3", (0.0, 0.0, KNUCKLE_Z), +np.pi / 2, 0.0),
+)
+
+
+def _inertia_box(m: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    return (m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12)
+
+
+def _inertia_rod(m: float, r: float, length: float) -> tuple[float, float, float]:
+    side = m * (3 * r * r + length * length) / 12
+    return (side, side, m * r * r / 2)
+
+
+def _inertial(m: float, xyz, diag) -> str:
+    x, y, z = xyz
+    ixx, iyy, izz = diag
+    return f"""      <inertial>
+        <pose>{x:.6g} {y:.6g} {z:.6g} 0 0 0</pose>
+        <mass>{m:.6g}</mass>
+        <inertia><ixx>{ixx:.6g}</ixx><iyy>{iyy:.6g}</iyy><izz>{izz:.6g}</izz>
+          <ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia>
+      </inertial>
+"""
+
+
+def _proximity(resolution: float | None) -> str:
+    hint = (f"\n          <drake:mesh_resolution_hint>{resolution:.6g}</drake:mesh_resolution_hint>"
+            if resolution else "")
+    return f"""        <drake:proximity_properties>
+          <drake:compliant_hydroelastic/>
+          <drake:hydroelastic_modulus>{HYDROELASTIC_MODULUS:.6g}</drake:hydroelastic_modulus>{hint}
+          <drake:hunt_crossley_dissipation>3.0</drake:hunt_crossley_dissipation>
+          <drake:mu_dynamic>{MU}</drake:mu_dynamic>
+          <drake:mu_static>{MU}</drake:mu_static>
+        </drake:proximity_properties>
+"""
+
+
+def _capsule(name: str, z: float, radius: float, length: float, rgba: str) -> str:
+    return f"""      <collision name="{name}_collision">
+        <pose>0 0 {z:.6g} 0 0 0</pose>
+        <geometry><capsule><radius>{radius:.6g}</radius><length>{length:.6g}</length></capsule></geometry>
+{_proximity(radius)}      </collision>
+      <visual name="{name}_visual">
+        <pose>0 0 {z:.6g} 0 0 0</pose>
+        <geometry><capsule><radius>{radius:.6g}</radius><length>{length:.6g}</length></capsule></geometry>
+        <material><diffuse>{rgba}</diffuse></material>
+      </visual>
+"""
+
+
+def _finger(f: FingerLayout) -> str:
+    """Links and joints of one finger (knuckle link only for the spreading fingers)."""
+    kx, ky, kz = f.knuckle_xyz
+    out = []
+    prox_parent = "bh_palm"
+    # Finger frame: origin at the knuckle, x radial, z along the palm normal.
+    knuckle_pose = f"{kx:.6g} {ky:.6g} {kz:.6g} 0 0 {f.yaw:.9g}"
+    if f.spread_sign:
+        prox_parent = f"{f.name}_knuckle_link"
+        # Effort 0: no actuator of its own; F2's spread mimics F1's.
+        spread_effort = EFFORT["spread"] if f.name == "f1" else 0
+        out.append(f"""    <link name="{f.name}_knuckle_link">
+      <pose relative_to="bh_palm">{knuckle_pose}</pose>
+{_inertial(MASS['knuckle'], (0.02, 0, 0.02), _inertia_box(MASS['knuckle'], 0.04, 0.02, 0.03))}      <visual name="{f.name}_knuckle_visual">
+        <pose>0.03 0 {PROXIMAL_UP - 0.004:.6g} 0 0 0</pose>
+        <geometry><box><size>0.05 0.022 0.014</size></box></geometry>
+        <material><diffuse>0.25 0.25 0.28 1</diffuse></material>
+      </visual>
+    </link>
+    <joint name="{f.name}_spread" type="revolute">
+      <parent>bh_palm</parent>
+      <child>{f.name}_knuckle_link</child>
+      <axis>
+        <xyz expressed_in="bh_palm">0 0 {f.spread_sign:.0f}</xyz>
+        <limit><lower>{SPREAD_RANGE[0]}</lower><upper>{SPREAD_RANGE[1]:.9g}</upper>
+          <effort>{spread_effort}</effort><velocity>3</velocity></limit>
+        <dynamics><damping>0.05</damping></dynamics>
+      </axis>""")
+        if f.name == "f2":
+            out.append("""      <drake:mimic joint="f1_spread" multiplier="1" offset="0"/>""")
+        out.append("    </joint>")
+        prox_frame = f"{f.name}_knuckle_link"
+        prox_pose = f"{PROXIMAL_RADIAL:.6g} 0 {PROXIMAL_UP:.6g} 0 0 0"
+    else:
+        prox_frame = "bh_palm"
+        # F3: the same finger-frame offsets, expressed from its fixed knuckle.
+        c, s = np.cos(f.yaw), np.sin(f.yaw)
+        px, py = kx + PROXIMAL_RADIAL * c, ky + PROXIMAL_RADIAL * s
+        prox_pose = f"{px:.6g} {py:.6g} {kz + PROXIMAL_UP:.6g} 0 0 {f.yaw:.9g}"
+    m_p, m_d = MASS["proximal"], MASS["distal"]
+    prox_len = PROXIMAL_LENGTH - 0.006 - 2 * FINGER_RADIUS
+    dist_r = FINGER_RADIUS * 0.92
+    dist_len = DISTAL_LENGTH - 0.004 - 2 * dist_r
+    out.append(f"""    <link name="{f.name}_proximal_link">
+      <pose relative_to="{prox_frame}">{prox_pose}</pose>
+{_inertial(m_p, (0, 0, PROXIMAL_LENGTH / 2), _inertia_rod(m_p, FINGER_RADIUS, PROXIMAL_LENGTH))}{_capsule(f"{f.name}_proximal", PROXIMAL_LENGTH / 2, FINGER_RADIUS, prox_len, "0.82 0.82 0.85 1")}    </link>
+    <joint name="{f.name}_proximal" type="revolute">
+      <parent>{prox_parent}</parent>
+      <child>{f.name}_proximal_link</child>
+      <axis>
+        <xyz>0 -1 0</xyz>
+        <limit><lower>{PROXIMAL_RANGE[0]}</lower><upper>{PROXIMAL_RANGE[1]:.9g}</upper>
+          <effort>{EFFORT['proximal']}</effort><velocity>3</velocity></limit>
+        <dynamics><damping>0.02</damping></dynamics>
+      </axis>
+    </joint>
+    <frame name="{f.name}_distal_zero" attached_to="{f.name}_proximal_link">
+      <pose relative_to="{f.name}_proximal_link">0 0 {PROXIMAL_LENGTH:.6g} 0 {-DISTAL_ZERO_OFFSET:.9g} 0</pose>
+    </frame>
+    <link name="{f.name}_distal_link">
+      <pose relative_to="{f.name}_distal_zero">0 0 0 0 0 0</pose>
+{_inertial(m_d, (0, 0, DISTAL_LENGTH / 2), _inertia_rod(m_d, dist_r, DISTAL_LENGTH))}{_capsule(f"{f.name}_distal", 0.004 + dist_r + dist_len / 2, dist_r, dist_len, "0.75 0.75 0.78 1")}    </link>
+    <frame name="{f.name}_tip" attached_to="{f.name}_distal_link">
+      <pose relative_to="{f.name}_distal_link">0 0 {DISTAL_LENGTH:.6g} 0 0 0</pose>
+    </frame>
+    <joint name="{f.name}_distal" type="revolute">
+      <pose relative_to="{f.name}_distal_zero">0 0 0 0 0 0</pose>
+      <parent>{f.name}_proximal_link</parent>
+      <child>{f.name}_distal_link</child>
+      <axis>
+        <xyz>0 -1 0</xyz>
+        <limit><lower>{DISTAL_RANGE[0]}</lower><upper>{DISTAL_RANGE[1]:.9g}</upper>
+          <effort>0</effort><velocity>3</velocity></limit>
+        <dynamics><damping>0.01</damping></dynamics>
+      </axis>
+      <drake:mimic joint="{f.name}_proximal" multiplier="{DISTAL_RATIO:.12g}" offset="0"/>
+    </joint>""")
+    return "\n".join(out) + "\n"
+
+
+def barrett_sdf_text() -> str:
+    """The SDFormat text of the hand model."""
+    bx, by, bz = BASE_BOX
+    px, py, pz = PALM_PAD
+    palm_i = _inertia_box(MASS["palm"], bx, by, PALM_SURFACE_Z)
+    fingers = "".join(_finger(f) for f in FINGERS)
+    return f"""<?xml version="1.0"?>
+<!-- Barrett BH8-280 hand for drake_holegrasp. Generated by
+     drake_holegrasp/hand/barrett_sdf.py from public kinematic facts; edit that file. -->
+<sdf version="1.9" xmlns:drake="http://drake.mit.edu">
+  <model name="barrett_bh8_280">
+    <link name="bh_palm">
+{_inertial(MASS['palm'], (0, 0, PALM_SURFACE_Z / 2), palm_i)}      <collision name="palm_collision">
+        <pose>0 0 {PALM_SURFACE_Z - pz / 2:.6g} 0 0 0</pose>
+        <geometry><box><size>{px} {py} {pz}</size></box></geometry>
+{_proximity(None)}      </collision>
+      <collision name="base_collision">
+        <pose>0 0 {bz / 2:.6g} 0 0 0</pose>
+        <geometry><box><size>{bx} {by} {bz}</size></box></geometry>
+{_proximity(None)}      </collision>
+      <visual name="base_visual">
+        <pose>0 0 {bz / 2:.6g} 0 0 0</pose>
+        <geometry><cylinder><radius>{bx / 2:.6g}</radius><length>{bz:.6g}</length></cylinder></geometry>
+        <material><diffuse>0.2 0.2 0.22 1</diffuse></material>
+      </visual>
+      <visual name="palm_visual">
+        <pose>0 0 {PALM_SURFACE_Z - pz / 2:.6g} 0 0 0</pose>
+        <geometry><box><size>{px} {py} {pz}</size></box></geometry>
+        <material><diffuse>0.35 0.35 0.38 1</diffuse></material>
+      </visual>
+    </link>
+    <frame name="palm_centre" attached_to="bh_palm">
+      <pose relative_to="bh_palm">0 0 {PALM_SURFACE_Z} 0 0 0</pose>
+    </frame>
+{fingers}    <drake:collision_filter_group name="palm_and_proximal_links">
+      <drake:member>bh_palm</drake:member>
+      <drake:member>f1_knuckle_link</drake:member>
+      <drake:member>f2_knuckle_link</drake:member>
+      <drake:member>f1_proximal_link</drake:member>
+      <drake:member>f2_proximal_link</drake:member>
+      <drake:member>f3_proximal_link</drake:member>
+      <drake:ignored_collision_filter_group>palm_and_proximal_links</drake:ignored_collision_filter_group>
+    </drake:collision_filter_group>
+  </model>
+</sdf>
+"""
+
+
+def write_barrett_sdf(path: Path = MODEL_PATH) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(barrett_sdf_text())
+    return path
+
+
+if __name__ == "__main__":
+    print(write_barrett_sdf())

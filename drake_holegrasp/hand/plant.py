@@ -1,0 +1,284 @@
+"""The Barrett hand in a MultibodyPlant on a PD-driven 6-DoF base.
+
+The paper's state p = (position, orientation, 4 hand DoF) lives in R^10 here:
+
+    p = (x, y, z, yaw, pitch, roll, spread, f1, f2, f3)
+
+where (x, y, z) and (yaw, pitch, roll) are prismatic and revolute joints
+expressed in a *start frame* X_WS given when the hand is added, so p = 0 is
+the start pose. The orientation chain is R_S = Rz(yaw) Ry(pitch) Rx(roll)
+about the start frame's axes; its gimbal lock (pitch = +-90 deg) is far from
+the working range of a grasp approach that starts at p = 0.
+
+All ten DoF are actuated by PD controllers fed through the plant's desired
+state port; the coupled joints (F2 spread, the three distals) follow through
+coupler constraints, so the plant must be discrete with SAP.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import (
+    FixedOffsetFrame,
+    JacobianWrtVariable,
+    ModelInstanceIndex,
+    PdControllerGains,
+    PrismaticJoint,
+    RevoluteJoint,
+    SpatialInertia,
+    UnitInertia,
+)
+
+from .barrett_sdf import DISTAL_RATIO, MODEL_PATH, PALM_SURFACE_Z
+
+BASE_JOINTS = ("base_x", "base_y", "base_z", "base_yaw", "base_pitch", "base_roll")
+HAND_JOINTS = ("f1_spread", "f1_proximal", "f2_proximal", "f3_proximal")
+STATE_NAMES = ("x", "y", "z", "yaw", "pitch", "roll", "spread", "f1", "f2", "f3")
+STATE_SIZE = 10
+
+# Default PD gains: (kp, kd) per DoF kind.
+BASE_TRANSLATION_GAINS = (4000.0, 150.0)
+BASE_ROTATION_GAINS = (300.0, 12.0)
+FINGER_GAINS = (8.0, 0.3)
+BASE_FORCE_LIMIT = 400.0  # N
+BASE_TORQUE_LIMIT = 60.0  # N m
+
+
+@dataclass(frozen=True)
+class ControlCurveSpec:
+    """Control points of one curve: (frame name, point in that frame) in order."""
+
+    name: str
+    points: tuple[tuple[str, tuple[float, float, float]], ...]
+
+
+def _curve(finger: str) -> ControlCurveSpec:
+    origin = (0.0, 0.0, 0.0)
+    pts = [(f"{finger}_tip", origin), (f"{finger}_distal_link", origin),
+           (f"{finger}_proximal_link", origin)]
+    pts.append((f"{finger}_knuckle_link", origin))
+    pts.append(("palm_centre", origin))
+    pts += [("f3_proximal_link", origin), ("f3_distal_link", origin), ("f3_tip", origin)]
+    return ControlCurveSpec(f"alpha_{finger[1]}", tuple(pts))
+
+
+# alpha_j: Fj tip -> distal joint -> proximal joint -> knuckle -> palm -> F3 proximal
+# -> F3 distal -> F3 tip (the paper's Fig. 3); each point is a joint-frame origin.
+CONTROL_CURVES = (_curve("f1"), _curve("f2"))
+CURVE_POINTS = len(CONTROL_CURVES[0].points)
+
+
+class BarrettHand:
+    """Handles to a Barrett hand added to a plant (see :func:`add_barrett_hand`).
+
+    Attributes:
+        plant: the plant it was added to.
+        instance: the hand's model instance (base joints included).
+        start: X_WS, the start frame in which p is expressed.
+        joints: the ten actuated joints in p order.
+
+    The index maps below need a finalised plant.
+    """
+
+    def __init__(self, plant: MultibodyPlant, instance: ModelInstanceIndex,
+                 start: RigidTransform, joints: list):
+        self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
+
+    def _require_finalized(self) -> None:
+        if not self.plant.is_finalized():
+            raise RuntimeError("call plant.Finalize() before using the hand's state maps")
+
+    @cached_property
+    def q_index(self) -> np.ndarray:
+        """(10,) position index in the plant's q of each p coordinate."""
+        self._require_finalized()
+        return np.array([j.position_start() for j in self.joints])
+
+    @cached_property
+    def v_index(self) -> np.ndarray:
+        """(10,) velocity index in the plant's v of each p coordinate."""
+        self._require_finalized()
+        return np.array([j.velocity_start() for j in self.joints])
+
+    @cached_property
+    def coupled(self) -> list[tuple[int, int, float]]:
+        """(follower q index, leader q index, ratio) of each coupled joint."""
+        self._require_finalized()
+        plant, inst = self.plant, self.instance
+        rows = [(plant.GetJointByName("f2_spread", inst).position_start(),
+                 plant.GetJointByName("f1_spread", inst).position_start(), 1.0)]
+        for f in ("f1", "f2", "f3"):
+            rows.append((plant.GetJointByName(f"{f}_distal", inst).position_start(),
+                         plant.GetJointByName(f"{f}_proximal", inst).position_start(),
+                         DISTAL_RATIO))
+        return rows
+
+    @cached_property
+    def actuator_order(self) -> np.ndarray:
+        """p index of each entry of the desired-state port (ordered by actuator index)."""
+        self._require_finalized()
+        joint_to_p = {j.index(): i for i, j in enumerate(self.joints)}
+        return np.array([joint_to_p[self.plant.get_joint_actuator(a).joint().index()]
+                         for a in self.plant.GetJointActuatorIndices(self.instance)])
+
+    # -- p <-> plant state --------------------------------------------------
+    def set_positions(self, context, p) -> None:
+        """Write p (10,) and the coupled joints into a plant context."""
+        q = self.plant.GetPositions(context).copy()
+        q = self.positions_from_state(p, q)
+        self.plant.SetPositions(context, q)
+
+    def positions_from_state(self, p, q_all: np.ndarray) -> np.ndarray:
+        """The full plant q with the hand part set from p (coupled joints follow)."""
+        p = np.asarray(p, dtype=float).reshape(STATE_SIZE)
+        q = np.array(q_all, dtype=float, copy=True)
+        q[self.q_index] = p
+        for follower, leader, ratio in self.coupled:
+            q[follower] = ratio * q[leader]
+        return q
+
+    def state_from_positions(self, q_all: np.ndarray) -> np.ndarray:
+        """p (10,) read from a full plant q."""
+        return np.asarray(q_all, dtype=float)[self.q_index].copy()
+
+    def get_state(self, context) -> np.ndarray:
+        return self.state_from_positions(self.plant.GetPositions(context))
+
+    def dq_dp(self) -> np.ndarray:
+        """(nq, 10) derivative of the plant positions with respect to p (constant)."""
+        s = np.zeros((self.plant.num_positions(), STATE_SIZE))
+        s[self.q_index, np.arange(STATE_SIZE)] = 1.0
+        for follower, leader, ratio in self.coupled:
+            col = np.flatnonzero(self.q_index == leader)[0]
+            s[follower, col] = ratio
+        return s
+
+    def desired_state(self, p_desired, v_desired=None) -> np.ndarray:
+        """The 20-vector for the plant's desired-state port of this instance."""
+        p_desired = np.asarray(p_desired, dtype=float).reshape(STATE_SIZE)
+        v = np.zeros(STATE_SIZE) if v_desired is None else np.asarray(v_desired, float)
+        return np.concatenate([p_desired[self.actuator_order], v[self.actuator_order]])
+
+    # -- geometry ---------------------------------------------------------
+    def palm_pose(self, context) -> RigidTransform:
+        """X_W_palmcentre: origin at the palm surface centre, z along the palm normal."""
+        return self.plant.GetFrameByName("palm_centre", self.instance).CalcPoseInWorld(context)
+
+    def palm_centre_and_normal(self, context) -> tuple[np.ndarray, np.ndarray]:
+        X = self.palm_pose(context)
+        return X.translation().copy(), X.rotation().matrix()[:, 2].copy()
+
+    def control_curves(self, context) -> np.ndarray:
+        """(2, 8, 3) world positions of the control points of alpha_1 and alpha_2."""
+        out = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3))
+        world = self.plant.world_frame()
+        for c, spec in enumerate(CONTROL_CURVES):
+            for k, (frame, point) in enumerate(spec.points):
+                f = self.plant.GetFrameByName(frame, self.instance)
+                out[c, k] = self.plant.CalcPointsPositions(
+                    context, f, np.array(point, dtype=float).reshape(3, 1), world
+                ).ravel()
+        return out
+
+    def control_curve_jacobians(self, context) -> tuple[np.ndarray, np.ndarray]:
+        """Control points and their Jacobians with respect to p.
+
+        Returns:
+            (points (2, 8, 3), jacobians (2, 8, 3, 10)): d(point)/dp, from
+            Drake's translational point Jacobians (w.r.t. qdot) and the
+            constant coupling map dq/dp.
+        """
+        plant = self.plant
+        world = plant.world_frame()
+        s = self.dq_dp()
+        pts = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3))
+        jac = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3, STATE_SIZE))
+        for c, spec in enumerate(CONTROL_CURVES):
+            for k, (frame, point) in enumerate(spec.points):
+                f = plant.GetFrameByName(frame, self.instance)
+                p_f = np.array(point, dtype=float).reshape(3, 1)
+                pts[c, k] = plant.CalcPointsPositions(context, f, p_f, world).ravel()
+                j_q = plant.CalcJacobianTranslationalVelocity(
+                    context, JacobianWrtVariable.kQDot, f, p_f, world, world
+                )
+                jac[c, k] = j_q @ s
+        return pts, jac
+
+    def point_jacobian(self, context, frame_name: str, point=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """(3, 10) Jacobian with respect to p of a point fixed in a hand frame."""
+        plant = self.plant
+        f = plant.GetFrameByName(frame_name, self.instance)
+        j_q = plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kQDot, f, np.asarray(point, float).reshape(3, 1),
+            plant.world_frame(), plant.world_frame())
+        return j_q @ self.dq_dp()
+
+
+def add_barrett_hand(
+    plant: MultibodyPlant,
+    start: RigidTransform | None = None,
+    name: str = "barrett",
+    finger_gains: tuple[float, float] = FINGER_GAINS,
+    base_gains: tuple[tuple[float, float], tuple[float, float]] = (
+        BASE_TRANSLATION_GAINS, BASE_ROTATION_GAINS),
+) -> BarrettHand:
+    """Add the BH8-280 on an actuated 6-DoF base to an (unfinalised) plant.
+
+    Args:
+        plant: a discrete MultibodyPlant (SAP is needed for the couplers).
+        start: X_WS, the pose of the palm base frame at p = 0.
+        name: model instance name.
+        finger_gains: (kp, kd) of the four hand actuators.
+        base_gains: ((kp, kd) translation, (kp, kd) rotation) of the base actuators.
+
+    Gravity is disabled for the hand (a real hand hangs from an arm). Call
+    ``plant.Finalize()`` afterwards, then use the returned handles.
+    """
+    start = start or RigidTransform()
+    parser = Parser(plant)
+    parser.SetAutoRenaming(True)
+    (instance,) = parser.AddModels(str(MODEL_PATH))
+    if plant.GetModelInstanceName(instance) != name:
+        plant.RenameModelInstance(instance, name)
+    start_frame = plant.AddFrame(FixedOffsetFrame(f"{name}_start", plant.world_frame(), start))
+    tiny = SpatialInertia(1e-3, np.zeros(3), UnitInertia(1e-4, 1e-4, 1e-4))
+    parent = start_frame
+    joints = []
+    axes = [np.eye(3)[0], np.eye(3)[1], np.eye(3)[2], np.eye(3)[2], np.eye(3)[1], np.eye(3)[0]]
+    palm = plant.GetBodyByName("bh_palm", instance)
+    for k, (jname, axis) in enumerate(zip(BASE_JOINTS, axes)):
+        if k < len(BASE_JOINTS) - 1:
+            child_body = plant.AddRigidBody(f"{jname}_link", instance, tiny)
+        else:
+            child_body = palm
+        if k < 3:
+            joint = PrismaticJoint(jname, parent, child_body.body_frame(), axis)
+            joint.set_position_limits([-2.0], [2.0])
+        else:
+            joint = RevoluteJoint(jname, parent, child_body.body_frame(), axis, damping=0.0)
+        joint = plant.AddJoint(joint)
+        joints.append(joint)
+        parent = child_body.body_frame()
+    for k, joint in enumerate(joints):
+        limit = BASE_FORCE_LIMIT if k < 3 else BASE_TORQUE_LIMIT
+        act = plant.AddJointActuator(f"{joint.name()}_actuator", joint, limit)
+        kp, kd = base_gains[0] if k < 3 else base_gains[1]
+        act.set_controller_gains(PdControllerGains(p=kp, d=kd))
+    for jname in HAND_JOINTS:
+        joint = plant.GetJointByName(jname, instance)
+        act = plant.GetJointActuatorByName(jname, instance)
+        act.set_controller_gains(PdControllerGains(p=finger_gains[0], d=finger_gains[1]))
+        joints.append(joint)
+    plant.set_gravity_enabled(instance, False)
+    return BarrettHand(plant, instance, start, joints)
+
+
+def palm_height() -> float:
+    """Height of the palm surface above the hand's base frame (m)."""
+    return PALM_SURFACE_Z

@@ -1,0 +1,127 @@
+"""Objects as bodies of a MultibodyPlant: rigid-hydroelastic meshes that keep their holes.
+
+A rigid-hydroelastic ``Mesh`` is used as it is, so a handle's hole stays a
+hole in contact (compliant meshes, point contact and the rigid-rigid fallback
+would all use the convex hull). The hand's geometry is compliant, so every
+hand-object pair is a rigid-compliant hydroelastic pair.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from pydrake.geometry import (
+    AddCompliantHydroelasticProperties,
+    AddContactMaterial,
+    AddRigidHydroelasticProperties,
+    Box,
+    Mesh,
+    ProximityProperties,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
+from pydrake.multibody.tree import RotationalInertia, SpatialInertia
+
+MESH_CACHE = Path(tempfile.gettempdir()) / "drake_holegrasp_meshes"
+
+
+def write_obj(mesh: trimesh.Trimesh, path: Path | None = None) -> Path:
+    """Write a mesh as OBJ with vertex normals (needed by the renderers).
+
+    Without ``path``, the file goes to a cache folder under a name derived
+    from the mesh's content, so the same mesh is written once.
+    """
+    if path is None:
+        digest = hashlib.sha1(mesh.vertices.tobytes() + mesh.faces.tobytes()).hexdigest()[:16]
+        path = MESH_CACHE / f"{digest}.obj"
+        if path.exists():
+            return path
+    path.parent.mkdir(parents=True, exist_ok=True)
+    v, f, n = mesh.vertices, mesh.faces, mesh.vertex_normals
+    lines = [f"v {a:.7f} {b:.7f} {c:.7f}" for a, b, c in v]
+    lines += [f"vn {a:.6f} {b:.6f} {c:.6f}" for a, b, c in n]
+    lines += [f"f {a}//{a} {b}//{b} {c}//{c}" for a, b, c in (f + 1)]
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(path)
+    return path
+
+
+def mesh_spatial_inertia(mesh: trimesh.Trimesh, density: float) -> SpatialInertia:
+    """Mass, centre of mass and inertia of a solid mesh of uniform density."""
+    if not mesh.is_volume:
+        raise ValueError("the object mesh is not a closed volume; cannot compute its inertia")
+    m = mesh.copy()
+    m.density = density
+    inertia = np.asarray(m.moment_inertia)
+    return SpatialInertia.MakeFromCentralInertia(
+        float(m.mass), np.asarray(m.center_mass), RotationalInertia(
+            inertia[0, 0], inertia[1, 1], inertia[2, 2],
+            inertia[0, 1], inertia[0, 2], inertia[1, 2]))
+
+
+def rigid_proximity(mu: float = 0.6) -> ProximityProperties:
+    props = ProximityProperties()
+    AddRigidHydroelasticProperties(props)
+    AddContactMaterial(dissipation=3.0, friction=CoulombFriction(mu, mu), properties=props)
+    return props
+
+
+def add_mesh_object(
+    plant: MultibodyPlant,
+    mesh: trimesh.Trimesh,
+    name: str = "object",
+    pose: RigidTransform | None = None,
+    welded: bool = True,
+    density: float = 600.0,
+    mu: float = 0.6,
+    rgba=(0.85, 0.55, 0.25, 1.0),
+):
+    """Add a watertight mesh as a rigid-hydroelastic body.
+
+    Args:
+        plant: the (unfinalised) plant.
+        mesh: watertight mesh in the object frame (m).
+        name: model instance and body name.
+        pose: X_WO; for a welded object its fixed pose, else the default free pose.
+        welded: weld to the world (the paper's setting) or leave it free.
+        density: kg/m^3 for the mass and inertia of a free object.
+        mu: Coulomb friction coefficient.
+
+    Returns:
+        The body.
+    """
+    pose = pose or RigidTransform()
+    path = write_obj(mesh)
+    instance = plant.AddModelInstance(name)
+    inertia = mesh_spatial_inertia(mesh, density) if mesh.is_volume else \
+        SpatialInertia.SolidSphereWithMass(1.0, 0.05)
+    body = plant.AddRigidBody(name, instance, inertia)
+    plant.RegisterCollisionGeometry(body, RigidTransform(), Mesh(str(path)), f"{name}_collision",
+                                    rigid_proximity(mu))
+    plant.RegisterVisualGeometry(body, RigidTransform(), Mesh(str(path)), f"{name}_visual",
+                                 np.asarray(rgba, dtype=float))
+    if welded:
+        plant.WeldFrames(plant.world_frame(), body.body_frame(), pose)
+    else:
+        plant.SetDefaultFloatingBaseBodyPose(body, pose)
+    return body
+
+
+def add_floor(plant: MultibodyPlant, height: float = 0.0, size: float = 2.0,
+              modulus: float = 1e7, mu: float = 0.6):
+    """A compliant-hydroelastic floor slab whose top surface is at ``height``."""
+    props = ProximityProperties()
+    AddCompliantHydroelasticProperties(resolution_hint=0.1, hydroelastic_modulus=modulus,
+                                       properties=props)
+    AddContactMaterial(dissipation=3.0, friction=CoulombFriction(mu, mu), properties=props)
+    thickness = 0.1
+    X = RigidTransform([0.0, 0.0, height - thickness / 2])
+    plant.RegisterCollisionGeometry(plant.world_body(), X, Box(size, size, thickness), "floor",
+                                    props)
+    plant.RegisterVisualGeometry(plant.world_body(), X, Box(size, size, thickness), "floor",
+                                 np.array([0.8, 0.8, 0.8, 1.0]))

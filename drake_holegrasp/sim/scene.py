@@ -1,0 +1,79 @@
+"""A MultibodyPlant scene: the Barrett hand, an object, optional floor, Meshcat.
+
+One function builds the plant the way every simulation here needs it:
+discrete SAP (couplers and PD actuators), hydroelastic-only contact (every
+hand geometry compliant, the object rigid-hydroelastic with its real shape).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import trimesh
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    ContactModel,
+    DiscreteContactApproximation,
+    MultibodyPlant,
+)
+from pydrake.systems.framework import DiagramBuilder
+
+from ..hand.plant import BarrettHand, add_barrett_hand
+from ..objects.in_plant import add_floor, add_mesh_object
+
+DEFAULT_TIME_STEP = 0.002
+
+
+@dataclass
+class HandScene:
+    """Handles of a built (finalised) scene."""
+
+    builder: DiagramBuilder
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    hand: BarrettHand
+    object_body: object | None
+    meshcat: Meshcat | None
+    visualizer: MeshcatVisualizer | None
+
+
+def make_hand_scene(
+    start: RigidTransform | None = None,
+    object_mesh: trimesh.Trimesh | None = None,
+    object_pose: RigidTransform | None = None,
+    object_welded: bool = True,
+    floor_height: float | None = None,
+    time_step: float = DEFAULT_TIME_STEP,
+    meshcat: Meshcat | None = None,
+    builder: DiagramBuilder | None = None,
+) -> HandScene:
+    """Build plant + scene graph with the hand (and an object) in a DiagramBuilder.
+
+    Args:
+        start: X_WS of the hand at p = 0.
+        object_mesh: a watertight object mesh (object frame), or None.
+        object_pose: X_WO.
+        object_welded: weld the object (the paper's setting) or leave it free.
+        floor_height: add a compliant floor with its top at this height.
+        time_step: the plant's discrete step (s).
+        meshcat: if given, a MeshcatVisualizer (illustration role) is added.
+        builder: an existing builder to add to.
+    """
+    builder = builder or DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    plant.set_contact_model(ContactModel.kHydroelastic)
+    hand = add_barrett_hand(plant, start)
+    body = None
+    if object_mesh is not None:
+        body = add_mesh_object(plant, object_mesh, pose=object_pose, welded=object_welded)
+    if floor_height is not None:
+        add_floor(plant, floor_height)
+    plant.Finalize()
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
+    return HandScene(builder, plant, scene_graph, hand, body, meshcat, visualizer)
