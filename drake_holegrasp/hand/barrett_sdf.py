@@ -49,8 +49,8 @@ PALM_PAD = (0.076, 0.046, 0.012)  # x, y, z extents of the pad; its top is the p
 BASE_BOX = (0.090, 0.090, PALM_SURFACE_Z - 0.012)  # the motor housing below it
 
 MASS = {"palm": 0.66, "knuckle": 0.03, "proximal": 0.09, "distal": 0.06}
-EFFORT = {"spread": 1.0, "proximal": 2.5}  # N m
-HYDROELASTIC_MODULUS = 5e6  # Pa: a stiff rubber skin
+EFFORT = {"spread": 1.0, "proximal": 1.8}  # N m: about 15 N at a fingertip, as the BH8-280
+HYDROELASTIC_MODULUS = 1e7  # Pa: a stiff rubber skin
 MU = 0.6
 
 
