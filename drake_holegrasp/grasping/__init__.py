@@ -1,1 +1,32 @@
-"""grasping package."""
+"""Grasp maths: segment frames, start poses, obstruction, task map, control step.
+
+Plain numpy; no Drake import.
+"""
+
+from .frames import SegmentFrame, loop_centre, segment_frame, segment_frames
+from .sdf import SignedDistanceGrid, signed_distance_grid
+from .start_pose import StartPose, obstruction, start_pose
+from .task_map import (
+    TASK_NAMES,
+    ControllerParams,
+    HandKinematics,
+    jacobian_transpose_step,
+    task_map,
+)
+
+__all__ = [
+    "TASK_NAMES",
+    "ControllerParams",
+    "HandKinematics",
+    "SegmentFrame",
+    "SignedDistanceGrid",
+    "StartPose",
+    "jacobian_transpose_step",
+    "loop_centre",
+    "obstruction",
+    "segment_frame",
+    "segment_frames",
+    "signed_distance_grid",
+    "start_pose",
+    "task_map",
+]

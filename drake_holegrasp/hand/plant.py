@@ -35,7 +35,18 @@ from pydrake.multibody.tree import (
     UnitInertia,
 )
 
-from .barrett_sdf import DISTAL_RATIO, MODEL_PATH, PALM_SURFACE_Z
+from ..grasping.task_map import HandKinematics
+from .barrett_sdf import (
+    DISTAL_LENGTH,
+    DISTAL_RATIO,
+    FINGER_RADIUS,
+    MODEL_PATH,
+    PALM_PAD,
+    PALM_SURFACE_Z,
+    PROXIMAL_LENGTH,
+    PROXIMAL_RANGE,
+    SPREAD_RANGE,
+)
 
 BASE_JOINTS = ("base_x", "base_y", "base_z", "base_yaw", "base_pitch", "base_roll")
 HAND_JOINTS = ("f1_spread", "f1_proximal", "f2_proximal", "f3_proximal")
@@ -72,6 +83,31 @@ def _curve(finger: str) -> ControlCurveSpec:
 # -> F3 distal -> F3 tip (the paper's Fig. 3); each point is a joint-frame origin.
 CONTROL_CURVES = (_curve("f1"), _curve("f2"))
 CURVE_POINTS = len(CONTROL_CURVES[0].points)
+
+
+def _collision_samples() -> tuple[tuple[str, np.ndarray, float], ...]:
+    """Points on the hand for the collision potential: (frame, points (k, 3), radius).
+
+    Points along each capsule's axis (the surface is ``radius`` away) and a grid
+    on the palm pad's face (radius 0).
+    """
+    rows = []
+    for f in ("f1", "f2", "f3"):
+        z = np.linspace(0.012, PROXIMAL_LENGTH - 0.012, 5)
+        rows.append((f"{f}_proximal_link", np.c_[0 * z, 0 * z, z], FINGER_RADIUS))
+        z = np.linspace(0.0123, DISTAL_LENGTH - 0.0083, 4)
+        rows.append((f"{f}_distal_link", np.c_[0 * z, 0 * z, z], 0.92 * FINGER_RADIUS))
+    gx, gy = np.meshgrid([-0.3, 0.0, 0.3], [-0.3, 0.0, 0.3])
+    pad = np.c_[gx.ravel() * PALM_PAD[0], gy.ravel() * PALM_PAD[1], np.zeros(9)]
+    rows.append(("palm_centre", pad, 0.0))
+    return tuple(rows)
+
+
+COLLISION_SAMPLES = _collision_samples()
+
+# Limits of p: base translations and rotations (generous), spread, fingers.
+STATE_LOWER = np.r_[-2, -2, -2, -np.pi, -1.4, -np.pi, SPREAD_RANGE[0], [PROXIMAL_RANGE[0]] * 3]
+STATE_UPPER = np.r_[2, 2, 2, np.pi, 1.4, np.pi, SPREAD_RANGE[1], [PROXIMAL_RANGE[1]] * 3]
 
 
 class BarrettHand:
@@ -210,6 +246,24 @@ class BarrettHand:
                 jac[c, k] = j_q @ s
         return pts, jac
 
+    def kinematics(self, context) -> HandKinematics:
+        """Control curves, palm centre and collision samples with their Jacobians wrt p."""
+        curves, curve_jac = self.control_curve_jacobians(context)
+        palm = self.palm_centre_and_normal(context)[0]
+        palm_jac = self.point_jacobian(context, "palm_centre")
+        pts, jacs, radii = [], [], []
+        plant, world = self.plant, self.plant.world_frame()
+        s = self.dq_dp()
+        for frame_name, local, radius in COLLISION_SAMPLES:
+            f = plant.GetFrameByName(frame_name, self.instance)
+            pts.append(plant.CalcPointsPositions(context, f, local.T, world).T)
+            j = plant.CalcJacobianTranslationalVelocity(
+                context, JacobianWrtVariable.kQDot, f, local.T, world, world)
+            jacs.append((j @ s).reshape(len(local), 3, STATE_SIZE))
+            radii.append(np.full(len(local), radius))
+        return HandKinematics(curves, curve_jac, palm, palm_jac, np.concatenate(pts),
+                              np.concatenate(jacs), np.concatenate(radii))
+
     def point_jacobian(self, context, frame_name: str, point=(0.0, 0.0, 0.0)) -> np.ndarray:
         """(3, 10) Jacobian with respect to p of a point fixed in a hand frame."""
         plant = self.plant
@@ -282,3 +336,19 @@ def add_barrett_hand(
 def palm_height() -> float:
     """Height of the palm surface above the hand's base frame (m)."""
     return PALM_SURFACE_Z
+
+
+_OPEN_CURVES: np.ndarray | None = None
+
+
+def open_hand_curves() -> np.ndarray:
+    """(2, 8, 3) control curves of the open hand (p = 0) in the hand's base frame."""
+    global _OPEN_CURVES
+    if _OPEN_CURVES is None:
+        plant = MultibodyPlant(0.001)
+        hand = add_barrett_hand(plant)
+        plant.Finalize()
+        ctx = plant.CreateDefaultContext()
+        hand.set_positions(ctx, np.zeros(STATE_SIZE))
+        _OPEN_CURVES = hand.control_curves(ctx)
+    return _OPEN_CURVES.copy()

@@ -122,10 +122,11 @@ def cup(scale: float = 1.0) -> trimesh.Trimesh:
     """A large mug (one hole): the body of :func:`cup_body` with a D-shaped handle.
 
     The handle's hole is 11 cm wide and 13 cm tall (it stays open under the
-    4 cm rule down to 40 % scale); its bar has a 1.2 cm radius.
+    4 cm rule down to 40 % scale); its bar is 1.4 cm thick, so it fits between
+    the open Barrett fingertips (1.6 cm apart: the distal links hook 42 deg in).
     """
     radius, height, wall, bottom = 0.08, 0.22, 0.008, 0.012
-    tube_r = 0.012
+    tube_r = 0.007
     hole_w, hole_h = 0.11, 0.13
     path2 = _rounded_rectangle(hole_w + 2 * tube_r, hole_h + 2 * tube_r, corner=0.035)
     # The handle's inner straight side runs inside the wall.

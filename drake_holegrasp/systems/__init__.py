@@ -1,1 +1,20 @@
-"""systems package."""
+"""Drake LeafSystems: thin adapters over the topology and grasping maths."""
+
+from .auto_grasp import AutoGrasp, Phase
+from .controller import JacobianTransposeController
+from .linking_monitor import LinkingMonitor
+from .loop_extractor import LoopExtractor, LoopSet, finite_points
+from .segment_target import SegmentSelector
+from .topology_coordinates import TopologyCoordinates
+
+__all__ = [
+    "AutoGrasp",
+    "JacobianTransposeController",
+    "LinkingMonitor",
+    "LoopExtractor",
+    "LoopSet",
+    "Phase",
+    "SegmentSelector",
+    "TopologyCoordinates",
+    "finite_points",
+]

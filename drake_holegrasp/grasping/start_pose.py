@@ -1,0 +1,125 @@
+"""The paper's starting-pose heuristic and obstruction test (Sec. IV).
+
+Start: the palm centre ``standoff`` (0.5 m) from M_i along -V_i1, the palm
+facing M_i, the fingers' closing plane in Pi_i (palm x = +-T_i), the sign
+chosen so both control curves start with positive winding about M_i.
+
+Obstruction: the approach is rejected when the segment from the palm centre
+to M_i meets the filtered Delaunay surface farther than ``clearance`` from
+M_i (nearer hits are the loop's own surface). The paper's text gives 30 cm,
+which can never reject on a small object; the clearance is a parameter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..topology.winding import winding_number
+from .frames import SegmentFrame
+
+DEFAULT_STANDOFF = 0.5
+
+
+@dataclass(frozen=True)
+class StartPose:
+    """Where the hand starts for one segment.
+
+    Attributes:
+        rotation: (3, 3) R_W_palm (columns: palm x, y, z).
+        base_position: (3,) origin of the hand's base frame.
+        palm_centre: (3,) the palm centre, ``standoff`` from M along -V1.
+        sign: +1 if palm x = T, -1 if palm x = -T.
+        windings: (2,) windings of the control curves at the start.
+    """
+
+    rotation: np.ndarray
+    base_position: np.ndarray
+    palm_centre: np.ndarray
+    sign: int
+    windings: np.ndarray
+
+    def matrix(self) -> np.ndarray:
+        """4 x 4 homogeneous X_W_base."""
+        X = np.eye(4)
+        X[:3, :3] = self.rotation
+        X[:3, 3] = self.base_position
+        return X
+
+
+def start_pose(
+    frame: SegmentFrame,
+    curves_in_palm: np.ndarray,
+    palm_height: float,
+    standoff: float = DEFAULT_STANDOFF,
+) -> StartPose:
+    """The starting pose for a segment.
+
+    Args:
+        frame: the segment's frame.
+        curves_in_palm: (2, 8, 3) control curves of the open hand in the hand's
+            base frame (from the hand model).
+        palm_height: z of the palm centre in the base frame.
+        standoff: distance from the palm centre to M (m).
+    """
+    z = frame.v1
+    palm = frame.midpoint - standoff * z
+    best = None
+    for sign in (1, -1):
+        x = sign * frame.tangent
+        y = np.cross(z, x)
+        R = np.stack([x, y, z], axis=1)
+        base = palm - palm_height * z
+        world = curves_in_palm @ R.T + base
+        w = np.array([winding_number(frame.project(c)) for c in world])
+        score = w.min()
+        if best is None or score > best[0]:
+            best = (score, StartPose(R, base, palm, sign, w))
+    return best[1]
+
+
+def segment_triangle_hits(origin: np.ndarray, target: np.ndarray, vertices: np.ndarray,
+                          triangles: np.ndarray, eps: float = 1e-12) -> np.ndarray:
+    """Distances from ``origin`` along the segment to ``target`` where it crosses triangles.
+
+    Moller-Trumbore, vectorised over triangles (F, 3) on vertices (N, 3).
+    """
+    direction = target - origin
+    length = np.linalg.norm(direction)
+    if length == 0 or len(triangles) == 0:
+        return np.zeros(0)
+    d = direction / length
+    a, b, c = (vertices[triangles[:, k]] for k in range(3))
+    e1, e2 = b - a, c - a
+    h = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, h)
+    ok = np.abs(det) > eps
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = origin - a
+    u = inv * np.einsum("ij,ij->i", s, h)
+    q = np.cross(s, e1)
+    v = inv * (q @ d)
+    t = inv * np.einsum("ij,ij->i", e2, q)
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= length)
+    return np.sort(t[hit])
+
+
+def obstruction(
+    frame: SegmentFrame,
+    hand_position: np.ndarray,
+    vertices: np.ndarray,
+    triangles: np.ndarray,
+    clearance: float,
+) -> tuple[bool, float | None]:
+    """Is the straight approach from ``hand_position`` to M blocked?
+
+    Returns:
+        (obstructed, distance from M of the farthest blocking hit or None).
+    """
+    hits_from_m = segment_triangle_hits(frame.midpoint, np.asarray(hand_position, float),
+                                        vertices, triangles)
+    far = hits_from_m[hits_from_m > clearance]
+    if len(far) == 0:
+        return False, None
+    return True, float(far.max())

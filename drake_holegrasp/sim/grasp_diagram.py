@@ -1,0 +1,299 @@
+"""One grasp hypothesis as a Drake diagram, end to end.
+
+    point cloud -> LoopExtractor -> SegmentSelector -> TopologyCoordinates
+        -> JacobianTransposeController -> AutoGrasp -> MultibodyPlant (Barrett, object)
+        -> LinkingMonitor, loggers, Meshcat (+ control curves per time slice)
+
+The plant is built with the hand's start pose, so the loops are computed once
+before building (the LoopExtractor in the diagram recomputes the same loops
+from the same cloud, deterministically).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import Meshcat
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.perception import BaseField, Fields, PointCloud
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+
+from ..grasping.frames import SegmentFrame, segment_frame
+from ..grasping.sdf import SignedDistanceGrid, signed_distance_grid
+from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
+from ..grasping.task_map import ControllerParams
+from ..hand.plant import STATE_NAMES, open_hand_curves, palm_height
+from ..systems import (
+    AutoGrasp,
+    JacobianTransposeController,
+    LinkingMonitor,
+    LoopExtractor,
+    LoopSet,
+    Phase,
+    SegmentSelector,
+    TopologyCoordinates,
+)
+from ..topology import DEFAULT_MAX_EDGE, compute_loops
+from .curve_drawing import ControlCurveDrawer, draw_target
+from .meshcat_draw import draw_points, look_at, write_html
+from .scene import DEFAULT_TIME_STEP, make_hand_scene
+
+log = logging.getLogger(__name__)
+
+_SDF_CACHE: dict[bytes, SignedDistanceGrid] = {}
+
+
+def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
+    """The object's signed-distance grid, built once per mesh."""
+    key = mesh.vertices.tobytes()[:4096] + mesh.faces.tobytes()[:4096] + \
+        np.asarray(mesh.bounds).tobytes()
+    if key not in _SDF_CACHE:
+        _SDF_CACHE[key] = signed_distance_grid(mesh)
+    return _SDF_CACHE[key]
+
+
+def point_cloud(points: np.ndarray) -> PointCloud:
+    cloud = PointCloud(len(points), Fields(BaseField.kXYZs))
+    cloud.mutable_xyzs()[:] = np.asarray(points, dtype=np.float32).T
+    return cloud
+
+
+def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
+             max_segment: float = 0.015) -> LoopSet:
+    """The LoopSet the LoopExtractor will compute for these points."""
+    pts = np.asarray(points, dtype=np.float32).astype(np.float64)  # as on the port
+    r = compute_loops(pts, max_edge, max_segment)
+    return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts))
+
+
+def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False) -> SegmentFrame:
+    if not 0 <= loop < len(loops.loops):
+        raise IndexError(f"loop {loop} requested but there are {len(loops.loops)} loop(s)")
+    pts = loops.refined[loop] if refined else loops.loops[loop].points
+    return segment_frame(pts, segment)
+
+
+def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF) -> StartPose:
+    return start_pose(frame, open_hand_curves(), palm_height(), standoff)
+
+
+@dataclass
+class GraspResult:
+    """The record of one grasp hypothesis (JSON-ready through ``to_json``)."""
+
+    loop: int
+    segment: int
+    start_pose: list
+    final_state: dict
+    windings: list
+    gamma: list
+    linking: list
+    max_linking: float
+    fingers_in_contact: list
+    contact_patches: int
+    penetration_estimate_mm: float
+    controller_iterations: int
+    converged_time: float | None
+    sim_time: float
+    wall_time: float
+    phase: str
+    timings: dict = field(default_factory=dict)
+    recording: str | None = None
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+@dataclass
+class GraspDiagram:
+    diagram: object
+    scene: object
+    frame: SegmentFrame
+    start: StartPose
+    extractor: LoopExtractor
+    selector: SegmentSelector
+    coordinates: TopologyCoordinates
+    controller: JacobianTransposeController
+    auto_grasp: AutoGrasp
+    linking: LinkingMonitor
+    drawer: ControlCurveDrawer | None
+    logs: dict
+    sdf: SignedDistanceGrid
+    meshcat: Meshcat | None
+
+
+def build_grasp_diagram(
+    points: np.ndarray,
+    object_mesh: trimesh.Trimesh,
+    loop: int = 0,
+    segment: int = 0,
+    loops: LoopSet | None = None,
+    refined: bool = False,
+    params: ControllerParams | None = None,
+    standoff: float = DEFAULT_STANDOFF,
+    time_step: float = DEFAULT_TIME_STEP,
+    meshcat: Meshcat | None = None,
+    control_period: float = 0.01,
+) -> GraspDiagram:
+    """Wire the whole grasp diagram for one (loop, segment) hypothesis.
+
+    Args:
+        points: (N, 3) the object's point cloud (world frame).
+        object_mesh: the object's watertight mesh (world frame), welded.
+        loop, segment: the target.
+        loops: precomputed loops of ``points`` (computed if None).
+        refined: target segments of the refined loop instead of the exact one.
+        params: controller parameters.
+        standoff: start distance from the palm centre to M (m).
+        time_step: plant step (s).
+        meshcat: draw and record into this Meshcat.
+        control_period: controller and auto-grasp period (s).
+    """
+    loops = loops if loops is not None else loops_of(points)
+    frame = target_frame(loops, loop, segment, refined)
+    start = plan_start(frame, standoff)
+    X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
+    scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=time_step,
+                            meshcat=meshcat)
+    b, plant, hand = scene.builder, scene.plant, scene.hand
+    sdf = object_sdf(object_mesh)
+    cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(point_cloud(points))))
+    cloud.set_name("point_cloud")
+    extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment))
+    selector = b.AddSystem(SegmentSelector(loop, segment, refined))
+    coords = b.AddSystem(TopologyCoordinates(hand, sdf))
+    controller = b.AddSystem(JacobianTransposeController(hand, params=params,
+                                                         period=control_period))
+    object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period))
+    linking = b.AddSystem(LinkingMonitor(hand))
+    for system, name in ((extractor, "loop_extractor"), (selector, "segment_selector"),
+                         (coords, "topology_coordinates"), (controller, "jt_controller"),
+                         (auto, "auto_grasp"), (linking, "linking_monitor")):
+        system.set_name(name)
+    state = plant.get_state_output_port()
+    b.Connect(cloud.get_output_port(), extractor.get_input_port())
+    b.Connect(extractor.get_output_port(), selector.get_input_port())
+    b.Connect(state, coords.GetInputPort("plant_state"))
+    b.Connect(selector.get_output_port(), coords.GetInputPort("segment"))
+    b.Connect(coords.GetOutputPort("gamma"), controller.GetInputPort("gamma"))
+    b.Connect(coords.GetOutputPort("jacobian"), controller.GetInputPort("jacobian"))
+    b.Connect(coords.GetOutputPort("hand_state"), controller.GetInputPort("hand_state"))
+    b.Connect(controller.GetOutputPort("desired_state"), auto.GetInputPort("desired_state_in"))
+    b.Connect(controller.GetOutputPort("converged"), auto.GetInputPort("converged"))
+    b.Connect(state, auto.GetInputPort("plant_state"))
+    b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
+    b.Connect(auto.GetOutputPort("desired_state"),
+              plant.get_desired_state_input_port(hand.instance))
+    b.Connect(state, linking.GetInputPort("plant_state"))
+    b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
+    logs = {
+        "gamma": LogVectorOutput(coords.GetOutputPort("gamma"), b, 0.05),
+        "linking": LogVectorOutput(linking.get_output_port(), b, 0.05),
+        "phase": LogVectorOutput(auto.GetOutputPort("phase"), b, 0.05),
+    }
+    drawer = None
+    if meshcat is not None:
+        drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
+        drawer.set_name("curve_drawer")
+        b.Connect(state, drawer.get_input_port())
+        draw_points(meshcat, "/holegrasp/points", points, 0.003)
+        draw_target(meshcat, frame)
+        look_at(meshcat, np.vstack([points, start.palm_centre[None]]), 0.9)
+    diagram = b.Build()
+    diagram.set_name("grasp")
+    return GraspDiagram(diagram, scene, frame, start, extractor, selector, coords, controller,
+                        auto, linking, drawer, logs, sdf, meshcat)
+
+
+def run_grasp(
+    points: np.ndarray,
+    object_mesh: trimesh.Trimesh,
+    loop: int = 0,
+    segment: int = 0,
+    loops: LoopSet | None = None,
+    record_html: str | Path | None = None,
+    max_time: float = 25.0,
+    settle_time: float = 0.3,
+    **kwargs,
+) -> GraspResult:
+    """Run one hypothesis: start -> controller -> auto-grasp -> score.
+
+    Args:
+        points, object_mesh, loop, segment, loops: see :func:`build_grasp_diagram`.
+        record_html: write a Meshcat recording here (offline HTML).
+        max_time: simulated-time limit (s).
+        settle_time: simulated time after the last finger closed (s).
+        kwargs: passed to :func:`build_grasp_diagram`.
+    """
+    t_wall = time.perf_counter()
+    meshcat = Meshcat() if record_html else None
+    g = build_grasp_diagram(points, object_mesh, loop, segment, loops, meshcat=meshcat,
+                            **kwargs)
+    t_built = time.perf_counter()
+    simulator = Simulator(g.diagram)
+    root = simulator.get_mutable_context()
+    if g.scene.visualizer is not None:
+        g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
+    simulator.Initialize()
+    auto_ctx = g.auto_grasp.GetMyContextFromRoot(root)
+    ctrl_ctx = g.controller.GetMyContextFromRoot(root)
+    done_at = converged_at = None
+    t = 0.0
+    next_log = 2.0
+    while t < max_time:
+        t = min(t + 0.1, max_time)
+        simulator.AdvanceTo(t)
+        if converged_at is None and g.controller.GetOutputPort("converged").Eval(ctrl_ctx)[0]:
+            converged_at = t
+        if done_at is None and g.auto_grasp.GetOutputPort("done").Eval(auto_ctx)[0] > 0.5:
+            done_at = t
+        if done_at is not None and t >= done_at + settle_time:
+            break
+        if t >= next_log:
+            log.info("t=%.1f s, iterations %d", t, g.controller.iterations(ctrl_ctx))
+            next_log += 2.0
+    t_sim = time.perf_counter()
+    if g.scene.visualizer is not None:
+        g.drawer.finish()
+        g.scene.visualizer.StopRecording()
+        g.scene.visualizer.PublishRecording()
+        write_html(meshcat, record_html)
+    result = _score(g, root, loop, segment, converged_at, t, time.perf_counter() - t_wall)
+    result.timings = {"build": t_built - t_wall, "simulate": t_sim - t_built,
+                      "record": time.perf_counter() - t_sim}
+    result.recording = str(record_html) if record_html else None
+    return result
+
+
+def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -> GraspResult:
+    plant, hand = g.scene.plant, g.scene.hand
+    pc = plant.GetMyContextFromRoot(root)
+    p = hand.get_state(pc)
+    gamma = g.coordinates.GetOutputPort("gamma").Eval(g.coordinates.GetMyContextFromRoot(root))
+    linking = g.linking.get_output_port().Eval(g.linking.GetMyContextFromRoot(root))
+    results = plant.get_contact_results_output_port().Eval(pc)
+    _, fingers = g.auto_grasp.touching(results)
+    patches = sum(1 for i in range(results.num_hydroelastic_contacts()))
+    kin = hand.kinematics(pc)
+    dist, _ = g.sdf.evaluate(kin.samples)
+    penetration = float(max(0.0, -(dist - kin.sample_radius).min()))
+    phase = Phase(int(g.auto_grasp.GetOutputPort("phase").Eval(
+        g.auto_grasp.GetMyContextFromRoot(root))[0])).name
+    return GraspResult(
+        loop=loop, segment=segment, start_pose=g.start.matrix().tolist(),
+        final_state={n: float(v) for n, v in zip(STATE_NAMES, p)},
+        windings=[float(gamma[0]), float(gamma[1])], gamma=[float(v) for v in gamma],
+        linking=[float(v) for v in linking], max_linking=float(np.max(np.abs(linking))),
+        fingers_in_contact=[bool(f) for f in fingers], contact_patches=patches,
+        penetration_estimate_mm=1000 * penetration,
+        controller_iterations=g.controller.iterations(g.controller.GetMyContextFromRoot(root)),
+        converged_time=converged_at, sim_time=float(sim_time), wall_time=float(wall),
+        phase=phase)

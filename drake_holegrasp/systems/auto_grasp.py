@@ -1,0 +1,157 @@
+"""AutoGrasp: after the controller converges, approach along the palm normal until
+contact, then close the fingers one by one until contact or their limit (GraspIt's
+auto-grasp, as the paper uses)."""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import ContactResults
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+
+FINGER_STATE_INDEX = (7, 8, 9)  # f1, f2, f3 in p
+
+
+class Phase(IntEnum):
+    TRACKING = 0  # pass the controller's desired state through
+    APPROACH = 1
+    CLOSE_F1 = 2
+    CLOSE_F2 = 3
+    CLOSE_F3 = 4
+    DONE = 5
+
+
+class AutoGrasp(LeafSystem):
+    """Approach, then close F1, F2, F3 in turn.
+
+    Input ports:
+        desired_state_in: (20,) the controller's desired state (passed through
+            while tracking).
+        converged: (1,) the controller's convergence flag.
+        plant_state: the plant's full state.
+        contact_results: AbstractValue[ContactResults] from the plant.
+    Output ports:
+        desired_state: (20,) to the plant's desired-state port.
+        done: (1,) 1.0 when every finger has closed.
+        phase: (1,) the current Phase.
+
+    Args:
+        hand: hand handles.
+        object_geometries: collision GeometryIds of the object.
+        period: update period (s).
+        approach_speed (m/s), max_travel (m), close_speed (rad/s),
+        squeeze (rad beyond the contact angle), stall (rad of lag that means blocked).
+    """
+
+    def __init__(self, hand: BarrettHand, object_geometries, period: float = 0.01,
+                 approach_speed: float = 0.05, max_travel: float = 0.12,
+                 close_speed: float = 1.2, squeeze: float = 0.2, stall: float = 0.35):
+        super().__init__()
+        self._hand = hand
+        plant = hand.plant
+        self._scratch = plant.CreateDefaultContext()
+        self._nq = plant.num_positions()
+        self._object = set(object_geometries)
+        self._hand_geoms = set()
+        self._finger_geoms = []
+        for f in ("f1", "f2", "f3"):
+            ids = set()
+            for link in ("proximal", "distal"):
+                ids |= set(plant.GetCollisionGeometriesForBody(
+                    plant.GetBodyByName(f"{f}_{link}_link", hand.instance)))
+            self._finger_geoms.append(ids)
+            self._hand_geoms |= ids
+        self._hand_geoms |= set(plant.GetCollisionGeometriesForBody(
+            plant.GetBodyByName("bh_palm", hand.instance)))
+        self._h = period
+        self._approach_step = approach_speed * period
+        self._max_travel = max_travel
+        self._close_step = close_speed * period
+        self._squeeze, self._stall = squeeze, stall
+        # State: [phase, p_cmd (10), travel].
+        self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
+        self.DeclareVectorInputPort("desired_state_in", 2 * STATE_SIZE)
+        self.DeclareVectorInputPort("converged", 1)
+        nx = plant.num_positions() + plant.num_velocities()
+        self.DeclareVectorInputPort("plant_state", nx)
+        self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("desired_state", 2 * STATE_SIZE, self._out_desired)
+        self.DeclareVectorOutputPort("done", 1, self._out_done,
+                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort("phase", 1, self._out_phase,
+                                     prerequisites_of_calc={self.xd_ticket()})
+
+    # -- contact bookkeeping ---------------------------------------------------
+    def touching(self, results: ContactResults) -> tuple[bool, list[bool]]:
+        """(any hand part touches the object, per-finger contact with the object)."""
+        fingers = [False, False, False]
+        any_contact = False
+        for i in range(results.num_hydroelastic_contacts()):
+            s = results.hydroelastic_contact_info(i).contact_surface()
+            pair = {s.id_M(), s.id_N()}
+            if not pair & self._object:
+                continue
+            if pair & self._hand_geoms:
+                any_contact = True
+            for k in range(3):
+                if pair & self._finger_geoms[k]:
+                    fingers[k] = True
+        return any_contact, fingers
+
+    def _update(self, context, discrete_state) -> None:
+        xd = context.get_discrete_state(self._state).get_value().copy()
+        phase = Phase(int(xd[0]))
+        p_cmd, travel = xd[1:1 + STATE_SIZE], xd[-1]
+        if phase == Phase.DONE:
+            return
+        x = self.get_input_port(2).Eval(context)
+        measured = self._hand.state_from_positions(x[: self._nq])
+        if phase == Phase.TRACKING:
+            if self.get_input_port(1).Eval(context)[0] < 0.5:
+                return
+            phase, p_cmd, travel = Phase.APPROACH, measured.copy(), 0.0
+        results = self.get_input_port(3).Eval(context)
+        any_contact, fingers = self.touching(results)
+        if phase == Phase.APPROACH:
+            if any_contact or travel >= self._max_travel:
+                phase = Phase.CLOSE_F1
+            else:
+                self._hand.plant.SetPositions(self._scratch, x[: self._nq])
+                _, normal = self._hand.palm_centre_and_normal(self._scratch)
+                direction = self._hand.start.rotation().inverse().multiply(normal)
+                p_cmd[:3] += self._approach_step * direction
+                travel += self._approach_step
+        if Phase.CLOSE_F1 <= phase <= Phase.CLOSE_F3:
+            k = int(phase) - int(Phase.CLOSE_F1)
+            i = FINGER_STATE_INDEX[k]
+            blocked = p_cmd[i] - measured[i] > self._stall
+            at_limit = p_cmd[i] >= STATE_UPPER[i] - 1e-9
+            if fingers[k]:
+                p_cmd[i] = min(measured[i] + self._squeeze, STATE_UPPER[i])
+                phase = Phase(int(phase) + 1)
+            elif blocked or at_limit:
+                phase = Phase(int(phase) + 1)
+            else:
+                p_cmd[i] = min(p_cmd[i] + self._close_step, STATE_UPPER[i])
+        p_cmd = np.clip(p_cmd, STATE_LOWER, STATE_UPPER)
+        discrete_state.get_mutable_vector(self._state).SetFromVector(
+            np.r_[float(phase), p_cmd, travel])
+
+    def _out_desired(self, context, output: BasicVector) -> None:
+        xd = context.get_discrete_state(self._state).get_value()
+        if int(xd[0]) == Phase.TRACKING:
+            output.SetFromVector(self.get_input_port(0).Eval(context))
+        else:
+            output.SetFromVector(self._hand.desired_state(xd[1:1 + STATE_SIZE]))
+
+    def _out_done(self, context, output: BasicVector) -> None:
+        xd = context.get_discrete_state(self._state).get_value()
+        output.SetFromVector([1.0 if int(xd[0]) == Phase.DONE else 0.0])
+
+    def _out_phase(self, context, output: BasicVector) -> None:
+        output.SetFromVector([context.get_discrete_state(self._state).get_value()[0]])

@@ -1,0 +1,103 @@
+"""JacobianTransposeController: p <- p + alpha J^T W (g_t - Gamma), as a discrete system."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..grasping.task_map import ControllerParams, jacobian_transpose_step
+from ..hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+
+
+class JacobianTransposeController(LeafSystem):
+    """The paper's controller (Eq. 4-5) driving the hand's desired state.
+
+    Discrete state: p (10), then the iteration count, then the last
+    ``window + 1`` winding sums. Each period: p <- step(p); the target p is
+    kept within ``tracking_band`` of the measured hand state so contact does
+    not wind it up. Convergence: the winding sum rose less than
+    ``min_increase`` over the last ``window`` iterations, or ``max_iterations``.
+
+    Input ports:
+        gamma: (5,); jacobian: AbstractValue[(5, 10)]; hand_state: (10,) measured p.
+    Output ports:
+        desired_state: (20,) for the plant's desired-state port of the hand.
+        converged: (1,) 1.0 once converged.
+        target: (10,) the controller's p.
+
+    Args:
+        hand: hand handles (for the desired-state ordering).
+        p0: initial p (10,), normally zeros (the start pose).
+        params: ControllerParams.
+        period: update period (s).
+        tracking_band: max |p - measured| per component group (m, rad).
+    """
+
+    def __init__(self, hand: BarrettHand, p0=None, params: ControllerParams | None = None,
+                 period: float = 0.01, tracking_band: tuple[float, float] = (0.02, 0.15)):
+        super().__init__()
+        self._hand = hand
+        self.params = params or ControllerParams()
+        self._period = period
+        self._band = np.r_[np.full(3, tracking_band[0]), np.full(7, tracking_band[1])]
+        w = self.params.window
+        p0 = np.zeros(STATE_SIZE) if p0 is None else np.asarray(p0, float)
+        self._nstate = STATE_SIZE + 1 + (w + 1)
+        initial = np.r_[p0, 0.0, np.full(w + 1, np.nan)]
+        self._state = self.DeclareDiscreteState(initial)
+        self.DeclareVectorInputPort("gamma", 5)
+        self.DeclareAbstractInputPort("jacobian", _abstract_matrix())
+        self.DeclareVectorInputPort("hand_state", STATE_SIZE)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("desired_state", 2 * STATE_SIZE, self._out_desired,
+                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort("converged", 1, self._out_converged,
+                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort("target", STATE_SIZE, self._out_target,
+                                     prerequisites_of_calc={self.xd_ticket()})
+
+    def is_converged(self, xd: np.ndarray) -> bool:
+        k = int(xd[STATE_SIZE])
+        if k >= self.params.max_iterations:
+            return True
+        hist = xd[STATE_SIZE + 1:]
+        if k <= self.params.window:
+            return False
+        newest, oldest = hist[k % len(hist)], hist[(k - self.params.window) % len(hist)]
+        return bool(newest - oldest < self.params.min_increase)
+
+    def _update(self, context, discrete_state) -> None:
+        xd = context.get_discrete_state(self._state).get_value().copy()
+        if self.is_converged(xd):
+            return
+        gamma = self.get_input_port(0).Eval(context)
+        jac = self.get_input_port(1).Eval(context)
+        measured = self.get_input_port(2).Eval(context)
+        p = xd[:STATE_SIZE]
+        p_new = jacobian_transpose_step(p, gamma, jac, self.params, STATE_LOWER, STATE_UPPER)
+        p_new = np.clip(p_new, measured - self._band, measured + self._band)
+        k = int(xd[STATE_SIZE]) + 1
+        hist = xd[STATE_SIZE + 1:]
+        hist[k % len(hist)] = gamma[0] + gamma[1]
+        discrete_state.get_mutable_vector(self._state).SetFromVector(
+            np.r_[p_new, float(k), hist])
+
+    def _out_desired(self, context, output: BasicVector) -> None:
+        p = context.get_discrete_state(self._state).get_value()[:STATE_SIZE]
+        output.SetFromVector(self._hand.desired_state(p))
+
+    def _out_converged(self, context, output: BasicVector) -> None:
+        xd = context.get_discrete_state(self._state).get_value()
+        output.SetFromVector([1.0 if self.is_converged(xd) else 0.0])
+
+    def _out_target(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._state).get_value()[:STATE_SIZE])
+
+    def iterations(self, context) -> int:
+        return int(context.get_discrete_state(self._state).get_value()[STATE_SIZE])
+
+
+def _abstract_matrix():
+    from pydrake.common.value import AbstractValue
+
+    return AbstractValue.Make(np.zeros((5, STATE_SIZE)))

@@ -1,0 +1,74 @@
+"""LoopExtractor: point cloud -> loops (exact shortest H1 basis and refined copies)."""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.perception import PointCloud
+from pydrake.systems.framework import LeafSystem
+
+from ..topology import DEFAULT_MAX_EDGE, Loop, compute_loops
+
+
+@dataclass
+class LoopSet:
+    """The light-weight value on the ``loops`` port (ports deep-copy their values).
+
+    Attributes:
+        loops: exact loops (shortest first).
+        refined: (k_i, 3) each loop resampled to at most ``max_segment``.
+        betti: Betti numbers of the complex.
+        max_edge, max_segment: the parameters used.
+        num_points: finite points the loops were computed from.
+    """
+
+    loops: list[Loop] = field(default_factory=list)
+    refined: list[np.ndarray] = field(default_factory=list)
+    betti: tuple[int, int, int] = (0, 0, 0)
+    max_edge: float = DEFAULT_MAX_EDGE
+    max_segment: float = 0.015
+    num_points: int = 0
+
+
+def finite_points(cloud: PointCloud) -> np.ndarray:
+    """(N, 3) finite xyz of a Drake PointCloud (depth images give many inf points)."""
+    xyz = np.asarray(cloud.xyzs(), dtype=np.float64).T
+    return xyz[np.isfinite(xyz).all(axis=1)]
+
+
+class LoopExtractor(LeafSystem):
+    """Computes the loops of the point cloud on its input.
+
+    Input ports:
+        point_cloud: AbstractValue[PointCloud] (e.g. from DepthImageToPointCloud).
+    Output ports:
+        loops: AbstractValue[LoopSet].
+
+    Args:
+        max_edge: edge threshold of the filtered Delaunay complex (m).
+        max_segment: segment length of the refined loops (m).
+    """
+
+    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = 0.015):
+        super().__init__()
+        self._max_edge = float(max_edge)
+        self._max_segment = float(max_segment)
+        # Drake may invalidate the output whenever time advances (a constant
+        # source is not known to be constant), so remember the last cloud.
+        self._memo: tuple[bytes, LoopSet] | None = None
+        self.DeclareAbstractInputPort("point_cloud", AbstractValue.Make(PointCloud(0)))
+        self.DeclareAbstractOutputPort(
+            "loops", lambda: AbstractValue.Make(LoopSet()), self._calc_loops,
+            prerequisites_of_calc={self.all_input_ports_ticket()})
+
+    def _calc_loops(self, context, output) -> None:
+        pts = finite_points(self.get_input_port(0).Eval(context))
+        key = hashlib.sha1(pts.tobytes()).digest()
+        if self._memo is None or self._memo[0] != key:
+            result = compute_loops(pts, self._max_edge, self._max_segment)
+            self._memo = (key, LoopSet(result.loops, result.refined, result.complex.betti,
+                                       self._max_edge, self._max_segment, len(pts)))
+        output.set_value(self._memo[1])

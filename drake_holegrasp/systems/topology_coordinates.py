@@ -1,0 +1,72 @@
+"""TopologyCoordinates: hand state + target segment -> Gamma = (w1, w2, d, c, r) and J."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from ..grasping.sdf import SignedDistanceGrid
+from ..grasping.task_map import COLLISION_INFLUENCE, task_map
+from ..hand.plant import STATE_SIZE, BarrettHand
+from .segment_target import _PLACEHOLDER
+
+
+class TopologyCoordinates(LeafSystem):
+    """The paper's task map evaluated on the plant's current hand configuration.
+
+    Input ports:
+        plant_state: the plant's full state [q, v].
+        segment: AbstractValue[SegmentFrame] (the target).
+    Output ports:
+        gamma: (5,) w1, w2, d, c, r.
+        jacobian: AbstractValue[(5, 10) array], d gamma / d p.
+        hand_state: (10,) the measured p.
+
+    Args:
+        hand: the hand handles (its plant is used for kinematics).
+        sdf: signed-distance grid of the object in world coordinates, or None.
+        influence: collision potential range (m).
+    """
+
+    def __init__(self, hand: BarrettHand, sdf: SignedDistanceGrid | None,
+                 influence: float = COLLISION_INFLUENCE):
+        super().__init__()
+        self._hand, self._sdf, self._influence = hand, sdf, influence
+        plant = hand.plant
+        self._scratch = plant.CreateDefaultContext()
+        nx = plant.num_positions() + plant.num_velocities()
+        self._nq = plant.num_positions()
+        self.DeclareVectorInputPort("plant_state", nx)
+        self.DeclareAbstractInputPort("segment", AbstractValue.Make(_PLACEHOLDER))
+        self._cache = self.DeclareCacheEntry(
+            "gamma_and_jacobian",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make((np.zeros(5), np.zeros((5, STATE_SIZE)))),
+                calc=self._calc_task),
+            prerequisites_of_calc={self.all_input_ports_ticket()})
+        self.DeclareVectorOutputPort("gamma", 5, self._out_gamma,
+                                     prerequisites_of_calc={self._cache.ticket()})
+        self.DeclareAbstractOutputPort(
+            "jacobian", lambda: AbstractValue.Make(np.zeros((5, STATE_SIZE))), self._out_jac,
+            prerequisites_of_calc={self._cache.ticket()})
+        self.DeclareVectorOutputPort(
+            "hand_state", STATE_SIZE, self._out_state,
+            prerequisites_of_calc={self.get_input_port(0).ticket()})
+
+    def _calc_task(self, context, output) -> None:
+        x = self.get_input_port(0).Eval(context)
+        self._hand.plant.SetPositions(self._scratch, x[: self._nq])
+        kin = self._hand.kinematics(self._scratch)
+        frame = self.get_input_port(1).Eval(context)
+        output.set_value(task_map(frame, kin, self._sdf, self._influence))
+
+    def _out_gamma(self, context, output: BasicVector) -> None:
+        output.SetFromVector(self._cache.Eval(context)[0])
+
+    def _out_jac(self, context, output) -> None:
+        output.set_value(self._cache.Eval(context)[1].copy())
+
+    def _out_state(self, context, output: BasicVector) -> None:
+        x = self.get_input_port(0).Eval(context)
+        output.SetFromVector(self._hand.state_from_positions(x[: self._nq]))
