@@ -14,10 +14,10 @@ from drake_holegrasp.cli import main
 
 def test_loops_json_and_html(tmp_path, capsys):
     out, html = tmp_path / "l.json", tmp_path / "l.html"
-    assert main(["loops", "cup", "--points", "1500", "--noise", "0.003", "--json", str(out),
+    assert main(["loops", "cup", "--points", "2100", "--noise", "0.003", "--json", str(out),
                  "--html", str(html)]) == 0
     doc = json.loads(out.read_text())
-    assert doc["num_points"] == 1500 and doc["max_edge"] == 0.04
+    assert doc["num_points"] == 2100 and doc["max_edge"] == 0.04
     assert doc["betti"] == [1, 1, 0]
     assert set(doc["complex"]) == {"vertices", "edges", "triangles", "tetrahedra"}
     (lp,) = doc["loops"]
