@@ -1,5 +1,5 @@
 # Two commands do all the set-up on a fresh machine:
-#   make demo   - loops + (later) one grasp on the built-in cup, HTML + JSON in out/
+#   make demo   - loops and one simulated grasp of the built-in cup: HTML + JSON in out/
 #   make test   - the test suite (fast: slow end-to-end tests deselected)
 # Both create .venv and install the package with its test extras when needed.
 
@@ -20,6 +20,7 @@ install: $(STAMP)
 
 demo: $(STAMP)
 	$(VENV)/bin/holegrasp loops cup --noise 0.003 --json out/cup_loops.json --html out/cup_loops.html
+	$(VENV)/bin/holegrasp grasp cup --noise 0.003 --json out/cup_grasp.json --record out/cup_grasp.html
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -1,6 +1,7 @@
 """The ``holegrasp`` command.
 
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
+    holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
 
 INPUT is a point cloud file (.npy, .ply, .xyz/.txt), a mesh file (sampled) or
 a built-in object name. Bad input exits with code 2 and a one-line message.
@@ -80,6 +81,66 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     return 0
 
 
+def _object_mesh(src, max_edge: float):
+    """The mesh the hand grasps: the input mesh, else the filtered Delaunay surface."""
+    if src.mesh is not None:
+        return src.mesh
+    import trimesh
+
+    from .topology import filtered_delaunay
+
+    cx = filtered_delaunay(src.points, max_edge)
+    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
+    mesh.fix_normals()
+    return mesh
+
+
+def _cmd_grasp(args: argparse.Namespace) -> int:
+    from .sim.grasp_diagram import best_segment, loops_of, plan_segments, run_grasp
+    from .topology import filtered_delaunay
+
+    src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    loops = loops_of(src.points, args.max_edge)
+    if not loops.loops:
+        raise HolegraspError(
+            f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
+            "try a smaller --max-edge or more points")
+    if not 0 <= args.loop < len(loops.loops):
+        raise HolegraspError(f"--loop {args.loop} out of range: the object has "
+                             f"{len(loops.loops)} loop(s), numbered from 0")
+    n_seg = len(loops.loops[args.loop].vertices)
+    segment = args.segment
+    if segment is None:
+        cx = filtered_delaunay(src.points.astype("float32").astype(float), args.max_edge)
+        plan = best_segment(plan_segments(src.points, loops, args.loop, cx.points,
+                                          cx.boundary_triangles(), args.clearance))
+        segment = plan.segment
+        print(f"segment {segment} of {n_seg} chosen (approach clearance "
+              f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
+    elif not 0 <= segment < n_seg:
+        raise HolegraspError(f"--segment {segment} out of range: loop {args.loop} has "
+                             f"{n_seg} segments, numbered from 0")
+    result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
+                       loops=loops, record_html=args.record, max_time=args.max_time)
+    print(f"loop {args.loop} segment {segment}: windings "
+          f"{result.windings[0]:.2f} {result.windings[1]:.2f}, linking "
+          f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
+          f"{result.fingers_in_contact}, {result.controller_iterations} controller iterations, "
+          f"{result.sim_time:.1f} s simulated in {result.wall_time:.1f} s")
+    if args.json:
+        out = Path(args.json)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        doc = result.to_json()
+        doc["input"] = {"name": src.name, "kind": src.kind, "points": int(len(src.points)),
+                        "noise": args.noise, "seed": args.seed, "scale": args.scale,
+                        "max_edge": args.max_edge}
+        out.write_text(json.dumps(doc, indent=1, allow_nan=False))
+        print(f"wrote {out}")
+    if args.record:
+        print(f"wrote {args.record}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="holegrasp",
@@ -91,6 +152,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", metavar="OUT", help="write the results as JSON")
     p.add_argument("--html", metavar="OUT", help="write a self-contained Meshcat HTML scene")
     p.set_defaults(func=_cmd_loops)
+    p = sub.add_parser("grasp", help="one grasp hypothesis on a loop segment, simulated")
+    _add_input_args(p)
+    p.add_argument("--loop", type=int, default=0, help="loop index (default 0, the shortest)")
+    p.add_argument("--segment", type=int, default=None,
+                   help="segment index (default: the unobstructed segment with the freest "
+                   "approach)")
+    p.add_argument("--clearance", type=_number, default=0.05,
+                   help="obstruction test: hits nearer than this to the target are ignored (m)")
+    p.add_argument("--max-time", type=_number, default=25.0, help="simulated-time limit (s)")
+    p.add_argument("--record", metavar="OUT", help="write a Meshcat HTML recording")
+    p.add_argument("--json", metavar="OUT", help="write the result as JSON")
+    p.set_defaults(func=_cmd_grasp)
     return parser
 
 

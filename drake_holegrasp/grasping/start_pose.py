@@ -123,3 +123,21 @@ def obstruction(
     if len(far) == 0:
         return False, None
     return True, float(far.max())
+
+
+def approach_clearance(frame: SegmentFrame, hand_position: np.ndarray, points: np.ndarray,
+                       exclude_radius: float = 0.04) -> float:
+    """Smallest distance from the straight approach (hand -> M) to the object's points,
+    ignoring points within ``exclude_radius`` of M (the grasped part itself).
+
+    A larger value means a freer approach; used to pick a default segment.
+    """
+    a = np.asarray(hand_position, float)
+    b = frame.midpoint
+    pts = np.asarray(points, float)
+    pts = pts[np.linalg.norm(pts - b, axis=1) > exclude_radius]
+    if len(pts) == 0:
+        return float("inf")
+    ab = b - a
+    t = np.clip((pts - a) @ ab / (ab @ ab), 0.0, 1.0)
+    return float(np.linalg.norm(pts - (a + t[:, None] * ab), axis=1).min())

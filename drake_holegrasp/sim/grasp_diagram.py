@@ -27,7 +27,13 @@ from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from ..grasping.frames import SegmentFrame, segment_frame
 from ..grasping.sdf import SignedDistanceGrid, signed_distance_grid
-from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
+from ..grasping.start_pose import (
+    DEFAULT_STANDOFF,
+    StartPose,
+    approach_clearance,
+    obstruction,
+    start_pose,
+)
 from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, open_hand_curves, palm_height
 from ..systems import (
@@ -85,6 +91,49 @@ def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF) -> Start
 
 
 @dataclass
+class SegmentPlan:
+    """A segment's start pose and a priori verdict."""
+
+    loop: int
+    segment: int
+    frame: SegmentFrame
+    start: StartPose
+    obstructed: bool
+    blocking_distance: float | None
+    clearance: float
+
+
+def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertices: np.ndarray,
+                  surface_triangles: np.ndarray, clearance: float = 0.05,
+                  standoff: float = DEFAULT_STANDOFF, refined: bool = False) -> list[SegmentPlan]:
+    """Start pose, obstruction test and approach clearance of every segment of a loop.
+
+    Args:
+        points: the cloud (for the approach clearance).
+        loops: its loops; loop: which one.
+        surface_vertices, surface_triangles: the filtered Delaunay surface
+            (``complex.points``, ``complex.boundary_triangles()``) for the obstruction test.
+        clearance: hits nearer than this to M do not obstruct (m).
+    """
+    pts = loops.refined[loop] if refined else loops.loops[loop].points
+    plans = []
+    for i in range(len(pts)):
+        frame = segment_frame(pts, i)
+        start = plan_start(frame, standoff)
+        blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
+                                     surface_triangles, clearance)
+        free = approach_clearance(frame, start.palm_centre, points)
+        plans.append(SegmentPlan(loop, i, frame, start, blocked, where, free))
+    return plans
+
+
+def best_segment(plans: list[SegmentPlan]) -> SegmentPlan:
+    """The unobstructed segment with the freest approach (any segment if all are blocked)."""
+    free = [p for p in plans if not p.obstructed] or plans
+    return max(free, key=lambda p: p.clearance)
+
+
+@dataclass
 class GraspResult:
     """The record of one grasp hypothesis (JSON-ready through ``to_json``)."""
 
@@ -117,7 +166,7 @@ class GraspDiagram:
     scene: object
     frame: SegmentFrame
     start: StartPose
-    extractor: LoopExtractor
+    extractor: LoopExtractor | None
     selector: SegmentSelector
     coordinates: TopologyCoordinates
     controller: JacobianTransposeController
@@ -141,6 +190,7 @@ def build_grasp_diagram(
     time_step: float = DEFAULT_TIME_STEP,
     meshcat: Meshcat | None = None,
     control_period: float = 0.01,
+    extract_loops: bool = True,
 ) -> GraspDiagram:
     """Wire the whole grasp diagram for one (loop, segment) hypothesis.
 
@@ -155,6 +205,9 @@ def build_grasp_diagram(
         time_step: plant step (s).
         meshcat: draw and record into this Meshcat.
         control_period: controller and auto-grasp period (s).
+        extract_loops: feed the point cloud through a LoopExtractor (default);
+            if False, ``loops`` is fed to the SegmentSelector directly (a given
+            target loop, e.g. a bar).
     """
     loops = loops if loops is not None else loops_of(points)
     frame = target_frame(loops, loop, segment, refined)
@@ -164,9 +217,17 @@ def build_grasp_diagram(
                             meshcat=meshcat)
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
-    cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(point_cloud(points))))
-    cloud.set_name("point_cloud")
-    extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment))
+    if extract_loops:
+        cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(point_cloud(points))))
+        cloud.set_name("point_cloud")
+        extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment))
+        extractor.set_name("loop_extractor")
+        b.Connect(cloud.get_output_port(), extractor.get_input_port())
+        loop_port = extractor.get_output_port()
+    else:
+        given = b.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
+        given.set_name("given_loops")
+        extractor, loop_port = None, given.get_output_port()
     selector = b.AddSystem(SegmentSelector(loop, segment, refined))
     coords = b.AddSystem(TopologyCoordinates(hand, sdf))
     controller = b.AddSystem(JacobianTransposeController(hand, params=params,
@@ -174,13 +235,12 @@ def build_grasp_diagram(
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
     auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period))
     linking = b.AddSystem(LinkingMonitor(hand))
-    for system, name in ((extractor, "loop_extractor"), (selector, "segment_selector"),
+    for system, name in ((selector, "segment_selector"),
                          (coords, "topology_coordinates"), (controller, "jt_controller"),
                          (auto, "auto_grasp"), (linking, "linking_monitor")):
         system.set_name(name)
     state = plant.get_state_output_port()
-    b.Connect(cloud.get_output_port(), extractor.get_input_port())
-    b.Connect(extractor.get_output_port(), selector.get_input_port())
+    b.Connect(loop_port, selector.get_input_port())
     b.Connect(state, coords.GetInputPort("plant_state"))
     b.Connect(selector.get_output_port(), coords.GetInputPort("segment"))
     b.Connect(coords.GetOutputPort("gamma"), controller.GetInputPort("gamma"))

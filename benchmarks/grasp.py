@@ -1,0 +1,48 @@
+"""Benchmark: one grasp hypothesis end to end (start -> controller -> auto-grasp -> score).
+
+Prints controller iterations, simulated time, wall time (build / simulate) and
+the real-time factor, for the cup's unobstructed handle segments, on one core.
+The target is <= 10 s wall per hypothesis.
+
+    python benchmarks/grasp.py [--segments N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+import numpy as np
+
+from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, plan_segments, run_grasp
+from drake_holegrasp.topology import filtered_delaunay
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--segments", type=int, default=4, help="how many free segments to run")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    mesh = make_object("cup")
+    points = sample_surface(mesh, 2100, 0.003, seed=0)
+    loops = loops_of(points)
+    import time
+
+    t0 = time.perf_counter()
+    object_sdf(mesh)
+    print(f"signed-distance grid of the cup (once per object): {time.perf_counter() - t0:.2f} s")
+    cx = filtered_delaunay(points.astype(np.float32).astype(float))
+    free = [p for p in plan_segments(points, loops, 0, cx.points, cx.boundary_triangles())
+            if not p.obstructed][: args.segments]
+    print("segment  iterations  sim s  wall s (build + simulate)  real-time  max GLI")
+    for p in free:
+        r = run_grasp(points, mesh, 0, p.segment, loops=loops)
+        print(f"{p.segment:7d}  {r.controller_iterations:10d}  {r.sim_time:5.1f}  "
+              f"{r.wall_time:6.2f} ({r.timings['build']:.2f} + {r.timings['simulate']:.2f})      "
+              f"{r.sim_time / r.wall_time:5.2f}  {r.max_linking:7.2f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,141 @@
+"""The assembled grasp diagram: a bar, the cup end to end, and the recording in a browser."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+import trimesh
+
+from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.sim.grasp_diagram import (
+    best_segment,
+    build_grasp_diagram,
+    loops_of,
+    plan_segments,
+    run_grasp,
+)
+from drake_holegrasp.systems import LoopSet
+from drake_holegrasp.topology import Loop, filtered_delaunay, gauss_linking
+
+
+def _bar_setup():
+    bar = trimesh.creation.cylinder(radius=0.006, height=0.6, sections=32)
+    bar.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    # A rectangle whose first segment is the bar's axis; its centre lies below.
+    loop = np.array([[-0.3, 0, 0], [0.3, 0, 0], [0.3, 0, -0.4], [-0.3, 0, -0.4]])
+    loops = LoopSet([Loop(np.arange(4), loop, 2.0, 0.0)], [loop], (1, 1, 0))
+    return bar, loops
+
+
+def test_diagram_has_the_named_systems():
+    bar, loops = _bar_setup()
+    g = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False)
+    names = {s.get_name() for s in g.diagram.GetSystems()}
+    assert {"segment_selector", "topology_coordinates", "jt_controller", "auto_grasp",
+            "linking_monitor", "plant", "scene_graph"} <= names
+
+
+def test_wraps_a_straight_bar():
+    bar, loops = _bar_setup()
+    result = run_grasp(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False, max_time=20)
+    assert result.phase == "DONE"
+    assert min(result.windings) > 0.5
+    # Linking with the bar's (long) axis line.
+    from drake_holegrasp.hand.plant import STATE_NAMES  # noqa: F401  (state names in JSON)
+
+    line = np.array([[-5.0, 0, 0], [5.0, 0, 0]])
+    g = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False)
+    ctx = g.scene.plant.CreateDefaultContext()
+    g.scene.hand.set_positions(ctx, np.array(list(result.final_state.values())))
+    curves = g.scene.hand.control_curves(ctx)
+    assert max(abs(gauss_linking(c, line)) for c in curves) > 0.5
+
+
+@pytest.fixture(scope="module")
+def cup_grasp(tmp_path_factory):
+    mesh = make_object("cup")
+    pts = sample_surface(mesh, 2100, 0.003, seed=0)
+    loops = loops_of(pts)
+    cx = filtered_delaunay(pts.astype(np.float32).astype(float))
+    plans = plan_segments(pts, loops, 0, cx.points, cx.boundary_triangles())
+    html = tmp_path_factory.mktemp("rec") / "cup.html"
+    result = run_grasp(pts, mesh, 0, best_segment(plans).segment, loops=loops,
+                       record_html=html)
+    return result, html, plans
+
+
+def test_cup_grasp_cages_the_handle(cup_grasp):
+    result, html, plans = cup_grasp
+    assert any(p.obstructed for p in plans) and not all(p.obstructed for p in plans)
+    assert result.max_linking >= 1.0
+    assert result.penetration_estimate_mm < 2.0
+    assert sum(result.fingers_in_contact) >= 2
+    assert result.wall_time < 30
+
+
+def _meshcat_commands(html) -> bytes:
+    """The msgpack commands a StaticHtml file replays (base64 data URLs)."""
+    import base64
+    import re
+
+    blobs = re.findall(r"base64,([A-Za-z0-9+/=]+)", html.read_text())
+    return b"".join(base64.b64decode(b) for b in blobs)
+
+
+def test_recording_contains_the_animation(cup_grasp):
+    _, html, _ = cup_grasp
+    assert html.stat().st_size > 500_000
+    data = _meshcat_commands(html)
+    assert b"set_animation" in data
+    # Control curves drawn per time slice, with keyed visibility.
+    assert b"/holegrasp/curves/00010/alpha_1" in data and b"visible" in data
+    assert b"/holegrasp/loop" in data
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def test_recording_renders_in_a_headless_browser(cup_grasp, tmp_path):
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("chromium is not installed (.ci/run installs Debian's chromium); "
+                    "the browser check needs it")
+    _, html, _ = cup_grasp
+    shot = tmp_path / "shot.png"
+    proc = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr",
+         "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}",
+         f"file://{html}"], capture_output=True, text=True, timeout=180)
+    assert shot.exists(), proc.stderr[-2000:]
+    assert "Uncaught" not in proc.stderr, proc.stderr[-2000:]
+    import matplotlib.image
+
+    img = matplotlib.image.imread(str(shot))[..., :3]
+    # Not blank: many pixels differ from the background's median colour.
+    background = np.median(img.reshape(-1, 3), axis=0)
+    differing = np.abs(img - background).sum(axis=-1) > 0.15
+    assert differing.mean() > 0.01
+
+
+@pytest.mark.slow
+def test_cup_every_unobstructed_handle_segment():
+    mesh = make_object("cup")
+    pts = sample_surface(mesh, 2100, 0.003, seed=0)
+    loops = loops_of(pts)
+    cx = filtered_delaunay(pts.astype(np.float32).astype(float))
+    plans = [p for p in plan_segments(pts, loops, 0, cx.points, cx.boundary_triangles())
+             if not p.obstructed]
+    results = [run_grasp(pts, mesh, 0, p.segment, loops=loops) for p in plans]
+    best = max(r.max_linking for r in results)
+    assert best >= 1.0
+    assert all(r.penetration_estimate_mm < 3.0 for r in results)

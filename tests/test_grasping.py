@@ -1,0 +1,149 @@
+"""Grasp maths: frames, start pose, obstruction, SDF, and Gamma's Jacobian."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from drake_holegrasp.grasping import (
+    ControllerParams,
+    jacobian_transpose_step,
+    loop_centre,
+    obstruction,
+    segment_frame,
+    segment_frames,
+    signed_distance_grid,
+    start_pose,
+    task_map,
+)
+from drake_holegrasp.hand.plant import STATE_LOWER, STATE_UPPER, open_hand_curves, palm_height
+from drake_holegrasp.sim.scene import make_hand_scene
+from drake_holegrasp.topology import winding_number
+
+SQUARE = np.array([[0, 0, 0], [0.2, 0, 0], [0.2, 0.2, 0], [0, 0.2, 0]], dtype=float)
+
+
+def test_segment_frame_is_orthonormal_and_points_inwards():
+    f = segment_frame(SQUARE, 0)
+    np.testing.assert_allclose(f.midpoint, [0.1, 0, 0])  # (X_i + X_{i+1}) / 2
+    np.testing.assert_allclose(f.tangent, [1, 0, 0])
+    np.testing.assert_allclose(f.v1, [0, 1, 0])
+    np.testing.assert_allclose(f.v2, [0, 0, 1])
+    np.testing.assert_allclose(f.rotation().T @ f.rotation(), np.eye(3), atol=1e-12)
+    assert np.linalg.det(f.rotation()) == pytest.approx(1.0)
+    np.testing.assert_allclose(f.project(f.midpoint + 0.3 * f.v1), [0.3, 0.0], atol=1e-12)
+    assert f.plane_offset(f.midpoint + 0.05 * f.tangent) == pytest.approx(0.05)
+    for g in segment_frames(SQUARE):
+        assert (g.centre - g.midpoint) @ g.v1 > 0
+
+
+def test_loop_centre_is_length_weighted():
+    # A triangle with one long side: the wire centroid, not the vertex mean.
+    tri = np.array([[0, 0, 0], [1, 0, 0], [0, 0.1, 0]], dtype=float)
+    lengths = np.linalg.norm(np.roll(tri, -1, 0) - tri, axis=1)
+    mids = (tri + np.roll(tri, -1, 0)) / 2
+    np.testing.assert_allclose(loop_centre(tri), (mids * lengths[:, None]).sum(0) / lengths.sum())
+
+
+def test_degenerate_frame_falls_back():
+    # L - M parallel to T: a straight-ish loop where the centre lies on the segment line.
+    pts = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [1, 1e-12, 0]], dtype=float)
+    f = segment_frame(pts, 0)
+    assert abs(f.v1 @ f.tangent) < 1e-9 and np.linalg.norm(f.v1) == pytest.approx(1)
+    with pytest.raises(IndexError):
+        segment_frame(SQUARE, 4)
+
+
+def test_start_pose_faces_target_with_positive_windings():
+    f = segment_frame(SQUARE, 0)
+    s = start_pose(f, open_hand_curves(), palm_height(), 0.5)
+    np.testing.assert_allclose(s.palm_centre, f.midpoint - 0.5 * f.v1)
+    np.testing.assert_allclose(s.rotation[:, 2], f.v1)  # palm normal towards M
+    np.testing.assert_allclose(abs(s.rotation[:, 0] @ f.tangent), 1.0)  # fingers in Pi
+    assert np.all(s.windings > 0)
+    world = open_hand_curves() @ s.rotation.T + s.base_position
+    for c, w in zip(world, s.windings):
+        assert winding_number(f.project(c)) == pytest.approx(w)
+
+
+def test_obstruction_with_clearance():
+    f = segment_frame(SQUARE, 0)
+    # A wall between the hand (at M - 0.5 V1) and M, 0.3 m from M.
+    wall = trimesh.creation.box(extents=[1, 0.01, 1])
+    wall.apply_translation(f.midpoint - 0.3 * f.v1)
+    hand = f.midpoint - 0.5 * f.v1
+    blocked, where = obstruction(f, hand, wall.vertices, wall.faces, clearance=0.05)
+    assert blocked and where == pytest.approx(0.305, abs=1e-6)
+    assert obstruction(f, hand, wall.vertices, wall.faces, clearance=0.31) == (False, None)
+
+
+def test_sdf_grid_values_and_gradient():
+    sphere = trimesh.creation.icosphere(subdivisions=4, radius=0.05)
+    sdf = signed_distance_grid(sphere, margin=0.03, max_cells=60)
+    pts = np.array([[0.06, 0, 0], [0, 0.045, 0], [0.03, 0.03, 0.02], [0.2, 0, 0]])
+    d, g = sdf.evaluate(pts)
+    exact = np.linalg.norm(pts, axis=1) - 0.05
+    np.testing.assert_allclose(d[:3], exact[:3], atol=2.5e-3)
+    assert d[3] == sdf.outside_value and np.all(g[3] == 0)
+    h = 1e-7
+    for p in pts[:3]:
+        num = np.array([(sdf.evaluate(p + h * e)[0] - sdf.evaluate(p - h * e)[0])[0] / (2 * h)
+                        for e in np.eye(3)])
+        np.testing.assert_allclose(sdf.evaluate(p)[1][0], num, rtol=1e-5, atol=1e-6)
+
+
+@pytest.fixture(scope="module")
+def cup_setup():
+    from drake_holegrasp.objects import make_object
+
+    mesh = make_object("cup")
+    return mesh, signed_distance_grid(mesh)
+
+
+def test_task_jacobian_matches_finite_differences(cup_setup):
+    mesh, sdf = cup_setup
+    scene = make_hand_scene()
+    plant, hand = scene.plant, scene.hand
+    ctx = plant.CreateDefaultContext()
+    # A target segment on the handle's outer bar, the hand near it.
+    loop = np.array([[0.19, 0, 0.06], [0.19, 0, 0.17], [0.1, 0, 0.17], [0.1, 0, 0.06]])
+    frame = segment_frame(loop, 0)
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(6):
+        base = frame.midpoint - (0.16 + 0.05 * rng.random()) * frame.v1
+        p = np.r_[base + rng.normal(0, 0.01, 3), rng.normal(0, 0.2, 3), rng.uniform(0.1, 1.2, 4)]
+        hand.set_positions(ctx, p)
+        gamma, jac = task_map(frame, hand.kinematics(ctx), sdf)
+        h = 1e-7
+        num = np.zeros_like(jac)
+        for i in range(10):
+            d = np.zeros(10)
+            d[i] = h
+            hand.set_positions(ctx, p + d)
+            gp = task_map(frame, hand.kinematics(ctx), sdf)[0]
+            hand.set_positions(ctx, p - d)
+            gm = task_map(frame, hand.kinematics(ctx), sdf)[0]
+            num[:, i] = (gp - gm) / (2 * h)
+        for row in range(5):
+            scale = np.abs(num[row]).max()
+            if scale < 1e-9:
+                assert np.abs(jac[row]).max() < 1e-6
+                continue
+            assert np.abs(jac[row] - num[row]).max() / scale < 1e-5, (row, jac[row], num[row])
+        checked += 1
+    assert checked == 6
+
+
+def test_controller_step_asks_for_more_winding_and_is_clamped():
+    params = ControllerParams()
+    gamma = np.array([0.2, 0.2, 0.01, 0.0, 0.0])
+    jac = np.zeros((5, 10))
+    jac[0, 2] = jac[1, 2] = 5.0  # moving along z raises both windings
+    p = jacobian_transpose_step(np.zeros(10), gamma, jac, params, STATE_LOWER, STATE_UPPER)
+    assert p[2] == pytest.approx(params.max_translation)  # clamped
+    assert np.count_nonzero(p) == 1
+    small = jacobian_transpose_step(np.zeros(10), gamma, jac * 1e-3, params, STATE_LOWER,
+                                    STATE_UPPER)
+    assert small[2] == pytest.approx(params.gain * 2 * 5e-3 * params.delta)

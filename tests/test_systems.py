@@ -1,0 +1,162 @@
+"""Each LeafSystem in isolation: default context, fixed inputs, evaluated outputs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import torus_points
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import ContactResults
+from pydrake.perception import BaseField, Fields, PointCloud
+from pydrake.systems.analysis import Simulator
+
+from drake_holegrasp.grasping import ControllerParams, jacobian_transpose_step, segment_frame
+from drake_holegrasp.grasping.task_map import task_map
+from drake_holegrasp.hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER
+from drake_holegrasp.sim.scene import make_hand_scene
+from drake_holegrasp.systems import (
+    AutoGrasp,
+    JacobianTransposeController,
+    LinkingMonitor,
+    LoopExtractor,
+    LoopSet,
+    Phase,
+    SegmentSelector,
+    TopologyCoordinates,
+)
+from drake_holegrasp.topology import compute_loops, gauss_linking
+
+LOOP = np.array([[0.0, -0.1, 0.3], [0.0, 0.1, 0.3], [0.0, 0.1, 0.6], [0.0, -0.1, 0.6]])
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return make_hand_scene()
+
+
+def _plant_state(scene, p):
+    ctx = scene.plant.CreateDefaultContext()
+    scene.hand.set_positions(ctx, p)
+    return scene.plant.GetPositionsAndVelocities(ctx), ctx
+
+
+def test_loop_extractor_filters_non_finite_points():
+    pts = torus_points(1500, 0.08, 0.012, seed=1)
+    with_inf = np.vstack([pts, np.full((50, 3), np.inf)])
+    cloud = PointCloud(len(with_inf), Fields(BaseField.kXYZs))
+    cloud.mutable_xyzs()[:] = with_inf.T.astype(np.float32)
+    system = LoopExtractor(max_edge=0.03)
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, AbstractValue.Make(cloud))
+    out: LoopSet = system.get_output_port().Eval(ctx)
+    assert out.num_points == 1500
+    assert out.betti == (1, 1, 0) and len(out.loops) == 1 == len(out.refined)
+    ref = compute_loops(pts.astype(np.float32).astype(float), 0.03)
+    assert out.loops[0].length == pytest.approx(ref.loops[0].length)
+    assert np.linalg.norm(np.diff(out.refined[0], axis=0), axis=1).max() <= 0.015 + 1e-9
+
+
+def _loopset(points):
+    from drake_holegrasp.topology import Loop
+
+    loop = Loop(np.arange(len(points)), points, 1.0, 0.0)
+    return LoopSet([loop], [points], (1, 1, 0))
+
+
+def test_segment_selector():
+    system = SegmentSelector(loop=0, segment=2)
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, AbstractValue.Make(_loopset(LOOP)))
+    frame = system.get_output_port().Eval(ctx)
+    expected = segment_frame(LOOP, 2)
+    np.testing.assert_allclose(frame.midpoint, expected.midpoint)
+    np.testing.assert_allclose(frame.v1, expected.v1)
+    bad = SegmentSelector(loop=3, segment=0)
+    bctx = bad.CreateDefaultContext()
+    bad.get_input_port().FixValue(bctx, AbstractValue.Make(_loopset(LOOP)))
+    with pytest.raises(IndexError, match="loop 3"):
+        bad.get_output_port().Eval(bctx)
+
+
+def test_topology_coordinates_match_task_map(scene):
+    system = TopologyCoordinates(scene.hand, sdf=None)
+    ctx = system.CreateDefaultContext()
+    p = np.r_[0.0, 0.0, 0.1, 0.1, 0.0, 0.0, 0.2, 0.5, 0.5, 0.7]
+    x, pctx = _plant_state(scene, p)
+    frame = segment_frame(LOOP, 0)
+    system.GetInputPort("plant_state").FixValue(ctx, x)
+    system.GetInputPort("segment").FixValue(ctx, AbstractValue.Make(frame))
+    gamma = system.GetOutputPort("gamma").Eval(ctx)
+    jac = system.GetOutputPort("jacobian").Eval(ctx)
+    g_ref, j_ref = task_map(frame, scene.hand.kinematics(pctx), None)
+    np.testing.assert_allclose(gamma, g_ref)
+    np.testing.assert_allclose(jac, j_ref)
+    np.testing.assert_allclose(system.GetOutputPort("hand_state").Eval(ctx), p)
+
+
+def test_controller_one_update_and_convergence(scene):
+    params = ControllerParams(window=5, min_increase=0.01, max_iterations=50)
+    system = JacobianTransposeController(scene.hand, params=params, period=0.01)
+    ctx = system.CreateDefaultContext()
+    gamma = np.array([0.1, 0.1, 0.02, 0.0, 0.01])
+    jac = np.random.default_rng(0).normal(size=(5, STATE_SIZE))
+    system.GetInputPort("gamma").FixValue(ctx, gamma)
+    system.GetInputPort("jacobian").FixValue(ctx, AbstractValue.Make(jac))
+    system.GetInputPort("hand_state").FixValue(ctx, np.zeros(STATE_SIZE))
+    assert system.GetOutputPort("converged").Eval(ctx)[0] == 0.0
+    sim = Simulator(system, ctx)
+    sim.AdvanceTo(0.005)  # the t = 0 update
+    p = system.GetOutputPort("target").Eval(ctx)
+    expected = np.clip(jacobian_transpose_step(np.zeros(10), gamma, jac, params, STATE_LOWER,
+                                               STATE_UPPER), -np.r_[[0.02] * 3, [0.15] * 7],
+                       np.r_[[0.02] * 3, [0.15] * 7])
+    np.testing.assert_allclose(p, expected)
+    assert system.iterations(ctx) == 1
+    np.testing.assert_allclose(system.GetOutputPort("desired_state").Eval(ctx),
+                               scene.hand.desired_state(p))
+    # Constant gamma: no winding increase -> converged after `window` iterations.
+    sim.AdvanceTo(0.1)
+    assert system.GetOutputPort("converged").Eval(ctx)[0] == 1.0
+    k = system.iterations(ctx)
+    sim.AdvanceTo(0.2)
+    assert system.iterations(ctx) == k  # frozen once converged
+
+
+def test_auto_grasp_passes_through_then_approaches(scene):
+    system = AutoGrasp(scene.hand, object_geometries=[], period=0.01)
+    ctx = system.CreateDefaultContext()
+    x, _ = _plant_state(scene, np.zeros(STATE_SIZE))
+    desired_in = np.arange(20, dtype=float)
+    system.GetInputPort("desired_state_in").FixValue(ctx, desired_in)
+    system.GetInputPort("converged").FixValue(ctx, [0.0])
+    system.GetInputPort("plant_state").FixValue(ctx, x)
+    system.GetInputPort("contact_results").FixValue(ctx, AbstractValue.Make(ContactResults()))
+    np.testing.assert_allclose(system.GetOutputPort("desired_state").Eval(ctx), desired_in)
+    sim = Simulator(system, ctx)
+    sim.AdvanceTo(0.005)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.TRACKING
+    system.GetInputPort("converged").FixValue(ctx, [1.0])
+    sim.AdvanceTo(0.015)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.APPROACH
+    # The commanded base moved along the palm normal (start frame z) by one step.
+    desired = system.GetOutputPort("desired_state").Eval(ctx)
+    p_cmd = desired[:STATE_SIZE][np.argsort(scene.hand.actuator_order)]
+    assert p_cmd[2] == pytest.approx(0.05 * 0.01)
+    np.testing.assert_allclose(p_cmd[[0, 1]], 0.0, atol=1e-12)
+    # No contact and the travel limit reached -> fingers close one by one, then done.
+    sim.AdvanceTo(4.0)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.DONE
+    assert system.GetOutputPort("done").Eval(ctx)[0] == 1.0
+
+
+def test_linking_monitor(scene):
+    system = LinkingMonitor(scene.hand)
+    ctx = system.CreateDefaultContext()
+    p = np.r_[np.zeros(6), 0.0, 1.0, 1.0, 1.0]
+    x, pctx = _plant_state(scene, p)
+    frame = segment_frame(LOOP, 0)
+    system.GetInputPort("plant_state").FixValue(ctx, x)
+    system.GetInputPort("segment").FixValue(ctx, AbstractValue.Make(frame))
+    out = system.get_output_port().Eval(ctx)
+    curves = scene.hand.control_curves(pctx)
+    np.testing.assert_allclose(out, [gauss_linking(c, LOOP, False, True) for c in curves])
