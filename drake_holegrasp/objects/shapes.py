@@ -5,7 +5,9 @@ stand-ins built to have exactly the holes the paper reports (chair 7,
 scissors 2, double torus 2, toy 1, cup 1). Like the paper's simulation objects
 (its real mug is scaled x2.5 before grasping), they are larger than household
 objects: every hole must stay open under the 4 cm edge rule, which fills any
-hole whose inradius is below 4 / sqrt(3) = 2.3 cm.
+hole whose inradius is below 4 / sqrt(3) = 2.3 cm. Their bars and rings are
+1.4 cm thick: the open Barrett fingertips leave a 1.6 cm gap (the distal links
+hook 42 deg inwards), so a thicker bar can never enter the hand.
 
 Every builder takes ``scale`` (1.0 = the size documented in its docstring).
 """
@@ -100,10 +102,10 @@ def _rounded_rectangle(width: float, height: float, corner: float, n: int = 96) 
 
 
 def torus(scale: float = 1.0) -> trimesh.Trimesh:
-    """A torus: centre-line radius 8 cm, tube radius 1.5 cm (one hole)."""
+    """A torus (one hole): centre-line radius 8 cm, a 1.4 cm thick ring."""
     t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
     curve = 0.08 * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
-    return tube_mesh(curve * scale, 0.015 * scale, sides=20)
+    return tube_mesh(curve * scale, 0.007 * scale, sides=16)
 
 
 def cup_body(scale: float = 1.0) -> trimesh.Trimesh:
@@ -143,13 +145,13 @@ def cup(scale: float = 1.0) -> trimesh.Trimesh:
 
 
 def double_torus(scale: float = 1.0) -> trimesh.Trimesh:
-    """Two tori merged side by side (genus 2): rings of radius 6 cm, tube 1.5 cm."""
-    big, tube = 0.06, 0.015
+    """Two tori merged side by side (genus 2): rings of radius 6 cm, 1.4 cm thick."""
+    big, tube = 0.06, 0.007
     d = 2 * big - 0.8 * tube  # tubes overlap; the two holes stay apart
     t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
     ring = big * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
-    a = tube_mesh(ring - [d / 2, 0, 0], tube, sides=20)
-    b = tube_mesh(ring + [d / 2, 0, 0], tube, sides=20)
+    a = tube_mesh(ring - [d / 2, 0, 0], tube, sides=16)
+    b = tube_mesh(ring + [d / 2, 0, 0], tube, sides=16)
     mesh = _union([a, b])
     mesh.apply_scale(scale)
     return mesh
@@ -165,12 +167,12 @@ def trefoil_curve(num: int = 256, size: float = 0.065) -> np.ndarray:
 
 
 def toy(scale: float = 1.0) -> trimesh.Trimesh:
-    """The "toy": a knotted tube (trefoil, about 39 cm across, tube radius 1.1 cm).
+    """The "toy": a knotted tube (trefoil, about 39 cm across, 1.4 cm thick).
 
     One hole, but its strands pass close to each other, so the local
     geometry around the loop is complicated, as for the paper's toy.
     """
-    mesh = tube_mesh(trefoil_curve(), 0.011, sides=14)
+    mesh = tube_mesh(trefoil_curve(), 0.007, sides=14)
     mesh.apply_scale(scale)
     return mesh
 
@@ -180,7 +182,7 @@ def scissors(scale: float = 1.0) -> trimesh.Trimesh:
 
     Two crossing halves (blade + arm + ring) joined by a pivot pin.
     """
-    ring_r, ring_tube, thick = 0.04, 0.008, 0.01
+    ring_r, ring_tube, thick = 0.04, 0.007, 0.01
     ring_c = np.array([-0.22, 0.085])
     blade_tip = np.array([0.26, -0.045])
     parts = []
@@ -219,12 +221,12 @@ def _bar(a: np.ndarray, b: np.ndarray, width_a: float, width_b: float,
 def chair(scale: float = 1.0) -> trimesh.Trimesh:
     """A child's chair (7 holes): 24 x 24 cm seat at 24 cm, back up to 48 cm.
 
-    Four 2 cm legs joined by a ring of stretchers under the seat (4 side holes)
-    and a backrest of two posts, a top rail and two slats (3 holes, 5.3 cm
-    gaps). At 2100 points its 2 cm parts are sampled densely enough to fill
+    Four 1.4 cm legs joined by a ring of stretchers under the seat (4 side
+    holes) and a backrest of two posts, a top rail and two slats (3 holes, 6.1
+    cm gaps). At 2100 points its parts are sampled densely enough to fill
     solid; at larger sizes they come out hollow (b2 > 0).
     """
-    side, seat_h, seat_t, leg = 0.24, 0.24, 0.02, 0.02
+    side, seat_h, seat_t, leg = 0.24, 0.24, 0.02, 0.014
     back_top, stretch_h = 0.48, 0.064
     half = side / 2 - leg / 2
     parts = [_box([side, side, seat_t], [0, 0, seat_h - seat_t / 2])]

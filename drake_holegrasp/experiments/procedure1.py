@@ -1,0 +1,225 @@
+"""Procedure 1: every grasp hypothesis of an object, in parallel and resumable.
+
+For each loop that passes the hand-size rule and each of its segments: the
+starting pose, the obstruction test, then (if accepted) the full diagram run
+(controller + auto-grasp) and its score. Each finished hypothesis is appended
+to ``hypotheses.jsonl`` at once, so an interrupted run loses nothing; a rerun
+skips what is there. Results are sorted by (loop, segment), so they do not
+depend on the number of workers.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from tqdm import tqdm
+
+from ..grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops, hypothesis_key
+from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay
+from .executors import Executor, make_executor
+
+log = logging.getLogger(__name__)
+
+CSV_FIELDS = ("key", "loop", "segment", "accepted", "reason", "max_linking", "linking_1",
+              "linking_2", "winding_1", "winding_2", "fingers_in_contact",
+              "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time")
+
+
+@dataclass
+class Procedure1Config:
+    """Parameters of Procedure 1 (all recorded in the outputs)."""
+
+    max_edge: float = DEFAULT_MAX_EDGE
+    min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
+    clearance: float = 0.05
+    standoff: float = 0.5
+    max_time: float = 25.0
+    max_hypotheses: int | None = None  # evenly spaced subset of accepted ones (quick runs)
+
+    def to_json(self) -> dict:
+        return dict(self.__dict__)
+
+
+@dataclass
+class Procedure1Result:
+    records: list[dict]
+    loops: list[dict]
+    betti: tuple
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def accepted(self) -> list[dict]:
+        return [r for r in self.records if r["accepted"]]
+
+    @property
+    def simulated(self) -> list[dict]:
+        return [r for r in self.records if r.get("max_linking") is not None]
+
+
+# -- worker side -------------------------------------------------------------------
+_WORKER: dict = {}
+
+
+def _init_worker(points, vertices, faces, loops, config) -> None:
+    logging.getLogger("drake").setLevel(logging.WARNING)
+    _WORKER.update(points=points, mesh=trimesh.Trimesh(vertices, faces, process=False),
+                   loops=loops, config=config)
+
+
+def _run_one(task: tuple[int, int]) -> dict:
+    from ..sim.grasp_diagram import run_grasp
+
+    loop, segment = task
+    w = _WORKER
+    cfg: Procedure1Config = w["config"]
+    result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
+                       max_time=cfg.max_time, standoff=cfg.standoff)
+    doc = result.to_json()
+    doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
+    return doc
+
+
+# -- orchestration -----------------------------------------------------------------
+def _read_done(path: Path) -> dict[str, dict]:
+    done = {}
+    if path.exists():
+        for line in path.read_text().splitlines():
+            if line.strip():
+                try:
+                    rec = json.loads(line)
+                except json.JSONDecodeError:
+                    continue  # a line cut short by a crash: recompute it
+                done[rec["key"]] = rec
+    return done
+
+
+def _evenly(items: list, n: int | None) -> list:
+    if n is None or n >= len(items):
+        return items
+    idx = np.unique(np.linspace(0, len(items) - 1, n).round().astype(int))
+    return [items[i] for i in idx]
+
+
+def run_procedure1(
+    points: np.ndarray,
+    mesh: trimesh.Trimesh,
+    out_dir: str | Path,
+    config: Procedure1Config | None = None,
+    workers: int = 2,
+    executor: Executor | None = None,
+    progress: bool = True,
+    label: str = "hypotheses",
+) -> Procedure1Result:
+    """All grasp hypotheses of an object (Procedure 1).
+
+    Args:
+        points: (N, 3) the object's cloud; mesh: its watertight mesh (same frame).
+        out_dir: where ``hypotheses.jsonl``, ``hypotheses.json`` and ``.csv`` go.
+        config: parameters.
+        workers: processes (1 = in this process).
+        executor: an engine to use instead of the default for ``workers``.
+        progress: show a progress bar.
+    """
+    from ..sim.grasp_diagram import loops_of, plan_segments
+
+    config = config or Procedure1Config()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    loops = loops_of(points, config.max_edge)
+    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
+    cx = filtered_delaunay(np.asarray(points, np.float32).astype(float), config.max_edge)
+    surface = cx.boundary_triangles()
+    records: list[dict] = []
+    tasks: list[tuple[int, int]] = []
+    for v in verdicts:
+        if not v.accepted:
+            records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
+                            "segment": None, "accepted": False, "reason": v.reason})
+            continue
+        for plan in plan_segments(points, loops, v.loop, cx.points, surface, config.clearance,
+                                  config.standoff):
+            key = hypothesis_key(v.loop, plan.segment)
+            if plan.obstructed:
+                records.append({"key": key, "loop": v.loop, "segment": plan.segment,
+                                "accepted": False,
+                                "reason": f"approach obstructed {plan.blocking_distance:.3f} m "
+                                          f"from the target",
+                                "start_pose": plan.start.matrix().tolist()})
+            else:
+                tasks.append((v.loop, plan.segment))
+    tasks = _evenly(tasks, config.max_hypotheses)
+    t_plan = time.perf_counter()
+    jsonl = out / "hypotheses.jsonl"
+    done = _read_done(jsonl)
+    todo = [t for t in tasks if hypothesis_key(*t) not in done]
+    log.info("%s: %d loops, %d accepted hypotheses (%d already done), %d rejected", label,
+             len(loops.loops), len(tasks), len(tasks) - len(todo), len(records))
+    executor = executor or make_executor(workers)
+    initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
+                config)
+    with jsonl.open("a") as fh, tqdm(total=len(tasks), initial=len(tasks) - len(todo),
+                                     desc=label, disable=not progress, unit="grasp") as bar:
+        for rec in executor.run(_run_one, todo, _init_worker, initargs):
+            fh.write(json.dumps(rec, allow_nan=False) + "\n")
+            fh.flush()
+            done[rec["key"]] = rec
+            bar.update(1)
+            bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
+    records += [done[hypothesis_key(*t)] for t in tasks]
+    records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
+    loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
+                  "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
+                  "points": loops.loops[v.loop].points.tolist()} for v in verdicts]
+    result = Procedure1Result(records, loop_docs, loops.betti,
+                              {"plan": t_plan - t0, "total": time.perf_counter() - t0})
+    write_results(out, result, config)
+    return result
+
+
+def _csv_row(r: dict) -> dict:
+    lk = r.get("linking") or [None, None]
+    wd = r.get("windings") or [None, None]
+    return {"key": r["key"], "loop": r["loop"], "segment": r["segment"],
+            "accepted": r["accepted"], "reason": r.get("reason"),
+            "max_linking": r.get("max_linking"), "linking_1": lk[0], "linking_2": lk[1],
+            "winding_1": wd[0], "winding_2": wd[1],
+            "fingers_in_contact": r.get("fingers_in_contact"),
+            "penetration_estimate_mm": r.get("penetration_estimate_mm"),
+            "controller_iterations": r.get("controller_iterations"),
+            "sim_time": r.get("sim_time"), "wall_time": r.get("wall_time")}
+
+
+def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
+    doc = {"config": config.to_json(), "betti": list(result.betti), "loops": result.loops,
+           "hypotheses": result.records, "timings": result.timings}
+    (out / "hypotheses.json").write_text(json.dumps(doc, indent=1, allow_nan=False))
+    with (out / "hypotheses.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, CSV_FIELDS)
+        writer.writeheader()
+        for r in result.records:
+            writer.writerow(_csv_row(r))
+
+
+def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
+                config: Procedure1Config | None = None) -> list[Path]:
+    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording."""
+    from ..sim.grasp_diagram import loops_of, run_grasp
+
+    config = config or Procedure1Config()
+    best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
+    loops = loops_of(points, config.max_edge)
+    paths = []
+    for r in best:
+        path = out / f"best_{r['key']}.html"
+        run_grasp(points, mesh, r["loop"], r["segment"], loops=loops, record_html=path,
+                  max_time=config.max_time, standoff=config.standoff)
+        paths.append(path)
+    return paths
