@@ -2,6 +2,8 @@
 
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
     holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
+    holegrasp hypotheses INPUT --out DIR [--workers N]
+    holegrasp experiment cup-scale|five-objects --out DIR [--workers N]
 
 INPUT is a point cloud file (.npy, .ply, .xyz/.txt), a mesh file (sampled) or
 a built-in object name. Bad input exits with code 2 and a one-line message.
@@ -141,6 +143,42 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_hypotheses(args: argparse.Namespace) -> int:
+    from .experiments.procedure1 import Procedure1Config, record_best, run_procedure1
+
+    src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    config = Procedure1Config(max_edge=args.max_edge, clearance=args.clearance,
+                              max_hypotheses=args.max_hypotheses)
+    out = Path(args.out)
+    result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
+                            workers=args.workers, label=Path(args.input).stem)
+    sims = result.simulated
+    gli = [r["max_linking"] for r in sims]
+    print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
+          f"{len(result.records) - len(sims)} rejected; max GLI >= 1.0 in "
+          f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
+    if args.record_best:
+        for path in record_best(src.points, _object_mesh(src, args.max_edge), result, out,
+                                args.record_best, config):
+            print(f"wrote {path}")
+    print(f"wrote {out / 'hypotheses.json'} and {out / 'hypotheses.csv'}")
+    return 0
+
+
+def _cmd_experiment(args: argparse.Namespace) -> int:
+    from .experiments import paper
+
+    kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses}
+    if args.name == "cup-scale":
+        report = paper.cup_scale(args.out, **kwargs)
+    elif args.name == "five-objects":
+        report = paper.five_objects(args.out, **kwargs)
+    else:  # argparse restricts the choices
+        raise HolegraspError(f"unknown experiment {args.name!r}")
+    print(f"wrote {report}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="holegrasp",
@@ -164,6 +202,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--record", metavar="OUT", help="write a Meshcat HTML recording")
     p.add_argument("--json", metavar="OUT", help="write the result as JSON")
     p.set_defaults(func=_cmd_grasp)
+
+    p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")
+    _add_input_args(p)
+    p.add_argument("--out", required=True, help="output folder (resumable)")
+    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    p.add_argument("--clearance", type=_number, default=0.05,
+                   help="obstruction test clearance around the target (m)")
+    p.add_argument("--max-hypotheses", type=_positive_int, default=None,
+                   help="run only this many accepted hypotheses (evenly spaced)")
+    p.add_argument("--record-best", type=int, default=2,
+                   help="write recordings of the N best grasps (default 2)")
+    p.set_defaults(func=_cmd_hypotheses)
+
+    p = sub.add_parser("experiment", help="the paper's experiments, with a report")
+    p.add_argument("name", choices=["cup-scale", "five-objects"])
+    p.add_argument("--out", required=True, help="output folder (resumable)")
+    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    p.add_argument("--max-hypotheses", type=_positive_int, default=None,
+                   help="per object: run only this many accepted hypotheses (quick runs)")
+    p.set_defaults(func=_cmd_experiment)
     return parser
 
 

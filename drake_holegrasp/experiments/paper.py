@@ -1,0 +1,238 @@
+"""The paper's experiments (Sec. IV): cup scale (Figs. 6-7) and five objects (Figs. 5, 8, 9).
+
+Each writes per-object Procedure 1 results, PNG plots styled like the paper's
+figures, recordings of the best grasps, and ``report.md`` with the paper's
+numbers beside ours. Every number of ours in the report is read back from the
+result files, so the report cannot drift from the data.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..objects import make_object, sample_surface  # noqa: E402
+from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
+
+log = logging.getLogger(__name__)
+
+CUP_SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4)
+FIVE_OBJECTS = ("chair", "scissors", "double_torus", "toy", "cup")
+
+# The paper's reported numbers (Sec. IV, Figs. 6-10), as text where it gives no exact figure.
+PAPER_CUP_SCALE = {
+    "loops": {s: "1" for s in CUP_SCALES},
+    "initial_poses": {0.6: "11", 1.0: "15", 1.4: "15"},
+    "rejected": {s: "6-8" for s in CUP_SCALES},
+    "notes": {0.4: "no near-horizontal grasps (fingers hit the body)",
+              0.6: "fits the hand best (highest linking)",
+              1.4: "one grasp with linking > 1.0"},
+}
+PAPER_FIVE = {
+    "loops": {"chair": 7, "scissors": 2, "double_torus": 2, "toy": 1, "cup": 1},
+    "initial_poses": {"chair": 165, "scissors": 15, "double_torus": 15, "toy": 38, "cup": 16},
+    "gli_above_1": {"chair": "large share", "scissors": "large share",
+                    "double_torus": "large share", "toy": "small share (complicated geometry)",
+                    "cup": "large share"},
+}
+
+
+@dataclass
+class ExperimentSpec:
+    label: str
+    object_name: str
+    scale: float
+    points: int
+    noise: float
+
+
+def _summary(out: Path) -> dict:
+    """Numbers of one object's run, read back from its hypotheses.json."""
+    doc = json.loads((out / "hypotheses.json").read_text())
+    hyps = [h for h in doc["hypotheses"] if h.get("segment") is not None]
+    simulated = [h for h in hyps if h.get("max_linking") is not None]
+    gli = np.array([h["max_linking"] for h in simulated])
+    rejected = [h for h in hyps if not h["accepted"]]
+    return {
+        "loops": len(doc["loops"]),
+        "graspable_loops": sum(1 for lp in doc["loops"] if lp["accepted"]),
+        "betti": doc["betti"],
+        "initial_poses": len(hyps),
+        "rejected": len(rejected),
+        "simulated": len(simulated),
+        "gli": gli.tolist(),
+        "median_gli": float(np.median(gli)) if len(gli) else None,
+        "share_075": float((gli >= 0.75).mean()) if len(gli) else None,
+        "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
+        "count_100": int((gli >= 1.0).sum()),
+        "wall_s": doc["timings"]["total"],
+    }
+
+
+def _run_specs(specs: list[ExperimentSpec], out: Path, workers: int, config: Procedure1Config,
+               seed: int, recordings: int) -> dict[str, dict]:
+    summaries = {}
+    for spec in specs:
+        sub = out / spec.label
+        mesh = make_object(spec.object_name, spec.scale)
+        pts = sample_surface(mesh, spec.points, spec.noise, seed)
+        t0 = time.perf_counter()
+        result = run_procedure1(pts, mesh, sub, config, workers=workers, label=spec.label)
+        if recordings:
+            record_best(pts, mesh, result, sub, recordings, config)
+        summaries[spec.label] = _summary(sub)
+        log.info("%s done in %.1f s", spec.label, time.perf_counter() - t0)
+    return summaries
+
+
+def _box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    present = [d if len(d) else [np.nan] for d in data]
+    ax.boxplot(present, whis=(0, 100), widths=0.5)
+    ax.set_xticks(range(1, len(labels) + 1), labels)
+    for i, d in enumerate(data, start=1):
+        ax.scatter(np.full(len(d), i) + np.random.default_rng(i).uniform(-0.12, 0.12, len(d)),
+                   d, s=8, alpha=0.5, color="tab:blue")
+    ax.axhline(0.75, ls="--", color="tab:orange", lw=1, label="0.75 (good)")
+    ax.axhline(1.0, ls="--", color="tab:red", lw=1, label="1.0 (caging)")
+    ax.set_ylabel("max Gauss linking")
+    ax.set_xlabel(xlabel)
+    ax.set_title(title)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _pose_bars(labels, generated, rejected, path: Path, title: str) -> None:
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    x = np.arange(len(labels))
+    ax.bar(x - 0.2, generated, 0.4, label="initial poses")
+    ax.bar(x + 0.2, rejected, 0.4, label="rejected (obstructed)")
+    ax.set_xticks(x, labels)
+    ax.set_ylabel("count")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _fmt(x, pct=False):
+    if x is None:
+        return "n/a"
+    return f"{100 * x:.0f} %" if pct else (f"{x:.2f}" if isinstance(x, float) else str(x))
+
+
+def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int = 0,
+              max_hypotheses: int | None = None, recordings: int = 1,
+              scales=CUP_SCALES) -> Path:
+    """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    config = Procedure1Config(max_hypotheses=max_hypotheses)
+    specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
+    summaries = _run_specs(specs, out, workers, config, seed, recordings)
+    (out / "summary.json").write_text(json.dumps(summaries, indent=1))
+    labels = [f"{int(round(100 * s))}%" for s in scales]
+    _box_plot(labels, [summaries[s.label]["gli"] for s in specs], out / "gli_by_scale.png",
+              "Cup scale: max linking of the final grasps (cf. paper Fig. 7)", "cup scale")
+    _pose_bars(labels, [summaries[s.label]["initial_poses"] for s in specs],
+               [summaries[s.label]["rejected"] for s in specs], out / "poses_by_scale.png",
+               "Cup scale: initial poses and rejections (cf. paper Fig. 7 top)")
+    rows = []
+    for s, spec in zip(scales, specs):
+        m = summaries[spec.label]
+        rows.append(
+            f"| {int(round(100 * s))} % | {m['loops']} | {PAPER_CUP_SCALE['loops'][s]} "
+            f"| {m['initial_poses']} | {PAPER_CUP_SCALE['initial_poses'].get(s, '11-15')} "
+            f"| {m['rejected']} | {PAPER_CUP_SCALE['rejected'][s]} | {m['simulated']} "
+            f"| {_fmt(m['median_gli'])} | {_fmt(m['share_075'], True)} "
+            f"| {_fmt(m['share_100'], True)} ({m['count_100']}) "
+            f"| {PAPER_CUP_SCALE['notes'].get(s, '')} |")
+    report = [
+        "# Cup scale (paper Figs. 6-7)", "",
+        f"Cup at {', '.join(labels)}; {points} points, no noise, seed {seed}; "
+        f"max edge {config.max_edge} m; obstruction clearance {config.clearance} m; hand-size "
+        f"rule: loops shorter than {config.min_loop_length:.3f} m rejected"
+        + (f"; at most {max_hypotheses} hypotheses per size (evenly spaced)"
+           if max_hypotheses else "") + ".", "",
+        "| scale | loops (ours) | loops (paper) | initial poses (ours) | (paper) | rejected "
+        "(ours) | (paper) | simulated | median max GLI | GLI >= 0.75 | GLI >= 1.0 | paper notes |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
+        "![max linking by scale](gli_by_scale.png)", "",
+        "![initial poses by scale](poses_by_scale.png)", "",
+        _common_notes(),
+    ]
+    (out / "report.md").write_text("\n".join(report) + "\n")
+    return out / "report.md"
+
+
+def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
+                 seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
+                 objects=FIVE_OBJECTS) -> Path:
+    """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    config = Procedure1Config(max_hypotheses=max_hypotheses)
+    specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
+    summaries = _run_specs(specs, out, workers, config, seed, recordings)
+    (out / "summary.json").write_text(json.dumps(summaries, indent=1))
+    _box_plot(list(objects), [summaries[n]["gli"] for n in objects], out / "gli_by_object.png",
+              "Five objects: max linking of the final grasps (cf. paper Fig. 9)", "object")
+    _pose_bars(list(objects), [summaries[n]["initial_poses"] for n in objects],
+               [summaries[n]["rejected"] for n in objects], out / "poses_by_object.png",
+               "Five objects: initial poses and rejections (cf. paper Fig. 9 top)")
+    rows = []
+    for n in objects:
+        m = summaries[n]
+        rows.append(
+            f"| {n} | {m['loops']} | {PAPER_FIVE['loops'][n]} | {m['initial_poses']} "
+            f"| {PAPER_FIVE['initial_poses'][n]} | {m['rejected']} | {m['simulated']} "
+            f"| {_fmt(m['median_gli'])} | {_fmt(m['share_075'], True)} "
+            f"| {_fmt(m['share_100'], True)} ({m['count_100']}) | {PAPER_FIVE['gli_above_1'][n]} "
+            f"| {m['wall_s']:.0f} s |")
+    report = [
+        "# Five objects (paper Figs. 5, 8, 9)", "",
+        f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "
+        f"{config.max_edge} m; obstruction clearance {config.clearance} m; hand-size rule: "
+        f"loops shorter than {config.min_loop_length:.3f} m rejected"
+        + (f"; at most {max_hypotheses} hypotheses per object (evenly spaced)"
+           if max_hypotheses else "") + ".", "",
+        "| object | loops (ours) | loops (paper) | initial poses (ours) | (paper) | rejected | "
+        "simulated | median max GLI | GLI >= 0.75 | GLI >= 1.0 | paper: GLI > 1.0 | wall |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
+        "![max linking by object](gli_by_object.png)", "",
+        "![initial poses by object](poses_by_object.png)", "",
+        _common_notes(),
+    ]
+    (out / "report.md").write_text("\n".join(report) + "\n")
+    return out / "report.md"
+
+
+def _common_notes() -> str:
+    return "\n".join([
+        "## How to read this",
+        "",
+        "- Objects are procedural stand-ins (the AIM@SHAPE meshes are not available), built "
+        "with the paper's loop counts; their bars are 1.4 cm thick because the open Barrett "
+        "fingertips leave a 1.6 cm gap.",
+        "- Initial poses are the segments of the exact shortest loops (our loops are exact, "
+        "ShortLoop's approximate; the segment count follows from the 4 cm edges), so counts "
+        "differ from the paper's with the stand-ins' sizes.",
+        "- The hand is a simulated BH8-280 in Drake (hydroelastic contact, SAP), driven by the "
+        "paper's Jacobian-transpose controller in topology coordinates, then auto-grasp. "
+        "Linking is the Gauss linking integral of each open control curve with the closed loop; "
+        "max GLI is the larger of the two.",
+        "- Rejections are the obstruction test with the clearance above (the paper's 30 cm "
+        "can never reject on objects of this size).",
+    ]) + "\n"

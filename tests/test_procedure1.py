@@ -1,0 +1,103 @@
+"""Procedure 1: end to end on a torus, worker-count independence, resume, reports."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.experiments import paper
+from drake_holegrasp.experiments.executors import ProcessExecutor, SerialExecutor
+from drake_holegrasp.experiments.procedure1 import Procedure1Config, run_procedure1
+from drake_holegrasp.grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops
+from drake_holegrasp.objects import make_object, sample_surface
+
+CONFIG = Procedure1Config(max_hypotheses=3, max_time=15.0)
+
+
+@pytest.fixture(scope="module")
+def torus():
+    mesh = make_object("torus")
+    return sample_surface(mesh, 1500, 0.002, seed=0), mesh
+
+
+class CountingExecutor(SerialExecutor):
+    def __init__(self):
+        self.count = 0
+
+    def run(self, fn, tasks, initializer=None, initargs=()):
+        for r in super().run(fn, tasks, initializer, initargs):
+            self.count += 1
+            yield r
+
+
+def _comparable(records):
+    keep = ("key", "accepted", "reason", "linking", "windings", "final_state",
+            "controller_iterations", "fingers_in_contact")
+    return [{k: r.get(k) for k in keep} for r in records]
+
+
+@pytest.fixture(scope="module")
+def serial_run(torus, tmp_path_factory):
+    pts, mesh = torus
+    out = tmp_path_factory.mktemp("serial")
+    return run_procedure1(pts, mesh, out, CONFIG, workers=1, progress=False), out
+
+
+def test_procedure1_on_a_torus(serial_run):
+    result, out = serial_run
+    assert result.betti == (1, 1, 0)
+    assert len(result.simulated) == 3
+    for r in result.simulated:
+        assert r["phase"] == "DONE" and len(r["linking"]) == 2
+        assert r["start_pose"] and r["final_state"] and r["wall_time"] > 0
+    assert max(r["max_linking"] for r in result.simulated) >= 1.0
+    doc = json.loads((out / "hypotheses.json").read_text())
+    assert len(doc["hypotheses"]) == len(result.records)
+    assert (out / "hypotheses.csv").read_text().count("\n") == len(result.records) + 1
+
+
+def test_same_results_with_two_workers(torus, serial_run, tmp_path):
+    pts, mesh = torus
+    parallel = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=ProcessExecutor(2),
+                              progress=False)
+    assert _comparable(parallel.records) == _comparable(serial_run[0].records)
+
+
+def test_resume_skips_finished_hypotheses(torus, serial_run, tmp_path):
+    pts, mesh = torus
+    _, out = serial_run
+    lines = (out / "hypotheses.jsonl").read_text().splitlines()
+    # A run killed after two hypotheses, the third line half written.
+    (tmp_path / "hypotheses.jsonl").write_text("\n".join(lines[:2]) + "\n" + lines[2][:40])
+    counter = CountingExecutor()
+    resumed = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+    assert counter.count == 1
+    assert _comparable(resumed.records) == _comparable(serial_run[0].records)
+
+
+def test_hand_size_rule():
+    v = graspable_loops([0.05, 0.2])
+    assert not v[0].accepted and "too short" in v[0].reason and v[1].accepted
+    assert DEFAULT_MIN_LOOP_LENGTH == pytest.approx(np.pi * 0.036)
+
+
+def test_report_numbers_come_from_the_results(tmp_path):
+    report = paper.five_objects(tmp_path, workers=1, max_hypotheses=1, recordings=0,
+                                objects=("scissors", "cup"))
+    text = report.read_text()
+    for name in ("scissors", "cup"):
+        doc = json.loads((tmp_path / name / "hypotheses.json").read_text())
+        segs = [h for h in doc["hypotheses"] if h.get("segment") is not None]
+        row = next(line for line in text.splitlines() if line.startswith(f"| {name} |"))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert int(cells[1]) == len(doc["loops"])
+        assert int(cells[2]) == paper.PAPER_FIVE["loops"][name]
+        assert int(cells[3]) == len(segs)
+        assert int(cells[5]) == sum(not h["accepted"] for h in segs)
+        assert int(cells[6]) == 1
+    for png in ("gli_by_object.png", "poses_by_object.png"):
+        assert (tmp_path / png).stat().st_size > 10_000
+    assert re.search(r"\| scissors \| 2 \| 2 \|", text)
