@@ -38,12 +38,32 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
 
 
+def _max_edge(text: str):
+    if text == "auto":
+        return "auto"
+    return _number(text)
+
+
+def _resolve_max_edge(points, max_edge) -> float:
+    """A number, or 'auto': chosen from the persistence of H1 (largest bars)."""
+    if max_edge != "auto":
+        return max_edge
+    from .topology.persistence import choose_max_edge
+
+    choice = choose_max_edge(points)
+    how = "no persistent hole: the paper's default" if choice.fallback else \
+        f"{len(choice.significant)} persistent hole(s), {choice.noise_alive} noise bar(s) alive"
+    print(f"max edge chosen from H1 persistence: {choice.max_edge:.4f} m ({how})")
+    return choice.max_edge
+
+
 def _add_input_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="INPUT",
                    help="point cloud (.npy .ply .xyz .txt), mesh (.obj .stl .ply), or one of: "
                    + ", ".join(sorted(BUILTIN_OBJECTS)))
-    p.add_argument("--max-edge", type=_number, default=DEFAULT_MAX_EDGE,
-                   help="edge threshold of the filtered Delaunay complex in metres (default 0.04)")
+    p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
+                   help="edge threshold of the filtered Delaunay complex in metres (default "
+                   "0.04, the paper's), or 'auto' to choose it from the persistence of H1")
     p.add_argument("--points", type=_positive_int, default=2100,
                    help="points sampled from a mesh or built-in object (default 2100)")
     p.add_argument("--noise", type=_number, default=0.0,
@@ -56,6 +76,7 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     t1 = time.perf_counter()
+    args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     result = compute_loops(src.points, args.max_edge)
     result.timings["input"] = t1 - t0
     doc = result.to_json()
@@ -102,6 +123,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     from .topology import filtered_delaunay
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     loops = loops_of(src.points, args.max_edge)
     if not loops.loops:
         raise HolegraspError(
@@ -147,6 +169,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
     from .experiments.procedure1 import Procedure1Config, record_best, run_procedure1
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = Procedure1Config(max_edge=args.max_edge, clearance=args.clearance,
                               max_hypotheses=args.max_hypotheses)
     out = Path(args.out)

@@ -26,6 +26,9 @@ from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E
 log = logging.getLogger(__name__)
 
 CUP_SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4)
+# A final palm farther than this from the target means the approach was blocked
+# (the open fingertips reach 10 cm beyond the palm).
+BLOCKED_DISTANCE = 0.10
 FIVE_OBJECTS = ("chair", "scissors", "double_torus", "toy", "cup")
 
 # The paper's reported numbers (Sec. IV, Figs. 6-10), as text where it gives no exact figure.
@@ -75,6 +78,11 @@ def _summary(out: Path) -> dict:
         "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
         "count_100": int((gli >= 1.0).sum()),
         "wall_s": doc["timings"]["total"],
+        # Why grasps fail: the hand stopped short of the target (blocked by other
+        # parts on the way), or reached it but did not wrap around.
+        "failures": int((gli < 0.75).sum()),
+        "failures_blocked": int(sum(1 for h in simulated if h["max_linking"] < 0.75
+                                    and h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE)),
     }
 
 
@@ -171,6 +179,7 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
         "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
         "![max linking by scale](gli_by_scale.png)", "",
         "![initial poses by scale](poses_by_scale.png)", "",
+        *_shortfall_lines(summaries, [s.label for s in specs]),
         _common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
@@ -213,10 +222,33 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
         "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
         "![max linking by object](gli_by_object.png)", "",
         "![initial poses by object](poses_by_object.png)", "",
+        *_shortfall_lines(summaries, list(objects)),
         _common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
     return out / "report.md"
+
+
+def _shortfall_lines(summaries: dict, names) -> list[str]:
+    """Per object: does a majority reach GLI >= 0.75, and if not, by how much and why."""
+    lines = ["## Against the paper's claim", "",
+             "The paper reports a majority (\"large share\") of grasps with high linking.",
+             "Ours:", ""]
+    for n in names:
+        m = summaries[n]
+        if not m["simulated"]:
+            lines.append(f"- {n}: no hypothesis simulated.")
+            continue
+        share = m["share_075"]
+        verdict = "majority reached" if share > 0.5 else \
+            f"short of a majority by {100 * (0.5 - share):.0f} points"
+        lines.append(
+            f"- {n}: {100 * share:.0f} % of {m['simulated']} simulated grasps have max GLI >= "
+            f"0.75 ({verdict}); of the {m['failures']} below 0.75, {m['failures_blocked']} "
+            f"stopped with the palm more than {100 * BLOCKED_DISTANCE:.0f} cm from the target "
+            "(blocked on the way by other parts of the object), the rest reached the target "
+            "but did not wrap around it.")
+    return lines + [""]
 
 
 def _common_notes() -> str:

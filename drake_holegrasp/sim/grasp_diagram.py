@@ -148,6 +148,7 @@ class GraspResult:
     fingers_in_contact: list
     contact_patches: int
     penetration_estimate_mm: float
+    palm_to_target_m: float
     controller_iterations: int
     converged_time: float | None
     sim_time: float
@@ -354,6 +355,7 @@ def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -
         linking=[float(v) for v in linking], max_linking=float(np.max(np.abs(linking))),
         fingers_in_contact=[bool(f) for f in fingers], contact_patches=patches,
         penetration_estimate_mm=1000 * penetration,
+        palm_to_target_m=float(np.linalg.norm(kin.palm - g.frame.midpoint)),
         controller_iterations=g.controller.iterations(g.controller.GetMyContextFromRoot(root)),
         converged_time=converged_at, sim_time=float(sim_time), wall_time=float(wall),
         phase=phase)
