@@ -48,6 +48,9 @@ def make_hand_scene(
     time_step: float = DEFAULT_TIME_STEP,
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
+    object_mu: float = 0.6,
+    object_density: float = 600.0,
+    object_gravity: bool = True,
 ) -> HandScene:
     """Build plant + scene graph with the hand (and an object) in a DiagramBuilder.
 
@@ -60,6 +63,11 @@ def make_hand_scene(
         time_step: the plant's discrete step (s).
         meshcat: if given, a MeshcatVisualizer (illustration role) is added.
         builder: an existing builder to add to.
+        object_mu: the object's friction coefficient; contact friction combines as
+            2 mu1 mu2 / (mu1 + mu2), so 0 makes every contact frictionless.
+        object_density: kg/m^3, for a free object's mass and inertia.
+        object_gravity: whether gravity acts on the object (the cage test applies
+            its own loads instead).
     """
     builder = builder or DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step)
@@ -68,7 +76,10 @@ def make_hand_scene(
     hand = add_barrett_hand(plant, start)
     body = None
     if object_mesh is not None:
-        body = add_mesh_object(plant, object_mesh, pose=object_pose, welded=object_welded)
+        body = add_mesh_object(plant, object_mesh, pose=object_pose, welded=object_welded,
+                               density=object_density, mu=object_mu)
+        if not object_gravity:
+            plant.set_gravity_enabled(body.model_instance(), False)
     if floor_height is not None:
         add_floor(plant, floor_height)
     plant.Finalize()
