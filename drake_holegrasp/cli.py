@@ -171,7 +171,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = Procedure1Config(max_edge=args.max_edge, clearance=args.clearance,
-                              max_hypotheses=args.max_hypotheses)
+                              max_hypotheses=args.max_hypotheses, cage=args.cage)
     out = Path(args.out)
     result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
                             workers=args.workers, label=Path(args.input).stem)
@@ -191,7 +191,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
 def _cmd_experiment(args: argparse.Namespace) -> int:
     from .experiments import paper
 
-    kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses}
+    kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
+              "cage": args.cage}
     if args.name == "cup-scale":
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
@@ -236,6 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run only this many accepted hypotheses (evenly spaced)")
     p.add_argument("--record-best", type=int, default=2,
                    help="write recordings of the N best grasps (default 2)")
+    p.add_argument("--cage", action="store_true",
+                   help="also run the physics cage test on every final grasp")
     p.set_defaults(func=_cmd_hypotheses)
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
@@ -244,6 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="per object: run only this many accepted hypotheses (quick runs)")
+    p.add_argument("--cage", action="store_true",
+                   help="also run the physics cage test on every final grasp (slower)")
     p.set_defaults(func=_cmd_experiment)
     return parser
 

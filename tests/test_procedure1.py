@@ -101,3 +101,12 @@ def test_report_numbers_come_from_the_results(tmp_path):
     for png in ("gli_by_object.png", "poses_by_object.png"):
         assert (tmp_path / png).stat().st_size > 10_000
     assert re.search(r"\| scissors \| 2 \| 2 \|", text)
+
+
+def test_linking_vs_caging_precision_recall():
+    gli = np.array([0.2, 0.8, 1.2, 1.5, 0.9, 0.1])
+    caged = np.array([False, True, True, False, False, True])
+    s = paper.linking_vs_caging(gli, caged)
+    # GLI >= 0.75 predicts 4 grasps, 2 caged; 3 caged in all.
+    assert s["precision_0.75"] == pytest.approx(2 / 4) and s["recall_0.75"] == pytest.approx(2 / 3)
+    assert s["precision_1.0"] == pytest.approx(1 / 2) and s["recall_1.0"] == pytest.approx(1 / 3)

@@ -80,6 +80,7 @@ def _summary(out: Path) -> dict:
         "wall_s": doc["timings"]["total"],
         # Why grasps fail: the hand stopped short of the target (blocked by other
         # parts on the way), or reached it but did not wrap around.
+        "caged": [(h.get("cage") or {}).get("caged_without_friction") for h in simulated],
         "failures": int((gli < 0.75).sum()),
         "failures_blocked": int(sum(1 for h in simulated if h["max_linking"] < 0.75
                                     and h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE)),
@@ -143,11 +144,11 @@ def _fmt(x, pct=False):
 
 def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int = 0,
               max_hypotheses: int | None = None, recordings: int = 1,
-              scales=CUP_SCALES) -> Path:
+              scales=CUP_SCALES, cage: bool = False) -> Path:
     """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    config = Procedure1Config(max_hypotheses=max_hypotheses)
+    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     summaries = _run_specs(specs, out, workers, config, seed, recordings)
     (out / "summary.json").write_text(json.dumps(summaries, indent=1))
@@ -180,6 +181,7 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
         "![max linking by scale](gli_by_scale.png)", "",
         "![initial poses by scale](poses_by_scale.png)", "",
         *_shortfall_lines(summaries, [s.label for s in specs]),
+        *_cage_section(summaries, [s.label for s in specs], out),
         _common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
@@ -188,11 +190,11 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
 
 def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
-                 objects=FIVE_OBJECTS) -> Path:
+                 objects=FIVE_OBJECTS, cage: bool = False) -> Path:
     """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    config = Procedure1Config(max_hypotheses=max_hypotheses)
+    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     summaries = _run_specs(specs, out, workers, config, seed, recordings)
     (out / "summary.json").write_text(json.dumps(summaries, indent=1))
@@ -223,6 +225,7 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
         "![max linking by object](gli_by_object.png)", "",
         "![initial poses by object](poses_by_object.png)", "",
         *_shortfall_lines(summaries, list(objects)),
+        *_cage_section(summaries, list(objects), out),
         _common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
@@ -249,6 +252,62 @@ def _shortfall_lines(summaries: dict, names) -> list[str]:
             "(blocked on the way by other parts of the object), the rest reached the target "
             "but did not wrap around it.")
     return lines + [""]
+
+
+def linking_vs_caging(gli: np.ndarray, caged: np.ndarray) -> dict:
+    """How well GLI thresholds predict a frictionless physics cage.
+
+    Args:
+        gli: (n,) max linking per grasp; caged: (n,) bool, caged without friction.
+    """
+    out = {"grasps": int(len(gli)), "caged": int(caged.sum())}
+    for thr in (0.75, 1.0):
+        pred = gli >= thr
+        tp = int((pred & caged).sum())
+        out[f"precision_{thr}"] = tp / pred.sum() if pred.sum() else None
+        out[f"recall_{thr}"] = tp / caged.sum() if caged.sum() else None
+    return out
+
+
+def _cage_section(summaries: dict, names, out: Path) -> list[str]:
+    gli, caged = [], []
+    for n in names:
+        for g, c in zip(summaries[n]["gli"], summaries[n]["caged"]):
+            if c is not None:
+                gli.append(g)
+                caged.append(bool(c))
+    if not gli:
+        return []
+    gli, caged = np.array(gli), np.array(caged)
+    stats = linking_vs_caging(gli, caged)
+    bins = np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.5])
+    idx = np.clip(np.digitize(gli, bins) - 1, 0, len(bins) - 2)
+    rate = [caged[idx == k].mean() if (idx == k).any() else np.nan for k in range(len(bins) - 1)]
+    count = [int((idx == k).sum()) for k in range(len(bins) - 1)]
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    centres = (bins[:-1] + bins[1:]) / 2
+    ax.bar(centres, rate, width=np.diff(bins) * 0.9)
+    for c, r, k in zip(centres, rate, count):
+        ax.text(c, (0 if np.isnan(r) else r) + 0.02, f"n={k}", ha="center", fontsize=8)
+    ax.set_xlabel("max Gauss linking")
+    ax.set_ylabel("share caged (no friction)")
+    ax.set_ylim(0, 1.1)
+    ax.set_title("Linking vs a physics cage")
+    fig.tight_layout()
+    fig.savefig(out / "cage_rate_by_linking.png", dpi=120)
+    plt.close(fig)
+
+    def pct(x):
+        return "n/a" if x is None else f"{100 * x:.0f} %"
+
+    return ["## Linking vs a physics cage", "",
+            f"{stats['grasps']} final grasps were cage-tested (hand frozen, object free, "
+            "gravity along six directions, three impulses and a wrist shake, no friction); "
+            f"{stats['caged']} held.", "",
+            "| predictor | precision | recall |", "|---|---|---|",
+            f"| GLI >= 0.75 | {pct(stats['precision_0.75'])} | {pct(stats['recall_0.75'])} |",
+            f"| GLI >= 1.0 | {pct(stats['precision_1.0'])} | {pct(stats['recall_1.0'])} |",
+            "", "![cage rate by linking](cage_rate_by_linking.png)", ""]
 
 
 def _common_notes() -> str:

@@ -29,7 +29,8 @@ log = logging.getLogger(__name__)
 
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "reason", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
-              "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time")
+              "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
+              "caged_without_friction", "caged_with_friction")
 
 
 @dataclass
@@ -42,6 +43,7 @@ class Procedure1Config:
     standoff: float = 0.5
     max_time: float = 25.0
     max_hypotheses: int | None = None  # evenly spaced subset of accepted ones (quick runs)
+    cage: bool = False  # also run the physics cage test on every final grasp
 
     def to_json(self) -> dict:
         return dict(self.__dict__)
@@ -83,6 +85,10 @@ def _run_one(task: tuple[int, int]) -> dict:
                        max_time=cfg.max_time, standoff=cfg.standoff)
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
+    if cfg.cage:
+        from ..sim.cage_diagram import cage_test_of
+
+        doc["cage"] = cage_test_of(result, w["mesh"], w["loops"].loops[loop].points).to_json()
     return doc
 
 
@@ -194,7 +200,9 @@ def _csv_row(r: dict) -> dict:
             "fingers_in_contact": r.get("fingers_in_contact"),
             "penetration_estimate_mm": r.get("penetration_estimate_mm"),
             "controller_iterations": r.get("controller_iterations"),
-            "sim_time": r.get("sim_time"), "wall_time": r.get("wall_time")}
+            "sim_time": r.get("sim_time"), "wall_time": r.get("wall_time"),
+            "caged_without_friction": (r.get("cage") or {}).get("caged_without_friction"),
+            "caged_with_friction": (r.get("cage") or {}).get("caged_with_friction")}
 
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
