@@ -327,3 +327,85 @@ def _common_notes() -> str:
         "- Rejections are the obstruction test with the clearance above (the paper's 30 cm "
         "can never reject on objects of this size).",
     ]) + "\n"
+
+
+PAPER_PARTIAL = {"points": 3213, "grasps": 13, "gli_ge_1": 9}
+
+
+def _handle_loop(loops, body_radius: float) -> int | None:
+    """Index of the loop that goes round the cup's handle (most vertices outside the body)."""
+    best, share = None, 0.5
+    for i, lp in enumerate(loops.loops):
+        outside = float((np.hypot(lp.points[:, 0], lp.points[:, 1]) > body_radius).mean())
+        if outside > share:
+            best, share = i, outside
+    return best
+
+
+def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
+                            max_hypotheses: int | None = None, cage: bool = False,
+                            azimuth: float = -30.0, elevation: float = 35.0) -> Path:
+    """Fig. 10 with a simulated sensor: one depth view of the cup, its loops and grasps,
+    and a sweep over view angles showing when the handle's hole is lost."""
+    from ..sim.depth_view import partial_view, view_pose
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    mesh = make_object("cup")  # already the paper's "mug x 2.5" scale
+    target = mesh.bounds.mean(axis=0)
+    body_radius = 0.08
+    view = partial_view(mesh, view_pose(target, 0.7, azimuth, elevation), seed=seed)
+    np.save(out / "view_points.npy", view.points)
+    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
+    handle = _handle_loop(view.loops, body_radius)
+    summary = {"azimuth": azimuth, "elevation": elevation, "points": len(view.points),
+               "betti": list(view.loops.betti), "loops": len(view.loops.loops),
+               "handle_loop": handle}
+    if view.loops.loops:
+        result = run_procedure1(view.points, mesh, out / "hypotheses", config, workers=workers,
+                                label="partial view")
+        record_best(view.points, mesh, result, out / "hypotheses", 1, config)
+        summary.update(_summary(out / "hypotheses"))
+    sweep = []
+    for el in (0.0, 30.0, 60.0, 85.0):
+        for az in range(0, 360, 30):
+            v = partial_view(mesh, view_pose(target, 0.7, az, el), seed=seed)
+            sweep.append({"azimuth": az, "elevation": el, "points": len(v.points),
+                          "betti": list(v.loops.betti),
+                          "handle_found": _handle_loop(v.loops, body_radius) is not None})
+    summary["sweep"] = sweep
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    els = sorted({s["elevation"] for s in sweep})
+    azs = sorted({s["azimuth"] for s in sweep})
+    grid = np.array([[next(s["handle_found"] for s in sweep
+                           if s["azimuth"] == a and s["elevation"] == e) for a in azs]
+                     for e in els], dtype=float)
+    fig, ax = plt.subplots(figsize=(7, 2.6))
+    ax.imshow(grid, cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(azs)), [f"{a}" for a in azs])
+    ax.set_yticks(range(len(els)), [f"{e:.0f}" for e in els])
+    ax.set_xlabel("camera azimuth (deg; the handle points to 0)")
+    ax.set_ylabel("elevation (deg)")
+    ax.set_title("Is the handle loop found in the view? (green = yes)")
+    fig.tight_layout()
+    fig.savefig(out / "handle_found_by_view.png", dpi=120)
+    plt.close(fig)
+    found = sum(s["handle_found"] for s in sweep)
+    lines = ["# Partial view from a simulated depth camera (paper Fig. 10)", "",
+             "A rendered depth image (RenderEngineVtk, 320 x 240, 45 deg) of the built-in cup, "
+             f"from azimuth {azimuth:.0f} deg, elevation {elevation:.0f} deg, 0.7 m away; "
+             "0.3 cm noise; at most 3000 points. The paper used one real RGB-D view of a mug "
+             "(scaled x2.5 for simulation); our cup is built at that scale.", "",
+             "| | ours | paper |", "|---|---|---|",
+             f"| points | {summary['points']} | {PAPER_PARTIAL['points']} |",
+             f"| loops (handle found) | {summary['loops']} "
+             f"({'yes' if handle is not None else 'no'}) | 1 |",
+             f"| grasps simulated | {summary.get('simulated', 0)} | {PAPER_PARTIAL['grasps']} |",
+             f"| with GLI >= 1.0 | {summary.get('count_100', 0)} | {PAPER_PARTIAL['gli_ge_1']} |",
+             "", f"View sweep: the handle loop is found in {found} of {len(sweep)} views.", "",
+             "![handle found by view](handle_found_by_view.png)", ""]
+    if "caged" in summary:
+        lines += _cage_section({"view": summary}, ["view"], out)
+    lines.append(_common_notes())
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    return out / "report.md"

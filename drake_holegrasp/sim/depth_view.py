@@ -1,0 +1,147 @@
+"""A partial view from a simulated depth camera, feeding the LoopExtractor (paper Fig. 10).
+
+    object (MultibodyPlant, perception role) -> SceneGraph + RenderEngineVtk
+        -> RgbdSensor -> DepthImageToPointCloud (world frame) -> PointCloudNoise
+        -> LoopExtractor
+
+The paper used a real RGB-D view of a mug; the same pipeline here runs on a
+rendered depth image, so views can be swept to see when the hole is lost.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import (
+    ClippingRange,
+    DepthRange,
+    DepthRenderCamera,
+    MakeRenderEngineVtk,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+)
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.perception import BaseField, DepthImageToPointCloud, Fields, PointCloud
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.sensors import CameraInfo, RgbdSensor
+
+from ..objects.in_plant import add_mesh_object
+from ..systems import LoopExtractor, LoopSet
+from ..topology import DEFAULT_MAX_EDGE
+
+RENDERER = "holegrasp_vtk"
+
+
+def look_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
+    """X_WC of a camera at ``eye`` looking at ``target`` (Drake: +z forward, +y down)."""
+    eye, target = np.asarray(eye, float), np.asarray(target, float)
+    z = target - eye
+    z /= np.linalg.norm(z)
+    x = np.cross(z, np.asarray(up, float))
+    if np.linalg.norm(x) < 1e-9:
+        x = np.cross(z, [1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return RigidTransform(RotationMatrix(np.stack([x, y, z], axis=1)), eye)
+
+
+def view_pose(target, distance: float, azimuth_deg: float, elevation_deg: float) -> RigidTransform:
+    """A camera on a sphere around ``target`` (azimuth from +x, elevation from the xy-plane)."""
+    a, e = np.deg2rad(azimuth_deg), np.deg2rad(elevation_deg)
+    eye = np.asarray(target, float) + distance * np.array(
+        [np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+    return look_at(eye, target)
+
+
+class PointCloudNoise(LeafSystem):
+    """Keeps the finite points of a cloud, subsamples them, adds Gaussian noise.
+
+    Input ports:
+        point_cloud: AbstractValue[PointCloud] (e.g. from DepthImageToPointCloud).
+    Output ports:
+        point_cloud: AbstractValue[PointCloud], finite, at most ``max_points``.
+
+    Args:
+        sigma: noise standard deviation per coordinate (m).
+        max_points: keep at most this many points (evenly strided, deterministic).
+        seed: noise seed.
+    """
+
+    def __init__(self, sigma: float = 0.003, max_points: int = 3000, seed: int = 0):
+        super().__init__()
+        self._sigma, self._max, self._seed = float(sigma), int(max_points), int(seed)
+        self.DeclareAbstractInputPort("point_cloud", AbstractValue.Make(PointCloud(0)))
+        self.DeclareAbstractOutputPort("point_cloud", lambda: AbstractValue.Make(PointCloud(0)),
+                                       self._calc)
+
+    def _calc(self, context, output) -> None:
+        xyz = np.asarray(self.get_input_port().Eval(context).xyzs(), dtype=np.float64).T
+        xyz = xyz[np.isfinite(xyz).all(axis=1)]
+        if len(xyz) > self._max:
+            idx = np.unique(np.linspace(0, len(xyz) - 1, self._max).round().astype(int))
+            xyz = xyz[idx]
+        if self._sigma > 0 and len(xyz):
+            xyz = xyz + np.random.default_rng(self._seed).normal(0, self._sigma, xyz.shape)
+        cloud = PointCloud(len(xyz), Fields(BaseField.kXYZs))
+        cloud.mutable_xyzs()[:] = xyz.T.astype(np.float32)
+        output.set_value(cloud)
+
+
+@dataclass
+class ViewResult:
+    points: np.ndarray  # (N, 3) world-frame noisy cloud
+    raw_points: int  # finite points in the depth image
+    loops: LoopSet
+    camera: RigidTransform
+
+
+def partial_view(
+    mesh: trimesh.Trimesh,
+    camera: RigidTransform,
+    width: int = 320,
+    height: int = 240,
+    fov_y: float = np.deg2rad(45),
+    sigma: float = 0.003,
+    max_points: int = 3000,
+    max_edge: float = DEFAULT_MAX_EDGE,
+    seed: int = 0,
+) -> ViewResult:
+    """Render one depth view of ``mesh`` and extract the loops of its cloud, in one diagram.
+
+    Args:
+        mesh: the object (world frame).
+        camera: X_WC, e.g. from :func:`view_pose`.
+        width, height, fov_y: the depth camera.
+        sigma: sensor noise (m); max_points: cloud size cap (the paper's view has 3213).
+    """
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+    add_mesh_object(plant, mesh)
+    plant.Finalize()
+    core = RenderCameraCore(RENDERER, CameraInfo(width, height, fov_y), ClippingRange(0.05, 5.0),
+                            RigidTransform())
+    sensor = builder.AddSystem(RgbdSensor(scene_graph.world_frame_id(), camera,
+                                          DepthRenderCamera(core, DepthRange(0.06, 4.5))))
+    to_cloud = builder.AddSystem(DepthImageToPointCloud(core.intrinsics()))
+    noise = builder.AddSystem(PointCloudNoise(sigma, max_points, seed))
+    extractor = builder.AddSystem(LoopExtractor(max_edge))
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    builder.Connect(sensor.depth_image_32F_output_port(), to_cloud.depth_image_input_port())
+    builder.Connect(sensor.body_pose_in_world_output_port(), to_cloud.camera_pose_input_port())
+    builder.Connect(to_cloud.point_cloud_output_port(), noise.get_input_port())
+    builder.Connect(noise.get_output_port(), extractor.get_input_port())
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    raw = np.asarray(to_cloud.point_cloud_output_port().Eval(
+        to_cloud.GetMyContextFromRoot(ctx)).xyzs()).T
+    cloud = noise.get_output_port().Eval(noise.GetMyContextFromRoot(ctx))
+    points = np.asarray(cloud.xyzs(), dtype=np.float64).T
+    if len(points) < 4:
+        return ViewResult(points, int(np.isfinite(raw).all(axis=1).sum()), LoopSet(), camera)
+    loops = extractor.get_output_port().Eval(extractor.GetMyContextFromRoot(ctx))
+    return ViewResult(points, int(np.isfinite(raw).all(axis=1).sum()), loops, camera)

@@ -1,0 +1,34 @@
+"""The simulated depth camera: a world-frame cloud that feeds the LoopExtractor."""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+from drake_holegrasp.experiments.paper import _handle_loop
+from drake_holegrasp.objects import make_object
+from drake_holegrasp.sim.depth_view import look_at, partial_view, view_pose
+
+
+def test_look_at_points_the_optical_axis():
+    X = look_at([1.0, 0.0, 0.5], [0.0, 0.0, 0.5])
+    np.testing.assert_allclose(X.rotation().matrix()[:, 2], [-1, 0, 0], atol=1e-12)
+    assert X.rotation().matrix()[2, 1] < 0  # image +y points down
+
+
+def test_oblique_view_cloud_is_in_world_frame_and_has_the_handle():
+    mesh = make_object("cup")
+    view = partial_view(mesh, view_pose(mesh.bounds.mean(axis=0), 0.7, -30, 35), sigma=0.0)
+    assert 1000 < len(view.points) <= 3000
+    assert np.isfinite(view.points).all()
+    d = np.abs(trimesh.proximity.signed_distance(mesh, view.points[::10]))
+    assert np.percentile(d, 95) < 0.004  # on the surface, in world coordinates
+    assert _handle_loop(view.loops, 0.08) is not None
+
+
+def test_side_view_at_handle_height_loses_the_hole():
+    # Straight at the handle, level with it: the bar hides the hole's far side and
+    # the cloud separates (reported in the partial-view experiment, not hidden).
+    mesh = make_object("cup")
+    view = partial_view(mesh, view_pose(mesh.bounds.mean(axis=0), 0.7, 0, 0))
+    assert _handle_loop(view.loops, 0.08) is None
