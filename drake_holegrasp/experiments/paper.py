@@ -245,12 +245,15 @@ def _shortfall_lines(summaries: dict, names) -> list[str]:
         share = m["share_075"]
         verdict = "majority reached" if share > 0.5 else \
             f"short of a majority by {100 * (0.5 - share):.0f} points"
-        lines.append(
-            f"- {n}: {100 * share:.0f} % of {m['simulated']} simulated grasps have max GLI >= "
-            f"0.75 ({verdict}); of the {m['failures']} below 0.75, {m['failures_blocked']} "
-            f"stopped with the palm more than {100 * BLOCKED_DISTANCE:.0f} cm from the target "
-            "(blocked on the way by other parts of the object), the rest reached the target "
-            "but did not wrap around it.")
+        line = (f"- {n}: {100 * share:.0f} % of {m['simulated']} simulated grasps have max GLI "
+                f">= 0.75 ({verdict})")
+        if m["failures"]:
+            line += (f"; of the {m['failures']} below 0.75, {m['failures_blocked']} stopped with "
+                     f"the palm more than {100 * BLOCKED_DISTANCE:.0f} cm from the target "
+                     "(blocked on the way by other parts of the object), "
+                     f"{m['failures'] - m['failures_blocked']} reached it but did not wrap "
+                     "around it")
+        lines.append(line + ".")
     return lines + [""]
 
 
