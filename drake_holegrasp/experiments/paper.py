@@ -243,8 +243,12 @@ def _shortfall_lines(summaries: dict, names) -> list[str]:
             lines.append(f"- {n}: no hypothesis simulated.")
             continue
         share = m["share_075"]
-        verdict = "majority reached" if share > 0.5 else \
-            f"short of a majority by {100 * (0.5 - share):.0f} points"
+        if share > 0.5:
+            verdict = "majority reached"
+        elif share == 0.5:
+            verdict = "exactly half: no majority"
+        else:
+            verdict = f"short of a majority by {100 * (0.5 - share):.0f} points"
         line = (f"- {n}: {100 * share:.0f} % of {m['simulated']} simulated grasps have max GLI "
                 f">= 0.75 ({verdict})")
         if m["failures"]:
