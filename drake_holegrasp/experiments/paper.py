@@ -339,13 +339,21 @@ def _common_notes() -> str:
 PAPER_PARTIAL = {"points": 3213, "grasps": 13, "gli_ge_1": 9}
 
 
-def _handle_loop(loops, body_radius: float) -> int | None:
-    """Index of the loop that goes round the cup's handle (most vertices outside the body)."""
-    best, share = None, 0.5
+# The built-in cup's handle hole: its centre and axis (shapes.cup, 100 % scale).
+CUP_HOLE_CENTRE = np.array([0.138, 0.0, 0.115])
+CUP_HOLE_AXIS = np.array([0.0, 1.0, 0.0])
+
+
+def _handle_loop(loops, hole_centre=CUP_HOLE_CENTRE, hole_axis=CUP_HOLE_AXIS) -> int | None:
+    """Index of the loop that goes round the handle: it links the hole's axis line."""
+    from ..topology.linking import gauss_linking
+
+    line = np.stack([hole_centre - 10 * hole_axis, hole_centre + 10 * hole_axis])
+    best, best_link = None, 0.5
     for i, lp in enumerate(loops.loops):
-        outside = float((np.hypot(lp.points[:, 0], lp.points[:, 1]) > body_radius).mean())
-        if outside > share:
-            best, share = i, outside
+        link = abs(gauss_linking(lp.points, line, True, False))
+        if link > best_link:
+            best, best_link = i, link
     return best
 
 
@@ -360,11 +368,10 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
     out.mkdir(parents=True, exist_ok=True)
     mesh = make_object("cup")  # already the paper's "mug x 2.5" scale
     target = mesh.bounds.mean(axis=0)
-    body_radius = 0.08
     view = partial_view(mesh, view_pose(target, 0.7, azimuth, elevation), seed=seed)
     np.save(out / "view_points.npy", view.points)
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
-    handle = _handle_loop(view.loops, body_radius)
+    handle = _handle_loop(view.loops)
     summary = {"azimuth": azimuth, "elevation": elevation, "points": len(view.points),
                "betti": list(view.loops.betti), "loops": len(view.loops.loops),
                "handle_loop": handle}
@@ -379,7 +386,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
             v = partial_view(mesh, view_pose(target, 0.7, az, el), seed=seed)
             sweep.append({"azimuth": az, "elevation": el, "points": len(v.points),
                           "betti": list(v.loops.betti),
-                          "handle_found": _handle_loop(v.loops, body_radius) is not None})
+                          "handle_found": _handle_loop(v.loops) is not None})
     summary["sweep"] = sweep
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     els = sorted({s["elevation"] for s in sweep})
