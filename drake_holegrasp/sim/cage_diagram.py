@@ -25,6 +25,9 @@ from ..hand.plant import STATE_SIZE, BarrettHand
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 
+# 4 ms: the same 20/20 outcomes as 2 ms on the cup's grasp, in 3.3 s instead of 5.6 s.
+CAGE_TIME_STEP = 0.004
+
 
 class PerturbationSource(LeafSystem):
     """Outputs the object's applied wrench and the hand's desired state over time.
@@ -68,15 +71,18 @@ class CageTester:
         duration: seconds simulated per perturbation.
         escape_radius: radius of the ball around the palm centre the loop must
             stay in (m).
+        time_step: the plant's step (s).
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, start: RigidTransform, p_final,
                  loop: np.ndarray, density: float = 600.0, duration: float = 0.4,
-                 escape_radius: float = 0.15, min_linking: float = 0.5):
+                 escape_radius: float = 0.15, min_linking: float = 0.5,
+                 time_step: float = CAGE_TIME_STEP):
         self.mesh, self.start, self.p_final = object_mesh, start, np.asarray(p_final, float)
         self.loop = np.asarray(loop, float)
         self.density, self.duration = density, duration
         self.escape_radius, self.min_linking = escape_radius, min_linking
+        self.time_step = time_step
         self._setups = {}
 
     def _setup(self, friction: bool):
@@ -84,7 +90,8 @@ class CageTester:
             return self._setups[friction]
         scene = make_hand_scene(start=self.start, object_mesh=self.mesh, object_welded=False,
                                 object_density=self.density,
-                                object_mu=0.6 if friction else 0.0, object_gravity=False)
+                                object_mu=0.6 if friction else 0.0, object_gravity=False,
+                                time_step=self.time_step)
         plant, hand, body = scene.plant, scene.hand, scene.object_body
         mass = body.default_mass()
         source = scene.builder.AddSystem(PerturbationSource(hand, body, mass, self.p_final))
