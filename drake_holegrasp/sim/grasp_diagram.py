@@ -11,6 +11,7 @@ from the same cloud, deterministically).
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import time
 from dataclasses import asdict, dataclass, field
@@ -58,8 +59,8 @@ _SDF_CACHE: dict[bytes, SignedDistanceGrid] = {}
 
 def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
     """The object's signed-distance grid, built once per mesh."""
-    key = mesh.vertices.tobytes()[:4096] + mesh.faces.tobytes()[:4096] + \
-        np.asarray(mesh.bounds).tobytes()
+    key = hashlib.sha1(np.ascontiguousarray(mesh.vertices).tobytes()
+                       + np.ascontiguousarray(mesh.faces).tobytes()).digest()
     if key not in _SDF_CACHE:
         _SDF_CACHE[key] = signed_distance_grid(mesh)
     return _SDF_CACHE[key]
