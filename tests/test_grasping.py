@@ -147,3 +147,15 @@ def test_controller_step_asks_for_more_winding_and_is_clamped():
     small = jacobian_transpose_step(np.zeros(10), gamma, jac * 1e-3, params, STATE_LOWER,
                                     STATE_UPPER)
     assert small[2] == pytest.approx(params.gain * 2 * 5e-3 * params.delta)
+
+
+def test_obstruction_footprint_sees_what_the_centre_line_misses():
+    f = segment_frame(SQUARE, 0)
+    hand = f.midpoint - 0.5 * f.v1
+    # A post 0.3 m out along the approach, 4 cm to the side of the centre line.
+    post = trimesh.creation.box(extents=[0.02, 0.02, 0.02])
+    post.apply_translation(f.midpoint - 0.3 * f.v1 + 0.04 * f.v2)
+    assert obstruction(f, hand, post.vertices, post.faces, 0.05) == (False, None)
+    blocked, where = obstruction(f, hand, post.vertices, post.faces, 0.05,
+                                 footprint=(0.04, 0.045))
+    assert blocked and where == pytest.approx(0.29, abs=0.011)

@@ -44,6 +44,9 @@ class Procedure1Config:
     max_time: float = 25.0
     max_hypotheses: int | None = None  # evenly spaced subset of accepted ones (quick runs)
     cage: bool = False  # also run the physics cage test on every final grasp
+    # None: the paper's single-line obstruction test; else the hand's half-widths
+    # (along V2, along T) for four more offset lines (see grasping.start_pose.obstruction).
+    footprint: tuple[float, float] | None = None
 
     def to_json(self) -> dict:
         return dict(self.__dict__)
@@ -151,7 +154,7 @@ def run_procedure1(
                             "segment": None, "accepted": False, "reason": v.reason})
             continue
         for plan in plan_segments(points, loops, v.loop, cx.points, surface, config.clearance,
-                                  config.standoff):
+                                  config.standoff, footprint=config.footprint):
             key = hypothesis_key(v.loop, plan.segment)
             if plan.obstructed:
                 records.append({"key": key, "loop": v.loop, "segment": plan.segment,

@@ -111,18 +111,34 @@ def obstruction(
     vertices: np.ndarray,
     triangles: np.ndarray,
     clearance: float,
+    footprint: tuple[float, float] | None = None,
 ) -> tuple[bool, float | None]:
     """Is the straight approach from ``hand_position`` to M blocked?
+
+    Args:
+        frame, hand_position: the target and the palm centre at the start.
+        vertices, triangles: the filtered Delaunay surface.
+        clearance: hits nearer than this to M (or to its offset copy) do not count.
+        footprint: None for the paper's single line. Otherwise the hand's half-widths
+            (along V2, the fingers' spread, and along T). Four more lines, offset by
+            them, must also be clear, so that the hand's body can pass and not only
+            its centre.
 
     Returns:
         (obstructed, distance from M of the farthest blocking hit or None).
     """
-    hits_from_m = segment_triangle_hits(frame.midpoint, np.asarray(hand_position, float),
-                                        vertices, triangles)
-    far = hits_from_m[hits_from_m > clearance]
-    if len(far) == 0:
-        return False, None
-    return True, float(far.max())
+    hand = np.asarray(hand_position, float)
+    offsets = [np.zeros(3)]
+    if footprint is not None:
+        w2, wt = footprint
+        offsets += [w2 * frame.v2, -w2 * frame.v2, wt * frame.tangent, -wt * frame.tangent]
+    worst = None
+    for off in offsets:
+        hits = segment_triangle_hits(frame.midpoint + off, hand + off, vertices, triangles)
+        far = hits[hits > clearance]
+        if len(far):
+            worst = max(worst or 0.0, float(far.max()))
+    return worst is not None, worst
 
 
 def approach_clearance(frame: SegmentFrame, hand_position: np.ndarray, points: np.ndarray,

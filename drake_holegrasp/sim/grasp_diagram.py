@@ -106,7 +106,8 @@ class SegmentPlan:
 
 def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertices: np.ndarray,
                   surface_triangles: np.ndarray, clearance: float = 0.05,
-                  standoff: float = DEFAULT_STANDOFF, refined: bool = False) -> list[SegmentPlan]:
+                  standoff: float = DEFAULT_STANDOFF, refined: bool = False,
+                  footprint: tuple[float, float] | None = None) -> list[SegmentPlan]:
     """Start pose, obstruction test and approach clearance of every segment of a loop.
 
     Args:
@@ -115,6 +116,7 @@ def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertice
         surface_vertices, surface_triangles: the filtered Delaunay surface
             (``complex.points``, ``complex.boundary_triangles()``) for the obstruction test.
         clearance: hits nearer than this to M do not obstruct (m).
+        footprint: also test lines offset by the hand's half-widths (see obstruction).
     """
     pts = loops.refined[loop] if refined else loops.loops[loop].points
     plans = []
@@ -122,7 +124,7 @@ def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertice
         frame = segment_frame(pts, i)
         start = plan_start(frame, standoff)
         blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
-                                     surface_triangles, clearance)
+                                     surface_triangles, clearance, footprint)
         free = approach_clearance(frame, start.palm_centre, points)
         plans.append(SegmentPlan(loop, i, frame, start, blocked, where, free))
     return plans
