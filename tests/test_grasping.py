@@ -158,4 +158,4 @@ def test_obstruction_footprint_sees_what_the_centre_line_misses():
     assert obstruction(f, hand, post.vertices, post.faces, 0.05) == (False, None)
     blocked, where = obstruction(f, hand, post.vertices, post.faces, 0.05,
                                  footprint=(0.04, 0.045))
-    assert blocked and where == pytest.approx(0.29, abs=0.011)
+    assert blocked and where == pytest.approx(0.31, abs=1e-6)  # the far face of the post
