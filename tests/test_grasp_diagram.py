@@ -44,8 +44,6 @@ def test_wraps_a_straight_bar():
     assert result.phase == "DONE"
     assert min(result.windings) > 0.5
     # Linking with the bar's (long) axis line.
-    from drake_holegrasp.hand.plant import STATE_NAMES  # noqa: F401  (state names in JSON)
-
     line = np.array([[-5.0, 0, 0], [5.0, 0, 0]])
     g = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False)
     ctx = g.scene.plant.CreateDefaultContext()

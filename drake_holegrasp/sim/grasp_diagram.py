@@ -345,7 +345,7 @@ def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -
     linking = g.linking.get_output_port().Eval(g.linking.GetMyContextFromRoot(root))
     results = plant.get_contact_results_output_port().Eval(pc)
     _, fingers = g.auto_grasp.touching(results)
-    patches = sum(1 for i in range(results.num_hydroelastic_contacts()))
+    patches = results.num_hydroelastic_contacts()
     kin = hand.kinematics(pc)
     dist, _ = g.sdf.evaluate(kin.samples)
     penetration = float(max(0.0, -(dist - kin.sample_radius).min()))
