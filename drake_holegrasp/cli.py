@@ -20,6 +20,9 @@ from pathlib import Path
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
 
+# Half-widths of the Barrett (along the finger spread, along the palm's x) for --footprint.
+HAND_FOOTPRINT = (0.05, 0.045)
+
 
 def _positive_int(text: str) -> int:
     try:
@@ -171,7 +174,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = Procedure1Config(max_edge=args.max_edge, clearance=args.clearance,
-                              max_hypotheses=args.max_hypotheses, cage=args.cage)
+                              max_hypotheses=args.max_hypotheses, cage=args.cage,
+                              footprint=HAND_FOOTPRINT if args.footprint else None)
     out = Path(args.out)
     result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
                             workers=args.workers, label=Path(args.input).stem)
@@ -241,6 +245,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write recordings of the N best grasps (default 2)")
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp")
+    p.add_argument("--footprint", action="store_true",
+                   help="obstruction test along the hand's whole footprint (5 offset lines), "
+                   "not only the paper's centre line")
     p.set_defaults(func=_cmd_hypotheses)
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
