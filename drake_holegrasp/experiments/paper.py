@@ -84,6 +84,11 @@ def _summary(out: Path) -> dict:
         "failures": int((gli < 0.75).sum()),
         "failures_blocked": int(sum(1 for h in simulated if h["max_linking"] < 0.75
                                     and h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE)),
+        # Reached the target and wound round it (projected windings >= 0.9), yet the
+        # linking of the open control curves with the whole loop stayed low.
+        "failures_wound": int(sum(1 for h in simulated if h["max_linking"] < 0.75
+                                  and h.get("palm_to_target_m", 0.0) <= BLOCKED_DISTANCE
+                                  and min(h["windings"]) >= 0.9)),
     }
 
 
@@ -252,11 +257,14 @@ def _shortfall_lines(summaries: dict, names) -> list[str]:
         line = (f"- {n}: {100 * share:.0f} % of {m['simulated']} simulated grasps have max GLI "
                 f">= 0.75 ({verdict})")
         if m["failures"]:
+            wound = m.get("failures_wound", 0)
+            rest = m["failures"] - m["failures_blocked"] - wound
             line += (f"; of the {m['failures']} below 0.75, {m['failures_blocked']} stopped with "
                      f"the palm more than {100 * BLOCKED_DISTANCE:.0f} cm from the target "
-                     "(blocked on the way by other parts of the object), "
-                     f"{m['failures'] - m['failures_blocked']} reached it but did not wrap "
-                     "around it")
+                     f"(blocked on the way by other parts of the object), {wound} reached it and "
+                     "wound round it (projected windings >= 0.9) but kept a low linking with the "
+                     f"whole loop (a small loop beside the open control curves), {rest} reached "
+                     "it without winding round it")
         lines.append(line + ".")
     return lines + [""]
 
