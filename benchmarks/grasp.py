@@ -12,11 +12,14 @@ from __future__ import annotations
 import argparse
 import os
 
-import numpy as np
-
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, plan_segments, run_grasp
-from drake_holegrasp.topology import filtered_delaunay
+from drake_holegrasp.sim.grasp_diagram import (
+    delaunay_surface,
+    loops_of,
+    object_sdf,
+    plan_segments,
+    run_grasp,
+)
 
 
 def main() -> None:
@@ -33,8 +36,7 @@ def main() -> None:
     t0 = time.perf_counter()
     object_sdf(mesh)
     print(f"signed-distance grid of the cup (once per object): {time.perf_counter() - t0:.2f} s")
-    cx = filtered_delaunay(points.astype(np.float32).astype(float))
-    free = [p for p in plan_segments(points, loops, 0, cx.points, cx.boundary_triangles())
+    free = [p for p in plan_segments(points, loops, 0, *delaunay_surface(points))
             if not p.obstructed][: args.segments]
     print("segment  iterations  sim s  wall s (build + simulate)  real-time  max GLI")
     for p in free:

@@ -122,8 +122,13 @@ def _object_mesh(src, max_edge: float):
 
 
 def _cmd_grasp(args: argparse.Namespace) -> int:
-    from .sim.grasp_diagram import best_segment, loops_of, plan_segments, run_grasp
-    from .topology import filtered_delaunay
+    from .sim.grasp_diagram import (
+        best_segment,
+        delaunay_surface,
+        loops_of,
+        plan_segments,
+        run_grasp,
+    )
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
@@ -138,9 +143,9 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     n_seg = len(loops.loops[args.loop].vertices)
     segment = args.segment
     if segment is None:
-        cx = filtered_delaunay(src.points.astype("float32").astype(float), args.max_edge)
-        plan = best_segment(plan_segments(src.points, loops, args.loop, cx.points,
-                                          cx.boundary_triangles(), args.clearance))
+        vertices, triangles = delaunay_surface(src.points, args.max_edge)
+        plan = best_segment(plan_segments(src.points, loops, args.loop, vertices, triangles,
+                                          args.clearance))
         segment = plan.segment
         print(f"segment {segment} of {n_seg} chosen (approach clearance "
               f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")

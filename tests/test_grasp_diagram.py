@@ -13,12 +13,13 @@ from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.sim.grasp_diagram import (
     best_segment,
     build_grasp_diagram,
+    delaunay_surface,
     loops_of,
     plan_segments,
     run_grasp,
 )
 from drake_holegrasp.systems import LoopSet
-from drake_holegrasp.topology import Loop, filtered_delaunay, gauss_linking
+from drake_holegrasp.topology import Loop, gauss_linking
 
 
 def _bar_setup():
@@ -57,8 +58,7 @@ def cup_grasp(tmp_path_factory):
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = loops_of(pts)
-    cx = filtered_delaunay(pts.astype(np.float32).astype(float))
-    plans = plan_segments(pts, loops, 0, cx.points, cx.boundary_triangles())
+    plans = plan_segments(pts, loops, 0, *delaunay_surface(pts))
     html = tmp_path_factory.mktemp("rec") / "cup.html"
     result = run_grasp(pts, mesh, 0, best_segment(plans).segment, loops=loops,
                        record_html=html)
@@ -130,8 +130,7 @@ def test_cup_every_unobstructed_handle_segment():
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = loops_of(pts)
-    cx = filtered_delaunay(pts.astype(np.float32).astype(float))
-    plans = [p for p in plan_segments(pts, loops, 0, cx.points, cx.boundary_triangles())
+    plans = [p for p in plan_segments(pts, loops, 0, *delaunay_surface(pts))
              if not p.obstructed]
     results = [run_grasp(pts, mesh, 0, p.segment, loops=loops) for p in plans]
     best = max(r.max_linking for r in results)

@@ -7,12 +7,12 @@ import pytest
 from conftest import torus_points
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
-from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.analysis import Simulator
 
 from drake_holegrasp.grasping import ControllerParams, jacobian_transpose_step, segment_frame
 from drake_holegrasp.grasping.task_map import task_map
 from drake_holegrasp.hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER
+from drake_holegrasp.sim.grasp_diagram import port_points
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.systems import (
     AutoGrasp,
@@ -23,6 +23,7 @@ from drake_holegrasp.systems import (
     Phase,
     SegmentSelector,
     TopologyCoordinates,
+    to_point_cloud,
 )
 from drake_holegrasp.topology import compute_loops, gauss_linking
 
@@ -43,15 +44,14 @@ def _plant_state(scene, p):
 def test_loop_extractor_filters_non_finite_points():
     pts = torus_points(1500, 0.08, 0.012, seed=1)
     with_inf = np.vstack([pts, np.full((50, 3), np.inf)])
-    cloud = PointCloud(len(with_inf), Fields(BaseField.kXYZs))
-    cloud.mutable_xyzs()[:] = with_inf.T.astype(np.float32)
+    cloud = to_point_cloud(with_inf)
     system = LoopExtractor(max_edge=0.03)
     ctx = system.CreateDefaultContext()
     system.get_input_port().FixValue(ctx, AbstractValue.Make(cloud))
     out: LoopSet = system.get_output_port().Eval(ctx)
     assert out.num_points == 1500
     assert out.betti == (1, 1, 0) and len(out.loops) == 1 == len(out.refined)
-    ref = compute_loops(pts.astype(np.float32).astype(float), 0.03)
+    ref = compute_loops(port_points(pts), 0.03)
     assert out.loops[0].length == pytest.approx(ref.loops[0].length)
     assert np.linalg.norm(np.diff(out.refined[0], axis=0), axis=1).max() <= 0.015 + 1e-9
 

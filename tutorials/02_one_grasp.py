@@ -15,8 +15,13 @@ import argparse
 import numpy as np
 
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import best_segment, loops_of, plan_segments, run_grasp
-from drake_holegrasp.topology import filtered_delaunay
+from drake_holegrasp.sim.grasp_diagram import (
+    best_segment,
+    delaunay_surface,
+    loops_of,
+    plan_segments,
+    run_grasp,
+)
 
 
 def main() -> None:
@@ -28,8 +33,7 @@ def main() -> None:
     points = sample_surface(mesh, 2100, noise=0.003, seed=0)
     loops = loops_of(points)
     print(f"{len(loops.loops)} loop(s), Betti numbers {loops.betti}")
-    complex_ = filtered_delaunay(points.astype(np.float32).astype(float))
-    plans = plan_segments(points, loops, 0, complex_.points, complex_.boundary_triangles())
+    plans = plan_segments(points, loops, 0, *delaunay_surface(points))
     for p in plans:
         verdict = "obstructed" if p.obstructed else f"free, clearance {p.clearance:.3f} m"
         print(f"  segment {p.segment:2d} at {np.round(p.frame.midpoint, 3)}: {verdict}")

@@ -22,7 +22,7 @@ import trimesh
 from tqdm import tqdm
 
 from ..grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops, hypothesis_key
-from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay
+from ..topology import DEFAULT_MAX_EDGE
 from .executors import Executor, make_executor
 
 log = logging.getLogger(__name__)
@@ -136,7 +136,7 @@ def run_procedure1(
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
     """
-    from ..sim.grasp_diagram import loops_of, plan_segments
+    from ..sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
 
     config = config or Procedure1Config()
     out = Path(out_dir)
@@ -144,8 +144,7 @@ def run_procedure1(
     t0 = time.perf_counter()
     loops = loops_of(points, config.max_edge)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
-    cx = filtered_delaunay(np.asarray(points, np.float32).astype(float), config.max_edge)
-    surface = cx.boundary_triangles()
+    vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
     tasks: list[tuple[int, int]] = []
     for v in verdicts:
@@ -153,7 +152,7 @@ def run_procedure1(
             records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
                             "segment": None, "accepted": False, "reason": v.reason})
             continue
-        for plan in plan_segments(points, loops, v.loop, cx.points, surface, config.clearance,
+        for plan in plan_segments(points, loops, v.loop, vertices, surface, config.clearance,
                                   config.standoff, footprint=config.footprint):
             key = hypothesis_key(v.loop, plan.segment)
             if plan.obstructed:

@@ -25,12 +25,12 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-from pydrake.perception import BaseField, DepthImageToPointCloud, Fields, PointCloud
+from pydrake.perception import DepthImageToPointCloud, PointCloud
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from ..objects.in_plant import add_mesh_object
-from ..systems import LoopExtractor, LoopSet
+from ..systems import LoopExtractor, LoopSet, finite_points, to_point_cloud
 from ..topology import DEFAULT_MAX_EDGE
 
 RENDERER = "holegrasp_vtk"
@@ -79,16 +79,13 @@ class PointCloudNoise(LeafSystem):
                                        self._calc)
 
     def _calc(self, context, output) -> None:
-        xyz = np.asarray(self.get_input_port().Eval(context).xyzs(), dtype=np.float64).T
-        xyz = xyz[np.isfinite(xyz).all(axis=1)]
+        xyz = finite_points(self.get_input_port().Eval(context))
         if len(xyz) > self._max:
             idx = np.unique(np.linspace(0, len(xyz) - 1, self._max).round().astype(int))
             xyz = xyz[idx]
         if self._sigma > 0 and len(xyz):
             xyz = xyz + np.random.default_rng(self._seed).normal(0, self._sigma, xyz.shape)
-        cloud = PointCloud(len(xyz), Fields(BaseField.kXYZs))
-        cloud.mutable_xyzs()[:] = xyz.T.astype(np.float32)
-        output.set_value(cloud)
+        output.set_value(to_point_cloud(xyz))
 
 
 @dataclass

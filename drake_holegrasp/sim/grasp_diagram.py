@@ -22,7 +22,6 @@ import trimesh
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import Meshcat
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
@@ -46,8 +45,9 @@ from ..systems import (
     Phase,
     SegmentSelector,
     TopologyCoordinates,
+    to_point_cloud,
 )
-from ..topology import DEFAULT_MAX_EDGE, compute_loops
+from ..topology import DEFAULT_MAX_EDGE, compute_loops, filtered_delaunay
 from .curve_drawing import ControlCurveDrawer, draw_target
 from .meshcat_draw import draw_points, look_at, write_html
 from .scene import DEFAULT_TIME_STEP, make_hand_scene
@@ -66,16 +66,22 @@ def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
     return _SDF_CACHE[key]
 
 
-def point_cloud(points: np.ndarray) -> PointCloud:
-    cloud = PointCloud(len(points), Fields(BaseField.kXYZs))
-    cloud.mutable_xyzs()[:] = np.asarray(points, dtype=np.float32).T
-    return cloud
+def port_points(points: np.ndarray) -> np.ndarray:
+    """The points as the LoopExtractor sees them: a PointCloud port stores float32."""
+    return np.asarray(points, dtype=np.float32).astype(np.float64)
+
+
+def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
+    """(vertices, triangles) of the filtered Delaunay surface of the points as the diagram
+    sees them: the surface the obstruction test checks."""
+    cx = filtered_delaunay(port_points(points), max_edge)
+    return cx.points, cx.boundary_triangles()
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
              max_segment: float = 0.015) -> LoopSet:
     """The LoopSet the LoopExtractor will compute for these points."""
-    pts = np.asarray(points, dtype=np.float32).astype(np.float64)  # as on the port
+    pts = port_points(points)
     r = compute_loops(pts, max_edge, max_segment)
     return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts))
 
@@ -222,7 +228,7 @@ def build_grasp_diagram(
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
     if extract_loops:
-        cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(point_cloud(points))))
+        cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(to_point_cloud(points))))
         cloud.set_name("point_cloud")
         extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment))
         extractor.set_name("loop_extractor")

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.geometry import Meshcat, Rgba
-from pydrake.perception import BaseField, Fields, PointCloud
 
 from ..objects.shapes import tube_mesh
+from ..systems.loop_extractor import to_point_cloud
 
 # Distinct loop colours (matplotlib's tab10), as RGB in [0, 1].
 LOOP_COLOURS = np.array([
@@ -29,9 +29,7 @@ def loop_colour(i: int, alpha: float = 1.0) -> Rgba:
 def draw_points(meshcat: Meshcat, path: str, points: np.ndarray, point_size: float = 0.004,
                 rgba: Rgba | None = None) -> None:
     """Draw an (N, 3) point cloud."""
-    cloud = PointCloud(len(points), Fields(BaseField.kXYZs))
-    cloud.mutable_xyzs()[:] = np.asarray(points, dtype=np.float32).T
-    meshcat.SetObject(path, cloud, point_size=point_size,
+    meshcat.SetObject(path, to_point_cloud(points), point_size=point_size,
                       rgba=rgba or Rgba(0.15, 0.15, 0.15, 1.0))
 
 

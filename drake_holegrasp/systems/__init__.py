@@ -3,7 +3,7 @@
 from .auto_grasp import AutoGrasp, Phase
 from .controller import JacobianTransposeController
 from .linking_monitor import LinkingMonitor
-from .loop_extractor import LoopExtractor, LoopSet, finite_points
+from .loop_extractor import LoopExtractor, LoopSet, finite_points, to_point_cloud
 from .segment_target import SegmentSelector
 from .topology_coordinates import TopologyCoordinates
 
@@ -17,4 +17,5 @@ __all__ = [
     "SegmentSelector",
     "TopologyCoordinates",
     "finite_points",
+    "to_point_cloud",
 ]

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.perception import PointCloud
+from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
 from ..topology import DEFAULT_MAX_EDGE, Loop, compute_loops
@@ -37,6 +37,14 @@ def finite_points(cloud: PointCloud) -> np.ndarray:
     """(N, 3) finite xyz of a Drake PointCloud (depth images give many inf points)."""
     xyz = np.asarray(cloud.xyzs(), dtype=np.float64).T
     return xyz[np.isfinite(xyz).all(axis=1)]
+
+
+def to_point_cloud(points: np.ndarray) -> PointCloud:
+    """A Drake PointCloud (xyz only, float32 as Drake stores it) of (N, 3) points."""
+    pts = np.asarray(points)
+    cloud = PointCloud(len(pts), Fields(BaseField.kXYZs))
+    cloud.mutable_xyzs()[:] = pts.T.astype(np.float32)
+    return cloud
 
 
 class LoopExtractor(LeafSystem):
