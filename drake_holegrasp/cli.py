@@ -3,7 +3,7 @@
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
     holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
     holegrasp hypotheses INPUT --out DIR [--workers N]
-    holegrasp experiment cup-scale|five-objects|partial-view --out DIR [--workers N]
+    holegrasp experiment cup-scale|five-objects|real-objects|partial-view --out DIR [--workers N]
 
 INPUT is a point cloud file (.npy, .ply, .xyz/.txt), a mesh file (sampled) or
 a built-in object name. Bad input exits with code 2 and a one-line message.
@@ -206,6 +206,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
         report = paper.five_objects(args.out, **kwargs)
+    elif args.name == "real-objects":
+        report = paper.real_objects(args.out, **kwargs)
     elif args.name == "partial-view":
         report = paper.partial_view_experiment(args.out, **kwargs)
     else:  # argparse restricts the choices
@@ -256,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_hypotheses)
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
-    p.add_argument("name", choices=["cup-scale", "five-objects", "partial-view"])
+    p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view"])
     p.add_argument("--out", required=True, help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,

@@ -17,7 +17,7 @@ from drake_holegrasp.grasping import (
     start_pose,
     task_map,
 )
-from drake_holegrasp.hand.plant import STATE_LOWER, STATE_UPPER, open_hand_curves, palm_height
+from drake_holegrasp.hand.plant import STATE_LOWER, STATE_UPPER, hand_curves, palm_height
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.topology import winding_number
 
@@ -57,12 +57,13 @@ def test_degenerate_frame_falls_back():
 
 def test_start_pose_faces_target_with_positive_windings():
     f = segment_frame(SQUARE, 0)
-    s = start_pose(f, open_hand_curves(), palm_height(), 0.5)
+    curves = hand_curves(ControllerParams().initial_state())  # the pre-shaped hand
+    s = start_pose(f, curves, palm_height(), 0.5)
     np.testing.assert_allclose(s.palm_centre, f.midpoint - 0.5 * f.v1)
     np.testing.assert_allclose(s.rotation[:, 2], f.v1)  # palm normal towards M
     np.testing.assert_allclose(abs(s.rotation[:, 0] @ f.tangent), 1.0)  # fingers in Pi
     assert np.all(s.windings > 0)
-    world = open_hand_curves() @ s.rotation.T + s.base_position
+    world = curves @ s.rotation.T + s.base_position
     for c, w in zip(world, s.windings):
         assert winding_number(f.project(c)) == pytest.approx(w)
 

@@ -26,27 +26,41 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_holegrasp.hand import HAND_JOINTS, MODEL_PATH, STATE_SIZE
 from drake_holegrasp.hand.barrett_sdf import barrett_sdf_text
+from drake_holegrasp.hand.plant import DISTAL_JOINTS
 from drake_holegrasp.objects import make_object
 from drake_holegrasp.objects.in_plant import add_mesh_object
 from drake_holegrasp.sim.scene import make_hand_scene
+from drake_holegrasp.systems import TorqueSwitch
 
 
-def _finger_fk(finger: str, spread: float, theta: float) -> dict[str, np.ndarray]:
-    """Independent forward kinematics from the BH8-280 facts (palm frame, metres)."""
-    z = np.array([0.0, 0.0, 1.0])
-    if finger == "f1":
-        knuckle, yaw = np.array([0.025, 0, 0.0415]), -np.pi / 2 + spread
-    elif finger == "f2":
-        knuckle, yaw = np.array([-0.025, 0, 0.0415]), -np.pi / 2 - spread
-    else:
-        knuckle, yaw = np.array([0.0, 0, 0.0415]), np.pi / 2
-    radial = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-    proximal = knuckle + 0.050 * radial + 0.0339 * z
-    d1 = np.cos(theta) * z - np.sin(theta) * radial
-    distal = proximal + 0.070 * d1
-    phi = theta + np.deg2rad(42) + theta / 3
-    tip = distal + 0.050 * (np.cos(phi) * z - np.sin(phi) * radial)
-    return {"knuckle": knuckle, "proximal": proximal, "distal": distal, "tip": tip}
+def _craig(a: float, alpha: float, d: float, theta: float) -> np.ndarray:
+    """One row of a modified (Craig) DH table as a 4 x 4 transform."""
+    ca, sa, ct, st = np.cos(alpha), np.sin(alpha), np.cos(theta), np.sin(theta)
+    return np.array([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d],
+                     [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
+
+
+# Barrett's DH table for the BH8-280 (the manual; ROS bh280.urdf.xacro): per finger,
+# r = -1, 1, 0 and j = 1, 1, -1 for F1, F2, F3.
+AW, A1, A2, A3, D3 = 0.025, 0.050, 0.070, 0.050, 0.0095
+PHI2, PHI3 = np.deg2rad(2.46), np.deg2rad(42.0)
+PROXIMAL_AXIS_HEIGHT = 0.0754  # above the hand's base frame
+DH_SIGNS = {"f1": (-1, 1), "f2": (1, 1), "f3": (0, -1)}
+
+
+def _dh_fk(finger: str, spread: float, proximal: float, distal: float,
+           pad: bool = False) -> dict[str, np.ndarray]:
+    """Independent forward kinematics from the DH table (hand base frame, metres).
+
+    The tip is the distal link's end on its centre line; ``pad`` adds D3, the offset
+    of the fingertip pad towards the grasping side.
+    """
+    r, j = DH_SIGNS[finger]
+    t1 = _craig(r * AW, 0, PROXIMAL_AXIS_HEIGHT, r * spread - j * np.pi / 2)
+    t2 = t1 @ _craig(A1, np.pi / 2, 0, proximal + PHI2)
+    t3 = t2 @ _craig(A2, 0, 0, distal + PHI3)
+    tip = t3 @ _craig(A3, -np.pi / 2, D3 if pad else 0.0, 0)
+    return {"proximal": t2[:3, 3], "distal": t3[:3, 3], "tip": tip[:3, 3]}
 
 
 @pytest.fixture(scope="module")
@@ -62,37 +76,61 @@ def test_model_parses_with_actuators_and_couplers(scene):
     plant, hand = scene.plant, scene.hand
     names = [plant.get_joint_actuator(a).name() for a in plant.GetJointActuatorIndices()]
     hand_acts = [n for n in names if not n.startswith("base_")]
-    assert sorted(hand_acts) == sorted(HAND_JOINTS)
+    assert sorted(hand_acts) == sorted(HAND_JOINTS + DISTAL_JOINTS)
     assert len([n for n in names if n.startswith("base_")]) == 6
-    assert plant.num_constraints() == 4  # F2 spread + three distals
-    assert len(hand.coupled) == 4
-    assert plant.get_desired_state_input_port(hand.instance).size() == 2 * STATE_SIZE
+    assert plant.num_constraints() == 1  # F2 spread follows F1's
+    assert len(hand.coupled) == 4  # that constraint + the three nominal distal couplings
+    assert plant.get_desired_state_input_port(hand.instance).size() == 2 * 13
     assert not plant.is_gravity_enabled(hand.instance)
 
 
-@pytest.mark.parametrize("spread,theta", [(0.0, 0.0), (0.6, 1.1), (np.pi / 2, 0.4)])
-def test_kinematics_match_bh8_facts(scene, spread, theta):
+@pytest.mark.parametrize("spread,theta", [(0.0, 0.0), (0.0, np.pi / 4), (0.0, np.pi / 2),
+                                          (0.0, np.deg2rad(140)), (0.6, 1.1),
+                                          (np.pi / 2, 0.4)])
+def test_kinematics_match_the_dh_table(scene, spread, theta):
     plant, hand = scene.plant, scene.hand
     ctx = plant.CreateDefaultContext()
     hand.set_positions(ctx, np.r_[np.zeros(6), spread, theta, theta, theta])
-    frames = {"knuckle": "{}_knuckle_link", "proximal": "{}_proximal_link",
-              "distal": "{}_distal_link", "tip": "{}_tip"}
+    frames = {"proximal": "{}_proximal_link", "distal": "{}_distal_link", "tip": "{}_tip"}
     for finger in ("f1", "f2", "f3"):
-        expected = _finger_fk(finger, spread, theta)
+        expected = _dh_fk(finger, spread, theta, theta / 3)
         for key, fmt in frames.items():
-            if finger == "f3" and key == "knuckle":
-                continue
             x = plant.GetFrameByName(fmt.format(finger), hand.instance).CalcPoseInWorld(ctx)
             np.testing.assert_allclose(x.translation(), expected[key], atol=1e-3)
-    k1 = plant.GetFrameByName("f1_knuckle_link").CalcPoseInWorld(ctx).translation()
-    k2 = plant.GetFrameByName("f2_knuckle_link").CalcPoseInWorld(ctx).translation()
-    assert np.linalg.norm(k1 - k2) == pytest.approx(0.050, abs=1e-9)
-    prox = plant.GetFrameByName("f1_proximal_link").CalcPoseInWorld(ctx).translation()
-    dist = plant.GetFrameByName("f1_distal_link").CalcPoseInWorld(ctx).translation()
-    assert np.linalg.norm(dist - prox) == pytest.approx(0.070, abs=1e-9)
     palm, normal = hand.palm_centre_and_normal(ctx)
     np.testing.assert_allclose(palm, [0, 0, 0.08], atol=1e-12)
     np.testing.assert_allclose(normal, [0, 0, 1], atol=1e-12)
+
+
+@pytest.mark.parametrize("degrees,distance_mm", [(0, 312), (45, 171), (90, 25), (140, 78)])
+def test_fingertip_distances_of_the_real_hand(scene, degrees, distance_mm):
+    # F1-F3 fingertip distance at spread 0, distal = proximal / 3 (from the DH table).
+    plant, hand = scene.plant, scene.hand
+    ctx = plant.CreateDefaultContext()
+    theta = np.deg2rad(degrees)
+    hand.set_positions(ctx, np.r_[np.zeros(7), theta, theta, theta])
+    tips = [plant.GetFrameByName(f"{f}_tip", hand.instance).CalcPoseInWorld(ctx).translation()
+            for f in ("f1", "f3")]
+    assert 1000 * np.linalg.norm(tips[0] - tips[1]) == pytest.approx(distance_mm, abs=2)
+    dh = [_dh_fk(f, 0.0, theta, theta / 3)["tip"] for f in ("f1", "f3")]
+    assert np.linalg.norm(tips[0] - tips[1]) == pytest.approx(np.linalg.norm(dh[0] - dh[1]),
+                                                              abs=1e-3)
+
+
+def test_joint_zero_is_the_flat_open_hand(scene):
+    plant, hand = scene.plant, scene.hand
+    ctx = plant.CreateDefaultContext()
+    hand.set_positions(ctx, np.zeros(STATE_SIZE))
+    for f in ("f1", "f2", "f3"):
+        X = plant.GetFrameByName(f"{f}_proximal_link", hand.instance).CalcPoseInWorld(ctx)
+        link = X.rotation().matrix()[:, 2]  # the link's axis
+        outward = np.array([0.0, 1.0 if f == "f3" else -1.0])
+        elevation = np.rad2deg(np.arcsin(link[2]))
+        assert elevation == pytest.approx(2.46, abs=1e-6)
+        np.testing.assert_allclose(link[:2], np.cos(np.deg2rad(2.46)) * outward, atol=1e-6)
+        # The pad point (D3 towards the grasp) is 40-44 mm above the palm surface.
+        pad = _dh_fk(f, 0.0, 0.0, 0.0, pad=True)["tip"]
+        assert 0.040 <= pad[2] - 0.080 <= 0.044
 
 
 def test_state_round_trip(scene):
@@ -105,7 +143,10 @@ def test_state_round_trip(scene):
     for follower, leader, ratio in hand.coupled:
         assert q[follower] == pytest.approx(ratio * q[leader])
     xd = hand.desired_state(p)
-    assert sorted(xd[:STATE_SIZE].tolist()) == sorted(p.tolist())
+    assert xd.size == 2 * 13
+    np.testing.assert_allclose(sorted(xd[:13]), sorted(np.r_[p, p[7:] / 3]))
+    xd = hand.desired_state(p, distal=[0.1, 0.2, 0.3])
+    np.testing.assert_allclose(sorted(xd[:13]), sorted(np.r_[p, 0.1, 0.2, 0.3]))
 
 
 def test_control_curve_jacobians_match_finite_differences(scene):
@@ -145,21 +186,65 @@ def _run(scene_obj, p_desired, duration):
     return diagram, sim.get_context()
 
 
-@pytest.mark.parametrize("spread,close", [(0.5, 0.6), (0.0, 2.0)])
-def test_couplers_hold_when_closing_freely(spread, close):
-    # Closing to 2 rad ends with the distal links on the base housing
-    # (self-contact); spread fingers curl towards each other, so with spread
-    # they close only part way to move freely.
+def _self_contacts(scene_obj, root) -> int:
+    pc = scene_obj.plant.GetMyContextFromRoot(root)
+    return scene_obj.plant.get_contact_results_output_port().Eval(pc).num_hydroelastic_contacts()
+
+
+@pytest.mark.parametrize("spread,close", [(0.5, 0.6), (0.0, np.deg2rad(125))])
+def test_closing_freely_keeps_one_third_and_touches_nothing(spread, close):
+    # From the flat open hand to 125 deg at spread 0, through the TorqueSwitch as the
+    # grasp diagram drives it: the distals follow at 1/3 and no link hits the hand.
     sc = make_hand_scene(RigidTransform([0, 0, 0.3]))
-    p = np.r_[np.zeros(6), spread, close, close, close]
-    _, ctx = _run(sc, p, 1.0)
-    q = sc.plant.GetPositions(sc.plant.GetMyContextFromRoot(ctx))
+    switch = sc.builder.AddSystem(TorqueSwitch(sc.hand))
+    src = sc.builder.AddSystem(ConstantVectorSource(np.r_[np.zeros(6), spread, [close] * 3]))
+    sc.builder.Connect(src.get_output_port(), switch.GetInputPort("motor_command"))
+    sc.builder.Connect(sc.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
+    sc.builder.Connect(switch.GetOutputPort("desired_state"),
+                       sc.plant.get_desired_state_input_port(sc.hand.instance))
+    diagram = sc.builder.Build()
+    sim = Simulator(diagram)
+    most_contacts = 0
+    for t in np.linspace(0.05, 1.5, 30):
+        sim.AdvanceTo(t)
+        most_contacts = max(most_contacts, _self_contacts(sc, sim.get_context()))
+    assert most_contacts == 0
+    q = sc.plant.GetPositions(sc.plant.GetMyContextFromRoot(sim.get_context()))
     spread_f2, spread_f1, _ = sc.hand.coupled[0]
     assert q[spread_f2] == pytest.approx(q[spread_f1], abs=1e-3)
     assert q[spread_f1] == pytest.approx(spread, abs=0.01)
     for follower, leader, _ in sc.hand.coupled[1:]:
-        assert q[leader] > min(close, 0.8) - 0.01, "fingers should close"
+        assert q[leader] == pytest.approx(close, abs=0.02)
         assert q[follower] / q[leader] == pytest.approx(1 / 3, abs=0.01)
+    engaged = switch.GetOutputPort("engaged").Eval(switch.GetMyContextFromRoot(sim.get_context()))
+    np.testing.assert_array_equal(engaged, [1, 1, 1])
+
+
+def test_torque_switch_blocked_proximal_then_the_distal_closes_on():
+    # A fixed post in F3's path at the middle of its proximal link: the proximal stops
+    # there, the clutch breaks away, and the same motor curls the distal on alone.
+    post = trimesh.creation.box(extents=[0.06, 0.02, 0.02])
+    sc = make_hand_scene(object_mesh=post, object_pose=RigidTransform([0.0, 0.085, 0.115]))
+    switch = sc.builder.AddSystem(TorqueSwitch(sc.hand))
+    src = sc.builder.AddSystem(ConstantVectorSource(np.r_[np.zeros(7), 0.0, 0.0, 2.0]))
+    sc.builder.Connect(src.get_output_port(), switch.GetInputPort("motor_command"))
+    sc.builder.Connect(sc.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
+    sc.builder.Connect(switch.GetOutputPort("desired_state"),
+                       sc.plant.get_desired_state_input_port(sc.hand.instance))
+    diagram = sc.builder.Build()
+    sim = Simulator(diagram)
+    sim.AdvanceTo(2.0)
+    pc = sc.plant.GetMyContextFromRoot(sim.get_context())
+    q = sc.plant.GetPositions(pc)
+    proximal = q[sc.hand.q_index[9]]
+    distal = sc.hand.distal_angles(q)[2]
+    engaged = switch.GetOutputPort("engaged").Eval(switch.GetMyContextFromRoot(sim.get_context()))
+    assert engaged[2] == 0.0 and engaged[0] == 1.0
+    assert proximal < 1.0  # stopped by the post, far short of the 2 rad asked for
+    # Past 1/3 of its proximal: the distal closed on after the breakaway, to its limit.
+    assert distal > proximal / 3 + 0.3
+    assert distal == pytest.approx(np.deg2rad(48), abs=0.03)
+    assert _self_contacts(sc, sim.get_context()) >= 1  # F3 presses on the post
 
 
 def test_base_tracks_commanded_pose():

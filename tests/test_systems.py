@@ -112,8 +112,6 @@ def test_controller_one_update_and_convergence(scene):
                        np.r_[[0.02] * 3, [0.15] * 7])
     np.testing.assert_allclose(p, expected)
     assert system.iterations(ctx) == 1
-    np.testing.assert_allclose(system.GetOutputPort("desired_state").Eval(ctx),
-                               scene.hand.desired_state(p))
     # Constant gamma: no winding increase -> converged after `window` iterations.
     sim.AdvanceTo(0.1)
     assert system.GetOutputPort("converged").Eval(ctx)[0] == 1.0
@@ -126,12 +124,13 @@ def test_auto_grasp_passes_through_then_approaches(scene):
     system = AutoGrasp(scene.hand, object_geometries=[], period=0.01)
     ctx = system.CreateDefaultContext()
     x, _ = _plant_state(scene, np.zeros(STATE_SIZE))
-    desired_in = np.arange(20, dtype=float)
-    system.GetInputPort("desired_state_in").FixValue(ctx, desired_in)
+    p_in = np.arange(10, dtype=float) / 10
+    system.GetInputPort("p_command_in").FixValue(ctx, p_in)
     system.GetInputPort("converged").FixValue(ctx, [0.0])
     system.GetInputPort("plant_state").FixValue(ctx, x)
     system.GetInputPort("contact_results").FixValue(ctx, AbstractValue.Make(ContactResults()))
-    np.testing.assert_allclose(system.GetOutputPort("desired_state").Eval(ctx), desired_in)
+    system.GetInputPort("motor_position").FixValue(ctx, np.zeros(3))
+    np.testing.assert_allclose(system.GetOutputPort("motor_command").Eval(ctx), p_in)
     sim = Simulator(system, ctx)
     sim.AdvanceTo(0.005)
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.TRACKING
@@ -139,14 +138,22 @@ def test_auto_grasp_passes_through_then_approaches(scene):
     sim.AdvanceTo(0.015)
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.APPROACH
     # The commanded base moved along the palm normal (start frame z) by one step.
-    desired = system.GetOutputPort("desired_state").Eval(ctx)
-    p_cmd = desired[:STATE_SIZE][np.argsort(scene.hand.actuator_order)]
+    p_cmd = system.GetOutputPort("motor_command").Eval(ctx)
     assert p_cmd[2] == pytest.approx(0.05 * 0.01)
     np.testing.assert_allclose(p_cmd[[0, 1]], 0.0, atol=1e-12)
-    # No contact and the travel limit reached -> fingers close one by one, then done.
-    sim.AdvanceTo(4.0)
+    # No contact and the travel limit reached -> the fingers close one by one. F1's
+    # motor is held (it lags its command): it stalls and F2 closes next.
+    sim.AdvanceTo(2.8)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.CLOSE_F2
+    assert system.GetOutputPort("motor_command").Eval(ctx)[7] == pytest.approx(0.3 + 0.012,
+                                                                              abs=0.013)
+    # Motors that follow their commands close to the limit, then the grasp is done.
+    system.GetInputPort("motor_position").FixValue(ctx, np.full(3, 2.443))
+    sim.AdvanceTo(7.0)
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.DONE
     assert system.GetOutputPort("done").Eval(ctx)[0] == 1.0
+    np.testing.assert_allclose(system.GetOutputPort("motor_command").Eval(ctx)[8:],
+                               np.deg2rad(140))
 
 
 def test_linking_monitor(scene):

@@ -20,7 +20,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..objects import make_object, sample_surface  # noqa: E402
+from ..objects import (  # noqa: E402
+    THIRD_PARTY_OBJECTS,
+    load_third_party,
+    make_object,
+    sample_surface,
+)
+from ..objects.shapes import cup_hole_centre  # noqa: E402
 from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
 
 log = logging.getLogger(__name__)
@@ -30,6 +36,7 @@ CUP_SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4)
 # (the open fingertips reach 10 cm beyond the palm).
 BLOCKED_DISTANCE = 0.10
 FIVE_OBJECTS = ("chair", "scissors", "double_torus", "toy", "cup")
+REAL_OBJECTS = tuple(THIRD_PARTY_OBJECTS)
 
 # The paper's reported numbers (Sec. IV, Figs. 6-10), as text where it gives no exact figure.
 PAPER_CUP_SCALE = {
@@ -56,6 +63,13 @@ class ExperimentSpec:
     scale: float
     points: int
     noise: float
+    third_party: bool = False
+
+    def mesh(self):
+        """The object's mesh: a built-in at ``scale``, or a third-party one at its own scale."""
+        if self.third_party:
+            return load_third_party(self.object_name)
+        return make_object(self.object_name, self.scale)
 
 
 def _summary(out: Path) -> dict:
@@ -97,7 +111,7 @@ def _run_specs(specs: list[ExperimentSpec], out: Path, workers: int, config: Pro
     summaries = {}
     for spec in specs:
         sub = out / spec.label
-        mesh = make_object(spec.object_name, spec.scale)
+        mesh = spec.mesh()
         pts = sample_surface(mesh, spec.points, spec.noise, seed)
         t0 = time.perf_counter()
         result = run_procedure1(pts, mesh, sub, config, workers=workers, label=spec.label)
@@ -197,28 +211,65 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=FIVE_OBJECTS, cage: bool = False) -> Path:
     """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise."""
+    specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
+    paper = {n: (PAPER_FIVE["loops"][n], PAPER_FIVE["initial_poses"][n],
+                 PAPER_FIVE["gli_above_1"][n]) for n in objects}
+    return _object_set(out, "Five objects (paper Figs. 5, 8, 9)", "Five objects", specs, paper,
+                       workers, noise, seed, max_hypotheses, recordings, cage, points,
+                       "cf. paper Fig. 9")
+
+
+def real_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
+                 seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
+                 objects=REAL_OBJECTS, cage: bool = False) -> Path:
+    """Procedure 1 on the third-party meshes (objects.third_party), as they come, at the
+    five-objects settings: 2100 points, 0.3 cm noise, 4 cm edges."""
+    specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)
+             for n in objects]
+    paper = {n: ("-", "-", "-") for n in objects}
+    intro = ["Meshes made by no one here, read from the packages that ship them, each at one "
+             "uniform scale and otherwise as they come:", "",
+             "| object | source | licence | scale |", "|---|---|---|---|",
+             *[f"| {n} | {THIRD_PARTY_OBJECTS[n].source} (`{THIRD_PARTY_OBJECTS[n].path}`) "
+               f"| {THIRD_PARTY_OBJECTS[n].licence} | x{THIRD_PARTY_OBJECTS[n].scale:g} |"
+               for n in objects], ""]
+    return _object_set(out, "Third-party objects", "Third-party objects", specs, paper, workers,
+                       noise, seed, max_hypotheses, recordings, cage, points, "", intro)
+
+
+def _object_set(out, title: str, short: str, specs: list[ExperimentSpec], paper: dict,
+                workers: int, noise: float, seed: int, max_hypotheses: int | None,
+                recordings: int, cage: bool, points: int, figure: str,
+                intro: list[str] | None = None) -> Path:
+    """Procedure 1 on a set of objects: results, box plots and report.md.
+
+    Args:
+        paper: per label, the paper's (loops, initial poses, share with GLI > 1.0).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
-    specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     summaries = _run_specs(specs, out, workers, config, seed, recordings)
     (out / "summary.json").write_text(json.dumps(summaries, indent=1))
-    _box_plot(list(objects), [summaries[n]["gli"] for n in objects], out / "gli_by_object.png",
-              "Five objects: max linking of the final grasps (cf. paper Fig. 9)", "object")
-    _pose_bars(list(objects), [summaries[n]["initial_poses"] for n in objects],
-               [summaries[n]["rejected"] for n in objects], out / "poses_by_object.png",
-               "Five objects: initial poses and rejections (cf. paper Fig. 9 top)")
+    names = [s.label for s in specs]
+    cf = f" ({figure})" if figure else ""
+    _box_plot(names, [summaries[n]["gli"] for n in names], out / "gli_by_object.png",
+              f"{short}: max linking of the final grasps{cf}", "object")
+    _pose_bars(names, [summaries[n]["initial_poses"] for n in names],
+               [summaries[n]["rejected"] for n in names], out / "poses_by_object.png",
+               f"{short}: initial poses and rejections")
     rows = []
-    for n in objects:
+    for n in names:
         m = summaries[n]
+        p_loops, p_poses, p_gli = paper[n]
         rows.append(
-            f"| {n} | {m['loops']} | {PAPER_FIVE['loops'][n]} | {m['initial_poses']} "
-            f"| {PAPER_FIVE['initial_poses'][n]} | {m['rejected']} | {m['simulated']} "
+            f"| {n} | {m['loops']} | {p_loops} | {m['initial_poses']} "
+            f"| {p_poses} | {m['rejected']} | {m['simulated']} "
             f"| {_fmt(m['median_gli'])} | {_fmt(m['share_075'], True)} "
-            f"| {_fmt(m['share_100'], True)} ({m['count_100']}) | {PAPER_FIVE['gli_above_1'][n]} "
+            f"| {_fmt(m['share_100'], True)} ({m['count_100']}) | {p_gli} "
             f"| {m['wall_s']:.0f} s |")
     report = [
-        "# Five objects (paper Figs. 5, 8, 9)", "",
+        f"# {title}", "", *(intro or []),
         f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "
         f"{config.max_edge} m; obstruction clearance {config.clearance} m; hand-size rule: "
         f"loops shorter than {config.min_loop_length:.3f} m rejected"
@@ -229,8 +280,8 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
         "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
         "![max linking by object](gli_by_object.png)", "",
         "![initial poses by object](poses_by_object.png)", "",
-        *_shortfall_lines(summaries, list(objects)),
-        *_cage_section(summaries, list(objects), out),
+        *_shortfall_lines(summaries, names),
+        *_cage_section(summaries, names, out),
         _common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
@@ -329,9 +380,10 @@ def _common_notes() -> str:
     return "\n".join([
         "## How to read this",
         "",
-        "- Objects are procedural stand-ins (the AIM@SHAPE meshes are not available), built "
-        "with the paper's loop counts; their bars are 1.4 cm thick because the open Barrett "
-        "fingertips leave a 1.6 cm gap.",
+        "- The built-in objects are procedural stand-ins (the AIM@SHAPE meshes are not "
+        "available), built with the paper's loop counts and 2.5 cm bars, rings and handles "
+        "(the paper's proportions: a 1 cm mug handle scaled x2.5); the third-party objects "
+        "come as their packages ship them, at one stated scale each.",
         "- Initial poses are the segments of the exact shortest loops (our loops are exact, "
         "ShortLoop's approximate; the segment count follows from the 4 cm edges), so counts "
         "differ from the paper's with the stand-ins' sizes.",
@@ -348,7 +400,7 @@ PAPER_PARTIAL = {"points": 3213, "grasps": 13, "gli_ge_1": 9}
 
 
 # The built-in cup's handle hole: its centre and axis (shapes.cup, 100 % scale).
-CUP_HOLE_CENTRE = np.array([0.138, 0.0, 0.115])
+CUP_HOLE_CENTRE = cup_hole_centre()
 CUP_HOLE_AXIS = np.array([0.0, 1.0, 0.0])
 
 

@@ -123,6 +123,8 @@ class ControllerParams:
         min_increase: the winding increase over ``window`` below which the
             controller declares convergence.
         max_iterations: hard stop.
+        preshape_spread, preshape_fingers: the hand's posture at the start (rad):
+            the spread, and the three motors (proximal angles; 0 is the flat hand).
     """
 
     delta: float = 0.8
@@ -134,6 +136,15 @@ class ControllerParams:
     window: int = 200
     min_increase: float = 0.02
     max_iterations: int = 1500
+    preshape_spread: float = 0.0
+    preshape_fingers: float = float(np.deg2rad(45.0))
+
+    def initial_state(self) -> np.ndarray:
+        """(10,) p at the start: the start pose (zeros) with the finger pre-shape."""
+        p = np.zeros(10)
+        p[6] = self.preshape_spread
+        p[7:] = self.preshape_fingers
+        return p
 
 
 def jacobian_transpose_step(

@@ -2,22 +2,32 @@
 """The Barrett BH8-280 hand as SDFormat (with Drake extensions), from its public facts.
 
 Kinematics (palm frame: z is the palm normal / approach direction, the palm
-surface at z = 80 mm):
+surface at z = 80 mm), after Barrett's DH table (the same in ROS's
+``bh280.urdf.xacro``, GraspIt!'s ``BarrettBH8_280.xml`` and OpenRAVE's
+``barretthand``):
 
-* F1 and F2 knuckles at x = +-25 mm on vertical spread axes, with opposite
+* F1 and F2 knuckles at x = -25 / +25 mm on vertical spread axes, with opposite
   axis signs so one positive spread angle opens both symmetrically; F2's
-  spread mimics F1's (one actuator). F3 is fixed, opposite them.
-* Each finger's proximal joint sits 50 mm radially out from its knuckle and
-  33.9 mm up (75.4 mm above the base); the proximal link is 70 mm long; the
-  distal link carries a 42 degree zero offset towards the palm and reaches the
-  tip 50 mm out. Ranges: spread 0..180 deg, proximal 0..140 deg, distal 0..48 deg.
-* Distal = proximal / 3 through ``drake:mimic`` (the BH8's 125:1 / 93.75:1
-  gearing). The TorqueSwitch (distal closing on after the proximal is
-  blocked) is not modelled.
+  spread mimics F1's (one motor). F3 is fixed, opposite them.
+* Each finger's proximal joint sits A1 = 50 mm radially out from its spread
+  axis, 75.4 mm above the base. **Joint zero is the flat, open hand**: at a
+  proximal angle of 0 the 70 mm proximal link points radially outward,
+  Phi2 = 2.46 deg above the palm plane; closing turns it up through the palm
+  normal (at 87.5 deg) and over the palm, to 140 deg.
+* The distal link carries Phi3 = 42 deg of zero offset in the closing
+  direction and reaches the fingertip A3 = 50 mm out. The ``*_tip`` frame is on
+  the link's centre line (the DH table's D3 = 9.5 mm puts the contact pad that
+  far towards the grasping side; ``TIP_PAD_OFFSET``).
+* Ranges: spread 0..180 deg, proximal 0..140 deg, distal 0..48 deg.
+* Every finger joint has its own PD actuator: the coupling of one motor to
+  two links, distal = proximal / 3 (the 125:1 / 93.75:1 gearing) until the
+  proximal link is blocked, then the distal alone (the TorqueSwitch), is the
+  hand's transmission, ``drake_holegrasp.hand.torque_switch``.
 
-Collision geometry is compliant hydroelastic primitives (box palm, capsule
-links with resolution hints); the palm, knuckles and proximal links do not
-collide with each other (they overlap at rest), fingertips and distal links do.
+Collision geometry is compliant hydroelastic primitives (box palm and base,
+capsule links with resolution hints); the palm, knuckles and proximal links do
+not collide with each other (they overlap at the joints); the distal links
+collide with everything, the base housing and the other fingers included.
 
 ``python -m drake_holegrasp.hand.barrett_sdf`` rewrites ``models/barrett_bh8_280.sdf``.
 """
@@ -35,11 +45,13 @@ MODEL_PATH = MODEL_DIR / "barrett_bh8_280.sdf"
 PALM_SURFACE_Z = 0.080
 KNUCKLE_X = 0.025
 KNUCKLE_Z = 0.0754 - 0.0339
-PROXIMAL_RADIAL = 0.050
+PROXIMAL_RADIAL = 0.050  # A1
 PROXIMAL_UP = 0.0339
-PROXIMAL_LENGTH = 0.070
-DISTAL_LENGTH = 0.050
-DISTAL_ZERO_OFFSET = np.deg2rad(42.0)
+PROXIMAL_LENGTH = 0.070  # A2
+DISTAL_LENGTH = 0.050  # A3
+TIP_PAD_OFFSET = 0.0095  # D3: the fingertip pad, off the centre line towards the grasp
+PROXIMAL_ZERO_OFFSET = np.deg2rad(2.46)  # Phi2: above the palm plane at joint zero
+DISTAL_ZERO_OFFSET = np.deg2rad(42.0)  # Phi3
 SPREAD_RANGE = (0.0, np.pi)
 PROXIMAL_RANGE = (0.0, np.deg2rad(140.0))
 DISTAL_RANGE = (0.0, np.deg2rad(48.0))
@@ -49,7 +61,7 @@ PALM_PAD = (0.076, 0.046, 0.012)  # x, y, z extents of the pad; its top is the p
 BASE_BOX = (0.090, 0.090, PALM_SURFACE_Z - 0.012)  # the motor housing below it
 
 MASS = {"palm": 0.66, "knuckle": 0.03, "proximal": 0.09, "distal": 0.06}
-EFFORT = {"spread": 1.0, "proximal": 1.8}  # N m: about 15 N at a fingertip, as the BH8-280
+EFFORT = {"spread": 1.0, "proximal": 1.8, "distal": 1.0}  # N m: about 15 N at a fingertip
 HYDROELASTIC_MODULUS = 1e7  # Pa: a stiff rubber skin
 MU = 0.6
 
@@ -64,9 +76,11 @@ class FingerLayout:
     spread_sign: float  # +1 / -1 spread axis along palm z; 0 for the fixed F3
 
 
+# As in Barrett's DH table: F1 at x = -Aw, F2 at x = +Aw, both pointing -y at zero
+# spread, F3 pointing +y.
 FINGERS = (
-    FingerLayout("f1", (KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, +1.0),
-    FingerLayout("f2", (-KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, -1.0),
+    FingerLayout("f1", (-KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, -1.0),
+    FingerLayout("f2", (KNUCKLE_X, 0.0, KNUCKLE_Z), -np.pi / 2, +1.0),
     FingerLayout("f3", (0.0, 0.0, KNUCKLE_Z), +np.pi / 2, 0.0),
 )
 
@@ -122,6 +136,9 @@ def _finger(f: FingerLayout) -> str:
     """Links and joints of one finger (knuckle link only for the spreading fingers)."""
     kx, ky, kz = f.knuckle_xyz
     out = []
+    # The link frames' z runs along the link; at joint zero the proximal link
+    # points radially out, Phi2 above the palm plane.
+    pitch = np.pi / 2 - PROXIMAL_ZERO_OFFSET
     prox_parent = "bh_palm"
     # Finger frame: origin at the knuckle, x radial, z along the palm normal.
     knuckle_pose = f"{kx:.6g} {ky:.6g} {kz:.6g} 0 0 {f.yaw:.9g}"
@@ -150,13 +167,13 @@ def _finger(f: FingerLayout) -> str:
             out.append("""      <drake:mimic joint="f1_spread" multiplier="1" offset="0"/>""")
         out.append("    </joint>")
         prox_frame = f"{f.name}_knuckle_link"
-        prox_pose = f"{PROXIMAL_RADIAL:.6g} 0 {PROXIMAL_UP:.6g} 0 0 0"
+        prox_pose = f"{PROXIMAL_RADIAL:.6g} 0 {PROXIMAL_UP:.6g} 0 {pitch:.9g} 0"
     else:
         prox_frame = "bh_palm"
         # F3: the same finger-frame offsets, expressed from its fixed knuckle.
         c, s = np.cos(f.yaw), np.sin(f.yaw)
         px, py = kx + PROXIMAL_RADIAL * c, ky + PROXIMAL_RADIAL * s
-        prox_pose = f"{px:.6g} {py:.6g} {kz + PROXIMAL_UP:.6g} 0 0 {f.yaw:.9g}"
+        prox_pose = f"{px:.6g} {py:.6g} {kz + PROXIMAL_UP:.6g} 0 {pitch:.9g} {f.yaw:.9g}"
     m_p, m_d = MASS["proximal"], MASS["distal"]
     prox_len = PROXIMAL_LENGTH - 0.006 - 2 * FINGER_RADIUS
     dist_r = FINGER_RADIUS * 0.92
@@ -190,10 +207,9 @@ def _finger(f: FingerLayout) -> str:
       <axis>
         <xyz>0 -1 0</xyz>
         <limit><lower>{DISTAL_RANGE[0]}</lower><upper>{DISTAL_RANGE[1]:.9g}</upper>
-          <effort>0</effort><velocity>3</velocity></limit>
+          <effort>{EFFORT['distal']}</effort><velocity>3</velocity></limit>
         <dynamics><damping>0.01</damping></dynamics>
       </axis>
-      <drake:mimic joint="{f.name}_proximal" multiplier="{DISTAL_RATIO:.12g}" offset="0"/>
     </joint>""")
     return "\n".join(out) + "\n"
 

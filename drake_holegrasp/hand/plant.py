@@ -11,8 +11,10 @@ about the start frame's axes; its gimbal lock (pitch = +-90 deg) is far from
 the working range of a grasp approach that starts at p = 0.
 
 All ten DoF are actuated by PD controllers fed through the plant's desired
-state port; the coupled joints (F2 spread, the three distals) follow through
-coupler constraints, so the plant must be discrete with SAP.
+state port. F2's spread follows F1's through a coupler constraint (so the plant
+must be discrete with SAP). Each distal joint has a PD actuator of its own,
+whose target the finger's transmission sets (distal = proximal / 3 until the
+TorqueSwitch breaks away; see ``transmission``); p holds the four motors.
 """
 
 from __future__ import annotations
@@ -50,8 +52,10 @@ from .barrett_sdf import (
 
 BASE_JOINTS = ("base_x", "base_y", "base_z", "base_yaw", "base_pitch", "base_roll")
 HAND_JOINTS = ("f1_spread", "f1_proximal", "f2_proximal", "f3_proximal")
+DISTAL_JOINTS = ("f1_distal", "f2_distal", "f3_distal")
 STATE_NAMES = ("x", "y", "z", "yaw", "pitch", "roll", "spread", "f1", "f2", "f3")
 STATE_SIZE = 10
+MOTOR_INDEX = np.array([7, 8, 9])  # f1, f2, f3 motors in p
 
 # Default PD gains: (kp, kd) per DoF kind.
 BASE_TRANSLATION_GAINS = (4000.0, 150.0)
@@ -137,14 +141,26 @@ class BarrettHand:
         return np.array([j.position_start() for j in self.joints])
 
     @cached_property
-    def v_index(self) -> np.ndarray:
-        """(10,) velocity index in the plant's v of each p coordinate."""
+    def distal_q_index(self) -> np.ndarray:
+        """(3,) position index in the plant's q of the F1, F2, F3 distal joints."""
         self._require_finalized()
-        return np.array([j.velocity_start() for j in self.joints])
+        return np.array([self.plant.GetJointByName(n, self.instance).position_start()
+                         for n in DISTAL_JOINTS])
+
+    @cached_property
+    def proximal_v_index(self) -> np.ndarray:
+        """(3,) velocity index in the plant's v of the F1, F2, F3 proximal joints."""
+        self._require_finalized()
+        return np.array([self.joints[i].velocity_start() for i in MOTOR_INDEX])
 
     @cached_property
     def coupled(self) -> list[tuple[int, int, float]]:
-        """(follower q index, leader q index, ratio) of each coupled joint."""
+        """(follower q index, leader q index, ratio) of each coupled joint.
+
+        F2's spread follows F1's (a constraint); each distal is at 1/3 of its
+        proximal while the TorqueSwitch is engaged (the nominal coupling that
+        p and the Jacobians assume).
+        """
         self._require_finalized()
         plant, inst = self.plant, self.instance
         rows = [(plant.GetJointByName("f2_spread", inst).position_start(),
@@ -157,27 +173,40 @@ class BarrettHand:
 
     @cached_property
     def actuator_order(self) -> np.ndarray:
-        """p index of each entry of the desired-state port (ordered by actuator index)."""
+        """Source of each entry of the desired-state port (ordered by actuator index):
+        its p index for the ten p joints, or STATE_SIZE + k for finger k's distal."""
         self._require_finalized()
-        joint_to_p = {j.index(): i for i, j in enumerate(self.joints)}
-        return np.array([joint_to_p[self.plant.get_joint_actuator(a).joint().index()]
+        source = {j.index(): i for i, j in enumerate(self.joints)}
+        for k, name in enumerate(DISTAL_JOINTS):
+            source[self.plant.GetJointByName(name, self.instance).index()] = STATE_SIZE + k
+        return np.array([source[self.plant.get_joint_actuator(a).joint().index()]
                          for a in self.plant.GetJointActuatorIndices(self.instance)])
 
     # -- p <-> plant state --------------------------------------------------
-    def set_positions(self, context, p) -> None:
-        """Write p (10,) and the coupled joints into a plant context."""
+    def set_positions(self, context, p, distal=None) -> None:
+        """Write p (10,) and the coupled joints into a plant context.
+
+        Args:
+            distal: (3,) distal angles; None for the engaged 1/3 of each proximal.
+        """
         q = self.plant.GetPositions(context).copy()
-        q = self.positions_from_state(p, q)
+        q = self.positions_from_state(p, q, distal)
         self.plant.SetPositions(context, q)
 
-    def positions_from_state(self, p, q_all: np.ndarray) -> np.ndarray:
+    def positions_from_state(self, p, q_all: np.ndarray, distal=None) -> np.ndarray:
         """The full plant q with the hand part set from p (coupled joints follow)."""
         p = np.asarray(p, dtype=float).reshape(STATE_SIZE)
         q = np.array(q_all, dtype=float, copy=True)
         q[self.q_index] = p
         for follower, leader, ratio in self.coupled:
             q[follower] = ratio * q[leader]
+        if distal is not None:
+            q[self.distal_q_index] = distal
         return q
+
+    def distal_angles(self, q_all: np.ndarray) -> np.ndarray:
+        """(3,) the F1, F2, F3 distal angles read from a full plant q."""
+        return np.asarray(q_all, dtype=float)[self.distal_q_index].copy()
 
     def state_from_positions(self, q_all: np.ndarray) -> np.ndarray:
         """p (10,) read from a full plant q."""
@@ -195,11 +224,20 @@ class BarrettHand:
             s[follower, col] = ratio
         return s
 
-    def desired_state(self, p_desired, v_desired=None) -> np.ndarray:
-        """The 20-vector for the plant's desired-state port of this instance."""
+    def desired_state(self, p_desired, v_desired=None, distal=None) -> np.ndarray:
+        """The vector for the plant's desired-state port of this instance (2 x 13).
+
+        Args:
+            p_desired: (10,) target p; v_desired: (10,) target velocities (zeros).
+            distal: (3,) distal joint targets; None for 1/3 of each target proximal.
+        """
         p_desired = np.asarray(p_desired, dtype=float).reshape(STATE_SIZE)
         v = np.zeros(STATE_SIZE) if v_desired is None else np.asarray(v_desired, float)
-        return np.concatenate([p_desired[self.actuator_order], v[self.actuator_order]])
+        if distal is None:
+            distal = DISTAL_RATIO * p_desired[MOTOR_INDEX]
+        q_src = np.r_[p_desired, distal]
+        v_src = np.r_[v, np.zeros(3)]
+        return np.concatenate([q_src[self.actuator_order], v_src[self.actuator_order]])
 
     # -- geometry ---------------------------------------------------------
     def palm_pose(self, context) -> RigidTransform:
@@ -281,6 +319,7 @@ def add_barrett_hand(
     finger_gains: tuple[float, float] = FINGER_GAINS,
     base_gains: tuple[tuple[float, float], tuple[float, float]] = (
         BASE_TRANSLATION_GAINS, BASE_ROTATION_GAINS),
+    p_initial=None,
 ) -> BarrettHand:
     """Add the BH8-280 on an actuated 6-DoF base to an (unfinalised) plant.
 
@@ -290,6 +329,8 @@ def add_barrett_hand(
         name: model instance name.
         finger_gains: (kp, kd) of the four hand actuators.
         base_gains: ((kp, kd) translation, (kp, kd) rotation) of the base actuators.
+        p_initial: (10,) the default p (zeros: the start pose with a flat, open hand);
+            the distals default to 1/3 of their proximals.
 
     Gravity is disabled for the hand (a real hand hangs from an arm). Call
     ``plant.Finalize()`` afterwards, then use the returned handles.
@@ -324,11 +365,17 @@ def add_barrett_hand(
         act = plant.AddJointActuator(f"{joint.name()}_actuator", joint, limit)
         kp, kd = base_gains[0] if k < 3 else base_gains[1]
         act.set_controller_gains(PdControllerGains(p=kp, d=kd))
-    for jname in HAND_JOINTS:
-        joint = plant.GetJointByName(jname, instance)
+    for jname in HAND_JOINTS + DISTAL_JOINTS:
         act = plant.GetJointActuatorByName(jname, instance)
         act.set_controller_gains(PdControllerGains(p=finger_gains[0], d=finger_gains[1]))
-        joints.append(joint)
+    joints += [plant.GetJointByName(jname, instance) for jname in HAND_JOINTS]
+    p_initial = np.zeros(STATE_SIZE) if p_initial is None else np.asarray(p_initial, float)
+    for joint, value in zip(joints, p_initial):
+        joint.set_default_positions([value])
+    for k, jname in enumerate(DISTAL_JOINTS):
+        plant.GetJointByName(jname, instance).set_default_positions(
+            [DISTAL_RATIO * p_initial[MOTOR_INDEX[k]]])
+    plant.GetJointByName("f2_spread", instance).set_default_positions([p_initial[6]])
     plant.set_gravity_enabled(instance, False)
     return BarrettHand(plant, instance, start, joints)
 
@@ -338,17 +385,17 @@ def palm_height() -> float:
     return PALM_SURFACE_Z
 
 
-_OPEN_CURVES: np.ndarray | None = None
+_KINEMATICS: tuple | None = None
 
 
-def open_hand_curves() -> np.ndarray:
-    """(2, 8, 3) control curves of the open hand (p = 0) in the hand's base frame."""
-    global _OPEN_CURVES
-    if _OPEN_CURVES is None:
+def hand_curves(p) -> np.ndarray:
+    """(2, 8, 3) control curves at p (10,) in the start frame (p's base part is usually 0)."""
+    global _KINEMATICS
+    if _KINEMATICS is None:
         plant = MultibodyPlant(0.001)
         hand = add_barrett_hand(plant)
         plant.Finalize()
-        ctx = plant.CreateDefaultContext()
-        hand.set_positions(ctx, np.zeros(STATE_SIZE))
-        _OPEN_CURVES = hand.control_curves(ctx)
-    return _OPEN_CURVES.copy()
+        _KINEMATICS = (hand, plant.CreateDefaultContext())
+    hand, ctx = _KINEMATICS
+    hand.set_positions(ctx, p)
+    return hand.control_curves(ctx)

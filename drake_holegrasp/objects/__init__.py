@@ -3,13 +3,16 @@
 from .io import ResolvedInput, load_mesh, load_point_cloud, resolve_input
 from .sampling import sample_surface
 from .shapes import BUILTIN_OBJECTS, EXPECTED_HOLES, make_object, tube_mesh
+from .third_party import THIRD_PARTY_OBJECTS, load_third_party
 
 __all__ = [
     "BUILTIN_OBJECTS",
     "EXPECTED_HOLES",
     "ResolvedInput",
+    "THIRD_PARTY_OBJECTS",
     "load_mesh",
     "load_point_cloud",
+    "load_third_party",
     "make_object",
     "resolve_input",
     "sample_surface",

@@ -16,6 +16,7 @@ import trimesh
 from ..topology.errors import InputFileError
 from .sampling import sample_surface
 from .shapes import BUILTIN_OBJECTS, make_object
+from .third_party import THIRD_PARTY_OBJECTS, load_third_party
 
 POINT_CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".ply")
 MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb")
@@ -104,7 +105,7 @@ class ResolvedInput:
     Attributes:
         points: (N, 3) the point cloud the pipeline runs on.
         mesh: the source mesh, if the input was a mesh or a built-in object.
-        kind: "builtin", "mesh" or "points".
+        kind: "builtin", "third-party", "mesh" or "points".
         name: the object name or file path.
     """
 
@@ -127,12 +128,17 @@ def resolve_input(
     if spec in BUILTIN_OBJECTS:
         mesh = make_object(spec, scale)
         return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "builtin", spec)
+    if spec in THIRD_PARTY_OBJECTS:
+        mesh = load_third_party(spec)
+        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "third-party",
+                             spec)
     path = Path(spec)
     suffix = path.suffix.lower()
     if not path.exists():
         raise InputFileError(
             f"{spec}: no such file, and not a built-in object "
-            f"({', '.join(sorted(BUILTIN_OBJECTS))})"
+            f"({', '.join(sorted(BUILTIN_OBJECTS))}) or a third-party one "
+            f"({', '.join(sorted(THIRD_PARTY_OBJECTS))})"
         )
     if suffix in (".npy", ".xyz", ".txt") or (suffix == ".ply" and not _ply_has_faces(path)):
         return ResolvedInput(load_point_cloud(path), None, "points", spec)

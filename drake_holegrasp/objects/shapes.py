@@ -5,9 +5,8 @@ stand-ins built to have exactly the holes the paper reports (chair 7,
 scissors 2, double torus 2, toy 1, cup 1). Like the paper's simulation objects
 (its real mug is scaled x2.5 before grasping), they are larger than household
 objects: every hole must stay open under the 4 cm edge rule, which fills any
-hole whose inradius is below 4 / sqrt(3) = 2.3 cm. Their bars and rings are
-1.4 cm thick: the open Barrett fingertips leave a 1.6 cm gap (the distal links
-hook 42 deg inwards), so a thicker bar can never enter the hand.
+hole whose inradius is below 4 / sqrt(3) = 2.3 cm. Their bars, rings and
+handles are 2.5 cm thick, the paper's proportions (a 1 cm mug handle at x2.5).
 
 Every builder takes ``scale`` (1.0 = the size documented in its docstring).
 """
@@ -18,6 +17,10 @@ from collections.abc import Callable
 
 import numpy as np
 import trimesh
+
+# Bars, rings and handles are 2.5 cm thick, as on the paper's scaled objects (a
+# real mug handle of about 1 cm, scaled x2.5 as the paper scales its mug).
+BAR_RADIUS = 0.0125
 
 
 def tube_mesh(curve: np.ndarray, radius: float, sides: int = 16) -> trimesh.Trimesh:
@@ -102,10 +105,10 @@ def _rounded_rectangle(width: float, height: float, corner: float, n: int = 96) 
 
 
 def torus(scale: float = 1.0) -> trimesh.Trimesh:
-    """A torus (one hole): centre-line radius 8 cm, a 1.4 cm thick ring."""
+    """A torus (one hole): centre-line radius 8 cm, a 2.5 cm thick ring."""
     t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
     curve = 0.08 * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
-    return tube_mesh(curve * scale, 0.007 * scale, sides=16)
+    return tube_mesh(curve * scale, BAR_RADIUS * scale, sides=16)
 
 
 def cup_body(scale: float = 1.0) -> trimesh.Trimesh:
@@ -120,20 +123,29 @@ def cup_body(scale: float = 1.0) -> trimesh.Trimesh:
     return body
 
 
+CUP_RADIUS, CUP_HEIGHT, CUP_WALL = 0.08, 0.22, 0.008
+CUP_HOLE = (0.11, 0.13)  # the handle hole's width and height
+
+
+def cup_hole_centre(scale: float = 1.0) -> np.ndarray:
+    """(3,) the centre of the cup's handle hole (the hole's axis is y)."""
+    x = CUP_RADIUS - CUP_WALL / 2 + (CUP_HOLE[0] + 2 * BAR_RADIUS) / 2
+    return scale * np.array([x, 0.0, CUP_HEIGHT / 2 + 0.005])
+
+
 def cup(scale: float = 1.0) -> trimesh.Trimesh:
     """A large mug (one hole): the body of :func:`cup_body` with a D-shaped handle.
 
     The handle's hole is 11 cm wide and 13 cm tall (it stays open under the
-    4 cm rule down to 40 % scale); its bar is 1.4 cm thick, so it fits between
-    the open Barrett fingertips (1.6 cm apart: the distal links hook 42 deg in).
+    4 cm rule down to 40 % scale); its bar is 2.5 cm thick.
     """
-    radius, height, wall, bottom = 0.08, 0.22, 0.008, 0.012
-    tube_r = 0.007
-    hole_w, hole_h = 0.11, 0.13
+    radius, height, wall, bottom = CUP_RADIUS, CUP_HEIGHT, CUP_WALL, 0.012
+    tube_r = BAR_RADIUS
+    hole_w, hole_h = CUP_HOLE
     path2 = _rounded_rectangle(hole_w + 2 * tube_r, hole_h + 2 * tube_r, corner=0.035)
     # The handle's inner straight side runs inside the wall.
-    cx = radius - wall / 2 + (hole_w + 2 * tube_r) / 2
-    curve = np.stack([path2[:, 0] + cx, 0 * path2[:, 0], path2[:, 1] + height / 2 + 0.005], 1)
+    cx, _, cz = cup_hole_centre()
+    curve = np.stack([path2[:, 0] + cx, 0 * path2[:, 0], path2[:, 1] + cz], 1)
     handle = tube_mesh(curve, tube_r, sides=16)
     outer = trimesh.creation.cylinder(radius=radius, height=height, sections=64)
     outer.apply_translation([0, 0, height / 2])
@@ -145,8 +157,8 @@ def cup(scale: float = 1.0) -> trimesh.Trimesh:
 
 
 def double_torus(scale: float = 1.0) -> trimesh.Trimesh:
-    """Two tori merged side by side (genus 2): rings of radius 6 cm, 1.4 cm thick."""
-    big, tube = 0.06, 0.007
+    """Two tori merged side by side (genus 2): rings of radius 6 cm, 2.5 cm thick."""
+    big, tube = 0.06, BAR_RADIUS
     d = 2 * big - 0.8 * tube  # tubes overlap; the two holes stay apart
     t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
     ring = big * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
@@ -167,22 +179,22 @@ def trefoil_curve(num: int = 256, size: float = 0.065) -> np.ndarray:
 
 
 def toy(scale: float = 1.0) -> trimesh.Trimesh:
-    """The "toy": a knotted tube (trefoil, about 39 cm across, 1.4 cm thick).
+    """The "toy": a knotted tube (trefoil, about 38 cm across, 2.5 cm thick).
 
     One hole, but its strands pass close to each other, so the local
     geometry around the loop is complicated, as for the paper's toy.
     """
-    mesh = tube_mesh(trefoil_curve(), 0.007, sides=14)
+    mesh = tube_mesh(trefoil_curve(), BAR_RADIUS, sides=14)
     mesh.apply_scale(scale)
     return mesh
 
 
 def scissors(scale: float = 1.0) -> trimesh.Trimesh:
-    """Opened scissors, 50 cm long (two finger rings of hole radius 3.2 cm).
+    """Opened scissors, 53 cm long (two finger rings of hole radius 2.75 cm).
 
     Two crossing halves (blade + arm + ring) joined by a pivot pin.
     """
-    ring_r, ring_tube, thick = 0.04, 0.007, 0.01
+    ring_r, ring_tube, thick = 0.04, BAR_RADIUS, 0.01
     ring_c = np.array([-0.22, 0.085])
     blade_tip = np.array([0.26, -0.045])
     parts = []
@@ -219,14 +231,15 @@ def _bar(a: np.ndarray, b: np.ndarray, width_a: float, width_b: float,
 
 
 def chair(scale: float = 1.0) -> trimesh.Trimesh:
-    """A child's chair (7 holes): 24 x 24 cm seat at 24 cm, back up to 48 cm.
+    """A child's chair (7 holes): 28 x 28 cm seat at 24 cm, back up to 48 cm.
 
-    Four 1.4 cm legs joined by a ring of stretchers under the seat (4 side
-    holes) and a backrest of two posts, a top rail and two slats (3 holes, 6.1
-    cm gaps). At 2100 points its parts are sampled densely enough to fill
-    solid; at larger sizes they come out hollow (b2 > 0).
+    Four 2.5 cm legs joined by a ring of stretchers under the seat (4 side
+    holes) and a backrest of two posts, a top rail and two slats (3 holes, 6
+    cm gaps; at a 24 cm seat the 4.7 cm gaps fill in under the 4 cm rule). At
+    2100 points its parts are sampled densely enough to fill nearly solid; at
+    larger sizes they come out hollow (b2 > 0).
     """
-    side, seat_h, seat_t, leg = 0.24, 0.24, 0.02, 0.014
+    side, seat_h, seat_t, leg = 0.28, 0.24, 0.02, 2 * BAR_RADIUS
     back_top, stretch_h = 0.48, 0.064
     half = side / 2 - leg / 2
     parts = [_box([side, side, seat_t], [0, 0, seat_h - seat_t / 2])]

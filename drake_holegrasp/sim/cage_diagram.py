@@ -21,7 +21,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.cage import CageOutcome, CageResult, Perturbation, standard_perturbations
-from ..hand.plant import STATE_SIZE, BarrettHand
+from ..hand.plant import BarrettHand
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 
@@ -35,15 +35,18 @@ class PerturbationSource(LeafSystem):
     The perturbation is a Python attribute set between runs (``set``).
     """
 
-    def __init__(self, hand: BarrettHand, body, mass: float, p_hold: np.ndarray):
+    def __init__(self, hand: BarrettHand, body, mass: float, p_hold: np.ndarray,
+                 distal_hold: np.ndarray | None = None):
         super().__init__()
         self._hand, self._body, self._mass = hand, body, mass
         self._p_hold = np.asarray(p_hold, float)
+        self._distal_hold = distal_hold
         self.perturbation = Perturbation("none")
         self.DeclareAbstractOutputPort(
             "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces)
-        self.DeclareVectorOutputPort("desired_state", 2 * STATE_SIZE, self._calc_desired)
+        self.DeclareVectorOutputPort("desired_state", 2 * len(hand.actuator_order),
+                                     self._calc_desired)
 
     def _calc_forces(self, context, output) -> None:
         f = ExternallyAppliedSpatialForce()
@@ -56,7 +59,7 @@ class PerturbationSource(LeafSystem):
     def _calc_desired(self, context, output: BasicVector) -> None:
         p = self._p_hold.copy()
         p[:3] += self.perturbation.shake(context.get_time())
-        output.SetFromVector(self._hand.desired_state(p))
+        output.SetFromVector(self._hand.desired_state(p, distal=self._distal_hold))
 
 
 class CageTester:
@@ -66,6 +69,7 @@ class CageTester:
         object_mesh: watertight mesh (world frame at its grasped pose).
         start: X_WS of the hand (the grasp's start frame).
         p_final: (10,) the grasp's final hand state.
+        distal_final: (3,) its distal angles (None: a third of each proximal).
         loop: (k, 3) the grasped loop in world coordinates (moves with the object).
         density: object density (kg/m^3) for its mass.
         duration: seconds simulated per perturbation.
@@ -77,8 +81,9 @@ class CageTester:
     def __init__(self, object_mesh: trimesh.Trimesh, start: RigidTransform, p_final,
                  loop: np.ndarray, density: float = 600.0, duration: float = 0.4,
                  escape_radius: float = 0.15, min_linking: float = 0.5,
-                 time_step: float = CAGE_TIME_STEP):
+                 time_step: float = CAGE_TIME_STEP, distal_final=None):
         self.mesh, self.start, self.p_final = object_mesh, start, np.asarray(p_final, float)
+        self.distal_final = None if distal_final is None else np.asarray(distal_final, float)
         self.loop = np.asarray(loop, float)
         self.density, self.duration = density, duration
         self.escape_radius, self.min_linking = escape_radius, min_linking
@@ -94,7 +99,8 @@ class CageTester:
                                 time_step=self.time_step)
         plant, hand, body = scene.plant, scene.hand, scene.object_body
         mass = body.default_mass()
-        source = scene.builder.AddSystem(PerturbationSource(hand, body, mass, self.p_final))
+        source = scene.builder.AddSystem(
+            PerturbationSource(hand, body, mass, self.p_final, self.distal_final))
         scene.builder.Connect(source.GetOutputPort("spatial_forces"),
                               plant.get_applied_spatial_force_input_port())
         scene.builder.Connect(source.GetOutputPort("desired_state"),
@@ -112,7 +118,7 @@ class CageTester:
         root.SetTime(0.0)
         diagram.SetDefaultContext(root)
         pc = plant.GetMyContextFromRoot(root)
-        hand.set_positions(pc, self.p_final)
+        hand.set_positions(pc, self.p_final, self.distal_final)
         plant.SetFreeBodyPose(pc, body, RigidTransform())
         simulator.Initialize()
         X0 = plant.EvalBodyPoseInWorld(pc, body)
@@ -157,4 +163,5 @@ def cage_test_of(grasp_result, object_mesh, loop_points, **kwargs) -> CageResult
     X = np.asarray(grasp_result.start_pose)
     start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
     p_final = np.array(list(grasp_result.final_state.values()))
-    return CageTester(object_mesh, start, p_final, loop_points, **kwargs).run()
+    return CageTester(object_mesh, start, p_final, loop_points,
+                      distal_final=grasp_result.final_distal, **kwargs).run()

@@ -35,7 +35,7 @@ from ..grasping.start_pose import (
     start_pose,
 )
 from ..grasping.task_map import ControllerParams
-from ..hand.plant import STATE_NAMES, open_hand_curves, palm_height
+from ..hand.plant import STATE_NAMES, hand_curves, palm_height
 from ..systems import (
     AutoGrasp,
     JacobianTransposeController,
@@ -45,6 +45,7 @@ from ..systems import (
     Phase,
     SegmentSelector,
     TopologyCoordinates,
+    TorqueSwitch,
     to_point_cloud,
 )
 from ..topology import DEFAULT_MAX_EDGE, compute_loops, filtered_delaunay
@@ -93,8 +94,11 @@ def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False)
     return segment_frame(pts, segment)
 
 
-def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF) -> StartPose:
-    return start_pose(frame, open_hand_curves(), palm_height(), standoff)
+def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
+               params: ControllerParams | None = None) -> StartPose:
+    """The start pose of a segment, with the hand in the controller's pre-shape."""
+    p0 = (params or ControllerParams()).initial_state()
+    return start_pose(frame, hand_curves(p0), palm_height(), standoff)
 
 
 @dataclass
@@ -150,6 +154,7 @@ class GraspResult:
     segment: int
     start_pose: list
     final_state: dict
+    final_distal: list
     windings: list
     gamma: list
     linking: list
@@ -181,6 +186,7 @@ class GraspDiagram:
     coordinates: TopologyCoordinates
     controller: JacobianTransposeController
     auto_grasp: AutoGrasp
+    torque_switch: TorqueSwitch
     linking: LinkingMonitor
     drawer: ControlCurveDrawer | None
     logs: dict
@@ -220,11 +226,13 @@ def build_grasp_diagram(
             target loop, e.g. a bar).
     """
     loops = loops if loops is not None else loops_of(points)
+    params = params or ControllerParams()
+    p0 = params.initial_state()
     frame = target_frame(loops, loop, segment, refined)
-    start = plan_start(frame, standoff)
+    start = plan_start(frame, standoff, params)
     X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
     scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=time_step,
-                            meshcat=meshcat)
+                            meshcat=meshcat, p_initial=p0)
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
     if extract_loops:
@@ -240,14 +248,16 @@ def build_grasp_diagram(
         extractor, loop_port = None, given.get_output_port()
     selector = b.AddSystem(SegmentSelector(loop, segment, refined))
     coords = b.AddSystem(TopologyCoordinates(hand, sdf))
-    controller = b.AddSystem(JacobianTransposeController(hand, params=params,
+    controller = b.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
                                                          period=control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
     auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period))
+    switch = b.AddSystem(TorqueSwitch(hand, motor_initial=p0[7:]))
     linking = b.AddSystem(LinkingMonitor(hand))
     for system, name in ((selector, "segment_selector"),
                          (coords, "topology_coordinates"), (controller, "jt_controller"),
-                         (auto, "auto_grasp"), (linking, "linking_monitor")):
+                         (auto, "auto_grasp"), (switch, "torque_switch"),
+                         (linking, "linking_monitor")):
         system.set_name(name)
     state = plant.get_state_output_port()
     b.Connect(loop_port, selector.get_input_port())
@@ -256,11 +266,14 @@ def build_grasp_diagram(
     b.Connect(coords.GetOutputPort("gamma"), controller.GetInputPort("gamma"))
     b.Connect(coords.GetOutputPort("jacobian"), controller.GetInputPort("jacobian"))
     b.Connect(coords.GetOutputPort("hand_state"), controller.GetInputPort("hand_state"))
-    b.Connect(controller.GetOutputPort("desired_state"), auto.GetInputPort("desired_state_in"))
+    b.Connect(controller.GetOutputPort("target"), auto.GetInputPort("p_command_in"))
     b.Connect(controller.GetOutputPort("converged"), auto.GetInputPort("converged"))
     b.Connect(state, auto.GetInputPort("plant_state"))
     b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
-    b.Connect(auto.GetOutputPort("desired_state"),
+    b.Connect(switch.GetOutputPort("motor_position"), auto.GetInputPort("motor_position"))
+    b.Connect(auto.GetOutputPort("motor_command"), switch.GetInputPort("motor_command"))
+    b.Connect(state, switch.GetInputPort("plant_state"))
+    b.Connect(switch.GetOutputPort("desired_state"),
               plant.get_desired_state_input_port(hand.instance))
     b.Connect(state, linking.GetInputPort("plant_state"))
     b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
@@ -280,7 +293,7 @@ def build_grasp_diagram(
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, frame, start, extractor, selector, coords, controller,
-                        auto, linking, drawer, logs, sdf, meshcat)
+                        auto, switch, linking, drawer, logs, sdf, meshcat)
 
 
 def run_grasp(
@@ -360,6 +373,7 @@ def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -
     return GraspResult(
         loop=loop, segment=segment, start_pose=g.start.matrix().tolist(),
         final_state={n: float(v) for n, v in zip(STATE_NAMES, p)},
+        final_distal=[float(v) for v in hand.distal_angles(plant.GetPositions(pc))],
         windings=[float(gamma[0]), float(gamma[1])], gamma=[float(v) for v in gamma],
         linking=[float(v) for v in linking], max_linking=float(np.max(np.abs(linking))),
         fingers_in_contact=[bool(f) for f in fingers], contact_patches=patches,

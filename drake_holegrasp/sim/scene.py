@@ -51,6 +51,7 @@ def make_hand_scene(
     object_mu: float = 0.6,
     object_density: float = 600.0,
     object_gravity: bool = True,
+    p_initial=None,
 ) -> HandScene:
     """Build plant + scene graph with the hand (and an object) in a DiagramBuilder.
 
@@ -68,12 +69,13 @@ def make_hand_scene(
         object_density: kg/m^3, for a free object's mass and inertia.
         object_gravity: whether gravity acts on the object (the cage test applies
             its own loads instead).
+        p_initial: (10,) the hand's default p (zeros: a flat, open hand at the start).
     """
     builder = builder or DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     plant.set_contact_model(ContactModel.kHydroelastic)
-    hand = add_barrett_hand(plant, start)
+    hand = add_barrett_hand(plant, start, p_initial=p_initial)
     body = None
     if object_mesh is not None:
         body = add_mesh_object(plant, object_mesh, pose=object_pose, welded=object_welded,

@@ -6,6 +6,7 @@ from .linking_monitor import LinkingMonitor
 from .loop_extractor import LoopExtractor, LoopSet, finite_points, to_point_cloud
 from .segment_target import SegmentSelector
 from .topology_coordinates import TopologyCoordinates
+from .torque_switch import TorqueSwitch
 
 __all__ = [
     "AutoGrasp",
@@ -16,6 +17,7 @@ __all__ = [
     "Phase",
     "SegmentSelector",
     "TopologyCoordinates",
+    "TorqueSwitch",
     "finite_points",
     "to_point_cloud",
 ]

@@ -1,6 +1,6 @@
 """AutoGrasp: after the controller converges, approach along the palm normal until
-contact, then close the fingers one by one until contact or their limit (GraspIt's
-auto-grasp, as the paper uses)."""
+contact, then close the fingers one by one until they stall on the object, on the
+hand itself, or at their limit (GraspIt's auto-grasp, as the paper uses)."""
 
 from __future__ import annotations
 
@@ -11,9 +11,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
-
-FINGER_STATE_INDEX = (7, 8, 9)  # f1, f2, f3 in p
+from ..hand.plant import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
 
 
 class Phase(IntEnum):
@@ -28,14 +26,34 @@ class Phase(IntEnum):
 class AutoGrasp(LeafSystem):
     """Approach, then close F1, F2, F3 in turn.
 
+    A finger closes like the BH8-280's ``close`` command: its motor runs until
+    it stalls (the commanded angle leads the motor's real angle by ``stall``)
+    or reaches its limit. Through the TorqueSwitch, a proximal link that meets
+    the object stops there and the distal link wraps on. The stalled motor
+    keeps its lead, so the finger keeps squeezing.
+
+    .. pydrake_system::
+
+        name: AutoGrasp
+        input_ports:
+        - p_command_in
+        - converged
+        - plant_state
+        - contact_results
+        - motor_position
+        output_ports:
+        - motor_command
+        - done
+        - phase
+
     Input ports:
-        desired_state_in: (20,) the controller's desired state (passed through
-            while tracking).
+        p_command_in: (10,) the controller's p (passed through while tracking).
         converged: (1,) the controller's convergence flag.
         plant_state: the plant's full state.
         contact_results: AbstractValue[ContactResults] from the plant.
+        motor_position: (3,) the finger motors' real angles (TorqueSwitch).
     Output ports:
-        desired_state: (20,) to the plant's desired-state port.
+        motor_command: (10,) to the hand's TorqueSwitch.
         done: (1,) 1.0 when every finger has closed.
         phase: (1,) the current Phase.
 
@@ -44,12 +62,12 @@ class AutoGrasp(LeafSystem):
         object_geometries: collision GeometryIds of the object.
         period: update period (s).
         approach_speed (m/s), max_travel (m), close_speed (rad/s),
-        squeeze (rad beyond the contact angle), stall (rad of lag that means blocked).
+        stall (rad of motor lag that means the finger is blocked).
     """
 
     def __init__(self, hand: BarrettHand, object_geometries, period: float = 0.01,
                  approach_speed: float = 0.05, max_travel: float = 0.12,
-                 close_speed: float = 1.2, squeeze: float = 0.2, stall: float = 0.35):
+                 close_speed: float = 1.2, stall: float = 0.3):
         super().__init__()
         self._hand = hand
         plant = hand.plant
@@ -67,20 +85,23 @@ class AutoGrasp(LeafSystem):
             self._hand_geoms |= ids
         self._hand_geoms |= set(plant.GetCollisionGeometriesForBody(
             plant.GetBodyByName("bh_palm", hand.instance)))
-        self._h = period
         self._approach_step = approach_speed * period
         self._max_travel = max_travel
         self._close_step = close_speed * period
-        self._squeeze, self._stall = squeeze, stall
+        self._stall = stall
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
-        self.DeclareVectorInputPort("desired_state_in", 2 * STATE_SIZE)
-        self.DeclareVectorInputPort("converged", 1)
+        self._p_in = self.DeclareVectorInputPort("p_command_in", STATE_SIZE)
+        self._converged = self.DeclareVectorInputPort("converged", 1)
         nx = plant.num_positions() + plant.num_velocities()
-        self.DeclareVectorInputPort("plant_state", nx)
-        self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+        self._plant_state = self.DeclareVectorInputPort("plant_state", nx)
+        self._contacts = self.DeclareAbstractInputPort(
+            "contact_results", AbstractValue.Make(ContactResults()))
+        self._motor = self.DeclareVectorInputPort("motor_position", 3)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareVectorOutputPort("desired_state", 2 * STATE_SIZE, self._out_desired)
+        self.DeclareVectorOutputPort(
+            "motor_command", STATE_SIZE, self._out_command,
+            prerequisites_of_calc={self.xd_ticket(), self._p_in.ticket()})
         self.DeclareVectorOutputPort("done", 1, self._out_done,
                                      prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("phase", 1, self._out_phase,
@@ -109,14 +130,14 @@ class AutoGrasp(LeafSystem):
         p_cmd, travel = xd[1:1 + STATE_SIZE], xd[-1]
         if phase == Phase.DONE:
             return
-        x = self.get_input_port(2).Eval(context)
-        measured = self._hand.state_from_positions(x[: self._nq])
+        x = self._plant_state.Eval(context)
         if phase == Phase.TRACKING:
-            if self.get_input_port(1).Eval(context)[0] < 0.5:
+            if self._converged.Eval(context)[0] < 0.5:
                 return
-            phase, p_cmd, travel = Phase.APPROACH, measured.copy(), 0.0
-        results = self.get_input_port(3).Eval(context)
-        any_contact, fingers = self.touching(results)
+            measured = self._hand.state_from_positions(x[: self._nq])
+            measured[MOTOR_INDEX] = self._motor.Eval(context)
+            phase, p_cmd, travel = Phase.APPROACH, measured, 0.0
+        any_contact, _ = self.touching(self._contacts.Eval(context))
         if phase == Phase.APPROACH:
             if any_contact or travel >= self._max_travel:
                 phase = Phase.CLOSE_F1
@@ -128,13 +149,9 @@ class AutoGrasp(LeafSystem):
                 travel += self._approach_step
         if Phase.CLOSE_F1 <= phase <= Phase.CLOSE_F3:
             k = int(phase) - int(Phase.CLOSE_F1)
-            i = FINGER_STATE_INDEX[k]
-            blocked = p_cmd[i] - measured[i] > self._stall
-            at_limit = p_cmd[i] >= STATE_UPPER[i] - 1e-9
-            if fingers[k]:
-                p_cmd[i] = min(measured[i] + self._squeeze, STATE_UPPER[i])
-                phase = Phase(int(phase) + 1)
-            elif blocked or at_limit:
+            i = MOTOR_INDEX[k]
+            stalled = p_cmd[i] - self._motor.Eval(context)[k] > self._stall
+            if stalled or p_cmd[i] >= STATE_UPPER[i] - 1e-9:
                 phase = Phase(int(phase) + 1)
             else:
                 p_cmd[i] = min(p_cmd[i] + self._close_step, STATE_UPPER[i])
@@ -142,12 +159,12 @@ class AutoGrasp(LeafSystem):
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.r_[float(phase), p_cmd, travel])
 
-    def _out_desired(self, context, output: BasicVector) -> None:
+    def _out_command(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()
         if int(xd[0]) == Phase.TRACKING:
-            output.SetFromVector(self.get_input_port(0).Eval(context))
+            output.SetFromVector(self._p_in.Eval(context))
         else:
-            output.SetFromVector(self._hand.desired_state(xd[1:1 + STATE_SIZE]))
+            output.SetFromVector(xd[1:1 + STATE_SIZE])
 
     def _out_done(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()

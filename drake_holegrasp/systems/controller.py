@@ -21,13 +21,13 @@ class JacobianTransposeController(LeafSystem):
     Input ports:
         gamma: (5,); jacobian: AbstractValue[(5, 10)]; hand_state: (10,) measured p.
     Output ports:
-        desired_state: (20,) for the plant's desired-state port of the hand.
+        target: (10,) the controller's p: the base pose and the four motor
+            commands (to AutoGrasp, then the hand's TorqueSwitch).
         converged: (1,) 1.0 once converged.
-        target: (10,) the controller's p.
 
     Args:
-        hand: hand handles (for the desired-state ordering).
-        p0: initial p (10,), normally zeros (the start pose).
+        hand: hand handles.
+        p0: initial p (10,): the start pose (zeros) with the finger pre-shape.
         params: ControllerParams.
         period: update period (s).
         tracking_band: max |p - measured| per component group (m, rad).
@@ -49,8 +49,6 @@ class JacobianTransposeController(LeafSystem):
         self.DeclareAbstractInputPort("jacobian", _abstract_matrix())
         self.DeclareVectorInputPort("hand_state", STATE_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareVectorOutputPort("desired_state", 2 * STATE_SIZE, self._out_desired,
-                                     prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("converged", 1, self._out_converged,
                                      prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("target", STATE_SIZE, self._out_target,
@@ -81,10 +79,6 @@ class JacobianTransposeController(LeafSystem):
         hist[k % len(hist)] = gamma[0] + gamma[1]
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.r_[p_new, float(k), hist])
-
-    def _out_desired(self, context, output: BasicVector) -> None:
-        p = context.get_discrete_state(self._state).get_value()[:STATE_SIZE]
-        output.SetFromVector(self._hand.desired_state(p))
 
     def _out_converged(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()
