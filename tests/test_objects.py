@@ -8,8 +8,10 @@ import pytest
 from drake_holegrasp.objects import (
     BUILTIN_OBJECTS,
     EXPECTED_HOLES,
+    THIRD_PARTY_OBJECTS,
     load_mesh,
     load_point_cloud,
+    load_third_party,
     make_object,
     resolve_input,
     sample_surface,
@@ -93,3 +95,33 @@ def test_bad_files(tmp_path):
         load_mesh(tmp_path / "bad.obj")
     with pytest.raises(KeyError, match="built-in objects are"):
         make_object("teapot")
+
+
+# Loops at 2100 points, 0.3 cm noise, 4 cm edges: the solid's holes. The pybullet torus
+# at 22.5 cm comes out a hollow shell (b2 = 1), with its tube's meridian as an extra
+# class that the solid does not have.
+THIRD_PARTY_LOOPS = {"mug_pybullet": 1, "torus_pybullet": 2, "hoop_metaworld": 1,
+                     "peg_ring_metaworld": 1, "window_frame_metaworld": 1,
+                     "button_ring_metaworld": 1}
+
+
+@pytest.mark.parametrize("name", sorted(THIRD_PARTY_OBJECTS))
+def test_third_party_objects_load_at_their_stated_scale_with_their_holes(name):
+    mesh = load_third_party(name)
+    assert 0.05 < mesh.extents.max() < 0.6  # metres, at the stated scale
+    pts = sample_surface(mesh, 2100, noise=0.003, seed=0)
+    result = compute_loops(pts, 0.04, 0.015)
+    assert len(result.loops) == THIRD_PARTY_LOOPS[name], result.complex.betti
+    # The longest bar of the barcode lives well past its birth: a real hole, not a tear.
+    bars = [lp.persistence[1] / lp.persistence[0] for lp in result.loops]
+    assert max(bars) > 1.4
+
+
+def test_third_party_object_needs_its_package(monkeypatch):
+    from drake_holegrasp.objects import third_party
+
+    monkeypatch.setattr(third_party.importlib.util, "find_spec", lambda name: None)
+    with pytest.raises(InputFileError, match="pip install"):
+        load_third_party("hoop_metaworld")
+    with pytest.raises(KeyError, match="known"):
+        load_third_party("no_such_object")

@@ -1,8 +1,11 @@
 """Tutorial 1: the Barrett BH8-280 hand in Drake.
 
-Builds a MultibodyPlant with the hand on its PD-driven 6-DoF base, then plays
-a script of desired states: close, open, spread, spread back, move over to a
-bar, and close on it. Writes a Meshcat recording you can open offline.
+Builds a MultibodyPlant with the hand on its PD-driven 6-DoF base and its
+TorqueSwitch transmission, then plays a script of the four motor commands (and
+the base pose): close from the flat open hand, open, spread, spread back, move
+under a door-handle bar, and close on it: the proximal links stop on the bar,
+the clutches break away, and the distal links wrap round it. Writes a Meshcat
+recording you can open offline.
 
     .venv/bin/python tutorials/01_barrett_hand.py [--out out/tutorial_01.html]
 """
@@ -23,6 +26,7 @@ from drake_holegrasp.hand import STATE_NAMES
 from drake_holegrasp.sim.meshcat_draw import look_at
 from drake_holegrasp.sim.recording import simulate_and_record
 from drake_holegrasp.sim.scene import make_hand_scene
+from drake_holegrasp.systems import TorqueSwitch
 
 
 def main() -> None:
@@ -30,9 +34,8 @@ def main() -> None:
     parser.add_argument("--out", default="out/tutorial_01.html")
     args = parser.parse_args()
 
-    # A 1.2 cm bar 25 cm above the palm, along the palm's x axis. The open
-    # fingertips (hooked 42 deg inwards) leave a 1.6 cm gap for it to pass.
-    bar = trimesh.creation.cylinder(radius=0.006, height=0.2, sections=48)
+    # A 2.6 cm door-handle bar along the palm's x axis, 40 cm above the hand's base.
+    bar = trimesh.creation.cylinder(radius=0.013, height=0.2, sections=48)
     bar_pose = RigidTransform(RotationMatrix.MakeYRotation(np.pi / 2), [0.0, 0.0, 0.40])
 
     meshcat = Meshcat()
@@ -43,13 +46,16 @@ def main() -> None:
     def p(z=0.0, spread=0.0, close=0.0):
         return np.r_[0.0, 0.0, z, 0.0, 0.0, 0.0, spread, close, close, close]
 
-    keys = [(0.0, p()), (1.0, p(close=1.1)), (2.0, p()), (3.0, p(spread=np.pi / 2)),
-            (4.0, p()), (5.0, p(z=0.25)), (6.0, p(z=0.25, close=2.0)), (7.0, p(z=0.25, close=2.0))]
+    keys = [(0.0, p()), (1.0, p(close=2.1)), (2.0, p()), (3.0, p(spread=np.pi / 2)),
+            (4.0, p()), (5.0, p(z=0.29)), (6.5, p(z=0.29, close=2.4)), (7.5, p(z=0.29, close=2.4))]
     times = [t for t, _ in keys]
-    states = np.array([hand.desired_state(x) for _, x in keys]).T
+    commands = np.array([x for _, x in keys]).T
     source = scene.builder.AddSystem(
-        TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, states)))
-    scene.builder.Connect(source.get_output_port(),
+        TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, commands)))
+    switch = scene.builder.AddSystem(TorqueSwitch(hand))
+    scene.builder.Connect(source.get_output_port(), switch.GetInputPort("motor_command"))
+    scene.builder.Connect(scene.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
+    scene.builder.Connect(switch.GetOutputPort("desired_state"),
                           scene.plant.get_desired_state_input_port(hand.instance))
     diagram = scene.builder.Build()
     simulator = Simulator(diagram)
@@ -66,6 +72,11 @@ def main() -> None:
                 for i in range(results.num_hydroelastic_contacts()))
     print(f"closed on the bar: {results.num_hydroelastic_contacts()} contact patches, "
           f"{total:.1f} N in total")
+    engaged = switch.GetOutputPort("engaged").Eval(switch.GetMyContextFromRoot(
+        simulator.get_context()))
+    distal = hand.distal_angles(scene.plant.GetPositions(ctx))
+    print("TorqueSwitch engaged (F1, F2, F3): " + ", ".join(f"{e:.0f}" for e in engaged)
+          + "; distal angles (deg): " + ", ".join(f"{np.rad2deg(d):.0f}" for d in distal))
     print(f"wrote {args.out}")
 
 

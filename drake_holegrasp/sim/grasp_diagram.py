@@ -205,7 +205,7 @@ def build_grasp_diagram(
     standoff: float = DEFAULT_STANDOFF,
     time_step: float = DEFAULT_TIME_STEP,
     meshcat: Meshcat | None = None,
-    control_period: float = 0.01,
+    control_period: float = 0.005,
     extract_loops: bool = True,
 ) -> GraspDiagram:
     """Wire the whole grasp diagram for one (loop, segment) hypothesis.

@@ -61,13 +61,14 @@ class AutoGrasp(LeafSystem):
         hand: hand handles.
         object_geometries: collision GeometryIds of the object.
         period: update period (s).
-        approach_speed (m/s), max_travel (m), close_speed (rad/s),
+        approach_speed (m/s), max_travel (m), close_speed (rad/s; the BH8-280's
+        motor closes a finger from flat to 140 deg in about a second),
         stall (rad of motor lag that means the finger is blocked).
     """
 
     def __init__(self, hand: BarrettHand, object_geometries, period: float = 0.01,
-                 approach_speed: float = 0.05, max_travel: float = 0.12,
-                 close_speed: float = 1.2, stall: float = 0.3):
+                 approach_speed: float = 0.15, max_travel: float = 0.12,
+                 close_speed: float = 2.4, stall: float = 0.3):
         super().__init__()
         self._hand = hand
         plant = hand.plant
