@@ -73,6 +73,12 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
                    help="std. dev. of Gaussian noise added to sampled points, metres (default 0)")
     p.add_argument("--seed", type=int, default=0, help="sampling seed (default 0)")
     p.add_argument("--scale", type=_number, default=1.0, help="scale of a built-in object")
+    p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
+                   help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
+                   "sparse surface); default: keep all")
+    p.add_argument("--keep-voids", action="store_true",
+                   help="keep the voids the complex encloses (the paper's raw complex; by "
+                   "default they are filled, so a hollow shell's extra loops go)")
 
 
 def _cmd_loops(args: argparse.Namespace) -> int:
@@ -80,12 +86,16 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     t1 = time.perf_counter()
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    result = compute_loops(src.points, args.max_edge)
+    result = compute_loops(src.points, args.max_edge, fill_voids=not args.keep_voids,
+                           min_persistence=args.min_persistence)
     result.timings["input"] = t1 - t0
     doc = result.to_json()
     doc["input"] = {"name": src.name, "kind": src.kind, "points": args.points,
                     "noise": args.noise, "seed": args.seed, "scale": args.scale}
     print(result.message)
+    if result.complex.voids_filled:
+        print(f"  filled {result.complex.voids_filled} enclosed void(s): Betti numbers "
+              f"{list(result.complex.betti_unfilled)} before")
     for i, lp in enumerate(result.loops):
         b, d = lp.persistence
         print(f"  loop {i}: {len(lp.vertices)} vertices, length {lp.length:.4f} m, "
@@ -132,7 +142,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    loops = loops_of(src.points, args.max_edge)
+    loops = loops_of(src.points, args.max_edge, fill_voids=not args.keep_voids)
     if not loops.loops:
         raise HolegraspError(
             f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
@@ -178,7 +188,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    config = Procedure1Config(max_edge=args.max_edge, clearance=args.clearance,
+    config = Procedure1Config(max_edge=args.max_edge, fill_voids=not args.keep_voids,
+                              clearance=args.clearance,
                               max_hypotheses=args.max_hypotheses, cage=args.cage,
                               footprint=HAND_FOOTPRINT if args.footprint else None)
     out = Path(args.out)

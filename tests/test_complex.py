@@ -31,16 +31,46 @@ def _sphere(n, r, rng):
 
 @pytest.mark.parametrize("name,points,max_edge", list(_cases()), ids=lambda x: x if
                          isinstance(x, str) else "")
-def test_betti_numbers_match_gudhi(name, points, max_edge):
-    cx = filtered_delaunay(points, max_edge)
+@pytest.mark.parametrize("fill_voids", [False, True], ids=["raw", "filled"])
+def test_betti_numbers_match_gudhi(name, points, max_edge, fill_voids):
+    cx = filtered_delaunay(points, max_edge, fill_voids=fill_voids)
     assert list(cx.betti) == gudhi_betti(cx)
+    assert list(cx.betti_unfilled) == gudhi_betti(filtered_delaunay(points, max_edge, False))
 
 
 def test_known_betti_numbers():
+    raw = dict(fill_voids=False)
     assert filtered_delaunay(torus_points(600, 0.08, 0.012, seed=1), 0.03).betti == (1, 1, 0)
-    assert filtered_delaunay(torus_points(1500, 0.08, 0.03, seed=2), 0.03).betti == (1, 2, 1)
+    # A thick torus sampled on its surface is a hollow shell at 3 cm: the meridian of
+    # its tube is a class of the shell, not of the solid; filling the void kills it.
+    thick = torus_points(1500, 0.08, 0.03, seed=2)
+    assert filtered_delaunay(thick, 0.03, **raw).betti == (1, 2, 1)
+    cx = filtered_delaunay(thick, 0.03)
+    assert cx.betti == (1, 1, 0) and cx.voids_filled == 1 and cx.betti_unfilled == (1, 2, 1)
     rng = np.random.default_rng(3)
-    assert filtered_delaunay(_sphere(1500, 0.1, rng), 0.04).betti == (1, 0, 1)
+    sphere = _sphere(1500, 0.1, rng)
+    assert filtered_delaunay(sphere, 0.04, **raw).betti == (1, 0, 1)
+    assert filtered_delaunay(sphere, 0.04).betti == (1, 0, 0)
+
+
+def test_voids_are_filled_with_their_faces_and_only_enclosed_ones():
+    # Two hollow spheres side by side: two voids. The outside is not a void.
+    rng = np.random.default_rng(8)
+    pts = np.vstack([_sphere(900, 0.06, rng), _sphere(900, 0.06, rng) + [0.2, 0, 0]])
+    cx = filtered_delaunay(pts, 0.03)
+    assert cx.voids_filled == 2 and cx.betti_unfilled == (2, 0, 2) and cx.betti == (2, 0, 0)
+    # Filled means solid: the sphere centres are inside kept tetrahedra.
+    from scipy.spatial import Delaunay
+
+    inside = Delaunay(pts).find_simplex([[0, 0, 0], [0.2, 0, 0]])
+    kept = {tuple(t) for t in cx.tetrahedra.tolist()}
+    tets = np.sort(Delaunay(pts, qhull_options="Qbb Qc Qz Q12").simplices, axis=1)
+    assert all(tuple(tets[i]) in kept for i in inside)
+    # Every face of a kept tetrahedron is in the complex (it is a simplicial complex).
+    tris = {tuple(t) for t in cx.triangles.tolist()}
+    for t in cx.tetrahedra[:500]:
+        for face in ((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)):
+            assert tuple(t[list(face)]) in tris
 
 
 def test_faces_respect_max_edge():

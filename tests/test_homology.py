@@ -40,6 +40,21 @@ def test_matches_brute_force_oracle(name, points, max_edge):
     _check_against_oracle(filtered_delaunay(points, max_edge))
 
 
+def test_filled_complexes_with_several_voids_match_the_oracle():
+    # Small hollow rings of spheres: each sphere shell a void, filled; the basis of
+    # the filled complex is still exactly the shortest.
+    import trimesh
+
+    rng = np.random.default_rng(5)
+    ball = trimesh.creation.icosphere(subdivisions=0, radius=0.02).vertices  # 2.1 cm edges
+    shells = [ball + [x, 0, 0] + rng.normal(0, 3e-4, ball.shape) for x in (0.0, 0.07)]
+    pts = np.vstack(shells + [ring(16, 0.045, (0.035, 0.0, 0.0), 0, 0.0005, rng)])
+    raw = filtered_delaunay(pts, 0.025, fill_voids=False)
+    cx = filtered_delaunay(pts, 0.025)
+    assert raw.betti[1:] == (1, 2) and cx.voids_filled == 2 and cx.betti[1:] == (1, 0)
+    _check_against_oracle(cx)
+
+
 @pytest.mark.parametrize("nu,nv,seed", [(9, 6, 0), (8, 5, 1), (12, 4, 2)])
 def test_grid_torus_matches_oracle(nu, nv, seed):
     # A hollow torus surface triangulated directly: meridian and longitude.

@@ -38,6 +38,7 @@ class Procedure1Config:
     """Parameters of Procedure 1 (all recorded in the outputs)."""
 
     max_edge: float = DEFAULT_MAX_EDGE
+    fill_voids: bool = True  # loops of the solid (False: the paper's raw complex)
     min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
     clearance: float = 0.05
     standoff: float = 0.5
@@ -142,7 +143,7 @@ def run_procedure1(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    loops = loops_of(points, config.max_edge)
+    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
     vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
@@ -225,7 +226,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
 
     config = config or Procedure1Config()
     best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
-    loops = loops_of(points, config.max_edge)
+    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids)
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"

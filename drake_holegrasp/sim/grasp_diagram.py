@@ -75,15 +75,15 @@ def port_points(points: np.ndarray) -> np.ndarray:
 def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
     """(vertices, triangles) of the filtered Delaunay surface of the points as the diagram
     sees them: the surface the obstruction test checks."""
-    cx = filtered_delaunay(port_points(points), max_edge)
+    cx = filtered_delaunay(port_points(points), max_edge)  # voids filled: the outer surface
     return cx.points, cx.boundary_triangles()
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
-             max_segment: float = 0.015) -> LoopSet:
+             max_segment: float = 0.015, fill_voids: bool = True) -> LoopSet:
     """The LoopSet the LoopExtractor will compute for these points."""
     pts = port_points(points)
-    r = compute_loops(pts, max_edge, max_segment)
+    r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids)
     return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts))
 
 

@@ -87,6 +87,8 @@ class SimplicialComplex:
         triangle_edges: (F, 3) indices into ``edges`` of each triangle's edges.
         max_edge: the edge-length threshold the complex was filtered at.
         betti: (b0, b1, b2) over Z2.
+        voids_filled: how many enclosed voids were filled (0 for the raw complex).
+        betti_unfilled: the Betti numbers before the voids were filled.
     """
 
     points: np.ndarray
@@ -97,6 +99,8 @@ class SimplicialComplex:
     max_edge: float
     betti: tuple[int, int, int]
     delaunay: DelaunayData = field(repr=False, compare=False, default=None)
+    voids_filled: int = 0
+    betti_unfilled: tuple[int, int, int] | None = None
 
     @property
     def edge_lengths(self) -> np.ndarray:
@@ -226,6 +230,53 @@ def delaunay_complex(points: np.ndarray) -> DelaunayData:
     )
 
 
+def complement_labels(delaunay: DelaunayData, kept_triangles: np.ndarray) -> np.ndarray:
+    """Connected components of the complement of a subcomplex, over the Delaunay tets.
+
+    Removed tetrahedra are joined through the removed triangles they share; a
+    removed hull triangle joins its tetrahedron to the unbounded outside.
+
+    Returns:
+        (T_all + 1,) component label of every Delaunay tetrahedron, then of the
+        outside (the last entry). Kept tetrahedra get labels of their own too;
+        only removed ones (and the outside) are meaningful.
+    """
+    num_tets_all = len(delaunay.tetrahedra)
+    outside = num_tets_all
+    tri_owner_tet = np.repeat(np.arange(num_tets_all), 4)
+    tri_ids = delaunay.tet_triangles.reshape(-1)
+    removed_tri = ~kept_triangles[tri_ids]
+    tri_owner_tet = tri_owner_tet[removed_tri]
+    tri_ids = tri_ids[removed_tri]
+    # Each removed triangle joins the (removed) tets on both its sides; a hull
+    # triangle has one tet and joins it to the outside.
+    order = np.argsort(tri_ids, kind="stable")
+    tri_ids, tri_owner_tet = tri_ids[order], tri_owner_tet[order]
+    uniq, start, counts = np.unique(tri_ids, return_index=True, return_counts=True)
+    a = tri_owner_tet[start]
+    b = np.where(counts == 2, tri_owner_tet[np.minimum(start + 1, len(tri_ids) - 1)], outside)
+    cell_graph = sp.coo_matrix(
+        (np.ones(len(a)), (a, b)), shape=(num_tets_all + 1, num_tets_all + 1)
+    )
+    return connected_components(cell_graph, directed=False)[1]
+
+
+def enclosed_voids(delaunay: DelaunayData, kept_triangles: np.ndarray,
+                   kept_tets: np.ndarray) -> tuple[np.ndarray, int]:
+    """The tetrahedra of the voids a subcomplex encloses.
+
+    A void is a connected set of removed Delaunay tetrahedra that does not reach
+    the outside of the convex hull (a bubble in a hollow shell).
+
+    Returns:
+        ((T_all,) bool mask of the void tetrahedra, number of voids).
+    """
+    labels = complement_labels(delaunay, kept_triangles)
+    removed = ~kept_tets
+    in_void = removed & (labels[:-1] != labels[-1])
+    return in_void, int(len(np.unique(labels[:-1][in_void])))
+
+
 def betti_numbers_in_r3(
     num_vertices: int,
     edges: np.ndarray,
@@ -247,41 +298,31 @@ def betti_numbers_in_r3(
         (np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(num_vertices, num_vertices)
     )
     b0 = connected_components(graph, directed=False)[0]
-    # Complement cells: removed tets plus one node for the unbounded outside.
-    num_tets_all = len(delaunay.tetrahedra)
-    outside = num_tets_all
-    tri_owner_tet = np.repeat(np.arange(num_tets_all), 4)
-    tri_ids = delaunay.tet_triangles.reshape(-1)
-    removed_tri = ~kept_triangles[tri_ids]
-    tri_owner_tet = tri_owner_tet[removed_tri]
-    tri_ids = tri_ids[removed_tri]
-    # Each removed triangle joins the (removed) tets on both its sides; a hull
-    # triangle has one tet and joins it to the outside.
-    order = np.argsort(tri_ids, kind="stable")
-    tri_ids, tri_owner_tet = tri_ids[order], tri_owner_tet[order]
-    uniq, start, counts = np.unique(tri_ids, return_index=True, return_counts=True)
-    a = tri_owner_tet[start]
-    b = np.where(counts == 2, tri_owner_tet[np.minimum(start + 1, len(tri_ids) - 1)], outside)
-    cell_graph = sp.coo_matrix(
-        (np.ones(len(a)), (a, b)), shape=(num_tets_all + 1, num_tets_all + 1)
-    )
-    _, labels = connected_components(cell_graph, directed=False)
-    complement_cells = np.concatenate([np.flatnonzero(~kept_tets), [outside]])
+    # b2: components of the complement (removed tets and the outside) minus one.
+    labels = complement_labels(delaunay, kept_triangles)
+    complement_cells = np.concatenate([np.flatnonzero(~kept_tets), [len(kept_tets)]])
     b2 = len(np.unique(labels[complement_cells])) - 1
     chi = num_vertices - len(edges) + num_triangles - num_tetrahedra
     b1 = b0 + b2 - chi
     return int(b0), int(b1), int(b2)
 
 
-def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE) -> SimplicialComplex:
-    """The paper's filtered Delaunay complex of a point cloud.
+def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE,
+                      fill_voids: bool = True) -> SimplicialComplex:
+    """The paper's filtered Delaunay complex of a point cloud, with its voids filled.
 
     Every face of the Delaunay tetrahedralisation all of whose edges are at most
-    ``max_edge`` long is kept (vertices always are).
+    ``max_edge`` long is kept (vertices always are). A thick or large object's
+    complex comes out a hollow shell at that scale, and a shell has H1 classes
+    the solid does not (the meridian round a thick tube, loops across the walls
+    of hollow parts), which no finger can go round. So by default every void
+    the complex encloses is filled with its tetrahedra and their faces: then
+    b2 = 0 and the loops are those of the solid.
 
     Args:
         points: (N, 3) point cloud in metres.
         max_edge: edge-length threshold in metres (the paper uses 0.04).
+        fill_voids: fill enclosed voids (False: the paper's raw complex).
 
     Returns:
         The complex with its exact Betti numbers over Z2.
@@ -300,14 +341,26 @@ def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE) -> SimplicialC
         )
     pts = validate_points(points)
     dt = delaunay_complex(pts)
-    return subcomplex_at(pts, dt, max_edge)
+    return subcomplex_at(pts, dt, max_edge, fill_voids)
 
 
-def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float) -> SimplicialComplex:
-    """The sublevel set of the Delaunay edge-length filtration at ``max_edge``."""
+def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float,
+                  fill_voids: bool = False) -> SimplicialComplex:
+    """The sublevel set of the Delaunay edge-length filtration at ``max_edge``,
+    optionally with its enclosed voids filled (see :func:`filtered_delaunay`)."""
     kept_edge = dt.edge_length <= max_edge
     kept_tri = dt.triangle_value <= max_edge
     kept_tet = dt.tet_value <= max_edge
+    betti_raw, voids = None, 0
+    if fill_voids:
+        in_void, voids = enclosed_voids(dt, kept_tri, kept_tet)
+        if voids:
+            betti_raw = betti_numbers_in_r3(
+                len(points), dt.edges[kept_edge], int(kept_tri.sum()), int(kept_tet.sum()),
+                dt, kept_tri, kept_tet)
+            kept_tet = kept_tet | in_void
+            kept_tri[dt.tet_triangles[in_void].reshape(-1)] = True
+            kept_edge[dt.triangle_edges[kept_tri].reshape(-1)] = True
     edge_new_index = np.cumsum(kept_edge) - 1
     edges = dt.edges[kept_edge]
     triangles = dt.triangles[kept_tri]
@@ -325,4 +378,6 @@ def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float) -> Simp
         max_edge=float(max_edge),
         betti=betti,
         delaunay=dt,
+        voids_filled=voids,
+        betti_unfilled=betti_raw or betti,
     )

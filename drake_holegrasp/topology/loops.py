@@ -11,7 +11,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay
+from .errors import ComplexParameterError
 from .homology import Loop, resample_loop, shortest_homology_basis
+from .persistence import persistence_ratio
 
 
 @dataclass
@@ -25,6 +27,9 @@ class LoopResult:
             (for grasp frames); the exact loop keeps its place in ``loops``.
         max_segment: the resampling length used for ``refined``.
         timings: seconds per stage.
+        min_persistence: the death / birth ratio below which loops were dropped (None:
+            none were).
+        dropped: how many loops that filter dropped (tears in a sparse surface).
     """
 
     complex: SimplicialComplex
@@ -32,16 +37,21 @@ class LoopResult:
     refined: list[np.ndarray]
     max_segment: float
     timings: dict[str, float] = field(default_factory=dict)
+    min_persistence: float | None = None
+    dropped: int = 0
 
     @property
     def message(self) -> str:
         b = self.complex.betti
+        dropped = (f"; dropped {self.dropped} short-lived loop(s) (death / birth < "
+                   f"{self.min_persistence:g}: tears in the sampled surface)"
+                   if self.dropped else "")
         if not self.loops:
             return (
                 f"no loop found: the complex has Betti numbers {list(b)} (b1 = 0), so the "
                 "object shows no hole at this max_edge; try a smaller --max-edge or more points"
-            )
-        return f"{len(self.loops)} loop(s); Betti numbers {list(b)}"
+            ) if not self.dropped else f"no loop kept{dropped}; Betti numbers {list(b)}"
+        return f"{len(self.loops)} loop(s); Betti numbers {list(b)}{dropped}"
 
     def to_json(self) -> dict:
         return {
@@ -49,6 +59,11 @@ class LoopResult:
             "max_edge": float(self.complex.max_edge),
             "complex": self.complex.sizes(),
             "betti": [int(x) for x in self.complex.betti],
+            "betti_unfilled": [int(x) for x in (self.complex.betti_unfilled
+                                                or self.complex.betti)],
+            "voids_filled": int(self.complex.voids_filled),
+            "min_persistence": self.min_persistence,
+            "dropped_loops": int(self.dropped),
             "loops": [lp.to_json() for lp in self.loops],
             "refined_loops": {
                 "max_segment": float(self.max_segment),
@@ -63,6 +78,8 @@ def compute_loops(
     max_edge: float = DEFAULT_MAX_EDGE,
     max_segment: float = 0.015,
     compute_persistence: bool = True,
+    fill_voids: bool = True,
+    min_persistence: float | None = None,
 ) -> LoopResult:
     """Loops of a point cloud: an exact shortest basis of H1 of its filtered complex.
 
@@ -71,16 +88,32 @@ def compute_loops(
         max_edge: the complex's edge threshold (m); the paper's 4 cm by default.
         max_segment: segment length of the refined loops (m).
         compute_persistence: also compute each loop's death in the filtration.
+        fill_voids: fill the voids the complex encloses first, so the loops are those
+            of the solid (False: the paper's raw complex; see filtered_delaunay).
+        min_persistence: drop loops whose bar lives less than this many times as long
+            as it took to form (death / birth): holes in an undersampled surface, not in
+            the object. None keeps every loop. The loops kept are still the shortest
+            basis's; the basis of the dropped classes is not replaced.
 
     Raises:
         PointCloudError, ComplexParameterError: for bad input (see filtered_delaunay).
     """
     t0 = time.perf_counter()
-    cx = filtered_delaunay(points, max_edge)
+    cx = filtered_delaunay(points, max_edge, fill_voids)
     t1 = time.perf_counter()
-    basis = shortest_homology_basis(cx, compute_persistence=compute_persistence)
+    if min_persistence is not None and not (np.isfinite(min_persistence)
+                                            and min_persistence >= 1.0):
+        raise ComplexParameterError(
+            f"min_persistence is a death / birth ratio of at least 1, got {min_persistence}")
+    basis = shortest_homology_basis(
+        cx, compute_persistence=compute_persistence or min_persistence is not None)
+    loops = basis.loops
+    if min_persistence is not None:
+        ratio = persistence_ratio([lp.birth for lp in loops], [lp.death for lp in loops])
+        loops = [lp for lp, r in zip(loops, ratio) if r >= min_persistence]
     t2 = time.perf_counter()
-    refined = [resample_loop(lp.points, max_segment) for lp in basis.loops]
+    refined = [resample_loop(lp.points, max_segment) for lp in loops]
     timings = {"complex": t1 - t0, "loops": t2 - t1, **{f"loops.{k}": v for k, v in
                                                        basis.timings.items()}}
-    return LoopResult(cx, basis.loops, refined, max_segment, timings)
+    return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
+                      len(basis.loops) - len(loops))

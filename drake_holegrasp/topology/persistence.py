@@ -25,6 +25,12 @@ from .complex import DEFAULT_MAX_EDGE, DelaunayData, delaunay_complex, validate_
 from .gf2 import XorBasis
 
 
+def persistence_ratio(birth, death) -> np.ndarray:
+    """death / birth of H1 bars (scale free): how much longer a class lives than it took
+    to form. The one rule behind the automatic scale and the ``min_persistence`` filter."""
+    return np.asarray(death, float) / np.asarray(birth, float)
+
+
 def h1_barcode(dt: DelaunayData) -> np.ndarray:
     """(k, 2) finite H1 bars [birth, death) of the Delaunay edge-length filtration.
 
@@ -80,7 +86,7 @@ def choose_max_edge(points, min_ratio: float = 3.0,
     """
     dt = delaunay_complex(validate_points(points))
     bars = h1_barcode(dt)
-    ratio = bars[:, 1] / bars[:, 0] if len(bars) else np.zeros(0)
+    ratio = persistence_ratio(bars[:, 0], bars[:, 1]) if len(bars) else np.zeros(0)
     significant = ratio >= min_ratio
     if not significant.any():
         return ScaleChoice(default, bars[:0], 0, bars, True)

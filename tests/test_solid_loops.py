@@ -1,0 +1,54 @@
+"""Loops of the solid, not of the shell: voids filled, tears dropped by persistence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import torus_points
+
+from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.topology import compute_loops, gauss_linking
+from drake_holegrasp.topology.errors import ComplexParameterError
+
+
+def test_sparse_thick_torus_gives_the_loop_round_its_hole():
+    # A 3 cm tube on an 8 cm circle, sampled on its surface: at 4 cm the complex is a
+    # shell, with the tube's meridian as a second class.
+    pts = torus_points(1500, 0.08, 0.03, seed=2)
+    raw = compute_loops(pts, 0.04, fill_voids=False)
+    assert len(raw.loops) == 2
+    core = 0.08 * np.stack([np.cos(t := np.linspace(0, 2 * np.pi, 200, endpoint=False)),
+                            np.sin(t), 0 * t], axis=1)
+    # The meridian links the core circle; the loop round the hole does not.
+    assert sorted(round(abs(gauss_linking(lp.points, core, True, True))) for lp in raw.loops) \
+        == [0, 1]
+    solid = compute_loops(pts, 0.04)
+    assert solid.complex.voids_filled == 1 and solid.complex.betti == (1, 1, 0)
+    (loop,) = solid.loops
+    assert abs(gauss_linking(loop.points, core, True, True)) < 0.05
+    # It goes round the hole: it links the torus's axis.
+    axis = np.array([[0, 0, -1.0], [0, 0, 1.0]])
+    assert abs(gauss_linking(loop.points, axis, True, False)) == pytest.approx(1, abs=0.05)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_adult_chair_gives_its_seven_loops(seed):
+    pts = sample_surface(make_object("chair", 1.6), 2100, 0.003, seed=seed)
+    result = compute_loops(pts, 0.04, min_persistence=1.6)
+    assert len(result.loops) == 7, result.message
+    assert result.dropped > 0 and result.complex.betti[2] == 0
+
+
+@pytest.mark.parametrize("scale", [1.2, 1.4])
+def test_large_cups_give_one_loop(scale):
+    pts = sample_surface(make_object("cup", scale), 1000, 0.0, seed=0)
+    assert len(compute_loops(pts, 0.04).loops) > 1  # tears in the sparse surface
+    result = compute_loops(pts, 0.04, min_persistence=1.6)
+    assert len(result.loops) == 1, result.message
+    assert result.to_json()["dropped_loops"] == result.dropped
+
+
+def test_min_persistence_is_checked():
+    pts = torus_points(300, 0.08, 0.015, seed=5)
+    with pytest.raises(ComplexParameterError, match="at least 1"):
+        compute_loops(pts, 0.04, min_persistence=0.5)
