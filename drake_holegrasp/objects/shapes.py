@@ -190,11 +190,13 @@ def toy(scale: float = 1.0) -> trimesh.Trimesh:
 
 
 def scissors(scale: float = 1.0) -> trimesh.Trimesh:
-    """Opened scissors, 53 cm long (two finger rings of hole radius 2.75 cm).
+    """Opened scissors, 54 cm long (two finger rings of hole radius 3.3 cm).
 
-    Two crossing halves (blade + arm + ring) joined by a pivot pin.
+    Two crossing halves (blade + arm + ring) joined by a pivot pin. The rings'
+    2.5 cm bars are thickened outwards: the holes keep their 3.3 cm radius.
     """
-    ring_r, ring_tube, thick = 0.04, BAR_RADIUS, 0.01
+    ring_tube, thick = BAR_RADIUS, 0.01
+    ring_r = 0.033 + ring_tube  # centre line of the ring
     ring_c = np.array([-0.22, 0.085])
     blade_tip = np.array([0.26, -0.045])
     parts = []
