@@ -142,7 +142,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    loops = loops_of(src.points, args.max_edge, fill_voids=not args.keep_voids)
+    loops = loops_of(src.points, args.max_edge, fill_voids=not args.keep_voids,
+                     min_persistence=args.min_persistence)
     if not loops.loops:
         raise HolegraspError(
             f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
@@ -189,7 +190,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = Procedure1Config(max_edge=args.max_edge, fill_voids=not args.keep_voids,
-                              clearance=args.clearance,
+                              min_persistence=args.min_persistence, clearance=args.clearance,
                               max_hypotheses=args.max_hypotheses, cage=args.cage,
                               footprint=HAND_FOOTPRINT if args.footprint else None)
     out = Path(args.out)

@@ -108,12 +108,16 @@ def test_torus_loop_length_close_to_analytic():
 
 
 def test_hollow_torus_has_meridian_and_longitude():
+    # The raw complex is the shell: both classes. Filled, only the longitude is left.
     big, small = 0.08, 0.03
-    result = compute_loops(torus_points(1500, big, small, seed=2), 0.03)
+    pts = torus_points(1500, big, small, seed=2)
+    result = compute_loops(pts, 0.03, fill_voids=False)
     assert result.complex.betti == (1, 2, 1)
     meridian, longitude = result.loops
     assert meridian.length == pytest.approx(2 * np.pi * small, rel=0.08)
     assert longitude.length == pytest.approx(2 * np.pi * (big - small), rel=0.08)
+    (solid,) = compute_loops(pts, 0.03).loops
+    assert solid.length == pytest.approx(longitude.length, rel=1e-9)
 
 
 def test_no_loop_is_empty_not_error():

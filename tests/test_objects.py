@@ -97,10 +97,9 @@ def test_bad_files(tmp_path):
         make_object("teapot")
 
 
-# Loops at 2100 points, 0.3 cm noise, 4 cm edges: the solid's holes. The pybullet torus
-# at 22.5 cm comes out a hollow shell (b2 = 1), with its tube's meridian as an extra
-# class that the solid does not have.
-THIRD_PARTY_LOOPS = {"mug_pybullet": 1, "torus_pybullet": 2, "hoop_metaworld": 1,
+# Loops at 2100 points, 0.3 cm noise, 4 cm edges: the solid's holes. (The pybullet torus
+# at 22.5 cm is a hollow shell at 4 cm; its void is filled, so its tube's meridian goes.)
+THIRD_PARTY_LOOPS = {"mug_pybullet": 1, "torus_pybullet": 1, "hoop_metaworld": 1,
                      "peg_ring_metaworld": 1, "window_frame_metaworld": 1,
                      "button_ring_metaworld": 1}
 

@@ -52,3 +52,14 @@ def test_min_persistence_is_checked():
     pts = torus_points(300, 0.08, 0.015, seed=5)
     with pytest.raises(ComplexParameterError, match="at least 1"):
         compute_loops(pts, 0.04, min_persistence=0.5)
+
+
+def test_min_persistence_keeps_the_clearest_hole():
+    # The 40 % cup's handle hole is small next to the 4 cm edges: its bar is short-lived
+    # (death / birth about 1.2-1.3), below the tears of a large sparse cup. The filter
+    # never drops the most persistent loop, so it survives.
+    pts = sample_surface(make_object("cup", 0.4), 1000, 0.0, seed=0)
+    (loop,) = compute_loops(pts, 0.04).loops
+    assert loop.death / loop.birth < 1.6
+    result = compute_loops(pts, 0.04, min_persistence=1.6)
+    assert len(result.loops) == 1 and result.dropped == 0

@@ -139,17 +139,19 @@ def test_auto_grasp_passes_through_then_approaches(scene):
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.APPROACH
     # The commanded base moved along the palm normal (start frame z) by one step.
     p_cmd = system.GetOutputPort("motor_command").Eval(ctx)
-    assert p_cmd[2] == pytest.approx(0.05 * 0.01)
+    assert p_cmd[2] == pytest.approx(system.params.approach_speed * 0.01)
     np.testing.assert_allclose(p_cmd[[0, 1]], 0.0, atol=1e-12)
     # No contact and the travel limit reached -> the fingers close one by one. F1's
     # motor is held (it lags its command): it stalls and F2 closes next.
-    sim.AdvanceTo(2.8)
+    params = system.params
+    sim.AdvanceTo(0.015 + params.max_travel / params.approach_speed + 0.15)
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.CLOSE_F2
-    assert system.GetOutputPort("motor_command").Eval(ctx)[7] == pytest.approx(0.3 + 0.012,
-                                                                              abs=0.013)
+    step = params.close_speed * 0.01
+    assert system.GetOutputPort("motor_command").Eval(ctx)[7] == pytest.approx(
+        params.stall + step, abs=step + 1e-9)
     # Motors that follow their commands close to the limit, then the grasp is done.
     system.GetInputPort("motor_position").FixValue(ctx, np.full(3, 2.443))
-    sim.AdvanceTo(7.0)
+    sim.AdvanceTo(sim.get_context().get_time() + 2 * 2.45 / params.close_speed + 0.1)
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.DONE
     assert system.GetOutputPort("done").Eval(ctx)[0] == 1.0
     np.testing.assert_allclose(system.GetOutputPort("motor_command").Eval(ctx)[8:],

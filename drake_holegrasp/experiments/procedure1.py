@@ -39,6 +39,7 @@ class Procedure1Config:
 
     max_edge: float = DEFAULT_MAX_EDGE
     fill_voids: bool = True  # loops of the solid (False: the paper's raw complex)
+    min_persistence: float | None = None  # drop loops with death / birth below this
     min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
     clearance: float = 0.05
     standoff: float = 0.5
@@ -143,7 +144,8 @@ def run_procedure1(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids)
+    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids,
+                     min_persistence=config.min_persistence)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
     vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
@@ -226,7 +228,8 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
 
     config = config or Procedure1Config()
     best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
-    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids)
+    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids,
+                     min_persistence=config.min_persistence)
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"

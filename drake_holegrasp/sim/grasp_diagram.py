@@ -38,6 +38,7 @@ from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, hand_curves, palm_height
 from ..systems import (
     AutoGrasp,
+    AutoGraspParams,
     JacobianTransposeController,
     LinkingMonitor,
     LoopExtractor,
@@ -80,10 +81,12 @@ def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
-             max_segment: float = 0.015, fill_voids: bool = True) -> LoopSet:
-    """The LoopSet the LoopExtractor will compute for these points."""
+             max_segment: float = 0.015, fill_voids: bool = True,
+             min_persistence: float | None = None) -> LoopSet:
+    """The loops of these points as a LoopSet (see compute_loops for the options)."""
     pts = port_points(points)
-    r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids)
+    r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
+                      min_persistence=min_persistence)
     return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts))
 
 
@@ -207,6 +210,7 @@ def build_grasp_diagram(
     meshcat: Meshcat | None = None,
     control_period: float = 0.005,
     extract_loops: bool = True,
+    auto_grasp_params: AutoGraspParams | None = None,
 ) -> GraspDiagram:
     """Wire the whole grasp diagram for one (loop, segment) hypothesis.
 
@@ -221,6 +225,7 @@ def build_grasp_diagram(
         time_step: plant step (s).
         meshcat: draw and record into this Meshcat.
         control_period: controller and auto-grasp period (s).
+        auto_grasp_params: approach and closing settings (AutoGraspParams).
         extract_loops: feed the point cloud through a LoopExtractor (default);
             if False, ``loops`` is fed to the SegmentSelector directly (a given
             target loop, e.g. a bar).
@@ -251,7 +256,8 @@ def build_grasp_diagram(
     controller = b.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
                                                          period=control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
-    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period))
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period,
+                                 params=auto_grasp_params))
     switch = b.AddSystem(TorqueSwitch(hand, motor_initial=p0[7:]))
     linking = b.AddSystem(LinkingMonitor(hand))
     for system, name in ((selector, "segment_selector"),

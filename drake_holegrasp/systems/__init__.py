@@ -1,6 +1,6 @@
 """Drake LeafSystems: thin adapters over the topology and grasping maths."""
 
-from .auto_grasp import AutoGrasp, Phase
+from .auto_grasp import AutoGrasp, AutoGraspParams, Phase
 from .controller import JacobianTransposeController
 from .linking_monitor import LinkingMonitor
 from .loop_extractor import LoopExtractor, LoopSet, finite_points, to_point_cloud
@@ -10,6 +10,7 @@ from .torque_switch import TorqueSwitch
 
 __all__ = [
     "AutoGrasp",
+    "AutoGraspParams",
     "JacobianTransposeController",
     "LinkingMonitor",
     "LoopExtractor",

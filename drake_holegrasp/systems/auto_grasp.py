@@ -4,6 +4,7 @@ hand itself, or at their limit (GraspIt's auto-grasp, as the paper uses)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
@@ -12,6 +13,27 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..hand.plant import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+
+
+@dataclass(frozen=True)
+class AutoGraspParams:
+    """Settings of the auto-grasp.
+
+    Attributes:
+        approach_speed: palm speed along its normal until contact (m/s).
+        max_travel: the approach gives up after this far (m).
+        close_speed: motor speed while closing (rad/s); the BH8-280's motor closes a
+            finger from flat to 140 deg in about a second.
+        stall: motor lag (rad) that means the finger is blocked.
+
+    0.15 m/s and 2.4 rad/s give the outcomes of 0.05 m/s and 1.2 rad/s at half the
+    simulated time (``benchmarks/tuning.py``).
+    """
+
+    approach_speed: float = 0.15
+    max_travel: float = 0.12
+    close_speed: float = 2.4
+    stall: float = 0.3
 
 
 class Phase(IntEnum):
@@ -61,14 +83,11 @@ class AutoGrasp(LeafSystem):
         hand: hand handles.
         object_geometries: collision GeometryIds of the object.
         period: update period (s).
-        approach_speed (m/s), max_travel (m), close_speed (rad/s; the BH8-280's
-        motor closes a finger from flat to 140 deg in about a second),
-        stall (rad of motor lag that means the finger is blocked).
+        params: AutoGraspParams.
     """
 
     def __init__(self, hand: BarrettHand, object_geometries, period: float = 0.01,
-                 approach_speed: float = 0.15, max_travel: float = 0.12,
-                 close_speed: float = 2.4, stall: float = 0.3):
+                 params: AutoGraspParams | None = None):
         super().__init__()
         self._hand = hand
         plant = hand.plant
@@ -86,10 +105,12 @@ class AutoGrasp(LeafSystem):
             self._hand_geoms |= ids
         self._hand_geoms |= set(plant.GetCollisionGeometriesForBody(
             plant.GetBodyByName("bh_palm", hand.instance)))
-        self._approach_step = approach_speed * period
-        self._max_travel = max_travel
-        self._close_step = close_speed * period
-        self._stall = stall
+        params = params or AutoGraspParams()
+        self.params = params
+        self._approach_step = params.approach_speed * period
+        self._max_travel = params.max_travel
+        self._close_step = params.close_speed * period
+        self._stall = params.stall
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
         self._p_in = self.DeclareVectorInputPort("p_command_in", STATE_SIZE)

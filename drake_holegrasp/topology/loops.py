@@ -92,8 +92,9 @@ def compute_loops(
             of the solid (False: the paper's raw complex; see filtered_delaunay).
         min_persistence: drop loops whose bar lives less than this many times as long
             as it took to form (death / birth): holes in an undersampled surface, not in
-            the object. None keeps every loop. The loops kept are still the shortest
-            basis's; the basis of the dropped classes is not replaced.
+            the object. The most persistent loop is always kept (a cloud that shows
+            loops shows at least its clearest hole). None keeps every loop. The loops
+            kept are still the shortest basis's; the dropped classes are not replaced.
 
     Raises:
         PointCloudError, ComplexParameterError: for bad input (see filtered_delaunay).
@@ -110,7 +111,10 @@ def compute_loops(
     loops = basis.loops
     if min_persistence is not None:
         ratio = persistence_ratio([lp.birth for lp in loops], [lp.death for lp in loops])
-        loops = [lp for lp, r in zip(loops, ratio) if r >= min_persistence]
+        keep = ratio >= min_persistence
+        if len(loops):
+            keep[np.argmax(ratio)] = True
+        loops = [lp for lp, k in zip(loops, keep) if k]
     t2 = time.perf_counter()
     refined = [resample_loop(lp.points, max_segment) for lp in loops]
     timings = {"complex": t1 - t0, "loops": t2 - t1, **{f"loops.{k}": v for k, v in

@@ -1,0 +1,92 @@
+"""Benchmark: the measurements behind the controller and auto-grasp settings.
+
+Runs the same evenly spaced sample of unobstructed hypotheses on built-in and
+third-party objects under several settings (the chosen defaults, and one
+change each), and prints per setting and object the share of grasps with
+max GLI >= 0.75 and the median wall time per hypothesis.
+
+    python benchmarks/tuning.py [--per-object 6] [--workers 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+
+import numpy as np
+
+from drake_holegrasp.grasping.task_map import ControllerParams
+from drake_holegrasp.objects import resolve_input
+from drake_holegrasp.systems import AutoGraspParams
+
+OBJECTS = ("cup", "scissors", "chair", "mug_pybullet", "hoop_metaworld")
+CHOSEN = {"params": ControllerParams(), "auto": AutoGraspParams(), "time_step": 0.004,
+          "control_period": 0.005}
+VARIANTS = {
+    "chosen (pre-shape 45 deg, 4 ms / 5 ms, fast auto-grasp)": {},
+    "pre-shape 30 deg": {"params": replace(ControllerParams(),
+                                           preshape_fingers=float(np.deg2rad(30)))},
+    "pre-shape 65 deg": {"params": replace(ControllerParams(),
+                                           preshape_fingers=float(np.deg2rad(65)))},
+    "2 ms plant / 10 ms control, slow auto-grasp": {
+        "time_step": 0.002, "control_period": 0.01,
+        "auto": AutoGraspParams(approach_speed=0.05, close_speed=1.2)},
+    "stop window 100 iterations": {"params": replace(ControllerParams(), window=100)},
+}
+
+
+def _sample(name: str, per_object: int):
+    from drake_holegrasp.sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
+
+    src = resolve_input(name, 2100, 0.003, 0)
+    loops = loops_of(src.points)
+    surface = delaunay_surface(src.points)
+    plans = [p for k in range(len(loops.loops))
+             for p in plan_segments(src.points, loops, k, *surface) if not p.obstructed]
+    idx = np.unique(np.linspace(0, len(plans) - 1, per_object).round().astype(int))
+    return [(plans[i].loop, plans[i].segment) for i in idx]
+
+
+def _run(task):
+    variant, name, loop, segment = task
+    logging.getLogger("drake").setLevel(logging.WARNING)
+    from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, run_grasp
+
+    settings = {**CHOSEN, **VARIANTS[variant]}
+    src = resolve_input(name, 2100, 0.003, 0)
+    object_sdf(src.mesh)  # built once per object and process, not timed per hypothesis
+    t0 = time.perf_counter()
+    r = run_grasp(src.points, src.mesh, loop, segment, loops=loops_of(src.points),
+                  params=settings["params"], auto_grasp_params=settings["auto"],
+                  time_step=settings["time_step"], control_period=settings["control_period"])
+    return variant, name, r.max_linking, time.perf_counter() - t0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--per-object", type=int, default=6)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    tasks = [(v, name, loop, seg) for name in OBJECTS
+             for loop, seg in _sample(name, args.per_object) for v in VARIANTS]
+    results: dict = {}
+    with ProcessPoolExecutor(args.workers) as pool:
+        for variant, name, gli, wall in pool.map(_run, tasks):
+            results.setdefault((variant, name), []).append((gli, wall))
+    print(f"{args.per_object} hypotheses per object, {args.workers} processes; "
+          "GLI >= 0.75 share / median wall s per hypothesis")
+    print(f"{'setting':<56}" + "".join(f"{n:>18}" for n in OBJECTS))
+    for variant in VARIANTS:
+        cells = []
+        for name in OBJECTS:
+            rows = np.array(results[(variant, name)])
+            share, wall = 100 * (rows[:, 0] >= 0.75).mean(), np.median(rows[:, 1])
+            cells.append(f"{share:4.0f} % {wall:5.1f} s")
+        print(f"{variant:<56}" + "".join(f"{c:>18}" for c in cells))
+
+
+if __name__ == "__main__":
+    main()
