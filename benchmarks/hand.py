@@ -18,19 +18,14 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_holegrasp.sim.scene import DEFAULT_TIME_STEP, make_hand_scene
-from drake_holegrasp.systems import TorqueSwitch
+from drake_holegrasp.sim.scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
 
 
 def run(label: str, time_step: float, object_mesh=None, pose=None, duration=1.0) -> None:
     scene = make_hand_scene(object_mesh=object_mesh, object_pose=pose, time_step=time_step)
     target = np.r_[np.zeros(6), 0.0, 2.0, 2.0, 2.0]
     src = scene.builder.AddSystem(ConstantVectorSource(target))
-    switch = scene.builder.AddSystem(TorqueSwitch(scene.hand))
-    scene.builder.Connect(src.get_output_port(), switch.GetInputPort("motor_command"))
-    scene.builder.Connect(scene.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
-    scene.builder.Connect(switch.GetOutputPort("desired_state"),
-                          scene.plant.get_desired_state_input_port(scene.hand.instance))
+    switch = drive_hand(scene, src.get_output_port())
     simulator = Simulator(scene.builder.Build())
     simulator.Initialize()
     t0 = time.perf_counter()

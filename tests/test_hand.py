@@ -29,8 +29,7 @@ from drake_holegrasp.hand.barrett_sdf import barrett_sdf_text
 from drake_holegrasp.hand.plant import DISTAL_JOINTS
 from drake_holegrasp.objects import make_object
 from drake_holegrasp.objects.in_plant import add_mesh_object
-from drake_holegrasp.sim.scene import make_hand_scene
-from drake_holegrasp.systems import TorqueSwitch
+from drake_holegrasp.sim.scene import drive_hand, make_hand_scene
 
 
 def _craig(a: float, alpha: float, d: float, theta: float) -> np.ndarray:
@@ -196,12 +195,8 @@ def test_closing_freely_keeps_one_third_and_touches_nothing(spread, close):
     # From the flat open hand to 125 deg at spread 0, through the TorqueSwitch as the
     # grasp diagram drives it: the distals follow at 1/3 and no link hits the hand.
     sc = make_hand_scene(RigidTransform([0, 0, 0.3]))
-    switch = sc.builder.AddSystem(TorqueSwitch(sc.hand))
     src = sc.builder.AddSystem(ConstantVectorSource(np.r_[np.zeros(6), spread, [close] * 3]))
-    sc.builder.Connect(src.get_output_port(), switch.GetInputPort("motor_command"))
-    sc.builder.Connect(sc.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
-    sc.builder.Connect(switch.GetOutputPort("desired_state"),
-                       sc.plant.get_desired_state_input_port(sc.hand.instance))
+    switch = drive_hand(sc, src.get_output_port())
     diagram = sc.builder.Build()
     sim = Simulator(diagram)
     most_contacts = 0
@@ -225,12 +220,8 @@ def test_torque_switch_blocked_proximal_then_the_distal_closes_on():
     # there, the clutch breaks away, and the same motor curls the distal on alone.
     post = trimesh.creation.box(extents=[0.06, 0.02, 0.02])
     sc = make_hand_scene(object_mesh=post, object_pose=RigidTransform([0.0, 0.085, 0.115]))
-    switch = sc.builder.AddSystem(TorqueSwitch(sc.hand))
     src = sc.builder.AddSystem(ConstantVectorSource(np.r_[np.zeros(7), 0.0, 0.0, 2.0]))
-    sc.builder.Connect(src.get_output_port(), switch.GetInputPort("motor_command"))
-    sc.builder.Connect(sc.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
-    sc.builder.Connect(switch.GetOutputPort("desired_state"),
-                       sc.plant.get_desired_state_input_port(sc.hand.instance))
+    switch = drive_hand(sc, src.get_output_port())
     diagram = sc.builder.Build()
     sim = Simulator(diagram)
     sim.AdvanceTo(2.0)

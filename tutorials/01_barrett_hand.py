@@ -25,8 +25,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from drake_holegrasp.hand import STATE_NAMES
 from drake_holegrasp.sim.meshcat_draw import look_at
 from drake_holegrasp.sim.recording import simulate_and_record
-from drake_holegrasp.sim.scene import make_hand_scene
-from drake_holegrasp.systems import TorqueSwitch
+from drake_holegrasp.sim.scene import drive_hand, make_hand_scene
 
 
 def main() -> None:
@@ -52,11 +51,7 @@ def main() -> None:
     commands = np.array([x for _, x in keys]).T
     source = scene.builder.AddSystem(
         TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, commands)))
-    switch = scene.builder.AddSystem(TorqueSwitch(hand))
-    scene.builder.Connect(source.get_output_port(), switch.GetInputPort("motor_command"))
-    scene.builder.Connect(scene.plant.get_state_output_port(), switch.GetInputPort("plant_state"))
-    scene.builder.Connect(switch.GetOutputPort("desired_state"),
-                          scene.plant.get_desired_state_input_port(hand.instance))
+    switch = drive_hand(scene, source.get_output_port())
     diagram = scene.builder.Build()
     simulator = Simulator(diagram)
     look_at(meshcat, np.array([[-0.15, -0.15, 0.0], [0.15, 0.15, 0.45]]), 1.2)

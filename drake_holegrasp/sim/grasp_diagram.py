@@ -52,7 +52,7 @@ from ..systems import (
 from ..topology import DEFAULT_MAX_EDGE, compute_loops, filtered_delaunay
 from .curve_drawing import ControlCurveDrawer, draw_target
 from .meshcat_draw import draw_points, look_at, write_html
-from .scene import DEFAULT_TIME_STEP, make_hand_scene
+from .scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
 
 log = logging.getLogger(__name__)
 
@@ -258,12 +258,11 @@ def build_grasp_diagram(
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
     auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period,
                                  params=auto_grasp_params))
-    switch = b.AddSystem(TorqueSwitch(hand, motor_initial=p0[7:]))
+    switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
     linking = b.AddSystem(LinkingMonitor(hand))
     for system, name in ((selector, "segment_selector"),
                          (coords, "topology_coordinates"), (controller, "jt_controller"),
-                         (auto, "auto_grasp"), (switch, "torque_switch"),
-                         (linking, "linking_monitor")):
+                         (auto, "auto_grasp"), (linking, "linking_monitor")):
         system.set_name(name)
     state = plant.get_state_output_port()
     b.Connect(loop_port, selector.get_input_port())
@@ -277,10 +276,6 @@ def build_grasp_diagram(
     b.Connect(state, auto.GetInputPort("plant_state"))
     b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
     b.Connect(switch.GetOutputPort("motor_position"), auto.GetInputPort("motor_position"))
-    b.Connect(auto.GetOutputPort("motor_command"), switch.GetInputPort("motor_command"))
-    b.Connect(state, switch.GetInputPort("plant_state"))
-    b.Connect(switch.GetOutputPort("desired_state"),
-              plant.get_desired_state_input_port(hand.instance))
     b.Connect(state, linking.GetInputPort("plant_state"))
     b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
     logs = {

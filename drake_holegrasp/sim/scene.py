@@ -22,6 +22,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from ..hand.plant import BarrettHand, add_barrett_hand
 from ..objects.in_plant import add_floor, add_mesh_object
+from ..systems.torque_switch import TorqueSwitch
 
 # 4 ms: the grasp outcomes of 2 ms (measured on the cup, the pybullet mug and the
 # Meta-World hoop: the same GLI >= 0.75 shares) at under half the wall time.
@@ -92,3 +93,24 @@ def make_hand_scene(
         visualizer = MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
     return HandScene(builder, plant, scene_graph, hand, body, meshcat, visualizer)
+
+
+def drive_hand(scene: HandScene, motor_command, motor_initial=(0.0, 0.0, 0.0)) -> TorqueSwitch:
+    """Drive the hand from a (10,) motor-command output port through its TorqueSwitch.
+
+    Args:
+        scene: a scene from :func:`make_hand_scene` (not yet built).
+        motor_command: an OutputPort of p commands (base pose, spread, three motors).
+        motor_initial: (3,) the finger motors' angles at the start.
+
+    Returns:
+        The TorqueSwitch, wired between the port and the plant's desired-state input.
+    """
+    b, plant = scene.builder, scene.plant
+    switch = b.AddSystem(TorqueSwitch(scene.hand, motor_initial=motor_initial))
+    switch.set_name("torque_switch")
+    b.Connect(motor_command, switch.GetInputPort("motor_command"))
+    b.Connect(plant.get_state_output_port(), switch.GetInputPort("plant_state"))
+    b.Connect(switch.GetOutputPort("desired_state"),
+              plant.get_desired_state_input_port(scene.hand.instance))
+    return switch
