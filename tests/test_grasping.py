@@ -17,7 +17,7 @@ from drake_holegrasp.grasping import (
     start_pose,
     task_map,
 )
-from drake_holegrasp.grasping.start_pose import grasped_part_extent
+from drake_holegrasp.grasping.start_pose import segment_triangle_hits
 from drake_holegrasp.hand.plant import STATE_LOWER, STATE_UPPER, hand_curves, palm_height
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.topology import winding_number
@@ -163,20 +163,11 @@ def test_obstruction_footprint_sees_what_the_centre_line_misses():
     assert blocked and where == pytest.approx(0.31, abs=1e-6)  # the far face of the post
 
 
-def test_obstruction_ignores_the_grasped_part_however_thick():
+def test_crossings_through_a_shared_edge_count_once():
+    # The line through a box face's centre crosses the diagonal both its triangles share.
     f = segment_frame(SQUARE, 0)
     hand = f.midpoint - 0.5 * f.v1
-    # A 7 cm slab right behind M (the far side of a thick tube): the part being grasped.
     slab = trimesh.creation.box(extents=[1, 0.07, 1])
-    slab.apply_translation(f.midpoint - 0.036 * f.v1)
-    assert obstruction(f, hand, slab.vertices, slab.faces, 0.05) == (False, None)
-    blocked, where = obstruction(f, hand, slab.vertices, slab.faces, 0.05, grasp_width=None)
-    assert blocked and where == pytest.approx(0.071, abs=1e-6)  # the paper's rule alone
-    # A second part farther out still obstructs.
-    wall = trimesh.creation.box(extents=[1, 0.01, 1])
-    wall.apply_translation(f.midpoint - 0.3 * f.v1)
-    both = trimesh.util.concatenate([slab, wall])
-    blocked, where = obstruction(f, hand, both.vertices, both.faces, 0.05)
-    assert blocked and where == pytest.approx(0.305, abs=1e-6)
-    assert grasped_part_extent(np.array([0.01, 0.02, 0.3]), 0.15) == pytest.approx(0.01)
-    assert grasped_part_extent(np.array([0.2, 0.25]), 0.15) == 0.0
+    slab.apply_translation(f.midpoint - 0.2 * f.v1)
+    hits = segment_triangle_hits(f.midpoint, hand, slab.vertices, slab.faces)
+    np.testing.assert_allclose(hits, [0.165, 0.235], atol=1e-9)

@@ -7,12 +7,12 @@ chosen so both control curves start with positive winding about M_i.
 Obstruction: the approach is rejected when the segment from the palm centre
 to M_i meets the filtered Delaunay surface farther than ``clearance`` from
 M_i (nearer hits are the loop's own surface). The paper's text gives 30 cm,
-which can never reject on a small object; the clearance is a parameter. The
-part the hand wraps is never an obstruction, however thick: the hits up to
-where the line leaves the material around M are ignored when that is within
-``grasp_width`` (the BH8-280 wraps bars up to about 15 cm across). Without
-this, every approach to a thick ring (a 7 cm tube) would be rejected for
-crossing the ring itself.
+which can never reject on a small object; the clearance is a parameter. On
+a thick ring (a 7 cm tube) every approach is rejected, since the line from
+outside crosses the ring's own tube beyond the clearance. Ignoring the
+material at M up to 15 cm (the widest bar the BH8-280 wraps) was tried: it
+accepted all 6 approaches to pybullet's torus, of which 1 reached GLI >= 0.75,
+and 4 approaches through the double torus's junction, of which none did.
 """
 
 from __future__ import annotations
@@ -25,7 +25,6 @@ from ..topology.winding import winding_number
 from .frames import SegmentFrame
 
 DEFAULT_STANDOFF = 0.5
-GRASP_WIDTH = 0.15  # m: the widest bar the open BH8-280 wraps
 
 
 @dataclass(frozen=True)
@@ -121,7 +120,6 @@ def obstruction(
     triangles: np.ndarray,
     clearance: float,
     footprint: tuple[float, float] | None = None,
-    grasp_width: float | None = GRASP_WIDTH,
 ) -> tuple[bool, float | None]:
     """Is the straight approach from ``hand_position`` to M blocked?
 
@@ -133,8 +131,6 @@ def obstruction(
             (along V2, the fingers' spread, and along T). Four more lines, offset by
             them, must also be clear, so that the hand's body can pass and not only
             its centre.
-        grasp_width: hits up to where the line leaves the grasped part's material
-            are ignored when that is this near M (None: the paper's rule alone).
 
     Returns:
         (obstructed, distance from M of the farthest blocking hit or None).
@@ -147,29 +143,10 @@ def obstruction(
     worst = None
     for off in offsets:
         hits = segment_triangle_hits(frame.midpoint + off, hand + off, vertices, triangles)
-        ignored = clearance
-        if grasp_width is not None:
-            ignored = max(ignored, grasped_part_extent(hits, grasp_width))
-        far = hits[hits > ignored]
+        far = hits[hits > clearance]
         if len(far):
             worst = max(worst or 0.0, float(far.max()))
     return worst is not None, worst
-
-
-def grasped_part_extent(hits: np.ndarray, grasp_width: float) -> float:
-    """How far along the approach line the material around M reaches (0 if farther than
-    ``grasp_width``: then it is not the part being grasped).
-
-    Args:
-        hits: (k,) sorted distances from M of the line's crossings of a closed surface,
-            out to a hand that is outside the object. An odd count means M itself is
-            inside the material, so the first crossing is where the line leaves it;
-            otherwise the line enters at the first and leaves at the second.
-    """
-    k = 0 if len(hits) % 2 else 1
-    if len(hits) <= k or hits[k] > grasp_width:
-        return 0.0
-    return float(hits[k])
 
 
 def approach_clearance(frame: SegmentFrame, hand_position: np.ndarray, points: np.ndarray,
