@@ -1,8 +1,9 @@
 """Benchmark: one grasp hypothesis end to end (start -> controller -> auto-grasp -> score).
 
 Prints controller iterations, simulated time, wall time (build / simulate) and
-the real-time factor, for the cup's unobstructed handle segments, on one core.
-The target is <= 10 s wall per hypothesis.
+the real-time factor, for the cup's unobstructed handle segments, on one core:
+first with a diagram built for each hypothesis, then with one diagram built once
+and reused (what Procedure 1 does), and the median of each.
 
     python benchmarks/grasp.py [--segments N]
 """
@@ -11,9 +12,11 @@ from __future__ import annotations
 
 import argparse
 import os
+import time
 
 from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.sim.grasp_diagram import (
+    build_grasp_diagram,
     delaunay_surface,
     loops_of,
     object_sdf,
@@ -31,19 +34,26 @@ def main() -> None:
     mesh = make_object("cup")
     points = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = loops_of(points)
-    import time
-
     t0 = time.perf_counter()
     object_sdf(mesh)
     print(f"signed-distance grid of the cup (once per object): {time.perf_counter() - t0:.2f} s")
     free = [p for p in plan_segments(points, loops, 0, *delaunay_surface(points))
             if not p.obstructed][: args.segments]
-    print("segment  iterations  sim s  wall s (build + simulate)  real-time  max GLI")
-    for p in free:
-        r = run_grasp(points, mesh, 0, p.segment, loops=loops)
-        print(f"{p.segment:7d}  {r.controller_iterations:10d}  {r.sim_time:5.1f}  "
-              f"{r.wall_time:6.2f} ({r.timings['build']:.2f} + {r.timings['simulate']:.2f})      "
-              f"{r.sim_time / r.wall_time:5.2f}  {r.max_linking:7.2f}", flush=True)
+    t0 = time.perf_counter()
+    reused = build_grasp_diagram(points, mesh, loops=loops)
+    print(f"one diagram for the cup (built once per object): {time.perf_counter() - t0:.2f} s")
+    for label, diagram in (("built per hypothesis", None), ("built once, reused", reused)):
+        print(f"\n{label}\nsegment  iterations  sim s  wall s (build + simulate)  real-time"
+              "  max GLI")
+        walls = []
+        for p in free:
+            r = run_grasp(points, mesh, 0, p.segment, loops=loops, diagram=diagram)
+            walls.append(r.wall_time)
+            print(f"{p.segment:7d}  {r.controller_iterations:10d}  {r.sim_time:5.1f}  "
+                  f"{r.wall_time:6.2f} ({r.timings['build']:.2f} + "
+                  f"{r.timings['simulate']:.2f})      "
+                  f"{r.sim_time / r.wall_time:5.2f}  {r.max_linking:7.2f}", flush=True)
+        print(f"median wall per hypothesis: {sorted(walls)[len(walls) // 2]:.2f} s")
 
 
 if __name__ == "__main__":

@@ -136,3 +136,23 @@ def test_cup_every_unobstructed_handle_segment():
     best = max(r.max_linking for r in results)
     assert best >= 1.0
     assert all(r.penetration_estimate_mm < 3.0 for r in results)
+
+
+def test_one_diagram_serves_many_hypotheses_with_the_same_results():
+    # Build once, run many: each run resets the context and sets its target and start
+    # pose there. The results are those of a diagram built for that hypothesis alone.
+    mesh = make_object("cup")
+    pts = sample_surface(mesh, 2100, 0.003, seed=0)
+    loops = loops_of(pts)
+    free = [p.segment for p in plan_segments(pts, loops, 0, *delaunay_surface(pts))
+            if not p.obstructed][:2]
+    g = build_grasp_diagram(pts, mesh, loops=loops)
+    reused = [run_grasp(pts, mesh, 0, s, loops=loops, diagram=g, max_time=6) for s in free]
+    for s, r in zip(free, reused):
+        fresh = run_grasp(pts, mesh, 0, s, loops=loops, max_time=6)
+        assert r.segment == s and r.controller_iterations == fresh.controller_iterations
+        np.testing.assert_allclose(r.start_pose, fresh.start_pose, atol=1e-12)
+        np.testing.assert_allclose(list(r.final_state.values()),
+                                   list(fresh.final_state.values()), atol=1e-6)
+        assert r.max_linking == pytest.approx(fresh.max_linking, abs=1e-6)
+        assert r.timings["build"] < 0.5 * fresh.timings["build"]

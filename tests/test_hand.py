@@ -24,7 +24,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_holegrasp.hand import HAND_JOINTS, MODEL_PATH, STATE_SIZE
+from drake_holegrasp.hand import HAND_JOINTS, MODEL_PATH, STATE_SIZE, HandState
 from drake_holegrasp.hand.barrett_sdf import barrett_sdf_text
 from drake_holegrasp.hand.plant import DISTAL_JOINTS
 from drake_holegrasp.objects import make_object
@@ -138,6 +138,8 @@ def test_state_round_trip(scene):
     p = np.array([0.01, -0.02, 0.03, 0.1, -0.2, 0.3, 0.4, 0.5, 0.6, 0.7])
     hand.set_positions(ctx, p)
     np.testing.assert_array_equal(hand.get_state(ctx), p)
+    view = HandState(hand.get_state(ctx))
+    assert (view.spread, view.f1, view.f3) == (0.4, 0.5, 0.7)
     q = plant.GetPositions(ctx)
     for follower, leader, ratio in hand.coupled:
         assert q[follower] == pytest.approx(ratio * q[leader])

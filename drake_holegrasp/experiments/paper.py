@@ -304,7 +304,10 @@ def _shortfall_lines(summaries: dict, names) -> list[str]:
     for n in names:
         m = summaries[n]
         if not m["simulated"]:
-            lines.append(f"- {n}: no hypothesis simulated.")
+            lines.append(f"- {n}: no hypothesis simulated: {m['rejected']} of "
+                         f"{m['initial_poses']} initial poses were rejected by the obstruction "
+                         "test (the approach line meets the object farther than the clearance "
+                         "from the target).")
             continue
         share = m["share_075"]
         if share > 0.5:

@@ -56,10 +56,21 @@ class Procedure1Config:
 
 @dataclass
 class Procedure1Result:
+    """Procedure 1's records, and the loops they were planned on.
+
+    Attributes:
+        records: one per hypothesis (JSON-ready).
+        loops: per loop, its verdict and points (JSON-ready).
+        betti: the complex's Betti numbers.
+        timings: seconds.
+        loop_set: the LoopSet itself, computed once and passed on (recordings reuse it).
+    """
+
     records: list[dict]
     loops: list[dict]
     betti: tuple
     timings: dict = field(default_factory=dict)
+    loop_set: object = None
 
     @property
     def accepted(self) -> list[dict]:
@@ -76,18 +87,22 @@ _WORKER: dict = {}
 
 def _init_worker(points, vertices, faces, loops, config) -> None:
     logging.getLogger("drake").setLevel(logging.WARNING)
+    _WORKER.clear()  # a new object: drop the last one's diagram
     _WORKER.update(points=points, mesh=trimesh.Trimesh(vertices, faces, process=False),
                    loops=loops, config=config)
 
 
 def _run_one(task: tuple[int, int]) -> dict:
-    from ..sim.grasp_diagram import run_grasp
+    from ..sim.grasp_diagram import build_grasp_diagram, run_grasp
 
     loop, segment = task
     w = _WORKER
     cfg: Procedure1Config = w["config"]
+    if "diagram" not in w:  # one diagram per object and worker, reused for every hypothesis
+        w["diagram"] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
+                                           standoff=cfg.standoff)
     result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
-                       max_time=cfg.max_time, standoff=cfg.standoff)
+                       max_time=cfg.max_time, diagram=w["diagram"])
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
     if cfg.cage:
@@ -190,7 +205,7 @@ def run_procedure1(
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
                   "points": loops.loops[v.loop].points.tolist()} for v in verdicts]
     result = Procedure1Result(records, loop_docs, loops.betti,
-                              {"plan": t_plan - t0, "total": time.perf_counter() - t0})
+                              {"plan": t_plan - t0, "total": time.perf_counter() - t0}, loops)
     write_results(out, result, config)
     return result
 
@@ -223,13 +238,13 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
-    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording."""
-    from ..sim.grasp_diagram import loops_of, run_grasp
+    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording,
+    on the loops Procedure 1 planned them on."""
+    from ..sim.grasp_diagram import run_grasp
 
     config = config or Procedure1Config()
     best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
-    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids,
-                     min_persistence=config.min_persistence)
+    loops = result.loop_set
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"

@@ -140,7 +140,8 @@ class ControllerParams:
     preshape_fingers: float = float(np.deg2rad(45.0))
 
     def initial_state(self) -> np.ndarray:
-        """(10,) p at the start: the start pose (zeros) with the finger pre-shape."""
+        """(10,) p at the start: the start pose (zeros) with the finger pre-shape
+        (spread, then the f1, f2, f3 motors; see hand.plant.STATE_NAMES)."""
         p = np.zeros(10)
         p[6] = self.preshape_spread
         p[7:] = self.preshape_fingers

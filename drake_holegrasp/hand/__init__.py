@@ -7,6 +7,7 @@ from .plant import (
     STATE_NAMES,
     STATE_SIZE,
     BarrettHand,
+    HandState,
     add_barrett_hand,
 )
 
@@ -17,5 +18,6 @@ __all__ = [
     "STATE_NAMES",
     "STATE_SIZE",
     "BarrettHand",
+    "HandState",
     "add_barrett_hand",
 ]

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from pydrake.common.containers import namedview
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
@@ -55,7 +56,9 @@ HAND_JOINTS = ("f1_spread", "f1_proximal", "f2_proximal", "f3_proximal")
 DISTAL_JOINTS = ("f1_distal", "f2_distal", "f3_distal")
 STATE_NAMES = ("x", "y", "z", "yaw", "pitch", "roll", "spread", "f1", "f2", "f3")
 STATE_SIZE = 10
-MOTOR_INDEX = np.array([7, 8, 9])  # f1, f2, f3 motors in p
+# p by name: HandState(p).spread, HandState(p).f3, ... (a view: writes go to p).
+HandState = namedview("HandState", STATE_NAMES)
+MOTOR_INDEX = np.array([STATE_NAMES.index(f) for f in ("f1", "f2", "f3")])
 
 # Default PD gains: (kp, kd) per DoF kind.
 BASE_TRANSLATION_GAINS = (4000.0, 150.0)
@@ -120,15 +123,22 @@ class BarrettHand:
     Attributes:
         plant: the plant it was added to.
         instance: the hand's model instance (base joints included).
-        start: X_WS, the start frame in which p is expressed.
+        start: X_WS, the default pose of the start frame in which p is expressed.
+        start_frame: that frame. Its pose is a parameter of each plant context
+            (``set_start``), so one plant serves every start pose.
         joints: the ten actuated joints in p order.
 
     The index maps below need a finalised plant.
     """
 
     def __init__(self, plant: MultibodyPlant, instance: ModelInstanceIndex,
-                 start: RigidTransform, joints: list):
+                 start: RigidTransform, start_frame: FixedOffsetFrame, joints: list):
         self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
+        self.start_frame = start_frame
+
+    def set_start(self, context, X_WS: RigidTransform) -> None:
+        """Move the start frame (the pose p = 0 stands for) in a plant context."""
+        self.start_frame.SetPoseInParentFrame(context, X_WS)
 
     def _require_finalized(self) -> None:
         if not self.plant.is_finalized():
@@ -377,7 +387,7 @@ def add_barrett_hand(
             [DISTAL_RATIO * p_initial[MOTOR_INDEX[k]]])
     plant.GetJointByName("f2_spread", instance).set_default_positions([p_initial[6]])
     plant.set_gravity_enabled(instance, False)
-    return BarrettHand(plant, instance, start, joints)
+    return BarrettHand(plant, instance, start, start_frame, joints)
 
 
 def palm_height() -> float:

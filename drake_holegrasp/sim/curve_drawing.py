@@ -11,6 +11,7 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, Rgba
 from pydrake.systems.framework import LeafSystem
 
 from ..hand.plant import BarrettHand
+from ..systems.hand_reader import HandStateReader
 from .meshcat_draw import draw_tube
 
 CURVE_COLOURS = (Rgba(0.9, 0.1, 0.1, 1.0), Rgba(0.1, 0.3, 0.95, 1.0))
@@ -21,6 +22,7 @@ class ControlCurveDrawer(LeafSystem):
 
     Input ports:
         plant_state: the plant's full state.
+        start_pose: X_WS of this run (optional; see HandStateReader).
 
     Args:
         meshcat: where to draw.
@@ -34,17 +36,12 @@ class ControlCurveDrawer(LeafSystem):
         super().__init__()
         self._meshcat, self._hand, self._visualizer = meshcat, hand, visualizer
         self._period = period
-        plant = hand.plant
-        self._scratch = plant.CreateDefaultContext()
-        self._nq = plant.num_positions()
+        self._reader = HandStateReader(self, hand)
         self._slices: list[tuple[float, str]] = []
-        self.DeclareVectorInputPort("plant_state", plant.num_positions() + plant.num_velocities())
         self.DeclarePeriodicPublishEvent(period, 0.0, self._draw)
 
     def _draw(self, context) -> None:
-        x = self.get_input_port(0).Eval(context)
-        self._hand.plant.SetPositions(self._scratch, x[: self._nq])
-        curves = self._hand.control_curves(self._scratch)
+        curves = self._hand.control_curves(self._reader.hand_context(context))
         path = f"/holegrasp/curves/{len(self._slices):05d}"
         for j, c in enumerate(curves):
             draw_tube(self._meshcat, f"{path}/alpha_{j + 1}", c, 0.002, CURVE_COLOURS[j],

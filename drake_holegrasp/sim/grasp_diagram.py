@@ -180,10 +180,15 @@ class GraspResult:
 
 @dataclass
 class GraspDiagram:
+    """A grasp diagram for one object, reusable for every hypothesis on it.
+
+    The target segment (SegmentSelector's parameter) and the hand's start pose (the
+    plant's start-frame parameter and the diagram's ``start_pose`` input) are set per
+    run by :meth:`prepare`; a default context runs the default target.
+    """
+
     diagram: object
     scene: object
-    frame: SegmentFrame
-    start: StartPose
     extractor: LoopExtractor | None
     selector: SegmentSelector
     coordinates: TopologyCoordinates
@@ -195,6 +200,29 @@ class GraspDiagram:
     logs: dict
     sdf: SignedDistanceGrid
     meshcat: Meshcat | None
+    points: np.ndarray
+    params: ControllerParams
+    standoff: float
+
+    def prepare(self, root_context, loop: int, segment: int) -> tuple[SegmentFrame, StartPose]:
+        """Set hypothesis (loop, segment) in a root context of this diagram.
+
+        Returns:
+            The target's frame and the start pose.
+        """
+        self.selector.set_target(self.selector.GetMyMutableContextFromRoot(root_context),
+                                 loop, segment)
+        frame = self.selector.get_output_port().Eval(
+            self.selector.GetMyContextFromRoot(root_context))
+        start = plan_start(frame, self.standoff, self.params)
+        X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
+        self.diagram.GetInputPort("start_pose").FixValue(root_context, AbstractValue.Make(X_WS))
+        plant_context = self.scene.plant.GetMyMutableContextFromRoot(root_context)
+        self.scene.hand.set_start(plant_context, X_WS)
+        if self.meshcat is not None:
+            draw_target(self.meshcat, frame)
+            look_at(self.meshcat, np.vstack([self.points, start.palm_centre[None]]), 0.9)
+        return frame, start
 
 
 def build_grasp_diagram(
@@ -212,12 +240,12 @@ def build_grasp_diagram(
     extract_loops: bool = True,
     auto_grasp_params: AutoGraspParams | None = None,
 ) -> GraspDiagram:
-    """Wire the whole grasp diagram for one (loop, segment) hypothesis.
+    """Wire the grasp diagram of an object: built once, run for any (loop, segment).
 
     Args:
         points: (N, 3) the object's point cloud (world frame).
         object_mesh: the object's watertight mesh (world frame), welded.
-        loop, segment: the target.
+        loop, segment: the default target (what a default context runs).
         loops: precomputed loops of ``points`` (computed if None).
         refined: target segments of the refined loop instead of the exact one.
         params: controller parameters.
@@ -233,8 +261,7 @@ def build_grasp_diagram(
     loops = loops if loops is not None else loops_of(points)
     params = params or ControllerParams()
     p0 = params.initial_state()
-    frame = target_frame(loops, loop, segment, refined)
-    start = plan_start(frame, standoff, params)
+    start = plan_start(target_frame(loops, loop, segment, refined), standoff, params)
     X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
     scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=time_step,
                             meshcat=meshcat, p_initial=p0)
@@ -266,35 +293,44 @@ def build_grasp_diagram(
         system.set_name(name)
     state = plant.get_state_output_port()
     b.Connect(loop_port, selector.get_input_port())
-    b.Connect(state, coords.GetInputPort("plant_state"))
     b.Connect(selector.get_output_port(), coords.GetInputPort("segment"))
     b.Connect(coords.GetOutputPort("gamma"), controller.GetInputPort("gamma"))
     b.Connect(coords.GetOutputPort("jacobian"), controller.GetInputPort("jacobian"))
     b.Connect(coords.GetOutputPort("hand_state"), controller.GetInputPort("hand_state"))
     b.Connect(controller.GetOutputPort("target"), auto.GetInputPort("p_command_in"))
     b.Connect(controller.GetOutputPort("converged"), auto.GetInputPort("converged"))
-    b.Connect(state, auto.GetInputPort("plant_state"))
     b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
     b.Connect(switch.GetOutputPort("motor_position"), auto.GetInputPort("motor_position"))
-    b.Connect(state, linking.GetInputPort("plant_state"))
     b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
+    drawer = None
+    if meshcat is not None:
+        drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
+        drawer.set_name("curve_drawer")
+        draw_points(meshcat, "/holegrasp/points", points, 0.003)
+    # Every system that poses the hand reads the plant state and this run's start pose.
+    readers = [s for s in (coords, auto, linking, drawer) if s is not None]
+    for system in readers:
+        b.Connect(state, system.GetInputPort("plant_state"))
+    start_in = b.ExportInput(readers[0].GetInputPort("start_pose"), "start_pose")
+    for system in readers[1:]:
+        b.ConnectInput(start_in, system.GetInputPort("start_pose"))
     logs = {
         "gamma": LogVectorOutput(coords.GetOutputPort("gamma"), b, 0.05),
         "linking": LogVectorOutput(linking.get_output_port(), b, 0.05),
         "phase": LogVectorOutput(auto.GetOutputPort("phase"), b, 0.05),
     }
-    drawer = None
-    if meshcat is not None:
-        drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
-        drawer.set_name("curve_drawer")
-        b.Connect(state, drawer.get_input_port())
-        draw_points(meshcat, "/holegrasp/points", points, 0.003)
-        draw_target(meshcat, frame)
-        look_at(meshcat, np.vstack([points, start.palm_centre[None]]), 0.9)
+    for name, port in (("loops", loop_port), ("segment", selector.get_output_port()),
+                       ("gamma", coords.GetOutputPort("gamma")),
+                       ("linking", linking.get_output_port()),
+                       ("phase", auto.GetOutputPort("phase")),
+                       ("done", auto.GetOutputPort("done")),
+                       ("contact_results", plant.get_contact_results_output_port())):
+        b.ExportOutput(port, name)
     diagram = b.Build()
     diagram.set_name("grasp")
-    return GraspDiagram(diagram, scene, frame, start, extractor, selector, coords, controller,
-                        auto, switch, linking, drawer, logs, sdf, meshcat)
+    return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,
+                        linking, drawer, logs, sdf, meshcat, np.asarray(points, float), params,
+                        standoff)
 
 
 def run_grasp(
@@ -306,6 +342,7 @@ def run_grasp(
     record_html: str | Path | None = None,
     max_time: float = 25.0,
     settle_time: float = 0.3,
+    diagram: GraspDiagram | None = None,
     **kwargs,
 ) -> GraspResult:
     """Run one hypothesis: start -> controller -> auto-grasp -> score.
@@ -315,18 +352,50 @@ def run_grasp(
         record_html: write a Meshcat recording here (offline HTML).
         max_time: simulated-time limit (s).
         settle_time: simulated time after the last finger closed (s).
+        diagram: a diagram of this object to reuse (see :func:`build_grasp_diagram`);
+            None builds one. Reusing one gives the same results.
         kwargs: passed to :func:`build_grasp_diagram`.
     """
     t_wall = time.perf_counter()
-    meshcat = Meshcat() if record_html else None
-    g = build_grasp_diagram(points, object_mesh, loop, segment, loops, meshcat=meshcat,
-                            **kwargs)
+    if diagram is None:
+        meshcat = Meshcat() if record_html else None
+        g = build_grasp_diagram(points, object_mesh, loop, segment, loops, meshcat=meshcat,
+                                **kwargs)
+    else:
+        g = diagram
+        if record_html and g.meshcat is None:
+            raise ValueError("this diagram was built without a Meshcat; it cannot record")
     t_built = time.perf_counter()
-    simulator = Simulator(g.diagram)
-    root = simulator.get_mutable_context()
-    if g.scene.visualizer is not None:
+    root = g.diagram.CreateDefaultContext()
+    frame, start = g.prepare(root, loop, segment)
+    simulator = Simulator(g.diagram, root)
+    if record_html:
+        g.scene.visualizer.DeleteRecording()
         g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
     simulator.Initialize()
+    converged_at, t = _advance(g, simulator, max_time, settle_time)
+    t_sim = time.perf_counter()
+    if record_html:
+        g.drawer.finish()
+        g.scene.visualizer.StopRecording()
+        g.scene.visualizer.PublishRecording()
+        write_html(g.meshcat, record_html)
+    result = _score(g, root, loop, segment, frame, start, converged_at, t,
+                    time.perf_counter() - t_wall)
+    result.timings = {"build": t_built - t_wall, "simulate": t_sim - t_built,
+                      "record": time.perf_counter() - t_sim}
+    result.recording = str(record_html) if record_html else None
+    return result
+
+
+def _advance(g: GraspDiagram, simulator: Simulator, max_time: float,
+             settle_time: float) -> tuple[float | None, float]:
+    """Simulate until the grasp is done and settled (or the time limit).
+
+    Returns:
+        (simulated time at which the controller converged or None, the final time).
+    """
+    root = simulator.get_context()
     auto_ctx = g.auto_grasp.GetMyContextFromRoot(root)
     ctrl_ctx = g.controller.GetMyContextFromRoot(root)
     done_at = converged_at = None
@@ -344,20 +413,11 @@ def run_grasp(
         if t >= next_log:
             log.info("t=%.1f s, iterations %d", t, g.controller.iterations(ctrl_ctx))
             next_log += 2.0
-    t_sim = time.perf_counter()
-    if g.scene.visualizer is not None:
-        g.drawer.finish()
-        g.scene.visualizer.StopRecording()
-        g.scene.visualizer.PublishRecording()
-        write_html(meshcat, record_html)
-    result = _score(g, root, loop, segment, converged_at, t, time.perf_counter() - t_wall)
-    result.timings = {"build": t_built - t_wall, "simulate": t_sim - t_built,
-                      "record": time.perf_counter() - t_sim}
-    result.recording = str(record_html) if record_html else None
-    return result
+    return converged_at, t
 
 
-def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -> GraspResult:
+def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: StartPose,
+           converged_at, sim_time, wall) -> GraspResult:
     plant, hand = g.scene.plant, g.scene.hand
     pc = plant.GetMyContextFromRoot(root)
     p = hand.get_state(pc)
@@ -372,14 +432,14 @@ def _score(g: GraspDiagram, root, loop, segment, converged_at, sim_time, wall) -
     phase = Phase(int(g.auto_grasp.GetOutputPort("phase").Eval(
         g.auto_grasp.GetMyContextFromRoot(root))[0])).name
     return GraspResult(
-        loop=loop, segment=segment, start_pose=g.start.matrix().tolist(),
+        loop=loop, segment=segment, start_pose=start.matrix().tolist(),
         final_state={n: float(v) for n, v in zip(STATE_NAMES, p)},
         final_distal=[float(v) for v in hand.distal_angles(plant.GetPositions(pc))],
         windings=[float(gamma[0]), float(gamma[1])], gamma=[float(v) for v in gamma],
         linking=[float(v) for v in linking], max_linking=float(np.max(np.abs(linking))),
         fingers_in_contact=[bool(f) for f in fingers], contact_patches=patches,
         penetration_estimate_mm=1000 * penetration,
-        palm_to_target_m=float(np.linalg.norm(kin.palm - g.frame.midpoint)),
+        palm_to_target_m=float(np.linalg.norm(kin.palm - frame.midpoint)),
         controller_iterations=g.controller.iterations(g.controller.GetMyContextFromRoot(root)),
         converged_time=converged_at, sim_time=float(sim_time), wall_time=float(wall),
         phase=phase)

@@ -13,6 +13,7 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..hand.plant import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+from .hand_reader import HandStateReader
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,7 @@ class AutoGrasp(LeafSystem):
         - p_command_in
         - converged
         - plant_state
+        - start_pose
         - contact_results
         - motor_position
         output_ports:
@@ -72,6 +74,8 @@ class AutoGrasp(LeafSystem):
         p_command_in: (10,) the controller's p (passed through while tracking).
         converged: (1,) the controller's convergence flag.
         plant_state: the plant's full state.
+        start_pose: AbstractValue[RigidTransform], X_WS of this run (optional; see
+            HandStateReader).
         contact_results: AbstractValue[ContactResults] from the plant.
         motor_position: (3,) the finger motors' real angles (TorqueSwitch).
     Output ports:
@@ -91,7 +95,6 @@ class AutoGrasp(LeafSystem):
         super().__init__()
         self._hand = hand
         plant = hand.plant
-        self._scratch = plant.CreateDefaultContext()
         self._nq = plant.num_positions()
         self._object = set(object_geometries)
         self._hand_geoms = set()
@@ -115,8 +118,7 @@ class AutoGrasp(LeafSystem):
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
         self._p_in = self.DeclareVectorInputPort("p_command_in", STATE_SIZE)
         self._converged = self.DeclareVectorInputPort("converged", 1)
-        nx = plant.num_positions() + plant.num_velocities()
-        self._plant_state = self.DeclareVectorInputPort("plant_state", nx)
+        self._reader = HandStateReader(self, hand)
         self._contacts = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
         self._motor = self.DeclareVectorInputPort("motor_position", 3)
@@ -152,7 +154,7 @@ class AutoGrasp(LeafSystem):
         p_cmd, travel = xd[1:1 + STATE_SIZE], xd[-1]
         if phase == Phase.DONE:
             return
-        x = self._plant_state.Eval(context)
+        x = self._reader.plant_state.Eval(context)
         if phase == Phase.TRACKING:
             if self._converged.Eval(context)[0] < 0.5:
                 return
@@ -164,9 +166,8 @@ class AutoGrasp(LeafSystem):
             if any_contact or travel >= self._max_travel:
                 phase = Phase.CLOSE_F1
             else:
-                self._hand.plant.SetPositions(self._scratch, x[: self._nq])
-                _, normal = self._hand.palm_centre_and_normal(self._scratch)
-                direction = self._hand.start.rotation().inverse().multiply(normal)
+                _, normal = self._hand.palm_centre_and_normal(self._reader.hand_context(context))
+                direction = self._reader.start(context).rotation().inverse().multiply(normal)
                 p_cmd[:3] += self._approach_step * direction
                 travel += self._approach_step
         if Phase.CLOSE_F1 <= phase <= Phase.CLOSE_F3:

@@ -18,6 +18,17 @@ class JacobianTransposeController(LeafSystem):
     not wind it up. Convergence: the winding sum rose less than
     ``min_increase`` over the last ``window`` iterations, or ``max_iterations``.
 
+    .. pydrake_system::
+
+        name: JacobianTransposeController
+        input_ports:
+        - gamma
+        - jacobian
+        - hand_state
+        output_ports:
+        - target
+        - converged
+
     Input ports:
         gamma: (5,); jacobian: AbstractValue[(5, 10)]; hand_state: (10,) measured p.
     Output ports:
@@ -36,18 +47,15 @@ class JacobianTransposeController(LeafSystem):
     def __init__(self, hand: BarrettHand, p0=None, params: ControllerParams | None = None,
                  period: float = 0.01, tracking_band: tuple[float, float] = (0.02, 0.15)):
         super().__init__()
-        self._hand = hand
         self.params = params or ControllerParams()
-        self._period = period
         self._band = np.r_[np.full(3, tracking_band[0]), np.full(7, tracking_band[1])]
         w = self.params.window
         p0 = np.zeros(STATE_SIZE) if p0 is None else np.asarray(p0, float)
-        self._nstate = STATE_SIZE + 1 + (w + 1)
         initial = np.r_[p0, 0.0, np.full(w + 1, np.nan)]
         self._state = self.DeclareDiscreteState(initial)
-        self.DeclareVectorInputPort("gamma", 5)
-        self.DeclareAbstractInputPort("jacobian", _abstract_matrix())
-        self.DeclareVectorInputPort("hand_state", STATE_SIZE)
+        self._gamma = self.DeclareVectorInputPort("gamma", 5)
+        self._jacobian = self.DeclareAbstractInputPort("jacobian", _abstract_matrix())
+        self._hand_state = self.DeclareVectorInputPort("hand_state", STATE_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareVectorOutputPort("converged", 1, self._out_converged,
                                      prerequisites_of_calc={self.xd_ticket()})
@@ -68,9 +76,9 @@ class JacobianTransposeController(LeafSystem):
         xd = context.get_discrete_state(self._state).get_value().copy()
         if self.is_converged(xd):
             return
-        gamma = self.get_input_port(0).Eval(context)
-        jac = self.get_input_port(1).Eval(context)
-        measured = self.get_input_port(2).Eval(context)
+        gamma = self._gamma.Eval(context)
+        jac = self._jacobian.Eval(context)
+        measured = self._hand_state.Eval(context)
         p = xd[:STATE_SIZE]
         p_new = jacobian_transpose_step(p, gamma, jac, self.params, STATE_LOWER, STATE_UPPER)
         p_new = np.clip(p_new, measured - self._band, measured + self._band)

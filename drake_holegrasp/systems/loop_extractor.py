@@ -50,6 +50,14 @@ def to_point_cloud(points: np.ndarray) -> PointCloud:
 class LoopExtractor(LeafSystem):
     """Computes the loops of the point cloud on its input.
 
+    .. pydrake_system::
+
+        name: LoopExtractor
+        input_ports:
+        - point_cloud
+        output_ports:
+        - loops
+
     Input ports:
         point_cloud: AbstractValue[PointCloud] (e.g. from DepthImageToPointCloud).
     Output ports:
@@ -67,13 +75,14 @@ class LoopExtractor(LeafSystem):
         # Drake may invalidate the output whenever time advances (a constant
         # source is not known to be constant), so remember the last cloud.
         self._memo: tuple[bytes, LoopSet] | None = None
-        self.DeclareAbstractInputPort("point_cloud", AbstractValue.Make(PointCloud(0)))
+        self._cloud = self.DeclareAbstractInputPort("point_cloud",
+                                                    AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort(
             "loops", lambda: AbstractValue.Make(LoopSet()), self._calc_loops,
             prerequisites_of_calc={self.all_input_ports_ticket()})
 
     def _calc_loops(self, context, output) -> None:
-        pts = finite_points(self.get_input_port(0).Eval(context))
+        pts = finite_points(self._cloud.Eval(context))
         key = hashlib.sha1(pts.tobytes()).digest()
         if self._memo is None or self._memo[0] != key:
             result = compute_loops(pts, self._max_edge, self._max_segment)

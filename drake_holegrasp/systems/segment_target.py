@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, NumericParameterIndex
 
 from ..grasping.frames import SegmentFrame, segment_frame
 from .loop_extractor import LoopSet
@@ -14,7 +14,18 @@ _PLACEHOLDER = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.array([0, 
 
 
 class SegmentSelector(LeafSystem):
-    """Picks segment ``segment`` of loop ``loop`` and outputs its frame.
+    """Picks one segment of one loop and outputs its frame.
+
+    Which one is a numeric parameter of the context (``set_target``), so one
+    diagram serves every hypothesis of an object.
+
+    .. pydrake_system::
+
+        name: SegmentSelector
+        input_ports:
+        - loops
+        output_ports:
+        - segment
 
     Input ports:
         loops: AbstractValue[LoopSet].
@@ -22,23 +33,35 @@ class SegmentSelector(LeafSystem):
         segment: AbstractValue[SegmentFrame].
 
     Args:
-        loop: loop index.
-        segment: segment index on that loop.
+        loop: the default loop index.
+        segment: the default segment index on that loop.
         refined: use the refined (resampled) loop instead of the exact one.
     """
 
-    def __init__(self, loop: int, segment: int, refined: bool = False):
+    def __init__(self, loop: int = 0, segment: int = 0, refined: bool = False):
         super().__init__()
-        self._loop, self._segment, self._refined = int(loop), int(segment), bool(refined)
-        self.DeclareAbstractInputPort("loops", AbstractValue.Make(LoopSet()))
+        self._refined = bool(refined)
+        self._target = self.DeclareNumericParameter(BasicVector([float(loop), float(segment)]))
+        self._loops = self.DeclareAbstractInputPort("loops", AbstractValue.Make(LoopSet()))
         self.DeclareAbstractOutputPort(
             "segment", lambda: AbstractValue.Make(_PLACEHOLDER), self._calc,
-            prerequisites_of_calc={self.all_input_ports_ticket()})
+            prerequisites_of_calc={self.all_input_ports_ticket(),
+                                   self.numeric_parameter_ticket(NumericParameterIndex(self._target))})
+
+    def set_target(self, context, loop: int, segment: int) -> None:
+        """Select segment ``segment`` of loop ``loop`` in this context."""
+        context.get_mutable_numeric_parameter(self._target).SetFromVector(
+            [float(loop), float(segment)])
+
+    def target(self, context) -> tuple[int, int]:
+        loop, segment = context.get_numeric_parameter(self._target).value()
+        return int(loop), int(segment)
 
     def _calc(self, context, output) -> None:
-        loops: LoopSet = self.get_input_port(0).Eval(context)
-        if not 0 <= self._loop < len(loops.loops):
-            raise IndexError(f"loop {self._loop} requested but the cloud has "
+        loops: LoopSet = self._loops.Eval(context)
+        loop, segment = self.target(context)
+        if not 0 <= loop < len(loops.loops):
+            raise IndexError(f"loop {loop} requested but the cloud has "
                              f"{len(loops.loops)} loop(s)")
-        pts = loops.refined[self._loop] if self._refined else loops.loops[self._loop].points
-        output.set_value(segment_frame(pts, self._segment))
+        pts = loops.refined[loop] if self._refined else loops.loops[loop].points
+        output.set_value(segment_frame(pts, segment))

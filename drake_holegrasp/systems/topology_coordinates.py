@@ -9,14 +9,29 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ..grasping.sdf import SignedDistanceGrid
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
 from ..hand.plant import STATE_SIZE, BarrettHand
+from .hand_reader import HandStateReader
 from .segment_target import _PLACEHOLDER
 
 
 class TopologyCoordinates(LeafSystem):
     """The paper's task map evaluated on the plant's current hand configuration.
 
+    .. pydrake_system::
+
+        name: TopologyCoordinates
+        input_ports:
+        - plant_state
+        - start_pose
+        - segment
+        output_ports:
+        - gamma
+        - jacobian
+        - hand_state
+
     Input ports:
         plant_state: the plant's full state [q, v].
+        start_pose: AbstractValue[RigidTransform], X_WS of this run (optional; see
+            HandStateReader).
         segment: AbstractValue[SegmentFrame] (the target).
     Output ports:
         gamma: (5,) w1, w2, d, c, r.
@@ -33,12 +48,8 @@ class TopologyCoordinates(LeafSystem):
                  influence: float = COLLISION_INFLUENCE):
         super().__init__()
         self._hand, self._sdf, self._influence = hand, sdf, influence
-        plant = hand.plant
-        self._scratch = plant.CreateDefaultContext()
-        nx = plant.num_positions() + plant.num_velocities()
-        self._nq = plant.num_positions()
-        self.DeclareVectorInputPort("plant_state", nx)
-        self.DeclareAbstractInputPort("segment", AbstractValue.Make(_PLACEHOLDER))
+        self._reader = HandStateReader(self, hand)
+        self._segment = self.DeclareAbstractInputPort("segment", AbstractValue.Make(_PLACEHOLDER))
         self._cache = self.DeclareCacheEntry(
             "gamma_and_jacobian",
             ValueProducer(
@@ -52,13 +63,11 @@ class TopologyCoordinates(LeafSystem):
             prerequisites_of_calc={self._cache.ticket()})
         self.DeclareVectorOutputPort(
             "hand_state", STATE_SIZE, self._out_state,
-            prerequisites_of_calc={self.get_input_port(0).ticket()})
+            prerequisites_of_calc={self._reader.plant_state.ticket()})
 
     def _calc_task(self, context, output) -> None:
-        x = self.get_input_port(0).Eval(context)
-        self._hand.plant.SetPositions(self._scratch, x[: self._nq])
-        kin = self._hand.kinematics(self._scratch)
-        frame = self.get_input_port(1).Eval(context)
+        kin = self._hand.kinematics(self._reader.hand_context(context))
+        frame = self._segment.Eval(context)
         output.set_value(task_map(frame, kin, self._sdf, self._influence))
 
     def _out_gamma(self, context, output: BasicVector) -> None:
@@ -68,5 +77,5 @@ class TopologyCoordinates(LeafSystem):
         output.set_value(self._cache.Eval(context)[1].copy())
 
     def _out_state(self, context, output: BasicVector) -> None:
-        x = self.get_input_port(0).Eval(context)
-        output.SetFromVector(self._hand.state_from_positions(x[: self._nq]))
+        x = self._reader.plant_state.Eval(context)
+        output.SetFromVector(self._hand.state_from_positions(x[: self._hand.plant.num_positions()]))

@@ -1,0 +1,43 @@
+"""The inputs a system needs to put the hand where the plant has it."""
+
+from __future__ import annotations
+
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from ..hand.plant import BarrettHand
+
+
+class HandStateReader:
+    """Declares a system's ``plant_state`` and ``start_pose`` inputs, and poses a scratch
+    plant context from them for the hand's kinematics.
+
+    ``start_pose`` (AbstractValue[RigidTransform], X_WS) is where the hand's start frame
+    is in this run. Left unconnected it is the pose the hand was added with, so a
+    diagram built for one start pose needs nothing more; a diagram that serves many
+    start poses fixes it per run (see ``sim.grasp_diagram``).
+    """
+
+    def __init__(self, system: LeafSystem, hand: BarrettHand):
+        plant = hand.plant
+        self.hand = hand
+        self._nq = plant.num_positions()
+        self._scratch = plant.CreateDefaultContext()
+        self.plant_state = system.DeclareVectorInputPort(
+            "plant_state", plant.num_positions() + plant.num_velocities())
+        self.start_pose = system.DeclareAbstractInputPort(
+            "start_pose", AbstractValue.Make(RigidTransform()))
+
+    def start(self, context) -> RigidTransform:
+        """X_WS in this context (the hand's default if the port is unconnected)."""
+        if self.start_pose.HasValue(context):
+            return self.start_pose.Eval(context)
+        return self.hand.start
+
+    def hand_context(self, context):
+        """The scratch plant context at the plant state and start pose of ``context``."""
+        x = self.plant_state.Eval(context)
+        self.hand.plant.SetPositions(self._scratch, x[: self._nq])
+        self.hand.set_start(self._scratch, self.start(context))
+        return self._scratch
