@@ -136,3 +136,16 @@ def test_cup_every_unobstructed_handle_segment():
     best = max(r.max_linking for r in results)
     assert best >= 1.0
     assert all(r.penetration_estimate_mm < 3.0 for r in results)
+
+
+def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
+    # Loops flow one way: the LoopExtractor inside uses the options the loops were
+    # computed with (here the tear filter of a large, sparse cup).
+    mesh = make_object("cup", 1.4)
+    pts = sample_surface(mesh, 1000, 0.0, seed=0)
+    loops = loops_of(pts, min_persistence=1.6)
+    g = build_grasp_diagram(pts, mesh, 0, 0, loops=loops)
+    ctx = g.diagram.CreateDefaultContext()
+    found = g.extractor.get_output_port().Eval(g.extractor.GetMyContextFromRoot(ctx))
+    assert len(found.loops) == len(loops.loops) == 1
+    assert found.loops[0].length == pytest.approx(loops.loops[0].length, rel=1e-12)

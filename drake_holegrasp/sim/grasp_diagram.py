@@ -87,7 +87,8 @@ def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
     pts = port_points(points)
     r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
                       min_persistence=min_persistence)
-    return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts))
+    return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts),
+                   fill_voids, min_persistence)
 
 
 def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False) -> SegmentFrame:
@@ -243,7 +244,9 @@ def build_grasp_diagram(
     if extract_loops:
         cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(to_point_cloud(points))))
         cloud.set_name("point_cloud")
-        extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment))
+        # The same loops as ``loops``: the extractor computes them with its options.
+        extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment,
+                                              loops.fill_voids, loops.min_persistence))
         extractor.set_name("loop_extractor")
         b.Connect(cloud.get_output_port(), extractor.get_input_port())
         loop_port = extractor.get_output_port()

@@ -21,7 +21,8 @@ class LoopSet:
         loops: exact loops (shortest first).
         refined: (k_i, 3) each loop resampled to at most ``max_segment``.
         betti: Betti numbers of the complex.
-        max_edge, max_segment: the parameters used.
+        max_edge, max_segment, fill_voids, min_persistence: the parameters used (see
+            topology.compute_loops).
         num_points: finite points the loops were computed from.
     """
 
@@ -31,6 +32,8 @@ class LoopSet:
     max_edge: float = DEFAULT_MAX_EDGE
     max_segment: float = 0.015
     num_points: int = 0
+    fill_voids: bool = True
+    min_persistence: float | None = None
 
 
 def finite_points(cloud: PointCloud) -> np.ndarray:
@@ -58,12 +61,15 @@ class LoopExtractor(LeafSystem):
     Args:
         max_edge: edge threshold of the filtered Delaunay complex (m).
         max_segment: segment length of the refined loops (m).
+        fill_voids, min_persistence: see topology.compute_loops.
     """
 
-    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = 0.015):
+    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = 0.015,
+                 fill_voids: bool = True, min_persistence: float | None = None):
         super().__init__()
         self._max_edge = float(max_edge)
         self._max_segment = float(max_segment)
+        self._fill_voids, self._min_persistence = bool(fill_voids), min_persistence
         # Drake may invalidate the output whenever time advances (a constant
         # source is not known to be constant), so remember the last cloud.
         self._memo: tuple[bytes, LoopSet] | None = None
@@ -76,7 +82,10 @@ class LoopExtractor(LeafSystem):
         pts = finite_points(self.get_input_port(0).Eval(context))
         key = hashlib.sha1(pts.tobytes()).digest()
         if self._memo is None or self._memo[0] != key:
-            result = compute_loops(pts, self._max_edge, self._max_segment)
+            result = compute_loops(pts, self._max_edge, self._max_segment,
+                                   fill_voids=self._fill_voids,
+                                   min_persistence=self._min_persistence)
             self._memo = (key, LoopSet(result.loops, result.refined, result.complex.betti,
-                                       self._max_edge, self._max_segment, len(pts)))
+                                       self._max_edge, self._max_segment, len(pts),
+                                       self._fill_voids, self._min_persistence))
         output.set_value(self._memo[1])
