@@ -156,3 +156,14 @@ def test_one_diagram_serves_many_hypotheses_with_the_same_results():
                                    list(fresh.final_state.values()), atol=1e-6)
         assert r.max_linking == pytest.approx(fresh.max_linking, abs=1e-6)
         assert r.timings["build"] < 0.5 * fresh.timings["build"]
+def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
+    # Loops flow one way: the LoopExtractor inside uses the options the loops were
+    # computed with (here the tear filter of a large, sparse cup).
+    mesh = make_object("cup", 1.4)
+    pts = sample_surface(mesh, 1000, 0.0, seed=0)
+    loops = loops_of(pts, min_persistence=1.6)
+    g = build_grasp_diagram(pts, mesh, 0, 0, loops=loops)
+    ctx = g.diagram.CreateDefaultContext()
+    found = g.extractor.get_output_port().Eval(g.extractor.GetMyContextFromRoot(ctx))
+    assert len(found.loops) == len(loops.loops) == 1
+    assert found.loops[0].length == pytest.approx(loops.loops[0].length, rel=1e-12)
