@@ -36,7 +36,16 @@ def test_diagram_has_the_named_systems():
     g = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False)
     names = {s.get_name() for s in g.diagram.GetSystems()}
     assert {"segment_selector", "topology_coordinates", "jt_controller", "auto_grasp",
-            "linking_monitor", "plant", "scene_graph"} <= names
+            "torque_switch", "linking_monitor", "plant", "scene_graph"} <= names
+    d = g.diagram
+    inputs = {d.get_input_port(i).get_name() for i in range(d.num_input_ports())}
+    outputs = {d.get_output_port(i).get_name() for i in range(d.num_output_ports())}
+    assert inputs == {"start_pose"}  # the loops are given here, not extracted
+    assert {"loops", "segment", "gamma", "linking", "phase", "done",
+            "contact_results"} <= outputs
+    cloud = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops).diagram
+    assert {cloud.get_input_port(i).get_name() for i in range(cloud.num_input_ports())} == \
+        {"point_cloud", "start_pose"}
 
 
 def test_wraps_a_straight_bar():
@@ -164,6 +173,7 @@ def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
     loops = loops_of(pts, min_persistence=1.6)
     g = build_grasp_diagram(pts, mesh, 0, 0, loops=loops)
     ctx = g.diagram.CreateDefaultContext()
-    found = g.extractor.get_output_port().Eval(g.extractor.GetMyContextFromRoot(ctx))
+    g.prepare(ctx, 0, 0)  # fixes the point cloud input, among others
+    found = g.diagram.GetOutputPort("loops").Eval(ctx)
     assert len(found.loops) == len(loops.loops) == 1
     assert found.loops[0].length == pytest.approx(loops.loops[0].length, rel=1e-12)

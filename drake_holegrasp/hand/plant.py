@@ -214,6 +214,12 @@ class BarrettHand:
             q[self.distal_q_index] = distal
         return q
 
+    def lock_fingers(self, context) -> None:
+        """Lock the finger joints where they are in this context (SAP): the BH8-280's worm
+        drives do not backdrive, so a closed hand holds its posture under load."""
+        for name in (*HAND_JOINTS[1:], *DISTAL_JOINTS):
+            self.plant.GetJointByName(name, self.instance).Lock(context)
+
     def distal_angles(self, q_all: np.ndarray) -> np.ndarray:
         """(3,) the F1, F2, F3 distal angles read from a full plant q."""
         return np.asarray(q_all, dtype=float)[self.distal_q_index].copy()

@@ -1,6 +1,7 @@
 """The physics cage test of a final grasp, as a Drake diagram.
 
-The hand is held (PD) at its final configuration, the object is a free body
+The hand is held at its final configuration (the base by its PD drives, the
+fingers locked: the BH8-280's worm drives do not backdrive), the object is a free body
 with its real mass, and each perturbation of grasping.cage acts on it through
 the plant's applied-spatial-force port (the object's own gravity is off so
 the test decides its direction). One diagram per friction setting is reused
@@ -117,8 +118,9 @@ class CageTester:
         root = simulator.get_mutable_context()
         root.SetTime(0.0)
         diagram.SetDefaultContext(root)
-        pc = plant.GetMyContextFromRoot(root)
+        pc = plant.GetMyMutableContextFromRoot(root)
         hand.set_positions(pc, self.p_final, self.distal_final)
+        hand.lock_fingers(pc)
         plant.SetFreeBodyPose(pc, body, RigidTransform())
         simulator.Initialize()
         X0 = plant.EvalBodyPoseInWorld(pc, body)

@@ -183,9 +183,11 @@ class GraspResult:
 class GraspDiagram:
     """A grasp diagram for one object, reusable for every hypothesis on it.
 
-    The target segment (SegmentSelector's parameter) and the hand's start pose (the
-    plant's start-frame parameter and the diagram's ``start_pose`` input) are set per
-    run by :meth:`prepare`; a default context runs the default target.
+    Its exported ports: ``point_cloud`` and ``start_pose`` in; ``loops``,
+    ``segment``, ``gamma``, ``linking``, ``phase``, ``done`` and ``contact_results``
+    out. The cloud, the target segment (SegmentSelector's parameter) and the hand's
+    start pose (the plant's start-frame parameter and the ``start_pose`` input) are
+    set per run by :meth:`prepare`.
     """
 
     diagram: object
@@ -211,6 +213,9 @@ class GraspDiagram:
         Returns:
             The target's frame and the start pose.
         """
+        if self.extractor is not None:
+            self.diagram.GetInputPort("point_cloud").FixValue(
+                root_context, AbstractValue.Make(to_point_cloud(self.points)))
         self.selector.set_target(self.selector.GetMyMutableContextFromRoot(root_context),
                                  loop, segment)
         frame = self.selector.get_output_port().Eval(
@@ -269,13 +274,11 @@ def build_grasp_diagram(
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
     if extract_loops:
-        cloud = b.AddSystem(ConstantValueSource(AbstractValue.Make(to_point_cloud(points))))
-        cloud.set_name("point_cloud")
         # The same loops as ``loops``: the extractor computes them with its options.
         extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment,
                                               loops.fill_voids, loops.min_persistence))
         extractor.set_name("loop_extractor")
-        b.Connect(cloud.get_output_port(), extractor.get_input_port())
+        b.ExportInput(extractor.get_input_port(), "point_cloud")
         loop_port = extractor.get_output_port()
     else:
         given = b.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
