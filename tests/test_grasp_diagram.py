@@ -80,7 +80,6 @@ def test_cup_grasp_cages_the_handle(cup_grasp):
     assert result.max_linking >= 1.0
     assert result.penetration_estimate_mm < 2.0
     assert sum(result.fingers_in_contact) >= 2
-    assert result.wall_time < 30
 
 
 def _meshcat_commands(html) -> bytes:

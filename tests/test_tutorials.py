@@ -1,0 +1,24 @@
+"""The tutorials run as a user would run them, and do what they say."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+TUTORIALS = Path(__file__).resolve().parent.parent / "tutorials"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, TUTORIALS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_your_own_diagram_grasps_the_ring_and_records(tmp_path):
+    out = tmp_path / "t04.html"
+    result = _load("04_your_own_diagram").main(["--out", str(out), "--duration", "8"])
+    assert result["phase"] == 5  # auto-grasp done
+    assert max(abs(v) for v in result["linking"]) >= 1.0
+    html = out.read_text()
+    assert out.stat().st_size > 1_000_000 and "<html" in html.lower()
