@@ -2,7 +2,8 @@
 
 For every built-in object at 2100 points (sigma 0.3 cm) and for the torus at
 1k..20k points, prints the complex sizes, the time for the complex and for
-the exact loops, the peak memory of the loop computation (tracemalloc), and
+the exact loops, the peak memory of the loop computation (tracemalloc), the
+number of enclosed voids filled and the time of the raw (unfilled) complex, and
 gudhi's time to compute persistence of the same complex (filtered by edge
 length) as a yardstick. Runs pinned to one core.
 
@@ -43,14 +44,17 @@ def gudhi_persistence_seconds(cx) -> float:
 
 
 def run(label: str, points: np.ndarray, repeats: int = 3) -> dict:
-    best_cx, best_loops = np.inf, np.inf
+    best_cx, best_loops, best_raw = np.inf, np.inf, np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
         cx = filtered_delaunay(points)
         t1 = time.perf_counter()
         basis = shortest_homology_basis(cx)
         t2 = time.perf_counter()
+        filtered_delaunay(points, fill_voids=False)  # the paper's raw complex, for the cost
+        t3 = time.perf_counter()
         best_cx, best_loops = min(best_cx, t1 - t0), min(best_loops, t2 - t1)
+        best_raw = min(best_raw, t3 - t2)
     # Memory in a separate run: tracemalloc slows Python code several-fold.
     tracemalloc.start()
     shortest_homology_basis(filtered_delaunay(points))
@@ -61,8 +65,8 @@ def run(label: str, points: np.ndarray, repeats: int = 3) -> dict:
     total = best_cx + best_loops
     print(f"{label:<22} {s['vertices']:>6} {s['edges']:>7} {s['triangles']:>7} "
           f"{s['tetrahedra']:>7}  b={list(cx.betti)!s:<10} {best_cx:7.3f} {best_loops:7.3f} "
-          f"{total:7.3f} {peak / 2**20:8.1f} {g:8.3f} {total / g:6.2f}x  roots={basis.roots_used}",
-          flush=True)
+          f"{total:7.3f} {peak / 2**20:8.1f} {g:8.3f} {total / g:6.2f}x  roots={basis.roots_used}"
+          f"  voids={cx.voids_filled} raw complex {best_raw:.3f}", flush=True)
     return {"label": label, "complex_s": best_cx, "loops_s": best_loops, "peak_mb": peak / 2**20,
             "gudhi_s": g, "betti": cx.betti}
 

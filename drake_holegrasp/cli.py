@@ -41,6 +41,60 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
 
 
+def _positive_number(text: str) -> float:
+    v = _number(text)
+    if not v > 0 or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return v
+
+
+def _non_negative_number(text: str) -> float:
+    v = _number(text)
+    if not 0 <= v < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be zero or more, got {text}")
+    return v
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be zero or more, got {v}")
+    return v
+
+
+def _writable_file(text: str) -> Path:
+    """An output file that can be written: checked (and its folder made) before any work."""
+    path = Path(text)
+    existed = path.exists()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with path.open("a"):
+            pass
+        if not existed:
+            path.unlink()
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(
+            f"cannot write {text} ({exc.strerror}); choose a writable path") from None
+    return path
+
+
+def _writable_dir(text: str) -> Path:
+    """An output folder that can be written: checked (and made) before any work."""
+    path = Path(text)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".holegrasp-write-test"
+        probe.touch()
+        probe.unlink()
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(
+            f"cannot write to the folder {text} ({exc.strerror}); choose a writable one") from None
+    return path
+
+
 def _max_edge(text: str):
     if text == "auto":
         return "auto"
@@ -69,10 +123,11 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
                    "0.04, the paper's), or 'auto' to choose it from the persistence of H1")
     p.add_argument("--points", type=_positive_int, default=2100,
                    help="points sampled from a mesh or built-in object (default 2100)")
-    p.add_argument("--noise", type=_number, default=0.0,
+    p.add_argument("--noise", type=_non_negative_number, default=0.0,
                    help="std. dev. of Gaussian noise added to sampled points, metres (default 0)")
-    p.add_argument("--seed", type=int, default=0, help="sampling seed (default 0)")
-    p.add_argument("--scale", type=_number, default=1.0, help="scale of a built-in object")
+    p.add_argument("--seed", type=_non_negative_int, default=0, help="sampling seed (default 0)")
+    p.add_argument("--scale", type=_positive_number, default=1.0,
+                   help="scale of a built-in object")
     p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
                    "sparse surface); default: keep all")
@@ -236,27 +291,32 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
     _add_input_args(p)
-    p.add_argument("--json", metavar="OUT", help="write the results as JSON")
-    p.add_argument("--html", metavar="OUT", help="write a self-contained Meshcat HTML scene")
+    p.add_argument("--json", metavar="OUT", type=_writable_file, help="write the results as JSON")
+    p.add_argument("--html", metavar="OUT", type=_writable_file,
+                   help="write a self-contained Meshcat HTML scene")
     p.set_defaults(func=_cmd_loops)
     p = sub.add_parser("grasp", help="one grasp hypothesis on a loop segment, simulated")
     _add_input_args(p)
-    p.add_argument("--loop", type=int, default=0, help="loop index (default 0, the shortest)")
-    p.add_argument("--segment", type=int, default=None,
+    p.add_argument("--loop", type=_non_negative_int, default=0,
+                   help="loop index (default 0, the shortest)")
+    p.add_argument("--segment", type=_non_negative_int, default=None,
                    help="segment index (default: the unobstructed segment with the freest "
                    "approach)")
-    p.add_argument("--clearance", type=_number, default=0.05,
+    p.add_argument("--clearance", type=_non_negative_number, default=0.05,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
-    p.add_argument("--max-time", type=_number, default=25.0, help="simulated-time limit (s)")
-    p.add_argument("--record", metavar="OUT", help="write a Meshcat HTML recording")
-    p.add_argument("--json", metavar="OUT", help="write the result as JSON")
+    p.add_argument("--max-time", type=_positive_number, default=25.0,
+                   help="simulated-time limit (s)")
+    p.add_argument("--record", metavar="OUT", type=_writable_file,
+                   help="write a Meshcat HTML recording")
+    p.add_argument("--json", metavar="OUT", type=_writable_file, help="write the result as JSON")
     p.set_defaults(func=_cmd_grasp)
 
     p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")
     _add_input_args(p)
-    p.add_argument("--out", required=True, help="output folder (resumable)")
+    p.add_argument("--out", required=True, type=_writable_dir,
+                   help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
-    p.add_argument("--clearance", type=_number, default=0.05,
+    p.add_argument("--clearance", type=_non_negative_number, default=0.05,
                    help="obstruction test clearance around the target (m)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="run only this many accepted hypotheses (evenly spaced)")
@@ -271,7 +331,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view"])
-    p.add_argument("--out", required=True, help="output folder (resumable)")
+    p.add_argument("--out", required=True, type=_writable_dir,
+                   help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="per object: run only this many accepted hypotheses (quick runs)")
@@ -286,9 +347,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (HolegraspError, KeyError) as exc:
-        msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
-        print(f"holegrasp: error: {msg}", file=sys.stderr)
+    except HolegraspError as exc:
+        print(f"holegrasp: error: {exc}", file=sys.stderr)
         return 2
 
 

@@ -67,3 +67,35 @@ def test_degenerate_file_exit_code(tmp_path):
                            str(tmp_path / "flat.npy")], capture_output=True, text=True)
     assert proc.returncode == 2
     assert "coplanar" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["loops", "cup", "--scale", "0"], "--scale: must be a positive number"),
+        (["loops", "cup", "--noise", "-0.1"], "--noise: must be zero or more"),
+        (["loops", "cup", "--seed", "-1"], "--seed: must be zero or more"),
+        (["grasp", "cup", "--max-time", "0"], "--max-time: must be a positive number"),
+        (["grasp", "cup", "--clearance", "-1"], "--clearance: must be zero or more"),
+        (["grasp", "cup", "--loop", "-1"], "--loop: must be zero or more"),
+        (["grasp", "cup", "--json", "/proc/no/such/dir/out.json"], "cannot write"),
+        (["hypotheses", "cup", "--out", "/proc/holegrasp-out"], "cannot write to the folder"),
+    ],
+)
+def test_bad_values_exit_2_before_any_work(argv, needle, capsys):
+    # argparse: exit code 2, a usage line and one error line naming the option and the fix.
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert needle in err[-1] and "Traceback" not in "\n".join(err)
+
+
+def test_unknown_object_names_the_known_ones():
+    from drake_holegrasp.errors import UnknownObjectError
+    from drake_holegrasp.objects import load_third_party, make_object
+
+    for call in (lambda: make_object("no_such_thing"), lambda: load_third_party("nope")):
+        with pytest.raises(UnknownObjectError, match="known|built-in") as err:
+            call()
+        assert isinstance(err.value, KeyError) and not str(err.value).startswith("'")

@@ -96,7 +96,9 @@ def _summary(out: Path) -> dict:
         "share_075": float((gli >= 0.75).mean()) if len(gli) else None,
         "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
         "count_100": int((gli >= 1.0).sum()),
-        "wall_s": doc["timings"]["total"],
+        # Read from the hypotheses, so a resumed run still reports the work it took:
+        # the planning plus each simulated hypothesis's wall time, summed over workers.
+        "wall_s": doc["timings"]["plan"] + sum(h["wall_time"] for h in simulated),
         # Why grasps fail: the hand stopped short of the target (blocked by other
         # parts on the way), or reached it but did not wrap around.
         "caged": [(h.get("cage") or {}).get("caged_without_friction") for h in simulated],
@@ -284,7 +286,8 @@ def _object_set(out, title: str, short: str, specs: list[ExperimentSpec], paper:
         + (f"; at most {max_hypotheses} hypotheses per object (evenly spaced)"
            if max_hypotheses else "") + ".", "",
         "| object | loops (ours) | loops (paper) | initial poses (ours) | (paper) | rejected | "
-        "simulated | median max GLI | GLI >= 0.75 | GLI >= 1.0 | paper: GLI > 1.0 | wall |",
+        "simulated | median max GLI | GLI >= 0.75 | GLI >= 1.0 | paper: GLI > 1.0 | "
+        "wall (summed) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|", *rows, "",
         "![max linking by object](gli_by_object.png)", "",
         "![initial poses by object](poses_by_object.png)", "",

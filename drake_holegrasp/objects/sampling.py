@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
+from ..errors import ObjectError
+
 
 def sample_surface(
     mesh: trimesh.Trimesh, num_points: int, noise: float = 0.0, seed: int = 0
@@ -22,9 +24,9 @@ def sample_surface(
     """
     num_points = int(num_points)
     if num_points <= 0:
-        raise ValueError(f"num_points must be positive, got {num_points}")
+        raise ObjectError(f"num_points must be positive, got {num_points}")
     if noise < 0 or not np.isfinite(noise):
-        raise ValueError(f"noise must be a non-negative standard deviation, got {noise}")
+        raise ObjectError(f"noise must be a non-negative standard deviation, got {noise}")
     pts, _ = trimesh.sample.sample_surface(mesh, num_points, seed=seed)
     pts = np.asarray(pts, dtype=np.float64)
     if noise > 0:

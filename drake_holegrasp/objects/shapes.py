@@ -18,6 +18,8 @@ from collections.abc import Callable
 import numpy as np
 import trimesh
 
+from ..errors import ObjectError, UnknownObjectError
+
 # Bars, rings and handles are 2.5 cm thick, as on the paper's scaled objects (a
 # real mug handle of about 1 cm, scaled x2.5 as the paper scales its mug).
 BAR_RADIUS = 0.0125
@@ -293,12 +295,13 @@ def make_object(name: str, scale: float = 1.0) -> trimesh.Trimesh:
     """Build a built-in object by name (see ``BUILTIN_OBJECTS``).
 
     Raises:
-        KeyError: with the list of known names, for an unknown name.
+        UnknownObjectError: for an unknown name (a KeyError), with the known names.
+        ObjectError: for a scale that is not a positive number.
     """
     if name not in BUILTIN_OBJECTS:
-        raise KeyError(
+        raise UnknownObjectError(
             f"unknown object {name!r}; built-in objects are: {', '.join(sorted(BUILTIN_OBJECTS))}"
         )
     if not (np.isfinite(scale) and scale > 0):
-        raise ValueError(f"scale must be a positive number, got {scale}")
+        raise ObjectError(f"scale must be a positive number, got {scale}")
     return BUILTIN_OBJECTS[name](scale)

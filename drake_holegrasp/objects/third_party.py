@@ -26,7 +26,7 @@ from pathlib import Path
 
 import trimesh
 
-from ..topology.errors import InputFileError
+from ..errors import InputFileError, UnknownObjectError
 
 
 @dataclass(frozen=True)
@@ -87,11 +87,11 @@ def load_third_party(name: str) -> trimesh.Trimesh:
     """The named third-party mesh at its stated scale (metres).
 
     Raises:
-        KeyError: for an unknown name (with the known ones).
+        UnknownObjectError: for an unknown name (a KeyError), with the known ones.
         InputFileError: when its package is missing.
     """
     if name not in THIRD_PARTY_OBJECTS:
-        raise KeyError(f"unknown third-party object {name!r}; known: "
+        raise UnknownObjectError(f"unknown third-party object {name!r}; known: "
                        f"{', '.join(sorted(THIRD_PARTY_OBJECTS))}")
     obj = THIRD_PARTY_OBJECTS[name]
     mesh = trimesh.load(third_party_path(obj), force="mesh", process=True)
