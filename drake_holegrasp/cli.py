@@ -102,7 +102,8 @@ def _max_edge(text: str):
 
 
 def _resolve_max_edge(points, max_edge) -> float:
-    """A number, or 'auto': chosen from the persistence of H1 (largest bars)."""
+    """A number, or 'auto': chosen from the persistence of H1 (the bars that live at least
+    3 times as long as they took to form; see topology.persistence.choose_max_edge)."""
     if max_edge != "auto":
         return max_edge
     from .topology.persistence import choose_max_edge

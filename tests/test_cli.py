@@ -1,4 +1,4 @@
-"""The holegrasp command: JSON contract of DESIGN.md section 7 and exit codes."""
+"""The holegrasp command: its JSON output (the interface others rely on) and exit codes."""
 
 from __future__ import annotations
 

@@ -7,11 +7,11 @@ import trimesh
 
 from drake_holegrasp.experiments.paper import _handle_loop
 from drake_holegrasp.objects import make_object
-from drake_holegrasp.sim.depth_view import look_at, partial_view, view_pose
+from drake_holegrasp.sim.depth_view import camera_pose_looking_at, partial_view, view_pose
 
 
 def test_look_at_points_the_optical_axis():
-    X = look_at([1.0, 0.0, 0.5], [0.0, 0.0, 0.5])
+    X = camera_pose_looking_at([1.0, 0.0, 0.5], [0.0, 0.0, 0.5])
     np.testing.assert_allclose(X.rotation().matrix()[:, 2], [-1, 0, 0], atol=1e-12)
     assert X.rotation().matrix()[2, 1] < 0  # image +y points down
 

@@ -51,7 +51,7 @@ class HandKinematics:
     sample_radius: np.ndarray
 
 
-def unique_control_points(curves: np.ndarray) -> np.ndarray:
+def unique_control_points(curves: np.ndarray) -> list[tuple[int, int]]:
     """Indices (curve, vertex) of the 12 distinct control points: alpha_1's eight
     plus alpha_2's own four (the palm and F3 points are shared)."""
     return [(0, k) for k in range(curves.shape[1])] + [(1, k) for k in range(4)]

@@ -36,7 +36,7 @@ from ..topology import DEFAULT_MAX_EDGE
 RENDERER = "holegrasp_vtk"
 
 
-def look_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
+def camera_pose_looking_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
     """X_WC of a camera at ``eye`` looking at ``target`` (Drake: +z forward, +y down)."""
     eye, target = np.asarray(eye, float), np.asarray(target, float)
     z = target - eye
@@ -54,7 +54,7 @@ def view_pose(target, distance: float, azimuth_deg: float, elevation_deg: float)
     a, e = np.deg2rad(azimuth_deg), np.deg2rad(elevation_deg)
     eye = np.asarray(target, float) + distance * np.array(
         [np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
-    return look_at(eye, target)
+    return camera_pose_looking_at(eye, target)
 
 
 class PointCloudNoise(LeafSystem):

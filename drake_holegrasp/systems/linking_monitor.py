@@ -8,7 +8,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from ..hand.plant import BarrettHand
 from ..topology.linking import gauss_linking
 from .hand_reader import HandStateReader
-from .segment_target import _PLACEHOLDER
+from .segment_target import PLACEHOLDER_SEGMENT
 
 
 class LinkingMonitor(LeafSystem):
@@ -37,7 +37,8 @@ class LinkingMonitor(LeafSystem):
         super().__init__()
         self._hand = hand
         self._reader = HandStateReader(self, hand)
-        self._segment = self.DeclareAbstractInputPort("segment", AbstractValue.Make(_PLACEHOLDER))
+        self._segment = self.DeclareAbstractInputPort(
+            "segment", AbstractValue.Make(PLACEHOLDER_SEGMENT))
         self.DeclareVectorOutputPort("linking", 2, self._calc)
 
     def _calc(self, context, output: BasicVector) -> None:

@@ -9,7 +9,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, NumericParameterI
 from ..grasping.frames import SegmentFrame, segment_frame
 from .loop_extractor import LoopSet
 
-_PLACEHOLDER = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]),
+PLACEHOLDER_SEGMENT = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]),
                             np.array([0, 0, 1.0]), np.zeros(3), np.zeros((3, 3)))
 
 
@@ -44,7 +44,7 @@ class SegmentSelector(LeafSystem):
         self._target = self.DeclareNumericParameter(BasicVector([float(loop), float(segment)]))
         self._loops = self.DeclareAbstractInputPort("loops", AbstractValue.Make(LoopSet()))
         self.DeclareAbstractOutputPort(
-            "segment", lambda: AbstractValue.Make(_PLACEHOLDER), self._calc,
+            "segment", lambda: AbstractValue.Make(PLACEHOLDER_SEGMENT), self._calc,
             prerequisites_of_calc={self.all_input_ports_ticket(),
                                    self.numeric_parameter_ticket(NumericParameterIndex(self._target))})
 

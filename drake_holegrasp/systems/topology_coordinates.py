@@ -10,7 +10,7 @@ from ..grasping.sdf import SignedDistanceGrid
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
 from ..hand.plant import STATE_SIZE, BarrettHand
 from .hand_reader import HandStateReader
-from .segment_target import _PLACEHOLDER
+from .segment_target import PLACEHOLDER_SEGMENT
 
 
 class TopologyCoordinates(LeafSystem):
@@ -49,7 +49,8 @@ class TopologyCoordinates(LeafSystem):
         super().__init__()
         self._hand, self._sdf, self._influence = hand, sdf, influence
         self._reader = HandStateReader(self, hand)
-        self._segment = self.DeclareAbstractInputPort("segment", AbstractValue.Make(_PLACEHOLDER))
+        self._segment = self.DeclareAbstractInputPort(
+            "segment", AbstractValue.Make(PLACEHOLDER_SEGMENT))
         self._cache = self.DeclareCacheEntry(
             "gamma_and_jacobian",
             ValueProducer(

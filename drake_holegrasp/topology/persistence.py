@@ -64,7 +64,8 @@ class ScaleChoice:
         significant: (s, 2) the bars judged to be real holes.
         noise_alive: noise bars still alive at max_edge.
         bars: all (k, 2) H1 bars.
-        fallback: True if no clear gap was found and the paper's 4 cm was kept.
+        fallback: True if no bar lived ``min_ratio`` times as long as it took to form,
+            so the paper's 4 cm was kept.
     """
 
     max_edge: float
