@@ -1,12 +1,14 @@
-"""One grasp hypothesis as a Drake diagram, end to end.
+"""Grasp hypotheses as a Drake diagram, end to end: built once per object, run many times.
 
     point cloud -> LoopExtractor -> SegmentSelector -> TopologyCoordinates
-        -> JacobianTransposeController -> AutoGrasp -> MultibodyPlant (Barrett, object)
-        -> LinkingMonitor, loggers, Meshcat (+ control curves per time slice)
+        -> JacobianTransposeController -> AutoGrasp -> TorqueSwitch
+        -> MultibodyPlant (Barrett, object) -> LinkingMonitor, loggers,
+        Meshcat (+ control curves per time slice)
 
-The plant is built with the hand's start pose, so the loops are computed once
-before building (the LoopExtractor in the diagram recomputes the same loops
-from the same cloud, deterministically).
+The loops are computed once per object (``loops_of``) and passed in; the
+LoopExtractor inside finds the same loops from the cloud on its input port, with
+the same options. Each run sets its target segment and the hand's start pose in
+a fresh context (``GraspDiagram.prepare``).
 """
 
 from __future__ import annotations
