@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+from .grasping.planning import DEFAULT_CLEARANCE
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
 
@@ -303,7 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--segment", type=_non_negative_int, default=None,
                    help="segment index (default: the unobstructed segment with the freest "
                    "approach)")
-    p.add_argument("--clearance", type=_non_negative_number, default=0.05,
+    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULT_CLEARANCE,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
     p.add_argument("--max-time", type=_positive_number, default=25.0,
                    help="simulated-time limit (s)")
@@ -317,7 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
-    p.add_argument("--clearance", type=_non_negative_number, default=0.05,
+    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULT_CLEARANCE,
                    help="obstruction test clearance around the target (m)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="run only this many accepted hypotheses (evenly spaced)")

@@ -171,3 +171,23 @@ def test_crossings_through_a_shared_edge_count_once():
     slab.apply_translation(f.midpoint - 0.2 * f.v1)
     hits = segment_triangle_hits(f.midpoint, hand, slab.vertices, slab.faces)
     np.testing.assert_allclose(hits, [0.165, 0.235], atol=1e-9)
+
+
+def test_planning_is_plain_numpy_and_picks_the_free_segment():
+    # A square loop, a toy hand (two straight curves in its base frame), a wall that
+    # blocks the approach to the first segment only.
+    from drake_holegrasp.grasping import best_segment, plan_segments
+
+    arc = np.linspace(-1, 1, 8)
+    curves = np.stack([np.c_[-0.1 * np.cos(arc), 0.1 * np.sin(arc), 0.1 + 0 * arc],
+                       np.c_[0.1 * np.cos(arc), 0.1 * np.sin(arc), 0.1 + 0 * arc]])
+    f0 = segment_frame(SQUARE, 0)
+    wall = trimesh.creation.box(extents=[0.05, 0.01, 0.05])
+    wall.apply_translation(f0.midpoint - 0.3 * f0.v1)
+    cloud = np.random.default_rng(0).uniform(-0.5, 0.5, (50, 3)) + [0.1, 0.1, 2.0]
+    plans = plan_segments(cloud, SQUARE, 3, wall.vertices, wall.faces, curves, 0.08)
+    assert [p.segment for p in plans] == [0, 1, 2, 3] and {p.loop for p in plans} == {3}
+    assert [p.obstructed for p in plans] == [True, False, False, False]
+    np.testing.assert_allclose(plans[1].start.palm_centre,
+                               plans[1].frame.midpoint - 0.5 * plans[1].frame.v1)
+    assert best_segment(plans).segment != 0

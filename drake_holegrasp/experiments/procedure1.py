@@ -22,6 +22,7 @@ import trimesh
 from tqdm import tqdm
 
 from ..grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops, hypothesis_key
+from ..grasping.planning import DEFAULT_CLEARANCE
 from ..topology import DEFAULT_MAX_EDGE
 from .executors import Executor, make_executor
 
@@ -41,7 +42,7 @@ class Procedure1Config:
     fill_voids: bool = True  # loops of the solid (False: the paper's raw complex)
     min_persistence: float | None = None  # drop loops with death / birth below this
     min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
-    clearance: float = 0.05
+    clearance: float = DEFAULT_CLEARANCE
     standoff: float = 0.5
     max_time: float = 25.0
     max_hypotheses: int | None = None  # evenly spaced subset of accepted ones (quick runs)

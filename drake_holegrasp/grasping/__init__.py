@@ -4,6 +4,7 @@ Plain numpy; no Drake import.
 """
 
 from .frames import SegmentFrame, loop_centre, segment_frame, segment_frames
+from .planning import SegmentPlan, best_segment, delaunay_surface, plan_segments
 from .sdf import SignedDistanceGrid, signed_distance_grid
 from .start_pose import StartPose, obstruction, start_pose
 from .task_map import (
@@ -19,11 +20,15 @@ __all__ = [
     "ControllerParams",
     "HandKinematics",
     "SegmentFrame",
+    "SegmentPlan",
     "SignedDistanceGrid",
     "StartPose",
+    "best_segment",
+    "delaunay_surface",
     "jacobian_transpose_step",
     "loop_centre",
     "obstruction",
+    "plan_segments",
     "segment_frame",
     "segment_frames",
     "signed_distance_grid",

@@ -27,15 +27,17 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
+from ..grasping import planning
 from ..grasping.frames import SegmentFrame, segment_frame
-from ..grasping.sdf import SignedDistanceGrid, signed_distance_grid
-from ..grasping.start_pose import (
-    DEFAULT_STANDOFF,
-    StartPose,
-    approach_clearance,
-    obstruction,
-    start_pose,
+from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API with LoopSets)
+    DEFAULT_CLEARANCE,
+    SegmentPlan,
+    best_segment,
+    delaunay_surface,
+    port_points,
 )
+from ..grasping.sdf import SignedDistanceGrid, signed_distance_grid
+from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
 from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, hand_curves, palm_height
 from ..systems import (
@@ -51,7 +53,7 @@ from ..systems import (
     TorqueSwitch,
     to_point_cloud,
 )
-from ..topology import DEFAULT_MAX_EDGE, compute_loops, filtered_delaunay
+from ..topology import DEFAULT_MAX_EDGE, compute_loops
 from .curve_drawing import ControlCurveDrawer, draw_target
 from .meshcat_draw import draw_points, look_at, write_html
 from .scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
@@ -68,18 +70,6 @@ def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
     if key not in _SDF_CACHE:
         _SDF_CACHE[key] = signed_distance_grid(mesh)
     return _SDF_CACHE[key]
-
-
-def port_points(points: np.ndarray) -> np.ndarray:
-    """The points as the LoopExtractor sees them: a PointCloud port stores float32."""
-    return np.asarray(points, dtype=np.float32).astype(np.float64)
-
-
-def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
-    """(vertices, triangles) of the filtered Delaunay surface of the points as the diagram
-    sees them: the surface the obstruction test checks."""
-    cx = filtered_delaunay(port_points(points), max_edge)  # voids filled: the outer surface
-    return cx.points, cx.boundary_triangles()
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
@@ -107,49 +97,18 @@ def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
     return start_pose(frame, hand_curves(p0), palm_height(), standoff)
 
 
-@dataclass
-class SegmentPlan:
-    """A segment's start pose and a priori verdict."""
-
-    loop: int
-    segment: int
-    frame: SegmentFrame
-    start: StartPose
-    obstructed: bool
-    blocking_distance: float | None
-    clearance: float
-
-
 def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertices: np.ndarray,
-                  surface_triangles: np.ndarray, clearance: float = 0.05,
+                  surface_triangles: np.ndarray, clearance: float = DEFAULT_CLEARANCE,
                   standoff: float = DEFAULT_STANDOFF, refined: bool = False,
-                  footprint: tuple[float, float] | None = None) -> list[SegmentPlan]:
-    """Start pose, obstruction test and approach clearance of every segment of a loop.
-
-    Args:
-        points: the cloud (for the approach clearance).
-        loops: its loops; loop: which one.
-        surface_vertices, surface_triangles: the filtered Delaunay surface
-            (``complex.points``, ``complex.boundary_triangles()``) for the obstruction test.
-        clearance: hits nearer than this to M do not obstruct (m).
-        footprint: also test lines offset by the hand's half-widths (see obstruction).
-    """
+                  footprint: tuple[float, float] | None = None,
+                  params: ControllerParams | None = None) -> list[SegmentPlan]:
+    """grasping.planning.plan_segments for a loop of a LoopSet, with our hand pre-shaped
+    as ``params`` has it (see that function for the arguments)."""
     pts = loops.refined[loop] if refined else loops.loops[loop].points
-    plans = []
-    for i in range(len(pts)):
-        frame = segment_frame(pts, i)
-        start = plan_start(frame, standoff)
-        blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
-                                     surface_triangles, clearance, footprint)
-        free = approach_clearance(frame, start.palm_centre, points)
-        plans.append(SegmentPlan(loop, i, frame, start, blocked, where, free))
-    return plans
-
-
-def best_segment(plans: list[SegmentPlan]) -> SegmentPlan:
-    """The unobstructed segment with the freest approach (any segment if all are blocked)."""
-    free = [p for p in plans if not p.obstructed] or plans
-    return max(free, key=lambda p: p.clearance)
+    p0 = (params or ControllerParams()).initial_state()
+    return planning.plan_segments(points, pts, loop, surface_vertices, surface_triangles,
+                                  hand_curves(p0), palm_height(), clearance, standoff,
+                                  footprint)
 
 
 @dataclass

@@ -1,0 +1,85 @@
+"""Planning the hypotheses of a loop before any simulation: each segment's start pose,
+obstruction verdict and approach clearance, and the default segment to grasp.
+
+Plain numpy: the hand enters only as its control curves at the start (in its base
+frame) and the palm's height above that frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay
+from .frames import SegmentFrame, segment_frame
+from .start_pose import (
+    DEFAULT_STANDOFF,
+    StartPose,
+    approach_clearance,
+    obstruction,
+    start_pose,
+)
+
+DEFAULT_CLEARANCE = 0.05  # m: obstruction hits nearer the target are its own surface
+
+
+def port_points(points: np.ndarray) -> np.ndarray:
+    """(N, 3) the points as a Drake PointCloud port holds them (float32), back in float64."""
+    return np.asarray(points, dtype=np.float32).astype(np.float64)
+
+
+def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
+    """(vertices (N, 3), triangles (F, 3)) of the filtered Delaunay surface of the points as
+    the diagram sees them: the surface the obstruction test checks."""
+    cx = filtered_delaunay(port_points(points), max_edge)  # voids filled: the outer surface
+    return cx.points, cx.boundary_triangles()
+
+
+@dataclass
+class SegmentPlan:
+    """A segment's start pose and a priori verdict."""
+
+    loop: int
+    segment: int
+    frame: SegmentFrame
+    start: StartPose
+    obstructed: bool
+    blocking_distance: float | None
+    clearance: float
+
+
+def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
+                  surface_vertices: np.ndarray, surface_triangles: np.ndarray,
+                  curves_in_hand: np.ndarray, palm_height: float,
+                  clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
+                  footprint: tuple[float, float] | None = None) -> list[SegmentPlan]:
+    """Start pose, obstruction test and approach clearance of every segment of a loop.
+
+    Args:
+        points: (N, 3) the cloud (for the approach clearance).
+        loop_points: (k, 3) the loop's vertices in order; loop: its index (for the records).
+        surface_vertices, surface_triangles: the filtered Delaunay surface
+            (:func:`delaunay_surface`) for the obstruction test.
+        curves_in_hand: (2, 8, 3) the control curves of the hand as it starts (pre-shaped),
+            in the hand's base frame.
+        palm_height: height of the palm centre in that frame (m).
+        clearance: hits nearer than this to M do not obstruct (m).
+        standoff: start distance from the palm centre to M (m).
+        footprint: also test lines offset by the hand's half-widths (see obstruction).
+    """
+    plans = []
+    for i in range(len(loop_points)):
+        frame = segment_frame(loop_points, i)
+        start = start_pose(frame, curves_in_hand, palm_height, standoff)
+        blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
+                                     surface_triangles, clearance, footprint)
+        free = approach_clearance(frame, start.palm_centre, points)
+        plans.append(SegmentPlan(loop, i, frame, start, blocked, where, free))
+    return plans
+
+
+def best_segment(plans: list[SegmentPlan]) -> SegmentPlan:
+    """The unobstructed segment with the freest approach (any segment if all are blocked)."""
+    free = [p for p in plans if not p.obstructed] or plans
+    return max(free, key=lambda p: p.clearance)
