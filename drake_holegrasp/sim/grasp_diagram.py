@@ -234,53 +234,16 @@ def build_grasp_diagram(
                             meshcat=meshcat, p_initial=p0)
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
-    if extract_loops:
-        # The same loops as ``loops``: the extractor computes them with its options.
-        extractor = b.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment,
-                                              loops.fill_voids, loops.min_persistence))
-        extractor.set_name("loop_extractor")
-        b.ExportInput(extractor.get_input_port(), "point_cloud")
-        loop_port = extractor.get_output_port()
-    else:
-        given = b.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
-        given.set_name("given_loops")
-        extractor, loop_port = None, given.get_output_port()
-    selector = b.AddSystem(SegmentSelector(loop, segment, refined))
-    coords = b.AddSystem(TopologyCoordinates(hand, sdf))
-    controller = b.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
-                                                         period=control_period))
-    object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
-    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period,
-                                 params=auto_grasp_params))
-    switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
-    linking = b.AddSystem(LinkingMonitor(hand))
-    for system, name in ((selector, "segment_selector"),
-                         (coords, "topology_coordinates"), (controller, "jt_controller"),
-                         (auto, "auto_grasp"), (linking, "linking_monitor")):
-        system.set_name(name)
-    state = plant.get_state_output_port()
-    b.Connect(loop_port, selector.get_input_port())
-    b.Connect(selector.get_output_port(), coords.GetInputPort("segment"))
-    b.Connect(coords.GetOutputPort("gamma"), controller.GetInputPort("gamma"))
-    b.Connect(coords.GetOutputPort("jacobian"), controller.GetInputPort("jacobian"))
-    b.Connect(coords.GetOutputPort("hand_state"), controller.GetInputPort("hand_state"))
-    b.Connect(controller.GetOutputPort("target"), auto.GetInputPort("p_command_in"))
-    b.Connect(controller.GetOutputPort("converged"), auto.GetInputPort("converged"))
-    b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
-    b.Connect(switch.GetOutputPort("motor_position"), auto.GetInputPort("motor_position"))
-    b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
+    extractor, loop_port = _add_loop_source(b, loops, extract_loops)
+    selector, coords, controller, auto, switch, linking = _add_grasp_chain(
+        scene, sdf, loop_port, SegmentSelector(loop, segment, refined), params, control_period,
+        auto_grasp_params)
     drawer = None
     if meshcat is not None:
         drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
         drawer.set_name("curve_drawer")
         draw_points(meshcat, "/holegrasp/points", points, 0.003)
-    # Every system that poses the hand reads the plant state and this run's start pose.
-    readers = [s for s in (coords, auto, linking, drawer) if s is not None]
-    for system in readers:
-        b.Connect(state, system.GetInputPort("plant_state"))
-    start_in = b.ExportInput(readers[0].GetInputPort("start_pose"), "start_pose")
-    for system in readers[1:]:
-        b.ConnectInput(start_in, system.GetInputPort("start_pose"))
+    _connect_hand_readers(b, plant, [s for s in (coords, auto, linking, drawer) if s])
     logs = {
         "gamma": LogVectorOutput(coords.GetOutputPort("gamma"), b, 0.05),
         "linking": LogVectorOutput(linking.get_output_port(), b, 0.05),
@@ -298,6 +261,70 @@ def build_grasp_diagram(
     return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,
                         linking, drawer, logs, sdf, meshcat, np.asarray(points, float), params,
                         standoff)
+
+
+def _add_grasp_chain(scene, sdf: SignedDistanceGrid, loop_port, selector: SegmentSelector,
+                     params: ControllerParams, control_period: float,
+                     auto_grasp_params: AutoGraspParams | None):
+    """SegmentSelector -> TopologyCoordinates -> JacobianTransposeController -> AutoGrasp
+    -> TorqueSwitch -> the plant, and the LinkingMonitor, added and wired.
+
+    Returns:
+        (selector, coordinates, controller, auto-grasp, torque switch, linking monitor).
+    """
+    b, plant, hand = scene.builder, scene.plant, scene.hand
+    p0 = params.initial_state()
+    selector = b.AddSystem(selector)
+    coords = b.AddSystem(TopologyCoordinates(hand, sdf))
+    controller = b.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
+                                                         period=control_period))
+    object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period,
+                                 params=auto_grasp_params))
+    switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
+    linking = b.AddSystem(LinkingMonitor(hand))
+    for system, name in ((selector, "segment_selector"),
+                         (coords, "topology_coordinates"), (controller, "jt_controller"),
+                         (auto, "auto_grasp"), (linking, "linking_monitor")):
+        system.set_name(name)
+    b.Connect(loop_port, selector.get_input_port())
+    b.Connect(selector.get_output_port(), coords.GetInputPort("segment"))
+    for name in ("gamma", "jacobian", "hand_state"):
+        b.Connect(coords.GetOutputPort(name), controller.GetInputPort(name))
+    b.Connect(controller.GetOutputPort("target"), auto.GetInputPort("p_command_in"))
+    b.Connect(controller.GetOutputPort("converged"), auto.GetInputPort("converged"))
+    b.Connect(plant.get_contact_results_output_port(), auto.GetInputPort("contact_results"))
+    b.Connect(switch.GetOutputPort("motor_position"), auto.GetInputPort("motor_position"))
+    b.Connect(selector.get_output_port(), linking.GetInputPort("segment"))
+    return selector, coords, controller, auto, switch, linking
+
+
+def _add_loop_source(builder, loops: LoopSet, extract_loops: bool):
+    """(LoopExtractor or None, the port the loops come from).
+
+    With ``extract_loops`` the cloud comes in on the diagram's ``point_cloud`` port and a
+    LoopExtractor finds the same loops as ``loops`` (it uses their options); otherwise
+    ``loops`` itself is the source.
+    """
+    if extract_loops:
+        extractor = builder.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment,
+                                                    loops.fill_voids, loops.min_persistence))
+        extractor.set_name("loop_extractor")
+        builder.ExportInput(extractor.get_input_port(), "point_cloud")
+        return extractor, extractor.get_output_port()
+    given = builder.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
+    given.set_name("given_loops")
+    return None, given.get_output_port()
+
+
+def _connect_hand_readers(builder, plant, readers) -> None:
+    """Every system that poses the hand reads the plant state and this run's start pose
+    (one exported ``start_pose`` input for all of them)."""
+    for system in readers:
+        builder.Connect(plant.get_state_output_port(), system.GetInputPort("plant_state"))
+    start_in = builder.ExportInput(readers[0].GetInputPort("start_pose"), "start_pose")
+    for system in readers[1:]:
+        builder.ConnectInput(start_in, system.GetInputPort("start_pose"))
 
 
 def run_grasp(
