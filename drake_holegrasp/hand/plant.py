@@ -216,7 +216,9 @@ class BarrettHand:
 
     def lock_fingers(self, context) -> None:
         """Lock the finger joints where they are in this context (SAP): the BH8-280's worm
-        drives do not backdrive, so a closed hand holds its posture under load."""
+        drives do not backdrive, so a closed hand holds its posture under load. The spread
+        stays on its PD drive: locking F2's spread beside its coupler constraint makes SAP
+        fail (NaN)."""
         for name in (*HAND_JOINTS[1:], *DISTAL_JOINTS):
             self.plant.GetJointByName(name, self.instance).Lock(context)
 
