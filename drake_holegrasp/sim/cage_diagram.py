@@ -33,7 +33,12 @@ CAGE_TIME_STEP = 0.004
 class PerturbationSource(LeafSystem):
     """Outputs the object's applied wrench and the hand's desired state over time.
 
-    The perturbation is a Python attribute set between runs (``set``).
+    The perturbation is an abstract parameter of the context (``set_perturbation``), so
+    one diagram runs every perturbation, each in its own context.
+
+    Output ports:
+        spatial_forces: the perturbation's wrench on the object.
+        desired_state: the hand held at its grasp (the base shaken by ``shake``).
     """
 
     def __init__(self, hand: BarrettHand, body, mass: float, p_hold: np.ndarray,
@@ -42,24 +47,32 @@ class PerturbationSource(LeafSystem):
         self._hand, self._body, self._mass = hand, body, mass
         self._p_hold = np.asarray(p_hold, float)
         self._distal_hold = distal_hold
-        self.perturbation = Perturbation("none")
+        self._perturbation = self.DeclareAbstractParameter(
+            AbstractValue.Make(Perturbation("none")))
         self.DeclareAbstractOutputPort(
             "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces)
         self.DeclareVectorOutputPort("desired_state", 2 * len(hand.actuator_order),
                                      self._calc_desired)
 
+    def perturbation(self, context) -> Perturbation:
+        return context.get_abstract_parameter(self._perturbation).get_value()
+
+    def set_perturbation(self, context, perturbation: Perturbation) -> None:
+        """Apply ``perturbation`` in this (the source's) context."""
+        context.get_mutable_abstract_parameter(self._perturbation).set_value(perturbation)
+
     def _calc_forces(self, context, output) -> None:
         f = ExternallyAppliedSpatialForce()
         f.body_index = self._body.index()
         f.p_BoBq_B = self._body.default_com()
-        w = self.perturbation.wrench(context.get_time(), self._mass)
+        w = self.perturbation(context).wrench(context.get_time(), self._mass)
         f.F_Bq_W = SpatialForce(w[:3], w[3:])
         output.set_value([f])
 
     def _calc_desired(self, context, output: BasicVector) -> None:
         p = self._p_hold.copy()
-        p[:3] += self.perturbation.shake(context.get_time())
+        p[:3] += self.perturbation(context).shake(context.get_time())
         output.SetFromVector(self._hand.desired_state(p, distal=self._distal_hold))
 
 
@@ -114,10 +127,10 @@ class CageTester:
     def run_one(self, perturbation: Perturbation, friction: bool) -> CageOutcome:
         scene, source, diagram, simulator = self._setup(friction)
         plant, hand, body = scene.plant, scene.hand, scene.object_body
-        source.perturbation = perturbation
         root = simulator.get_mutable_context()
         root.SetTime(0.0)
         diagram.SetDefaultContext(root)
+        source.set_perturbation(source.GetMyMutableContextFromRoot(root), perturbation)
         pc = plant.GetMyMutableContextFromRoot(root)
         hand.set_positions(pc, self.p_final, self.distal_final)
         hand.lock_fingers(pc)
