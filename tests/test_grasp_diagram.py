@@ -116,12 +116,21 @@ def test_recording_renders_in_a_headless_browser(cup_grasp, tmp_path):
                     "the browser check needs it")
     _, html, _ = cup_grasp
     shot = tmp_path / "shot.png"
-    proc = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-         "--no-first-run", "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr",
-         "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}",
-         f"file://{html}"], capture_output=True, text=True, timeout=180)
+    # Headless chromium now and then hangs at start-up on this machine (seen once in many
+    # runs, while the same file rendered in 14 s right after): one more try, fresh profile.
+    for attempt in range(2):
+        try:
+            proc = subprocess.run(
+                [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync",
+                 f"--user-data-dir={tmp_path / f'profile{attempt}'}", "--enable-logging=stderr",
+                 "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}",
+                 f"file://{html}"], capture_output=True, text=True, timeout=120)
+            break
+        except subprocess.TimeoutExpired:
+            if attempt:
+                raise
     assert shot.exists(), proc.stderr[-2000:]
     assert "Uncaught" not in proc.stderr, proc.stderr[-2000:]
     import matplotlib.image
