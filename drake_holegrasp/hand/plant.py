@@ -50,6 +50,7 @@ from .barrett_sdf import (
     PROXIMAL_RANGE,
     SPREAD_RANGE,
 )
+from .transmission import FINGER_GAINS
 
 BASE_JOINTS = ("base_x", "base_y", "base_z", "base_yaw", "base_pitch", "base_roll")
 HAND_JOINTS = ("f1_spread", "f1_proximal", "f2_proximal", "f3_proximal")
@@ -63,7 +64,6 @@ MOTOR_INDEX = np.array([STATE_NAMES.index(f) for f in ("f1", "f2", "f3")])
 # Default PD gains: (kp, kd) per DoF kind.
 BASE_TRANSLATION_GAINS = (4000.0, 150.0)
 BASE_ROTATION_GAINS = (300.0, 12.0)
-FINGER_GAINS = (8.0, 0.3)
 BASE_FORCE_LIMIT = 400.0  # N
 BASE_TORQUE_LIMIT = 60.0  # N m
 

@@ -26,6 +26,9 @@ import numpy as np
 
 from .barrett_sdf import DISTAL_RANGE, DISTAL_RATIO
 
+# The PD gains (kp, kd) of every finger joint's drive: the plant's actuators use them,
+# and the TorqueSwitch estimates the proximal torque with them.
+FINGER_GAINS = (8.0, 0.3)
 # Per unit of motor travel after breakaway, the distal turns 125 / 93.75 = 4/3.
 DISTAL_ALONE_RATIO = 4.0 / 3.0
 # The clutch re-engages when the motor opens this far back past the breakaway angle.
@@ -41,7 +44,8 @@ class TorqueSwitchParams:
             The BH8-280's fingers push about 15 N at the tip (1.8 N m); the
             switch is set to slip at a third of that, so the proximal link
             holds the object firmly before the distal wraps on.
-        kp, kd: the proximal joint's PD gains, used to estimate its torque.
+        kp, kd: the proximal joint's PD gains, used to estimate its torque (those of
+            the plant's finger drives by default).
         max_speed: the motor's top speed (rad/s of proximal travel); the BH8-280
             closes a finger from flat to 140 deg in about a second. A command
             further away is reached at this speed, so a step command does not
@@ -49,8 +53,8 @@ class TorqueSwitchParams:
     """
 
     breakaway_torque: float = 0.6
-    kp: float = 8.0
-    kd: float = 0.3
+    kp: float = FINGER_GAINS[0]
+    kd: float = FINGER_GAINS[1]
     max_speed: float = 2.5
 
 

@@ -90,11 +90,15 @@ def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False)
     return segment_frame(pts, segment)
 
 
+def start_curves(params: ControllerParams | None = None) -> np.ndarray:
+    """(2, 8, 3) our hand's control curves as it starts (pre-shaped), in its base frame."""
+    return hand_curves((params or ControllerParams()).initial_state())
+
+
 def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
                params: ControllerParams | None = None) -> StartPose:
     """The start pose of a segment, with the hand in the controller's pre-shape."""
-    p0 = (params or ControllerParams()).initial_state()
-    return start_pose(frame, hand_curves(p0), palm_height(), standoff)
+    return start_pose(frame, start_curves(params), palm_height(), standoff)
 
 
 def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertices: np.ndarray,
@@ -105,9 +109,8 @@ def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertice
     """grasping.planning.plan_segments for a loop of a LoopSet, with our hand pre-shaped
     as ``params`` has it (see that function for the arguments)."""
     pts = loops.refined[loop] if refined else loops.loops[loop].points
-    p0 = (params or ControllerParams()).initial_state()
     return planning.plan_segments(points, pts, loop, surface_vertices, surface_triangles,
-                                  hand_curves(p0), palm_height(), clearance, standoff,
+                                  start_curves(params), palm_height(), clearance, standoff,
                                   footprint)
 
 
@@ -167,6 +170,7 @@ class GraspDiagram:
     points: np.ndarray
     params: ControllerParams
     standoff: float
+    _cloud: object = field(default=None, repr=False)
 
     def prepare(self, root_context, loop: int, segment: int) -> tuple[SegmentFrame, StartPose]:
         """Set hypothesis (loop, segment) in a root context of this diagram.
@@ -175,8 +179,9 @@ class GraspDiagram:
             The target's frame and the start pose.
         """
         if self.extractor is not None:
-            self.diagram.GetInputPort("point_cloud").FixValue(
-                root_context, AbstractValue.Make(to_point_cloud(self.points)))
+            if self._cloud is None:  # made once; each run's context gets a copy
+                self._cloud = AbstractValue.Make(to_point_cloud(self.points))
+            self.diagram.GetInputPort("point_cloud").FixValue(root_context, self._cloud)
         self.selector.set_target(self.selector.GetMyMutableContextFromRoot(root_context),
                                  loop, segment)
         frame = self.selector.get_output_port().Eval(
@@ -212,7 +217,8 @@ def build_grasp_diagram(
     Args:
         points: (N, 3) the object's point cloud (world frame).
         object_mesh: the object's watertight mesh (world frame), welded.
-        loop, segment: the default target (what a default context runs).
+        loop, segment: the target the hand's default start pose is planned for (until
+            :meth:`GraspDiagram.prepare` sets another).
         loops: precomputed loops of ``points`` (computed if None).
         refined: target segments of the refined loop instead of the exact one.
         params: controller parameters.

@@ -108,12 +108,9 @@ class AutoGrasp(LeafSystem):
             self._hand_geoms |= ids
         self._hand_geoms |= set(plant.GetCollisionGeometriesForBody(
             plant.GetBodyByName("bh_palm", hand.instance)))
-        params = params or AutoGraspParams()
-        self.params = params
+        self.params = params = params or AutoGraspParams()
         self._approach_step = params.approach_speed * period
-        self._max_travel = params.max_travel
         self._close_step = params.close_speed * period
-        self._stall = params.stall
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
         self._p_in = self.DeclareVectorInputPort("p_command_in", STATE_SIZE)
@@ -163,7 +160,7 @@ class AutoGrasp(LeafSystem):
             phase, p_cmd, travel = Phase.APPROACH, measured, 0.0
         any_contact, _ = self.touching(self._contacts.Eval(context))
         if phase == Phase.APPROACH:
-            if any_contact or travel >= self._max_travel:
+            if any_contact or travel >= self.params.max_travel:
                 phase = Phase.CLOSE_F1
             else:
                 _, normal = self._hand.palm_centre_and_normal(self._reader.hand_context(context))
@@ -173,7 +170,7 @@ class AutoGrasp(LeafSystem):
         if Phase.CLOSE_F1 <= phase <= Phase.CLOSE_F3:
             k = int(phase) - int(Phase.CLOSE_F1)
             i = MOTOR_INDEX[k]
-            stalled = p_cmd[i] - self._motor.Eval(context)[k] > self._stall
+            stalled = p_cmd[i] - self._motor.Eval(context)[k] > self.params.stall
             if stalled or p_cmd[i] >= STATE_UPPER[i] - 1e-9:
                 phase = Phase(int(phase) + 1)
             else:
