@@ -18,23 +18,23 @@ from dataclasses import replace
 
 import numpy as np
 
+from drake_holegrasp.config import AutoGraspParams, GraspConfig
 from drake_holegrasp.grasping.task_map import ControllerParams
 from drake_holegrasp.objects import resolve_input
-from drake_holegrasp.systems import AutoGraspParams
 
 OBJECTS = ("cup", "scissors", "chair", "mug_pybullet", "hoop_metaworld")
-CHOSEN = {"params": ControllerParams(), "auto": AutoGraspParams(), "time_step": 0.004,
-          "control_period": 0.005}
+CHOSEN = GraspConfig()
 VARIANTS = {
-    "chosen (pre-shape 45 deg, 4 ms / 5 ms, fast auto-grasp)": {},
-    "pre-shape 30 deg": {"params": replace(ControllerParams(),
-                                           preshape_fingers=float(np.deg2rad(30)))},
-    "pre-shape 65 deg": {"params": replace(ControllerParams(),
-                                           preshape_fingers=float(np.deg2rad(65)))},
-    "2 ms plant / 10 ms control, slow auto-grasp": {
-        "time_step": 0.002, "control_period": 0.01,
-        "auto": AutoGraspParams(approach_speed=0.05, close_speed=1.2)},
-    "stop window 100 iterations": {"params": replace(ControllerParams(), window=100)},
+    "chosen (pre-shape 45 deg, 4 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "pre-shape 30 deg": replace(CHOSEN, controller=replace(
+        ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
+    "pre-shape 65 deg": replace(CHOSEN, controller=replace(
+        ControllerParams(), preshape_fingers=float(np.deg2rad(65)))),
+    "2 ms plant / 10 ms control, slow auto-grasp": replace(
+        CHOSEN, time_step=0.002, control_period=0.01,
+        auto_grasp=AutoGraspParams(approach_speed=0.05, close_speed=1.2)),
+    "stop window 100 iterations": replace(CHOSEN, controller=replace(ControllerParams(),
+                                                                     window=100)),
 }
 
 
@@ -55,13 +55,11 @@ def _run(task):
     logging.getLogger("drake").setLevel(logging.WARNING)
     from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, run_grasp
 
-    settings = {**CHOSEN, **VARIANTS[variant]}
     src = resolve_input(name, 2100, 0.003, 0)
     object_sdf(src.mesh)  # built once per object and process, not timed per hypothesis
     t0 = time.perf_counter()
     r = run_grasp(src.points, src.mesh, loop, segment, loops=loops_of(src.points),
-                  params=settings["params"], auto_grasp_params=settings["auto"],
-                  time_step=settings["time_step"], control_period=settings["control_period"])
+                  config=VARIANTS[variant])
     return variant, name, r.max_linking, time.perf_counter() - t0
 
 

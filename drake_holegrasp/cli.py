@@ -2,8 +2,10 @@
 
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
     holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
-    holegrasp hypotheses INPUT --out DIR [--workers N]
+    holegrasp hypotheses INPUT --out DIR [--workers N] [--cage] [--controller NAME]
     holegrasp experiment cup-scale|five-objects|real-objects|partial-view --out DIR [--workers N]
+
+Every default comes from ``drake_holegrasp.config.GraspConfig``.
 
 INPUT is a point cloud file (.npy, .ply, .xyz/.txt), a mesh file (sampled) or
 a built-in object name. Bad input exits with code 2 and a one-line message.
@@ -17,9 +19,12 @@ import sys
 import time
 from pathlib import Path
 
-from .grasping.planning import DEFAULT_CLEARANCE
+from .config import GraspConfig
+from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
+
+DEFAULTS = GraspConfig()
 
 # Half-widths of the Barrett (along the finger spread, along the palm's x) for --footprint.
 HAND_FOOTPRINT = (0.05, 0.045)
@@ -188,19 +193,27 @@ def _object_mesh(src, max_edge: float):
     return mesh
 
 
+def _grasp_settings(args: argparse.Namespace) -> dict:
+    """The GraspConfig fields the command line sets (the rest keep their defaults)."""
+    return {"max_edge": args.max_edge, "fill_voids": not args.keep_voids,
+            "min_persistence": args.min_persistence, "clearance": args.clearance,
+            "max_time": args.max_time, "controller": controller_params(args.controller),
+            "footprint": HAND_FOOTPRINT if getattr(args, "footprint", False) else None}
+
+
 def _cmd_grasp(args: argparse.Namespace) -> int:
     from .sim.grasp_diagram import (
         best_segment,
         delaunay_surface,
-        loops_of,
+        loops_for,
         plan_segments,
         run_grasp,
     )
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    loops = loops_of(src.points, args.max_edge, fill_voids=not args.keep_voids,
-                     min_persistence=args.min_persistence)
+    config = GraspConfig(**_grasp_settings(args))
+    loops = loops_for(src.points, config)
     if not loops.loops:
         raise HolegraspError(
             f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
@@ -213,7 +226,8 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     if segment is None:
         vertices, triangles = delaunay_surface(src.points, args.max_edge)
         plan = best_segment(plan_segments(src.points, loops, args.loop, vertices, triangles,
-                                          args.clearance))
+                                          config.clearance, config.standoff,
+                                          params=config.controller))
         segment = plan.segment
         print(f"segment {segment} of {n_seg} chosen (approach clearance "
               f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
@@ -221,7 +235,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         raise HolegraspError(f"--segment {segment} out of range: loop {args.loop} has "
                              f"{n_seg} segments, numbered from 0")
     result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
-                       loops=loops, record_html=args.record, max_time=args.max_time)
+                       loops=loops, record_html=args.record, config=config)
     print(f"loop {args.loop} segment {segment}: windings "
           f"{result.windings[0]:.2f} {result.windings[1]:.2f}, linking "
           f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
@@ -234,6 +248,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         doc["input"] = {"name": src.name, "kind": src.kind, "points": int(len(src.points)),
                         "noise": args.noise, "seed": args.seed, "scale": args.scale,
                         "max_edge": args.max_edge}
+        doc["config"] = config.to_json()
         out.write_text(json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
     if args.record:
@@ -246,10 +261,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    config = Procedure1Config(max_edge=args.max_edge, fill_voids=not args.keep_voids,
-                              min_persistence=args.min_persistence, clearance=args.clearance,
-                              max_hypotheses=args.max_hypotheses, cage=args.cage,
-                              footprint=HAND_FOOTPRINT if args.footprint else None)
+    config = Procedure1Config(**_grasp_settings(args), max_hypotheses=args.max_hypotheses,
+                              cage=args.cage)
     out = Path(args.out)
     result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
                             workers=args.workers, label=Path(args.input).stem)
@@ -270,7 +283,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     from .experiments import paper
 
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
-              "cage": args.cage}
+              "cage": args.cage, "controller": controller_params(args.controller)}
     if args.name == "cup-scale":
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
@@ -283,6 +296,22 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         raise HolegraspError(f"unknown experiment {args.name!r}")
     print(f"wrote {report}")
     return 0
+
+
+def _add_controller_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--controller", choices=list(CONTROLLERS), default="ours",
+                   help="controller configuration: ours (default), paper (plain J^T, W = 1, "
+                   "no tracking band), paper-eq5 (Eq. 5 as printed), or one of the ablation "
+                   "rows (ours-no-weights, ours-no-band, ours-no-clamp)")
+
+
+def _add_run_args(p: argparse.ArgumentParser) -> None:
+    """The settings of a simulated grasp run (defaults from GraspConfig)."""
+    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.clearance,
+                   help="obstruction test: hits nearer than this to the target are ignored (m)")
+    p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.max_time,
+                   help=f"simulated-time limit per grasp (s, default {DEFAULTS.max_time:g})")
+    _add_controller_arg(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -304,10 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--segment", type=_non_negative_int, default=None,
                    help="segment index (default: the unobstructed segment with the freest "
                    "approach)")
-    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULT_CLEARANCE,
-                   help="obstruction test: hits nearer than this to the target are ignored (m)")
-    p.add_argument("--max-time", type=_positive_number, default=25.0,
-                   help="simulated-time limit (s)")
+    _add_run_args(p)
     p.add_argument("--record", metavar="OUT", type=_writable_file,
                    help="write a Meshcat HTML recording")
     p.add_argument("--json", metavar="OUT", type=_writable_file, help="write the result as JSON")
@@ -318,8 +344,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
-    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULT_CLEARANCE,
-                   help="obstruction test clearance around the target (m)")
+    _add_run_args(p)
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="run only this many accepted hypotheses (evenly spaced)")
     p.add_argument("--record-best", type=int, default=2,
@@ -340,6 +365,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="per object: run only this many accepted hypotheses (quick runs)")
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp (slower)")
+    _add_controller_arg(p)
     p.set_defaults(func=_cmd_experiment)
     return parser
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from drake_holegrasp.experiments.paper import _handle_loop
+from drake_holegrasp.experiments.paper import handle_loop
 from drake_holegrasp.objects import make_object
 from drake_holegrasp.sim.depth_view import camera_pose_looking_at, partial_view, view_pose
 
@@ -23,7 +23,7 @@ def test_oblique_view_cloud_is_in_world_frame_and_has_the_handle():
     assert np.isfinite(view.points).all()
     d = np.abs(trimesh.proximity.signed_distance(mesh, view.points[::10]))
     assert np.percentile(d, 95) < 0.004  # on the surface, in world coordinates
-    assert _handle_loop(view.loops) is not None
+    assert handle_loop(view.loops) is not None
 
 
 def test_side_view_at_handle_height_loses_the_hole():
@@ -31,4 +31,4 @@ def test_side_view_at_handle_height_loses_the_hole():
     # the cloud separates (reported in the partial-view experiment, not hidden).
     mesh = make_object("cup")
     view = partial_view(mesh, view_pose(mesh.bounds.mean(axis=0), 0.7, 0, 0))
-    assert _handle_loop(view.loops) is None
+    assert handle_loop(view.loops) is None

@@ -97,7 +97,7 @@ def test_report_numbers_come_from_the_results(tmp_path):
         assert int(cells[2]) == paper.PAPER_FIVE["loops"][name]
         assert int(cells[3]) == len(segs)
         assert int(cells[5]) == sum(not h["accepted"] for h in segs)
-        assert int(cells[6]) == 1
+        assert int(cells[7]) == 1
     for png in ("gli_by_object.png", "poses_by_object.png"):
         assert (tmp_path / png).stat().st_size > 10_000
     assert re.search(r"\| scissors \| 2 \| 2 \|", text)

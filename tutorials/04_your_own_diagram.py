@@ -30,7 +30,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
-from drake_holegrasp.grasping import ControllerParams
+from drake_holegrasp.config import GraspConfig
 from drake_holegrasp.hand import add_barrett_hand
 from drake_holegrasp.objects import sample_surface
 from drake_holegrasp.objects.in_plant import add_mesh_object
@@ -55,8 +55,9 @@ def main(argv=None) -> dict:
     args = parser.parse_args(argv)
 
     # Your scene: a plant (discrete, SAP, hydroelastic) and your object, welded.
+    config = GraspConfig()  # every default in one place: time steps, gains, clearances
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.004)
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, config.time_step)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     plant.set_contact_model(ContactModel.kHydroelastic)
     ring = trimesh.creation.annulus(r_min=0.05, r_max=0.075, height=0.025, sections=64)
@@ -65,7 +66,7 @@ def main(argv=None) -> dict:
     # What the robot sees of it, and the grasp target: segment 0 of its first loop.
     points = sample_surface(ring, 1500, noise=0.002, seed=0)
     loops = loops_of(points)
-    params = ControllerParams()  # the controller, with the hand's pre-shape
+    params = config.controller  # the controller, with the hand's pre-shape
     p0 = params.initial_state()
     start = plan_start(target_frame(loops, 0, 0), params=params)
 
@@ -81,10 +82,10 @@ def main(argv=None) -> dict:
     extractor = builder.AddSystem(LoopExtractor())
     selector = builder.AddSystem(SegmentSelector(loop=0, segment=0))
     coords = builder.AddSystem(TopologyCoordinates(hand, object_sdf(ring)))
-    controller = builder.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
-                                                               period=0.005))
+    controller = builder.AddSystem(JacobianTransposeController(
+        hand, p0=p0, params=params, period=config.control_period))
     auto = builder.AddSystem(AutoGrasp(hand, plant.GetCollisionGeometriesForBody(body),
-                                       period=0.005))
+                                       period=config.control_period, params=config.auto_grasp))
     switch = builder.AddSystem(TorqueSwitch(hand, motor_initial=p0[7:]))
     linking = builder.AddSystem(LinkingMonitor(hand))
     state = plant.get_state_output_port()

@@ -14,16 +14,15 @@ import csv
 import json
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 import trimesh
 from tqdm import tqdm
 
-from ..grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops, hypothesis_key
-from ..grasping.planning import DEFAULT_CLEARANCE
-from ..topology import DEFAULT_MAX_EDGE
+from ..config import GraspConfig
+from ..grasping.hypotheses import graspable_loops, hypothesis_key
 from .executors import Executor, make_executor
 
 log = logging.getLogger(__name__)
@@ -34,25 +33,24 @@ CSV_FIELDS = ("key", "loop", "segment", "accepted", "reason", "max_linking", "li
               "caged_without_friction", "caged_with_friction")
 
 
-@dataclass
-class Procedure1Config:
-    """Parameters of Procedure 1 (all recorded in the outputs)."""
+@dataclass(frozen=True)
+class Procedure1Config(GraspConfig):
+    """Parameters of Procedure 1: a GraspConfig (every setting of a grasp run) and
+    two of the procedure's own; all recorded in the outputs.
 
-    max_edge: float = DEFAULT_MAX_EDGE
-    fill_voids: bool = True  # loops of the solid (False: the paper's raw complex)
-    min_persistence: float | None = None  # drop loops with death / birth below this
-    min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
-    clearance: float = DEFAULT_CLEARANCE
-    standoff: float = 0.5
-    max_time: float = 25.0
-    max_hypotheses: int | None = None  # evenly spaced subset of accepted ones (quick runs)
-    cage: bool = False  # also run the physics cage test on every final grasp
-    # None: the paper's single-line obstruction test; else the hand's half-widths
-    # (along V2, along T) for four more offset lines (see grasping.start_pose.obstruction).
-    footprint: tuple[float, float] | None = None
+    Attributes:
+        max_hypotheses: run an evenly spaced subset of this many accepted hypotheses
+            (quick runs); None runs them all.
+        cage: also run the physics cage test on every final grasp.
+    """
 
-    def to_json(self) -> dict:
-        return dict(self.__dict__)
+    max_hypotheses: int | None = None
+    cage: bool = False
+
+    @property
+    def grasp(self) -> GraspConfig:
+        """The grasp-run part alone (what a diagram is built with)."""
+        return GraspConfig(**{f.name: getattr(self, f.name) for f in fields(GraspConfig)})
 
 
 @dataclass
@@ -101,9 +99,9 @@ def _run_one(task: tuple[int, int]) -> dict:
     cfg: Procedure1Config = w["config"]
     if "diagram" not in w:  # one diagram per object and worker, reused for every hypothesis
         w["diagram"] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
-                                           standoff=cfg.standoff)
+                                           config=cfg.grasp)
     result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
-                       max_time=cfg.max_time, diagram=w["diagram"])
+                       diagram=w["diagram"])
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
     if cfg.cage:
@@ -154,14 +152,13 @@ def run_procedure1(
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
     """
-    from ..sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
+    from ..sim.grasp_diagram import delaunay_surface, loops_for, plan_segments
 
     config = config or Procedure1Config()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    loops = loops_of(points, config.max_edge, fill_voids=config.fill_voids,
-                     min_persistence=config.min_persistence)
+    loops = loops_for(points, config)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
     vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
@@ -172,7 +169,8 @@ def run_procedure1(
                             "segment": None, "accepted": False, "reason": v.reason})
             continue
         for plan in plan_segments(points, loops, v.loop, vertices, surface, config.clearance,
-                                  config.standoff, footprint=config.footprint):
+                                  config.standoff, footprint=config.footprint,
+                                  params=config.controller):
             key = hypothesis_key(v.loop, plan.segment)
             if plan.obstructed:
                 records.append({"key": key, "loop": v.loop, "segment": plan.segment,
@@ -250,6 +248,6 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
     for r in best:
         path = out / f"best_{r['key']}.html"
         run_grasp(points, mesh, r["loop"], r["segment"], loops=loops, record_html=path,
-                  max_time=config.max_time, standoff=config.standoff)
+                  config=config.grasp)
         paths.append(path)
     return paths

@@ -17,7 +17,7 @@ Jacobians with respect to p (10-vector, see drake_holegrasp.hand.plant).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -111,14 +111,25 @@ def task_map(
 class ControllerParams:
     """Parameters of the Jacobian-transpose controller (paper Eq. 4-5).
 
+    The paper's update is p <- p + alpha J^T (g_t - Gamma) with the step clamped
+    (Sec. V-B). Ours adds two named changes, each of which the ablation in
+    ``benchmarks/controller_ablation.py`` measures: the task weights W and the
+    tracking band (see :data:`CONTROLLERS` for the paper's own settings).
+
     Attributes:
         delta: winding increase asked for at each step (the paper's 0.8).
-        gain: alpha in p <- p + alpha J^T W (g - Gamma).
+        gain: alpha in p <- p + alpha J^T W (g_t - Gamma).
         weights: W, per task row (w1, w2, d, c, r). The paper's plain J^T is all
             ones; distances in metres are tiny next to windings, so d and r are
             weighted up to act on the scale of centimetres.
-        max_translation, max_rotation, max_joint: step clamps (m, rad, rad);
-            the whole step is scaled down so none is exceeded.
+        goal: what g_t asks of d, c and r. ``"zero"``: drive them to zero, as the
+            paper's text says ("the last three coordinates of g are set to zero");
+            ``"current"``: Eq. 5 as printed, g_t = Gamma(p_t) + (delta, delta, 0, 0, 0),
+            which leaves d, c and r with no error to act on.
+        clamp: scale each step down so that no component exceeds its clamp.
+        max_translation, max_rotation, max_joint: step clamps (m, rad, rad).
+        tracking_band: (m, rad): the target is held this close to the measured hand
+            state, so that contact does not wind it up; None: no band (the paper).
         window: iterations over which the winding increase is judged (200).
         min_increase: the winding increase over ``window`` below which the
             controller declares convergence.
@@ -130,14 +141,25 @@ class ControllerParams:
     delta: float = 0.8
     gain: float = 0.05
     weights: tuple[float, float, float, float, float] = (1.0, 1.0, 30.0, 2.0, 30.0)
+    goal: str = "zero"
+    clamp: bool = True
     max_translation: float = 0.004
     max_rotation: float = 0.02
     max_joint: float = 0.03
+    tracking_band: tuple[float, float] | None = (0.02, 0.15)
     window: int = 200
     min_increase: float = 0.02
     max_iterations: int = 1500
     preshape_spread: float = 0.0
     preshape_fingers: float = float(np.deg2rad(45.0))
+
+    def __post_init__(self):
+        if self.goal not in ("zero", "current"):
+            raise ValueError(f"ControllerParams.goal must be 'zero' or 'current', "
+                             f"got {self.goal!r}")
+        if len(self.weights) != 5:
+            raise ValueError(f"ControllerParams.weights needs 5 entries (w1, w2, d, c, r), "
+                             f"got {len(self.weights)}")
 
     def initial_state(self) -> np.ndarray:
         """(10,) p at the start: the start pose (zeros) with the finger pre-shape
@@ -146,6 +168,34 @@ class ControllerParams:
         p[6] = self.preshape_spread
         p[7:] = self.preshape_fingers
         return p
+
+    def task_error(self, gamma: np.ndarray) -> np.ndarray:
+        """(5,) g_t - Gamma for task coordinates ``gamma`` (5,)."""
+        if self.goal == "current":
+            return np.array([self.delta, self.delta, 0.0, 0.0, 0.0])
+        return np.array([self.delta, self.delta, -gamma[2], -gamma[3], -gamma[4]])
+
+
+_OURS = ControllerParams()
+#: Named controller configurations (``--controller``): ours, the paper's, and the
+#: ablation rows, each ours with one change taken out.
+CONTROLLERS: dict[str, ControllerParams] = {
+    "ours": _OURS,
+    "paper": replace(_OURS, weights=(1.0,) * 5, tracking_band=None),
+    "paper-eq5": replace(_OURS, weights=(1.0,) * 5, tracking_band=None, goal="current"),
+    "ours-no-weights": replace(_OURS, weights=(1.0,) * 5),
+    "ours-no-band": replace(_OURS, tracking_band=None),
+    "ours-no-clamp": replace(_OURS, clamp=False),
+}
+
+
+def controller_params(name: str) -> ControllerParams:
+    """The named configuration ``name`` of :data:`CONTROLLERS`."""
+    try:
+        return CONTROLLERS[name]
+    except KeyError:
+        raise ValueError(f"unknown controller {name!r}; choose one of "
+                         f"{', '.join(CONTROLLERS)}") from None
 
 
 def jacobian_transpose_step(
@@ -158,14 +208,16 @@ def jacobian_transpose_step(
 ) -> np.ndarray:
     """One controller update p + alpha J^T W (g_t - Gamma), clamped, within limits.
 
-    g_t = (w_1 + delta, w_2 + delta, 0, 0, 0), so g_t - Gamma = (delta, delta, -d, -c, -r).
+    With ``params.goal == "zero"``, g_t = (w_1 + delta, w_2 + delta, 0, 0, 0), so
+    g_t - Gamma = (delta, delta, -d, -c, -r) (see ControllerParams.task_error).
 
     Args:
         p: (10,) current state; gamma: (5,); jac: (5, 10).
         lower, upper: (10,) state limits.
     """
-    error = np.array([params.delta, params.delta, -gamma[2], -gamma[3], -gamma[4]])
-    step = params.gain * jac.T @ (np.asarray(params.weights) * error)
+    step = params.gain * jac.T @ (np.asarray(params.weights) * params.task_error(gamma))
+    if not params.clamp:
+        return np.clip(p + step, lower, upper)
     limits = np.r_[np.full(3, params.max_translation), np.full(3, params.max_rotation),
                    np.full(len(p) - 6, params.max_joint)]
     ratio = np.max(np.abs(step) / limits)

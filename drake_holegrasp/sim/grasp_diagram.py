@@ -27,6 +27,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
+from ..config import GraspConfig
 from ..grasping import planning
 from ..grasping.frames import SegmentFrame, segment_frame
 from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API with LoopSets)
@@ -42,7 +43,6 @@ from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, hand_curves, palm_height
 from ..systems import (
     AutoGrasp,
-    AutoGraspParams,
     JacobianTransposeController,
     LinkingMonitor,
     LoopExtractor,
@@ -54,9 +54,10 @@ from ..systems import (
     to_point_cloud,
 )
 from ..topology import DEFAULT_MAX_EDGE, compute_loops
+from ..topology.loops import DEFAULT_MAX_SEGMENT
 from .curve_drawing import ControlCurveDrawer, draw_target
 from .meshcat_draw import draw_points, look_at, write_html
-from .scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
+from .scene import drive_hand, make_hand_scene
 
 log = logging.getLogger(__name__)
 
@@ -73,14 +74,21 @@ def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
-             max_segment: float = 0.015, fill_voids: bool = True,
+             max_segment: float = DEFAULT_MAX_SEGMENT, fill_voids: bool = True,
              min_persistence: float | None = None) -> LoopSet:
-    """The loops of these points as a LoopSet (see compute_loops for the options)."""
+    """The loops of these points as a LoopSet (see compute_loops for the options;
+    :func:`loops_for` takes them from a GraspConfig)."""
     pts = port_points(points)
     r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
                       min_persistence=min_persistence)
     return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts),
                    fill_voids, min_persistence)
+
+
+def loops_for(points: np.ndarray, config: GraspConfig) -> LoopSet:
+    """The loops of these points with a run's settings."""
+    return loops_of(points, config.max_edge, config.max_segment, config.fill_voids,
+                    config.min_persistence)
 
 
 def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False) -> SegmentFrame:
@@ -168,8 +176,7 @@ class GraspDiagram:
     sdf: SignedDistanceGrid
     meshcat: Meshcat | None
     points: np.ndarray
-    params: ControllerParams
-    standoff: float
+    config: GraspConfig
     _cloud: object = field(default=None, repr=False)
 
     def prepare(self, root_context, loop: int, segment: int) -> tuple[SegmentFrame, StartPose]:
@@ -186,7 +193,7 @@ class GraspDiagram:
                                  loop, segment)
         frame = self.selector.get_output_port().Eval(
             self.selector.GetMyContextFromRoot(root_context))
-        start = plan_start(frame, self.standoff, self.params)
+        start = plan_start(frame, self.config.standoff, self.config.controller)
         X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
         self.diagram.GetInputPort("start_pose").FixValue(root_context, AbstractValue.Make(X_WS))
         plant_context = self.scene.plant.GetMyMutableContextFromRoot(root_context)
@@ -203,14 +210,10 @@ def build_grasp_diagram(
     loop: int = 0,
     segment: int = 0,
     loops: LoopSet | None = None,
+    config: GraspConfig | None = None,
     refined: bool = False,
-    params: ControllerParams | None = None,
-    standoff: float = DEFAULT_STANDOFF,
-    time_step: float = DEFAULT_TIME_STEP,
     meshcat: Meshcat | None = None,
-    control_period: float = 0.005,
     extract_loops: bool = True,
-    auto_grasp_params: AutoGraspParams | None = None,
 ) -> GraspDiagram:
     """Wire the grasp diagram of an object: built once, run for any (loop, segment).
 
@@ -219,31 +222,28 @@ def build_grasp_diagram(
         object_mesh: the object's watertight mesh (world frame), welded.
         loop, segment: the target the hand's default start pose is planned for (until
             :meth:`GraspDiagram.prepare` sets another).
-        loops: precomputed loops of ``points`` (computed if None).
+        loops: precomputed loops of ``points`` (computed with ``config``'s settings
+            if None).
+        config: the run's settings (standoff, time step, control period, controller
+            and auto-grasp parameters); GraspConfig() if None.
         refined: target segments of the refined loop instead of the exact one.
-        params: controller parameters.
-        standoff: start distance from the palm centre to M (m).
-        time_step: plant step (s).
         meshcat: draw and record into this Meshcat.
-        control_period: controller and auto-grasp period (s).
-        auto_grasp_params: approach and closing settings (AutoGraspParams).
         extract_loops: feed the point cloud through a LoopExtractor (default);
             if False, ``loops`` is fed to the SegmentSelector directly (a given
             target loop, e.g. a bar).
     """
-    loops = loops if loops is not None else loops_of(points)
-    params = params or ControllerParams()
-    p0 = params.initial_state()
-    start = plan_start(target_frame(loops, loop, segment, refined), standoff, params)
+    config = config or GraspConfig()
+    loops = loops if loops is not None else loops_for(points, config)
+    params = config.controller
+    start = plan_start(target_frame(loops, loop, segment, refined), config.standoff, params)
     X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
-    scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=time_step,
-                            meshcat=meshcat, p_initial=p0)
+    scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=config.time_step,
+                            meshcat=meshcat, p_initial=params.initial_state())
     b, plant, hand = scene.builder, scene.plant, scene.hand
     sdf = object_sdf(object_mesh)
     extractor, loop_port = _add_loop_source(b, loops, extract_loops)
     selector, coords, controller, auto, switch, linking = _add_grasp_chain(
-        scene, sdf, loop_port, SegmentSelector(loop, segment, refined), params, control_period,
-        auto_grasp_params)
+        scene, sdf, loop_port, SegmentSelector(loop, segment, refined), config)
     drawer = None
     if meshcat is not None:
         drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
@@ -265,13 +265,11 @@ def build_grasp_diagram(
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,
-                        linking, drawer, logs, sdf, meshcat, np.asarray(points, float), params,
-                        standoff)
+                        linking, drawer, logs, sdf, meshcat, np.asarray(points, float), config)
 
 
 def _add_grasp_chain(scene, sdf: SignedDistanceGrid, loop_port, selector: SegmentSelector,
-                     params: ControllerParams, control_period: float,
-                     auto_grasp_params: AutoGraspParams | None):
+                     config: GraspConfig):
     """SegmentSelector -> TopologyCoordinates -> JacobianTransposeController -> AutoGrasp
     -> TorqueSwitch -> the plant, and the LinkingMonitor, added and wired.
 
@@ -279,14 +277,14 @@ def _add_grasp_chain(scene, sdf: SignedDistanceGrid, loop_port, selector: Segmen
         (selector, coordinates, controller, auto-grasp, torque switch, linking monitor).
     """
     b, plant, hand = scene.builder, scene.plant, scene.hand
-    p0 = params.initial_state()
+    p0 = config.controller.initial_state()
     selector = b.AddSystem(selector)
     coords = b.AddSystem(TopologyCoordinates(hand, sdf))
-    controller = b.AddSystem(JacobianTransposeController(hand, p0=p0, params=params,
-                                                         period=control_period))
+    controller = b.AddSystem(JacobianTransposeController(
+        hand, p0=p0, params=config.controller, period=config.control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
-    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=control_period,
-                                 params=auto_grasp_params))
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=config.control_period,
+                                 params=config.auto_grasp))
     switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
     linking = b.AddSystem(LinkingMonitor(hand))
     for system, name in ((selector, "segment_selector"),
@@ -340,8 +338,8 @@ def run_grasp(
     segment: int = 0,
     loops: LoopSet | None = None,
     record_html: str | Path | None = None,
-    max_time: float = 25.0,
-    settle_time: float = 0.3,
+    config: GraspConfig | None = None,
+    max_time: float | None = None,
     diagram: GraspDiagram | None = None,
     **kwargs,
 ) -> GraspResult:
@@ -350,8 +348,9 @@ def run_grasp(
     Args:
         points, object_mesh, loop, segment, loops: see :func:`build_grasp_diagram`.
         record_html: write a Meshcat recording here (offline HTML).
-        max_time: simulated-time limit (s).
-        settle_time: simulated time after the last finger closed (s).
+        config: the run's settings (GraspConfig() if None); with ``diagram``, the
+            diagram's own.
+        max_time: simulated-time limit (s); None: ``config.max_time``.
         diagram: a diagram of this object to reuse (see :func:`build_grasp_diagram`);
             None builds one. Reusing one gives the same results.
         kwargs: passed to :func:`build_grasp_diagram`.
@@ -359,12 +358,16 @@ def run_grasp(
     t_wall = time.perf_counter()
     if diagram is None:
         meshcat = Meshcat() if record_html else None
-        g = build_grasp_diagram(points, object_mesh, loop, segment, loops, meshcat=meshcat,
-                                **kwargs)
+        g = build_grasp_diagram(points, object_mesh, loop, segment, loops, config,
+                                meshcat=meshcat, **kwargs)
     else:
         g = diagram
         if record_html and g.meshcat is None:
             raise ValueError("this diagram was built without a Meshcat; it cannot record")
+        if config is not None and config != g.config:
+            raise ValueError("run_grasp: config differs from the diagram's own; build a "
+                             "diagram with this config or pass config=None")
+    max_time = g.config.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
     frame, start = g.prepare(root, loop, segment)
@@ -373,7 +376,7 @@ def run_grasp(
         g.scene.visualizer.DeleteRecording()
         g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
     simulator.Initialize()
-    converged_at, t = _advance(g, simulator, max_time, settle_time)
+    converged_at, t = _advance(g, simulator, max_time, g.config.settle_time)
     t_sim = time.perf_counter()
     if record_html:
         g.drawer.finish()

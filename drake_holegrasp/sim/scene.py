@@ -20,13 +20,10 @@ from pydrake.multibody.plant import (
 )
 from pydrake.systems.framework import DiagramBuilder
 
+from ..config import DEFAULT_TIME_STEP
 from ..hand.plant import BarrettHand, add_barrett_hand
 from ..objects.in_plant import add_floor, add_mesh_object
 from ..systems.torque_switch import TorqueSwitch
-
-# 4 ms: the grasp outcomes of 2 ms (measured on the cup, the pybullet mug and the
-# Meta-World hoop: the same GLI >= 0.75 shares) at under half the wall time.
-DEFAULT_TIME_STEP = 0.004
 
 
 @dataclass

@@ -4,7 +4,6 @@ hand itself, or at their limit (GraspIt's auto-grasp, as the paper uses)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
@@ -12,29 +11,11 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..config import AutoGraspParams
 from ..hand.plant import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
 from .hand_reader import HandStateReader
 
-
-@dataclass(frozen=True)
-class AutoGraspParams:
-    """Settings of the auto-grasp.
-
-    Attributes:
-        approach_speed: palm speed along its normal until contact (m/s).
-        max_travel: the approach gives up after this far (m).
-        close_speed: motor speed while closing (rad/s); the BH8-280's motor closes a
-            finger from flat to 140 deg in about a second.
-        stall: motor lag (rad) that means the finger is blocked.
-
-    0.15 m/s and 2.4 rad/s give the outcomes of 0.05 m/s and 1.2 rad/s at half the
-    simulated time (``benchmarks/tuning.py``).
-    """
-
-    approach_speed: float = 0.15
-    max_travel: float = 0.12
-    close_speed: float = 2.4
-    stall: float = 0.3
+__all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
 
 
 class Phase(IntEnum):

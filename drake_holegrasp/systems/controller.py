@@ -13,9 +13,9 @@ class JacobianTransposeController(LeafSystem):
     """The paper's controller (Eq. 4-5) driving the hand's desired state.
 
     Discrete state: p (10), then the iteration count, then the last
-    ``window + 1`` winding sums. Each period: p <- step(p); the target p is
-    kept within ``tracking_band`` of the measured hand state so contact does
-    not wind it up. Convergence: the winding sum rose less than
+    ``window + 1`` winding sums. Each period: p <- step(p); with
+    ``params.tracking_band`` the target p is kept that close to the measured hand
+    state so contact does not wind it up. Convergence: the winding sum rose less than
     ``min_increase`` over the last ``window`` iterations, or ``max_iterations``.
 
     .. pydrake_system::
@@ -41,14 +41,15 @@ class JacobianTransposeController(LeafSystem):
         p0: initial p (10,): the start pose (zeros) with the finger pre-shape.
         params: ControllerParams.
         period: update period (s).
-        tracking_band: max |p - measured| per component group (m, rad).
     """
 
     def __init__(self, hand: BarrettHand, p0=None, params: ControllerParams | None = None,
-                 period: float = 0.01, tracking_band: tuple[float, float] = (0.02, 0.15)):
+                 period: float = 0.01):
         super().__init__()
         self.params = params or ControllerParams()
-        self._band = np.r_[np.full(3, tracking_band[0]), np.full(7, tracking_band[1])]
+        band = self.params.tracking_band
+        self._band = (None if band is None
+                      else np.r_[np.full(3, band[0]), np.full(STATE_SIZE - 3, band[1])])
         w = self.params.window
         p0 = np.zeros(STATE_SIZE) if p0 is None else np.asarray(p0, float)
         initial = np.r_[p0, 0.0, np.full(w + 1, np.nan)]
@@ -81,7 +82,8 @@ class JacobianTransposeController(LeafSystem):
         measured = self._hand_state.Eval(context)
         p = xd[:STATE_SIZE]
         p_new = jacobian_transpose_step(p, gamma, jac, self.params, STATE_LOWER, STATE_UPPER)
-        p_new = np.clip(p_new, measured - self._band, measured + self._band)
+        if self._band is not None:
+            p_new = np.clip(p_new, measured - self._band, measured + self._band)
         k = int(xd[STATE_SIZE]) + 1
         hist = xd[STATE_SIZE + 1:]
         hist[k % len(hist)] = gamma[0] + gamma[1]

@@ -11,6 +11,7 @@ from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
 from ..topology import DEFAULT_MAX_EDGE, Loop, compute_loops
+from ..topology.loops import DEFAULT_MAX_SEGMENT
 
 
 @dataclass
@@ -30,7 +31,7 @@ class LoopSet:
     refined: list[np.ndarray] = field(default_factory=list)
     betti: tuple[int, int, int] = (0, 0, 0)
     max_edge: float = DEFAULT_MAX_EDGE
-    max_segment: float = 0.015
+    max_segment: float = DEFAULT_MAX_SEGMENT
     num_points: int = 0
     fill_voids: bool = True
     min_persistence: float | None = None
@@ -72,7 +73,7 @@ class LoopExtractor(LeafSystem):
         fill_voids, min_persistence: see topology.compute_loops.
     """
 
-    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = 0.015,
+    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = DEFAULT_MAX_SEGMENT,
                  fill_voids: bool = True, min_persistence: float | None = None):
         super().__init__()
         self._max_edge = float(max_edge)

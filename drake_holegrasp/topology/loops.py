@@ -15,6 +15,8 @@ from .errors import ComplexParameterError
 from .homology import Loop, resample_loop, shortest_homology_basis
 from .persistence import persistence_ratio
 
+DEFAULT_MAX_SEGMENT = 0.015  # m, refined loops: the Barrett finger is 18 mm thick
+
 
 @dataclass
 class LoopResult:
@@ -76,7 +78,7 @@ class LoopResult:
 def compute_loops(
     points,
     max_edge: float = DEFAULT_MAX_EDGE,
-    max_segment: float = 0.015,
+    max_segment: float = DEFAULT_MAX_SEGMENT,
     compute_persistence: bool = True,
     fill_voids: bool = True,
     min_persistence: float | None = None,

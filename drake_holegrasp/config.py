@@ -1,0 +1,90 @@
+"""Every default of a grasp run, in one dataclass that the CLI, Procedure 1 and the
+grasp diagram all read.
+
+Each number is defined once, next to the code it belongs to (the complex's edge
+cut-off in ``topology``, the clearance in ``grasping.planning``, ...); this module
+gathers them so that a run is described by one value, recorded with its results.
+No Drake import.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+from .grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH
+from .grasping.planning import DEFAULT_CLEARANCE
+from .grasping.start_pose import DEFAULT_STANDOFF
+from .grasping.task_map import ControllerParams
+from .topology import DEFAULT_MAX_EDGE
+from .topology.loops import DEFAULT_MAX_SEGMENT
+
+#: The plant's discrete step (s). 4 ms gives the grasp outcomes of 2 ms (measured on
+#: the cup, the pybullet mug and the Meta-World hoop: the same GLI >= 0.75 shares) at
+#: under half the wall time.
+DEFAULT_TIME_STEP = 0.004
+#: Period of the controller and the auto-grasp (s).
+DEFAULT_CONTROL_PERIOD = 0.005
+
+
+@dataclass(frozen=True)
+class AutoGraspParams:
+    """Settings of the auto-grasp.
+
+    Attributes:
+        approach_speed: palm speed along its normal until contact (m/s).
+        max_travel: the approach gives up after this far (m).
+        close_speed: motor speed while closing (rad/s); the BH8-280's motor closes a
+            finger from flat to 140 deg in about a second.
+        stall: motor lag (rad) that means the finger is blocked.
+
+    0.15 m/s and 2.4 rad/s give the outcomes of 0.05 m/s and 1.2 rad/s at half the
+    simulated time (``benchmarks/tuning.py``).
+    """
+
+    approach_speed: float = 0.15
+    max_travel: float = 0.12
+    close_speed: float = 2.4
+    stall: float = 0.3
+
+
+@dataclass(frozen=True)
+class GraspConfig:
+    """The settings of a grasp run, with their defaults.
+
+    Attributes:
+        max_edge: the filtered Delaunay complex keeps edges up to this long (m).
+        max_segment: segment length of the refined loops (m).
+        fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
+        min_persistence: drop loops whose death / birth ratio is below this (None: keep).
+        min_loop_length: loops shorter than this cannot be grasped (m).
+        clearance: the approach is obstructed by cloud points closer than this to the
+            palm's path (m).
+        standoff: start distance from the palm centre to the segment midpoint (m).
+        footprint: None for the paper's single-line obstruction test, else the hand's
+            half-widths (along V2, along T) for four more offset lines (m).
+        time_step: the plant's discrete step (s).
+        control_period: the controller's and the auto-grasp's period (s).
+        max_time: simulated-time limit per hypothesis (s).
+        settle_time: simulated time after the last finger closed (s).
+        controller: the Jacobian-transpose controller's parameters (gains, weights).
+        auto_grasp: the approach and closing settings.
+    """
+
+    max_edge: float = DEFAULT_MAX_EDGE
+    max_segment: float = DEFAULT_MAX_SEGMENT
+    fill_voids: bool = True
+    min_persistence: float | None = None
+    min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
+    clearance: float = DEFAULT_CLEARANCE
+    standoff: float = DEFAULT_STANDOFF
+    footprint: tuple[float, float] | None = None
+    time_step: float = DEFAULT_TIME_STEP
+    control_period: float = DEFAULT_CONTROL_PERIOD
+    max_time: float = 25.0
+    settle_time: float = 0.3
+    controller: ControllerParams = field(default_factory=ControllerParams)
+    auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
+
+    def to_json(self) -> dict:
+        """The settings as JSON-ready nested dicts (recorded beside the results)."""
+        return asdict(self)

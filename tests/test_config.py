@@ -1,0 +1,87 @@
+"""One configuration: every default in GraspConfig, read by the CLI, Procedure 1 and the
+diagram; the named controller configurations do what their names say."""
+
+from __future__ import annotations
+
+from dataclasses import fields, replace
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.cli import build_parser
+from drake_holegrasp.config import GraspConfig
+from drake_holegrasp.experiments.procedure1 import Procedure1Config
+from drake_holegrasp.grasping.task_map import (
+    CONTROLLERS,
+    ControllerParams,
+    controller_params,
+    jacobian_transpose_step,
+)
+
+
+def test_cli_defaults_are_the_config_defaults():
+    config = GraspConfig()
+    for command in ("grasp", "hypotheses"):
+        args = build_parser().parse_args([command, "cup", *(["--out", "x"] * (command != "grasp"))])
+        assert args.clearance == config.clearance
+        assert args.max_time == config.max_time
+        assert controller_params(args.controller) == config.controller
+
+
+def test_procedure1_config_is_a_grasp_config_plus_its_own():
+    cfg = Procedure1Config(clearance=0.02, max_hypotheses=3, cage=True)
+    grasp = cfg.grasp
+    assert type(grasp) is GraspConfig and grasp.clearance == 0.02
+    assert {f.name for f in fields(Procedure1Config)} - {f.name for f in fields(GraspConfig)} \
+        == {"max_hypotheses", "cage"}
+    doc = cfg.to_json()
+    assert tuple(doc["controller"]["weights"]) == ControllerParams().weights
+    assert doc["cage"] is True
+
+
+def _step(params, gamma, jac):
+    lower, upper = np.full(10, -10.0), np.full(10, 10.0)
+    return jacobian_transpose_step(np.zeros(10), gamma, jac, params, lower, upper)
+
+
+def test_paper_controller_is_plain_jacobian_transpose():
+    rng = np.random.default_rng(0)
+    jac = 1e-3 * rng.normal(size=(5, 10))  # small: no clamp acts
+    gamma = np.array([0.3, 0.4, 0.02, 0.5, 0.01])
+    paper = CONTROLLERS["paper"]
+    error = np.array([0.8, 0.8, -0.02, -0.5, -0.01])  # g_t - Gamma, last three goals zero
+    np.testing.assert_allclose(_step(paper, gamma, jac), paper.gain * jac.T @ error, atol=1e-15)
+    ours = CONTROLLERS["ours"]
+    np.testing.assert_allclose(_step(ours, gamma, jac),
+                               ours.gain * jac.T @ (np.asarray(ours.weights) * error), atol=1e-15)
+    assert paper.tracking_band is None and ours.tracking_band is not None
+    # Eq. 5 as printed: g_t = Gamma + (delta, delta, 0, 0, 0), only windings act.
+    eq5 = CONTROLLERS["paper-eq5"]
+    np.testing.assert_allclose(_step(eq5, gamma, jac),
+                               eq5.gain * jac.T @ np.array([0.8, 0.8, 0, 0, 0]), atol=1e-15)
+
+
+def test_step_clamp_and_its_ablation():
+    jac = np.zeros((5, 10))
+    jac[0, 0] = 1.0  # a winding gradient of 1 per metre along x
+    gamma = np.zeros(5)
+    ours = replace(CONTROLLERS["ours"], gain=1.0)
+    assert _step(ours, gamma, jac)[0] == pytest.approx(ours.max_translation)
+    unclamped = replace(CONTROLLERS["ours-no-clamp"], gain=1.0)
+    assert _step(unclamped, gamma, jac)[0] == pytest.approx(0.8)
+
+
+def test_ablation_rows_each_take_one_change_out():
+    ours = CONTROLLERS["ours"]
+    assert CONTROLLERS["ours-no-weights"] == replace(ours, weights=(1.0,) * 5)
+    assert CONTROLLERS["ours-no-band"] == replace(ours, tracking_band=None)
+    assert CONTROLLERS["ours-no-clamp"] == replace(ours, clamp=False)
+
+
+def test_bad_controller_settings_are_named():
+    with pytest.raises(ValueError, match="unknown controller 'fast'"):
+        controller_params("fast")
+    with pytest.raises(ValueError, match="goal must be"):
+        ControllerParams(goal="half")
+    with pytest.raises(ValueError, match="5 entries"):
+        ControllerParams(weights=(1.0, 2.0))
