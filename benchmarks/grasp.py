@@ -1,11 +1,11 @@
 """Benchmark: one grasp hypothesis end to end (start -> controller -> auto-grasp -> score).
 
 Prints controller iterations, simulated time, wall time (build / simulate) and
-the real-time factor, for the cup's unobstructed handle segments, on one core:
-first with a diagram built for each hypothesis, then with one diagram built once
-and reused (what Procedure 1 does), and the median of each.
+the real-time factor, for an object's unobstructed segments of its first loop, on
+one core: first with a diagram built for each hypothesis, then with one diagram
+built once and reused (what Procedure 1 does), and the median of each.
 
-    python benchmarks/grasp.py [--segments N]
+    python benchmarks/grasp.py [--object cup|mug_pybullet|FILE] [--segments N]
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import argparse
 import os
 import time
 
-from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.objects import resolve_input
 from drake_holegrasp.sim.grasp_diagram import (
     build_grasp_diagram,
     delaunay_surface,
@@ -28,20 +28,23 @@ from drake_holegrasp.sim.grasp_diagram import (
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--segments", type=int, default=4, help="how many free segments to run")
+    parser.add_argument("--object", default="cup",
+                        help="a built-in or third-party object name, or a mesh file")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
-    mesh = make_object("cup")
-    points = sample_surface(mesh, 2100, 0.003, seed=0)
+    src = resolve_input(args.object, 2100, 0.003, 0)
+    mesh, points = src.mesh, src.points
     loops = loops_of(points)
     t0 = time.perf_counter()
     object_sdf(mesh)
-    print(f"signed-distance grid of the cup (once per object): {time.perf_counter() - t0:.2f} s")
+    print(f"{args.object}: {len(mesh.faces)} triangles; signed-distance grid (once per "
+          f"object): {time.perf_counter() - t0:.2f} s")
     free = [p for p in plan_segments(points, loops, 0, *delaunay_surface(points))
             if not p.obstructed][: args.segments]
     t0 = time.perf_counter()
     reused = build_grasp_diagram(points, mesh, loops=loops)
-    print(f"one diagram for the cup (built once per object): {time.perf_counter() - t0:.2f} s")
+    print(f"one diagram (built once per object): {time.perf_counter() - t0:.2f} s")
     for label, diagram in (("built per hypothesis", None), ("built once, reused", reused)):
         print(f"\n{label}\nsegment  iterations  sim s  wall s (build + simulate)  real-time"
               "  max GLI")

@@ -152,7 +152,7 @@ def run_procedure1(
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
     """
-    from ..sim.grasp_diagram import delaunay_surface, loops_for, plan_segments
+    from ..sim.grasp_diagram import loops_for
 
     config = config or Procedure1Config()
     out = Path(out_dir)
@@ -160,6 +160,32 @@ def run_procedure1(
     t0 = time.perf_counter()
     loops = loops_for(points, config)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
+    records, tasks = _plan_hypotheses(points, loops, verdicts, config)
+    tasks = _evenly(tasks, config.max_hypotheses)
+    t_plan = time.perf_counter()
+    log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
+             len(tasks), len(records))
+    initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
+                config)
+    done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor or make_executor(workers),
+                           initargs, progress, label)
+    records += [done[hypothesis_key(*t)] for t in tasks]
+    records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
+    loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
+                  "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
+                  "points": loops.loops[v.loop].points.tolist()} for v in verdicts]
+    result = Procedure1Result(records, loop_docs, loops.betti,
+                              {"plan": t_plan - t0, "total": time.perf_counter() - t0}, loops)
+    write_results(out, result, config)
+    return result
+
+
+def _plan_hypotheses(points: np.ndarray, loops, verdicts,
+                     config: Procedure1Config) -> tuple[list[dict], list[tuple[int, int]]]:
+    """(records of the rejected loops and segments, the accepted (loop, segment) tasks):
+    the hand-size rule, then the start pose and obstruction test of every segment."""
+    from ..sim.grasp_diagram import delaunay_surface, plan_segments
+
     vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
     tasks: list[tuple[int, int]] = []
@@ -171,25 +197,29 @@ def run_procedure1(
         for plan in plan_segments(points, loops, v.loop, vertices, surface, config.clearance,
                                   config.standoff, footprint=config.footprint,
                                   params=config.controller):
-            key = hypothesis_key(v.loop, plan.segment)
             if plan.obstructed:
-                records.append({"key": key, "loop": v.loop, "segment": plan.segment,
-                                "accepted": False,
+                records.append({"key": hypothesis_key(v.loop, plan.segment), "loop": v.loop,
+                                "segment": plan.segment, "accepted": False,
                                 "reason": f"approach obstructed {plan.blocking_distance:.3f} m "
                                           f"from the target",
                                 "start_pose": plan.start.matrix().tolist()})
             else:
                 tasks.append((v.loop, plan.segment))
-    tasks = _evenly(tasks, config.max_hypotheses)
-    t_plan = time.perf_counter()
-    jsonl = out / "hypotheses.jsonl"
+    return records, tasks
+
+
+def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executor, initargs,
+                    progress: bool, label: str) -> dict[str, dict]:
+    """Simulate the tasks not yet in ``jsonl``, appending each record as it finishes.
+
+    Returns:
+        Every record of ``jsonl`` by key, the earlier ones and the new.
+    """
     done = _read_done(jsonl)
     todo = [t for t in tasks if hypothesis_key(*t) not in done]
-    log.info("%s: %d loops, %d accepted hypotheses (%d already done), %d rejected", label,
-             len(loops.loops), len(tasks), len(tasks) - len(todo), len(records))
-    executor = executor or make_executor(workers)
-    initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
-                config)
+    if len(todo) < len(tasks):
+        log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
+                 len(tasks))
     with jsonl.open("a") as fh, tqdm(total=len(tasks), initial=len(tasks) - len(todo),
                                      desc=label, disable=not progress, unit="grasp") as bar:
         for rec in executor.run(_run_one, todo, _init_worker, initargs):
@@ -198,15 +228,7 @@ def run_procedure1(
             done[rec["key"]] = rec
             bar.update(1)
             bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
-    records += [done[hypothesis_key(*t)] for t in tasks]
-    records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
-    loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
-                  "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
-                  "points": loops.loops[v.loop].points.tolist()} for v in verdicts]
-    result = Procedure1Result(records, loop_docs, loops.betti,
-                              {"plan": t_plan - t0, "total": time.perf_counter() - t0}, loops)
-    write_results(out, result, config)
-    return result
+    return done
 
 
 def _csv_row(r: dict) -> dict:

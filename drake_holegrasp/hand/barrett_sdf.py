@@ -134,6 +134,17 @@ def _capsule(name: str, z: float, radius: float, length: float, rgba: str) -> st
 
 def _finger(f: FingerLayout) -> str:
     """Links and joints of one finger (knuckle link only for the spreading fingers)."""
+    knuckle, prox_parent, prox_frame, prox_pose = _knuckle(f)
+    return knuckle + _proximal_and_distal(f, prox_parent, prox_frame, prox_pose)
+
+
+def _knuckle(f: FingerLayout) -> tuple[str, str, str, str]:
+    """The knuckle link and spread joint of a spreading finger (empty text for F3).
+
+    Returns:
+        (SDF text, the proximal joint's parent link, the frame the proximal link's pose
+        is relative to, that pose).
+    """
     kx, ky, kz = f.knuckle_xyz
     out = []
     # The link frames' z runs along the link; at joint zero the proximal link
@@ -174,11 +185,17 @@ def _finger(f: FingerLayout) -> str:
         c, s = np.cos(f.yaw), np.sin(f.yaw)
         px, py = kx + PROXIMAL_RADIAL * c, ky + PROXIMAL_RADIAL * s
         prox_pose = f"{px:.6g} {py:.6g} {kz + PROXIMAL_UP:.6g} 0 {pitch:.9g} {f.yaw:.9g}"
+    return "".join(line + "\n" for line in out), prox_parent, prox_frame, prox_pose
+
+
+def _proximal_and_distal(f: FingerLayout, prox_parent: str, prox_frame: str,
+                         prox_pose: str) -> str:
+    """The proximal and distal links of a finger, their joints and the tip frame."""
     m_p, m_d = MASS["proximal"], MASS["distal"]
     prox_len = PROXIMAL_LENGTH - 0.006 - 2 * FINGER_RADIUS
     dist_r = FINGER_RADIUS * 0.92
     dist_len = DISTAL_LENGTH - 0.004 - 2 * dist_r
-    out.append(f"""    <link name="{f.name}_proximal_link">
+    return f"""    <link name="{f.name}_proximal_link">
       <pose relative_to="{prox_frame}">{prox_pose}</pose>
 {_inertial(m_p, (0, 0, PROXIMAL_LENGTH / 2), _inertia_rod(m_p, FINGER_RADIUS, PROXIMAL_LENGTH))}{_capsule(f"{f.name}_proximal", PROXIMAL_LENGTH / 2, FINGER_RADIUS, prox_len, "0.82 0.82 0.85 1")}    </link>
     <joint name="{f.name}_proximal" type="revolute">
@@ -210,8 +227,10 @@ def _finger(f: FingerLayout) -> str:
           <effort>{EFFORT['distal']}</effort><velocity>3</velocity></limit>
         <dynamics><damping>0.01</damping></dynamics>
       </axis>
-    </joint>""")
-    return "\n".join(out) + "\n"
+    </joint>
+"""
+
+
 
 
 def barrett_sdf_text() -> str:

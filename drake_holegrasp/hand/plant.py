@@ -360,33 +360,44 @@ def add_barrett_hand(
     if plant.GetModelInstanceName(instance) != name:
         plant.RenameModelInstance(instance, name)
     start_frame = plant.AddFrame(FixedOffsetFrame(f"{name}_start", plant.world_frame(), start))
-    tiny = SpatialInertia(1e-3, np.zeros(3), UnitInertia(1e-4, 1e-4, 1e-4))
-    parent = start_frame
-    joints = []
-    axes = [np.eye(3)[0], np.eye(3)[1], np.eye(3)[2], np.eye(3)[2], np.eye(3)[1], np.eye(3)[0]]
-    palm = plant.GetBodyByName("bh_palm", instance)
-    for k, (jname, axis) in enumerate(zip(BASE_JOINTS, axes)):
-        if k < len(BASE_JOINTS) - 1:
-            child_body = plant.AddRigidBody(f"{jname}_link", instance, tiny)
-        else:
-            child_body = palm
-        if k < 3:
-            joint = PrismaticJoint(jname, parent, child_body.body_frame(), axis)
-            joint.set_position_limits([-2.0], [2.0])
-        else:
-            joint = RevoluteJoint(jname, parent, child_body.body_frame(), axis, damping=0.0)
-        joint = plant.AddJoint(joint)
-        joints.append(joint)
-        parent = child_body.body_frame()
-    for k, joint in enumerate(joints):
-        limit = BASE_FORCE_LIMIT if k < 3 else BASE_TORQUE_LIMIT
-        act = plant.AddJointActuator(f"{joint.name()}_actuator", joint, limit)
-        kp, kd = base_gains[0] if k < 3 else base_gains[1]
-        act.set_controller_gains(PdControllerGains(p=kp, d=kd))
+    joints = _add_base_joints(plant, instance, start_frame, base_gains)
     for jname in HAND_JOINTS + DISTAL_JOINTS:
         act = plant.GetJointActuatorByName(jname, instance)
         act.set_controller_gains(PdControllerGains(p=finger_gains[0], d=finger_gains[1]))
     joints += [plant.GetJointByName(jname, instance) for jname in HAND_JOINTS]
+    _set_default_posture(plant, instance, joints, p_initial)
+    plant.set_gravity_enabled(instance, False)
+    return BarrettHand(plant, instance, start, start_frame, joints)
+
+
+def _add_base_joints(plant: MultibodyPlant, instance, start_frame, base_gains) -> list:
+    """The 6-DoF base from the start frame to the palm: x, y, z prismatic, then
+    rotations about z, y, x (see BASE_JOINTS), each with a PD actuator."""
+    tiny = SpatialInertia(1e-3, np.zeros(3), UnitInertia(1e-4, 1e-4, 1e-4))
+    axes = [np.eye(3)[0], np.eye(3)[1], np.eye(3)[2], np.eye(3)[2], np.eye(3)[1], np.eye(3)[0]]
+    palm = plant.GetBodyByName("bh_palm", instance)
+    parent, joints = start_frame, []
+    for k, (jname, axis) in enumerate(zip(BASE_JOINTS, axes)):
+        last = k == len(BASE_JOINTS) - 1
+        child = palm if last else plant.AddRigidBody(f"{jname}_link", instance, tiny)
+        if k < 3:
+            joint = PrismaticJoint(jname, parent, child.body_frame(), axis)
+            joint.set_position_limits([-2.0], [2.0])
+        else:
+            joint = RevoluteJoint(jname, parent, child.body_frame(), axis, damping=0.0)
+        joint = plant.AddJoint(joint)
+        act = plant.AddJointActuator(f"{jname}_actuator", joint,
+                                     BASE_FORCE_LIMIT if k < 3 else BASE_TORQUE_LIMIT)
+        kp, kd = base_gains[0] if k < 3 else base_gains[1]
+        act.set_controller_gains(PdControllerGains(p=kp, d=kd))
+        joints.append(joint)
+        parent = child.body_frame()
+    return joints
+
+
+def _set_default_posture(plant: MultibodyPlant, instance, joints: list, p_initial) -> None:
+    """Default positions: p_initial (10,) on the base and motor joints (zeros if None), the
+    distals at DISTAL_RATIO of their proximals, the F2 spread mimicking F1's."""
     p_initial = np.zeros(STATE_SIZE) if p_initial is None else np.asarray(p_initial, float)
     for joint, value in zip(joints, p_initial):
         joint.set_default_positions([value])
@@ -394,8 +405,6 @@ def add_barrett_hand(
         plant.GetJointByName(jname, instance).set_default_positions(
             [DISTAL_RATIO * p_initial[MOTOR_INDEX[k]]])
     plant.GetJointByName("f2_spread", instance).set_default_positions([p_initial[6]])
-    plant.set_gravity_enabled(instance, False)
-    return BarrettHand(plant, instance, start, start_frame, joints)
 
 
 def palm_height() -> float:

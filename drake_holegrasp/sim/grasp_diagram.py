@@ -250,18 +250,14 @@ def build_grasp_diagram(
         drawer.set_name("curve_drawer")
         draw_points(meshcat, "/holegrasp/points", points, 0.003)
     _connect_hand_readers(b, plant, [s for s in (coords, auto, linking, drawer) if s])
-    logs = {
-        "gamma": LogVectorOutput(coords.GetOutputPort("gamma"), b, 0.05),
-        "linking": LogVectorOutput(linking.get_output_port(), b, 0.05),
-        "phase": LogVectorOutput(auto.GetOutputPort("phase"), b, 0.05),
-    }
-    for name, port in (("loops", loop_port), ("segment", selector.get_output_port()),
-                       ("gamma", coords.GetOutputPort("gamma")),
-                       ("linking", linking.get_output_port()),
-                       ("phase", auto.GetOutputPort("phase")),
-                       ("done", auto.GetOutputPort("done")),
-                       ("contact_results", plant.get_contact_results_output_port())):
+    outputs = {"loops": loop_port, "segment": selector.get_output_port(),
+               "gamma": coords.GetOutputPort("gamma"), "linking": linking.get_output_port(),
+               "phase": auto.GetOutputPort("phase"), "done": auto.GetOutputPort("done"),
+               "contact_results": plant.get_contact_results_output_port()}
+    for name, port in outputs.items():
         b.ExportOutput(port, name)
+    logs = {name: LogVectorOutput(outputs[name], b, 0.05) for name in ("gamma", "linking",
+                                                                          "phase")}
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,

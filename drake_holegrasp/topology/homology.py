@@ -148,38 +148,51 @@ def edge_annotations(
     Returns:
         (annotations, g): a list of E Python ints of g bits each, and g = b1.
     """
-    num_edges = len(edges)
+    order = _nontree_edges_by_distance(num_vertices, edges, predecessor, distance)
+    rank_of_edge = np.full(len(edges), -1, dtype=np.int64)
+    rank_of_edge[order] = np.arange(len(order))
+    class_of_rank, g = _quotient_classes(_reduced_boundaries(rank_of_edge[triangle_edges]),
+                                         len(order))
+    annotations = [0] * len(edges)
+    for k, e in enumerate(order.tolist()):
+        annotations[e] = class_of_rank[k]
+    return annotations, g
+
+
+def _nontree_edges_by_distance(num_vertices: int, edges: np.ndarray, predecessor: np.ndarray,
+                               distance: np.ndarray) -> np.ndarray:
+    """Indices of the edges not in the spanning forest, nearest to the root first, so
+    that the reduction behaves like persistence of a geodesic filtration (low fill-in)."""
     child = np.flatnonzero(predecessor >= 0)
     tree_keys = np.minimum(child, predecessor[child]) * num_vertices + np.maximum(
         child, predecessor[child]
     )
     edge_keys = edges[:, 0] * num_vertices + edges[:, 1]
-    is_tree = np.isin(edge_keys, tree_keys)
-    nontree = np.flatnonzero(~is_tree)
-    # Order non-tree edges by how far from the root they lie, so that the
-    # reduction behaves like persistence of a geodesic filtration (low fill-in).
+    nontree = np.flatnonzero(~np.isin(edge_keys, tree_keys))
     far = np.maximum(distance[edges[nontree, 0]], distance[edges[nontree, 1]])
-    order = nontree[np.argsort(far, kind="stable")]
-    rank_of_edge = np.full(num_edges, -1, dtype=np.int64)
-    rank_of_edge[order] = np.arange(len(order))
-    tri_ranks = rank_of_edge[triangle_edges]
-    # Reduce triangles in order of their youngest edge (standard persistence order).
-    tri_ranks.sort(axis=1)
+    return nontree[np.argsort(far, kind="stable")]
+
+
+def _reduced_boundaries(tri_ranks: np.ndarray) -> XorBasis:
+    """The triangles' boundaries on the non-tree edges (ranks; -1 for tree edges),
+    reduced in order of their youngest edge (standard persistence order)."""
+    tri_ranks = np.sort(tri_ranks, axis=1)
     tri_order = np.argsort(tri_ranks[:, 2], kind="stable")
     basis = XorBasis()
-    for r0, r1, r2 in tri_ranks[tri_order].tolist():
+    for ranks in tri_ranks[tri_order].tolist():
         v = 0
-        if r0 >= 0:
-            v |= 1 << r0
-        if r1 >= 0:
-            v |= 1 << r1
-        if r2 >= 0:
-            v |= 1 << r2
+        for r in ranks:
+            if r >= 0:
+                v |= 1 << r
         if v:
             basis.insert(v)
-    # Quotient coordinates: free (non-pivot) ranks become the g generators; a
-    # pivot rank's class is the XOR of the classes of its vector's other bits.
-    m = len(order)
+    return basis
+
+
+def _quotient_classes(basis: XorBasis, m: int) -> tuple[list[int], int]:
+    """Quotient coordinates of the m non-tree edge ranks: free (non-pivot) ranks become
+    the g generators; a pivot rank's class is the XOR of the classes of its vector's
+    other bits. Returns (class of each rank as a g-bit int, g)."""
     pivots = basis.pivots
     class_of_rank = [0] * m
     g = 0
@@ -196,10 +209,7 @@ def edge_annotations(
             c ^= class_of_rank[low.bit_length() - 1]
             rest ^= low
         class_of_rank[k] = c
-    annotations = [0] * num_edges
-    for k, e in enumerate(order.tolist()):
-        annotations[e] = class_of_rank[k]
-    return annotations, g
+    return class_of_rank, g
 
 
 def _path_annotations(pred: np.ndarray, pred_ann: np.ndarray) -> np.ndarray:
@@ -231,6 +241,11 @@ def shortest_homology_basis(
 ) -> HomologyBasis:
     """An exact shortest basis of H1(K; Z2), edge weights = Euclidean length.
 
+    Three stages: annotate the edges with their H1 classes; from a vertex cover of
+    the annotated edges, grow shortest-path trees and keep, per class, the shortest
+    (tree path + edge) cycle, stopping once no root can improve the basis; then pick
+    the basis greedily by length and extract its cycles.
+
     Args:
         complex_: the complex (see :func:`filtered_delaunay`).
         chunk_size: roots per batched Dijkstra call (memory ~ chunk * E).
@@ -244,10 +259,72 @@ def shortest_homology_basis(
     """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
+    search, ann_ints, ann = _annotated_search(complex_, seed)
+    g = complex_.betti[1]
+    timings["annotations"] = time.perf_counter() - t0
+    if g == 0:
+        return HomologyBasis(loops=[], betti1=0, annotations=ann, timings=timings)
+
+    t1 = time.perf_counter()
+    roots = annotation_vertex_cover(complex_.edges[ann.any(axis=1)])
+    roots = roots[np.random.default_rng(seed).permutation(len(roots))]
+    best = _shortest_cycle_per_class(search, roots, g, chunk_size)
+    timings["candidates"] = time.perf_counter() - t1
+
+    t2 = time.perf_counter()
+    chosen = _greedy(best, search.words)
+    if len(chosen) != g:
+        raise RuntimeError(f"internal error: found {len(chosen)} independent loops, b1 = {g}")
+    loops = []
+    for key in chosen:
+        _, root, edge = best[key]
+        cycle = _extract_cycle(search.graph, root, complex_.edges[edge])
+        loops.append(_make_loop(complex_.points, cycle))
+    loops.sort(key=lambda lp: lp.length)
+    timings["extraction"] = time.perf_counter() - t2
+    if compute_persistence and complex_.delaunay is not None:
+        t3 = time.perf_counter()
+        deaths = loop_deaths(complex_, ann_ints, g, [_loop_class(lp, complex_, ann_ints)
+                                                        for lp in loops])
+        loops = [Loop(lp.vertices, lp.points, lp.length, lp.birth, d)
+                 for lp, d in zip(loops, deaths)]
+        timings["persistence"] = time.perf_counter() - t3
+    return HomologyBasis(loops=loops, betti1=g, annotations=ann, timings=timings,
+                         roots_used=len(roots))
+
+
+@dataclass
+class _CycleSearch:
+    """What the candidate search reads: the weighted edge graph and the edges' classes.
+
+    Attributes:
+        graph: (nv, nv) symmetric CSR of perturbed edge weights.
+        weights: (E,) the perturbed weights.
+        e0, e1: (E,) edge endpoints (e0 < e1); edge_keys: (E,) sorted e0 * nv + e1.
+        ann_words: (W, E) each edge's annotation, one uint64 row per 64 classes.
+    """
+
+    graph: object
+    weights: np.ndarray
+    e0: np.ndarray
+    e1: np.ndarray
+    edge_keys: np.ndarray
+    ann_words: np.ndarray
+
+    @property
+    def nv(self) -> int:
+        return self.graph.shape[0]
+
+    @property
+    def words(self) -> int:
+        return self.ann_words.shape[0]
+
+
+def _annotated_search(complex_: SimplicialComplex, seed: int):
+    """(the search data, the annotations as ints, as (E, W) words) of a complex."""
     points, edges = complex_.points, complex_.edges
-    nv, ne = len(points), len(edges)
-    lengths = complex_.edge_lengths
-    weights = perturbed_weights(lengths, seed)
+    nv = len(points)
+    weights = perturbed_weights(complex_.edge_lengths, seed)
     graph = _edge_graph(nv, edges, weights)
     pred0, dist0 = spanning_forest(graph, points)
     ann_ints, g = edge_annotations(nv, edges, complex_.triangle_edges, pred0, dist0)
@@ -256,18 +333,19 @@ def shortest_homology_basis(
             f"internal error: annotation dimension {g} != b1 = {complex_.betti[1]}"
         )
     ann = ints_to_words(ann_ints, g)
-    timings["annotations"] = time.perf_counter() - t0
-    if g == 0:
-        return HomologyBasis(loops=[], betti1=0, annotations=ann, timings=timings)
+    search = _CycleSearch(graph, weights, edges[:, 0], edges[:, 1],
+                          edges[:, 0] * nv + edges[:, 1], np.ascontiguousarray(ann.T))
+    return search, ann_ints, ann
 
-    t1 = time.perf_counter()
-    roots = annotation_vertex_cover(edges[ann.any(axis=1)])
-    rng = np.random.default_rng(seed)
-    roots = roots[rng.permutation(len(roots))]
-    edge_keys = edges[:, 0] * nv + edges[:, 1]
-    e0, e1 = edges[:, 0], edges[:, 1]
-    ann_words = np.ascontiguousarray(ann.T)  # (W, E): one contiguous row per word
-    words = ann.shape[1]
+
+def _shortest_cycle_per_class(search: _CycleSearch, roots: np.ndarray, g: int,
+                              chunk_size: int) -> dict[bytes, tuple[float, int, int]]:
+    """Per H1 class (its annotation bytes): the shortest (length, root, edge) candidate.
+
+    A cycle through root r is at most twice as long as r's distance to its farthest
+    vertex, so once a basis of length-at-most ``upper`` cycles is found, searches are
+    cut off at upper / 2.
+    """
     best: dict[bytes, tuple[float, int, int]] = {}
     upper = np.inf
     start = 0
@@ -276,41 +354,14 @@ def shortest_homology_basis(
         chunk = roots[start : start + size]
         start += len(chunk)
         size = min(2 * size, chunk_size)
-        limit = upper * 0.5 * (1 + 1e-9) if np.isfinite(upper) else np.inf
-        # The graph is stored symmetric, so the directed search is the undirected one.
-        dist, pred = dijkstra(graph, directed=True, indices=chunk, limit=limit,
-                              return_predecessors=True)
-        c = len(chunk)
-        cols = np.broadcast_to(np.arange(nv), (c, nv))
-        has_parent = pred >= 0
-        parent = np.where(has_parent, pred, cols)
-        lo, hi = np.minimum(parent, cols), np.maximum(parent, cols)
-        eidx = np.minimum(np.searchsorted(edge_keys, lo * nv + hi), ne - 1)
-        pred_ann = np.where(has_parent[None], ann_words[:, eidx], np.uint64(0))
-        path_ann = _path_annotations(parent, pred_ann)
-        # Candidate (root, edge): length and class, one contiguous gather per word.
-        cand_len = np.take(dist, e0, axis=1)
-        cand_len += np.take(dist, e1, axis=1)
-        cand_len += weights
-        keep = np.zeros(cand_len.shape, dtype=bool)
-        for w in range(words):
-            cw = np.take(path_ann[w], e0, axis=1)
-            cw ^= np.take(path_ann[w], e1, axis=1)
-            cw ^= ann_words[w]
-            keep |= cw != 0
-        keep &= cand_len <= (upper * (1 + 1e-9) if np.isfinite(upper) else np.inf)
-        rr, ee = np.nonzero(keep)
-        if len(rr) == 0:
+        found = _chunk_candidates(search, chunk, upper)
+        if found is None:
             continue
-        cls = np.stack(
-            [path_ann[w][rr, e0[ee]] ^ path_ann[w][rr, e1[ee]] ^ ann_words[w][ee]
-             for w in range(words)],
-            axis=1,
-        )
-        lens = cand_len[rr, ee]
+        rr, ee, lens, cls = found
         order = np.argsort(lens, kind="stable")
         cls_sorted = np.ascontiguousarray(cls[order])
-        _, first = np.unique(cls_sorted.view(f"V{8 * words}").reshape(-1), return_index=True)
+        _, first = np.unique(cls_sorted.view(f"V{8 * search.words}").reshape(-1),
+                             return_index=True)
         for j in first.tolist():
             k = order[j]
             key = cls_sorted[j].tobytes()
@@ -318,33 +369,49 @@ def shortest_homology_basis(
             prev = best.get(key)
             if prev is None or length < prev[0]:
                 best[key] = (length, int(chunk[rr[k]]), int(ee[k]))
-        chosen = _greedy(best, words)
+        chosen = _greedy(best, search.words)
         if len(chosen) == g:
             upper = max(best[key][0] for key in chosen)
-    timings["candidates"] = time.perf_counter() - t1
+    return best
 
-    t2 = time.perf_counter()
-    chosen = _greedy(best, words)
-    if len(chosen) != g:
-        raise RuntimeError(f"internal error: found {len(chosen)} independent loops, b1 = {g}")
-    loops = []
-    for key in chosen:
-        _, root, edge = best[key]
-        cycle = _extract_cycle(graph, root, edges[edge])
-        loops.append(_make_loop(points, cycle))
-    loops.sort(key=lambda lp: lp.length)
-    timings["extraction"] = time.perf_counter() - t2
-    result = HomologyBasis(loops=loops, betti1=g, annotations=ann, timings=timings,
-                           roots_used=len(roots))
-    if compute_persistence and complex_.delaunay is not None:
-        t3 = time.perf_counter()
-        deaths = loop_deaths(complex_, ann_ints, g, [_loop_class(lp, complex_, ann_ints)
-                                                        for lp in loops])
-        result.loops = [
-            Loop(lp.vertices, lp.points, lp.length, lp.birth, d) for lp, d in zip(loops, deaths)
-        ]
-        timings["persistence"] = time.perf_counter() - t3
-    return result
+
+def _chunk_candidates(search: _CycleSearch, chunk: np.ndarray, upper: float):
+    """The non-trivial (tree path + edge) cycles of a chunk of roots, or None.
+
+    Returns:
+        (rr, ee, lens, cls): per candidate its row in ``chunk``, its closing edge, its
+        length and its class (n, W) as annotation words.
+    """
+    nv, ne, words = search.nv, len(search.e0), search.words
+    e0, e1, ann_words = search.e0, search.e1, search.ann_words
+    limit = upper * 0.5 * (1 + 1e-9) if np.isfinite(upper) else np.inf
+    # The graph is stored symmetric, so the directed search is the undirected one.
+    dist, pred = dijkstra(search.graph, directed=True, indices=chunk, limit=limit,
+                          return_predecessors=True)
+    cols = np.broadcast_to(np.arange(nv), (len(chunk), nv))
+    has_parent = pred >= 0
+    parent = np.where(has_parent, pred, cols)
+    lo, hi = np.minimum(parent, cols), np.maximum(parent, cols)
+    eidx = np.minimum(np.searchsorted(search.edge_keys, lo * nv + hi), ne - 1)
+    pred_ann = np.where(has_parent[None], ann_words[:, eidx], np.uint64(0))
+    path_ann = _path_annotations(parent, pred_ann)
+    # Candidate (root, edge): length and class, one contiguous gather per word.
+    cand_len = np.take(dist, e0, axis=1)
+    cand_len += np.take(dist, e1, axis=1)
+    cand_len += search.weights
+    keep = np.zeros(cand_len.shape, dtype=bool)
+    for w in range(words):
+        cw = np.take(path_ann[w], e0, axis=1)
+        cw ^= np.take(path_ann[w], e1, axis=1)
+        cw ^= ann_words[w]
+        keep |= cw != 0
+    keep &= cand_len <= (upper * (1 + 1e-9) if np.isfinite(upper) else np.inf)
+    rr, ee = np.nonzero(keep)
+    if len(rr) == 0:
+        return None
+    cls = np.stack([path_ann[w][rr, e0[ee]] ^ path_ann[w][rr, e1[ee]] ^ ann_words[w][ee]
+                    for w in range(words)], axis=1)
+    return rr, ee, cand_len[rr, ee], cls
 
 
 def annotation_vertex_cover(edges: np.ndarray) -> np.ndarray:
