@@ -19,7 +19,7 @@ from drake_holegrasp.sim.grasp_diagram import (
     build_grasp_diagram,
     delaunay_surface,
     loops_of,
-    object_sdf,
+    object_distance,
     plan_segments,
     run_grasp,
 )
@@ -37,8 +37,8 @@ def main() -> None:
     mesh, points = src.mesh, src.points
     loops = loops_of(points)
     t0 = time.perf_counter()
-    object_sdf(mesh)
-    print(f"{args.object}: {len(mesh.faces)} triangles; signed-distance grid (once per "
+    object_distance(mesh)
+    print(f"{args.object}: {len(mesh.faces)} triangles; distance field (once per "
           f"object): {time.perf_counter() - t0:.2f} s")
     free = [p for p in plan_segments(points, loops, 0, *delaunay_surface(points))
             if not p.obstructed][: args.segments]

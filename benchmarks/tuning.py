@@ -53,10 +53,10 @@ def _sample(name: str, per_object: int):
 def _run(task):
     variant, name, loop, segment = task
     logging.getLogger("drake").setLevel(logging.WARNING)
-    from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, run_grasp
+    from drake_holegrasp.sim.grasp_diagram import loops_of, object_distance, run_grasp
 
     src = resolve_input(name, 2100, 0.003, 0)
-    object_sdf(src.mesh)  # built once per object and process, not timed per hypothesis
+    object_distance(src.mesh)  # built once per object and process, not timed per hypothesis
     t0 = time.perf_counter()
     r = run_grasp(src.points, src.mesh, loop, segment, loops=loops_of(src.points),
                   config=VARIANTS[variant])

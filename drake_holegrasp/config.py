@@ -62,6 +62,11 @@ class GraspConfig:
         standoff: start distance from the palm centre to the segment midpoint (m).
         footprint: None for the paper's single-line obstruction test, else the hand's
             half-widths (along V2, along T) for four more offset lines (m).
+        potential_surface: what the controller's collision potential keeps the hand
+            from: ``"object"``, the true mesh; ``"view"``, the cloud's filtered Delaunay
+            surface (unsigned distance), all a robot has of a single view (the paper's
+            Fig. 10). The obstruction test always uses the cloud's surface, and the
+            physics always the true object.
         time_step: the plant's discrete step (s).
         control_period: the controller's and the auto-grasp's period (s).
         max_time: simulated-time limit per hypothesis (s).
@@ -78,12 +83,18 @@ class GraspConfig:
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
+    potential_surface: str = "object"
     time_step: float = DEFAULT_TIME_STEP
     control_period: float = DEFAULT_CONTROL_PERIOD
     max_time: float = 25.0
     settle_time: float = 0.3
     controller: ControllerParams = field(default_factory=ControllerParams)
     auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
+
+    def __post_init__(self):
+        if self.potential_surface not in ("object", "view"):
+            raise ValueError(f"GraspConfig.potential_surface must be 'object' or 'view', "
+                             f"got {self.potential_surface!r}")
 
     def to_json(self) -> dict:
         """The settings as JSON-ready nested dicts (recorded beside the results)."""

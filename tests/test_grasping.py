@@ -10,10 +10,10 @@ from drake_holegrasp.grasping import (
     ControllerParams,
     jacobian_transpose_step,
     loop_centre,
+    mesh_distance_field,
     obstruction,
     segment_frame,
     segment_frames,
-    signed_distance_grid,
     start_pose,
     task_map,
 )
@@ -80,19 +80,6 @@ def test_obstruction_with_clearance():
     assert obstruction(f, hand, wall.vertices, wall.faces, clearance=0.31) == (False, None)
 
 
-def test_sdf_grid_values_and_gradient():
-    sphere = trimesh.creation.icosphere(subdivisions=4, radius=0.05)
-    sdf = signed_distance_grid(sphere, margin=0.03, max_cells=60)
-    pts = np.array([[0.06, 0, 0], [0, 0.045, 0], [0.03, 0.03, 0.02], [0.2, 0, 0]])
-    d, g = sdf.evaluate(pts)
-    exact = np.linalg.norm(pts, axis=1) - 0.05
-    np.testing.assert_allclose(d[:3], exact[:3], atol=2.5e-3)
-    assert d[3] == sdf.outside_value and np.all(g[3] == 0)
-    h = 1e-7
-    for p in pts[:3]:
-        num = np.array([(sdf.evaluate(p + h * e)[0] - sdf.evaluate(p - h * e)[0])[0] / (2 * h)
-                        for e in np.eye(3)])
-        np.testing.assert_allclose(sdf.evaluate(p)[1][0], num, rtol=1e-5, atol=1e-6)
 
 
 @pytest.fixture(scope="module")
@@ -100,11 +87,11 @@ def cup_setup():
     from drake_holegrasp.objects import make_object
 
     mesh = make_object("cup")
-    return mesh, signed_distance_grid(mesh)
+    return mesh, mesh_distance_field(mesh)
 
 
 def test_task_jacobian_matches_finite_differences(cup_setup):
-    mesh, sdf = cup_setup
+    mesh, distance = cup_setup
     scene = make_hand_scene()
     plant, hand = scene.plant, scene.hand
     ctx = plant.CreateDefaultContext()
@@ -117,16 +104,16 @@ def test_task_jacobian_matches_finite_differences(cup_setup):
         base = frame.midpoint - (0.16 + 0.05 * rng.random()) * frame.v1
         p = np.r_[base + rng.normal(0, 0.01, 3), rng.normal(0, 0.2, 3), rng.uniform(0.1, 1.2, 4)]
         hand.set_positions(ctx, p)
-        gamma, jac = task_map(frame, hand.kinematics(ctx), sdf)
+        gamma, jac = task_map(frame, hand.kinematics(ctx), distance)
         h = 1e-7
         num = np.zeros_like(jac)
         for i in range(10):
             d = np.zeros(10)
             d[i] = h
             hand.set_positions(ctx, p + d)
-            gp = task_map(frame, hand.kinematics(ctx), sdf)[0]
+            gp = task_map(frame, hand.kinematics(ctx), distance)[0]
             hand.set_positions(ctx, p - d)
-            gm = task_map(frame, hand.kinematics(ctx), sdf)[0]
+            gm = task_map(frame, hand.kinematics(ctx), distance)[0]
             num[:, i] = (gp - gm) / (2 * h)
         for row in range(5):
             scale = np.abs(num[row]).max()

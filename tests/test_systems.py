@@ -79,7 +79,7 @@ def test_segment_selector():
 
 
 def test_topology_coordinates_match_task_map(scene):
-    system = TopologyCoordinates(scene.hand, sdf=None)
+    system = TopologyCoordinates(scene.hand, distance=None)
     ctx = system.CreateDefaultContext()
     p = np.r_[0.0, 0.0, 0.1, 0.1, 0.0, 0.0, 0.2, 0.5, 0.5, 0.7]
     x, pctx = _plant_state(scene, p)

@@ -34,7 +34,7 @@ from drake_holegrasp.config import GraspConfig
 from drake_holegrasp.hand import add_barrett_hand
 from drake_holegrasp.objects import sample_surface
 from drake_holegrasp.objects.in_plant import add_mesh_object
-from drake_holegrasp.sim.grasp_diagram import loops_of, object_sdf, plan_start, target_frame
+from drake_holegrasp.sim.grasp_diagram import loops_of, object_distance, plan_start, target_frame
 from drake_holegrasp.sim.meshcat_draw import look_at, write_html
 from drake_holegrasp.systems import (
     AutoGrasp,
@@ -81,7 +81,7 @@ def main(argv=None) -> dict:
     cloud = builder.AddSystem(ConstantValueSource(AbstractValue.Make(to_point_cloud(points))))
     extractor = builder.AddSystem(LoopExtractor())
     selector = builder.AddSystem(SegmentSelector(loop=0, segment=0))
-    coords = builder.AddSystem(TopologyCoordinates(hand, object_sdf(ring)))
+    coords = builder.AddSystem(TopologyCoordinates(hand, object_distance(ring)))
     controller = builder.AddSystem(JacobianTransposeController(
         hand, p0=p0, params=params, period=config.control_period))
     auto = builder.AddSystem(AutoGrasp(hand, plant.GetCollisionGeometriesForBody(body),

@@ -3,9 +3,9 @@
 Plain numpy; no Drake import.
 """
 
+from .distance import MeshDistanceField, mesh_distance_field
 from .frames import SegmentFrame, loop_centre, segment_frame, segment_frames
 from .planning import SegmentPlan, best_segment, delaunay_surface, plan_segments
-from .sdf import SignedDistanceGrid, signed_distance_grid
 from .start_pose import StartPose, obstruction, start_pose
 from .task_map import (
     TASK_NAMES,
@@ -21,7 +21,7 @@ __all__ = [
     "HandKinematics",
     "SegmentFrame",
     "SegmentPlan",
-    "SignedDistanceGrid",
+    "MeshDistanceField",
     "StartPose",
     "best_segment",
     "delaunay_surface",
@@ -31,7 +31,7 @@ __all__ = [
     "plan_segments",
     "segment_frame",
     "segment_frames",
-    "signed_distance_grid",
+    "mesh_distance_field",
     "start_pose",
     "task_map",
 ]

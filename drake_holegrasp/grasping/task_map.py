@@ -22,8 +22,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..topology.winding import winding_number_gradient
+from .distance import MeshDistanceField
 from .frames import SegmentFrame
-from .sdf import SignedDistanceGrid
 
 TASK_NAMES = ("w1", "w2", "d", "c", "r")
 COLLISION_INFLUENCE = 0.01  # m
@@ -66,7 +66,7 @@ def collision_potential(clearance: np.ndarray, influence: float = COLLISION_INFL
 def task_map(
     frame: SegmentFrame,
     kin: HandKinematics,
-    sdf: SignedDistanceGrid | None,
+    distance: MeshDistanceField | None,
     influence: float = COLLISION_INFLUENCE,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Gamma(p) and its Jacobian.
@@ -74,7 +74,7 @@ def task_map(
     Args:
         frame: the target segment's frame.
         kin: hand points and their Jacobians at the current p.
-        sdf: the object's signed-distance grid (None: no collision term).
+        distance: the object's distance field (None: no collision term).
         influence: distance at which the collision potential starts (m).
 
     Returns:
@@ -96,8 +96,8 @@ def task_map(
     off = frame.plane_offset(pts)
     gamma[2] = float(np.abs(off).mean())
     jac[2] = np.einsum("k,a,kap->p", np.sign(off), frame.tangent, pj) / len(pts)
-    if sdf is not None and len(kin.samples):
-        dist, grad = sdf.evaluate(kin.samples)
+    if distance is not None and len(kin.samples):
+        dist, grad = distance.evaluate(kin.samples)
         value, dphi = collision_potential(dist - kin.sample_radius, influence)
         gamma[3] = value
         jac[3] = np.einsum("k,ka,kap->p", dphi, grad, kin.sample_jac)

@@ -29,6 +29,7 @@ from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from ..config import GraspConfig
 from ..grasping import planning
+from ..grasping.distance import MeshDistanceField, mesh_distance_field
 from ..grasping.frames import SegmentFrame, segment_frame
 from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API with LoopSets)
     DEFAULT_CLEARANCE,
@@ -37,7 +38,6 @@ from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API 
     delaunay_surface,
     port_points,
 )
-from ..grasping.sdf import SignedDistanceGrid, signed_distance_grid
 from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
 from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, hand_curves, palm_height
@@ -61,16 +61,32 @@ from .scene import drive_hand, make_hand_scene
 
 log = logging.getLogger(__name__)
 
-_SDF_CACHE: dict[bytes, SignedDistanceGrid] = {}
+_DISTANCE_CACHE: dict[tuple, MeshDistanceField] = {}
 
 
-def object_sdf(mesh: trimesh.Trimesh) -> SignedDistanceGrid:
-    """The object's signed-distance grid, built once per mesh."""
-    key = hashlib.sha1(np.ascontiguousarray(mesh.vertices).tobytes()
-                       + np.ascontiguousarray(mesh.faces).tobytes()).digest()
-    if key not in _SDF_CACHE:
-        _SDF_CACHE[key] = signed_distance_grid(mesh)
-    return _SDF_CACHE[key]
+def object_distance(mesh: trimesh.Trimesh, signed: bool = True) -> MeshDistanceField:
+    """The distance field of a mesh (unsigned for an open surface), built once per mesh."""
+    key = (hashlib.sha1(np.ascontiguousarray(mesh.vertices).tobytes()
+                        + np.ascontiguousarray(mesh.faces).tobytes()).digest(), signed)
+    if key not in _DISTANCE_CACHE:
+        _DISTANCE_CACHE[key] = mesh_distance_field(mesh, signed)
+    return _DISTANCE_CACHE[key]
+
+
+def view_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
+    """The filtered Delaunay surface of a cloud as a mesh: all a robot has of an object
+    it sees from one side (open, so its distance field is unsigned)."""
+    vertices, triangles = delaunay_surface(points, max_edge)
+    return trimesh.Trimesh(vertices, triangles, process=False)
+
+
+def potential_field(points: np.ndarray, object_mesh: trimesh.Trimesh,
+                    config: GraspConfig) -> MeshDistanceField:
+    """The distance field the controller's collision potential reads: the true object's,
+    or with ``config.potential_surface == "view"`` that of the cloud's own surface."""
+    if config.potential_surface == "view":
+        return object_distance(view_surface(points, config.max_edge), signed=False)
+    return object_distance(object_mesh)
 
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
@@ -173,7 +189,8 @@ class GraspDiagram:
     linking: LinkingMonitor
     drawer: ControlCurveDrawer | None
     logs: dict
-    sdf: SignedDistanceGrid
+    distance: MeshDistanceField
+    potential: MeshDistanceField
     meshcat: Meshcat | None
     points: np.ndarray
     config: GraspConfig
@@ -240,10 +257,11 @@ def build_grasp_diagram(
     scene = make_hand_scene(start=X_WS, object_mesh=object_mesh, time_step=config.time_step,
                             meshcat=meshcat, p_initial=params.initial_state())
     b, plant, hand = scene.builder, scene.plant, scene.hand
-    sdf = object_sdf(object_mesh)
+    distance = object_distance(object_mesh)
+    potential = potential_field(points, object_mesh, config)
     extractor, loop_port = _add_loop_source(b, loops, extract_loops)
     selector, coords, controller, auto, switch, linking = _add_grasp_chain(
-        scene, sdf, loop_port, SegmentSelector(loop, segment, refined), config)
+        scene, potential, loop_port, SegmentSelector(loop, segment, refined), config)
     drawer = None
     if meshcat is not None:
         drawer = b.AddSystem(ControlCurveDrawer(meshcat, hand, scene.visualizer))
@@ -261,10 +279,11 @@ def build_grasp_diagram(
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,
-                        linking, drawer, logs, sdf, meshcat, np.asarray(points, float), config)
+                        linking, drawer, logs, distance, potential, meshcat,
+                        np.asarray(points, float), config)
 
 
-def _add_grasp_chain(scene, sdf: SignedDistanceGrid, loop_port, selector: SegmentSelector,
+def _add_grasp_chain(scene, potential: MeshDistanceField, loop_port, selector: SegmentSelector,
                      config: GraspConfig):
     """SegmentSelector -> TopologyCoordinates -> JacobianTransposeController -> AutoGrasp
     -> TorqueSwitch -> the plant, and the LinkingMonitor, added and wired.
@@ -275,7 +294,7 @@ def _add_grasp_chain(scene, sdf: SignedDistanceGrid, loop_port, selector: Segmen
     b, plant, hand = scene.builder, scene.plant, scene.hand
     p0 = config.controller.initial_state()
     selector = b.AddSystem(selector)
-    coords = b.AddSystem(TopologyCoordinates(hand, sdf))
+    coords = b.AddSystem(TopologyCoordinates(hand, potential))
     controller = b.AddSystem(JacobianTransposeController(
         hand, p0=p0, params=config.controller, period=config.control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
@@ -426,7 +445,7 @@ def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: Sta
     _, fingers = g.auto_grasp.touching(results)
     patches = results.num_hydroelastic_contacts()
     kin = hand.kinematics(pc)
-    dist, _ = g.sdf.evaluate(kin.samples)
+    dist, _ = g.distance.evaluate(kin.samples)
     penetration = float(max(0.0, -(dist - kin.sample_radius).min()))
     phase = Phase(int(g.auto_grasp.GetOutputPort("phase").Eval(
         g.auto_grasp.GetMyContextFromRoot(root))[0])).name

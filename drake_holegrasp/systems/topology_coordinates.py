@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from ..grasping.sdf import SignedDistanceGrid
+from ..grasping.distance import MeshDistanceField
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
 from ..hand.plant import STATE_SIZE, BarrettHand
 from .hand_reader import HandStateReader
@@ -40,14 +40,15 @@ class TopologyCoordinates(LeafSystem):
 
     Args:
         hand: the hand handles (its plant is used for kinematics).
-        sdf: signed-distance grid of the object in world coordinates, or None.
+        distance: the distance field of the object (or of what the robot sees of it) in
+            world coordinates, for the collision potential; None: no collision term.
         influence: collision potential range (m).
     """
 
-    def __init__(self, hand: BarrettHand, sdf: SignedDistanceGrid | None,
+    def __init__(self, hand: BarrettHand, distance: MeshDistanceField | None,
                  influence: float = COLLISION_INFLUENCE):
         super().__init__()
-        self._hand, self._sdf, self._influence = hand, sdf, influence
+        self._hand, self._distance, self._influence = hand, distance, influence
         self._reader = HandStateReader(self, hand)
         self._segment = self.DeclareAbstractInputPort(
             "segment", AbstractValue.Make(PLACEHOLDER_SEGMENT))
@@ -69,7 +70,7 @@ class TopologyCoordinates(LeafSystem):
     def _calc_task(self, context, output) -> None:
         kin = self._hand.kinematics(self._reader.hand_context(context))
         frame = self._segment.Eval(context)
-        output.set_value(task_map(frame, kin, self._sdf, self._influence))
+        output.set_value(task_map(frame, kin, self._distance, self._influence))
 
     def _out_gamma(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._cache.Eval(context)[0])
