@@ -3,7 +3,8 @@
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
     holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
     holegrasp hypotheses INPUT --out DIR [--workers N] [--cage] [--controller NAME]
-    holegrasp experiment cup-scale|five-objects|real-objects|partial-view --out DIR [--workers N]
+    holegrasp experiment cup-scale|five-objects|real-objects|partial-view|controller-ablation
+        --out DIR [--workers N]
 
 Every default comes from ``drake_holegrasp.config.GraspConfig``.
 
@@ -292,6 +293,11 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         report = paper.real_objects(args.out, **kwargs)
     elif args.name == "partial-view":
         report = paper.partial_view_experiment(args.out, **kwargs)
+    elif args.name == "controller-ablation":
+        from .experiments.ablation import controller_ablation
+
+        report = controller_ablation(args.out, workers=args.workers, cage=True,
+                                     max_hypotheses=args.max_hypotheses or 10)
     else:  # argparse restricts the choices
         raise HolegraspError(f"unknown experiment {args.name!r}")
     print(f"wrote {report}")
@@ -357,7 +363,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_hypotheses)
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
-    p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view"])
+    p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
+                                    "controller-ablation"])
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")

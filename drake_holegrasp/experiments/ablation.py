@@ -1,0 +1,111 @@
+"""The controller ablation: the paper's controller, ours, and ours with each of its
+changes taken out, on the five objects, with the physics cage test.
+
+Every row runs Procedure 1 on the same evenly spaced hypotheses of each object (the
+plans do not depend on the controller), so the rows differ in the controller alone.
+The table is read back from the result files.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..grasping.task_map import CONTROLLERS
+from ..objects import make_object, sample_surface
+from .procedure1 import Procedure1Config, run_procedure1
+from .reporting import fmt
+
+#: The rows, in the table's order (names of grasping.task_map.CONTROLLERS).
+ABLATION_ROWS = ("paper", "paper-eq5", "ours", "ours-no-weights", "ours-no-band",
+                 "ours-no-clamp")
+ROW_LABELS = {
+    "paper": "paper (plain J^T, W = 1, goal 0 for d, c, r, step clamp, no band)",
+    "paper-eq5": "paper, Eq. 5 as printed (d, c, r carry no error)",
+    "ours": "ours (W, tracking band, step clamp)",
+    "ours-no-weights": "ours without W",
+    "ours-no-band": "ours without the tracking band",
+    "ours-no-clamp": "ours without the step clamp",
+}
+
+
+def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_torus", "toy",
+                                                  "cup"),
+                        rows=ABLATION_ROWS, max_hypotheses: int | None = 10,
+                        cage: bool = True, workers: int = 2, points: int = 2100,
+                        noise: float = 0.003, seed: int = 0) -> Path:
+    """Run the ablation; writes ``<row>/<object>/hypotheses.json``, ``ablation.json``
+    and ``report.md`` under ``out``. Returns the report's path."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    clouds = {}
+    for name in objects:
+        mesh = make_object(name)
+        clouds[name] = (sample_surface(mesh, points, noise, seed), mesh)
+    for row in rows:
+        config = Procedure1Config(controller=CONTROLLERS[row], max_hypotheses=max_hypotheses,
+                                  cage=cage)
+        for name, (pts, mesh) in clouds.items():
+            run_procedure1(pts, mesh, out / row / name, config, workers=workers,
+                           label=f"{row} {name}")
+    table = read_ablation(out, rows, objects)
+    (out / "ablation.json").write_text(json.dumps(table, indent=1))
+    settings = (f"{points} points, noise {noise} m, seed {seed}; "
+                + (f"the same {max_hypotheses} evenly spaced accepted hypotheses per object"
+                   if max_hypotheses else "every accepted hypothesis")
+                + (", each cage-tested" if cage else "") + ".")
+    (out / "report.md").write_text("\n".join(
+        ["# Controller ablation", "", settings, "", *ablation_table(table), ""]) + "\n")
+    return out / "report.md"
+
+
+def read_ablation(out: Path, rows, objects) -> dict:
+    """Per row and object (and pooled): the figures of the table, from the result files."""
+    table: dict = {}
+    for row in rows:
+        table[row] = {}
+        pooled: list[dict] = []
+        for name in objects:
+            path = Path(out) / row / name / "hypotheses.json"
+            if not path.exists():
+                continue
+            sims = [h for h in json.loads(path.read_text())["hypotheses"]
+                    if h.get("max_linking") is not None]
+            table[row][name] = _figures(sims)
+            pooled += sims
+        table[row]["all"] = _figures(pooled)
+    return table
+
+
+def _figures(sims: list[dict]) -> dict:
+    gli = np.array([h["max_linking"] for h in sims])
+    caged = [h["cage"]["caged_without_friction"] for h in sims if h.get("cage")]
+    return {
+        "simulated": len(sims),
+        "share_075": float((gli >= 0.75).mean()) if len(gli) else None,
+        "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
+        "cage_rate": float(np.mean(caged)) if caged else None,
+        "wall_per_hypothesis": float(np.mean([h["wall_time"] for h in sims])) if sims else None,
+        "penetration_mm": float(np.median([h["penetration_estimate_mm"] for h in sims]))
+        if sims else None,
+    }
+
+
+def ablation_table(table: dict) -> list[str]:
+    """Markdown: one line per row, pooled over the objects, then per object."""
+    objects = [k for k in next(iter(table.values())) if k != "all"]
+    head = ("| controller | GLI >= 0.75 | GLI >= 1.0 | caged | wall s / hypothesis | "
+            "median penetration mm | " + " | ".join(f"{n} (0.75 / 1.0 / caged)"
+                                                     for n in objects) + " |")
+    lines = [head, "|" + "---|" * (6 + len(objects))]
+    for row, per in table.items():
+        a = per["all"]
+        cells = [ROW_LABELS.get(row, row), fmt(a["share_075"], True), fmt(a["share_100"], True),
+                 fmt(a["cage_rate"], True), fmt(a["wall_per_hypothesis"]),
+                 fmt(a["penetration_mm"])]
+        cells += [f"{fmt(per[n]['share_075'], True)} / {fmt(per[n]['share_100'], True)} / "
+                  f"{fmt(per[n]['cage_rate'], True)}" for n in objects]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
