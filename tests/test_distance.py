@@ -144,3 +144,28 @@ def test_band_covers_the_potential_range_of_every_sample():
 
     largest_radius = max(r for _, _, r in COLLISION_SAMPLES)
     assert DEFAULT_BAND >= COLLISION_INFLUENCE + largest_radius
+
+
+def test_view_potential_is_the_clouds_own_unsigned_surface():
+    from drake_holegrasp.config import GraspConfig
+    from drake_holegrasp.objects import make_object, sample_surface
+    from drake_holegrasp.sim.grasp_diagram import potential_field
+
+    mesh = make_object("cup")
+    cloud = sample_surface(mesh, 2100, 0.0, seed=0)
+    view = potential_field(cloud, mesh, GraspConfig(potential_surface="view"))
+    true = potential_field(cloud, mesh, GraspConfig())
+    assert not view.signed and true.signed
+    d_view, _ = view.evaluate(cloud)
+    assert np.all(d_view >= 0) and np.median(d_view) < 1e-6  # the cloud lies on its surface
+    # 5 mm off the true surface, along its normal: the true field says +5 mm outside,
+    # -5 mm inside; the view's open surface, about 5 mm either way.
+    surface, face = trimesh.sample.sample_surface(mesh, 50, seed=1)
+    normal = mesh.face_normals[face]
+    out_d = true.evaluate(surface + 0.005 * normal)[0]
+    in_d = true.evaluate(surface - 0.005 * normal)[0]
+    assert np.median(out_d) == pytest.approx(0.005, abs=5e-4)
+    assert np.median(in_d) == pytest.approx(-0.005, abs=5e-4)
+    assert np.median(view.evaluate(surface - 0.005 * normal)[0]) == pytest.approx(0.005, abs=2e-3)
+    with pytest.raises(ValueError, match="potential_surface"):
+        GraspConfig(potential_surface="camera")

@@ -33,6 +33,7 @@ from .reporting import (  # noqa: E402
     box_plot,
     cage_section,
     common_notes,
+    fmt,
     linking_vs_caging,  # noqa: F401  (re-exported)
     pose_bars,
     results_table,
@@ -262,11 +263,23 @@ def handle_loop(loops, hole_centre=CUP_HOLE_CENTRE, hole_axis=CUP_HOLE_AXIS) -> 
     return best
 
 
+#: The collision potential's surface in the two variants of Fig. 10, with the report's
+#: wording: the paper's (the view's own filtered Delaunay mesh) and the true mesh.
+PARTIAL_VIEW_SURFACES = {
+    "view": "the view's own filtered Delaunay surface (as the paper did)",
+    "object": "the true cup mesh (not available to a robot)",
+}
+
+
 def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
                             max_hypotheses: int | None = None, cage: bool = False,
-                            azimuth: float = -30.0, elevation: float = 35.0) -> Path:
-    """Fig. 10 with a simulated sensor: one depth view of the cup, its loops and grasps,
-    and a sweep over view angles showing when the handle's hole is lost."""
+                            azimuth: float = -30.0, elevation: float = 35.0,
+                            controller: ControllerParams | None = None) -> Path:
+    """Fig. 10 with a simulated sensor: one depth view of the cup, its loops and grasps
+    with the collision potential on the view's own surface (the paper) and on the true
+    mesh, and a sweep over view angles showing when the handle's hole is lost. The
+    physics contact is always with the true cup; the obstruction test always uses the
+    view's surface."""
     from ..sim.depth_view import partial_view, view_pose
 
     out = Path(out)
@@ -275,16 +288,30 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
     target = mesh.bounds.mean(axis=0)
     view = partial_view(mesh, view_pose(target, 0.7, azimuth, elevation), seed=seed)
     np.save(out / "view_points.npy", view.points)
-    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
     handle = handle_loop(view.loops)
     summary = {"azimuth": azimuth, "elevation": elevation, "points": len(view.points),
                "betti": list(view.loops.betti), "loops": len(view.loops.loops),
-               "handle_loop": handle}
-    if view.loops.loops:
-        result = run_procedure1(view.points, mesh, out / "hypotheses", config, workers=workers,
-                                label="partial view")
-        record_best(view.points, mesh, result, out / "hypotheses", 1, config)
-        summary.update(summarise(out / "hypotheses"))
+               "handle_loop": handle, "variants": {}}
+    for surface in PARTIAL_VIEW_SURFACES:
+        config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
+                                  potential_surface=surface,
+                                  controller=controller or ControllerParams())
+        sub = out / f"hypotheses_{surface}"
+        if view.loops.loops:
+            result = run_procedure1(view.points, mesh, sub, config, workers=workers,
+                                    label=f"partial view, potential on {surface}")
+            record_best(view.points, mesh, result, sub, 1, config)
+            summary["variants"][surface] = summarise(sub)
+    summary["sweep"] = _view_sweep(mesh, target, seed, partial_view, view_pose)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    _plot_sweep(summary["sweep"], out / "handle_found_by_view.png")
+    lines = _partial_view_report(summary, handle is not None, out)
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    return out / "report.md"
+
+
+def _view_sweep(mesh, target, seed: int, partial_view, view_pose) -> list[dict]:
+    """Is the handle loop found, over a sphere of camera poses 0.7 m from the cup?"""
     sweep = []
     for el in (0.0, 30.0, 60.0, 85.0):
         for az in range(0, 360, 30):
@@ -292,13 +319,14 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
             sweep.append({"azimuth": az, "elevation": el, "points": len(v.points),
                           "betti": list(v.loops.betti),
                           "handle_found": handle_loop(v.loops) is not None})
-    summary["sweep"] = sweep
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return sweep
+
+
+def _plot_sweep(sweep: list[dict], path: Path) -> None:
     els = sorted({s["elevation"] for s in sweep})
     azs = sorted({s["azimuth"] for s in sweep})
-    grid = np.array([[next(s["handle_found"] for s in sweep
-                           if s["azimuth"] == a and s["elevation"] == e) for a in azs]
-                     for e in els], dtype=float)
+    found = {(s["azimuth"], s["elevation"]): s["handle_found"] for s in sweep}
+    grid = np.array([[found[(a, e)] for a in azs] for e in els], dtype=float)
     fig, ax = plt.subplots(figsize=(7, 2.6))
     ax.imshow(grid, cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(azs)), [f"{a}" for a in azs])
@@ -307,24 +335,46 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
     ax.set_ylabel("elevation (deg)")
     ax.set_title("Is the handle loop found in the view? (green = yes)")
     fig.tight_layout()
-    fig.savefig(out / "handle_found_by_view.png", dpi=120)
+    fig.savefig(path, dpi=120)
     plt.close(fig)
-    found = sum(s["handle_found"] for s in sweep)
+
+
+def _partial_view_report(summary: dict, handle_found: bool, out: Path) -> list[str]:
+    variants = summary["variants"]
+
+    def cell(surface: str, key: str):
+        return variants.get(surface, {}).get(key, 0)
+
+    found = sum(s["handle_found"] for s in summary["sweep"])
     lines = ["# Partial view from a simulated depth camera (paper Fig. 10)", "",
              "A rendered depth image (RenderEngineVtk, 320 x 240, 45 deg) of the built-in cup, "
-             f"from azimuth {azimuth:.0f} deg, elevation {elevation:.0f} deg, 0.7 m away; "
-             "0.3 cm noise; at most 3000 points. The paper used one real RGB-D view of a mug "
-             "(scaled x2.5 for simulation); our cup is built at that scale.", "",
-             "| | ours | paper |", "|---|---|---|",
-             f"| points | {summary['points']} | {PAPER_PARTIAL['points']} |",
-             f"| loops (handle found) | {summary['loops']} "
-             f"({'yes' if handle is not None else 'no'}) | 1 |",
-             f"| grasps simulated | {summary.get('simulated', 0)} | {PAPER_PARTIAL['grasps']} |",
-             f"| with GLI >= 1.0 | {summary.get('count_100', 0)} | {PAPER_PARTIAL['gli_ge_1']} |",
-             "", f"View sweep: the handle loop is found in {found} of {len(sweep)} views.", "",
-             "![handle found by view](handle_found_by_view.png)", ""]
-    if "caged" in summary:
-        lines += cage_section({"view": summary}, ["view"], out)
+             f"from azimuth {summary['azimuth']:.0f} deg, elevation {summary['elevation']:.0f} "
+             "deg, 0.7 m away; 0.3 cm noise; at most 3000 points. The paper used one real "
+             "RGB-D view of a mug (scaled x2.5 for simulation); our cup is built at that "
+             "scale.", "",
+             "The paper computed the collision potential from the view's filtered Delaunay "
+             "mesh. We run both: the controller's potential on the view's own surface "
+             "(unsigned distance: an open surface has no inside) and on the true mesh. The "
+             "obstruction test uses the view's surface in both, and the physics contact is "
+             "always the true cup (the world).", "",
+             "| | potential on the view's surface | on the true mesh | paper |",
+             "|---|---|---|---|",
+             f"| points | {summary['points']} | {summary['points']} | "
+             f"{PAPER_PARTIAL['points']} |",
+             f"| loops (handle found) | {summary['loops']} ({'yes' if handle_found else 'no'}) "
+             f"| same view | 1 |",
+             f"| grasps simulated | {cell('view', 'simulated')} | {cell('object', 'simulated')} "
+             f"| {PAPER_PARTIAL['grasps']} |",
+             f"| with GLI >= 1.0 | {cell('view', 'count_100')} | {cell('object', 'count_100')} "
+             f"| {PAPER_PARTIAL['gli_ge_1']} |",
+             f"| median max GLI | {fmt(cell('view', 'median_gli') or None)} "
+             f"| {fmt(cell('object', 'median_gli') or None)} | - |", "",
+             f"View sweep: the handle loop is found in {found} of {len(summary['sweep'])} "
+             "views.", "", "![handle found by view](handle_found_by_view.png)", ""]
+    for surface, label in PARTIAL_VIEW_SURFACES.items():
+        if variants.get(surface, {}).get("caged"):
+            lines += [f"### Cage test, potential on {label}", ""]
+            lines += cage_section({surface: variants[surface]}, [surface], out,
+                                  f"cage_rate_by_linking_{surface}.png")
     lines.append(common_notes())
-    (out / "report.md").write_text("\n".join(lines) + "\n")
-    return out / "report.md"
+    return lines

@@ -145,7 +145,8 @@ def linking_vs_caging(gli: np.ndarray, caged: np.ndarray) -> dict:
     return out
 
 
-def cage_section(summaries: dict, names, out: Path) -> list[str]:
+def cage_section(summaries: dict, names, out: Path,
+                 plot_name: str = "cage_rate_by_linking.png") -> list[str]:
     gli, caged = [], []
     for n in names:
         for g, c in zip(summaries[n]["gli"], summaries[n]["caged"]):
@@ -170,7 +171,7 @@ def cage_section(summaries: dict, names, out: Path) -> list[str]:
     ax.set_ylim(0, 1.1)
     ax.set_title("Linking vs a physics cage")
     fig.tight_layout()
-    fig.savefig(out / "cage_rate_by_linking.png", dpi=120)
+    fig.savefig(out / plot_name, dpi=120)
     plt.close(fig)
 
     def pct(x):
@@ -183,7 +184,7 @@ def cage_section(summaries: dict, names, out: Path) -> list[str]:
             "| predictor | precision | recall |", "|---|---|---|",
             f"| GLI >= 0.75 | {pct(stats['precision_0.75'])} | {pct(stats['recall_0.75'])} |",
             f"| GLI >= 1.0 | {pct(stats['precision_1.0'])} | {pct(stats['recall_1.0'])} |",
-            "", "![cage rate by linking](cage_rate_by_linking.png)", ""]
+            "", f"![cage rate by linking]({plot_name})", ""]
 
 
 def common_notes() -> str:

@@ -1,0 +1,65 @@
+"""The controller ablation's table is read back from its result files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.experiments.ablation import (
+    ABLATION_ROWS,
+    ablation_table,
+    controller_ablation,
+    read_ablation,
+)
+
+RESULTS = Path(__file__).resolve().parent.parent / "results" / "controller_ablation"
+
+
+def _check_against_files(out: Path, table: dict) -> None:
+    for row, per in table.items():
+        for name, figures in per.items():
+            if name == "all":
+                continue
+            doc = json.loads((out / row / name / "hypotheses.json").read_text())
+            sims = [h for h in doc["hypotheses"] if h.get("max_linking") is not None]
+            gli = np.array([h["max_linking"] for h in sims])
+            assert figures["simulated"] == len(sims)
+            assert figures["share_075"] == pytest.approx((gli >= 0.75).mean())
+            assert figures["share_100"] == pytest.approx((gli >= 1.0).mean())
+            # The row's configuration is the one recorded with its results.
+            from drake_holegrasp.grasping.task_map import CONTROLLERS
+
+            assert tuple(doc["config"]["controller"]["weights"]) == CONTROLLERS[row].weights
+            assert doc["config"]["controller"]["clamp"] == CONTROLLERS[row].clamp
+
+
+def test_small_ablation_reads_its_results(tmp_path):
+    report = controller_ablation(tmp_path, objects=("cup",), rows=("paper", "ours"),
+                                 max_hypotheses=1, cage=False, workers=1)
+    table = json.loads((tmp_path / "ablation.json").read_text())
+    _check_against_files(tmp_path, table)
+    text = report.read_text()
+    for line in ablation_table(table):
+        assert line in text
+    paper = json.loads((tmp_path / "paper" / "cup" / "hypotheses.json").read_text())
+    ours = json.loads((tmp_path / "ours" / "cup" / "hypotheses.json").read_text())
+    assert paper["config"]["controller"]["tracking_band"] is None
+    assert ours["config"]["controller"]["tracking_band"] is not None
+    # Same hypotheses in both rows: the plans do not depend on the controller.
+    keys = [[h["key"] for h in d["hypotheses"]] for d in (paper, ours)]
+    assert keys[0] == keys[1]
+
+
+@pytest.mark.skipif(not (RESULTS / "ablation.json").exists(), reason="no ablation results")
+def test_committed_ablation_table_matches_its_result_files():
+    table = json.loads((RESULTS / "ablation.json").read_text())
+    assert list(table) == list(ABLATION_ROWS)
+    objects = [n for n in table["ours"] if n != "all"]
+    assert read_ablation(RESULTS, ABLATION_ROWS, objects) == table
+    _check_against_files(RESULTS, table)
+    text = (RESULTS / "report.md").read_text()
+    for line in ablation_table(table):
+        assert line in text
