@@ -158,14 +158,14 @@ def test_view_potential_is_the_clouds_own_unsigned_surface():
     assert not view.signed and true.signed
     d_view, _ = view.evaluate(cloud)
     assert np.all(d_view >= 0) and np.median(d_view) < 1e-6  # the cloud lies on its surface
-    # 5 mm off the true surface, along its normal: the true field says +5 mm outside,
-    # -5 mm inside; the view's open surface, about 5 mm either way.
+    # Off the true surface along its normal: the true field says +5 mm outside and
+    # -2 mm inside (the cup's walls are thin); the view's open surface, + either way.
     surface, face = trimesh.sample.sample_surface(mesh, 50, seed=1)
     normal = mesh.face_normals[face]
     out_d = true.evaluate(surface + 0.005 * normal)[0]
-    in_d = true.evaluate(surface - 0.005 * normal)[0]
+    in_d = true.evaluate(surface - 0.002 * normal)[0]
     assert np.median(out_d) == pytest.approx(0.005, abs=5e-4)
-    assert np.median(in_d) == pytest.approx(-0.005, abs=5e-4)
-    assert np.median(view.evaluate(surface - 0.005 * normal)[0]) == pytest.approx(0.005, abs=2e-3)
+    assert np.median(in_d) == pytest.approx(-0.002, abs=5e-4)
+    assert np.median(view.evaluate(surface - 0.002 * normal)[0]) == pytest.approx(0.002, abs=1e-3)
     with pytest.raises(ValueError, match="potential_surface"):
         GraspConfig(potential_surface="camera")
