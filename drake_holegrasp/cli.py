@@ -15,6 +15,7 @@ a built-in object name. Bad input exits with code 2 and a one-line message.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
@@ -126,6 +127,10 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="INPUT",
                    help="point cloud (.npy .ply .xyz .txt), mesh (.obj .stl .ply), or one of: "
                    + ", ".join(sorted(BUILTIN_OBJECTS)))
+    _add_sampling_args(p)
+
+
+def _add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
                    help="edge threshold of the filtered Delaunay complex in metres (default "
                    "0.04, the paper's), or 'auto' to choose it from the persistence of H1")
@@ -258,15 +263,15 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
 
 
 def _cmd_hypotheses(args: argparse.Namespace) -> int:
-    from .experiments.procedure1 import Procedure1Config, record_best, run_procedure1
+    from .experiments.procedure1 import record_best, run_procedure1
 
     src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    config = Procedure1Config(**_grasp_settings(args), max_hypotheses=args.max_hypotheses,
-                              cage=args.cage)
+    config = _procedure1_config(args)
     out = Path(args.out)
-    result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
-                            workers=args.workers, label=Path(args.input).stem)
+    with _engine(args) as executor:
+        result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
+                                executor=executor, label=Path(args.input).stem)
     sims = result.simulated
     gli = [r["max_linking"] for r in sims]
     print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
@@ -277,6 +282,49 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
                                 args.record_best, config):
             print(f"wrote {path}")
     print(f"wrote {out / 'hypotheses.json'} and {out / 'hypotheses.csv'}")
+    return 0
+
+
+def _procedure1_config(args: argparse.Namespace):
+    from .experiments.procedure1 import Procedure1Config
+
+    return Procedure1Config(**_grasp_settings(args), max_hypotheses=args.max_hypotheses,
+                            cage=args.cage, hypothesis_timeout=args.hypothesis_timeout)
+
+
+@contextlib.contextmanager
+def _engine(args: argparse.Namespace):
+    """The engine the command line asks for, closed afterwards."""
+    from .experiments.executors import make_executor
+
+    if args.executor == "local" and args.scheduler:
+        raise HolegraspError("--scheduler needs --executor dask")
+    if args.executor == "local" and args.hypothesis_timeout and args.workers < 2:
+        raise HolegraspError("--hypothesis-timeout needs --workers 2 or more, or --executor "
+                             "dask: one process cannot stop its own hung simulation")
+    try:
+        executor = make_executor(args.workers, args.executor, args.scheduler)
+    except ConnectionError as exc:
+        raise HolegraspError(str(exc)) from None
+    try:
+        yield executor
+    finally:
+        close = getattr(executor, "close", None)
+        if close is not None:
+            close()
+
+
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from .experiments.batch import run_batch
+
+    if args.max_edge == "auto":
+        raise HolegraspError("batch takes a fixed --max-edge (auto chooses per object; run "
+                             "hypotheses on each for that)")
+    config = _procedure1_config(args)
+    with _engine(args) as executor:
+        report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
+                           args.seed, args.scale)
+    print(f"wrote {report} and {Path(args.out) / 'summary.csv'}")
     return 0
 
 
@@ -302,6 +350,17 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         raise HolegraspError(f"unknown experiment {args.name!r}")
     print(f"wrote {report}")
     return 0
+
+
+def _add_engine_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    p.add_argument("--executor", choices=["local", "dask"], default="local",
+                   help="local: a process pool on this machine; dask: a Dask cluster (a "
+                   "LocalCluster of --workers processes, or the one at --scheduler)")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--hypothesis-timeout", type=_positive_number, default=None, metavar="S",
+                   help="record a hypothesis that runs longer than S wall seconds as failed")
 
 
 def _add_controller_arg(p: argparse.ArgumentParser) -> None:
@@ -349,7 +408,6 @@ def build_parser() -> argparse.ArgumentParser:
     _add_input_args(p)
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
-    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
     _add_run_args(p)
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="run only this many accepted hypotheses (evenly spaced)")
@@ -360,7 +418,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--footprint", action="store_true",
                    help="obstruction test along the hand's whole footprint (5 offset lines), "
                    "not only the paper's centre line")
+    _add_engine_args(p)
     p.set_defaults(func=_cmd_hypotheses)
+
+    p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
+                       "or globs, with a summary across objects")
+    p.add_argument("inputs", nargs="+", metavar="INPUT",
+                   help="mesh or point cloud files, folders of them, globs, or object names")
+    _add_sampling_args(p)
+    p.add_argument("--out", required=True, type=_writable_dir,
+                   help="output folder (resumable, per object and per hypothesis)")
+    _add_run_args(p)
+    p.add_argument("--max-hypotheses", type=_positive_int, default=None,
+                   help="per object: run only this many accepted hypotheses (evenly spaced)")
+    p.add_argument("--cage", action="store_true",
+                   help="also run the physics cage test on every final grasp")
+    _add_engine_args(p)
+    p.set_defaults(func=_cmd_batch, footprint=False)
 
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",

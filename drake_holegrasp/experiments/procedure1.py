@@ -23,11 +23,11 @@ from tqdm import tqdm
 
 from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
-from .executors import Executor, make_executor
+from .executors import Executor, TaskFailure, make_executor
 
 log = logging.getLogger(__name__)
 
-CSV_FIELDS = ("key", "loop", "segment", "accepted", "reason", "max_linking", "linking_1",
+CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
               "caged_without_friction", "caged_with_friction")
@@ -42,15 +42,25 @@ class Procedure1Config(GraspConfig):
         max_hypotheses: run an evenly spaced subset of this many accepted hypotheses
             (quick runs); None runs them all.
         cage: also run the physics cage test on every final grasp.
+        hypothesis_timeout: wall-time limit per hypothesis (s); one that runs longer is
+            recorded as failed (needs a process or Dask engine).
     """
 
     max_hypotheses: int | None = None
     cage: bool = False
+    hypothesis_timeout: float | None = None
 
     @property
     def grasp(self) -> GraspConfig:
         """The grasp-run part alone (what a diagram is built with)."""
         return GraspConfig(**{f.name: getattr(self, f.name) for f in fields(GraspConfig)})
+
+
+def failure_record(loop: int, segment: int, failure: TaskFailure) -> dict:
+    """The record of a hypothesis that produced no result (it raised, timed out, or its
+    worker died): accepted, not simulated, with the reason."""
+    return {"key": hypothesis_key(loop, segment), "loop": loop, "segment": segment,
+            "accepted": True, "failed": True, "reason": failure.reason, "max_linking": None}
 
 
 @dataclass
@@ -152,30 +162,64 @@ def run_procedure1(
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
     """
+    config = config or Procedure1Config()
+    plan = plan_procedure1(points, config, label)
+    return run_planned(plan, points, mesh, out_dir, config, executor or make_executor(workers),
+                       progress, label)
+
+
+@dataclass
+class Procedure1Plan:
+    """Procedure 1 up to the simulations: the loops, their verdicts, the rejected
+    records and the accepted (loop, segment) tasks."""
+
+    loops: object
+    verdicts: list
+    records: list[dict]
+    tasks: list[tuple[int, int]]
+    plan_time: float
+
+
+def plan_procedure1(points: np.ndarray, config: Procedure1Config,
+                    label: str = "hypotheses") -> Procedure1Plan:
+    """The loops of the cloud, the hand-size rule, and every segment's start pose and
+    obstruction test (cheap: a batch plans all its objects first)."""
     from ..sim.grasp_diagram import loops_for
 
-    config = config or Procedure1Config()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     loops = loops_for(points, config)
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
     records, tasks = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.max_hypotheses)
-    t_plan = time.perf_counter()
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
              len(tasks), len(records))
+    return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0)
+
+
+def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
+                out_dir: str | Path, config: Procedure1Config, executor: Executor,
+                progress: bool | tqdm = True, label: str = "hypotheses") -> Procedure1Result:
+    """Simulate a plan's tasks (resuming from ``hypotheses.jsonl``) and write the results.
+
+    Args:
+        progress: show a progress bar, or a tqdm bar to advance (a batch's, over all
+            its objects).
+    """
+    t0 = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    loops, tasks = plan.loops, plan.tasks
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
-    done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor or make_executor(workers),
-                           initargs, progress, label)
-    records += [done[hypothesis_key(*t)] for t in tasks]
+    done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor, initargs, progress, label,
+                           config.hypothesis_timeout)
+    records = plan.records + [done[hypothesis_key(*t)] for t in tasks]
     records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
-                  "points": loops.loops[v.loop].points.tolist()} for v in verdicts]
-    result = Procedure1Result(records, loop_docs, loops.betti,
-                              {"plan": t_plan - t0, "total": time.perf_counter() - t0}, loops)
+                  "points": loops.loops[v.loop].points.tolist()} for v in plan.verdicts]
+    timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
+    result = Procedure1Result(records, loop_docs, loops.betti, timings, loops)
     write_results(out, result, config)
     return result
 
@@ -209,8 +253,10 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
 
 
 def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executor, initargs,
-                    progress: bool, label: str) -> dict[str, dict]:
-    """Simulate the tasks not yet in ``jsonl``, appending each record as it finishes.
+                    progress: bool | tqdm, label: str,
+                    timeout: float | None = None) -> dict[str, dict]:
+    """Simulate the tasks not yet in ``jsonl``, appending each record as it finishes (a
+    failed one too, with its reason: the run goes on).
 
     Returns:
         Every record of ``jsonl`` by key, the earlier ones and the new.
@@ -220,14 +266,28 @@ def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executo
     if len(todo) < len(tasks):
         log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
                  len(tasks))
-    with jsonl.open("a") as fh, tqdm(total=len(tasks), initial=len(tasks) - len(todo),
-                                     desc=label, disable=not progress, unit="grasp") as bar:
-        for rec in executor.run(_run_one, todo, _init_worker, initargs):
-            fh.write(json.dumps(rec, allow_nan=False) + "\n")
-            fh.flush()
-            done[rec["key"]] = rec
-            bar.update(1)
-            bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
+    own_bar = not isinstance(progress, tqdm)
+    bar = (tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=label,
+                disable=not progress, unit="grasp") if own_bar else progress)
+    if not own_bar:
+        bar.update(len(tasks) - len(todo))
+    try:
+        with jsonl.open("a") as fh:
+            for task, outcome in executor.run(_run_one, todo, _init_worker, initargs, timeout):
+                if isinstance(outcome, TaskFailure):
+                    log.warning("%s: hypothesis %s failed: %s", label, hypothesis_key(*task),
+                                outcome.reason)
+                    rec = failure_record(*task, outcome)
+                else:
+                    rec = outcome
+                    bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
+                fh.write(json.dumps(rec, allow_nan=False) + "\n")
+                fh.flush()
+                done[rec["key"]] = rec
+                bar.update(1)
+    finally:
+        if own_bar:
+            bar.close()
     return done
 
 
@@ -235,7 +295,7 @@ def _csv_row(r: dict) -> dict:
     lk = r.get("linking") or [None, None]
     wd = r.get("windings") or [None, None]
     return {"key": r["key"], "loop": r["loop"], "segment": r["segment"],
-            "accepted": r["accepted"], "reason": r.get("reason"),
+            "accepted": r["accepted"], "failed": bool(r.get("failed")), "reason": r.get("reason"),
             "max_linking": r.get("max_linking"), "linking_1": lk[0], "linking_2": lk[1],
             "winding_1": wd[0], "winding_2": wd[1],
             "fingers_in_contact": r.get("fingers_in_contact"),

@@ -31,6 +31,7 @@ def summarise(out: Path) -> dict:
         "betti": doc["betti"],
         "initial_poses": len(hyps),
         "rejected": len(rejected),
+        "failed": sum(1 for h in hyps if h.get("failed")),
         "simulated": len(simulated),
         "gli": gli.tolist(),
         "median_gli": float(np.median(gli)) if len(gli) else None,

@@ -1,0 +1,192 @@
+"""Procedure 1 over a set of objects: files, folders or globs of meshes and point clouds.
+
+Every object is read and planned first (so one progress bar counts every hypothesis),
+then simulated on one engine. Each object's results go to ``<out>/<name>/`` and are
+resumable; an object that cannot be read or planned is recorded as failed and the
+batch goes on. ``summary.csv``, ``summary.json``, ``report.md`` and plots compare the
+objects.
+"""
+
+from __future__ import annotations
+
+import csv
+import glob
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from ..errors import HolegraspError, InputFileError  # noqa: E402
+from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
+from ..objects.io import MESH_SUFFIXES  # noqa: E402
+from .executors import Executor  # noqa: E402
+from .procedure1 import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
+from .reporting import fmt, summarise  # noqa: E402
+
+log = logging.getLogger(__name__)
+
+CLOUD_SUFFIXES = (".npy", ".xyz", ".txt")
+SUMMARY_FIELDS = ("object", "status", "error", "loops", "initial_poses", "rejected",
+                  "simulated", "failed", "share_075", "share_100", "cage_rate", "wall_s")
+
+
+def expand_inputs(inputs: list[str]) -> list[str]:
+    """Object names, files, folders (every mesh or cloud file inside, recursively) and
+    globs, in order, each once. A pattern or folder that matches nothing is an error."""
+    suffixes = set(MESH_SUFFIXES) | set(CLOUD_SUFFIXES)
+    found: list[str] = []
+    for spec in inputs:
+        if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
+            found.append(spec)
+            continue
+        path = Path(spec)
+        if path.is_dir():
+            matches = sorted(str(p) for p in path.rglob("*") if p.suffix.lower() in suffixes)
+        elif any(c in spec for c in "*?["):
+            matches = sorted(glob.glob(spec, recursive=True))
+        else:
+            matches = [spec]  # a file, or a missing one: reported as a failed object
+        if not matches:
+            raise InputFileError(f"{spec}: matches no mesh or point cloud file "
+                                 f"({', '.join(sorted(suffixes))})")
+        found += matches
+    return list(dict.fromkeys(found))
+
+
+def _names(specs: list[str]) -> list[str]:
+    """Output folder names: the file stems, made unique."""
+    names, seen = [], {}
+    for spec in specs:
+        stem = Path(spec).stem if spec not in BUILTIN_OBJECTS else spec
+        seen[stem] = seen.get(stem, 0) + 1
+        names.append(stem if seen[stem] == 1 else f"{stem}_{seen[stem]}")
+    return names
+
+
+@dataclass
+class _Planned:
+    name: str
+    spec: str
+    src: object
+    mesh: object
+    plan: object
+
+
+def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
+              points: int = 2100, noise: float = 0.003, seed: int = 0, scale: float = 1.0,
+              progress: bool = True) -> Path:
+    """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`).
+
+    Returns:
+        The path of ``report.md``.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    specs = expand_inputs(inputs)
+    rows: dict[str, dict] = {}
+    planned: list[_Planned] = []
+    for name, spec in zip(_names(specs), specs):
+        try:
+            src = resolve_input(spec, points, noise, seed, scale)
+            mesh = src.mesh if src.mesh is not None else _surface_mesh(src.points, config)
+            planned.append(_Planned(name, spec, src, mesh,
+                                    plan_procedure1(src.points, config, name)))
+        except HolegraspError as exc:
+            log.warning("%s: not run: %s", spec, exc)
+            rows[name] = {"object": name, "status": "failed", "error": str(exc)}
+    total = sum(len(p.plan.tasks) for p in planned)
+    with tqdm(total=total, desc=f"{len(planned)} objects", unit="grasp",
+              disable=not progress) as bar:
+        for p in planned:
+            t0 = time.perf_counter()
+            run_planned(p.plan, p.src.points, p.mesh, out / p.name, config, executor, bar,
+                        p.name)
+            rows[p.name] = _object_row(p.name, out / p.name, time.perf_counter() - t0)
+    ordered = [rows[n] for n in _names(specs) if n in rows]
+    write_batch_summary(out, ordered, config)
+    return out / "report.md"
+
+
+def _surface_mesh(points: np.ndarray, config: Procedure1Config):
+    """A cloud without a mesh is grasped against its filtered Delaunay surface."""
+    import trimesh
+
+    from ..topology import filtered_delaunay
+
+    cx = filtered_delaunay(points, config.max_edge)
+    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
+    mesh.fix_normals()
+    return mesh
+
+
+def _object_row(name: str, folder: Path, wall: float) -> dict:
+    m = summarise(folder)
+    doc = json.loads((folder / "hypotheses.json").read_text())
+    caged = [c for c in m["caged"] if c is not None]
+    return {"object": name, "status": "done", "error": "", "loops": m["loops"],
+            "initial_poses": m["initial_poses"], "rejected": m["rejected"],
+            "simulated": m["simulated"], "failed": m["failed"], "share_075": m["share_075"],
+            "share_100": m["share_100"], "cage_rate": float(np.mean(caged)) if caged else None,
+            "wall_s": wall, "betti": doc["betti"]}
+
+
+def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:
+    """summary.csv, summary.json, plots and report.md of a batch."""
+    (out / "summary.json").write_text(json.dumps({"config": config.to_json(), "objects": rows},
+                                                 indent=1))
+    with (out / "summary.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, SUMMARY_FIELDS, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    done = [r for r in rows if r["status"] == "done"]
+    plots = _batch_plots(out, done, config.cage)
+    failed = [r for r in rows if r["status"] == "failed"]
+    lines = [f"# Batch: {len(rows)} objects", "",
+             f"{len(done)} run, {len(failed)} failed to read or plan; "
+             f"{sum(r['simulated'] for r in done)} hypotheses simulated, "
+             f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker).", "",
+             "| object | loops | initial poses | rejected | simulated | failed | GLI >= 0.75 | "
+             "GLI >= 1.0 | caged | wall |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in done:
+        lines.append(f"| {r['object']} | {r['loops']} | {r['initial_poses']} | {r['rejected']} "
+                     f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
+                     f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
+                     f"| {r['wall_s']:.0f} s |")
+    lines += ["", *[f"![{p.stem}]({p.name})" for p in plots], ""]
+    if failed:
+        lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
+                  ""]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+
+
+def _batch_plots(out: Path, rows: list[dict], cage: bool) -> list[Path]:
+    if not rows:
+        return []
+    names = [r["object"] for r in rows]
+    series = [("share_075", "share of grasps with GLI >= 0.75", True),
+              ("wall_s", "wall time per object (s)", False)]
+    if cage:
+        series.append(("cage_rate", "share caged (no friction)", True))
+    paths = []
+    for key, label, is_share in series:
+        fig, ax = plt.subplots(figsize=(max(5, 0.5 * len(names) + 2), 3.2))
+        values = [np.nan if r[key] is None else r[key] for r in rows]
+        ax.bar(range(len(names)), values)
+        ax.set_xticks(range(len(names)), names, rotation=45, ha="right", fontsize=8)
+        ax.set_ylabel(label)
+        if is_share:
+            ax.set_ylim(0, 1.05)
+        fig.tight_layout()
+        path = out / f"{key}_by_object.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths

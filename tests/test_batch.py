@@ -1,0 +1,78 @@
+"""holegrasp batch: files, folders and globs; a failed object is recorded and the rest run;
+resumable; the process pool and a Dask LocalCluster give the same records."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.cli import main
+from drake_holegrasp.experiments.batch import expand_inputs
+from drake_holegrasp.experiments.executors import DaskExecutor, ProcessExecutor
+from drake_holegrasp.experiments.procedure1 import Procedure1Config, run_procedure1
+from drake_holegrasp.objects import make_object, sample_surface
+
+
+@pytest.fixture(scope="module")
+def object_folder(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("objects")
+    make_object("torus").export(folder / "ring.obj")
+    np.save(folder / "sub_cloud.npy", sample_surface(make_object("torus"), 2100, 0.002, 1))
+    (folder / "broken.obj").write_text("this is not a mesh\n")
+    return folder
+
+
+def test_expand_inputs(object_folder):
+    found = expand_inputs([str(object_folder), "cup", str(object_folder / "*.obj")])
+    assert [f.split("/")[-1] for f in found] == ["broken.obj", "ring.obj", "sub_cloud.npy", "cup"]
+
+
+def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp_path, capsys):
+    out = tmp_path / "batch"
+    argv = ["batch", str(object_folder), "--out", str(out), "--max-hypotheses", "1",
+            "--workers", "1", "--noise", "0.002"]
+    assert main(argv) == 0
+    rows = list(csv.DictReader((out / "summary.csv").open()))
+    by_name = {r["object"]: r for r in rows}
+    assert set(by_name) == {"broken", "ring", "sub_cloud"}
+    assert by_name["broken"]["status"] == "failed" and "broken.obj" in by_name["broken"]["error"]
+    for name in ("ring", "sub_cloud"):
+        assert by_name[name]["status"] == "done" and int(by_name[name]["simulated"]) == 1
+        doc = json.loads((out / name / "hypotheses.json").read_text())
+        assert by_name[name]["loops"] == str(len(doc["loops"]))
+    report = (out / "report.md").read_text()
+    assert "| ring |" in report and "broken" in report
+    assert (out / "share_075_by_object.png").stat().st_size > 5_000
+    lines = (out / "ring" / "hypotheses.jsonl").read_text()
+    assert main(argv) == 0  # resumed: nothing simulated again
+    assert (out / "ring" / "hypotheses.jsonl").read_text() == lines
+
+
+def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
+    mesh = make_object("torus")
+    pts = sample_surface(mesh, 2100, 0.002, seed=0)
+    config = Procedure1Config(max_hypotheses=2, max_time=12.0)
+    pool = run_procedure1(pts, mesh, tmp_path / "pool", config, executor=ProcessExecutor(2),
+                          progress=False)
+    dask = DaskExecutor(workers=2)
+    try:
+        on_dask = run_procedure1(pts, mesh, tmp_path / "dask", config, executor=dask,
+                                 progress=False)
+        timed_out = run_procedure1(pts, mesh, tmp_path / "timeout",
+                                   Procedure1Config(max_hypotheses=2, hypothesis_timeout=0.2),
+                                   executor=dask, progress=False)
+    finally:
+        dask.close()
+    a = {r["key"]: r for r in pool.records}
+    b = {r["key"]: r for r in on_dask.records}
+    assert a.keys() == b.keys() and len(pool.simulated) == 2
+    for key in a:
+        for field in ("accepted", "controller_iterations", "fingers_in_contact"):
+            assert a[key].get(field) == b[key].get(field), (key, field)
+        if a[key].get("max_linking") is not None:
+            assert a[key]["max_linking"] == pytest.approx(b[key]["max_linking"], abs=1e-9)
+    failed = [r for r in timed_out.records if r.get("failed")]
+    assert len(failed) == 2 and all(r["reason"].startswith("timeout") for r in failed)

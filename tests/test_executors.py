@@ -1,0 +1,66 @@
+"""Fault isolation on every engine: an exception, a hang, os._exit and SIGKILL each fail
+their own task with the reason; every other task's result arrives."""
+
+from __future__ import annotations
+
+import cloudpickle
+import faults
+import pytest
+
+from drake_holegrasp.experiments.executors import (
+    DaskExecutor,
+    ProcessExecutor,
+    SerialExecutor,
+    TaskFailure,
+    make_executor,
+)
+
+TASKS = [("ok", 1), ("raise", 2), ("ok", 3), ("hang", 4), ("exit", 5), ("ok", 6), ("kill", 7),
+         ("ok", 8)]
+EXPECTED_KIND = {2: "error", 4: "timeout", 5: "worker died", 7: "worker died"}
+
+
+def _check(outcomes: dict) -> None:
+    assert sorted(outcomes) == sorted(TASKS)
+    for (kind, n), out in outcomes.items():
+        if kind == "ok":
+            assert out == 10 + 2 * n  # the initializer's value reached every worker
+        else:
+            assert isinstance(out, TaskFailure) and out.kind == EXPECTED_KIND[n], (kind, out)
+    assert "injected failure on task 2" in outcomes[("raise", 2)].message
+
+
+def test_process_pool_isolates_every_fault():
+    ex = ProcessExecutor(2)
+    outcomes = dict(ex.run(faults.add_remembered, TASKS, faults.remember, (10,), timeout=5))
+    _check(outcomes)
+
+
+@pytest.fixture(scope="module")
+def dask_executor():
+    cloudpickle.register_pickle_by_value(faults)  # the workers need not import tests/
+    ex = DaskExecutor(workers=2)
+    yield ex
+    ex.close()
+
+
+def test_dask_local_cluster_isolates_every_fault(dask_executor):
+    outcomes = dict(dask_executor.run(faults.add_remembered, TASKS, faults.remember, (10,),
+                                      timeout=5))
+    _check(outcomes)
+
+
+def test_serial_isolates_exceptions_and_refuses_timeouts():
+    tasks = [("ok", 1), ("raise", 2), ("ok", 3)]
+    outcomes = dict(SerialExecutor().run(faults.add_remembered, tasks, faults.remember, (10,)))
+    assert outcomes[("ok", 1)] == 12 and outcomes[("ok", 3)] == 16
+    assert outcomes[("raise", 2)].kind == "error"
+    with pytest.raises(ValueError, match="cannot enforce a timeout"):
+        list(SerialExecutor().run(faults.faulty, tasks, timeout=1))
+
+
+def test_make_executor_names_the_engines():
+    assert isinstance(make_executor(1), SerialExecutor)
+    assert isinstance(make_executor(2), ProcessExecutor)
+    with pytest.raises(ValueError, match="unknown engine 'spark'"):
+        make_executor(2, "spark")
