@@ -336,7 +336,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     if args.name == "cup-scale":
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
-        report = paper.five_objects(args.out, **kwargs)
+        report = paper.five_objects(args.out, ablation=args.ablation, **kwargs)
     elif args.name == "real-objects":
         report = paper.real_objects(args.out, **kwargs)
     elif args.name == "partial-view":
@@ -365,9 +365,9 @@ def _add_engine_args(p: argparse.ArgumentParser) -> None:
 
 def _add_controller_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--controller", choices=list(CONTROLLERS), default="ours",
-                   help="controller configuration: ours (default), paper (plain J^T, W = 1, "
-                   "no tracking band), paper-eq5 (Eq. 5 as printed), or one of the ablation "
-                   "rows (ours-no-weights, ours-no-band, ours-no-clamp)")
+                   help="controller configuration: ours (default: the paper's with task "
+                   "weights W), paper (plain J^T), paper-eq5 (Eq. 5 as printed), or an "
+                   "ablation row (ours-with-band, ours-no-clamp)")
 
 
 def _add_run_args(p: argparse.ArgumentParser) -> None:
@@ -447,6 +447,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp (slower)")
     _add_controller_arg(p)
+    p.add_argument("--ablation", metavar="DIR", default=None,
+                   help="five-objects: put the controller ablation in DIR into the report")
     p.set_defaults(func=_cmd_experiment)
     return parser
 

@@ -34,10 +34,12 @@ def _check_against_files(out: Path, table: dict) -> None:
 
             assert tuple(doc["config"]["controller"]["weights"]) == CONTROLLERS[row].weights
             assert doc["config"]["controller"]["clamp"] == CONTROLLERS[row].clamp
+            band = doc["config"]["controller"]["tracking_band"]
+            assert (None if band is None else tuple(band)) == CONTROLLERS[row].tracking_band
 
 
 def test_small_ablation_reads_its_results(tmp_path):
-    report = controller_ablation(tmp_path, objects=("cup",), rows=("paper", "ours"),
+    report = controller_ablation(tmp_path, objects=("cup",), rows=("paper", "ours-with-band"),
                                  max_hypotheses=1, cage=False, workers=1)
     table = json.loads((tmp_path / "ablation.json").read_text())
     _check_against_files(tmp_path, table)
@@ -45,7 +47,7 @@ def test_small_ablation_reads_its_results(tmp_path):
     for line in ablation_table(table):
         assert line in text
     paper = json.loads((tmp_path / "paper" / "cup" / "hypotheses.json").read_text())
-    ours = json.loads((tmp_path / "ours" / "cup" / "hypotheses.json").read_text())
+    ours = json.loads((tmp_path / "ours-with-band" / "cup" / "hypotheses.json").read_text())
     assert paper["config"]["controller"]["tracking_band"] is None
     assert ours["config"]["controller"]["tracking_band"] is not None
     # Same hypotheses in both rows: the plans do not depend on the controller.

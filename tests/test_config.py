@@ -33,7 +33,7 @@ def test_procedure1_config_is_a_grasp_config_plus_its_own():
     grasp = cfg.grasp
     assert type(grasp) is GraspConfig and grasp.clearance == 0.02
     assert {f.name for f in fields(Procedure1Config)} - {f.name for f in fields(GraspConfig)} \
-        == {"max_hypotheses", "cage"}
+        == {"max_hypotheses", "cage", "hypothesis_timeout"}
     doc = cfg.to_json()
     assert tuple(doc["controller"]["weights"]) == ControllerParams().weights
     assert doc["cage"] is True
@@ -54,7 +54,8 @@ def test_paper_controller_is_plain_jacobian_transpose():
     ours = CONTROLLERS["ours"]
     np.testing.assert_allclose(_step(ours, gamma, jac),
                                ours.gain * jac.T @ (np.asarray(ours.weights) * error), atol=1e-15)
-    assert paper.tracking_band is None and ours.tracking_band is not None
+    assert paper.tracking_band is None and ours.tracking_band is None
+    assert CONTROLLERS["ours-with-band"].tracking_band == (0.02, 0.15)
     # Eq. 5 as printed: g_t = Gamma + (delta, delta, 0, 0, 0), only windings act.
     eq5 = CONTROLLERS["paper-eq5"]
     np.testing.assert_allclose(_step(eq5, gamma, jac),
@@ -71,10 +72,10 @@ def test_step_clamp_and_its_ablation():
     assert _step(unclamped, gamma, jac)[0] == pytest.approx(0.8)
 
 
-def test_ablation_rows_each_take_one_change_out():
+def test_ablation_rows_each_change_one_thing():
     ours = CONTROLLERS["ours"]
-    assert CONTROLLERS["ours-no-weights"] == replace(ours, weights=(1.0,) * 5)
-    assert CONTROLLERS["ours-no-band"] == replace(ours, tracking_band=None)
+    assert CONTROLLERS["paper"] == replace(ours, weights=(1.0,) * 5)
+    assert CONTROLLERS["ours-with-band"] == replace(ours, tracking_band=(0.02, 0.15))
     assert CONTROLLERS["ours-no-clamp"] == replace(ours, clamp=False)
 
 

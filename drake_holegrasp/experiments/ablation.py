@@ -19,14 +19,12 @@ from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import fmt
 
 #: The rows, in the table's order (names of grasping.task_map.CONTROLLERS).
-ABLATION_ROWS = ("paper", "paper-eq5", "ours", "ours-no-weights", "ours-no-band",
-                 "ours-no-clamp")
+ABLATION_ROWS = ("paper", "paper-eq5", "ours", "ours-with-band", "ours-no-clamp")
 ROW_LABELS = {
-    "paper": "paper (plain J^T, W = 1, goal 0 for d, c, r, step clamp, no band)",
+    "paper": "paper = ours without W (plain J^T, goal 0 for d, c, r, step clamp)",
     "paper-eq5": "paper, Eq. 5 as printed (d, c, r carry no error)",
-    "ours": "ours (W, tracking band, step clamp)",
-    "ours-no-weights": "ours without W",
-    "ours-no-band": "ours without the tracking band",
+    "ours": "ours (the paper + W)",
+    "ours-with-band": "ours with a tracking band (2 cm / 0.15 rad)",
     "ours-no-clamp": "ours without the step clamp",
 }
 

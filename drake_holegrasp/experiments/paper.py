@@ -124,6 +124,7 @@ class ObjectSet:
     settings: str
     intro: list[str] = field(default_factory=list)
     figure: str = ""
+    sections: list[str] = field(default_factory=list)
 
 
 def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config,
@@ -150,6 +151,7 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
         f"![initial poses by {objects.axis}](poses_by_{objects.plot_name}.png)", "",
         *shortfall_lines(summaries, names),
         *cage_section(summaries, names, out),
+        *objects.sections,
         common_notes(),
     ]
     (out / "report.md").write_text("\n".join(report) + "\n")
@@ -207,8 +209,14 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
 def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=FIVE_OBJECTS, cage: bool = False,
-                 controller: ControllerParams | None = None) -> Path:
-    """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise."""
+                 controller: ControllerParams | None = None,
+                 ablation: str | Path | None = None) -> Path:
+    """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise.
+
+    Args:
+        ablation: a controller-ablation folder (experiments.ablation) whose table, read
+            back from its result files, goes into the report.
+    """
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
                               controller=controller or ControllerParams())
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
@@ -216,8 +224,28 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
                  "notes": f"GLI > 1.0: {PAPER_FIVE['gli_above_1'][n]}"} for n in objects}
     return run_object_set(out, ObjectSet(
         "Five objects (paper Figs. 5, 8, 9)", "Five objects", "object", "object", specs, paper,
-        _settings(points, noise, seed, config, max_hypotheses), figure="cf. paper Fig. 9"),
-        config, workers, seed, recordings)
+        _settings(points, noise, seed, config, max_hypotheses), figure="cf. paper Fig. 9",
+        sections=_ablation_section(ablation)), config, workers, seed, recordings)
+
+
+def _ablation_section(folder: str | Path | None) -> list[str]:
+    """The controller ablation's table, read back from its result files, for a report."""
+    from .ablation import ABLATION_ROWS, ablation_table, read_ablation
+
+    if folder is None:
+        return []
+    folder = Path(folder)
+    rows = [r for r in ABLATION_ROWS if (folder / r).is_dir()]
+    if not rows:
+        raise FileNotFoundError(f"{folder}: no controller-ablation results (run "
+                                "`holegrasp experiment controller-ablation` first)")
+    objects = sorted({p.parent.name for p in folder.glob(f"{rows[0]}/*/hypotheses.json")})
+    table = read_ablation(folder, rows, objects)
+    count = table[rows[0]]["all"]["simulated"]
+    return ["## Controller ablation", "",
+            f"The same {count} hypotheses (evenly spaced over the five objects) under each "
+            f"controller configuration, cage-tested (from `{folder.name}/`):", "",
+            *ablation_table(table), ""]
 
 
 def real_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,

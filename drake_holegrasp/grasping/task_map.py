@@ -112,9 +112,13 @@ class ControllerParams:
     """Parameters of the Jacobian-transpose controller (paper Eq. 4-5).
 
     The paper's update is p <- p + alpha J^T (g_t - Gamma) with the step clamped
-    (Sec. V-B). Ours adds two named changes, each of which the ablation in
-    ``benchmarks/controller_ablation.py`` measures: the task weights W and the
-    tracking band (see :data:`CONTROLLERS` for the paper's own settings).
+    (Sec. V-B). Ours is that equation with one named change, the task weights W. The
+    controller ablation (``benchmarks/controller_ablation.py``, ``results/
+    controller_ablation``) measured, on 40 cage-tested hypotheses of the five objects:
+    W raises the share with GLI >= 0.75 from 65 % to 82 % and the cage rate from 42 % to
+    62 %; without the step clamp 1 in 40 reaches 0.75; a tracking band (the target
+    held near the measured state) changed no outcome for the better and cost time, so
+    it is off by default (see :data:`CONTROLLERS`).
 
     Attributes:
         delta: winding increase asked for at each step (the paper's 0.8).
@@ -146,7 +150,7 @@ class ControllerParams:
     max_translation: float = 0.004
     max_rotation: float = 0.02
     max_joint: float = 0.03
-    tracking_band: tuple[float, float] | None = (0.02, 0.15)
+    tracking_band: tuple[float, float] | None = None
     window: int = 200
     min_increase: float = 0.02
     max_iterations: int = 1500
@@ -177,14 +181,14 @@ class ControllerParams:
 
 
 _OURS = ControllerParams()
-#: Named controller configurations (``--controller``): ours, the paper's, and the
-#: ablation rows, each ours with one change taken out.
+#: Named controller configurations (``--controller``): ours; the paper's (ours without W:
+#: plain J^T, the goal of d, c, r zero, the step clamped); Eq. 5 as printed; and the
+#: ablation rows: ours with a tracking band of 2 cm / 0.15 rad, ours without the clamp.
 CONTROLLERS: dict[str, ControllerParams] = {
     "ours": _OURS,
-    "paper": replace(_OURS, weights=(1.0,) * 5, tracking_band=None),
-    "paper-eq5": replace(_OURS, weights=(1.0,) * 5, tracking_band=None, goal="current"),
-    "ours-no-weights": replace(_OURS, weights=(1.0,) * 5),
-    "ours-no-band": replace(_OURS, tracking_band=None),
+    "paper": replace(_OURS, weights=(1.0,) * 5),
+    "paper-eq5": replace(_OURS, weights=(1.0,) * 5, goal="current"),
+    "ours-with-band": replace(_OURS, tracking_band=(0.02, 0.15)),
     "ours-no-clamp": replace(_OURS, clamp=False),
 }
 
