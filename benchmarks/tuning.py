@@ -22,17 +22,22 @@ from drake_holegrasp.config import AutoGraspParams, GraspConfig
 from drake_holegrasp.grasping.task_map import ControllerParams
 from drake_holegrasp.objects import resolve_input
 
-OBJECTS = ("cup", "scissors", "chair", "mug_pybullet", "hoop_metaworld")
+OBJECTS = ("chair", "scissors", "double_torus", "toy", "cup", "mug_pybullet", "hoop_metaworld")
 CHOSEN = GraspConfig()
+_FAST_STEPS = replace(ControllerParams(), max_translation=0.008, max_rotation=0.04,
+                      max_joint=0.06)
 VARIANTS = {
     "chosen (pre-shape 45 deg, 4 ms / 5 ms, fast auto-grasp)": CHOSEN,
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
-    "pre-shape 65 deg": replace(CHOSEN, controller=replace(
-        ControllerParams(), preshape_fingers=float(np.deg2rad(65)))),
     "2 ms plant / 10 ms control, slow auto-grasp": replace(
         CHOSEN, time_step=0.002, control_period=0.01,
         auto_grasp=AutoGraspParams(approach_speed=0.05, close_speed=1.2)),
+    "8 ms plant": replace(CHOSEN, time_step=0.008),
+    "10 ms control, clamps x2": replace(CHOSEN, control_period=0.01, controller=_FAST_STEPS),
+    "8 ms plant, 10 ms control, clamps x2": replace(CHOSEN, time_step=0.008,
+                                                    control_period=0.01,
+                                                    controller=_FAST_STEPS),
     "stop window 100 iterations": replace(CHOSEN, controller=replace(ControllerParams(),
                                                                      window=100)),
 }
@@ -57,19 +62,23 @@ def _run(task):
 
     src = resolve_input(name, 2100, 0.003, 0)
     object_distance(src.mesh)  # built once per object and process, not timed per hypothesis
+    loops = loops_of(src.points)
     t0 = time.perf_counter()
-    r = run_grasp(src.points, src.mesh, loop, segment, loops=loops_of(src.points),
-                  config=VARIANTS[variant])
+    r = run_grasp(src.points, src.mesh, loop, segment, loops=loops, config=VARIANTS[variant])
     return variant, name, r.max_linking, time.perf_counter() - t0
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--per-object", type=int, default=6)
+    parser.add_argument("--variants", nargs="*", default=None,
+                        help="run only the variants whose names start with these")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
+    chosen = [v for v in VARIANTS
+              if args.variants is None or any(v.startswith(p) for p in args.variants)]
     tasks = [(v, name, loop, seg) for name in OBJECTS
-             for loop, seg in _sample(name, args.per_object) for v in VARIANTS]
+             for loop, seg in _sample(name, args.per_object) for v in chosen]
     results: dict = {}
     with ProcessPoolExecutor(args.workers) as pool:
         for variant, name, gli, wall in pool.map(_run, tasks):
@@ -77,7 +86,7 @@ def main() -> None:
     print(f"{args.per_object} hypotheses per object, {args.workers} processes; "
           "GLI >= 0.75 share / median wall s per hypothesis")
     print(f"{'setting':<56}" + "".join(f"{n:>18}" for n in OBJECTS))
-    for variant in VARIANTS:
+    for variant in chosen:
         cells = []
         for name in OBJECTS:
             rows = np.array(results[(variant, name)])

@@ -23,6 +23,8 @@ from scipy.spatial import cKDTree
 #: Beyond this distance (m) a query reads ``band`` with a zero gradient: the
 #: collision potential needs only its 1 cm range plus the hand's sample radii (9 mm).
 DEFAULT_BAND = 0.02
+#: The far-point mask's voxels (m).
+VOXEL_SIZE = 0.005
 
 
 def closest_points_on_triangles(p: np.ndarray, a: np.ndarray, b: np.ndarray,
@@ -87,8 +89,8 @@ class MeshDistanceField:
         signed: negative inside (a watertight mesh), or unsigned (an open surface).
         band: queries farther than this read ``band`` with a zero gradient (m).
         max_face_edge: the subdivision's longest edge (m).
-        near_voxels: (nx, ny, nz) bool, True for voxels (of size band + max_face_edge,
-            from ``voxel_origin``) that may hold a point within band of the surface: a
+        near_voxels: (nx, ny, nz) bool, True for the voxels (of ``voxel_size``, from
+            ``voxel_origin``) that may hold a point within band of the surface: a
             vectorised look-up that spares the KD-tree the hand's far points.
         candidates: triangles tested per query (those with the nearest centroids).
     """
@@ -101,11 +103,8 @@ class MeshDistanceField:
     max_face_edge: float
     near_voxels: np.ndarray
     voxel_origin: np.ndarray
+    voxel_size: float
     candidates: int = 8
-
-    @property
-    def voxel_size(self) -> float:
-        return self.band + self.max_face_edge
 
     def maybe_near(self, points: np.ndarray) -> np.ndarray:
         """(n,) bool: False where a point is surely farther than band from the surface."""
@@ -138,14 +137,16 @@ class MeshDistanceField:
         rows = np.flatnonzero(self.maybe_near(pts))
         if len(rows) == 0:
             return d, grad
-        first, _ = self.tree.query(pts[rows], k=1,
-                                   distance_upper_bound=self.band + self.max_face_edge)
-        rows = rows[np.isfinite(first)]
+        k = min(self.candidates, len(self.triangles))
+        near, face = self.tree.query(pts[rows], k=k,
+                                     distance_upper_bound=self.band + self.max_face_edge)
+        near, face = near.reshape(len(rows), k), face.reshape(len(rows), k)
+        found = np.isfinite(near[:, 0])
+        rows, near, face = rows[found], near[found], face[found]
         if len(rows) == 0:
             return d, grad
-        k = min(self.candidates, len(self.triangles))
-        _, face = self.tree.query(pts[rows], k=k)
-        face = face.reshape(len(rows), k)
+        # Fewer than k centroids within reach: repeat the nearest (same answer).
+        face = np.where(np.isfinite(near), face, face[:, :1])
         tri = self.triangles[face.ravel()]
         p_rep = np.repeat(pts[rows], k, axis=0)
         q = closest_points_on_triangles(p_rep, tri[:, 0], tri[:, 1], tri[:, 2])
@@ -185,22 +186,24 @@ def mesh_distance_field(mesh: trimesh.Trimesh, signed: bool = True,
         mesh.vertices, mesh.faces, max_edge=max_face_edge, return_index=True)
     triangles = np.asarray(vertices, float)[faces]
     centroids = triangles.mean(axis=1)
-    voxels, origin = _near_voxels(centroids, band + max_face_edge)
+    reach = band + max_face_edge  # a point within band has a centroid this close
+    size = VOXEL_SIZE
+    voxels, origin = _near_voxels(centroids, reach, size)
     return MeshDistanceField(triangles, normals[index], cKDTree(centroids), signed,
-                             float(band), float(max_face_edge), voxels, origin)
+                             float(band), float(max_face_edge), voxels, origin, size)
 
 
-def _near_voxels(centroids: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
-    """Voxels of ``size`` holding a centroid, dilated by one voxel: a point within
-    ``size`` of a centroid lies in one of them. Returns (mask (nx, ny, nz), origin (3,))."""
-    origin = centroids.min(axis=0) - size
+def _near_voxels(centroids: np.ndarray, reach: float,
+                 size: float) -> tuple[np.ndarray, np.ndarray]:
+    """Voxels of ``size`` that may hold a point within ``reach`` of a centroid: those whose
+    centre lies within reach + size sqrt(3) of the centre of a voxel holding one (the
+    triangle inequality, across both voxels). Returns (mask, origin (3,))."""
+    from scipy.ndimage import distance_transform_edt
+
+    margin = reach + size * np.sqrt(3)
+    origin = centroids.min(axis=0) - margin - size
     idx = np.floor((centroids - origin) / size).astype(np.int64)
-    shape = idx.max(axis=0) + 2
-    occupied = np.zeros(shape, dtype=bool)
-    occupied[idx[:, 0], idx[:, 1], idx[:, 2]] = True
-    near = np.zeros_like(occupied)
-    for dx in (-1, 0, 1):
-        for dy in (-1, 0, 1):
-            for dz in (-1, 0, 1):
-                near |= np.roll(occupied, (dx, dy, dz), axis=(0, 1, 2))
-    return near, origin
+    shape = idx.max(axis=0) + int(np.ceil(margin / size)) + 2
+    empty = np.ones(shape, dtype=bool)
+    empty[idx[:, 0], idx[:, 1], idx[:, 2]] = False
+    return distance_transform_edt(empty) * size <= margin, origin
