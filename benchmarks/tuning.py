@@ -27,17 +27,14 @@ CHOSEN = GraspConfig()
 _FAST_STEPS = replace(ControllerParams(), max_translation=0.008, max_rotation=0.04,
                       max_joint=0.06)
 VARIANTS = {
-    "chosen (pre-shape 45 deg, 4 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "chosen (pre-shape 45 deg, 8 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "4 ms plant (the default until 2026-12)": replace(CHOSEN, time_step=0.004),
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
     "2 ms plant / 10 ms control, slow auto-grasp": replace(
         CHOSEN, time_step=0.002, control_period=0.01,
         auto_grasp=AutoGraspParams(approach_speed=0.05, close_speed=1.2)),
-    "8 ms plant": replace(CHOSEN, time_step=0.008),
     "10 ms control, clamps x2": replace(CHOSEN, control_period=0.01, controller=_FAST_STEPS),
-    "8 ms plant, 10 ms control, clamps x2": replace(CHOSEN, time_step=0.008,
-                                                    control_period=0.01,
-                                                    controller=_FAST_STEPS),
     "stop window 100 iterations": replace(CHOSEN, controller=replace(ControllerParams(),
                                                                      window=100)),
 }

@@ -18,10 +18,10 @@ from .grasping.task_map import ControllerParams
 from .topology import DEFAULT_MAX_EDGE
 from .topology.loops import DEFAULT_MAX_SEGMENT
 
-#: The plant's discrete step (s). 4 ms gives the grasp outcomes of 2 ms (measured on
-#: the cup, the pybullet mug and the Meta-World hoop: the same GLI >= 0.75 shares) at
-#: under half the wall time.
-DEFAULT_TIME_STEP = 0.004
+#: The plant's discrete step (s). 8 ms gives the GLI >= 0.75 shares of 4 ms (and 4 ms
+#: those of 2 ms) on the five objects, pybullet's mug and Meta-World's hoop, at 60 % of
+#: the wall time (``benchmarks/tuning.py``).
+DEFAULT_TIME_STEP = 0.008
 #: Period of the controller and the auto-grasp (s).
 DEFAULT_CONTROL_PERIOD = 0.005
 

@@ -27,8 +27,8 @@ class CountingExecutor(SerialExecutor):
     def __init__(self):
         self.count = 0
 
-    def run(self, fn, tasks, initializer=None, initargs=()):
-        for r in super().run(fn, tasks, initializer, initargs):
+    def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
+        for r in super().run(fn, tasks, initializer, initargs, timeout):
             self.count += 1
             yield r
 
