@@ -13,6 +13,7 @@ results.
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 from pathlib import Path
 
@@ -20,8 +21,14 @@ import numpy as np
 
 
 def _simulated(path: Path) -> dict[str, dict]:
-    doc = json.loads((path / "hypotheses.json").read_text())
-    return {h["key"]: h for h in doc["hypotheses"] if h.get("max_linking") is not None}
+    """Simulated hypotheses by key, from hypotheses.json or (committed results) .csv."""
+    if (path / "hypotheses.json").exists():
+        doc = json.loads((path / "hypotheses.json").read_text())
+        return {h["key"]: h for h in doc["hypotheses"] if h.get("max_linking") is not None}
+    rows = csv.DictReader((path / "hypotheses.csv").open())
+    return {r["key"]: {"max_linking": float(r["max_linking"]),
+                       "penetration_estimate_mm": float(r["penetration_estimate_mm"]),
+                       "wall_time": float(r["wall_time"])} for r in rows if r["max_linking"]}
 
 
 def _row(label: str, hyps: list[dict]) -> str:
@@ -39,8 +46,9 @@ def main() -> None:
     parser.add_argument("run_b", type=Path)
     parser.add_argument("--objects", nargs="*")
     args = parser.parse_args()
-    names = args.objects or sorted(p.parent.name for p in args.run_a.glob("*/hypotheses.json")
-                                   if (args.run_b / p.parent.name / "hypotheses.json").exists())
+    names = args.objects or sorted(
+        p.parent.name for p in args.run_a.glob("*/hypotheses.csv")
+        if (args.run_b / p.parent.name / "hypotheses.csv").exists())
     pooled_a, pooled_b = [], []
     for name in names:
         a, b = _simulated(args.run_a / name), _simulated(args.run_b / name)
