@@ -385,6 +385,14 @@ def build_parser() -> argparse.ArgumentParser:
         description="Caging grasps on objects with holes (Pokorny, Stork, Kragic) in Drake.",
     )
     sub = parser.add_subparsers(dest="command", required=True)
+    _add_single_object_parsers(sub)
+    _add_batch_parser(sub)
+    _add_experiment_parser(sub)
+    return parser
+
+
+def _add_single_object_parsers(sub) -> None:
+    """loops, grasp and hypotheses: one INPUT each."""
     p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
     _add_input_args(p)
     p.add_argument("--json", metavar="OUT", type=_writable_file, help="write the results as JSON")
@@ -421,6 +429,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_engine_args(p)
     p.set_defaults(func=_cmd_hypotheses)
 
+
+def _add_batch_parser(sub) -> None:
     p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
                        "or globs, with a summary across objects")
     p.add_argument("inputs", nargs="+", metavar="INPUT",
@@ -436,6 +446,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_engine_args(p)
     p.set_defaults(func=_cmd_batch, footprint=False)
 
+
+def _add_experiment_parser(sub) -> None:
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
                                     "controller-ablation"])
@@ -450,7 +462,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablation", metavar="DIR", default=None,
                    help="five-objects: put the controller ablation in DIR into the report")
     p.set_defaults(func=_cmd_experiment)
-    return parser
 
 
 def main(argv: list[str] | None = None) -> int:
