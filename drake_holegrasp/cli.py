@@ -140,7 +140,14 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
                    help="std. dev. of Gaussian noise added to sampled points, metres (default 0)")
     p.add_argument("--seed", type=_non_negative_int, default=0, help="sampling seed (default 0)")
     p.add_argument("--scale", type=_positive_number, default=1.0,
-                   help="scale of a built-in object")
+                   help="scale factor for any input, after --units (e.g. 2.5, the paper's mug)")
+    p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
+                   help="units of a mesh or cloud file (default m; a file object over 3 m "
+                   "across is refused as likely millimetres)")
+    p.add_argument("--voxel", type=_positive_number, default=None, metavar="SIZE",
+                   help="downsample the cloud on a voxel grid of SIZE metres")
+    p.add_argument("--max-points", type=_positive_int, default=None, metavar="N",
+                   help="keep at most N points of the cloud (a seeded subsample)")
     p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
                    "sparse surface); default: keep all")
@@ -149,17 +156,27 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "default they are filled, so a hollow shell's extra loops go)")
 
 
+def _resolve(args: argparse.Namespace):
+    return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
+                         units=args.units, voxel=args.voxel, max_points=args.max_points)
+
+
+def _input_doc(src, args: argparse.Namespace) -> dict:
+    """What was read and how, for every result JSON."""
+    return {**src.to_json(), "noise": args.noise, "seed": args.seed, "voxel": args.voxel,
+            "max_points": args.max_points, "max_edge": args.max_edge}
+
+
 def _cmd_loops(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
-    src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    src = _resolve(args)
     t1 = time.perf_counter()
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     result = compute_loops(src.points, args.max_edge, fill_voids=not args.keep_voids,
                            min_persistence=args.min_persistence)
     result.timings["input"] = t1 - t0
     doc = result.to_json()
-    doc["input"] = {"name": src.name, "kind": src.kind, "points": args.points,
-                    "noise": args.noise, "seed": args.seed, "scale": args.scale}
+    doc["input"] = _input_doc(src, args)
     print(result.message)
     if result.complex.voids_filled:
         print(f"  filled {result.complex.voids_filled} enclosed void(s): Betti numbers "
@@ -216,7 +233,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         run_grasp,
     )
 
-    src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    src = _resolve(args)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = GraspConfig(**_grasp_settings(args))
     loops = loops_for(src.points, config)
@@ -251,9 +268,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         out = Path(args.json)
         out.parent.mkdir(parents=True, exist_ok=True)
         doc = result.to_json()
-        doc["input"] = {"name": src.name, "kind": src.kind, "points": int(len(src.points)),
-                        "noise": args.noise, "seed": args.seed, "scale": args.scale,
-                        "max_edge": args.max_edge}
+        doc["input"] = _input_doc(src, args)
         doc["config"] = config.to_json()
         out.write_text(json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
@@ -265,7 +280,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
 def _cmd_hypotheses(args: argparse.Namespace) -> int:
     from .experiments.procedure1 import record_best, run_procedure1
 
-    src = resolve_input(args.input, args.points, args.noise, args.seed, args.scale)
+    src = _resolve(args)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     config = _procedure1_config(args)
     out = Path(args.out)
@@ -281,7 +296,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
         for path in record_best(src.points, _object_mesh(src, args.max_edge), result, out,
                                 args.record_best, config):
             print(f"wrote {path}")
-    print(f"wrote {out / 'hypotheses.json'} and {out / 'hypotheses.csv'}")
+    (out / "input.json").write_text(json.dumps(_input_doc(src, args), indent=1))
+    print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'} and {out / 'input.json'}")
     return 0
 
 
@@ -323,7 +339,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     config = _procedure1_config(args)
     with _engine(args) as executor:
         report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
-                           args.seed, args.scale)
+                           args.seed, args.scale, units=args.units, voxel=args.voxel,
+                           max_points=args.max_points)
     print(f"wrote {report} and {Path(args.out) / 'summary.csv'}")
     return 0
 

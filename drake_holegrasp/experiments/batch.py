@@ -33,9 +33,10 @@ from .reporting import fmt, summarise  # noqa: E402
 
 log = logging.getLogger(__name__)
 
-CLOUD_SUFFIXES = (".npy", ".xyz", ".txt")
-SUMMARY_FIELDS = ("object", "status", "error", "loops", "initial_poses", "rejected",
-                  "simulated", "failed", "share_075", "share_100", "cage_rate", "wall_s")
+CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
+SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initial_poses",
+                  "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
+                  "wall_s")
 
 
 def expand_inputs(inputs: list[str]) -> list[str]:
@@ -82,8 +83,10 @@ class _Planned:
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
               points: int = 2100, noise: float = 0.003, seed: int = 0, scale: float = 1.0,
-              progress: bool = True) -> Path:
-    """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`).
+              progress: bool = True, units: str | None = None, voxel: float | None = None,
+              max_points: int | None = None) -> Path:
+    """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`); the input
+    options are those of objects.resolve_input, for every object.
 
     Returns:
         The path of ``report.md``.
@@ -95,7 +98,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     planned: list[_Planned] = []
     for name, spec in zip(_names(specs), specs):
         try:
-            src = resolve_input(spec, points, noise, seed, scale)
+            src = resolve_input(spec, points, noise, seed, scale, units=units, voxel=voxel,
+                                max_points=max_points)
             mesh = src.mesh if src.mesh is not None else _surface_mesh(src.points, config)
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
@@ -110,6 +114,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             run_planned(p.plan, p.src.points, p.mesh, out / p.name, config, executor, bar,
                         p.name)
             rows[p.name] = _object_row(p.name, out / p.name, time.perf_counter() - t0)
+            rows[p.name].update(scale=p.src.scale, units=p.src.units)
     ordered = [rows[n] for n in _names(specs) if n in rows]
     write_batch_summary(out, ordered, config)
     return out / "report.md"

@@ -1,24 +1,29 @@
 """Reading point clouds and meshes from files, and resolving command inputs.
 
 Point clouds: ``.npy`` (N x 3), ``.ply`` without faces, ``.xyz`` / ``.txt``
-(whitespace or comma separated, first three columns). Meshes: ``.obj``,
-``.stl``, ``.ply`` with faces (sampled). Anything else is an error that says so.
+(whitespace or comma separated, first three columns), PCL ``.pcd``. Meshes: ``.obj``,
+``.stl``, ``.ply`` with faces (sampled). Anything else is an error that says so. Every
+file input can be given in m, cm or mm and scaled; the result is in metres.
 """
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import trimesh
 
-from ..topology.errors import InputFileError
+from ..errors import InputFileError, ObjectError
 from .sampling import sample_surface
+from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
 from .third_party import THIRD_PARTY_OBJECTS, load_third_party
 
-POINT_CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".ply")
+log = logging.getLogger(__name__)
+
+POINT_CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".ply", ".pcd")
 MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb")
 
 
@@ -98,40 +103,75 @@ def _ply_has_faces(path: Path) -> bool:
     return False
 
 
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
+#: A file object larger than this (m) with no --units is taken for millimetres.
+MAX_PLAUSIBLE_SIZE = 3.0
+#: ... and one smaller than this (m) draws a warning.
+MIN_PLAUSIBLE_SIZE = 0.01
+
+
 @dataclass
 class ResolvedInput:
     """What an INPUT argument turned into.
 
     Attributes:
-        points: (N, 3) the point cloud the pipeline runs on.
-        mesh: the source mesh, if the input was a mesh or a built-in object.
+        points: (N, 3) the point cloud the pipeline runs on (metres).
+        mesh: the source mesh, if the input was a mesh or a built-in object (metres).
         kind: "builtin", "third-party", "mesh" or "points".
         name: the object name or file path.
+        scale: the factor applied to the file's or object's own numbers (units x scale).
+        units: the units the file was read in ("m" for built-in objects).
     """
 
     points: np.ndarray
     mesh: trimesh.Trimesh | None
     kind: str
     name: str
+    scale: float = 1.0
+    units: str = "m"
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "kind": self.kind, "points": int(len(self.points)),
+                "scale": self.scale, "units": self.units}
 
 
 def resolve_input(
-    spec: str, num_points: int = 2100, noise: float = 0.0, seed: int = 0, scale: float = 1.0
+    spec: str, num_points: int = 2100, noise: float = 0.0, seed: int = 0, scale: float = 1.0,
+    *, units: str | None = None, voxel: float | None = None, max_points: int | None = None,
 ) -> ResolvedInput:
-    """Turn a command-line INPUT into a point cloud.
+    """Turn a command-line INPUT into a point cloud in metres.
 
     Args:
-        spec: a built-in object name, a mesh file, or a point cloud file.
-        num_points, noise, seed: sampling of meshes and built-in objects.
-        scale: scale factor applied to built-in objects.
+        spec: a built-in object name, a third-party object name, a mesh file, or a point
+            cloud file (.npy, .xyz, .txt, .ply, .pcd).
+        num_points, noise, seed: sampling of meshes and objects (noise in metres).
+        scale: scale factor, applied to every input after its units.
+        units: the file's units, "m", "cm" or "mm"; None: metres, checked for plausibility
+            (an object over 3 m across is refused as likely millimetres).
+        voxel: voxel-grid downsampling of the cloud (m); max_points: a seeded subsample.
     """
-    if spec in BUILTIN_OBJECTS:
-        mesh = make_object(spec, scale)
-        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "builtin", spec)
-    if spec in THIRD_PARTY_OBJECTS:
-        mesh = load_third_party(spec)
-        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "third-party",
-                             spec)
+    if not scale > 0:
+        raise ObjectError(f"scale must be positive, got {scale}")
+    if units is not None and units not in UNITS:
+        raise InputFileError(f"unknown units {units!r}; use one of {', '.join(UNITS)}")
+    src = _resolve(spec, num_points, noise, seed, scale, units)
+    src.points = _reduce(src.points, voxel, max_points, seed)
+    return src
+
+
+def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
+             units: str | None) -> ResolvedInput:
+    if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
+        if units not in (None, "m"):
+            raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
+                                 "--units applies to files")
+        if spec in BUILTIN_OBJECTS:
+            mesh, kind = make_object(spec, scale), "builtin"
+        else:
+            mesh, kind = load_third_party(spec), "third-party"
+            mesh.apply_scale(scale)
+        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, kind, spec,
+                             scale)
     path = Path(spec)
     suffix = path.suffix.lower()
     if not path.exists():
@@ -140,12 +180,45 @@ def resolve_input(
             f"({', '.join(sorted(BUILTIN_OBJECTS))}) or a third-party one "
             f"({', '.join(sorted(THIRD_PARTY_OBJECTS))})"
         )
-    if suffix in (".npy", ".xyz", ".txt") or (suffix == ".ply" and not _ply_has_faces(path)):
-        return ResolvedInput(load_point_cloud(path), None, "points", spec)
+    factor = UNITS[units or "m"] * scale
+    if suffix in (".npy", ".xyz", ".txt", ".pcd") or (suffix == ".ply"
+                                                      and not _ply_has_faces(path)):
+        raw = load_pcd(path) if suffix == ".pcd" else load_point_cloud(path)
+        points = finite_points(raw, path.name) * factor
+        if len(points) == 0:
+            raise InputFileError(f"{spec}: the cloud has no finite points")
+        _check_size(spec, np.ptp(points, axis=0).max(), units)
+        return ResolvedInput(points, None, "points", spec, factor, units or "m")
     if suffix in MESH_SUFFIXES:
         mesh = load_mesh(path)
-        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "mesh", spec)
+        mesh.apply_scale(factor)
+        _check_size(spec, mesh.extents.max(), units)
+        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "mesh", spec,
+                             factor, units or "m")
     raise InputFileError(
-        f"{spec}: unknown file type {suffix!r}; point clouds: .npy .xyz .txt .ply, "
+        f"{spec}: unknown file type {suffix!r}; point clouds: .npy .xyz .txt .ply .pcd, "
         "meshes: .obj .stl .ply .off .glb"
     )
+
+
+def _check_size(spec: str, size: float, units: str | None) -> None:
+    """Unit-less files: refuse a size that is surely not metres, warn on a tiny one."""
+    if units is not None:
+        return
+    if size > MAX_PLAUSIBLE_SIZE:
+        raise ObjectError(f"{spec}: the object is {size:.3g} m across, which looks like "
+                          "millimetres: pass --units mm (or --units m if it really is metres)")
+    if size < MIN_PLAUSIBLE_SIZE:
+        log.warning("%s: the object is only %.3g m across; if its file is not in metres, "
+                    "pass --units or --scale", spec, size)
+
+
+def _reduce(points: np.ndarray, voxel: float | None, max_points: int | None,
+            seed: int) -> np.ndarray:
+    if voxel is not None:
+        before = len(points)
+        points = voxel_downsample(points, voxel)
+        log.info("voxel grid %.4g m: %d -> %d points", voxel, before, len(points))
+    if max_points is not None:
+        points = subsample(points, max_points, seed)
+    return points
