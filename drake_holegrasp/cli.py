@@ -19,6 +19,7 @@ import contextlib
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from .config import GraspConfig
@@ -148,6 +149,9 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
                    help="downsample the cloud on a voxel grid of SIZE metres")
     p.add_argument("--max-points", type=_positive_int, default=None, metavar="N",
                    help="keep at most N points of the cloud (a seeded subsample)")
+    p.add_argument("--package-path", action="append", default=[], metavar="FOLDER",
+                   help="a folder of packages for package:// URIs in .sdf / .urdf models "
+                   "(repeatable)")
     p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
                    "sparse surface); default: keep all")
@@ -158,7 +162,8 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
 
 def _resolve(args: argparse.Namespace):
     return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
-                         units=args.units, voxel=args.voxel, max_points=args.max_points)
+                         units=args.units, voxel=args.voxel, max_points=args.max_points,
+                         package_paths=args.package_path)
 
 
 def _input_doc(src, args: argparse.Namespace) -> dict:
@@ -282,7 +287,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
 
     src = _resolve(args)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
-    config = _procedure1_config(args)
+    config = replace(_procedure1_config(args), object_mass=src.mass)
     out = Path(args.out)
     with _engine(args) as executor:
         result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
@@ -340,7 +345,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     with _engine(args) as executor:
         report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
                            args.seed, args.scale, units=args.units, voxel=args.voxel,
-                           max_points=args.max_points)
+                           max_points=args.max_points, package_paths=args.package_path)
     print(f"wrote {report} and {Path(args.out) / 'summary.csv'}")
     return 0
 

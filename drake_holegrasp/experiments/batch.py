@@ -14,7 +14,7 @@ import glob
 import json
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import matplotlib
@@ -34,6 +34,7 @@ from .reporting import fmt, summarise  # noqa: E402
 log = logging.getLogger(__name__)
 
 CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
+MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
 SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
                   "wall_s")
@@ -42,7 +43,7 @@ SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initi
 def expand_inputs(inputs: list[str]) -> list[str]:
     """Object names, files, folders (every mesh or cloud file inside, recursively) and
     globs, in order, each once. A pattern or folder that matches nothing is an error."""
-    suffixes = set(MESH_SUFFIXES) | set(CLOUD_SUFFIXES)
+    suffixes = set(MESH_SUFFIXES) | set(CLOUD_SUFFIXES) | set(MODEL_FILE_SUFFIXES)
     found: list[str] = []
     for spec in inputs:
         if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
@@ -84,7 +85,7 @@ class _Planned:
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
               points: int = 2100, noise: float = 0.003, seed: int = 0, scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
-              max_points: int | None = None) -> Path:
+              max_points: int | None = None, package_paths: tuple | list = ()) -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`); the input
     options are those of objects.resolve_input, for every object.
 
@@ -99,7 +100,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     for name, spec in zip(_names(specs), specs):
         try:
             src = resolve_input(spec, points, noise, seed, scale, units=units, voxel=voxel,
-                                max_points=max_points)
+                                max_points=max_points, package_paths=package_paths)
             mesh = src.mesh if src.mesh is not None else _surface_mesh(src.points, config)
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
@@ -111,8 +112,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               disable=not progress) as bar:
         for p in planned:
             t0 = time.perf_counter()
-            run_planned(p.plan, p.src.points, p.mesh, out / p.name, config, executor, bar,
-                        p.name)
+            run_planned(p.plan, p.src.points, p.mesh, out / p.name,
+                        replace(config, object_mass=p.src.mass), executor, bar, p.name)
             rows[p.name] = _object_row(p.name, out / p.name, time.perf_counter() - t0)
             rows[p.name].update(scale=p.src.scale, units=p.src.units)
     ordered = [rows[n] for n in _names(specs) if n in rows]

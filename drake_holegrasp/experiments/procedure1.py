@@ -44,11 +44,14 @@ class Procedure1Config(GraspConfig):
         cage: also run the physics cage test on every final grasp.
         hypothesis_timeout: wall-time limit per hypothesis (s); one that runs longer is
             recorded as failed (needs a process or Dask engine).
+        object_mass: the object's mass for the cage test (kg), e.g. from its model file;
+            None: 600 kg/m^3 times its volume.
     """
 
     max_hypotheses: int | None = None
     cage: bool = False
     hypothesis_timeout: float | None = None
+    object_mass: float | None = None
 
     @property
     def grasp(self) -> GraspConfig:
@@ -117,7 +120,11 @@ def _run_one(task: tuple[int, int]) -> dict:
     if cfg.cage:
         from ..sim.cage_diagram import cage_test_of
 
-        doc["cage"] = cage_test_of(result, w["mesh"], w["loops"].loops[loop].points).to_json()
+        extra = {}
+        if cfg.object_mass is not None and w["mesh"].volume > 0:
+            extra["density"] = cfg.object_mass / w["mesh"].volume
+        doc["cage"] = cage_test_of(result, w["mesh"], w["loops"].loops[loop].points,
+                                   **extra).to_json()
     return doc
 
 

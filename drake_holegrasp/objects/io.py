@@ -16,6 +16,7 @@ import numpy as np
 import trimesh
 
 from ..errors import InputFileError, ObjectError
+from .models import MODEL_SUFFIXES, load_object_model
 from .sampling import sample_surface
 from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
@@ -121,6 +122,7 @@ class ResolvedInput:
         name: the object name or file path.
         scale: the factor applied to the file's or object's own numbers (units x scale).
         units: the units the file was read in ("m" for built-in objects).
+        mass: the object's mass (kg) when its model file gives one (scaled files keep it).
     """
 
     points: np.ndarray
@@ -129,15 +131,17 @@ class ResolvedInput:
     name: str
     scale: float = 1.0
     units: str = "m"
+    mass: float | None = None
 
     def to_json(self) -> dict:
         return {"name": self.name, "kind": self.kind, "points": int(len(self.points)),
-                "scale": self.scale, "units": self.units}
+                "scale": self.scale, "units": self.units, "mass": self.mass}
 
 
 def resolve_input(
     spec: str, num_points: int = 2100, noise: float = 0.0, seed: int = 0, scale: float = 1.0,
     *, units: str | None = None, voxel: float | None = None, max_points: int | None = None,
+    package_paths: tuple | list = (),
 ) -> ResolvedInput:
     """Turn a command-line INPUT into a point cloud in metres.
 
@@ -149,18 +153,19 @@ def resolve_input(
         units: the file's units, "m", "cm" or "mm"; None: metres, checked for plausibility
             (an object over 3 m across is refused as likely millimetres).
         voxel: voxel-grid downsampling of the cloud (m); max_points: a seeded subsample.
+        package_paths: folders of packages for ``package://`` URIs in .sdf / .urdf models.
     """
     if not scale > 0:
         raise ObjectError(f"scale must be positive, got {scale}")
     if units is not None and units not in UNITS:
         raise InputFileError(f"unknown units {units!r}; use one of {', '.join(UNITS)}")
-    src = _resolve(spec, num_points, noise, seed, scale, units)
+    src = _resolve(spec, num_points, noise, seed, scale, units, package_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
     return src
 
 
 def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
-             units: str | None) -> ResolvedInput:
+             units: str | None, package_paths) -> ResolvedInput:
     if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
         if units not in (None, "m"):
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
@@ -189,6 +194,12 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
             raise InputFileError(f"{spec}: the cloud has no finite points")
         _check_size(spec, np.ptp(points, axis=0).max(), units)
         return ResolvedInput(points, None, "points", spec, factor, units or "m")
+    if suffix in MODEL_SUFFIXES:
+        model = load_object_model(path, package_paths)
+        model.mesh.apply_scale(factor)
+        _check_size(spec, model.mesh.extents.max(), units)
+        return ResolvedInput(sample_surface(model.mesh, num_points, noise, seed), model.mesh,
+                             "model", spec, factor, units or "m", model.mass)
     if suffix in MESH_SUFFIXES:
         mesh = load_mesh(path)
         mesh.apply_scale(factor)
@@ -197,7 +208,7 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
                              factor, units or "m")
     raise InputFileError(
         f"{spec}: unknown file type {suffix!r}; point clouds: .npy .xyz .txt .ply .pcd, "
-        "meshes: .obj .stl .ply .off .glb"
+        "meshes: .obj .stl .ply .off .glb, models: .sdf .urdf"
     )
 
 
