@@ -23,6 +23,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .config import GraspConfig
+from .experiments.index_page import write_index
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
@@ -302,7 +303,9 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
                                 args.record_best, config):
             print(f"wrote {path}")
     (out / "input.json").write_text(json.dumps(_input_doc(src, args), indent=1))
-    print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'} and {out / 'input.json'}")
+    index = write_index(out, Path(args.input).stem)
+    print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'}, {out / 'input.json'} "
+          f"and {index}")
     return 0
 
 
@@ -346,7 +349,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
                            args.seed, args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path)
-    print(f"wrote {report} and {Path(args.out) / 'summary.csv'}")
+    index = write_index(Path(args.out))
+    print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
     return 0
 
 
@@ -370,7 +374,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
                                      max_hypotheses=args.max_hypotheses or 10)
     else:  # argparse restricts the choices
         raise HolegraspError(f"unknown experiment {args.name!r}")
-    print(f"wrote {report}")
+    index = write_index(report.parent)
+    print(f"wrote {report} and {index}")
     return 0
 
 

@@ -46,6 +46,8 @@ def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp
     report = (out / "report.md").read_text()
     assert "| ring |" in report and "broken" in report
     assert (out / "share_075_by_object.png").stat().st_size > 5_000
+    index = (out / "index.html").read_text()
+    assert "Hypotheses: ring" in index and "Hypotheses: sub_cloud" in index
     lines = (out / "ring" / "hypotheses.jsonl").read_text()
     assert main(argv) == 0  # resumed: nothing simulated again
     assert (out / "ring" / "hypotheses.jsonl").read_text() == lines

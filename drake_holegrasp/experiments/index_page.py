@@ -1,0 +1,121 @@
+"""One page per run: ``index.html`` beside ``report.md``.
+
+The report (if there is one) rendered, every plot embedded, and per object a table of
+its hypotheses: key, outcome, max GLI, cage result, and a link to its recording where
+one exists. Self-contained apart from the recordings, which are linked relatively, so
+the folder can be zipped and opened anywhere.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import json
+import re
+from pathlib import Path
+
+PAGE = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }}
+table {{ border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }}
+th, td {{ border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }}
+th {{ background: #f0f0f0; }}
+img {{ max-width: 100%; }}
+td.ok {{ color: #176b2c; }} td.bad {{ color: #a11; }}
+</style></head><body>
+{body}
+</body></html>
+"""
+
+
+def write_index(folder: str | Path, title: str | None = None) -> Path:
+    """Write ``folder/index.html`` from what the run left there; returns its path."""
+    import markdown
+
+    folder = Path(folder)
+    parts = []
+    report = folder / "report.md"
+    if report.exists():
+        text = markdown.markdown(report.read_text(), extensions=["tables"])
+        parts.append(_embed_images(text, folder))
+    else:
+        parts.append(f"<h1>{html.escape(title or folder.name)}</h1>")
+        parts += [f'<p><img alt="{p.stem}" src="{_data_uri(p)}"></p>'
+                  for p in sorted(folder.glob("*.png"))]
+    for doc_path in _hypothesis_files(folder):
+        parts.append(_hypothesis_table(doc_path, folder))
+    page = PAGE.format(title=html.escape(title or folder.name), body="\n".join(parts))
+    out = folder / "index.html"
+    out.write_text(page)
+    return out
+
+
+def _hypothesis_files(folder: Path) -> list[Path]:
+    """Each object folder's hypotheses.json, or its hypotheses.csv where only that is kept
+    (committed results)."""
+    found = []
+    for where in [folder, *sorted(p for p in folder.glob("*") if p.is_dir()),
+                  *sorted(p for p in folder.glob("*/*") if p.is_dir())]:
+        for name in ("hypotheses.json", "hypotheses.csv"):
+            if (where / name).exists():
+                found.append(where / name)
+                break
+    return found
+
+
+def _read_hypotheses(path: Path) -> list[dict]:
+    if path.suffix == ".json":
+        return json.loads(path.read_text())["hypotheses"]
+    rows = []
+    for r in csv.DictReader(path.open()):
+        caged = r.get("caged_without_friction")
+        rows.append({"key": r["key"], "accepted": r["accepted"] == "True",
+                     "failed": r.get("failed") == "True", "reason": r.get("reason"),
+                     "max_linking": float(r["max_linking"]) if r["max_linking"] else None,
+                     "cage": {"caged_without_friction": {"True": True, "False": False}.get(
+                         caged)} if caged else None})
+    return rows
+
+
+def _data_uri(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def _embed_images(text: str, folder: Path) -> str:
+    def embed(match: re.Match) -> str:
+        src = match.group(1)
+        path = folder / src
+        return f'src="{_data_uri(path)}"' if path.suffix == ".png" and path.exists() else \
+            match.group(0)
+
+    return re.sub(r'src="([^"]+)"', embed, text)
+
+
+def _outcome(h: dict) -> tuple[str, str]:
+    if h.get("failed"):
+        return "failed: " + h.get("reason", ""), "bad"
+    if not h.get("accepted"):
+        return "rejected: " + (h.get("reason") or ""), "bad"
+    return "simulated", "ok"
+
+
+def _hypothesis_table(doc_path: Path, root: Path) -> str:
+    where = doc_path.parent
+    name = where.relative_to(root).as_posix() if where != root else root.name
+    rows = []
+    for h in _read_hypotheses(doc_path):
+        outcome, cls = _outcome(h)
+        gli = "" if h.get("max_linking") is None else f"{h['max_linking']:.2f}"
+        cage = h.get("cage") or {}
+        caged = {True: "held", False: "escaped"}.get(cage.get("caged_without_friction"), "")
+        recording = where / f"best_{h['key']}.html"
+        link = (f'<a href="{html.escape(recording.relative_to(root).as_posix())}">recording</a>'
+                if recording.exists() else "")
+        rows.append(f"<tr><td>{html.escape(h['key'])}</td><td class=\"{cls}\">"
+                    f"{html.escape(outcome)}</td><td>{gli}</td><td>{caged}</td>"
+                    f"<td>{link}</td></tr>")
+    return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<table><tr><th>key</th><th>outcome</th>"
+            "<th>max GLI</th><th>cage (no friction)</th><th>recording</th></tr>\n"
+            + "\n".join(rows) + "</table>")
