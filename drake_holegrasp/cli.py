@@ -367,6 +367,11 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         report = paper.real_objects(args.out, **kwargs)
     elif args.name == "partial-view":
         report = paper.partial_view_experiment(args.out, **kwargs)
+    elif args.name == "baselines":
+        from .experiments.baselines import baselines_experiment
+
+        report = baselines_experiment(args.out, workers=args.workers, cage=args.cage,
+                                      max_hypotheses=args.max_hypotheses or 10)
     elif args.name == "controller-ablation":
         from .experiments.ablation import controller_ablation
 
@@ -477,7 +482,7 @@ def _add_batch_parser(sub) -> None:
 def _add_experiment_parser(sub) -> None:
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
-                                    "controller-ablation"])
+                                    "controller-ablation", "baselines"])
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
     p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")

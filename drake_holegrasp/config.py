@@ -67,6 +67,9 @@ class GraspConfig:
             surface (unsigned distance), all a robot has of a single view (the paper's
             Fig. 10). The obstruction test always uses the cloud's surface, and the
             physics always the true object.
+        start_mode: ``"paper"``, the paper's start pose per segment; ``"sampled"``, the
+            sampled power-grasp baseline's (grasping.baselines), seeded by ``start_seed``
+            and the hypothesis.
         time_step: the plant's discrete step (s).
         control_period: the controller's and the auto-grasp's period (s).
         max_time: simulated-time limit per hypothesis (s).
@@ -84,6 +87,8 @@ class GraspConfig:
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
     potential_surface: str = "object"
+    start_mode: str = "paper"
+    start_seed: int = 0
     time_step: float = DEFAULT_TIME_STEP
     control_period: float = DEFAULT_CONTROL_PERIOD
     max_time: float = 25.0
@@ -92,6 +97,9 @@ class GraspConfig:
     auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
 
     def __post_init__(self):
+        if self.start_mode not in ("paper", "sampled"):
+            raise ValueError(f"GraspConfig.start_mode must be 'paper' or 'sampled', "
+                             f"got {self.start_mode!r}")
         if self.potential_surface not in ("object", "view"):
             raise ValueError(f"GraspConfig.potential_surface must be 'object' or 'view', "
                              f"got {self.potential_surface!r}")

@@ -71,13 +71,14 @@ def read_ablation(out: Path, rows, objects) -> dict:
                 continue
             sims = [h for h in json.loads(path.read_text())["hypotheses"]
                     if h.get("max_linking") is not None]
-            table[row][name] = _figures(sims)
+            table[row][name] = row_figures(sims)
             pooled += sims
-        table[row]["all"] = _figures(pooled)
+        table[row]["all"] = row_figures(pooled)
     return table
 
 
-def _figures(sims: list[dict]) -> dict:
+def row_figures(sims: list[dict]) -> dict:
+    """The figures of simulated hypotheses: GLI shares, cage rate, time, penetration."""
     gli = np.array([h["max_linking"] for h in sims])
     caged = [h["cage"]["caged_without_friction"] for h in sims if h.get("cage")]
     return {
@@ -86,6 +87,7 @@ def _figures(sims: list[dict]) -> dict:
         "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
         "cage_rate": float(np.mean(caged)) if caged else None,
         "wall_per_hypothesis": float(np.mean([h["wall_time"] for h in sims])) if sims else None,
+        "median_wall": float(np.median([h["wall_time"] for h in sims])) if sims else None,
         "penetration_mm": float(np.median([h["penetration_estimate_mm"] for h in sims]))
         if sims else None,
     }

@@ -57,7 +57,7 @@ def summarise(out: Path) -> dict:
 
 
 def box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+    fig, ax = plt.subplots(figsize=(max(7.0, 0.45 * len(labels)), 3.6))
     present = [d if len(d) else [np.nan] for d in data]
     ax.boxplot(present, whis=(0, 100), widths=0.5)
     ax.set_xticks(range(1, len(labels) + 1), labels)

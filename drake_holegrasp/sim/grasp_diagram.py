@@ -29,6 +29,7 @@ from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from ..config import GraspConfig
 from ..grasping import planning
+from ..grasping.baselines import sampled_start_pose
 from ..grasping.distance import MeshDistanceField, mesh_distance_field
 from ..grasping.frames import SegmentFrame, segment_frame
 from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API with LoopSets)
@@ -210,7 +211,7 @@ class GraspDiagram:
                                  loop, segment)
         frame = self.selector.get_output_port().Eval(
             self.selector.GetMyContextFromRoot(root_context))
-        start = plan_start(frame, self.config.standoff, self.config.controller)
+        start = self._start_pose(frame, loop, segment)
         X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
         self.diagram.GetInputPort("start_pose").FixValue(root_context, AbstractValue.Make(X_WS))
         plant_context = self.scene.plant.GetMyMutableContextFromRoot(root_context)
@@ -219,6 +220,20 @@ class GraspDiagram:
             draw_target(self.meshcat, frame)
             look_at(self.meshcat, np.vstack([self.points, start.palm_centre[None]]), 0.9)
         return frame, start
+
+    def _start_pose(self, frame: SegmentFrame, loop: int, segment: int) -> StartPose:
+        """The paper's start pose, or the sampled power-grasp baseline's (seeded per
+        hypothesis) toward the surface point nearest the segment's midpoint."""
+        config = self.config
+        if config.start_mode == "paper":
+            return plan_start(frame, config.standoff, config.controller)
+        d, grad = self.potential.evaluate(frame.midpoint[None])
+        if np.linalg.norm(grad[0]) > 0:
+            surface, outward = frame.midpoint - d[0] * grad[0], grad[0]
+        else:  # the midpoint is off the surface's band: approach it as the paper does
+            surface, outward = frame.midpoint, -frame.v1
+        rng = np.random.default_rng([config.start_seed, loop, segment])
+        return sampled_start_pose(surface, outward, palm_height(), config.standoff, rng)
 
 
 def build_grasp_diagram(
