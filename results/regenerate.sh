@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every committed result from scratch (about 25 min on 2 cores).
+# Regenerate every committed result from scratch (about 50 min on 2 cores).
 # Usage: bash results/regenerate.sh   (from the repository root, after `make install`)
 set -euo pipefail
 HG=.venv/bin/holegrasp
@@ -9,3 +9,4 @@ $HG experiment real-objects --out results/real_objects --cage
 $HG experiment cup-scale --out results/cup_scale
 $HG experiment partial-view --out results/partial_view --cage
 $HG hypotheses chair --scale 1.6 --noise 0.003 --min-persistence 1.6 --out results/chair_adult
+$HG experiment baselines --out results/baselines --cage --max-hypotheses 10
