@@ -86,3 +86,5 @@ def test_bad_controller_settings_are_named():
         ControllerParams(goal="half")
     with pytest.raises(ValueError, match="5 entries"):
         ControllerParams(weights=(1.0, 2.0))
+    with pytest.raises(ValueError, match="start_mode must be 'paper' or 'sampled'"):
+        GraspConfig(start_mode="random")
