@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra
 
 from .complex import SimplicialComplex
 from .gf2 import XorBasis, ints_to_words, words_to_int
@@ -135,6 +135,7 @@ def edge_annotations(
     triangle_edges: np.ndarray,
     predecessor: np.ndarray,
     distance: np.ndarray,
+    collapse: bool = True,
 ) -> tuple[list[int], int]:
     """Z2 annotation of every edge: the class of its fundamental cycle.
 
@@ -144,6 +145,7 @@ def edge_annotations(
         triangle_edges: (F, 3) edge indices of each triangle.
         predecessor: (V,) the spanning forest (-9999 at roots).
         distance: (V,) distance from the root in that forest (orders the reduction).
+        collapse: collapse free edges first (exact; see :func:`collapse_free_edges`).
 
     Returns:
         (annotations, g): a list of E Python ints of g bits each, and g = b1.
@@ -151,12 +153,148 @@ def edge_annotations(
     order = _nontree_edges_by_distance(num_vertices, edges, predecessor, distance)
     rank_of_edge = np.full(len(edges), -1, dtype=np.int64)
     rank_of_edge[order] = np.arange(len(order))
-    class_of_rank, g = _quotient_classes(_reduced_boundaries(rank_of_edge[triangle_edges]),
-                                         len(order))
+    tri_ranks = rank_of_edge[triangle_edges]
+    # Elementary collapses first (exact: a homotopy equivalence); only the core that
+    # does not collapse goes through the GF(2) reduction.
+    collapses, core = (collapse_free_edges(tri_ranks, len(order)) if collapse
+                       else ([], np.ones(len(tri_ranks), dtype=bool)))
+    collapsed = {e for e, _ in collapses}
+    class_of_rank, g = _quotient_classes(_reduced_boundaries(tri_ranks[core]), len(order),
+                                         collapsed)
+    for e, others in reversed(collapses):  # the triangle's boundary is 0 in homology
+        c = 0
+        for f in others:
+            c ^= class_of_rank[f]
+        class_of_rank[e] = c
     annotations = [0] * len(edges)
     for k, e in enumerate(order.tolist()):
         annotations[e] = class_of_rank[k]
     return annotations, g
+
+
+def collapse_free_edges(tri_ranks: np.ndarray, m: int) -> tuple[list, np.ndarray]:
+    """Elementary collapses of free non-tree edges, repeated while any is free.
+
+    An edge (rank) in exactly one remaining triangle goes with that triangle: its class
+    is then the XOR of the triangle's other edges' classes.
+
+    Args:
+        tri_ranks: (F, 3) each triangle's non-tree edge ranks, -1 for tree edges.
+        m: the number of non-tree edges.
+
+    Returns:
+        (collapses: [(rank, (other ranks,))] in collapse order, (F,) bool mask of the
+        triangles that remain).
+    """
+    flat = tri_ranks.ravel()
+    valid = flat >= 0
+    tri_of = np.repeat(np.arange(len(tri_ranks)), 3)[valid]
+    ranks = flat[valid]
+    count = np.bincount(ranks, minlength=m)
+    by_rank = np.argsort(ranks, kind="stable")
+    start = np.r_[0, np.cumsum(count)]
+    incident = tri_of[by_rank].tolist()
+    start, count = start.tolist(), count.tolist()
+    rows = tri_ranks.tolist()
+    alive = [True] * len(rows)
+    queue = [e for e in range(m) if count[e] == 1]
+    collapses = []
+    while queue:
+        e = queue.pop()
+        if count[e] != 1:
+            continue
+        t = next(t for t in incident[start[e]:start[e + 1]] if alive[t])
+        alive[t] = False
+        others = tuple(f for f in rows[t] if f >= 0 and f != e)
+        collapses.append((e, others))
+        count[e] = 0
+        for f in others:
+            count[f] -= 1
+            if count[f] == 1:
+                queue.append(f)
+    return collapses, np.array(alive, dtype=bool)
+
+
+def redundant_triangles(num_vertices, triangles, tetrahedra):
+    """(F,) bool: triangles whose boundaries the other triangles span.
+
+    Elementary collapses of the tetrahedra: a triangle that is a face of exactly one
+    remaining tetrahedron goes with it (its boundary is the sum of the tetrahedron's
+    other faces), repeated while any is free. Tetrahedra that do not collapse (a
+    cavity's walls) each give up one face over a spanning forest of them. H1 and its
+    annotations are unchanged, and what is left is a 2-complex that collapses further
+    (see :func:`collapse_free_edges`).
+
+    Args:
+        num_vertices: V; triangles: (F, 3) and tetrahedra: (T, 4) sorted vertex rows.
+    """
+    removable = np.zeros(len(triangles), dtype=bool)
+    if len(tetrahedra) == 0:
+        return removable
+    face_tri = _tetrahedron_faces(num_vertices, triangles, tetrahedra)
+    count = np.bincount(face_tri.ravel(), minlength=len(triangles)).tolist()
+    tets_of = [[] for _ in range(len(triangles))]
+    for t, faces in enumerate(face_tri.tolist()):
+        for f in faces:
+            tets_of[f].append(t)
+    faces_of = face_tri.tolist()
+    alive = [True] * len(faces_of)
+    queue = [f for f in range(len(triangles)) if count[f] == 1]
+    while queue:
+        f = queue.pop()
+        if count[f] != 1:
+            continue
+        t = next(t for t in tets_of[f] if alive[t])
+        alive[t] = False
+        removable[f] = True
+        for g in faces_of[t]:
+            count[g] -= 1
+            if count[g] == 1 and not removable[g]:
+                queue.append(g)
+    rest = np.flatnonzero(alive)
+    if len(rest):
+        removable |= _forest_redundant(face_tri[rest], len(triangles), removable)
+    return removable
+
+
+def _tetrahedron_faces(num_vertices: int, triangles: np.ndarray,
+                       tetrahedra: np.ndarray) -> np.ndarray:
+    """(T, 4) the index in ``triangles`` of each tetrahedron's faces."""
+    n = np.int64(num_vertices)
+    tri_keys = (triangles[:, 0] * n + triangles[:, 1]) * n + triangles[:, 2]
+    order = np.argsort(tri_keys)
+    faces = np.stack([tetrahedra[:, [1, 2, 3]], tetrahedra[:, [0, 2, 3]],
+                      tetrahedra[:, [0, 1, 3]], tetrahedra[:, [0, 1, 2]]], axis=1)
+    keys = (faces[..., 0] * n + faces[..., 1]) * n + faces[..., 2]
+    return order[np.searchsorted(tri_keys, keys, sorter=order)]
+
+
+def _forest_redundant(face_tri: np.ndarray, num_triangles: int,
+                      removed: np.ndarray) -> np.ndarray:
+    """For tetrahedra that did not collapse: over a spanning forest of them (joined by
+    shared triangles), each gives up the triangle to its parent and each root one more
+    face not yet removed."""
+    out = np.zeros(num_triangles, dtype=bool)
+    T = len(face_tri)
+    tet_of = np.repeat(np.arange(T), 4)
+    tri = face_tri.ravel()
+    srt = np.argsort(tri, kind="stable")
+    tri_s, tet_s = tri[srt], tet_of[srt]
+    pair = np.flatnonzero(tri_s[1:] == tri_s[:-1])
+    graph = sp.coo_matrix((tri_s[pair] + 1, (tet_s[pair], tet_s[pair + 1])),
+                          shape=(T, T)).tocsr()
+    graph = graph + graph.T
+    ncomp, labels = connected_components(graph, directed=False)
+    for c in range(ncomp):
+        root = int(np.flatnonzero(labels == c)[0])
+        nodes, pred = breadth_first_order(graph, root, directed=False, return_predecessors=True)
+        child = nodes[1:]
+        out[np.asarray(graph[child, pred[child]]).ravel() - 1] = True
+        for f in face_tri[root]:
+            if not out[f] and not removed[f]:
+                out[f] = True
+                break
+    return out
 
 
 def _nontree_edges_by_distance(num_vertices: int, edges: np.ndarray, predecessor: np.ndarray,
@@ -189,14 +327,18 @@ def _reduced_boundaries(tri_ranks: np.ndarray) -> XorBasis:
     return basis
 
 
-def _quotient_classes(basis: XorBasis, m: int) -> tuple[list[int], int]:
+def _quotient_classes(basis: XorBasis, m: int,
+                      skip: set | frozenset = frozenset()) -> tuple[list[int], int]:
     """Quotient coordinates of the m non-tree edge ranks: free (non-pivot) ranks become
     the g generators; a pivot rank's class is the XOR of the classes of its vector's
-    other bits. Returns (class of each rank as a g-bit int, g)."""
+    other (lower) bits. Ranks in ``skip`` (collapsed) are left to the caller. Returns
+    (class of each rank as a g-bit int, g)."""
     pivots = basis.pivots
     class_of_rank = [0] * m
     g = 0
     for k in range(m):
+        if k in skip:
+            continue
         vec = pivots.get(k)
         if vec is None:
             class_of_rank[k] = 1 << g
@@ -238,6 +380,7 @@ def shortest_homology_basis(
     chunk_size: int = 64,
     compute_persistence: bool = True,
     seed: int = 0,
+    collapse: bool = True,
 ) -> HomologyBasis:
     """An exact shortest basis of H1(K; Z2), edge weights = Euclidean length.
 
@@ -252,6 +395,8 @@ def shortest_homology_basis(
         compute_persistence: also compute each loop's death in the Delaunay
             edge-length filtration (needs ``complex_.delaunay``).
         seed: seed of the tie-breaking weight perturbation and root order.
+        collapse: collapse the complex before the annotation's GF(2) reduction (exact;
+            False reduces every triangle, the slower reference path).
 
     Returns:
         A :class:`HomologyBasis` with b1 loops sorted by length. Their total
@@ -259,7 +404,7 @@ def shortest_homology_basis(
     """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    search, ann_ints, ann = _annotated_search(complex_, seed)
+    search, ann_ints, ann = _annotated_search(complex_, seed, collapse)
     g = complex_.betti[1]
     timings["annotations"] = time.perf_counter() - t0
     if g == 0:
@@ -320,14 +465,18 @@ class _CycleSearch:
         return self.ann_words.shape[0]
 
 
-def _annotated_search(complex_: SimplicialComplex, seed: int):
+def _annotated_search(complex_: SimplicialComplex, seed: int, collapse: bool = True):
     """(the search data, the annotations as ints, as (E, W) words) of a complex."""
     points, edges = complex_.points, complex_.edges
     nv = len(points)
     weights = perturbed_weights(complex_.edge_lengths, seed)
     graph = _edge_graph(nv, edges, weights)
     pred0, dist0 = spanning_forest(graph, points)
-    ann_ints, g = edge_annotations(nv, edges, complex_.triangle_edges, pred0, dist0)
+    # Triangles the tetrahedra make redundant do not change H1: leave them out.
+    keep = (~redundant_triangles(nv, complex_.triangles, complex_.tetrahedra) if collapse
+            else np.ones(len(complex_.triangles), dtype=bool))
+    ann_ints, g = edge_annotations(nv, edges, complex_.triangle_edges[keep], pred0, dist0,
+                                   collapse)
     if g != complex_.betti[1]:
         raise RuntimeError(
             f"internal error: annotation dimension {g} != b1 = {complex_.betti[1]}"
