@@ -395,8 +395,7 @@ def shortest_homology_basis(
         compute_persistence: also compute each loop's death in the Delaunay
             edge-length filtration (needs ``complex_.delaunay``).
         seed: seed of the tie-breaking weight perturbation and root order.
-        collapse: collapse the complex before the annotation's GF(2) reduction (exact;
-            False reduces every triangle, the slower reference path).
+        collapse: collapse the complex before the GF(2) reduction (exact; False: the slow path).
 
     Returns:
         A :class:`HomologyBasis` with b1 loops sorted by length. Their total
