@@ -4,6 +4,7 @@ back from its result files."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from drake_holegrasp.experiments.baselines import (
     baselines_table,
     cage_margin,
     method_configs,
+    read_baselines,
 )
 from drake_holegrasp.grasping.baselines import sampled_direction, sampled_start_pose
 
@@ -49,7 +51,9 @@ def test_small_baselines_run_reads_its_results(tmp_path):
     report = baselines_experiment(tmp_path, objects=("torus",), max_hypotheses=1, cage=False,
                                   workers=1)
     table = json.loads((tmp_path / "baselines.json").read_text())
-    assert table == json.loads(json.dumps(read_ablation(tmp_path, METHODS, ("torus",))))
+    assert table == json.loads(json.dumps(read_baselines(tmp_path, ("torus",))))
+    assert table["topological"]["torus"]["share_075"] == read_ablation(
+        tmp_path, METHODS, ("torus",))["topological"]["torus"]["share_075"]
     docs = {m: json.loads((tmp_path / m / "torus" / "hypotheses.json").read_text())
             for m in METHODS}
     sims = {m: [h for h in d["hypotheses"] if h.get("max_linking") is not None]
@@ -64,3 +68,18 @@ def test_small_baselines_run_reads_its_results(tmp_path):
     for line in baselines_table(table, ("torus",)):
         assert line in text
     assert cage_margin(table, ("torus",)) == (None, [])  # no cage test in this run
+
+
+RESULTS = Path(__file__).resolve().parent.parent / "results" / "baselines"
+
+
+@pytest.mark.skipif(not (RESULTS / "baselines.json").exists(), reason="no baselines results")
+def test_committed_baselines_report_matches_its_result_files():
+    table = json.loads((RESULTS / "baselines.json").read_text())
+    objects = [n for n in table["topological"] if n != "all"]
+    assert json.loads(json.dumps(read_baselines(RESULTS, objects))) == table
+    text = (RESULTS / "report.md").read_text()
+    for line in baselines_table(table, objects):
+        assert line in text
+    margin, _ = cage_margin(table, objects)
+    assert f"{margin:+.0f} points" in text

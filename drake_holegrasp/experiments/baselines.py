@@ -58,7 +58,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
         for method, config in configs.items():
             run_procedure1(pts, mesh, out / method / name, config, workers=workers,
                            label=f"{method} {name}")
-    table = read_ablation(out, METHODS, objects)
+    table = read_baselines(out, objects)
     (out / "baselines.json").write_text(json.dumps(table, indent=1))
     _plots(out, objects)
     lines = ["# Is topology worth it? Baselines on the same objects", "",
@@ -71,6 +71,17 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
              "![max linking by method](gli_by_method.png)", ""]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out / "report.md"
+
+
+def read_baselines(out: Path, objects) -> dict:
+    """Per method and object (and pooled): the figures and the failure breakdown, read
+    from the result files."""
+    table = read_ablation(out, METHODS, objects)
+    for method in METHODS:
+        for name in objects:
+            if name in table[method]:
+                table[method][name].update(failure_breakdown(Path(out) / method / name))
+    return table
 
 
 def baselines_table(table: dict, objects) -> list[str]:
@@ -114,11 +125,39 @@ def conclusion(table: dict, objects) -> list[str]:
              f"- ahead on {len(ahead)}: {', '.join(ahead) or 'none'};",
              f"- level on {len(level)}: {', '.join(level) or 'none'};",
              f"- behind on {len(behind)}: {', '.join(behind) or 'none'}."]
-    for name in behind:
-        lines.append(f"  - {name}: " + ", ".join(
-            f"{m} caged {fmt(table[m][name]['cage_rate'], True)}, GLI >= 1.0 "
-            f"{fmt(table[m][name]['share_100'], True)}" for m in METHODS) + ".")
+    for name in ahead + behind:
+        lines.append(f"  - {name}: " + "; ".join(
+            f"{m}: caged {fmt(table[m][name]['cage_rate'], True)}, "
+            f"{_why(table[m][name])}" for m in METHODS) + ".")
     return lines
+
+
+def failure_breakdown(folder: Path) -> dict:
+    """Why the attempts of one method on one object did not cage: the palm stopped more
+    than 10 cm short of the target (blocked on the way), it reached the target without
+    a linking of 1, or it linked but the object escaped the cage test."""
+    from .reporting import BLOCKED_DISTANCE
+
+    path = folder / "hypotheses.json"
+    sims = [h for h in json.loads(path.read_text())["hypotheses"]
+            if h.get("max_linking") is not None] if path.exists() else []
+    out = {"blocked": 0, "reached_unlinked": 0, "linked_escaped": 0}
+    for h in sims:
+        if (h.get("cage") or {}).get("caged_without_friction"):
+            continue
+        if h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE:
+            out["blocked"] += 1
+        elif h["max_linking"] < 1.0:
+            out["reached_unlinked"] += 1
+        else:
+            out["linked_escaped"] += 1
+    return out
+
+
+def _why(f: dict) -> str:
+    return (f"not caged: {f.get('blocked', 0)} blocked short of the target, "
+            f"{f.get('reached_unlinked', 0)} reached it unlinked, "
+            f"{f.get('linked_escaped', 0)} linked but escaped")
 
 
 def _plots(out: Path, objects) -> None:
