@@ -39,9 +39,12 @@ def main() -> None:
     config = Procedure1Config(max_hypotheses=args.per_object)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        rows = [("1 process", 1, *_run("serial", SerialExecutor(), args.objects, config, root)),
-                ("process pool, 2", 2, *_run("pool", ProcessExecutor(2), args.objects, config,
-                                             root))]
+        rows = [("1 process", 1, *_run("serial", SerialExecutor(), args.objects, config, root))]
+        pool = ProcessExecutor(2)
+        try:
+            rows.append(("process pool, 2", 2, *_run("pool", pool, args.objects, config, root)))
+        finally:
+            pool.close()
         dask = DaskExecutor(workers=2)
         try:
             rows.append(("Dask LocalCluster, 2", 2,

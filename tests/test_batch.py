@@ -57,8 +57,12 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
     mesh = make_object("torus")
     pts = sample_surface(mesh, 2100, 0.002, seed=0)
     config = Procedure1Config(max_hypotheses=2, max_time=12.0)
-    pool = run_procedure1(pts, mesh, tmp_path / "pool", config, executor=ProcessExecutor(2),
-                          progress=False)
+    executor = ProcessExecutor(2)
+    try:
+        pool = run_procedure1(pts, mesh, tmp_path / "pool", config, executor=executor,
+                              progress=False)
+    finally:
+        executor.close()
     dask = DaskExecutor(workers=2)
     try:
         on_dask = run_procedure1(pts, mesh, tmp_path / "dask", config, executor=dask,

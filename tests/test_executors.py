@@ -32,8 +32,15 @@ def _check(outcomes: dict) -> None:
 
 def test_process_pool_isolates_every_fault():
     ex = ProcessExecutor(2)
-    outcomes = dict(ex.run(faults.add_remembered, TASKS, faults.remember, (10,), timeout=5))
-    _check(outcomes)
+    try:
+        outcomes = dict(ex.run(faults.add_remembered, TASKS, faults.remember, (10,), timeout=5))
+        _check(outcomes)
+        # The pool lives on: a second object's set-up reaches the same workers.
+        again = dict(ex.run(faults.add_remembered, [("ok", 1), ("ok", 2)], faults.remember,
+                            (100,)))
+        assert again == {("ok", 1): 102, ("ok", 2): 104}
+    finally:
+        ex.close()
 
 
 @pytest.fixture(scope="module")

@@ -64,6 +64,9 @@ class SerialExecutor:
     """Runs tasks one after another in this process. Exceptions fail their task alone;
     a hang or a crash is not isolated, so ``timeout`` is refused."""
 
+    def close(self) -> None:
+        pass
+
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
         if timeout is not None:
             raise ValueError("the serial engine cannot enforce a timeout; use 2 or more "
@@ -82,6 +85,10 @@ class SerialExecutor:
 class ProcessExecutor:
     """Runs tasks on a pool of spawned worker processes (Drake is not fork-safe).
 
+    The pool lives until :meth:`close`, across runs (a batch's objects): each worker
+    sets an object up once, in a cache keyed by the object's hash, so a new object
+    costs no new processes.
+
     Args:
         workers: number of processes.
     """
@@ -90,39 +97,52 @@ class ProcessExecutor:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
+        self._pool = None
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool.join()
+            self._pool = None
 
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
         from pebble import ProcessExpired, ProcessPool
 
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPool(self.workers, initializer=initializer, initargs=initargs,
-                         context=ctx) as pool:
-            futures = {pool.schedule(fn, args=(t,), timeout=timeout): t for t in tasks}
-            for future in as_completed(futures):
-                task = futures[future]
-                try:
-                    yield task, future.result()
-                except FutureTimeout:
-                    yield task, TaskFailure("timeout", f"ran longer than {timeout:g} s")
-                except ProcessExpired as exc:
-                    yield task, TaskFailure("worker died", f"exit code {exc.exitcode}")
-                except Exception as exc:  # noqa: BLE001
-                    yield task, _error(exc)
+        if self._pool is None:
+            self._pool = ProcessPool(self.workers, context=multiprocessing.get_context("spawn"))
+        key = _object_key(initargs)
+        futures = {self._pool.schedule(_call_with_setup,
+                                       args=(fn, initializer, key, initargs, t),
+                                       timeout=timeout): t for t in tasks}
+        for future in as_completed(futures):
+            task = futures[future]
+            try:
+                yield task, future.result()
+            except FutureTimeout:
+                yield task, TaskFailure("timeout", f"ran longer than {timeout:g} s")
+            except ProcessExpired as exc:
+                yield task, TaskFailure("worker died", f"exit code {exc.exitcode}")
+            except Exception as exc:  # noqa: BLE001
+                yield task, _error(exc)
 
 
-# -- Dask --------------------------------------------------------------------------
-_DASK_OBJECT: dict = {}
+def _object_key(initargs) -> str:
+    return hashlib.sha1(pickle.dumps(initargs)).hexdigest()
 
 
-def _dask_call(fn, initializer, object_key: str, initargs, task):
-    """On a Dask worker: set the object up once per worker (a cache keyed by its hash),
-    then run the task."""
-    if initializer is not None and _DASK_OBJECT.get("key") != object_key:
+_WORKER_OBJECT: dict = {}
+
+
+def _call_with_setup(fn, initializer, object_key: str, initargs, task):
+    """In a worker: set the object up once per worker (a cache keyed by its hash), then
+    run the task."""
+    if initializer is not None and _WORKER_OBJECT.get("key") != object_key:
         initializer(*initargs)
-        _DASK_OBJECT["key"] = object_key
+        _WORKER_OBJECT["key"] = object_key
     return fn(task)
 
 
+# -- Dask --------------------------------------------------------------------------
 class DaskExecutor:
     """Runs tasks on a Dask ``distributed`` cluster.
 
@@ -170,14 +190,14 @@ class DaskExecutor:
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
         from distributed import wait
 
-        key = hashlib.sha1(pickle.dumps(initargs)).hexdigest()
+        key = _object_key(initargs)
         shared = self.client.scatter(initargs, broadcast=True) if initargs else initargs
         queue = list(tasks)
         running: dict = {}  # future -> (task, submitted at)
         while queue or running:
             while queue and len(running) < self._slots():
                 task = queue.pop(0)
-                future = self.client.submit(_dask_call, fn, initializer, key, shared, task,
+                future = self.client.submit(_call_with_setup, fn, initializer, key, shared, task,
                                             pure=False)
                 running[future] = (task, time.monotonic())
             try:

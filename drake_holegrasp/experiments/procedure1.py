@@ -171,8 +171,13 @@ def run_procedure1(
     """
     config = config or Procedure1Config()
     plan = plan_procedure1(points, config, label)
-    return run_planned(plan, points, mesh, out_dir, config, executor or make_executor(workers),
-                       progress, label)
+    if executor is not None:
+        return run_planned(plan, points, mesh, out_dir, config, executor, progress, label)
+    own = make_executor(workers)
+    try:
+        return run_planned(plan, points, mesh, out_dir, config, own, progress, label)
+    finally:
+        own.close()
 
 
 @dataclass
