@@ -67,6 +67,11 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
     try:
         on_dask = run_procedure1(pts, mesh, tmp_path / "dask", config, executor=dask,
                                  progress=False)
+        # A second object with the same config on the same cluster (its scattered data
+        # must not collide with the first's).
+        other = run_procedure1(sample_surface(mesh, 2100, 0.002, seed=5), mesh,
+                               tmp_path / "other", config, executor=dask, progress=False)
+        assert len(other.simulated) == 2
         timed_out = run_procedure1(pts, mesh, tmp_path / "timeout",
                                    Procedure1Config(max_hypotheses=2, hypothesis_timeout=0.2),
                                    executor=dask, progress=False)

@@ -191,7 +191,10 @@ class DaskExecutor:
         from distributed import wait
 
         key = _object_key(initargs)
-        shared = self.client.scatter(initargs, broadcast=True) if initargs else initargs
+        # Fresh keys: content-hashed ones would collide with the last object's, released
+        # as this one is scattered (a shared config is the same value for every object).
+        shared = (self.client.scatter(initargs, broadcast=True, hash=False) if initargs
+                  else initargs)
         queue = list(tasks)
         running: dict = {}  # future -> (task, submitted at)
         while queue or running:
