@@ -446,28 +446,18 @@ def _add_single_object_parsers(sub) -> None:
 
     p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")
     _add_input_args(p)
-    p.add_argument("--out", required=True, type=_writable_dir,
-                   help="output folder (resumable)")
-    _add_run_args(p)
-    p.add_argument("--max-hypotheses", type=_positive_int, default=None,
-                   help="run only this many accepted hypotheses (evenly spaced)")
+    _add_procedure1_args(p)
     p.add_argument("--record-best", type=int, default=2,
                    help="write recordings of the N best grasps (default 2)")
-    p.add_argument("--cage", action="store_true",
-                   help="also run the physics cage test on every final grasp")
     p.add_argument("--footprint", action="store_true",
                    help="obstruction test along the hand's whole footprint (5 offset lines), "
                    "not only the paper's centre line")
-    _add_engine_args(p)
     p.set_defaults(func=_cmd_hypotheses)
 
 
-def _add_batch_parser(sub) -> None:
-    p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
-                       "or globs, with a summary across objects")
-    p.add_argument("inputs", nargs="+", metavar="INPUT",
-                   help="mesh or point cloud files, folders of them, globs, or object names")
-    _add_sampling_args(p)
+def _add_procedure1_args(p: argparse.ArgumentParser) -> None:
+    """What hypotheses and batch share: the output folder, the run's settings, the subset,
+    the cage test and the engine."""
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable, per object and per hypothesis)")
     _add_run_args(p)
@@ -476,6 +466,15 @@ def _add_batch_parser(sub) -> None:
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp")
     _add_engine_args(p)
+
+
+def _add_batch_parser(sub) -> None:
+    p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
+                       "or globs, with a summary across objects")
+    p.add_argument("inputs", nargs="+", metavar="INPUT",
+                   help="mesh or point cloud files, folders of them, globs, or object names")
+    _add_sampling_args(p)
+    _add_procedure1_args(p)
     p.set_defaults(func=_cmd_batch, footprint=False)
 
 
