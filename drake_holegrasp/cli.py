@@ -210,16 +210,9 @@ def _cmd_loops(args: argparse.Namespace) -> int:
 
 def _object_mesh(src, max_edge: float):
     """The mesh the hand grasps: the input mesh, else the filtered Delaunay surface."""
-    if src.mesh is not None:
-        return src.mesh
-    import trimesh
+    from .grasping.planning import cloud_surface_mesh
 
-    from .topology import filtered_delaunay
-
-    cx = filtered_delaunay(src.points, max_edge)
-    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
-    mesh.fix_normals()
-    return mesh
+    return src.mesh if src.mesh is not None else cloud_surface_mesh(src.points, max_edge)
 
 
 def _grasp_settings(args: argparse.Namespace) -> dict:
@@ -291,7 +284,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
     config = replace(_procedure1_config(args), object_mass=src.mass)
     out = Path(args.out)
     with _engine(args) as executor:
-        result = run_procedure1(src.points, _object_mesh(src, args.max_edge), out, config,
+        mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings
+        result = run_procedure1(src.points, mesh, out, config,
                                 executor=executor, label=Path(args.input).stem)
     sims = result.simulated
     gli = [r["max_linking"] for r in sims]
@@ -299,7 +293,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
           f"{len(result.records) - len(sims)} rejected; max GLI >= 1.0 in "
           f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
     if args.record_best:
-        for path in record_best(src.points, _object_mesh(src, args.max_edge), result, out,
+        for path in record_best(src.points, mesh, result, out,
                                 args.record_best, config):
             print(f"wrote {path}")
     (out / "input.json").write_text(json.dumps(_input_doc(src, args), indent=1))

@@ -25,6 +25,7 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from ..errors import HolegraspError, InputFileError  # noqa: E402
+from ..grasping.planning import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
 from .executors import Executor  # noqa: E402
@@ -101,7 +102,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
         try:
             src = resolve_input(spec, points, noise, seed, scale, units=units, voxel=voxel,
                                 max_points=max_points, package_paths=package_paths)
-            mesh = src.mesh if src.mesh is not None else _surface_mesh(src.points, config)
+            mesh = (src.mesh if src.mesh is not None
+                    else cloud_surface_mesh(src.points, config.max_edge))
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
         except HolegraspError as exc:
@@ -119,18 +121,6 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     ordered = [rows[n] for n in _names(specs) if n in rows]
     write_batch_summary(out, ordered, config)
     return out / "report.md"
-
-
-def _surface_mesh(points: np.ndarray, config: Procedure1Config):
-    """A cloud without a mesh is grasped against its filtered Delaunay surface."""
-    import trimesh
-
-    from ..topology import filtered_delaunay
-
-    cx = filtered_delaunay(points, config.max_edge)
-    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
-    mesh.fix_normals()
-    return mesh
 
 
 def _object_row(name: str, folder: Path, wall: float) -> dict:

@@ -198,6 +198,8 @@ class DaskExecutor:
         queue = list(tasks)
         running: dict = {}  # future -> (task, submitted at)
         while queue or running:
+            # Asked at every poll, so fewer tasks go out while a restarted or killed worker
+            # is away (asked once per run, the fault test lost the scattered data).
             while queue and len(running) < self._slots():
                 task = queue.pop(0)
                 future = self.client.submit(_call_with_setup, fn, initializer, key, shared, task,

@@ -36,6 +36,17 @@ def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
     return cx.points, cx.boundary_triangles()
 
 
+def cloud_surface_mesh(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
+    """The mesh a cloud without one is grasped against: its filtered Delaunay surface,
+    merged and with consistent normals (a trimesh.Trimesh)."""
+    import trimesh
+
+    cx = filtered_delaunay(points, max_edge)
+    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
+    mesh.fix_normals()
+    return mesh
+
+
 @dataclass
 class SegmentPlan:
     """A segment's start pose and a priori verdict."""
