@@ -172,20 +172,22 @@ def test_json_shape():
     assert lp["vertices"][0] != lp["vertices"][-1]
 
 
-def test_collapsed_annotation_gives_the_reference_basis_at_6000_points():
-    """The collapses before the GF(2) reduction (issue: loops at sensor scale) are exact:
-    at 6000 points the same loop lengths as reducing every triangle, on two objects."""
+def test_fast_path_gives_the_reference_basis_at_6000_points():
+    """The collapses and the skipped roots (issue: loops at sensor scale) are exact: at
+    6000 points the same loop lengths as reducing every triangle and searching every
+    root of the cover, on three objects."""
     from drake_holegrasp.objects import make_object, sample_surface
-    from drake_holegrasp.topology import filtered_delaunay
-    from drake_holegrasp.topology.homology import redundant_triangles, shortest_homology_basis
+    from drake_holegrasp.topology.collapse import tetrahedron_collapse
 
-    for name in ("double_torus", "chair"):
+    for name in ("double_torus", "chair", "torus"):
         pts = sample_surface(make_object(name), 6000, 0.002, seed=1)
         cx = filtered_delaunay(pts, 0.04)
-        assert redundant_triangles(len(pts), cx.triangles, cx.tetrahedra).sum() >= len(
-            cx.tetrahedra)  # at least one triangle per tetrahedron goes
+        assert tetrahedron_collapse(len(pts), cx.triangles, cx.tetrahedra).sum() == len(
+            cx.tetrahedra)  # one triangle per tetrahedron goes
         fast = shortest_homology_basis(cx, compute_persistence=False)
-        slow = shortest_homology_basis(cx, compute_persistence=False, collapse=False)
-        assert fast.betti1 == slow.betti1 == cx.betti[1] >= 2
+        slow = shortest_homology_basis(cx, compute_persistence=False, collapse=False,
+                                       skip_roots=False)
+        assert fast.betti1 == slow.betti1 == cx.betti[1] >= 1
+        assert fast.roots_skipped > 0 and slow.roots_skipped == 0
         np.testing.assert_allclose([lp.length for lp in fast.loops],
                                    [lp.length for lp in slow.loops], rtol=1e-12)

@@ -67,20 +67,22 @@ class PointCloudNoise(LeafSystem):
 
     Args:
         sigma: noise standard deviation per coordinate (m).
-        max_points: keep at most this many points (evenly strided, deterministic).
+        max_points: keep at most this many points (evenly strided, deterministic);
+            None keeps them all.
         seed: noise seed.
     """
 
-    def __init__(self, sigma: float = 0.003, max_points: int = 3000, seed: int = 0):
+    def __init__(self, sigma: float = 0.003, max_points: int | None = 3000, seed: int = 0):
         super().__init__()
-        self._sigma, self._max, self._seed = float(sigma), int(max_points), int(seed)
+        self._sigma, self._seed = float(sigma), int(seed)
+        self._max = None if max_points is None else int(max_points)
         self.DeclareAbstractInputPort("point_cloud", AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort("point_cloud", lambda: AbstractValue.Make(PointCloud(0)),
                                        self._calc)
 
     def _calc(self, context, output) -> None:
         xyz = finite_points(self.get_input_port().Eval(context))
-        if len(xyz) > self._max:
+        if self._max is not None and len(xyz) > self._max:
             idx = np.unique(np.linspace(0, len(xyz) - 1, self._max).round().astype(int))
             xyz = xyz[idx]
         if self._sigma > 0 and len(xyz):
@@ -94,6 +96,56 @@ class ViewResult:
     raw_points: int  # finite points in the depth image
     loops: LoopSet
     camera: RigidTransform
+
+
+def _view_diagram(mesh, camera, width, height, fov_y, sigma, max_points, seed,
+                  max_edge=None):
+    """object -> RgbdSensor -> DepthImageToPointCloud -> PointCloudNoise [-> LoopExtractor].
+
+    Returns:
+        (builder, to_cloud, noise, extractor or None), not yet built.
+    """
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+    add_mesh_object(plant, mesh)
+    plant.Finalize()
+    core = RenderCameraCore(RENDERER, CameraInfo(width, height, fov_y), ClippingRange(0.05, 5.0),
+                            RigidTransform())
+    sensor = builder.AddSystem(RgbdSensor(scene_graph.world_frame_id(), camera,
+                                          DepthRenderCamera(core, DepthRange(0.06, 4.5))))
+    to_cloud = builder.AddSystem(DepthImageToPointCloud(core.intrinsics()))
+    noise = builder.AddSystem(PointCloudNoise(sigma, max_points, seed))
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    builder.Connect(sensor.depth_image_32F_output_port(), to_cloud.depth_image_input_port())
+    builder.Connect(sensor.body_pose_in_world_output_port(), to_cloud.camera_pose_input_port())
+    builder.Connect(to_cloud.point_cloud_output_port(), noise.get_input_port())
+    extractor = None
+    if max_edge is not None:
+        extractor = builder.AddSystem(LoopExtractor(max_edge))
+        builder.Connect(noise.get_output_port(), extractor.get_input_port())
+    return builder, to_cloud, noise, extractor
+
+
+def depth_cloud(mesh: trimesh.Trimesh, camera: RigidTransform, width: int = 1280,
+                height: int = 960, fov_y: float = np.deg2rad(45), sigma: float = 0.003,
+                max_points: int | None = None, seed: int = 0) -> np.ndarray:
+    """The noisy world-frame cloud of one rendered depth view, every finite pixel.
+
+    Args:
+        mesh: the object (world frame); camera: X_WC, e.g. from :func:`view_pose`.
+        width, height, fov_y: the depth camera; sigma: sensor noise (m).
+        max_points: cap on the cloud (None: full resolution).
+
+    Returns:
+        (N, 3) points.
+    """
+    builder, _, noise, _ = _view_diagram(mesh, camera, width, height, fov_y, sigma,
+                                         max_points, seed)
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    cloud = noise.get_output_port().Eval(noise.GetMyContextFromRoot(ctx))
+    return np.asarray(cloud.xyzs(), dtype=np.float64).T
 
 
 def partial_view(
@@ -115,23 +167,8 @@ def partial_view(
         width, height, fov_y: the depth camera.
         sigma: sensor noise (m); max_points: cloud size cap (the paper's view has 3213).
     """
-    builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-    scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
-    add_mesh_object(plant, mesh)
-    plant.Finalize()
-    core = RenderCameraCore(RENDERER, CameraInfo(width, height, fov_y), ClippingRange(0.05, 5.0),
-                            RigidTransform())
-    sensor = builder.AddSystem(RgbdSensor(scene_graph.world_frame_id(), camera,
-                                          DepthRenderCamera(core, DepthRange(0.06, 4.5))))
-    to_cloud = builder.AddSystem(DepthImageToPointCloud(core.intrinsics()))
-    noise = builder.AddSystem(PointCloudNoise(sigma, max_points, seed))
-    extractor = builder.AddSystem(LoopExtractor(max_edge))
-    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
-    builder.Connect(sensor.depth_image_32F_output_port(), to_cloud.depth_image_input_port())
-    builder.Connect(sensor.body_pose_in_world_output_port(), to_cloud.camera_pose_input_port())
-    builder.Connect(to_cloud.point_cloud_output_port(), noise.get_input_port())
-    builder.Connect(noise.get_output_port(), extractor.get_input_port())
+    builder, to_cloud, noise, extractor = _view_diagram(
+        mesh, camera, width, height, fov_y, sigma, max_points, seed, max_edge)
     diagram = builder.Build()
     ctx = diagram.CreateDefaultContext()
     raw = np.asarray(to_cloud.point_cloud_output_port().Eval(

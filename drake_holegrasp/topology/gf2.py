@@ -62,6 +62,15 @@ def words_to_int(row: np.ndarray) -> int:
     return v
 
 
+def words_to_ints(words: np.ndarray) -> list[int]:
+    """Each row of an (n, W) uint64 array as one Python int (inverse of ints_to_words)."""
+    columns = [words[:, w].tolist() for w in range(words.shape[1])]
+    out = columns[-1]
+    for w in range(words.shape[1] - 2, -1, -1):
+        out = [(hi << 64) | lo for hi, lo in zip(out, columns[w])]
+    return out
+
+
 def rank_gf2(matrix: np.ndarray) -> int:
     """Rank over GF(2) of a dense 0/1 matrix (rows are vectors).
 
