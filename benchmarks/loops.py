@@ -1,13 +1,15 @@
 """Benchmark: filtered Delaunay complex + exact shortest loops, against gudhi.
 
-For every built-in object at 2100 points (sigma 0.3 cm) and for the torus at
-1k..20k points, prints the complex sizes, the time for the complex and for
-the exact loops, the peak memory of the loop computation (tracemalloc), the
-number of enclosed voids filled and the time of the raw (unfilled) complex, and
-gudhi's time to compute persistence of the same complex (filtered by edge
-length) as a yardstick. Runs pinned to one core.
+For every built-in object at 2100 points (sigma 0.3 cm), for the torus at
+1k..100k points, and for the cup seen by the partial-view camera (0.7 m away,
+sigma 0.3 cm) at 320x240, 640x480 and its full 1280x960 resolution, prints the
+complex sizes, the time for the complex and for the exact loops, the peak memory
+of complex + loops (tracemalloc), the roots the exact search grew trees from and
+those it ruled out, the number of enclosed voids filled and the time of the raw
+(unfilled) complex, and gudhi's time to compute persistence of the same complex
+(filtered by edge length) as a yardstick. Runs pinned to one core.
 
-    python benchmarks/loops.py [--quick]
+    python benchmarks/loops.py [--quick] [--max-points N]
 """
 
 from __future__ import annotations
@@ -66,14 +68,26 @@ def run(label: str, points: np.ndarray, repeats: int = 3) -> dict:
     print(f"{label:<22} {s['vertices']:>6} {s['edges']:>7} {s['triangles']:>7} "
           f"{s['tetrahedra']:>7}  b={list(cx.betti)!s:<10} {best_cx:7.3f} {best_loops:7.3f} "
           f"{total:7.3f} {peak / 2**20:8.1f} {g:8.3f} {total / g:6.2f}x  roots={basis.roots_used}"
+          f"/{basis.roots_used + basis.roots_skipped}"
           f"  voids={cx.voids_filled} raw complex {best_raw:.3f}", flush=True)
     return {"label": label, "complex_s": best_cx, "loops_s": best_loops, "peak_mb": peak / 2**20,
             "gudhi_s": g, "betti": cx.betti}
 
 
+def camera_views(sizes) -> list[tuple[str, np.ndarray]]:
+    """The partial-view experiment's cup view (Fig. 10 set-up) at several resolutions."""
+    from drake_holegrasp.sim.depth_view import depth_cloud, view_pose
+
+    mesh = make_object("cup")
+    camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30.0, 35.0)
+    return [(f"cup view {w}x{h}", depth_cloud(mesh, camera, w, h)) for w, h in sizes]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="objects and 1k/2k tori only")
+    parser.add_argument("--max-points", type=int, default=100_000,
+                        help="skip the rows larger than this (default 100000)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
@@ -81,10 +95,16 @@ def main() -> None:
           "   total  peak MB  gudhi s  ratio")
     for name in sorted(BUILTIN_OBJECTS):
         run(f"{name} 2100", sample_surface(make_object(name), 2100, 0.003, seed=0))
-    sizes = [1000, 2000] if args.quick else [1000, 2000, 5000, 10000, 20000]
+    sizes = [1000, 2000] if args.quick else [1000, 2000, 5000, 10000, 20000, 50000, 100000]
     torus = make_object("torus")
     for n in sizes:
-        run(f"torus {n}", sample_surface(torus, n, 0.003, seed=0), repeats=1 if n > 5000 else 3)
+        if n <= args.max_points:
+            run(f"torus {n}", sample_surface(torus, n, 0.003, seed=0),
+                repeats=1 if n > 5000 else 3)
+    views = [(320, 240)] if args.quick else [(320, 240), (640, 480), (1280, 960)]
+    for label, points in camera_views(views):
+        if len(points) <= 1.2 * args.max_points:
+            run(f"{label} {len(points)}", points, repeats=1 if len(points) > 5000 else 3)
 
 
 if __name__ == "__main__":

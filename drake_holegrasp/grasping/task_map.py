@@ -223,8 +223,9 @@ def jacobian_transpose_step(
     step = params.gain * jac.T @ (np.asarray(params.weights) * params.task_error(gamma))
     if not params.clamp:
         return np.clip(p + step, lower, upper)
-    limits = np.r_[np.full(3, params.max_translation), np.full(3, params.max_rotation),
-                   np.full(len(p) - 6, params.max_joint)]
+    limits = np.concatenate([np.full(3, params.max_translation),
+                             np.full(3, params.max_rotation),
+                             np.full(len(p) - 6, params.max_joint)])
     ratio = np.max(np.abs(step) / limits)
     if ratio > 1.0:
         step = step / ratio

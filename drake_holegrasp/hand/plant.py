@@ -282,12 +282,35 @@ class BarrettHand:
 
     def dq_dp(self) -> np.ndarray:
         """(nq, 10) derivative of the plant positions with respect to p (constant)."""
+        return self._dq_dp.copy()
+
+    @cached_property
+    def _dq_dp(self) -> np.ndarray:
+        self._require_finalized()
         s = np.zeros((self.plant.num_positions(), STATE_SIZE))
         s[self.q_index, np.arange(STATE_SIZE)] = 1.0
         for follower, leader, ratio in self.coupled:
             col = np.flatnonzero(self.q_index == leader)[0]
             s[follower, col] = ratio
         return s
+
+    def frame(self, name: str):
+        """The hand's frame of that name (looked up once)."""
+        frames = self.__dict__.setdefault("_frames", {})
+        if name not in frames:
+            frames[name] = self.plant.GetFrameByName(name, self.instance)
+        return frames[name]
+
+    @cached_property
+    def _curve_points_by_frame(self) -> list[tuple[str, np.ndarray, np.ndarray]]:
+        """The control points grouped by frame: (frame, flat indices into the (2 * 8)
+        points, (3, n) points in that frame); one kinematics query per frame."""
+        groups: dict[str, list] = {}
+        for c, spec in enumerate(CONTROL_CURVES):
+            for k, (frame, point) in enumerate(spec.points):
+                groups.setdefault(frame, []).append((c * CURVE_POINTS + k, point))
+        return [(f, np.array([i for i, _ in g]), np.array([p for _, p in g], float).T)
+                for f, g in groups.items()]
 
     def desired_state(self, p_desired, v_desired=None, distal=None) -> np.ndarray:
         """The vector for the plant's desired-state port of this instance (2 x 13).
@@ -300,14 +323,14 @@ class BarrettHand:
         v = np.zeros(STATE_SIZE) if v_desired is None else np.asarray(v_desired, float)
         if distal is None:
             distal = DISTAL_RATIO * p_desired[MOTOR_INDEX]
-        q_src = np.r_[p_desired, distal]
-        v_src = np.r_[v, np.zeros(3)]
+        q_src = np.concatenate([p_desired, np.asarray(distal, dtype=float).reshape(3)])
+        v_src = np.concatenate([v, np.zeros(3)])
         return np.concatenate([q_src[self.actuator_order], v_src[self.actuator_order]])
 
     # -- geometry ---------------------------------------------------------
     def palm_pose(self, context) -> RigidTransform:
         """X_W_palmcentre: origin at the palm surface centre, z along the palm normal."""
-        return self.plant.GetFrameByName("palm_centre", self.instance).CalcPoseInWorld(context)
+        return self.frame("palm_centre").CalcPoseInWorld(context)
 
     def palm_centre_and_normal(self, context) -> tuple[np.ndarray, np.ndarray]:
         X = self.palm_pose(context)
@@ -315,15 +338,12 @@ class BarrettHand:
 
     def control_curves(self, context) -> np.ndarray:
         """(2, 8, 3) world positions of the control points of alpha_1 and alpha_2."""
-        out = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3))
+        out = np.zeros((len(CONTROL_CURVES) * CURVE_POINTS, 3))
         world = self.plant.world_frame()
-        for c, spec in enumerate(CONTROL_CURVES):
-            for k, (frame, point) in enumerate(spec.points):
-                f = self.plant.GetFrameByName(frame, self.instance)
-                out[c, k] = self.plant.CalcPointsPositions(
-                    context, f, np.array(point, dtype=float).reshape(3, 1), world
-                ).ravel()
-        return out
+        for frame, rows, local in self._curve_points_by_frame:
+            out[rows] = self.plant.CalcPointsPositions(context, self.frame(frame), local,
+                                                       world).T
+        return out.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3)
 
     def control_curve_jacobians(self, context) -> tuple[np.ndarray, np.ndarray]:
         """Control points and their Jacobians with respect to p.
@@ -335,19 +355,18 @@ class BarrettHand:
         """
         plant = self.plant
         world = plant.world_frame()
-        s = self.dq_dp()
-        pts = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3))
-        jac = np.zeros((len(CONTROL_CURVES), CURVE_POINTS, 3, STATE_SIZE))
-        for c, spec in enumerate(CONTROL_CURVES):
-            for k, (frame, point) in enumerate(spec.points):
-                f = plant.GetFrameByName(frame, self.instance)
-                p_f = np.array(point, dtype=float).reshape(3, 1)
-                pts[c, k] = plant.CalcPointsPositions(context, f, p_f, world).ravel()
-                j_q = plant.CalcJacobianTranslationalVelocity(
-                    context, JacobianWrtVariable.kQDot, f, p_f, world, world
-                )
-                jac[c, k] = j_q @ s
-        return pts, jac
+        s = self._dq_dp
+        n = len(CONTROL_CURVES) * CURVE_POINTS
+        pts = np.zeros((n, 3))
+        jac = np.zeros((n, 3, STATE_SIZE))
+        for frame, rows, local in self._curve_points_by_frame:
+            f = self.frame(frame)
+            pts[rows] = plant.CalcPointsPositions(context, f, local, world).T
+            j_q = plant.CalcJacobianTranslationalVelocity(
+                context, JacobianWrtVariable.kQDot, f, local, world, world)
+            jac[rows] = (j_q @ s).reshape(len(rows), 3, STATE_SIZE)
+        return (pts.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3),
+                jac.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3, STATE_SIZE))
 
     def kinematics(self, context) -> HandKinematics:
         """Control curves, palm centre and collision samples with their Jacobians wrt p."""
@@ -356,9 +375,9 @@ class BarrettHand:
         palm_jac = self.point_jacobian(context, "palm_centre")
         pts, jacs, radii = [], [], []
         plant, world = self.plant, self.plant.world_frame()
-        s = self.dq_dp()
+        s = self._dq_dp
         for frame_name, local, radius in COLLISION_SAMPLES:
-            f = plant.GetFrameByName(frame_name, self.instance)
+            f = self.frame(frame_name)
             pts.append(plant.CalcPointsPositions(context, f, local.T, world).T)
             j = plant.CalcJacobianTranslationalVelocity(
                 context, JacobianWrtVariable.kQDot, f, local.T, world, world)
@@ -370,11 +389,10 @@ class BarrettHand:
     def point_jacobian(self, context, frame_name: str, point=(0.0, 0.0, 0.0)) -> np.ndarray:
         """(3, 10) Jacobian with respect to p of a point fixed in a hand frame."""
         plant = self.plant
-        f = plant.GetFrameByName(frame_name, self.instance)
         j_q = plant.CalcJacobianTranslationalVelocity(
-            context, JacobianWrtVariable.kQDot, f, np.asarray(point, float).reshape(3, 1),
-            plant.world_frame(), plant.world_frame())
-        return j_q @ self.dq_dp()
+            context, JacobianWrtVariable.kQDot, self.frame(frame_name),
+            np.asarray(point, float).reshape(3, 1), plant.world_frame(), plant.world_frame())
+        return j_q @ self._dq_dp
 
 
 def add_barrett_hand(

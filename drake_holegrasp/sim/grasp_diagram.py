@@ -313,7 +313,8 @@ def _add_grasp_chain(scene, potential: MeshDistanceField, loop_port, selector: S
     controller = b.AddSystem(JacobianTransposeController(
         hand, p0=p0, params=config.controller, period=config.control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
-    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=config.control_period,
+    # The auto-grasp acts on contacts and motor angles, which change only at plant steps.
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=plant.time_step(),
                                  params=config.auto_grasp))
     switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
     linking = b.AddSystem(LinkingMonitor(hand))

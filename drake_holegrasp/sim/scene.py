@@ -100,11 +100,15 @@ def drive_hand(scene: HandScene, motor_command, motor_initial=(0.0, 0.0, 0.0)) -
         motor_command: an OutputPort of p commands (base pose, spread, three motors).
         motor_initial: (3,) the finger motors' angles at the start.
 
+    The motors and clutches update at the plant's step: the discrete plant reads their
+    command, and they read its state, only then.
+
     Returns:
         The TorqueSwitch, wired between the port and the plant's desired-state input.
     """
     b, plant = scene.builder, scene.plant
-    switch = b.AddSystem(TorqueSwitch(scene.hand, motor_initial=motor_initial))
+    switch = b.AddSystem(TorqueSwitch(scene.hand, period=plant.time_step(),
+                                      motor_initial=motor_initial))
     switch.set_name("torque_switch")
     b.Connect(motor_command, switch.GetInputPort("motor_command"))
     b.Connect(plant.get_state_output_port(), switch.GetInputPort("plant_state"))

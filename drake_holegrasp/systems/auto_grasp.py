@@ -158,7 +158,7 @@ class AutoGrasp(LeafSystem):
                 p_cmd[i] = min(p_cmd[i] + self._close_step, STATE_UPPER[i])
         p_cmd = np.clip(p_cmd, STATE_LOWER, STATE_UPPER)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.r_[float(phase), p_cmd, travel])
+            np.concatenate([[float(phase)], p_cmd, [travel]]))
 
     def _out_command(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()

@@ -88,7 +88,7 @@ class JacobianTransposeController(LeafSystem):
         hist = xd[STATE_SIZE + 1:]
         hist[k % len(hist)] = gamma[0] + gamma[1]
         discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.r_[p_new, float(k), hist])
+            np.concatenate([p_new, [float(k)], hist]))
 
     def _out_converged(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()

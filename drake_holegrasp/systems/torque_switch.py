@@ -96,7 +96,7 @@ class TorqueSwitch(LeafSystem):
         q_prox, v_prox, _ = self._joints(context)
         engaged, m_b = switch_update(motor, q_prox, v_prox, engaged, m_b, self.params)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.r_[engaged.astype(float), m_b, motor])
+            np.concatenate([engaged.astype(float), m_b, motor]))
 
     def _out_desired(self, context, output: BasicVector) -> None:
         engaged, m_b = self._clutch(context)
