@@ -28,6 +28,8 @@ _FAST_STEPS = replace(ControllerParams(), max_translation=0.008, max_rotation=0.
                       max_joint=0.06)
 VARIANTS = {
     "chosen (pre-shape 45 deg, 8 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "auto-grasp 5 ms, motors 4 ms (until 2026-12-14)": replace(
+        CHOSEN, motor_period=0.004, auto_grasp=replace(AutoGraspParams(), period=0.005)),
     "4 ms plant (the default until 2026-12)": replace(CHOSEN, time_step=0.004),
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),

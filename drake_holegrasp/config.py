@@ -36,6 +36,8 @@ class AutoGraspParams:
         close_speed: motor speed while closing (rad/s); the BH8-280's motor closes a
             finger from flat to 140 deg in about a second.
         stall: motor lag (rad) that means the finger is blocked.
+        period: update period (s); None: the plant's step (it acts on contacts and motor
+            angles, which change only then).
 
     0.15 m/s and 2.4 rad/s give the outcomes of 0.05 m/s and 1.2 rad/s at half the
     simulated time (``benchmarks/tuning.py``).
@@ -45,6 +47,7 @@ class AutoGraspParams:
     max_travel: float = 0.12
     close_speed: float = 2.4
     stall: float = 0.3
+    period: float | None = None
 
 
 @dataclass(frozen=True)
@@ -71,7 +74,9 @@ class GraspConfig:
             sampled power-grasp baseline's (grasping.baselines), seeded by ``start_seed``
             and the hypothesis.
         time_step: the plant's discrete step (s).
-        control_period: the controller's and the auto-grasp's period (s).
+        control_period: the controller's period (s).
+        motor_period: the finger motors' and clutches' (TorqueSwitch) update period (s);
+            None: the plant's step.
         max_time: simulated-time limit per hypothesis (s).
         settle_time: simulated time after the last finger closed (s).
         controller: the Jacobian-transpose controller's parameters (gains, weights).
@@ -91,6 +96,7 @@ class GraspConfig:
     start_seed: int = 0
     time_step: float = DEFAULT_TIME_STEP
     control_period: float = DEFAULT_CONTROL_PERIOD
+    motor_period: float | None = None
     max_time: float = 25.0
     settle_time: float = 0.3
     controller: ControllerParams = field(default_factory=ControllerParams)

@@ -71,3 +71,13 @@ def test_make_executor_names_the_engines():
     assert isinstance(make_executor(2), ProcessExecutor)
     with pytest.raises(ValueError, match="unknown engine 'spark'"):
         make_executor(2, "spark")
+
+
+def test_dask_keeps_the_set_up_when_every_worker_is_restarted(dask_executor):
+    # Both workers hang and are restarted at once: the scattered set-up is gone from the
+    # cluster, and is scattered again for the tasks after them.
+    tasks = [("hang", 1), ("hang", 2), ("ok", 3), ("ok", 4), ("ok", 5)]
+    outcomes = dict(dask_executor.run(faults.add_remembered, tasks, faults.remember, (10,),
+                                      timeout=4))
+    assert outcomes[("hang", 1)].kind == outcomes[("hang", 2)].kind == "timeout"
+    assert [outcomes[("ok", n)] for n in (3, 4, 5)] == [16, 18, 20]

@@ -14,9 +14,11 @@ key); an outcome is the task's result or a :class:`TaskFailure`.
 
 from __future__ import annotations
 
+import asyncio
 import hashlib
 import logging
 import multiprocessing
+import os
 import pickle
 import time
 import traceback
@@ -148,7 +150,9 @@ class DaskExecutor:
 
     At most one task per worker thread is in flight, so a task's wall time is counted
     from its submission; a task past ``timeout`` is recorded as failed and its worker
-    restarted (the nanny brings it back). A task whose worker dies fails with
+    process ended (the nanny starts a fresh one). Tasks that meet that worker's end, or
+    whose scattered set-up went with every worker that held it, are submitted again (up
+    to twice), the set-up scattered anew. A task whose worker dies of its own fails with
     ``KilledWorker`` (a ``LocalCluster`` started here allows no retries; an existing
     scheduler retries as its ``distributed.scheduler.allowed-failures`` says).
 
@@ -165,6 +169,7 @@ class DaskExecutor:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self._cluster = None
+        self._ended: set[str] = set()  # workers ended here for a timeout
         if address is None:
             with dask.config.set({"distributed.scheduler.allowed-failures": 0,
                                   "distributed.worker.daemon": False}):
@@ -188,16 +193,15 @@ class DaskExecutor:
         return max(1, sum(w.get("nthreads", 1) for w in info.values()))
 
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
-        from distributed import wait
-
         key = _object_key(initargs)
-        # Fresh keys: content-hashed ones would collide with the last object's, released
-        # as this one is scattered (a shared config is the same value for every object).
-        shared = (self.client.scatter(initargs, broadcast=True, hash=False) if initargs
-                  else initargs)
+        shared = self._scatter(initargs)
         queue = list(tasks)
         running: dict = {}  # future -> (task, submitted at)
+        resubmitted: dict = {}
         while queue or running:
+            # Scattered again if every worker holding it went (all restarted at once).
+            if initargs and any(f.status != "finished" for f in shared):
+                shared = self._scatter(initargs)
             # Asked at every poll, so fewer tasks go out while a restarted or killed worker
             # is away (asked once per run, the fault test lost the scattered data).
             while queue and len(running) < self._slots():
@@ -205,19 +209,41 @@ class DaskExecutor:
                 future = self.client.submit(_call_with_setup, fn, initializer, key, shared, task,
                                             pure=False)
                 running[future] = (task, time.monotonic())
-            try:
-                done = wait(list(running), timeout=0.5, return_when="FIRST_COMPLETED").done
-            except TimeoutError:  # none finished within the poll
-                done = set()
-            for future in done:
+            for future in _finished(running):
                 task, _ = running.pop(future)
+                # Cancelled by the scheduler (its set-up was lost with the workers), or on a
+                # worker ended for another task's timeout: not the task's fault, so it goes
+                # again, up to twice.
+                if self._not_its_fault(future) and resubmitted.get(id(task), 0) < 2:
+                    resubmitted[id(task)] = resubmitted.get(id(task), 0) + 1
+                    queue.insert(0, task)
+                    continue
                 yield task, self._outcome(future)
             if timeout is not None:
                 yield from self._expire(running, timeout)
 
+    def _not_its_fault(self, future) -> bool:
+        from distributed import KilledWorker
+
+        if future.status == "cancelled":
+            return True
+        if future.status != "error":
+            return False
+        exc = future.exception()
+        return (isinstance(exc, KilledWorker)
+                and getattr(exc.last_worker, "address", None) in self._ended)
+
+    def _scatter(self, initargs):
+        # Fresh keys: content-hashed ones would collide with the last object's, released
+        # as this one is scattered (a shared config is the same value for every object).
+        return (self.client.scatter(list(initargs), broadcast=True, hash=False) if initargs
+                else initargs)
+
     def _outcome(self, future):
         from distributed import KilledWorker
 
+        if future.status == "cancelled":
+            return TaskFailure("error", "cancelled by the Dask scheduler")
         try:
             return future.result()
         except KilledWorker as exc:
@@ -238,7 +264,28 @@ class DaskExecutor:
             future.cancel()
             yield task, TaskFailure("timeout", f"ran longer than {timeout:g} s")
         if hung:
-            self.client.restart_workers(hung)
+            # The hung worker process ends at once and its nanny starts a fresh one (a
+            # blocking restart_workers waited 120 s for two workers restarted together).
+            self._ended.update(hung)
+            self.client.run(_end_worker_process, workers=hung)
+
+
+async def _end_worker_process() -> None:
+    """Run in a worker's event loop: end its process a moment after answering."""
+    asyncio.get_running_loop().call_later(0.1, os._exit, 1)
+
+
+def _finished(running: dict, poll: float = 0.5) -> list:
+    """The futures among ``running`` that finished, erred or were cancelled, waiting up to
+    ``poll`` seconds for the first."""
+    from distributed import wait
+    from distributed.client import FuturesCancelledError
+
+    try:
+        wait(list(running), timeout=poll, return_when="FIRST_COMPLETED")
+    except (TimeoutError, FuturesCancelledError):  # none finished, or one was cancelled
+        pass
+    return [f for f in running if f.status in ("finished", "error", "cancelled")]
 
 
 def make_executor(workers: int, engine: str = "local", address: str | None = None):

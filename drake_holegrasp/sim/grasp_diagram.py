@@ -313,10 +313,11 @@ def _add_grasp_chain(scene, potential: MeshDistanceField, loop_port, selector: S
     controller = b.AddSystem(JacobianTransposeController(
         hand, p0=p0, params=config.controller, period=config.control_period))
     object_geoms = plant.GetCollisionGeometriesForBody(scene.object_body)
-    # The auto-grasp acts on contacts and motor angles, which change only at plant steps.
-    auto = b.AddSystem(AutoGrasp(hand, object_geoms, period=plant.time_step(),
+    auto = b.AddSystem(AutoGrasp(hand, object_geoms,
+                                 period=config.auto_grasp.period or plant.time_step(),
                                  params=config.auto_grasp))
-    switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:])
+    switch = drive_hand(scene, auto.GetOutputPort("motor_command"), p0[7:],
+                        config.motor_period)
     linking = b.AddSystem(LinkingMonitor(hand))
     for system, name in ((selector, "segment_selector"),
                          (coords, "topology_coordinates"), (controller, "jt_controller"),

@@ -92,22 +92,22 @@ def make_hand_scene(
     return HandScene(builder, plant, scene_graph, hand, body, meshcat, visualizer)
 
 
-def drive_hand(scene: HandScene, motor_command, motor_initial=(0.0, 0.0, 0.0)) -> TorqueSwitch:
+def drive_hand(scene: HandScene, motor_command, motor_initial=(0.0, 0.0, 0.0),
+               period: float | None = None) -> TorqueSwitch:
     """Drive the hand from a (10,) motor-command output port through its TorqueSwitch.
 
     Args:
         scene: a scene from :func:`make_hand_scene` (not yet built).
         motor_command: an OutputPort of p commands (base pose, spread, three motors).
         motor_initial: (3,) the finger motors' angles at the start.
-
-    The motors and clutches update at the plant's step: the discrete plant reads their
-    command, and they read its state, only then.
+        period: the motors' and clutches' update period (s); None: the plant's step (the
+            discrete plant reads their command, and they read its state, only then).
 
     Returns:
         The TorqueSwitch, wired between the port and the plant's desired-state input.
     """
     b, plant = scene.builder, scene.plant
-    switch = b.AddSystem(TorqueSwitch(scene.hand, period=plant.time_step(),
+    switch = b.AddSystem(TorqueSwitch(scene.hand, period=period or plant.time_step(),
                                       motor_initial=motor_initial))
     switch.set_name("torque_switch")
     b.Connect(motor_command, switch.GetInputPort("motor_command"))
