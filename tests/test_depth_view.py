@@ -32,3 +32,19 @@ def test_side_view_at_handle_height_loses_the_hole():
     mesh = make_object("cup")
     view = partial_view(mesh, view_pose(mesh.bounds.mean(axis=0), 0.7, 0, 0))
     assert handle_loop(view.loops) is None
+
+
+def test_full_resolution_cloud_keeps_every_finite_pixel():
+    # The loops benchmark's sensor-scale input: every pixel on the cup, 4x the pixels
+    # for twice the resolution, on the surface.
+    from drake_holegrasp.sim.depth_view import depth_cloud
+
+    mesh = make_object("cup")
+    camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30, 35)
+    small = depth_cloud(mesh, camera, 160, 120, sigma=0.0)
+    large = depth_cloud(mesh, camera, 320, 240, sigma=0.0)
+    assert np.isfinite(large).all() and len(small) > 300
+    assert 3.5 < len(large) / len(small) < 4.5
+    assert len(large) == partial_view(mesh, camera, sigma=0.0).raw_points
+    d = np.abs(trimesh.proximity.signed_distance(mesh, large[::20]))
+    assert np.percentile(d, 95) < 0.004

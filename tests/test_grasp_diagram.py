@@ -48,6 +48,30 @@ def test_diagram_has_the_named_systems():
         {"point_cloud", "start_pose"}
 
 
+def test_hand_systems_update_at_the_plant_step_unless_told():
+    from dataclasses import replace
+
+    from drake_holegrasp.config import AutoGraspParams, GraspConfig
+
+    bar, loops = _bar_setup()
+
+    def periods(config):
+        g = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False,
+                                config=config)
+        return {name: g.diagram.GetSubsystemByName(name)
+                .GetUniquePeriodicDiscreteUpdateAttribute().period_sec()
+                for name in ("jt_controller", "auto_grasp", "torque_switch")}
+
+    default = GraspConfig()
+    assert periods(default) == {"jt_controller": default.control_period,
+                                "auto_grasp": default.time_step,
+                                "torque_switch": default.time_step}
+    old = replace(default, motor_period=0.004,
+                  auto_grasp=replace(AutoGraspParams(), period=0.005))
+    assert periods(old) == {"jt_controller": default.control_period, "auto_grasp": 0.005,
+                            "torque_switch": 0.004}
+
+
 def test_wraps_a_straight_bar():
     bar, loops = _bar_setup()
     result = run_grasp(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False, max_time=20)

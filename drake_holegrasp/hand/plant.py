@@ -182,6 +182,7 @@ class BarrettHand:
                  start: RigidTransform, start_frame: FixedOffsetFrame, joints: list):
         self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
         self.start_frame = start_frame
+        self._frames: dict[str, object] = {}
 
     def set_start(self, context, X_WS: RigidTransform) -> None:
         """Move the start frame (the pose p = 0 stands for) in a plant context."""
@@ -296,10 +297,9 @@ class BarrettHand:
 
     def frame(self, name: str):
         """The hand's frame of that name (looked up once)."""
-        frames = self.__dict__.setdefault("_frames", {})
-        if name not in frames:
-            frames[name] = self.plant.GetFrameByName(name, self.instance)
-        return frames[name]
+        if name not in self._frames:
+            self._frames[name] = self.plant.GetFrameByName(name, self.instance)
+        return self._frames[name]
 
     @cached_property
     def _curve_points_by_frame(self) -> list[tuple[str, np.ndarray, np.ndarray]]:

@@ -9,7 +9,7 @@ made fast by collapses and exact prunings):
    shortest-path tree T, so it is non-zero only on a thin cut.
 2. Candidates (:mod:`.cycle_search`): from a vertex cover of that cut, shortest-path
    trees give (tree path + edge) cycles; Horton's lemma makes every cycle of a
-   shortest basis one of them. Radius, cut and class bounds prune the search.
+   shortest basis one of them. Radius, neighbour and class bounds prune the search.
 3. Greedy by length with a GF(2) independence test picks g cycles; each is
    trimmed to a simple cycle (the common tree prefix cancels, same class,
    never longer).
@@ -93,8 +93,8 @@ class HomologyBasis:
             shortest-path tree the search grew from).
         timings: seconds spent in each stage.
         roots_used: how many roots the exact search grew trees from.
-        roots_skipped: roots of the vertex cover that a cut bound showed no shortest
-            basis cycle can pass through.
+        roots_skipped: roots of the vertex cover that a searched neighbour's bound
+            showed no shortest basis cycle can pass through.
     """
 
     loops: list[Loop]
