@@ -135,13 +135,8 @@ def collapsed_annotations(num_vertices: int, edges: np.ndarray, triangles: np.nd
     rank = np.empty(nv, dtype=np.int64)
     rank[order] = np.arange(nv)
     far = np.maximum(rank[edges[nontree, 0]], rank[edges[nontree, 1]])
-    nontree = nontree[np.argsort(far, kind="stable")]
-    rank_of_edge = np.full(len(edges), -1, dtype=np.int64)
-    rank_of_edge[nontree] = np.arange(len(nontree))
-    classes, g = quotient_classes(reduced_boundaries(
-        rank_of_edge[kept_edges[collapses.core_triangles]]), len(nontree))
-    ann = np.zeros((len(edges), max(1, (g + 63) // 64)), dtype=np.uint64)
-    ann[nontree] = ints_to_words(classes, g)
+    ann, g = _reduce_off_tree(len(edges), nontree[np.argsort(far, kind="stable")],
+                              kept_edges[collapses.core_triangles])
     collapses.back_substitute(ann)
     return ann, g
 
@@ -185,13 +180,25 @@ def reference_annotations(num_vertices: int, edges: np.ndarray, triangle_edges: 
         child, predecessor[child])
     nontree = np.flatnonzero(~np.isin(edges[:, 0] * nv + edges[:, 1], tree_keys))
     far = np.maximum(distance[edges[nontree, 0]], distance[edges[nontree, 1]])
-    nontree = nontree[np.argsort(far, kind="stable")]
-    rank_of_edge = np.full(len(edges), -1, dtype=np.int64)
-    rank_of_edge[nontree] = np.arange(len(nontree))
+    return _reduce_off_tree(len(edges), nontree[np.argsort(far, kind="stable")],
+                            triangle_edges)
+
+
+def _reduce_off_tree(num_edges: int, ordered: np.ndarray,
+                     triangle_edges: np.ndarray) -> tuple[np.ndarray, int]:
+    """An annotation that is 0 off ``ordered`` (the edges off a spanning tree, in the
+    order the reduction takes them): the triangles' boundaries reduced over those edges,
+    and each edge's class in the quotient.
+
+    Returns:
+        ((E, W) uint64 annotation, g).
+    """
+    rank_of_edge = np.full(num_edges, -1, dtype=np.int64)
+    rank_of_edge[ordered] = np.arange(len(ordered))
     classes, g = quotient_classes(reduced_boundaries(rank_of_edge[triangle_edges]),
-                                  len(nontree))
-    ann = np.zeros((len(edges), max(1, (g + 63) // 64)), dtype=np.uint64)
-    ann[nontree] = ints_to_words(classes, g)
+                                  len(ordered))
+    ann = np.zeros((num_edges, max(1, (g + 63) // 64)), dtype=np.uint64)
+    ann[ordered] = ints_to_words(classes, g)
     return ann, g
 
 

@@ -145,7 +145,7 @@ def shortest_homology_basis(
         return HomologyBasis(loops=[], betti1=0, annotations=ann, timings=timings)
 
     t1 = time.perf_counter()
-    roots = annotation_vertex_cover(complex_.edges[ann.any(axis=1)])
+    roots = annotation_vertex_cover(complex_.edges[search.cut_edges])
     roots = roots[np.random.default_rng(seed).permutation(len(roots))]
     best, stats = shortest_cycle_per_class(search, roots, g, max_entries,
                                            skip_roots=skip_roots)
