@@ -31,6 +31,7 @@ VARIANTS = {
     "auto-grasp 5 ms, motors 4 ms (until 2026-12-14)": replace(
         CHOSEN, motor_period=0.004, auto_grasp=replace(AutoGraspParams(), period=0.005)),
     "4 ms plant (the default until 2026-12)": replace(CHOSEN, time_step=0.004),
+    "10 ms plant": replace(CHOSEN, time_step=0.010),
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
     "2 ms plant / 10 ms control, slow auto-grasp": replace(
