@@ -66,6 +66,19 @@ def edge_index(edge_keys: np.ndarray, a: np.ndarray, b: np.ndarray, nv: int) -> 
     return np.minimum(idx, len(edge_keys) - 1)
 
 
+def in_forest(edges: np.ndarray, predecessor: np.ndarray) -> np.ndarray:
+    """(E,) bool: which edges (sorted rows) join a vertex to its parent in the forest.
+
+    Args:
+        edges: (E, 2) sorted vertex pairs; predecessor: (V,) parents, negative at roots.
+    """
+    nv = len(predecessor)
+    child = np.flatnonzero(predecessor >= 0)
+    parent = predecessor[child]
+    tree_keys = np.minimum(child, parent) * nv + np.maximum(child, parent)
+    return np.isin(edges[:, 0] * nv + edges[:, 1], tree_keys)
+
+
 def path_annotations(pred: np.ndarray, pred_ann: np.ndarray) -> np.ndarray:
     """XOR of edge annotations along each vertex's tree path to its root.
 
@@ -127,13 +140,9 @@ def collapsed_annotations(num_vertices: int, edges: np.ndarray, triangles: np.nd
     core = np.flatnonzero(~collapses.collapsed)
     pred, order = _bfs_forest(num_vertices, edges[core])
     # Core edges off the BFS forest, nearest the roots first (low fill-in).
-    child = np.flatnonzero(pred >= 0)
-    nv = num_vertices
-    core_keys = edges[core, 0] * nv + edges[core, 1]
-    tree_keys = np.minimum(child, pred[child]) * nv + np.maximum(child, pred[child])
-    nontree = core[~np.isin(core_keys, tree_keys)]
-    rank = np.empty(nv, dtype=np.int64)
-    rank[order] = np.arange(nv)
+    nontree = core[~in_forest(edges[core], pred)]
+    rank = np.empty(num_vertices, dtype=np.int64)
+    rank[order] = np.arange(num_vertices)
     far = np.maximum(rank[edges[nontree, 0]], rank[edges[nontree, 1]])
     ann, g = _reduce_off_tree(len(edges), nontree[np.argsort(far, kind="stable")],
                               kept_edges[collapses.core_triangles])
@@ -161,24 +170,20 @@ def _bfs_forest(num_vertices: int, edges: np.ndarray) -> tuple[np.ndarray, np.nd
     return pred, nodes[1:]
 
 
-def reference_annotations(num_vertices: int, edges: np.ndarray, triangle_edges: np.ndarray,
+def reference_annotations(edges: np.ndarray, triangle_edges: np.ndarray,
                           predecessor: np.ndarray,
                           distance: np.ndarray) -> tuple[np.ndarray, int]:
     """An annotation by reducing every triangle's boundary (the slow, direct path).
 
     Args:
-        num_vertices: V; edges: (E, 2) sorted rows; triangle_edges: (F, 3);
+        edges: (E, 2) sorted rows; triangle_edges: (F, 3);
         predecessor: (V,) a spanning forest (-9999 at roots); distance: (V,) from the
             roots (orders the reduction like persistence of a geodesic filtration).
 
     Returns:
         ((E, W) uint64 annotation, 0 on the forest's edges; g = b1).
     """
-    nv = num_vertices
-    child = np.flatnonzero(predecessor >= 0)
-    tree_keys = np.minimum(child, predecessor[child]) * nv + np.maximum(
-        child, predecessor[child])
-    nontree = np.flatnonzero(~np.isin(edges[:, 0] * nv + edges[:, 1], tree_keys))
+    nontree = np.flatnonzero(~in_forest(edges, predecessor))
     far = np.maximum(distance[edges[nontree, 0]], distance[edges[nontree, 1]])
     return _reduce_off_tree(len(edges), nontree[np.argsort(far, kind="stable")],
                             triangle_edges)

@@ -179,7 +179,7 @@ def annotated_search(complex_: SimplicialComplex, seed: int = 0,
                                        complex_.tetrahedra)
         ann = rebase(ann, edges, pred0)
     else:
-        ann, g = reference_annotations(nv, edges, complex_.triangle_edges, pred0, dist0)
+        ann, g = reference_annotations(edges, complex_.triangle_edges, pred0, dist0)
     if g != complex_.betti[1]:
         raise RuntimeError(
             f"internal error: annotation dimension {g} != b1 = {complex_.betti[1]}"
