@@ -27,11 +27,11 @@ CHOSEN = GraspConfig()
 _FAST_STEPS = replace(ControllerParams(), max_translation=0.008, max_rotation=0.04,
                       max_joint=0.06)
 VARIANTS = {
-    "chosen (pre-shape 45 deg, 8 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "chosen (pre-shape 45 deg, 10 ms / 5 ms, fast auto-grasp)": CHOSEN,
+    "8 ms plant (the default until 2026-12-15)": replace(CHOSEN, time_step=0.008),
     "auto-grasp 5 ms, motors 4 ms (until 2026-12-14)": replace(
         CHOSEN, motor_period=0.004, auto_grasp=replace(AutoGraspParams(), period=0.005)),
     "4 ms plant (the default until 2026-12)": replace(CHOSEN, time_step=0.004),
-    "10 ms plant": replace(CHOSEN, time_step=0.010),
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
     "2 ms plant / 10 ms control, slow auto-grasp": replace(

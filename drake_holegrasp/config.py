@@ -18,10 +18,11 @@ from .grasping.task_map import ControllerParams
 from .topology import DEFAULT_MAX_EDGE
 from .topology.loops import DEFAULT_MAX_SEGMENT
 
-#: The plant's discrete step (s). 8 ms gives the GLI >= 0.75 shares of 4 ms (and 4 ms
-#: those of 2 ms) on the five objects, pybullet's mug and Meta-World's hoop, at 60 % of
-#: the wall time (``benchmarks/tuning.py``).
-DEFAULT_TIME_STEP = 0.008
+#: The plant's discrete step (s). 10 ms gives the GLI >= 0.75 shares of 8 ms on the five
+#: objects (within 3 points) and Meta-World's hoop, one hypothesis of 8 fewer on
+#: pybullet's mug, at 84-90 % of the wall time; 8 ms gave those of 4 ms, and 4 ms those
+#: of 2 ms (``benchmarks/tuning.py``). Two control periods fit in each step.
+DEFAULT_TIME_STEP = 0.010
 #: Period of the controller and the auto-grasp (s).
 DEFAULT_CONTROL_PERIOD = 0.005
 

@@ -1,7 +1,13 @@
 #!/usr/bin/env bash
 # Regenerate every committed result from scratch (about 50 min on 2 cores).
 # Usage: bash results/regenerate.sh   (from the repository root, after `make install`)
+# Runs resume: an interrupted regeneration picks up where it stopped, and a folder run with
+# other settings is refused. FRESH=1 deletes the run logs first, for a change of code that
+# the settings do not show.
 set -euo pipefail
+if [ "${FRESH:-0}" = 1 ]; then
+  find results -name hypotheses.jsonl -delete
+fi
 HG=.venv/bin/holegrasp
 $HG experiment controller-ablation --out results/controller_ablation --max-hypotheses 8
 $HG experiment five-objects --out results/five_objects --cage --ablation results/controller_ablation

@@ -8,6 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 import trimesh
+from pydrake.systems.analysis import Simulator
 
 from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.sim.grasp_diagram import (
@@ -209,3 +210,28 @@ def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
     found = g.diagram.GetOutputPort("loops").Eval(ctx)
     assert len(found.loops) == len(loops.loops) == 1
     assert found.loops[0].length == pytest.approx(loops.loops[0].length, rel=1e-12)
+
+
+def test_logs_are_opt_in_and_change_nothing():
+    # The logs evaluate the task map and the linking integral at each sample: they are
+    # off by default, and a logged run ends where an unlogged one does.
+    bar, loops = _bar_setup()
+    plain = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False)
+    assert plain.logs == {}
+    with pytest.raises(ValueError, match="log_period"):
+        plain.traces(plain.diagram.CreateDefaultContext())
+    logged = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False,
+                                 log_period=0.05)
+    runs = [run_grasp(bar.vertices, bar, 0, 0, loops=loops, diagram=g, max_time=1.0)
+            for g in (plain, logged)]
+    np.testing.assert_array_equal(list(runs[0].final_state.values()),
+                                  list(runs[1].final_state.values()))
+    assert runs[0].controller_iterations == runs[1].controller_iterations
+    root = logged.diagram.CreateDefaultContext()
+    logged.prepare(root, 0, 0)
+    Simulator(logged.diagram, root).AdvanceTo(0.5)
+    traces = logged.traces(root)
+    times, gamma = traces["gamma"]
+    np.testing.assert_allclose(times, np.arange(11) * 0.05, atol=1e-9)
+    assert gamma.shape == (11, 5) and traces["linking"][1].shape == (11, 2)
+    assert traces["phase"][1][0, 0] == 0.0  # tracking at the start

@@ -110,3 +110,22 @@ def test_linking_vs_caging_precision_recall():
     # GLI >= 0.75 predicts 4 grasps, 2 caged; 3 caged in all.
     assert s["precision_0.75"] == pytest.approx(2 / 4) and s["recall_0.75"] == pytest.approx(2 / 3)
     assert s["precision_1.0"] == pytest.approx(1 / 2) and s["recall_1.0"] == pytest.approx(1 / 3)
+
+
+def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_path):
+    from dataclasses import replace
+
+    pts, mesh = torus
+    _, out = serial_run
+    for name in ("hypotheses.jsonl", "run_setup.json"):
+        (tmp_path / name).write_text((out / name).read_text())
+    counter = CountingExecutor()
+    with pytest.raises(ValueError, match=r"grasp\.time_step: 0\.01 -> 0\.008.*another --out"):
+        run_procedure1(pts, mesh, tmp_path, replace(CONFIG, time_step=0.008),
+                       executor=counter, progress=False)
+    with pytest.raises(ValueError, match="object_sha1"):  # another cloud of the same mesh
+        run_procedure1(pts + 1e-4, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+    assert counter.count == 0
+    resumed = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+    assert counter.count == 0  # the same set-up: everything was there
+    assert _comparable(resumed.records) == _comparable(serial_run[0].records)

@@ -4,7 +4,8 @@ For each loop that passes the hand-size rule and each of its segments: the
 starting pose, the obstruction test, then (if accepted) the full diagram run
 (controller + auto-grasp) and its score. Each finished hypothesis is appended
 to ``hypotheses.jsonl`` at once, so an interrupted run loses nothing; a rerun
-skips what is there. Results are sorted by (loop, segment), so they do not
+skips what is there (if it asks for the set-up the folder was run with, see
+``run_folder``). Results are sorted by (loop, segment), so they do not
 depend on the number of workers.
 """
 
@@ -24,6 +25,7 @@ from tqdm import tqdm
 from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
 from .executors import Executor, TaskFailure, make_executor
+from .run_folder import claim_folder, run_setup
 
 log = logging.getLogger(__name__)
 
@@ -221,6 +223,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
+    claim_folder(out, run_setup(config.grasp.to_json(), config.cage, config.object_mass,
+                                points, mesh.vertices, mesh.faces))
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor, initargs, progress, label,

@@ -62,6 +62,9 @@ from .scene import drive_hand, make_hand_scene
 
 log = logging.getLogger(__name__)
 
+#: The outputs logged when a diagram is built with a ``log_period``.
+LOGGED_OUTPUTS = ("gamma", "linking", "phase")
+
 _DISTANCE_CACHE: dict[tuple, MeshDistanceField] = {}
 
 
@@ -176,7 +179,9 @@ class GraspDiagram:
     ``segment``, ``gamma``, ``linking``, ``phase``, ``done`` and ``contact_results``
     out. The cloud, the target segment (SegmentSelector's parameter) and the hand's
     start pose (the plant's start-frame parameter and the ``start_pose`` input) are
-    set per run by :meth:`prepare`.
+    set per run by :meth:`prepare`. ``logs`` holds the VectorLogSinks of
+    LOGGED_OUTPUTS by name when the diagram was built with a ``log_period`` (else it
+    is empty); read them with :meth:`traces`.
     """
 
     diagram: object
@@ -221,6 +226,22 @@ class GraspDiagram:
             look_at(self.meshcat, np.vstack([self.points, start.palm_centre[None]]), 0.9)
         return frame, start
 
+    def traces(self, root_context) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """The logged outputs of a run (``log_period`` of :func:`build_grasp_diagram`).
+
+        Returns:
+            {name: (times (n,), values (n, size))} for ``gamma``, ``linking`` and
+            ``phase``.
+        """
+        if not self.logs:
+            raise ValueError("this diagram logs nothing; build it with log_period=... "
+                             "(e.g. 0.05) to read traces")
+        out = {}
+        for name, sink in self.logs.items():
+            log = sink.FindLog(root_context)
+            out[name] = (log.sample_times().copy(), log.data().T.copy())
+        return out
+
     def _start_pose(self, frame: SegmentFrame, loop: int, segment: int) -> StartPose:
         """The paper's start pose, or the sampled power-grasp baseline's (seeded per
         hypothesis) toward the surface point nearest the segment's midpoint."""
@@ -246,6 +267,7 @@ def build_grasp_diagram(
     refined: bool = False,
     meshcat: Meshcat | None = None,
     extract_loops: bool = True,
+    log_period: float | None = None,
 ) -> GraspDiagram:
     """Wire the grasp diagram of an object: built once, run for any (loop, segment).
 
@@ -263,6 +285,8 @@ def build_grasp_diagram(
         extract_loops: feed the point cloud through a LoopExtractor (default);
             if False, ``loops`` is fed to the SegmentSelector directly (a given
             target loop, e.g. a bar).
+        log_period: log LOGGED_OUTPUTS at this period (s), for :meth:`GraspDiagram.traces`;
+            None (default): no logs, which evaluate the task map and GLI at each sample.
     """
     config = config or GraspConfig()
     loops = loops if loops is not None else loops_for(points, config)
@@ -283,19 +307,27 @@ def build_grasp_diagram(
         drawer.set_name("curve_drawer")
         draw_points(meshcat, "/holegrasp/points", points, 0.003)
     _connect_hand_readers(b, plant, [s for s in (coords, auto, linking, drawer) if s])
-    outputs = {"loops": loop_port, "segment": selector.get_output_port(),
-               "gamma": coords.GetOutputPort("gamma"), "linking": linking.get_output_port(),
-               "phase": auto.GetOutputPort("phase"), "done": auto.GetOutputPort("done"),
-               "contact_results": plant.get_contact_results_output_port()}
-    for name, port in outputs.items():
-        b.ExportOutput(port, name)
-    logs = {name: LogVectorOutput(outputs[name], b, 0.05) for name in ("gamma", "linking",
-                                                                          "phase")}
+    logs = _export_outputs(b, {
+        "loops": loop_port, "segment": selector.get_output_port(),
+        "gamma": coords.GetOutputPort("gamma"), "linking": linking.get_output_port(),
+        "phase": auto.GetOutputPort("phase"), "done": auto.GetOutputPort("done"),
+        "contact_results": plant.get_contact_results_output_port()}, log_period)
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, extractor, selector, coords, controller, auto, switch,
                         linking, drawer, logs, distance, potential, meshcat,
                         np.asarray(points, float), config)
+
+
+def _export_outputs(builder, outputs: dict, log_period: float | None) -> dict:
+    """Export the named ports; log LOGGED_OUTPUTS every ``log_period`` s (None: no logs).
+    Returns the log sinks by name."""
+    for name, port in outputs.items():
+        builder.ExportOutput(port, name)
+    if log_period is None:
+        return {}
+    return {name: LogVectorOutput(outputs[name], builder, log_period)
+            for name in LOGGED_OUTPUTS}
 
 
 def _add_grasp_chain(scene, potential: MeshDistanceField, loop_port, selector: SegmentSelector,
