@@ -20,10 +20,10 @@ from .topology.loops import DEFAULT_MAX_SEGMENT
 
 #: The plant's discrete step (s). 10 ms gives the GLI >= 0.75 shares of 8 ms on the five
 #: objects (within 3 points) and Meta-World's hoop, one hypothesis of 8 fewer on
-#: pybullet's mug, at 84-90 % of the wall time; 8 ms gave those of 4 ms, and 4 ms those
+#: pybullet's mug, at 77-92 % of the wall time; 8 ms gave those of 4 ms, and 4 ms those
 #: of 2 ms (``benchmarks/tuning.py``). Two control periods fit in each step.
 DEFAULT_TIME_STEP = 0.010
-#: Period of the controller and the auto-grasp (s).
+#: Period of the controller (s); the auto-grasp and the TorqueSwitch run at the plant step.
 DEFAULT_CONTROL_PERIOD = 0.005
 
 
