@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import sys
 import time
 from dataclasses import replace
@@ -220,7 +221,8 @@ def _grasp_settings(args: argparse.Namespace) -> dict:
     return {"max_edge": args.max_edge, "fill_voids": not args.keep_voids,
             "min_persistence": args.min_persistence, "clearance": args.clearance,
             "max_time": args.max_time, "controller": controller_params(args.controller),
-            "footprint": HAND_FOOTPRINT if getattr(args, "footprint", False) else None}
+            "footprint": HAND_FOOTPRINT if getattr(args, "footprint", False) else None,
+            "approach_fallback": bool(getattr(args, "approach_fallback", False))}
 
 
 def _cmd_grasp(args: argparse.Namespace) -> int:
@@ -244,20 +246,23 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         raise HolegraspError(f"--loop {args.loop} out of range: the object has "
                              f"{len(loops.loops)} loop(s), numbered from 0")
     n_seg = len(loops.loops[args.loop].vertices)
-    segment = args.segment
-    if segment is None:
-        vertices, triangles = delaunay_surface(src.points, args.max_edge)
-        plan = best_segment(plan_segments(src.points, loops, args.loop, vertices, triangles,
-                                          config.clearance, config.standoff,
-                                          params=config.controller))
-        segment = plan.segment
+    if args.segment is not None and not 0 <= args.segment < n_seg:
+        raise HolegraspError(f"--segment {args.segment} out of range: loop {args.loop} has "
+                             f"{n_seg} segments, numbered from 0")
+    vertices, triangles = delaunay_surface(src.points, args.max_edge)
+    plans = plan_segments(src.points, loops, args.loop, vertices, triangles, config.clearance,
+                          config.standoff, params=config.controller,
+                          approach_fallback=config.approach_fallback)
+    plan = best_segment(plans) if args.segment is None else plans[args.segment]
+    segment = plan.segment
+    if args.segment is None:
         print(f"segment {segment} of {n_seg} chosen (approach clearance "
               f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
-    elif not 0 <= segment < n_seg:
-        raise HolegraspError(f"--segment {segment} out of range: loop {args.loop} has "
-                             f"{n_seg} segments, numbered from 0")
+    if plan.approach:
+        print(f"approached at {math.degrees(plan.approach):+.0f} deg from the paper's direction")
     result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
-                       loops=loops, record_html=args.record, config=config)
+                       loops=loops, record_html=args.record, config=config,
+                       approach=plan.approach)
     print(f"loop {args.loop} segment {segment}: windings "
           f"{result.windings[0]:.2f} {result.windings[1]:.2f}, linking "
           f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
@@ -353,12 +358,16 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
 
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
               "cage": args.cage, "controller": controller_params(args.controller)}
+    if args.approach_fallback and args.name != "real-objects":
+        raise HolegraspError("--approach-fallback applies to real-objects only (the other "
+                             "experiments reproduce the paper's approach)")
     if args.name == "cup-scale":
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
         report = paper.five_objects(args.out, ablation=args.ablation, **kwargs)
     elif args.name == "real-objects":
-        report = paper.real_objects(args.out, **kwargs)
+        report = paper.real_objects(args.out, approach_fallback=args.approach_fallback,
+                                    **kwargs)
     elif args.name == "partial-view":
         report = paper.partial_view_experiment(args.out, **kwargs)
     elif args.name == "baselines":
@@ -402,6 +411,9 @@ def _add_run_args(p: argparse.ArgumentParser) -> None:
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
     p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.max_time,
                    help=f"simulated-time limit per grasp (s, default {DEFAULTS.max_time:g})")
+    p.add_argument("--approach-fallback", action="store_true",
+                   help="where the paper's approach to a segment is obstructed, approach it "
+                   "from the freest of three other directions in the segment's plane")
     _add_controller_arg(p)
 
 
@@ -486,6 +498,9 @@ def _add_experiment_parser(sub) -> None:
     _add_controller_arg(p)
     p.add_argument("--ablation", metavar="DIR", default=None,
                    help="five-objects: put the controller ablation in DIR into the report")
+    p.add_argument("--approach-fallback", action="store_true",
+                   help="real-objects: where the paper's approach is obstructed, approach "
+                   "from the freest of three other directions in the segment's plane")
     p.set_defaults(func=_cmd_experiment)
 
 

@@ -66,6 +66,10 @@ class GraspConfig:
         standoff: start distance from the palm centre to the segment midpoint (m).
         footprint: None for the paper's single-line obstruction test, else the hand's
             half-widths (along V2, along T) for four more offset lines (m).
+        approach_fallback: where the paper's approach to a segment is obstructed, take
+            the freest unobstructed one turned a quarter turn either way, or reversed, in
+            the segment's plane (``grasping.planning.FALLBACK_APPROACHES``); False: the
+            paper's alone (the segment is rejected).
         potential_surface: what the controller's collision potential keeps the hand
             from: ``"object"``, the true mesh; ``"view"``, the cloud's filtered Delaunay
             surface (unsigned distance), all a robot has of a single view (the paper's
@@ -92,6 +96,7 @@ class GraspConfig:
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
+    approach_fallback: bool = False
     potential_surface: str = "object"
     start_mode: str = "paper"
     start_seed: int = 0

@@ -12,6 +12,7 @@ HG=.venv/bin/holegrasp
 $HG experiment controller-ablation --out results/controller_ablation --max-hypotheses 8
 $HG experiment five-objects --out results/five_objects --cage --ablation results/controller_ablation
 $HG experiment real-objects --out results/real_objects --cage
+$HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback
 $HG experiment cup-scale --out results/cup_scale
 $HG experiment partial-view --out results/partial_view --cage
 $HG hypotheses chair --scale 1.6 --noise 0.003 --min-persistence 1.6 --out results/chair_adult

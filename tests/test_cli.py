@@ -99,3 +99,12 @@ def test_unknown_object_names_the_known_ones():
         with pytest.raises(UnknownObjectError, match="known|built-in") as err:
             call()
         assert isinstance(err.value, KeyError) and not str(err.value).startswith("'")
+
+
+def test_grasp_with_approach_fallback(tmp_path, capsys):
+    out = tmp_path / "torus.json"
+    assert main(["grasp", "torus_pybullet", "--approach-fallback", "--json", str(out)]) == 0
+    assert "approached at" in capsys.readouterr().out
+    doc = json.loads(out.read_text())
+    assert doc["config"]["approach_fallback"] is True
+    assert abs(doc["approach_deg"]) == 90.0 and doc["max_linking"] >= 0.75

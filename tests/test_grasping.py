@@ -39,6 +39,23 @@ def test_segment_frame_is_orthonormal_and_points_inwards():
         assert (g.centre - g.midpoint) @ g.v1 > 0
 
 
+def test_an_approach_angle_turns_v1_and_v2_about_the_tangent():
+    f = segment_frame(SQUARE, 0)
+    g = segment_frame(SQUARE, 0, np.pi / 2)
+    assert g.approach == pytest.approx(np.pi / 2) and f.approach == 0.0
+    np.testing.assert_allclose(g.v1, f.v2, atol=1e-12)  # a quarter turn: V1 -> V2
+    np.testing.assert_allclose(g.v2, -f.v1, atol=1e-12)
+    np.testing.assert_allclose(g.tangent, f.tangent)
+    np.testing.assert_allclose(g.midpoint, f.midpoint)
+    h = segment_frame(SQUARE, 0, 0.3)
+    np.testing.assert_allclose(h.rotation().T @ h.rotation(), np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(np.cross(h.tangent, h.v1), h.v2, atol=1e-12)
+    assert h.v1 @ f.v1 == pytest.approx(np.cos(0.3))
+    # The plane Pi_i is the same: the projections differ by the rotation only.
+    y = np.array([0.13, 0.07, -0.04])
+    assert np.linalg.norm(h.project(y)) == pytest.approx(np.linalg.norm(f.project(y)))
+
+
 def test_loop_centre_is_length_weighted():
     # A triangle with one long side: the wire centroid, not the vertex mean.
     tri = np.array([[0, 0, 0], [1, 0, 0], [0, 0.1, 0]], dtype=float)
@@ -164,6 +181,7 @@ def test_planning_is_plain_numpy_and_picks_the_free_segment():
     # A square loop, a toy hand (two straight curves in its base frame), a wall that
     # blocks the approach to the first segment only.
     from drake_holegrasp.grasping import best_segment, plan_segments
+    from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
 
     arc = np.linspace(-1, 1, 8)
     curves = np.stack([np.c_[-0.1 * np.cos(arc), 0.1 * np.sin(arc), 0.1 + 0 * arc],
@@ -178,3 +196,22 @@ def test_planning_is_plain_numpy_and_picks_the_free_segment():
     np.testing.assert_allclose(plans[1].start.palm_centre,
                                plans[1].frame.midpoint - 0.5 * plans[1].frame.v1)
     assert best_segment(plans).segment != 0
+    # With the fallback, segment 0 is approached from another side of its plane instead.
+    fallback = plan_segments(cloud, SQUARE, 3, wall.vertices, wall.faces, curves, 0.08,
+                             approach_fallback=True)
+    assert not any(p.obstructed for p in fallback)
+    assert fallback[0].approach in FALLBACK_APPROACHES
+    assert [p.approach for p in fallback[1:]] == [0.0, 0.0, 0.0]
+    turned = fallback[0].frame
+    np.testing.assert_allclose(fallback[0].start.palm_centre, turned.midpoint - 0.5 * turned.v1)
+    # The chosen one is the freest of the unobstructed fallbacks.
+    from drake_holegrasp.grasping.start_pose import approach_clearance
+
+    free = {}
+    for a in FALLBACK_APPROACHES:
+        frame = segment_frame(SQUARE, 0, a)
+        palm = start_pose(frame, curves, 0.08).palm_centre
+        if not obstruction(frame, palm, wall.vertices, wall.faces, 0.05)[0]:
+            free[a] = approach_clearance(frame, palm, cloud)
+    assert fallback[0].approach == max(free, key=free.get)
+    assert fallback[0].clearance == pytest.approx(max(free.values()))

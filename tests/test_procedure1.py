@@ -129,3 +129,22 @@ def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_
     resumed = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=counter, progress=False)
     assert counter.count == 0  # the same set-up: everything was there
     assert _comparable(resumed.records) == _comparable(serial_run[0].records)
+
+
+def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path):
+    # pybullet's torus (a 7.4 cm tube round a 7.7 cm hole): every approach of the paper,
+    # from outside in the segment's plane, crosses the tube. A quarter turn about the
+    # segment comes along the torus's axis instead, and the fingers go through the hole.
+    from drake_holegrasp.experiments.procedure1 import plan_procedure1
+    from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
+    from drake_holegrasp.objects import resolve_input
+
+    src = resolve_input("torus_pybullet", 2100, 0.003, 0)
+    paper_plan = plan_procedure1(src.points, CONFIG)
+    assert paper_plan.tasks == [] and len(paper_plan.records) == 6
+    assert all("obstructed" in r["reason"] for r in paper_plan.records)
+    config = Procedure1Config(max_hypotheses=1, approach_fallback=True)
+    result = run_procedure1(src.points, src.mesh, tmp_path, config, workers=1, progress=False)
+    (grasp,) = result.simulated
+    assert np.deg2rad(abs(grasp["approach_deg"])) == pytest.approx(FALLBACK_APPROACHES[0])
+    assert grasp["max_linking"] >= 0.75 and grasp["phase"] == "DONE"

@@ -71,6 +71,11 @@ def test_segment_selector():
     expected = segment_frame(LOOP, 2)
     np.testing.assert_allclose(frame.midpoint, expected.midpoint)
     np.testing.assert_allclose(frame.v1, expected.v1)
+    assert system.approach(ctx) == 0.0 and frame.approach == 0.0
+    system.set_target(ctx, 0, 1, approach=-np.pi / 2)  # a parameter: no new system
+    turned = system.get_output_port().Eval(ctx)
+    assert system.target(ctx) == (0, 1) and turned.approach == pytest.approx(-np.pi / 2)
+    np.testing.assert_allclose(turned.v1, -segment_frame(LOOP, 1).v2, atol=1e-12)
     bad = SegmentSelector(loop=3, segment=0)
     bctx = bad.CreateDefaultContext()
     bad.get_input_port().FixValue(bctx, AbstractValue.Make(_loopset(LOOP)))

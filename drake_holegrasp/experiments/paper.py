@@ -251,11 +251,15 @@ def _ablation_section(folder: str | Path | None) -> list[str]:
 def real_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=REAL_OBJECTS, cage: bool = False,
-                 controller: ControllerParams | None = None) -> Path:
+                 controller: ControllerParams | None = None,
+                 approach_fallback: bool = False) -> Path:
     """Procedure 1 on the third-party meshes (objects.third_party), as they come, at the
-    five-objects settings: 2100 points, 0.3 cm noise, 4 cm edges."""
+    five-objects settings: 2100 points, 0.3 cm noise, 4 cm edges; with
+    ``approach_fallback``, obstructed approaches turned in the segment's plane (see
+    GraspConfig)."""
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams())
+                              controller=controller or ControllerParams(),
+                              approach_fallback=approach_fallback)
     specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)
              for n in objects]
     intro = ["Meshes made by no one here, read from the packages that ship them, each at one "

@@ -29,6 +29,9 @@ from .run_folder import claim_folder, run_setup
 
 log = logging.getLogger(__name__)
 
+#: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's).
+Task = tuple[int, int, float]
+
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
@@ -106,17 +109,17 @@ def _init_worker(points, vertices, faces, loops, config) -> None:
                    loops=loops, config=config)
 
 
-def _run_one(task: tuple[int, int]) -> dict:
+def _run_one(task: Task) -> dict:
     from ..sim.grasp_diagram import build_grasp_diagram, run_grasp
 
-    loop, segment = task
+    loop, segment, approach = task
     w = _WORKER
     cfg: Procedure1Config = w["config"]
     if "diagram" not in w:  # one diagram per object and worker, reused for every hypothesis
         w["diagram"] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
                                            config=cfg.grasp)
     result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
-                       diagram=w["diagram"])
+                       diagram=w["diagram"], approach=approach)
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
     if cfg.cage:
@@ -185,12 +188,12 @@ def run_procedure1(
 @dataclass
 class Procedure1Plan:
     """Procedure 1 up to the simulations: the loops, their verdicts, the rejected
-    records and the accepted (loop, segment) tasks."""
+    records and the accepted (loop, segment, approach) tasks."""
 
     loops: object
     verdicts: list
     records: list[dict]
-    tasks: list[tuple[int, int]]
+    tasks: list[Task]
     plan_time: float
 
 
@@ -229,7 +232,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                 config)
     done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor, initargs, progress, label,
                            config.hypothesis_timeout)
-    records = plan.records + [done[hypothesis_key(*t)] for t in tasks]
+    records = plan.records + [done[hypothesis_key(*t[:2])] for t in tasks]
     records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
@@ -241,14 +244,15 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
 
 
 def _plan_hypotheses(points: np.ndarray, loops, verdicts,
-                     config: Procedure1Config) -> tuple[list[dict], list[tuple[int, int]]]:
-    """(records of the rejected loops and segments, the accepted (loop, segment) tasks):
-    the hand-size rule, then the start pose and obstruction test of every segment."""
+                     config: Procedure1Config) -> tuple[list[dict], list[Task]]:
+    """(records of the rejected loops and segments, the accepted (loop, segment, approach)
+    tasks): the hand-size rule, then the start pose and obstruction test of every segment
+    (with the fallback approaches if the config asks for them)."""
     from ..sim.grasp_diagram import delaunay_surface, plan_segments
 
     vertices, surface = delaunay_surface(points, config.max_edge)
     records: list[dict] = []
-    tasks: list[tuple[int, int]] = []
+    tasks: list[Task] = []
     for v in verdicts:
         if not v.accepted:
             records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
@@ -256,7 +260,8 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
             continue
         for plan in plan_segments(points, loops, v.loop, vertices, surface, config.clearance,
                                   config.standoff, footprint=config.footprint,
-                                  params=config.controller):
+                                  params=config.controller,
+                                  approach_fallback=config.approach_fallback):
             if plan.obstructed:
                 records.append({"key": hypothesis_key(v.loop, plan.segment), "loop": v.loop,
                                 "segment": plan.segment, "accepted": False,
@@ -264,11 +269,11 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
                                           f"from the target",
                                 "start_pose": plan.start.matrix().tolist()})
             else:
-                tasks.append((v.loop, plan.segment))
+                tasks.append((v.loop, plan.segment, plan.approach))
     return records, tasks
 
 
-def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executor, initargs,
+def _run_hypotheses(tasks: list[Task], jsonl: Path, executor: Executor, initargs,
                     progress: bool | tqdm, label: str,
                     timeout: float | None = None) -> dict[str, dict]:
     """Simulate the tasks not yet in ``jsonl``, appending each record as it finishes (a
@@ -278,7 +283,7 @@ def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executo
         Every record of ``jsonl`` by key, the earlier ones and the new.
     """
     done = _read_done(jsonl)
-    todo = [t for t in tasks if hypothesis_key(*t) not in done]
+    todo = [t for t in tasks if hypothesis_key(*t[:2]) not in done]
     if len(todo) < len(tasks):
         log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
                  len(tasks))
@@ -291,9 +296,9 @@ def _run_hypotheses(tasks: list[tuple[int, int]], jsonl: Path, executor: Executo
         with jsonl.open("a") as fh:
             for task, outcome in executor.run(_run_one, todo, _init_worker, initargs, timeout):
                 if isinstance(outcome, TaskFailure):
-                    log.warning("%s: hypothesis %s failed: %s", label, hypothesis_key(*task),
+                    log.warning("%s: hypothesis %s failed: %s", label, hypothesis_key(*task[:2]),
                                 outcome.reason)
-                    rec = failure_record(*task, outcome)
+                    rec = failure_record(*task[:2], outcome)
                 else:
                     rec = outcome
                     bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")

@@ -38,9 +38,12 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
 
 
 def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
-    """The settings that differ between two run set-ups, as ``name: old -> new``."""
+    """The settings that differ between two run set-ups, as ``name: old -> new``.
+
+    Only settings both record are compared: one added to the package since the old run
+    defaults to what the package did before it existed."""
     out = []
-    for key in sorted(set(old) | set(new)):
+    for key in sorted(set(old) & set(new)):
         a, b = old.get(key), new.get(key)
         if isinstance(a, dict) and isinstance(b, dict):
             out += setup_differences(a, b, f"{prefix}{key}.")

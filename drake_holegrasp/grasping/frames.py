@@ -26,6 +26,7 @@ class SegmentFrame:
         v2: V_i2 = T x V1, (3,).
         centre: L, the loop centre, (3,).
         loop: (k, 3) the loop the frame belongs to (closed polyline).
+        approach: the angle (rad) V1 and V2 were turned about T from the paper's frame.
     """
 
     index: int
@@ -35,6 +36,7 @@ class SegmentFrame:
     v2: np.ndarray
     centre: np.ndarray
     loop: np.ndarray
+    approach: float = 0.0
 
     @property
     def plane_basis(self) -> np.ndarray:
@@ -64,11 +66,12 @@ def loop_centre(points: np.ndarray) -> np.ndarray:
     return ((pts + nxt) / 2 * w[:, None]).sum(axis=0) / w.sum()
 
 
-def segment_frame(points: np.ndarray, index: int) -> SegmentFrame:
+def segment_frame(points: np.ndarray, index: int, approach: float = 0.0) -> SegmentFrame:
     """The frame of segment ``index`` of a closed loop (k, 3).
 
     If L - M is parallel to T (a degenerate loop), V1 falls back to the
-    direction to the loop vertex farthest from the tangent line.
+    direction to the loop vertex farthest from the tangent line. ``approach`` (rad)
+    then turns V1 and V2 about T (V2 = T x V1 still).
     """
     pts = np.asarray(points, dtype=float)
     k = len(pts)
@@ -91,7 +94,10 @@ def segment_frame(points: np.ndarray, index: int) -> SegmentFrame:
         v = off[np.argmax(np.linalg.norm(off, axis=1))]
     v1 = v / np.linalg.norm(v)
     v2 = np.cross(t, v1)
-    return SegmentFrame(index, m, t, v1, v2, centre, pts)
+    if approach:
+        c, s = np.cos(approach), np.sin(approach)
+        v1, v2 = c * v1 + s * v2, c * v2 - s * v1
+    return SegmentFrame(index, m, t, v1, v2, centre, pts, float(approach))
 
 
 def segment_frames(points: np.ndarray) -> list[SegmentFrame]:

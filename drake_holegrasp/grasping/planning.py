@@ -59,12 +59,23 @@ class SegmentPlan:
     blocking_distance: float | None
     clearance: float
 
+    @property
+    def approach(self) -> float:
+        """The approach angle (rad) about T: 0 for the paper's (see segment_frame)."""
+        return self.frame.approach
+
+
+#: The approaches tried, with ``approach_fallback``, when the paper's is obstructed: V1
+#: turned about T by a quarter turn either way, then reversed (rad).
+FALLBACK_APPROACHES = (np.pi / 2, -np.pi / 2, np.pi)
+
 
 def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
                   surface_vertices: np.ndarray, surface_triangles: np.ndarray,
                   curves_in_hand: np.ndarray, palm_height: float,
                   clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
-                  footprint: tuple[float, float] | None = None) -> list[SegmentPlan]:
+                  footprint: tuple[float, float] | None = None,
+                  approach_fallback: bool = False) -> list[SegmentPlan]:
     """Start pose, obstruction test and approach clearance of every segment of a loop.
 
     Args:
@@ -78,15 +89,26 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         clearance: hits nearer than this to M do not obstruct (m).
         standoff: start distance from the palm centre to M (m).
         footprint: also test lines offset by the hand's half-widths (see obstruction).
+        approach_fallback: where the paper's approach is obstructed, plan the unobstructed
+            one of FALLBACK_APPROACHES (in the same plane Pi_i) with the freest approach
+            instead; the paper's plan stays if all are obstructed.
     """
-    plans = []
-    for i in range(len(loop_points)):
-        frame = segment_frame(loop_points, i)
+
+    def plan(i: int, approach: float) -> SegmentPlan:
+        frame = segment_frame(loop_points, i, approach)
         start = start_pose(frame, curves_in_hand, palm_height, standoff)
         blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
                                      surface_triangles, clearance, footprint)
         free = approach_clearance(frame, start.palm_centre, points)
-        plans.append(SegmentPlan(loop, i, frame, start, blocked, where, free))
+        return SegmentPlan(loop, i, frame, start, blocked, where, free)
+
+    plans = []
+    for i in range(len(loop_points)):
+        chosen = plan(i, 0.0)
+        if chosen.obstructed and approach_fallback:
+            free = [p for p in (plan(i, a) for a in FALLBACK_APPROACHES) if not p.obstructed]
+            chosen = max(free, key=lambda p: p.clearance) if free else chosen
+        plans.append(chosen)
     return plans
 
 

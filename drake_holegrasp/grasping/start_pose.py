@@ -12,7 +12,9 @@ a thick ring (a 7 cm tube) every approach is rejected, since the line from
 outside crosses the ring's own tube beyond the clearance. Ignoring the
 material at M up to 15 cm (the widest bar the BH8-280 wraps) was tried: it
 accepted all 6 approaches to pybullet's torus, of which 1 reached GLI >= 0.75,
-and 4 approaches through the double torus's junction, of which none did.
+and 4 approaches through the double torus's junction, of which none did. What does
+work is another approach in the same plane (``planning.FALLBACK_APPROACHES``): along
+the torus's axis, the hand wraps the tube through the hole.
 """
 
 from __future__ import annotations

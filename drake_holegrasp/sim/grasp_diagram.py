@@ -133,13 +133,14 @@ def plan_segments(points: np.ndarray, loops: LoopSet, loop: int, surface_vertice
                   surface_triangles: np.ndarray, clearance: float = DEFAULT_CLEARANCE,
                   standoff: float = DEFAULT_STANDOFF, refined: bool = False,
                   footprint: tuple[float, float] | None = None,
-                  params: ControllerParams | None = None) -> list[SegmentPlan]:
+                  params: ControllerParams | None = None,
+                  approach_fallback: bool = False) -> list[SegmentPlan]:
     """grasping.planning.plan_segments for a loop of a LoopSet, with our hand pre-shaped
     as ``params`` has it (see that function for the arguments)."""
     pts = loops.refined[loop] if refined else loops.loops[loop].points
     return planning.plan_segments(points, pts, loop, surface_vertices, surface_triangles,
                                   start_curves(params), palm_height(), clearance, standoff,
-                                  footprint)
+                                  footprint, approach_fallback)
 
 
 @dataclass
@@ -164,6 +165,7 @@ class GraspResult:
     sim_time: float
     wall_time: float
     phase: str
+    approach_deg: float = 0.0
     timings: dict = field(default_factory=dict)
     recording: str | None = None
 
@@ -202,8 +204,10 @@ class GraspDiagram:
     config: GraspConfig
     _cloud: object = field(default=None, repr=False)
 
-    def prepare(self, root_context, loop: int, segment: int) -> tuple[SegmentFrame, StartPose]:
-        """Set hypothesis (loop, segment) in a root context of this diagram.
+    def prepare(self, root_context, loop: int, segment: int,
+                approach: float = 0.0) -> tuple[SegmentFrame, StartPose]:
+        """Set hypothesis (loop, segment) in a root context of this diagram, approached at
+        ``approach`` (rad about the segment's tangent; 0: the paper's approach).
 
         Returns:
             The target's frame and the start pose.
@@ -213,7 +217,7 @@ class GraspDiagram:
                 self._cloud = AbstractValue.Make(to_point_cloud(self.points))
             self.diagram.GetInputPort("point_cloud").FixValue(root_context, self._cloud)
         self.selector.set_target(self.selector.GetMyMutableContextFromRoot(root_context),
-                                 loop, segment)
+                                 loop, segment, approach)
         frame = self.selector.get_output_port().Eval(
             self.selector.GetMyContextFromRoot(root_context))
         start = self._start_pose(frame, loop, segment)
@@ -405,6 +409,7 @@ def run_grasp(
     config: GraspConfig | None = None,
     max_time: float | None = None,
     diagram: GraspDiagram | None = None,
+    approach: float = 0.0,
     **kwargs,
 ) -> GraspResult:
     """Run one hypothesis: start -> controller -> auto-grasp -> score.
@@ -417,6 +422,7 @@ def run_grasp(
         max_time: simulated-time limit (s); None: ``config.max_time``.
         diagram: a diagram of this object to reuse (see :func:`build_grasp_diagram`);
             None builds one. Reusing one gives the same results.
+        approach: angle (rad) about the segment's tangent, 0 the paper's (SegmentPlan's).
         kwargs: passed to :func:`build_grasp_diagram`.
     """
     t_wall = time.perf_counter()
@@ -434,7 +440,7 @@ def run_grasp(
     max_time = g.config.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
-    frame, start = g.prepare(root, loop, segment)
+    frame, start = g.prepare(root, loop, segment, approach)
     simulator = Simulator(g.diagram, root)
     if record_html:
         g.scene.visualizer.DeleteRecording()
@@ -499,7 +505,8 @@ def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: Sta
     phase = Phase(int(g.auto_grasp.GetOutputPort("phase").Eval(
         g.auto_grasp.GetMyContextFromRoot(root))[0])).name
     return GraspResult(
-        loop=loop, segment=segment, start_pose=start.matrix().tolist(),
+        loop=loop, segment=segment, approach_deg=float(np.rad2deg(frame.approach)),
+        start_pose=start.matrix().tolist(),
         final_state={n: float(v) for n, v in zip(STATE_NAMES, p)},
         final_distal=[float(v) for v in hand.distal_angles(plant.GetPositions(pc))],
         windings=[float(gamma[0]), float(gamma[1])], gamma=[float(v) for v in gamma],

@@ -16,8 +16,9 @@ PLACEHOLDER_SEGMENT = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.arr
 class SegmentSelector(LeafSystem):
     """Picks one segment of one loop and outputs its frame.
 
-    Which one is a numeric parameter of the context (``set_target``), so one
-    diagram serves every hypothesis of an object.
+    Which one, and from which approach angle (see ``grasping.frames.segment_frame``),
+    is a numeric parameter of the context (``set_target``), so one diagram serves
+    every hypothesis of an object.
 
     .. pydrake_system::
 
@@ -41,21 +42,28 @@ class SegmentSelector(LeafSystem):
     def __init__(self, loop: int = 0, segment: int = 0, refined: bool = False):
         super().__init__()
         self._refined = bool(refined)
-        self._target = self.DeclareNumericParameter(BasicVector([float(loop), float(segment)]))
+        self._target = self.DeclareNumericParameter(
+            BasicVector([float(loop), float(segment), 0.0]))
         self._loops = self.DeclareAbstractInputPort("loops", AbstractValue.Make(LoopSet()))
         self.DeclareAbstractOutputPort(
             "segment", lambda: AbstractValue.Make(PLACEHOLDER_SEGMENT), self._calc,
             prerequisites_of_calc={self.all_input_ports_ticket(),
                                    self.numeric_parameter_ticket(NumericParameterIndex(self._target))})
 
-    def set_target(self, context, loop: int, segment: int) -> None:
-        """Select segment ``segment`` of loop ``loop`` in this context."""
+    def set_target(self, context, loop: int, segment: int, approach: float = 0.0) -> None:
+        """Select segment ``segment`` of loop ``loop``, approached at ``approach`` (rad
+        about its tangent; 0 is the paper's), in this context."""
         context.get_mutable_numeric_parameter(self._target).SetFromVector(
-            [float(loop), float(segment)])
+            [float(loop), float(segment), float(approach)])
 
     def target(self, context) -> tuple[int, int]:
-        loop, segment = context.get_numeric_parameter(self._target).value()
+        """(loop, segment) selected in this context."""
+        loop, segment, _ = context.get_numeric_parameter(self._target).value()
         return int(loop), int(segment)
+
+    def approach(self, context) -> float:
+        """The approach angle (rad) selected in this context."""
+        return float(context.get_numeric_parameter(self._target).value()[2])
 
     def _calc(self, context, output) -> None:
         loops: LoopSet = self._loops.Eval(context)
@@ -64,4 +72,4 @@ class SegmentSelector(LeafSystem):
             raise IndexError(f"loop {loop} requested but the cloud has "
                              f"{len(loops.loops)} loop(s)")
         pts = loops.refined[loop] if self._refined else loops.loops[loop].points
-        output.set_value(segment_frame(pts, segment))
+        output.set_value(segment_frame(pts, segment, self.approach(context)))
