@@ -262,7 +262,13 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         print(f"approached at {math.degrees(plan.approach):+.0f} deg from the paper's direction")
     result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
                        loops=loops, record_html=args.record, config=config,
-                       approach=plan.approach)
+                       approach=plan.approach, log_period=0.05 if args.plot else None)
+    if args.plot:
+        from .experiments.reporting import trace_plot
+
+        trace_plot(result.traces, Path(args.plot), f"{src.name}: loop {args.loop} segment "
+                   f"{segment}, max GLI {result.max_linking:.2f}")
+        print(f"wrote {args.plot}")
     print(f"loop {args.loop} segment {segment}: windings "
           f"{result.windings[0]:.2f} {result.windings[1]:.2f}, linking "
           f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
@@ -448,6 +454,9 @@ def _add_single_object_parsers(sub) -> None:
     p.add_argument("--record", metavar="OUT", type=_writable_file,
                    help="write a Meshcat HTML recording")
     p.add_argument("--json", metavar="OUT", type=_writable_file, help="write the result as JSON")
+    p.add_argument("--plot", metavar="OUT", type=_writable_file,
+                   help="log the run at 20 Hz and plot windings, linking, d, c, r and the "
+                   "phase over time (PNG); the JSON then holds the traces too")
     p.set_defaults(func=_cmd_grasp)
 
     p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")

@@ -101,10 +101,20 @@ def test_unknown_object_names_the_known_ones():
         assert isinstance(err.value, KeyError) and not str(err.value).startswith("'")
 
 
-def test_grasp_with_approach_fallback(tmp_path, capsys):
-    out = tmp_path / "torus.json"
-    assert main(["grasp", "torus_pybullet", "--approach-fallback", "--json", str(out)]) == 0
+def test_grasp_with_approach_fallback_and_a_trace_plot(tmp_path, capsys):
+    out, png = tmp_path / "torus.json", tmp_path / "torus.png"
+    assert main(["grasp", "torus_pybullet", "--approach-fallback", "--json", str(out),
+                 "--plot", str(png)]) == 0
     assert "approached at" in capsys.readouterr().out
     doc = json.loads(out.read_text())
     assert doc["config"]["approach_fallback"] is True
     assert abs(doc["approach_deg"]) == 90.0 and doc["max_linking"] >= 0.75
+    # The traces: 20 Hz from 0 to the end, the last sample the final state's.
+    traces = doc["traces"]
+    t = np.asarray(traces["gamma"]["t"])
+    np.testing.assert_allclose(np.diff(t), 0.05, atol=1e-9)
+    assert t[0] == 0.0 and t[-1] == pytest.approx(doc["sim_time"])
+    assert np.asarray(traces["gamma"]["values"]).shape == (len(t), 5)
+    np.testing.assert_allclose(traces["linking"]["values"][-1], doc["linking"], atol=1e-9)
+    assert traces["phase"]["values"][0] == [0.0] and traces["phase"]["values"][-1] == [5.0]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000

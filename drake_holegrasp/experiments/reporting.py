@@ -75,6 +75,39 @@ def box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
     plt.close(fig)
 
 
+def trace_plot(traces: dict, path: Path, title: str) -> None:
+    """One grasp over time: the windings and the linking of both control curves, the
+    plane distance d, the aim offset r and the collision potential c, and the phase.
+
+    Args:
+        traces: ``GraspResult.traces`` ({name: {"t": (n,), "values": (n, size)}} for
+            gamma, linking and phase).
+    """
+    t_g, gamma = np.asarray(traces["gamma"]["t"]), np.asarray(traces["gamma"]["values"])
+    t_l, link = np.asarray(traces["linking"]["t"]), np.asarray(traces["linking"]["values"])
+    t_p, phase = np.asarray(traces["phase"]["t"]), np.asarray(traces["phase"]["values"])[:, 0]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 6.4), sharex=True,
+                             gridspec_kw={"height_ratios": [3, 2, 1]})
+    top, mid, low = axes
+    for j, colour in enumerate(("tab:blue", "tab:green")):
+        top.plot(t_g, gamma[:, j], color=colour, ls="--", label=f"winding w{j + 1}")
+        top.plot(t_l, link[:, j], color=colour, label=f"GLI alpha_{j + 1}")
+    top.axhline(1.0, ls=":", color="tab:red", lw=1)
+    top.set_ylabel("winding / linking")
+    top.legend(fontsize=8, ncol=2, loc="lower right")
+    mid.plot(t_g, 100 * gamma[:, 2], label="d (cm)")
+    mid.plot(t_g, 100 * gamma[:, 4], label="r (cm)")
+    mid.plot(t_g, gamma[:, 3], label="c")
+    mid.legend(fontsize=8, ncol=3)
+    low.step(t_p, phase, where="post", color="black")
+    low.set_yticks(range(6), ["track", "approach", "F1", "F2", "F3", "done"], fontsize=7)
+    low.set_xlabel("simulated time (s)")
+    top.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def pose_bars(labels, generated, rejected, path: Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(7, 3.2))
     x = np.arange(len(labels))

@@ -168,6 +168,7 @@ class GraspResult:
     approach_deg: float = 0.0
     timings: dict = field(default_factory=dict)
     recording: str | None = None
+    traces: dict | None = None  # {name: {"t": [...], "values": [[...]]}} if logged
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -449,16 +450,29 @@ def run_grasp(
     converged_at, t = _advance(g, simulator, max_time, g.config.settle_time)
     t_sim = time.perf_counter()
     if record_html:
-        g.drawer.finish()
-        g.scene.visualizer.StopRecording()
-        g.scene.visualizer.PublishRecording()
-        write_html(g.meshcat, record_html)
+        _write_recording(g, record_html)
     result = _score(g, root, loop, segment, frame, start, converged_at, t,
                     time.perf_counter() - t_wall)
     result.timings = {"build": t_built - t_wall, "simulate": t_sim - t_built,
                       "record": time.perf_counter() - t_sim}
-    result.recording = str(record_html) if record_html else None
+    result.recording, result.traces = (str(record_html) if record_html else None,
+                                       _traces_json(g, root))
     return result
+
+
+def _write_recording(g: GraspDiagram, path) -> None:
+    g.drawer.finish()
+    g.scene.visualizer.StopRecording()
+    g.scene.visualizer.PublishRecording()
+    write_html(g.meshcat, path)
+
+
+def _traces_json(g: GraspDiagram, root) -> dict | None:
+    """The run's logs as JSON-ready lists, or None if the diagram logs nothing."""
+    if not g.logs:
+        return None
+    return {name: {"t": t.tolist(), "values": v.tolist()}
+            for name, (t, v) in g.traces(root).items()}
 
 
 def _advance(g: GraspDiagram, simulator: Simulator, max_time: float,
