@@ -35,6 +35,7 @@ def run_folder(tmp_path):
     ]
     (ring / "hypotheses.json").write_text(json.dumps({"hypotheses": hyps}))
     (ring / "best_L00S000.html").write_text("<html></html>")
+    (ring / "best_L00S000.png").write_bytes(b"\x89PNG")
     return tmp_path
 
 
@@ -44,6 +45,7 @@ def test_index_page_content(run_folder):
     assert page.count('src="data:image/png;base64,') == 1  # the plot, embedded
     assert "gli_by_object.png" not in page
     assert 'href="ring/best_L00S000.html"' in page  # the recording, linked relatively
+    assert 'href="ring/best_L00S000.png">over time' in page
     assert "1.62" in page and "held" in page
     assert "rejected: approach obstructed" in page and "failed: timeout" in page
 

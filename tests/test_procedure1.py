@@ -131,7 +131,7 @@ def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_
     assert _comparable(resumed.records) == _comparable(serial_run[0].records)
 
 
-def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path):
+def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # pybullet's torus (a 7.4 cm tube round a 7.7 cm hole): every approach of the paper,
     # from outside in the segment's plane, crosses the tube. A quarter turn about the
     # segment comes along the torus's axis instead, and the fingers go through the hole.
@@ -148,3 +148,12 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path):
     (grasp,) = result.simulated
     assert np.deg2rad(abs(grasp["approach_deg"])) == pytest.approx(FALLBACK_APPROACHES[0])
     assert grasp["max_linking"] >= 0.75 and grasp["phase"] == "DONE"
+    # Its recording replays it from the same turned approach, with a plot over time.
+    import logging
+
+    from drake_holegrasp.experiments.procedure1 import record_best
+
+    with caplog.at_level(logging.WARNING):
+        (html,) = record_best(src.points, src.mesh, result, tmp_path, 1, config)
+    assert "does not replay" not in caplog.text
+    assert html.stat().st_size > 100_000 and html.with_suffix(".png").stat().st_size > 20_000

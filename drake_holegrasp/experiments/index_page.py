@@ -1,9 +1,9 @@
 """One page per run: ``index.html`` beside ``report.md``.
 
 The report (if there is one) rendered, every plot embedded, and per object a table of
-its hypotheses: key, outcome, max GLI, cage result, and a link to its recording where
-one exists. Self-contained apart from the recordings, which are linked relatively, so
-the folder can be zipped and opened anywhere.
+its hypotheses: key, outcome, max GLI, cage result, and links to its recording and its
+plot over time where they exist. Self-contained apart from the recordings and those plots,
+which are linked relatively, so the folder can be zipped and opened anywhere.
 """
 
 from __future__ import annotations
@@ -110,9 +110,10 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
         gli = "" if h.get("max_linking") is None else f"{h['max_linking']:.2f}"
         cage = h.get("cage") or {}
         caged = {True: "held", False: "escaped"}.get(cage.get("caged_without_friction"), "")
-        recording = where / f"best_{h['key']}.html"
-        link = (f'<a href="{html.escape(recording.relative_to(root).as_posix())}">recording</a>'
-                if recording.exists() else "")
+        link = " ".join(
+            f'<a href="{html.escape(f.relative_to(root).as_posix())}">{label}</a>'
+            for f, label in ((where / f"best_{h['key']}.html", "recording"),
+                             (where / f"best_{h['key']}.png", "over time")) if f.exists())
         rows.append(f"<tr><td>{html.escape(h['key'])}</td><td class=\"{cls}\">"
                     f"{html.escape(outcome)}</td><td>{gli}</td><td>{caged}</td>"
                     f"<td>{link}</td></tr>")

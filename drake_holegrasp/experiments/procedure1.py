@@ -340,9 +340,11 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
-    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording,
-    on the loops Procedure 1 planned them on."""
+    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording and a
+    plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops and
+    approaches Procedure 1 planned them on. Returns the recordings' paths."""
     from ..sim.grasp_diagram import run_grasp
+    from .reporting import trace_plot
 
     config = config or Procedure1Config()
     best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
@@ -350,7 +352,13 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"
-        run_grasp(points, mesh, r["loop"], r["segment"], loops=loops, record_html=path,
-                  config=config.grasp)
+        rerun = run_grasp(points, mesh, r["loop"], r["segment"], loops=loops,
+                          record_html=path, config=config.grasp, log_period=0.05,
+                          approach=float(np.deg2rad(r.get("approach_deg", 0.0))))
+        trace_plot(rerun.traces, path.with_suffix(".png"),
+                   f"{r['key']}: max GLI {rerun.max_linking:.2f}")
+        if abs(rerun.max_linking - r["max_linking"]) > 1e-6:
+            log.warning("the recording of %s does not replay its record: max GLI %.4f, "
+                        "recorded %.4f", r["key"], rerun.max_linking, r["max_linking"])
         paths.append(path)
     return paths
