@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import re
 from pathlib import Path
 
 TUTORIALS = Path(__file__).resolve().parent.parent / "tutorials"
@@ -13,6 +14,17 @@ def _load(name: str):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def test_one_grasp_logs_and_plots_the_run(tmp_path, capsys):
+    out = tmp_path / "t02.html"
+    result = _load("02_one_grasp").main(["--out", str(out)])
+    assert result.phase == "DONE" and result.max_linking >= 1.0
+    printed = capsys.readouterr().out
+    assert "GLI1" in printed and f"wrote {out}" in printed
+    rows = re.findall(r"^ *\d+\.\d(?:  -?\d\.\d\d){4}$", printed, re.MULTILINE)
+    assert len(rows) >= result.sim_time / 0.5  # a row every half second
+    assert out.stat().st_size > 1_000_000 and out.with_suffix(".png").stat().st_size > 20_000
 
 
 def test_your_own_diagram_grasps_the_ring_and_records(tmp_path):
