@@ -31,3 +31,7 @@ class UnknownObjectError(ObjectError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0]) if self.args else ""
+
+
+class RunFolderError(HolegraspError):
+    """An output folder holds results of another set-up, which a resumed run would mix in."""

@@ -118,3 +118,15 @@ def test_grasp_with_approach_fallback_and_a_trace_plot(tmp_path, capsys):
     np.testing.assert_allclose(traces["linking"]["values"][-1], doc["linking"], atol=1e-9)
     assert traces["phase"]["values"][0] == [0.0] and traces["phase"]["values"][-1] == [5.0]
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+
+
+def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsys):
+    argv = ["hypotheses", "torus", "--out", str(tmp_path), "--max-hypotheses", "1",
+            "--record-best", "0", "--workers", "1"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(argv + ["--clearance", "0.06"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("holegrasp: error:") and len(err.splitlines()) == 1
+    assert "grasp.clearance: 0.05 -> 0.06" in err and "another --out" in err
+    assert main(argv) == 0  # the same set-up resumes

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import RunFolderError
+
 log = logging.getLogger(__name__)
 
 RUN_SETUP = "run_setup.json"
@@ -56,7 +58,7 @@ def claim_folder(out: Path, setup: dict, log_name: str = "hypotheses.jsonl") -> 
     """Record ``setup`` in ``out``, refusing a folder whose log was run with another one.
 
     Raises:
-        ValueError: ``out`` holds hypotheses of a different object or settings.
+        RunFolderError: ``out`` holds hypotheses of a different object or settings.
     """
     path, records = out / RUN_SETUP, out / log_name
     if records.exists() and records.stat().st_size > 0:
@@ -64,7 +66,7 @@ def claim_folder(out: Path, setup: dict, log_name: str = "hypotheses.jsonl") -> 
             diff = setup_differences(json.loads(path.read_text()), setup)
             if diff:
                 shown = "; ".join(diff[:4]) + ("; ..." if len(diff) > 4 else "")
-                raise ValueError(
+                raise RunFolderError(
                     f"{out} holds hypotheses run with another set-up ({shown}); resuming "
                     f"would mix the two. Use another --out, or delete {records} to start "
                     "this folder again.")
