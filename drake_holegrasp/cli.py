@@ -225,14 +225,29 @@ def _grasp_settings(args: argparse.Namespace) -> dict:
             "approach_fallback": bool(getattr(args, "approach_fallback", False))}
 
 
+def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[int, float]:
+    """(segment, approach angle) to grasp: ``--segment`` from the paper's approach, or the
+    unobstructed segment with the freest approach; the planning runs only when the
+    segment or its approach has to be chosen."""
+    from .sim.grasp_diagram import best_segment, delaunay_surface, plan_segments
+
+    if args.segment is not None and not config.approach_fallback:
+        return args.segment, 0.0
+    vertices, triangles = delaunay_surface(src.points, args.max_edge)
+    plans = plan_segments(src.points, loops, args.loop, vertices, triangles, config.clearance,
+                          config.standoff, params=config.controller,
+                          approach_fallback=config.approach_fallback)
+    plan = best_segment(plans) if args.segment is None else plans[args.segment]
+    if args.segment is None:
+        print(f"segment {plan.segment} of {n_seg} chosen (approach clearance "
+              f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
+    if plan.approach:
+        print(f"approached at {math.degrees(plan.approach):+.0f} deg from the paper's direction")
+    return plan.segment, plan.approach
+
+
 def _cmd_grasp(args: argparse.Namespace) -> int:
-    from .sim.grasp_diagram import (
-        best_segment,
-        delaunay_surface,
-        loops_for,
-        plan_segments,
-        run_grasp,
-    )
+    from .sim.grasp_diagram import loops_for, run_grasp
 
     src = _resolve(args)
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
@@ -249,20 +264,10 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
     if args.segment is not None and not 0 <= args.segment < n_seg:
         raise HolegraspError(f"--segment {args.segment} out of range: loop {args.loop} has "
                              f"{n_seg} segments, numbered from 0")
-    vertices, triangles = delaunay_surface(src.points, args.max_edge)
-    plans = plan_segments(src.points, loops, args.loop, vertices, triangles, config.clearance,
-                          config.standoff, params=config.controller,
-                          approach_fallback=config.approach_fallback)
-    plan = best_segment(plans) if args.segment is None else plans[args.segment]
-    segment = plan.segment
-    if args.segment is None:
-        print(f"segment {segment} of {n_seg} chosen (approach clearance "
-              f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
-    if plan.approach:
-        print(f"approached at {math.degrees(plan.approach):+.0f} deg from the paper's direction")
+    segment, approach = _grasp_target(args, src, loops, config, n_seg)
     result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
                        loops=loops, record_html=args.record, config=config,
-                       approach=plan.approach, log_period=0.05 if args.plot else None)
+                       approach=approach, log_period=0.05 if args.plot else None)
     if args.plot:
         from .experiments.reporting import trace_plot
 

@@ -32,6 +32,11 @@ log = logging.getLogger(__name__)
 #: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's).
 Task = tuple[int, int, float]
 
+
+def _task_key(task: Task) -> str:
+    """The record key of a task: its (loop, segment); the approach is planned from them."""
+    return hypothesis_key(task[0], task[1])
+
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
@@ -232,7 +237,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                 config)
     done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor, initargs, progress, label,
                            config.hypothesis_timeout)
-    records = plan.records + [done[hypothesis_key(*t[:2])] for t in tasks]
+    records = plan.records + [done[_task_key(t)] for t in tasks]
     records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
@@ -283,7 +288,7 @@ def _run_hypotheses(tasks: list[Task], jsonl: Path, executor: Executor, initargs
         Every record of ``jsonl`` by key, the earlier ones and the new.
     """
     done = _read_done(jsonl)
-    todo = [t for t in tasks if hypothesis_key(*t[:2]) not in done]
+    todo = [t for t in tasks if _task_key(t) not in done]
     if len(todo) < len(tasks):
         log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
                  len(tasks))
@@ -296,9 +301,9 @@ def _run_hypotheses(tasks: list[Task], jsonl: Path, executor: Executor, initargs
         with jsonl.open("a") as fh:
             for task, outcome in executor.run(_run_one, todo, _init_worker, initargs, timeout):
                 if isinstance(outcome, TaskFailure):
-                    log.warning("%s: hypothesis %s failed: %s", label, hypothesis_key(*task[:2]),
+                    log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
                                 outcome.reason)
-                    rec = failure_record(*task[:2], outcome)
+                    rec = failure_record(task[0], task[1], outcome)
                 else:
                     rec = outcome
                     bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
