@@ -1,19 +1,33 @@
 # Two commands do all the set-up on a fresh machine:
 #   make demo   - loops and one simulated grasp of the built-in cup: HTML + JSON in out/
 #   make test   - the test suite (fast: slow end-to-end tests deselected)
-# Both create .venv and install the package with its test extras when needed.
+# Both create .venv and install exactly the locked set (requirements.lock, with hashes) and
+# the package itself when needed.
+#   make lock        - recompile requirements.lock after a change to pyproject.toml
+#   make lock-upgrade - the same, taking the newest versions the ranges allow
+#   make test-latest - the suite on the newest versions, in .venv-latest (not run by CI)
 
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+LOCK   := requirements.lock
+LATEST := .venv-latest
+# One lock for every platform and Python >= 3.11; CI tests its Python 3.11 branch.
+COMPILE = $(VENV)/bin/uv pip compile pyproject.toml --extra test --extra dev \
+	--generate-hashes --universal --python-version 3.11 --quiet -o $(LOCK)
 
-.PHONY: install demo test test-all lint bench clean
+.PHONY: install demo test test-all test-latest lock lock-upgrade check-lock lint bench clean
 
-$(STAMP): pyproject.toml
+check-lock:
+	@$(PYTHON) tools/lock.py check
+
+$(STAMP): pyproject.toml $(LOCK)
+	@$(PYTHON) tools/lock.py check
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(PY) -m pip check
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -22,15 +36,36 @@ demo: $(STAMP)
 	$(VENV)/bin/holegrasp loops cup --noise 0.003 --json out/cup_loops.json --html out/cup_loops.html
 	$(VENV)/bin/holegrasp grasp cup --noise 0.003 --json out/cup_grasp.json --record out/cup_grasp.html
 
-test: $(STAMP)
+test: check-lock $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(PY) -m pytest -m "not slow" -q
 
-test-all: $(STAMP)
+test-all: check-lock $(STAMP)
 	$(PY) -m pytest -q
+
+$(VENV)/bin/uv:
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet 'uv>=0.5'
+
+lock: $(VENV)/bin/uv
+	$(COMPILE)
+	$(PYTHON) tools/lock.py stamp
+
+lock-upgrade: $(VENV)/bin/uv
+	$(COMPILE) --upgrade
+	$(PYTHON) tools/lock.py stamp
+
+test-latest:
+	rm -rf $(LATEST)
+	$(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/pip install --quiet --upgrade pip
+	$(LATEST)/bin/pip install --quiet --upgrade -e '.[test]'
+	$(LATEST)/bin/pip freeze --exclude-editable > $(LATEST)/versions.txt
+	$(LATEST)/bin/ruff check .
+	HOLEGRASP_UNLOCKED=1 $(LATEST)/bin/python -m pytest -m "not slow" -q -p no:cacheprovider
 
 bench: $(STAMP)
 	$(PY) benchmarks/loops.py
 
 clean:
-	rm -rf $(VENV) out .pytest_cache .ruff_cache
+	rm -rf $(VENV) $(LATEST) out .pytest_cache .ruff_cache

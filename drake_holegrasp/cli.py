@@ -27,6 +27,7 @@ from .config import GraspConfig
 from .experiments.index_page import write_index
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
+from .provenance import provenance
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
 
 DEFAULTS = GraspConfig()
@@ -184,6 +185,7 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     result.timings["input"] = t1 - t0
     doc = result.to_json()
     doc["input"] = _input_doc(src, args)
+    doc["provenance"] = provenance()
     print(result.message)
     if result.complex.voids_filled:
         print(f"  filled {result.complex.voids_filled} enclosed void(s): Betti numbers "
@@ -285,6 +287,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         doc = result.to_json()
         doc["input"] = _input_doc(src, args)
         doc["config"] = config.to_json()
+        doc["provenance"] = provenance()
         out.write_text(json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
     if args.record:

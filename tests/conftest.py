@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -74,3 +76,48 @@ def grid_torus(nu: int, nv: int, big: float, small: float, jitter: float = 0.0, 
     tris = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
                            np.stack([a, c, d], -1).reshape(-1, 3)])
     return complex_from_triangles(pts, tris)
+
+
+def assert_plot(path) -> None:
+    """``path`` is a PNG picture with something drawn on it (not a blank canvas)."""
+    import matplotlib.image
+
+    image = matplotlib.image.imread(str(path))
+    assert image.ndim == 3 and min(image.shape[:2]) >= 100, image.shape
+    # A plot has axes, text and data: many distinct colours, not one flat fill.
+    colours = np.unique(image.reshape(-1, image.shape[2]).round(2), axis=0)
+    assert len(colours) >= 8, f"{path}: only {len(colours)} colours"
+
+
+def assert_recording(path) -> None:
+    """``path`` is a self-contained Meshcat recording: HTML with a replayable animation."""
+    import base64
+    import re
+
+    html = path.read_text()
+    assert "<html" in html.lower()
+    blobs = re.findall(r"base64,([A-Za-z0-9+/=]+)", html)
+    assert b"set_animation" in b"".join(base64.b64decode(b) for b in blobs)
+
+
+FIXTURES = Path(__file__).resolve().parent / "fixtures"
+
+
+def fixture_cloud(name: str) -> np.ndarray:
+    """A committed fixture cloud (``tests/fixtures/make_fixtures.py`` says how it was made)."""
+    return np.load(FIXTURES / name)
+
+
+def assert_share(outcomes, at_least: float, what: str) -> None:
+    """A count claim over seeds: at least ``at_least`` of ``outcomes`` hold (margin printed).
+
+    Args:
+        outcomes: one bool per seed (or size).
+        at_least: the share claimed, in [0, 1].
+        what: what was counted, for the message.
+    """
+    outcomes = list(outcomes)
+    need = int(np.ceil(at_least * len(outcomes)))
+    got = int(sum(outcomes))
+    print(f"{what}: {got} of {len(outcomes)} (claimed >= {need}, margin {got - need:+d})")
+    assert got >= need, f"{what}: only {got} of {len(outcomes)}, claimed >= {need}"

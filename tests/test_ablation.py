@@ -42,6 +42,7 @@ def test_small_ablation_reads_its_results(tmp_path):
     report = controller_ablation(tmp_path, objects=("cup",), rows=("paper", "ours-with-band"),
                                  max_hypotheses=1, cage=False, workers=1)
     table = json.loads((tmp_path / "ablation.json").read_text())
+    assert table.pop("provenance")["versions"]["drake"]
     _check_against_files(tmp_path, table)
     text = report.read_text()
     for line in ablation_table(table):
@@ -58,6 +59,7 @@ def test_small_ablation_reads_its_results(tmp_path):
 @pytest.mark.skipif(not (RESULTS / "ablation.json").exists(), reason="no ablation results")
 def test_committed_ablation_table_matches_its_result_files():
     table = json.loads((RESULTS / "ablation.json").read_text())
+    table.pop("provenance", None)  # runs before provenance was recorded have none
     assert list(table) == list(ABLATION_ROWS)
     objects = [n for n in table["ours"] if n != "all"]
     assert read_ablation(RESULTS, ABLATION_ROWS, objects) == table

@@ -51,6 +51,7 @@ def test_small_baselines_run_reads_its_results(tmp_path):
     report = baselines_experiment(tmp_path, objects=("torus",), max_hypotheses=1, cage=False,
                                   workers=1)
     table = json.loads((tmp_path / "baselines.json").read_text())
+    assert table.pop("provenance")["versions"]["drake"]
     assert table == json.loads(json.dumps(read_baselines(tmp_path, ("torus",))))
     assert table["topological"]["torus"]["share_075"] == read_ablation(
         tmp_path, METHODS, ("torus",))["topological"]["torus"]["share_075"]
@@ -76,6 +77,7 @@ RESULTS = Path(__file__).resolve().parent.parent / "results" / "baselines"
 @pytest.mark.skipif(not (RESULTS / "baselines.json").exists(), reason="no baselines results")
 def test_committed_baselines_report_matches_its_result_files():
     table = json.loads((RESULTS / "baselines.json").read_text())
+    table.pop("provenance", None)  # runs before provenance was recorded have none
     objects = [n for n in table["topological"] if n != "all"]
     assert json.loads(json.dumps(read_baselines(RESULTS, objects))) == table
     text = (RESULTS / "report.md").read_text()

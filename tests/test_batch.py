@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import assert_plot
 
 from drake_holegrasp.cli import main
 from drake_holegrasp.experiments.batch import expand_inputs
@@ -45,7 +46,7 @@ def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp
         assert by_name[name]["loops"] == str(len(doc["loops"]))
     report = (out / "report.md").read_text()
     assert "| ring |" in report and "broken" in report
-    assert (out / "share_075_by_object.png").stat().st_size > 5_000
+    assert_plot(out / "share_075_by_object.png")
     index = (out / "index.html").read_text()
     assert "Hypotheses: ring" in index and "Hypotheses: sub_cloud" in index
     lines = (out / "ring" / "hypotheses.jsonl").read_text()

@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import assert_plot
 
 from drake_holegrasp.cli import main
 
@@ -117,7 +118,7 @@ def test_grasp_with_approach_fallback_and_a_trace_plot(tmp_path, capsys):
     assert np.asarray(traces["gamma"]["values"]).shape == (len(t), 5)
     np.testing.assert_allclose(traces["linking"]["values"][-1], doc["linking"], atol=1e-9)
     assert traces["phase"]["values"][0] == [0.0] and traces["phase"]["values"][-1] == [5.0]
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    assert_plot(png)
 
 
 def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsys):

@@ -179,6 +179,7 @@ def test_fast_path_gives_the_reference_basis_at_6000_points():
     from drake_holegrasp.objects import make_object, sample_surface
     from drake_holegrasp.topology.collapse import tetrahedron_collapse
 
+    skipped = 0
     for name in ("double_torus", "chair", "torus"):
         pts = sample_surface(make_object(name), 6000, 0.002, seed=1)
         cx = filtered_delaunay(pts, 0.04)
@@ -188,6 +189,8 @@ def test_fast_path_gives_the_reference_basis_at_6000_points():
         slow = shortest_homology_basis(cx, compute_persistence=False, collapse=False,
                                        skip_roots=False)
         assert fast.betti1 == slow.betti1 == cx.betti[1] >= 1
-        assert fast.roots_skipped > 0 and slow.roots_skipped == 0
+        assert slow.roots_skipped == 0
+        skipped += fast.roots_skipped
         np.testing.assert_allclose([lp.length for lp in fast.loops],
                                    [lp.length for lp in slow.loops], rtol=1e-12)
+    assert skipped > 0  # how many depends on the cloud: the exactness does not

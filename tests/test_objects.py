@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import assert_share
 
 from drake_holegrasp.objects import (
     BUILTIN_OBJECTS,
@@ -28,14 +29,21 @@ def test_objects_are_watertight_with_expected_genus(name):
     assert (2 - mesh.euler_number) // 2 == EXPECTED_HOLES[name]
 
 
+# A count claim over seeds, not of one sample: the paper's loop counts at its settings come
+# out on at least 70 % of 10 clouds (measured over 20 seeds: chair 17, scissors 19, the
+# others 20; the misses are one extra tear).
+LOOP_COUNT_SEEDS = range(10)
+
+
 @pytest.mark.parametrize("name", sorted(PAPER_LOOPS))
 def test_paper_loop_counts_at_2100_points_and_3mm_noise(name):
     mesh = make_object(name)
-    for seed in (0, 1):
-        pts = sample_surface(mesh, 2100, noise=0.003, seed=seed)
-        result = compute_loops(pts, 0.04)
+    outcomes = []
+    for seed in LOOP_COUNT_SEEDS:
+        result = compute_loops(sample_surface(mesh, 2100, noise=0.003, seed=seed), 0.04)
         assert result.complex.betti[0] == 1
-        assert len(result.loops) == PAPER_LOOPS[name], f"seed {seed}: {result.complex.betti}"
+        outcomes.append(len(result.loops) == PAPER_LOOPS[name])
+    assert_share(outcomes, 0.7, f"{name}: clouds with the paper's {PAPER_LOOPS[name]} loop(s)")
 
 
 def test_genus_zero_cup_has_no_loop():

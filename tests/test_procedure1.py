@@ -7,6 +7,7 @@ import re
 
 import numpy as np
 import pytest
+from conftest import assert_plot, assert_recording
 
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.experiments.executors import ProcessExecutor, SerialExecutor
@@ -99,7 +100,7 @@ def test_report_numbers_come_from_the_results(tmp_path):
         assert int(cells[5]) == sum(not h["accepted"] for h in segs)
         assert int(cells[7]) == 1
     for png in ("gli_by_object.png", "poses_by_object.png"):
-        assert (tmp_path / png).stat().st_size > 10_000
+        assert_plot(tmp_path / png)
     assert re.search(r"\| scissors \| 2 \| 2 \|", text)
 
 
@@ -156,4 +157,5 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     with caplog.at_level(logging.WARNING):
         (html,) = record_best(src.points, src.mesh, result, tmp_path, 1, config)
     assert "does not replay" not in caplog.text
-    assert html.stat().st_size > 100_000 and html.with_suffix(".png").stat().st_size > 20_000
+    assert_recording(html)
+    assert_plot(html.with_suffix(".png"))

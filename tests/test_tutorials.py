@@ -6,6 +6,8 @@ import importlib.util
 import re
 from pathlib import Path
 
+from conftest import assert_plot, assert_recording
+
 TUTORIALS = Path(__file__).resolve().parent.parent / "tutorials"
 
 
@@ -24,7 +26,8 @@ def test_one_grasp_logs_and_plots_the_run(tmp_path, capsys):
     assert "GLI1" in printed and f"wrote {out}" in printed
     rows = re.findall(r"^ *\d+\.\d(?:  -?\d\.\d\d){4}$", printed, re.MULTILINE)
     assert len(rows) >= result.sim_time / 0.5  # a row every half second
-    assert out.stat().st_size > 1_000_000 and out.with_suffix(".png").stat().st_size > 20_000
+    assert_recording(out)
+    assert_plot(out.with_suffix(".png"))
 
 
 def test_your_own_diagram_grasps_the_ring_and_records(tmp_path):
@@ -32,5 +35,4 @@ def test_your_own_diagram_grasps_the_ring_and_records(tmp_path):
     result = _load("04_your_own_diagram").main(["--out", str(out), "--duration", "8"])
     assert result["phase"] == 5  # auto-grasp done
     assert max(abs(v) for v in result["linking"]) >= 1.0
-    html = out.read_text()
-    assert out.stat().st_size > 1_000_000 and "<html" in html.lower()
+    assert_recording(out)

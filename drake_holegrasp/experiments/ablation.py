@@ -15,6 +15,7 @@ import numpy as np
 
 from ..grasping.task_map import CONTROLLERS
 from ..objects import make_object, sample_surface
+from ..provenance import provenance, provenance_line
 from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import fmt
 
@@ -49,13 +50,15 @@ def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_t
             run_procedure1(pts, mesh, out / row / name, config, workers=workers,
                            label=f"{row} {name}")
     table = read_ablation(out, rows, objects)
-    (out / "ablation.json").write_text(json.dumps(table, indent=1))
+    (out / "ablation.json").write_text(json.dumps({**table, "provenance": provenance()},
+                                                  indent=1))
     settings = (f"{points} points, noise {noise} m, seed {seed}; "
                 + (f"the same {max_hypotheses} evenly spaced accepted hypotheses per object"
                    if max_hypotheses else "every accepted hypothesis")
                 + (", each cage-tested" if cage else "") + ".")
     (out / "report.md").write_text("\n".join(
-        ["# Controller ablation", "", settings, "", *ablation_table(table), ""]) + "\n")
+        ["# Controller ablation", "", settings, "", provenance_line(), "",
+         *ablation_table(table), ""]) + "\n")
     return out / "report.md"
 
 

@@ -23,6 +23,7 @@ import numpy as np
 from ..config import AutoGraspParams
 from ..grasping.task_map import ControllerParams
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
+from ..provenance import provenance, provenance_line
 from .ablation import read_ablation
 from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import box_plot, fmt
@@ -59,7 +60,8 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
             run_procedure1(pts, mesh, out / method / name, config, workers=workers,
                            label=f"{method} {name}")
     table = read_baselines(out, objects)
-    (out / "baselines.json").write_text(json.dumps(table, indent=1))
+    (out / "baselines.json").write_text(json.dumps({**table, "provenance": provenance()},
+                                                   indent=1))
     _plots(out, objects)
     lines = ["# Is topology worth it? Baselines on the same objects", "",
              f"{points} points, noise {noise} m, seed {seed}; "
@@ -67,6 +69,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
                 if max_hypotheses else "every accepted hypothesis")
              + (", each cage-tested" if cage else "") + ". See "
              "`drake_holegrasp/experiments/baselines.py` for the methods.", "",
+             provenance_line(), "",
              *baselines_table(table, objects), "", *conclusion(table, objects), "",
              "![max linking by method](gli_by_method.png)", ""]
     (out / "report.md").write_text("\n".join(lines) + "\n")

@@ -28,6 +28,7 @@ from ..errors import HolegraspError, InputFileError  # noqa: E402
 from ..grasping.planning import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
+from ..provenance import provenance, provenance_line  # noqa: E402
 from .executors import Executor  # noqa: E402
 from .procedure1 import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
 from .reporting import fmt, summarise  # noqa: E402
@@ -136,8 +137,8 @@ def _object_row(name: str, folder: Path, wall: float) -> dict:
 
 def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:
     """summary.csv, summary.json, plots and report.md of a batch."""
-    (out / "summary.json").write_text(json.dumps({"config": config.to_json(), "objects": rows},
-                                                 indent=1))
+    (out / "summary.json").write_text(json.dumps(
+        {"config": config.to_json(), "provenance": provenance(), "objects": rows}, indent=1))
     with (out / "summary.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, SUMMARY_FIELDS, extrasaction="ignore")
         writer.writeheader()
@@ -149,6 +150,7 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
              f"{len(done)} run, {len(failed)} failed to read or plan; "
              f"{sum(r['simulated'] for r in done)} hypotheses simulated, "
              f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker).", "",
+             provenance_line(), "",
              "| object | loops | initial poses | rejected | simulated | failed | GLI >= 0.75 | "
              "GLI >= 1.0 | caged | wall |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in done:

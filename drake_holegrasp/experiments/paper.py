@@ -28,6 +28,7 @@ from ..objects import (  # noqa: E402
     sample_surface,
 )
 from ..objects.shapes import cup_hole_centre  # noqa: E402
+from ..provenance import provenance, provenance_line  # noqa: E402
 from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from .reporting import (  # noqa: E402
     box_plot,
@@ -133,7 +134,8 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     summaries = _run_specs(objects.specs, out, workers, config, seed, recordings)
-    (out / "summary.json").write_text(json.dumps(summaries, indent=1))
+    (out / "summary.json").write_text(json.dumps({**summaries, "provenance": provenance()},
+                                                 indent=1))
     names = [s.label for s in objects.specs]
     cf = f" ({objects.figure})" if objects.figure else ""
     box_plot(names, [summaries[n]["gli"] for n in names],
@@ -145,7 +147,7 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
               f"{objects.short}: initial poses and rejections{cf}")
     report = [
         f"# {objects.title}", "", *objects.intro, objects.settings,
-        _controller_line(config.controller), "",
+        _controller_line(config.controller), "", provenance_line(), "",
         *results_table(objects.axis, names, summaries, objects.paper), "",
         f"![max linking by {objects.axis}](gli_by_{objects.plot_name}.png)", "",
         f"![initial poses by {objects.axis}](poses_by_{objects.plot_name}.png)", "",
@@ -335,6 +337,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
             record_best(view.points, mesh, result, sub, 1, config)
             summary["variants"][surface] = summarise(sub)
     summary["sweep"] = _view_sweep(mesh, target, seed, partial_view, view_pose)
+    summary["provenance"] = provenance()
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     _plot_sweep(summary["sweep"], out / "handle_found_by_view.png")
     lines = _partial_view_report(summary, handle is not None, out)
@@ -379,6 +382,7 @@ def _partial_view_report(summary: dict, handle_found: bool, out: Path) -> list[s
 
     found = sum(s["handle_found"] for s in summary["sweep"])
     lines = ["# Partial view from a simulated depth camera (paper Fig. 10)", "",
+             provenance_line(summary.get("provenance")), "",
              "A rendered depth image (RenderEngineVtk, 320 x 240, 45 deg) of the built-in cup, "
              f"from azimuth {summary['azimuth']:.0f} deg, elevation {summary['elevation']:.0f} "
              "deg, 0.7 m away; 0.3 cm noise; at most 3000 points. The paper used one real "

@@ -24,6 +24,7 @@ from tqdm import tqdm
 
 from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
+from ..provenance import provenance
 from .executors import Executor, TaskFailure, make_executor
 from .run_folder import claim_folder, run_setup
 
@@ -333,7 +334,8 @@ def _csv_row(r: dict) -> dict:
 
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
-    doc = {"config": config.to_json(), "betti": list(result.betti), "loops": result.loops,
+    doc = {"config": config.to_json(), "provenance": provenance(),
+           "betti": list(result.betti), "loops": result.loops,
            "hypotheses": result.records, "timings": result.timings}
     (out / "hypotheses.json").write_text(json.dumps(doc, indent=1, allow_nan=False))
     with (out / "hypotheses.csv").open("w", newline="") as fh:

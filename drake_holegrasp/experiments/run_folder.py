@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RunFolderError
+from ..provenance import provenance, provenance_differences
 
 log = logging.getLogger(__name__)
 
@@ -35,7 +36,7 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
     for array in (points, vertices, faces):
         digest.update(np.ascontiguousarray(array).tobytes())
     setup = {"grasp": grasp_settings, "cage": bool(cage), "object_mass": object_mass,
-             "object_sha1": digest.hexdigest()}
+             "object_sha1": digest.hexdigest(), "provenance": provenance()}
     return json.loads(json.dumps(setup))  # tuples as lists, as read back
 
 
@@ -43,9 +44,10 @@ def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
     """The settings that differ between two run set-ups, as ``name: old -> new``.
 
     Only settings both record are compared: one added to the package since the old run
-    defaults to what the package did before it existed."""
+    defaults to what the package did before it existed. The versions that made a run are not
+    settings (see :func:`claim_folder`)."""
     out = []
-    for key in sorted(set(old) & set(new)):
+    for key in sorted((set(old) & set(new)) - {"provenance", "earlier_provenance"}):
         a, b = old.get(key), new.get(key)
         if isinstance(a, dict) and isinstance(b, dict):
             out += setup_differences(a, b, f"{prefix}{key}.")
@@ -57,13 +59,24 @@ def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
 def claim_folder(out: Path, setup: dict, log_name: str = "hypotheses.jsonl") -> None:
     """Record ``setup`` in ``out``, refusing a folder whose log was run with another one.
 
+    A resumed run made with other versions (or at another commit) is not refused, but warned
+    of in one line: its records may differ in the last digits.
+
     Raises:
         RunFolderError: ``out`` holds hypotheses of a different object or settings.
     """
     path, records = out / RUN_SETUP, out / log_name
     if records.exists() and records.stat().st_size > 0:
         if path.exists():
-            diff = setup_differences(json.loads(path.read_text()), setup)
+            old = json.loads(path.read_text())
+            versions = provenance_differences(old.get("provenance"), setup["provenance"])
+            if versions:
+                log.warning("%s: resuming records made with other versions (%s)", out,
+                            "; ".join(versions))
+                # Keep what made the earlier records.
+                earlier = old.get("earlier_provenance", []) + [old.get("provenance")]
+                setup = {**setup, "earlier_provenance": earlier}
+            diff = setup_differences(old, setup)
             if diff:
                 shown = "; ".join(diff[:4]) + ("; ..." if len(diff) > 4 else "")
                 raise RunFolderError(

@@ -1,4 +1,10 @@
-"""Point clouds sampled from meshes, with sensor-like Gaussian noise."""
+"""Point clouds sampled from meshes, with sensor-like Gaussian noise.
+
+The sample is our own (numpy's generator, area-weighted faces), not a mesh library's, so the
+same mesh and seed give the same cloud whatever trimesh version is installed. A built-in
+object's mesh carries its :class:`~.solid.Solid`, and its cloud is drawn from the solid's parts,
+so it does not depend on how the boolean engine triangulated the mesh either.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +12,7 @@ import numpy as np
 import trimesh
 
 from ..errors import ObjectError
+from .solid import Solid, sample_triangles
 
 
 def sample_surface(
@@ -27,8 +34,23 @@ def sample_surface(
         raise ObjectError(f"num_points must be positive, got {num_points}")
     if noise < 0 or not np.isfinite(noise):
         raise ObjectError(f"noise must be a non-negative standard deviation, got {noise}")
-    pts, _ = trimesh.sample.sample_surface(mesh, num_points, seed=seed)
-    pts = np.asarray(pts, dtype=np.float64)
+    rng = np.random.default_rng(seed)
+    solid = _solid_of(mesh)
+    if solid is not None:
+        pts = solid.sample_surface(num_points, rng)
+    else:
+        pts, _ = sample_triangles(np.asarray(mesh.vertices, dtype=np.float64),
+                                  np.asarray(mesh.faces), num_points, rng)
     if noise > 0:
+        # Its own stream: the same seed with another noise moves the same points.
         pts = pts + np.random.default_rng(seed).normal(0.0, noise, pts.shape)
     return pts
+
+
+def _solid_of(mesh: trimesh.Trimesh) -> Solid | None:
+    """The solid a built-in mesh was made from, if the mesh has not moved since."""
+    solid, bounds = mesh.metadata.get("solid"), mesh.metadata.get("solid_bounds")
+    if isinstance(solid, Solid) and bounds is not None and np.allclose(mesh.bounds, bounds,
+                                                                        rtol=0, atol=1e-9):
+        return solid
+    return None

@@ -19,6 +19,7 @@ import numpy as np
 import trimesh
 
 from ..errors import ObjectError, UnknownObjectError
+from .solid import Box, Cylinder, Slab, Solid, Tube, tube_triangles
 
 # Bars, rings and handles are 2.5 cm thick, as on the paper's scaled objects (a
 # real mug handle of about 1 cm, scaled x2.5 as the paper scales its mug).
@@ -28,70 +29,23 @@ BAR_RADIUS = 0.0125
 def tube_mesh(curve: np.ndarray, radius: float, sides: int = 16) -> trimesh.Trimesh:
     """A watertight tube of constant radius around a closed space curve.
 
-    Frames are parallel-transported along the curve and the residual twist is
-    spread evenly, so the tube closes without a seam.
-
     Args:
         curve: (n, 3) closed curve samples (first point not repeated).
         radius: tube radius (m).
         sides: vertices around each cross-section.
     """
-    c = np.asarray(curve, dtype=float)
-    n = len(c)
-    tangent = np.roll(c, -1, axis=0) - np.roll(c, 1, axis=0)
-    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
-    seed = np.cross(tangent[0], [0.0, 0.0, 1.0])
-    if np.linalg.norm(seed) < 1e-6:
-        seed = np.cross(tangent[0], [1.0, 0.0, 0.0])
-    normals = np.zeros_like(c)
-    normals[0] = seed / np.linalg.norm(seed)
-    for i in range(1, n + 1):
-        t = tangent[i % n]
-        v = normals[i - 1] - (normals[i - 1] @ t) * t
-        v /= np.linalg.norm(v)
-        if i < n:
-            normals[i] = v
-        else:
-            closing = v
-    # Twist left over after one turn, removed gradually.
-    b0 = np.cross(tangent[0], normals[0])
-    twist = np.arctan2(closing @ b0, closing @ normals[0])
-    angles = -twist * np.arange(n) / n
-    binormals = np.cross(tangent, normals)
-    n_rot = np.cos(angles)[:, None] * normals + np.sin(angles)[:, None] * binormals
-    b_rot = np.cross(tangent, n_rot)
-    phi = 2 * np.pi * np.arange(sides) / sides
-    verts = (
-        c[:, None, :]
-        + radius * np.cos(phi)[None, :, None] * n_rot[:, None, :]
-        + radius * np.sin(phi)[None, :, None] * b_rot[:, None, :]
-    ).reshape(-1, 3)
-    i, j = np.meshgrid(np.arange(n), np.arange(sides), indexing="ij")
-    a = i * sides + j
-    b = ((i + 1) % n) * sides + j
-    cc = ((i + 1) % n) * sides + (j + 1) % sides
-    d = i * sides + (j + 1) % sides
-    faces = np.concatenate([np.stack([a, b, cc], -1), np.stack([a, cc, d], -1)]).reshape(-1, 3)
+    verts, faces = tube_triangles(np.asarray(curve, dtype=float), radius, sides)
     mesh = trimesh.Trimesh(verts, faces, process=True)
     mesh.fix_normals()
     return mesh
 
 
-def _union(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
-    out = trimesh.boolean.union(meshes, engine="manifold")
-    out.fix_normals()
-    return out
-
-
-def _difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> trimesh.Trimesh:
-    out = trimesh.boolean.difference([a, b], engine="manifold")
-    out.fix_normals()
-    return out
-
-
-def _box(extents, center) -> trimesh.Trimesh:
-    pose = trimesh.transformations.translation_matrix(center)
-    return trimesh.creation.box(extents=extents, transform=pose)
+def _built(solid: Solid) -> trimesh.Trimesh:
+    """The solid's mesh, carrying the solid so that clouds are sampled from its parts."""
+    mesh = solid.mesh()
+    mesh.metadata["solid"] = solid
+    mesh.metadata["solid_bounds"] = mesh.bounds.copy()
+    return mesh
 
 
 def _rounded_rectangle(width: float, height: float, corner: float, n: int = 96) -> np.ndarray:
@@ -106,27 +60,37 @@ def _rounded_rectangle(width: float, height: float, corner: float, n: int = 96) 
     return np.stack([px, py], axis=1)
 
 
-def torus(scale: float = 1.0) -> trimesh.Trimesh:
+def _ring(radius: float, centre=(0.0, 0.0, 0.0), num: int = 128) -> tuple:
+    t = np.linspace(0, 2 * np.pi, num, endpoint=False)
+    curve = np.stack([radius * np.cos(t), radius * np.sin(t), 0 * t], axis=1) + centre
+    return tuple(map(tuple, curve))
+
+
+def _box(extents, center) -> Box:
+    return Box(tuple(center), tuple(extents))
+
+
+def torus_solid() -> Solid:
     """A torus (one hole): centre-line radius 8 cm, a 2.5 cm thick ring."""
-    t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
-    curve = 0.08 * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
-    return tube_mesh(curve * scale, BAR_RADIUS * scale, sides=16)
-
-
-def cup_body(scale: float = 1.0) -> trimesh.Trimesh:
-    """A cup without a handle (genus 0): 16 cm wide, 22 cm tall, 8 mm wall."""
-    radius, height, wall, bottom = 0.08, 0.22, 0.008, 0.012
-    outer = trimesh.creation.cylinder(radius=radius, height=height, sections=64)
-    outer.apply_translation([0, 0, height / 2])
-    inner = trimesh.creation.cylinder(radius=radius - wall, height=height, sections=64)
-    inner.apply_translation([0, 0, bottom + height / 2])
-    body = _difference(outer, inner)
-    body.apply_scale(scale)
-    return body
+    return Solid((Tube(_ring(0.08), BAR_RADIUS, sides=16),))
 
 
 CUP_RADIUS, CUP_HEIGHT, CUP_WALL = 0.08, 0.22, 0.008
+CUP_BOTTOM = 0.012
 CUP_HOLE = (0.11, 0.13)  # the handle hole's width and height
+
+
+def _cup_shell() -> tuple[Cylinder, Cylinder]:
+    outer = Cylinder(CUP_RADIUS, (0.0, CUP_HEIGHT))
+    # The cavity rises past the rim, so the rim is open.
+    cavity = Cylinder(CUP_RADIUS - CUP_WALL, (CUP_BOTTOM, CUP_BOTTOM + CUP_HEIGHT))
+    return outer, cavity
+
+
+def cup_body_solid() -> Solid:
+    """A cup without a handle (genus 0): 16 cm wide, 22 cm tall, 8 mm wall."""
+    outer, cavity = _cup_shell()
+    return Solid((outer,), (cavity,))
 
 
 def cup_hole_centre(scale: float = 1.0) -> np.ndarray:
@@ -135,40 +99,27 @@ def cup_hole_centre(scale: float = 1.0) -> np.ndarray:
     return scale * np.array([x, 0.0, CUP_HEIGHT / 2 + 0.005])
 
 
-def cup(scale: float = 1.0) -> trimesh.Trimesh:
-    """A large mug (one hole): the body of :func:`cup_body` with a D-shaped handle.
+def cup_solid() -> Solid:
+    """A large mug (one hole): the body of :func:`cup_body_solid` with a D-shaped handle.
 
     The handle's hole is 11 cm wide and 13 cm tall (it stays open under the
     4 cm rule down to 40 % scale); its bar is 2.5 cm thick.
     """
-    radius, height, wall, bottom = CUP_RADIUS, CUP_HEIGHT, CUP_WALL, 0.012
-    tube_r = BAR_RADIUS
     hole_w, hole_h = CUP_HOLE
-    path2 = _rounded_rectangle(hole_w + 2 * tube_r, hole_h + 2 * tube_r, corner=0.035)
+    path2 = _rounded_rectangle(hole_w + 2 * BAR_RADIUS, hole_h + 2 * BAR_RADIUS, corner=0.035)
     # The handle's inner straight side runs inside the wall.
     cx, _, cz = cup_hole_centre()
     curve = np.stack([path2[:, 0] + cx, 0 * path2[:, 0], path2[:, 1] + cz], 1)
-    handle = tube_mesh(curve, tube_r, sides=16)
-    outer = trimesh.creation.cylinder(radius=radius, height=height, sections=64)
-    outer.apply_translation([0, 0, height / 2])
-    cavity = trimesh.creation.cylinder(radius=radius - wall, height=height, sections=64)
-    cavity.apply_translation([0, 0, bottom + height / 2])
-    mesh = _difference(_union([outer, handle]), cavity)
-    mesh.apply_scale(scale)
-    return mesh
+    outer, cavity = _cup_shell()
+    return Solid((outer, Tube(tuple(map(tuple, curve)), BAR_RADIUS, sides=16)), (cavity,))
 
 
-def double_torus(scale: float = 1.0) -> trimesh.Trimesh:
+def double_torus_solid() -> Solid:
     """Two tori merged side by side (genus 2): rings of radius 6 cm, 2.5 cm thick."""
-    big, tube = 0.06, BAR_RADIUS
-    d = 2 * big - 0.8 * tube  # tubes overlap; the two holes stay apart
-    t = np.linspace(0, 2 * np.pi, 128, endpoint=False)
-    ring = big * np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
-    a = tube_mesh(ring - [d / 2, 0, 0], tube, sides=16)
-    b = tube_mesh(ring + [d / 2, 0, 0], tube, sides=16)
-    mesh = _union([a, b])
-    mesh.apply_scale(scale)
-    return mesh
+    big = 0.06
+    d = 2 * big - 0.8 * BAR_RADIUS  # tubes overlap; the two holes stay apart
+    return Solid(tuple(Tube(_ring(big, (sign * d / 2, 0, 0)), BAR_RADIUS, sides=16)
+                       for sign in (-1, 1)))
 
 
 def trefoil_curve(num: int = 256, size: float = 0.065) -> np.ndarray:
@@ -180,49 +131,42 @@ def trefoil_curve(num: int = 256, size: float = 0.065) -> np.ndarray:
     return size * np.stack([x, y, z], axis=1)
 
 
-def toy(scale: float = 1.0) -> trimesh.Trimesh:
+def toy_solid() -> Solid:
     """The "toy": a knotted tube (trefoil, about 38 cm across, 2.5 cm thick).
 
     One hole, but its strands pass close to each other, so the local
     geometry around the loop is complicated, as for the paper's toy.
     """
-    mesh = tube_mesh(trefoil_curve(), BAR_RADIUS, sides=14)
-    mesh.apply_scale(scale)
-    return mesh
+    return Solid((Tube(tuple(map(tuple, trefoil_curve())), BAR_RADIUS, sides=14),))
 
 
-def scissors(scale: float = 1.0) -> trimesh.Trimesh:
+def scissors_solid() -> Solid:
     """Opened scissors, 54 cm long (two finger rings of hole radius 3.3 cm).
 
     Two crossing halves (blade + arm + ring) joined by a pivot pin. The rings'
     2.5 cm bars are thickened outwards: the holes keep their 3.3 cm radius.
     """
-    ring_tube, thick = BAR_RADIUS, 0.01
-    ring_r = 0.033 + ring_tube  # centre line of the ring
+    thick = 0.01
+    ring_r = 0.033 + BAR_RADIUS  # centre line of the ring
     ring_c = np.array([-0.22, 0.085])
     blade_tip = np.array([0.26, -0.045])
     parts = []
-    t = np.linspace(0, 2 * np.pi, 96, endpoint=False)
     for sign in (1.0, -1.0):
         rc = ring_c * [1, sign]
         tip = blade_tip * [1, sign]
-        ring = np.stack([rc[0] + ring_r * np.cos(t), rc[1] + ring_r * np.sin(t), 0 * t], 1)
-        parts.append(tube_mesh(ring, ring_tube, sides=12))
+        parts.append(Tube(_ring(ring_r, (rc[0], rc[1], 0.0), num=96), BAR_RADIUS, sides=12))
         # Arm: pivot -> ring edge; blade: pivot -> tip (a tapered slab).
         ring_edge = rc + ring_r * (-rc) / np.linalg.norm(rc)
         parts.append(_bar(np.zeros(2), ring_edge, 0.022, 0.016, thick))
         parts.append(_bar(np.zeros(2) - 0.02 * tip / np.linalg.norm(tip), tip, 0.03, 0.008,
                           0.6 * thick))
-    pin = trimesh.creation.cylinder(radius=0.012, height=0.02, sections=32)
-    parts.append(pin)
-    mesh = _union(parts)
-    mesh.apply_scale(scale)
-    return mesh
+    parts.append(Cylinder(0.012, (-0.01, 0.01), sections=32))
+    return Solid(tuple(parts))
 
 
 def _bar(a: np.ndarray, b: np.ndarray, width_a: float, width_b: float,
-         thickness: float) -> trimesh.Trimesh:
-    """A flat tapered bar in the xy-plane from a to b (convex hull of two slabs)."""
+         thickness: float) -> Slab:
+    """A flat tapered bar in the xy-plane from a to b."""
     d = (b - a) / np.linalg.norm(b - a)
     n = np.array([-d[1], d[0]])
     corners = []
@@ -230,11 +174,11 @@ def _bar(a: np.ndarray, b: np.ndarray, width_a: float, width_b: float,
         for s in (-1, 1):
             for z in (-thickness / 2, thickness / 2):
                 q = p + s * (w / 2) * n
-                corners.append([q[0], q[1], z])
-    return trimesh.convex.convex_hull(np.array(corners))
+                corners.append((q[0], q[1], z))
+    return Slab(tuple(corners))
 
 
-def chair(scale: float = 1.0) -> trimesh.Trimesh:
+def chair_solid() -> Solid:
     """A child's chair (7 holes): 28 x 28 cm seat at 24 cm, back up to 48 cm.
 
     Four 2.5 cm legs joined by a ring of stretchers under the seat (4 side
@@ -264,9 +208,25 @@ def chair(scale: float = 1.0) -> trimesh.Trimesh:
     for k in (1, 2):
         x = -side / 2 + leg + k * gap + (k - 0.5) * leg
         parts.append(_box([leg, leg * 0.8, slat_h], [x, half, seat_h + slat_h / 2 - 0.0016]))
-    mesh = _union(parts)
-    mesh.apply_scale(scale)
-    return mesh
+    return Solid(tuple(parts))
+
+
+def _builder(solid_of: Callable[[], Solid]) -> Callable[..., trimesh.Trimesh]:
+    def build(scale: float = 1.0) -> trimesh.Trimesh:
+        return _built(solid_of().scaled(scale))
+
+    build.__name__ = solid_of.__name__.removesuffix("_solid")
+    build.__doc__ = solid_of.__doc__
+    return build
+
+
+torus = _builder(torus_solid)
+cup_body = _builder(cup_body_solid)
+cup = _builder(cup_solid)
+double_torus = _builder(double_torus_solid)
+toy = _builder(toy_solid)
+scissors = _builder(scissors_solid)
+chair = _builder(chair_solid)
 
 
 BUILTIN_OBJECTS: dict[str, Callable[..., trimesh.Trimesh]] = {
