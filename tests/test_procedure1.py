@@ -60,10 +60,13 @@ def test_procedure1_on_a_torus(serial_run):
     assert (out / "hypotheses.csv").read_text().count("\n") == len(result.records) + 1
 
 
-def test_same_results_with_two_workers(torus, serial_run, tmp_path):
+def test_same_results_with_two_workers(torus, serial_run, tmp_path, monkeypatch):
+    # An empty mesh cache: both workers write the object's mesh at the same moment.
+    monkeypatch.setenv("HOLEGRASP_CACHE", str(tmp_path / "cache"))
     pts, mesh = torus
-    parallel = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=ProcessExecutor(2),
-                              progress=False)
+    parallel = run_procedure1(pts, mesh, tmp_path / "run", CONFIG,
+                              executor=ProcessExecutor(2), progress=False)
+    assert not [r for r in parallel.records if r.get("failed")]
     assert _comparable(parallel.records) == _comparable(serial_run[0].records)
 
 

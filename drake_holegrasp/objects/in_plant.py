@@ -8,8 +8,6 @@ hand-object pair is a rigid-compliant hydroelastic pair.
 
 from __future__ import annotations
 
-import hashlib
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -26,29 +24,30 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
-MESH_CACHE = Path(tempfile.gettempdir()) / "drake_holegrasp_meshes"
+from .cache import array_digest, cache_dir, write_atomically
 
 
-def write_obj(mesh: trimesh.Trimesh, path: Path | None = None) -> Path:
-    """Write a mesh as OBJ with vertex normals (needed by the renderers).
-
-    Without ``path``, the file goes to a cache folder under a name derived
-    from the mesh's content, so the same mesh is written once.
-    """
-    if path is None:
-        digest = hashlib.sha1(mesh.vertices.tobytes() + mesh.faces.tobytes()).hexdigest()[:16]
-        path = MESH_CACHE / f"{digest}.obj"
-        if path.exists():
-            return path
-    path.parent.mkdir(parents=True, exist_ok=True)
+def obj_text(mesh: trimesh.Trimesh) -> str:
+    """A mesh as OBJ text with vertex normals (needed by the renderers)."""
     v, f, n = mesh.vertices, mesh.faces, mesh.vertex_normals
     lines = [f"v {a:.7f} {b:.7f} {c:.7f}" for a, b, c in v]
     lines += [f"vn {a:.6f} {b:.6f} {c:.6f}" for a, b, c in n]
     lines += [f"f {a}//{a} {b}//{b} {c}//{c}" for a, b, c in (f + 1)]
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
-    return path
+    return "\n".join(lines) + "\n"
+
+
+def write_obj(mesh: trimesh.Trimesh, path: Path | None = None) -> Path:
+    """Write a mesh as OBJ with vertex normals, atomically.
+
+    Without ``path``, the file goes to the per-user mesh cache (``cache_dir("meshes")``)
+    under a name derived from the mesh's content, so the same mesh is written once; any
+    number of processes may write the same entry at once (see :mod:`.cache`).
+    """
+    if path is None:
+        path = cache_dir("meshes") / f"{array_digest(mesh.vertices, mesh.faces)}.obj"
+        if path.exists():
+            return path
+    return write_atomically(Path(path), obj_text(mesh))
 
 
 def mesh_spatial_inertia(mesh: trimesh.Trimesh, density: float) -> SpatialInertia:

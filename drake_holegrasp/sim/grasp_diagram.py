@@ -13,7 +13,6 @@ a fresh context (``GraspDiagram.prepare``).
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import time
 from dataclasses import asdict, dataclass, field
@@ -42,6 +41,7 @@ from ..grasping.planning import (  # noqa: F401  (re-exported: the planning API 
 from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
 from ..grasping.task_map import ControllerParams
 from ..hand.plant import STATE_NAMES, hand_curves, palm_height
+from ..objects.cache import BoundedCache, array_digest
 from ..systems import (
     AutoGrasp,
     JacobianTransposeController,
@@ -65,16 +65,15 @@ log = logging.getLogger(__name__)
 #: The outputs logged when a diagram is built with a ``log_period``.
 LOGGED_OUTPUTS = ("gamma", "linking", "phase")
 
-_DISTANCE_CACHE: dict[tuple, MeshDistanceField] = {}
+#: Distance fields of the last few meshes: a worker meets one object's hypotheses together,
+#: and a long batch must not keep every object's field.
+_DISTANCE_CACHE = BoundedCache(size=4)
 
 
 def object_distance(mesh: trimesh.Trimesh, signed: bool = True) -> MeshDistanceField:
     """The distance field of a mesh (unsigned for an open surface), built once per mesh."""
-    key = (hashlib.sha1(np.ascontiguousarray(mesh.vertices).tobytes()
-                        + np.ascontiguousarray(mesh.faces).tobytes()).digest(), signed)
-    if key not in _DISTANCE_CACHE:
-        _DISTANCE_CACHE[key] = mesh_distance_field(mesh, signed)
-    return _DISTANCE_CACHE[key]
+    key = (array_digest(mesh.vertices, mesh.faces), signed)
+    return _DISTANCE_CACHE.get(key, lambda: mesh_distance_field(mesh, signed))
 
 
 def view_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
