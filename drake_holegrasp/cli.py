@@ -308,8 +308,11 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
                                 executor=executor, label=Path(args.input).stem)
     sims = result.simulated
     gli = [r["max_linking"] for r in sims]
+    failed = sum(1 for r in result.records if r.get("failed"))
+    rejected = sum(1 for r in result.records if not r["accepted"])
     print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
-          f"{len(result.records) - len(sims)} rejected; max GLI >= 1.0 in "
+          f"{rejected} rejected, {failed} failed"
+          f"{' (--retry-failed runs them again)' if failed else ''}; max GLI >= 1.0 in "
           f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
     if args.record_best:
         for path in record_best(src.points, mesh, result, out,
@@ -326,7 +329,8 @@ def _procedure1_config(args: argparse.Namespace):
     from .experiments.procedure1 import Procedure1Config
 
     return Procedure1Config(**_grasp_settings(args), max_hypotheses=args.max_hypotheses,
-                            cage=args.cage, hypothesis_timeout=args.hypothesis_timeout)
+                            cage=args.cage, hypothesis_timeout=args.hypothesis_timeout,
+                            retry_failed=args.retry_failed)
 
 
 @contextlib.contextmanager
@@ -410,6 +414,9 @@ def _add_engine_args(p: argparse.ArgumentParser) -> None:
                    help="an existing Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--hypothesis-timeout", type=_positive_number, default=None, metavar="S",
                    help="record a hypothesis that runs longer than S wall seconds as failed")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="on a resumed run, run again the hypotheses recorded as failed "
+                        "(timeout, dead worker, error)")
 
 
 def _add_controller_arg(p: argparse.ArgumentParser) -> None:
@@ -470,7 +477,7 @@ def _add_single_object_parsers(sub) -> None:
     p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")
     _add_input_args(p)
     _add_procedure1_args(p)
-    p.add_argument("--record-best", type=int, default=2,
+    p.add_argument("--record-best", type=_non_negative_int, default=2,
                    help="write recordings of the N best grasps (default 2)")
     p.add_argument("--footprint", action="store_true",
                    help="obstruction test along the hand's whole footprint (5 offset lines), "
@@ -521,13 +528,37 @@ def _add_experiment_parser(sub) -> None:
     p.set_defaults(func=_cmd_experiment)
 
 
+OUTPUT_OPTIONS = ("json", "html", "record", "plot")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """An output file must not be the input file (it would overwrite the mesh or cloud)."""
+    source = getattr(args, "input", None)
+    if not source or not Path(source).exists():
+        return
+    for option in OUTPUT_OPTIONS:
+        target = getattr(args, option, None)
+        if target and Path(target).resolve() == Path(source).resolve():
+            raise HolegraspError(f"--{option} {target} is the input file: writing it would "
+                                 "overwrite the input; choose another path")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        _check_outputs(args)
         return args.func(args)
     except HolegraspError as exc:
         print(f"holegrasp: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("holegrasp: interrupted (finished hypotheses are kept; rerun to resume)",
+              file=sys.stderr)
+        return 130
+    except OSError as exc:  # a full disk, a permission: the system's word, in one line
+        print(f"holegrasp: error: {exc.strerror or exc}"
+              + (f": {exc.filename}" if exc.filename else ""), file=sys.stderr)
         return 2
 
 

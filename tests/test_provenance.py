@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import RunFolderError
-from drake_holegrasp.experiments.run_folder import RUN_SETUP, claim_folder, run_setup
+from drake_holegrasp.experiments.run_folder import run_setup
+from drake_holegrasp.experiments.run_store import RUN_SETUP, RunStore
 from drake_holegrasp.provenance import (
     TRACKED_DISTRIBUTIONS,
     provenance,
@@ -38,12 +39,17 @@ def _setup(grasp=None, drake="1.51.1"):
     return setup
 
 
+def _store_one(folder, setup):
+    with RunStore(folder, setup) as store:
+        store.add({"key": "L00S000", "max_linking": 1.0})
+        store.export()
+
+
 def test_a_resume_with_other_versions_warns_in_one_line_and_keeps_the_old_record(tmp_path,
                                                                                   caplog):
-    claim_folder(tmp_path, _setup(drake="1.50.0"))
-    (tmp_path / "hypotheses.jsonl").write_text('{"key": "0:0"}\n')
+    _store_one(tmp_path, _setup(drake="1.50.0"))
     with caplog.at_level(logging.WARNING):
-        claim_folder(tmp_path, _setup(drake="1.51.1"))
+        _store_one(tmp_path, _setup(drake="1.51.1"))
     (message,) = [r.getMessage() for r in caplog.records]
     assert "other versions" in message and "drake 1.50.0 -> 1.51.1" in message
     assert "\n" not in message
@@ -51,13 +57,12 @@ def test_a_resume_with_other_versions_warns_in_one_line_and_keeps_the_old_record
     assert saved["earlier_provenance"][0]["versions"]["drake"] == "1.50.0"
     # Versions are not settings: no refusal. Settings still are.
     with pytest.raises(RunFolderError, match="max_time"):
-        claim_folder(tmp_path, _setup({"max_time": 5.0}))
+        RunStore(tmp_path, _setup({"max_time": 5.0}))
 
 
 def test_the_same_versions_resume_silently(tmp_path, caplog):
-    claim_folder(tmp_path, _setup())
-    (tmp_path / "hypotheses.jsonl").write_text('{"key": "0:0"}\n')
+    _store_one(tmp_path, _setup())
     with caplog.at_level(logging.WARNING):
-        claim_folder(tmp_path, _setup())
+        _store_one(tmp_path, _setup())
     assert caplog.records == []
     assert provenance_differences(_setup()["provenance"], _setup()["provenance"]) == []

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import glob
+import hashlib
 import json
 import logging
 import time
@@ -66,13 +67,26 @@ def expand_inputs(inputs: list[str]) -> list[str]:
 
 
 def _names(specs: list[str]) -> list[str]:
-    """Output folder names: the file stems, made unique."""
-    names, seen = [], {}
+    """Output folder names: the file stems; files whose stems collide (``a/mug.obj`` and
+    ``b/mug.obj``) each get a digest of their absolute path, so a name does not depend on
+    the order of the arguments."""
+    def stem(spec: str) -> str:
+        return spec if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS else Path(spec).stem
+
+    counts: dict[str, int] = {}
     for spec in specs:
-        stem = Path(spec).stem if spec not in BUILTIN_OBJECTS else spec
-        seen[stem] = seen.get(stem, 0) + 1
-        names.append(stem if seen[stem] == 1 else f"{stem}_{seen[stem]}")
-    return names
+        counts[stem(spec)] = counts.get(stem(spec), 0) + 1
+    return [stem(s) if counts[stem(s)] == 1 else
+            f"{stem(s)}_{hashlib.sha1(str(Path(s).resolve()).encode()).hexdigest()[:8]}"
+            for s in specs]
+
+
+def _failure(exc: BaseException) -> str:
+    """One line for an object's failure: the package's own message, or the exception's."""
+    if isinstance(exc, HolegraspError):
+        return str(exc)
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else 'no message'}"
 
 
 @dataclass
@@ -107,16 +121,21 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                     else cloud_surface_mesh(src.points, config.max_edge))
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
-        except HolegraspError as exc:
-            log.warning("%s: not run: %s", spec, exc)
-            rows[name] = {"object": name, "status": "failed", "error": str(exc)}
+        except Exception as exc:  # noqa: BLE001  (any object's failure is recorded, not fatal)
+            log.warning("%s: not run: %s", spec, _failure(exc))
+            rows[name] = {"object": name, "status": "failed", "error": _failure(exc)}
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"{len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
         for p in planned:
             t0 = time.perf_counter()
-            run_planned(p.plan, p.src.points, p.mesh, out / p.name,
-                        replace(config, object_mass=p.src.mass), executor, bar, p.name)
+            try:
+                run_planned(p.plan, p.src.points, p.mesh, out / p.name,
+                            replace(config, object_mass=p.src.mass), executor, bar, p.name)
+            except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
+                log.warning("%s: not run: %s", p.spec, _failure(exc))
+                rows[p.name] = {"object": p.name, "status": "failed", "error": _failure(exc)}
+                continue
             rows[p.name] = _object_row(p.name, out / p.name, time.perf_counter() - t0)
             rows[p.name].update(scale=p.src.scale, units=p.src.units)
     ordered = [rows[n] for n in _names(specs) if n in rows]

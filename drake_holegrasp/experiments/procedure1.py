@@ -2,11 +2,11 @@
 
 For each loop that passes the hand-size rule and each of its segments: the
 starting pose, the obstruction test, then (if accepted) the full diagram run
-(controller + auto-grasp) and its score. Each finished hypothesis is appended
-to ``hypotheses.jsonl`` at once, so an interrupted run loses nothing; a rerun
-skips what is there (if it asks for the set-up the folder was run with, see
-``run_folder``). Results are sorted by (loop, segment), so they do not
-depend on the number of workers.
+(controller + auto-grasp) and its score. Each finished hypothesis is stored in
+the folder's database at once (:mod:`.run_store`), so an interrupted run loses at
+most the hypotheses in flight; a rerun skips what is there (if it asks for the
+set-up the folder was run with, see ``run_folder``). Results are sorted by
+(loop, segment), so they do not depend on the number of workers.
 """
 
 from __future__ import annotations
@@ -26,7 +26,8 @@ from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
 from ..provenance import provenance
 from .executors import Executor, TaskFailure, make_executor
-from .run_folder import claim_folder, run_setup
+from .run_folder import run_setup
+from .run_store import RunStore
 
 log = logging.getLogger(__name__)
 
@@ -57,12 +58,15 @@ class Procedure1Config(GraspConfig):
             recorded as failed (needs a process or Dask engine).
         object_mass: the object's mass for the cage test (kg), e.g. from its model file;
             None: 600 kg/m^3 times its volume.
+        retry_failed: run again the hypotheses a resumed folder holds as failed (a
+            timeout, a dead worker, an error); without it they stay failed.
     """
 
     max_hypotheses: int | None = None
     cage: bool = False
     hypothesis_timeout: float | None = None
     object_mass: float | None = None
+    retry_failed: bool = False
 
     @property
     def grasp(self) -> GraspConfig:
@@ -140,19 +144,6 @@ def _run_one(task: Task) -> dict:
 
 
 # -- orchestration -----------------------------------------------------------------
-def _read_done(path: Path) -> dict[str, dict]:
-    done = {}
-    if path.exists():
-        for line in path.read_text().splitlines():
-            if line.strip():
-                try:
-                    rec = json.loads(line)
-                except json.JSONDecodeError:
-                    continue  # a line cut short by a crash: recompute it
-                done[rec["key"]] = rec
-    return done
-
-
 def _evenly(items: list, n: int | None) -> list:
     if n is None or n >= len(items):
         return items
@@ -232,12 +223,16 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
-    claim_folder(out, run_setup(config.grasp.to_json(), config.cage, config.object_mass,
-                                points, mesh.vertices, mesh.faces))
+    setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
+                      mesh.vertices, mesh.faces)
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
-    done = _run_hypotheses(tasks, out / "hypotheses.jsonl", executor, initargs, progress, label,
-                           config.hypothesis_timeout)
+    with RunStore(out, setup, retry_failed=config.retry_failed) as store:
+        try:
+            done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
+                                   config.hypothesis_timeout)
+        finally:
+            store.export()
     records = plan.records + [done[_task_key(t)] for t in tasks]
     records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
@@ -279,16 +274,16 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     return records, tasks
 
 
-def _run_hypotheses(tasks: list[Task], jsonl: Path, executor: Executor, initargs,
+def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, initargs,
                     progress: bool | tqdm, label: str,
                     timeout: float | None = None) -> dict[str, dict]:
-    """Simulate the tasks not yet in ``jsonl``, appending each record as it finishes (a
+    """Simulate the tasks not yet in ``store``, storing each record as it finishes (a
     failed one too, with its reason: the run goes on).
 
     Returns:
-        Every record of ``jsonl`` by key, the earlier ones and the new.
+        Every record of the store by key, the earlier ones and the new.
     """
-    done = _read_done(jsonl)
+    done = store.records()
     todo = [t for t in tasks if _task_key(t) not in done]
     if len(todo) < len(tasks):
         log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
@@ -299,19 +294,17 @@ def _run_hypotheses(tasks: list[Task], jsonl: Path, executor: Executor, initargs
     if not own_bar:
         bar.update(len(tasks) - len(todo))
     try:
-        with jsonl.open("a") as fh:
-            for task, outcome in executor.run(_run_one, todo, _init_worker, initargs, timeout):
-                if isinstance(outcome, TaskFailure):
-                    log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
-                                outcome.reason)
-                    rec = failure_record(task[0], task[1], outcome)
-                else:
-                    rec = outcome
-                    bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
-                fh.write(json.dumps(rec, allow_nan=False) + "\n")
-                fh.flush()
-                done[rec["key"]] = rec
-                bar.update(1)
+        for task, outcome in executor.run(_run_one, todo, _init_worker, initargs, timeout):
+            if isinstance(outcome, TaskFailure):
+                log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
+                            outcome.reason)
+                rec = failure_record(task[0], task[1], outcome)
+            else:
+                rec = outcome
+                bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
+            store.add(rec)
+            done[rec["key"]] = rec
+            bar.update(1)
     finally:
         if own_bar:
             bar.close()

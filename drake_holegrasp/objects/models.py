@@ -45,9 +45,10 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = ()) -
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
     from pydrake.systems.framework import DiagramBuilder
 
-    path = Path(path)
-    if not path.is_file():
+    if not Path(path).is_file():
         raise InputFileError(f"{path}: no such model file")
+    # Absolute, so that a package.xml beside a relative model has a folder Drake can map.
+    path = Path(path).resolve()
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
     parser = Parser(plant)

@@ -9,6 +9,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay
 from .errors import ComplexParameterError
@@ -103,6 +104,12 @@ def compute_loops(
     """
     t0 = time.perf_counter()
     cx = filtered_delaunay(points, max_edge, fill_voids)
+    if len(cx.edges) == 0:
+        spacing = np.median(cKDTree(cx.points).query(cx.points, k=2)[0][:, 1])
+        raise ComplexParameterError(
+            f"no two points are within max_edge = {max_edge:.3g} m of each other (the median "
+            f"nearest-neighbour spacing is {spacing:.3g} m), so the complex has no edges: "
+            "use a larger --max-edge or a denser cloud, or check --units and --scale")
     t1 = time.perf_counter()
     if min_persistence is not None and not (np.isfinite(min_persistence)
                                             and min_persistence >= 1.0):

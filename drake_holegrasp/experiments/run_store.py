@@ -1,0 +1,255 @@
+"""A run folder as a small database: crash-safe records, one writer at a time.
+
+Procedure 1 writes each finished hypothesis as it comes. Those records must survive a crash at
+any instant (SIGKILL, power loss, a full disk) and must never mix two runs. So a folder holds:
+
+- ``run.sqlite``: the set-up (one row) and the records (one row per hypothesis key), in
+  SQLite's WAL mode with full syncs, one transaction per record. A crash loses at most the
+  record being written; SQLite rolls a torn transaction back on the next open.
+- ``run.lock``: held with ``flock`` while a run writes, and naming its process. A second run on
+  the folder is refused in one line; the kernel drops the lock of a process that died, and the
+  next run takes the folder over with a warning.
+- ``hypotheses.jsonl`` and ``run_setup.json``: exports for people and scripts, each replaced
+  atomically when the run ends (and read once, to import a folder from before the database).
+
+The set-up check and the first write are one transaction: the set-up is compared and stored
+while the database is locked against any other connection.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import socket
+import sqlite3
+import time
+from pathlib import Path
+
+from ..errors import RunFolderError
+from ..objects.cache import write_atomically
+from ..provenance import provenance_differences
+
+log = logging.getLogger(__name__)
+
+DATABASE = "run.sqlite"
+LOCK = "run.lock"
+RUN_SETUP = "run_setup.json"
+RECORDS = "hypotheses.jsonl"
+
+
+def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
+    """The settings that differ between two run set-ups, as ``name: old -> new``.
+
+    Only settings both record are compared: one added to the package since the old run
+    defaults to what the package did before it existed. The versions that made a run are not
+    settings (see :class:`RunStore`)."""
+    out = []
+    for key in sorted((set(old) & set(new)) - {"provenance", "earlier_provenance"}):
+        a, b = old.get(key), new.get(key)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out += setup_differences(a, b, f"{prefix}{key}.")
+        elif a != b:
+            out.append(f"{prefix}{key}: {a} -> {b}")
+    return out
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class RunStore:
+    """The records of one run folder. Use as a context manager; see the module docstring.
+
+    Args:
+        folder: the run folder (created if needed).
+        setup: what the records depend on (``run_folder.run_setup``).
+        retry_failed: forget the failed records (timeout, worker died, error), so that the
+            run computes them again.
+
+    Raises:
+        RunFolderError: the folder is in use by another run, was run with another set-up, or
+            holds an unreadable database or set-up file.
+    """
+
+    def __init__(self, folder: str | Path, setup: dict, retry_failed: bool = False):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self._lock_fd = self._take_lock()
+        try:
+            self._db = self._open_database()
+            self.setup = self._claim(setup)
+            if retry_failed:
+                with self._db:
+                    gone = self._db.execute("DELETE FROM records WHERE failed = 1").rowcount
+                if gone:
+                    log.info("%s: %d failed hypotheses will be run again", self.folder, gone)
+        except BaseException:
+            self._release_lock()
+            raise
+
+    # -- the lock ------------------------------------------------------------------
+    def _take_lock(self) -> int:
+        import fcntl
+
+        path = self.folder / LOCK
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 4096, 0).decode(errors="replace").split()
+            os.close(fd)
+            who = (f"PID {holder[0]} on {holder[2]} since {holder[1]}" if len(holder) >= 3
+                   else "another process")
+            raise RunFolderError(f"{self.folder} is in use by {who}: wait for that run to "
+                                 "finish, or use another --out") from None
+        previous = os.pread(fd, 4096, 0).decode(errors="replace").split()
+        if previous and previous[0].isdigit() and len(previous) >= 3 \
+                and previous[2] == socket.gethostname() and not _pid_alive(int(previous[0])):
+            log.warning("%s: taking the folder over from PID %s (started %s), which is no "
+                        "longer running", self.folder, previous[0], previous[1])
+        stamp = time.strftime("%Y-%m-%dT%H:%M:%S")
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()} {stamp} {socket.gethostname()}\n".encode(), 0)
+        return fd
+
+    def _release_lock(self) -> None:
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)  # closing drops the flock
+            self._lock_fd = None
+
+    # -- the database ----------------------------------------------------------------
+    def _open_database(self) -> sqlite3.Connection:
+        path = self.folder / DATABASE
+        try:
+            db = sqlite3.connect(path, isolation_level=None, timeout=30)
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute("PRAGMA synchronous=FULL")
+            db.execute("CREATE TABLE IF NOT EXISTS setup (id INTEGER PRIMARY KEY CHECK (id = 1),"
+                       " json TEXT NOT NULL)")
+            db.execute("CREATE TABLE IF NOT EXISTS records (key TEXT PRIMARY KEY, "
+                       "json TEXT NOT NULL, failed INTEGER NOT NULL)")
+        except sqlite3.DatabaseError as exc:
+            raise RunFolderError(f"{path} is not a readable run database ({exc}); move it "
+                                 "away to start this folder again") from None
+        return db
+
+    def _claim(self, setup: dict) -> dict:
+        """Compare ``setup`` with the folder's and store it, in one transaction."""
+        db = self._db
+        db.execute("BEGIN IMMEDIATE")
+        try:
+            row = db.execute("SELECT json FROM setup WHERE id = 1").fetchone()
+            old = json.loads(row[0]) if row else self._legacy_setup()
+            if old is not None:
+                setup = self._compare(old, setup, legacy=row is None)
+            db.execute("INSERT OR REPLACE INTO setup (id, json) VALUES (1, ?)",
+                       (json.dumps(setup),))
+            if row is None:
+                self._import_legacy_records()
+            db.execute("COMMIT")
+        except BaseException:
+            db.execute("ROLLBACK")
+            raise
+        return setup
+
+    def _compare(self, old: dict, setup: dict, legacy: bool) -> dict:
+        diff = setup_differences(old, setup)
+        has_records = bool(self._db.execute("SELECT 1 FROM records LIMIT 1").fetchone()) or \
+            legacy
+        if diff and has_records:
+            shown = "; ".join(diff[:4]) + ("; ..." if len(diff) > 4 else "")
+            raise RunFolderError(
+                f"{self.folder} holds hypotheses run with another set-up ({shown}); resuming "
+                f"would mix the two. Use another --out, or delete {self.folder / DATABASE} "
+                "to start this folder again.")
+        versions = provenance_differences(old.get("provenance"), setup["provenance"])
+        if has_records and versions:
+            log.warning("%s: resuming records made with other versions (%s)", self.folder,
+                        "; ".join(versions))
+            earlier = old.get("earlier_provenance", []) + [old.get("provenance")]
+            setup = {**setup, "earlier_provenance": earlier}
+        return setup
+
+    def _legacy_setup(self) -> dict | None:
+        """The ``run_setup.json`` of a folder from before the database, if any."""
+        path = self.folder / RUN_SETUP
+        if not (self.folder / RECORDS).exists():
+            return None
+        if not path.exists():
+            log.warning("%s has no %s (an older run): resuming without checking that its "
+                        "set-up is this one", self.folder, RUN_SETUP)
+            return None
+        try:
+            return json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise RunFolderError(f"{path} is not readable ({exc}); delete it and "
+                                 f"{self.folder / RECORDS} to start this folder again") from None
+
+    def _import_legacy_records(self) -> None:
+        path = self.folder / RECORDS
+        if not path.exists():
+            return
+        bad = 0
+        for line in path.read_text(errors="replace").splitlines():
+            if not line.strip():
+                continue
+            try:
+                rec = json.loads(line)
+                key = rec["key"]
+            except (ValueError, KeyError, TypeError):
+                bad += 1  # a line cut short by a crash: that hypothesis is run again
+                continue
+            self._db.execute("INSERT OR REPLACE INTO records (key, json, failed) VALUES (?, ?, ?)",
+                             (key, json.dumps(rec), int(bool(rec.get("failed")))))
+        if bad:
+            log.warning("%s: %d unreadable line(s) in %s; those hypotheses run again",
+                        self.folder, bad, RECORDS)
+
+    # -- records ---------------------------------------------------------------------
+    def records(self) -> dict[str, dict]:
+        """Every stored record, by key."""
+        rows = self._db.execute("SELECT key, json FROM records ORDER BY key").fetchall()
+        return {key: json.loads(text) for key, text in rows}
+
+    def add(self, record: dict) -> None:
+        """Store one record durably (its own transaction), replacing one of the same key.
+
+        Raises:
+            RunFolderError: the record could not be written (a full disk, say); the ones
+                before it are safe and a rerun resumes after them.
+        """
+        text = json.dumps(record, allow_nan=False)
+        try:
+            with self._db:
+                self._db.execute("INSERT OR REPLACE INTO records (key, json, failed) "
+                                 "VALUES (?, ?, ?)",
+                                 (record["key"], text, int(bool(record.get("failed")))))
+        except sqlite3.OperationalError as exc:
+            raise RunFolderError(f"{self.folder}: could not save hypothesis {record['key']} "
+                                 f"({exc}); the records before it are kept, rerun to resume")\
+                from None
+
+    def export(self) -> None:
+        """Replace ``hypotheses.jsonl`` and ``run_setup.json`` with the database's contents."""
+        lines = "".join(json.dumps(r, allow_nan=False) + "\n" for r in self.records().values())
+        write_atomically(self.folder / RECORDS, lines)
+        write_atomically(self.folder / RUN_SETUP, json.dumps(self.setup, indent=1))
+
+    def close(self) -> None:
+        if getattr(self, "_db", None) is not None:
+            self._db.close()
+            self._db = None
+        self._release_lock()
+
+    def __enter__(self) -> RunStore:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

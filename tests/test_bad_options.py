@@ -1,0 +1,61 @@
+"""Every bad option value of every command: exit 2, one error line, no traceback."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.cli import main
+
+CASES = [
+    ["loops", "torus", "--max-edge", "0"],
+    ["loops", "torus", "--max-edge", "-1"],
+    ["loops", "torus", "--max-edge", "nan"],
+    ["loops", "torus", "--max-edge", "1e-9"],  # a complex with no edges
+    ["loops", "torus", "--points", "0"],
+    ["loops", "torus", "--points", "-5"],
+    ["loops", "torus", "--points", "3"],
+    ["loops", "torus", "--noise", "-1"],
+    ["loops", "torus", "--noise", "1e6"],
+    ["loops", "torus", "--min-persistence", "0.5"],
+    ["loops", "torus", "--scale", "0"],
+    ["loops", "torus", "--scale", "-2"],
+    ["loops", "torus", "--units", "furlong"],
+    ["loops", "torus", "--voxel", "0"],
+    ["loops", "torus", "--max-points", "0"],
+    ["loops", "no_such_object_or_file"],
+    ["loops", "{strings}"],
+    ["loops", "{cloud}", "--json", "{cloud}"],
+    ["grasp", "torus", "--loop", "99"],
+    ["grasp", "torus", "--segment", "999"],
+    ["grasp", "torus", "--controller", "nope"],
+    ["grasp", "torus", "--max-time", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--workers", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--record-best", "-1"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--max-hypotheses", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "5", "--workers", "1"],
+    ["batch", "{tmp}/nothing/*.obj", "--out", "{tmp}/b"],
+    ["experiment", "no-such-experiment", "--out", "{tmp}/e"],
+]
+
+
+def _run(argv) -> int:
+    try:
+        return main(argv)
+    except SystemExit as exc:  # argparse's own refusals
+        return exc.code
+
+
+@pytest.mark.parametrize("case", CASES, ids=[" ".join(c[:4]) for c in CASES])
+def test_bad_value_exits_2_with_one_line(case, tmp_path, capsys):
+    cloud = tmp_path / "cloud.npy"
+    np.save(cloud, np.random.default_rng(0).normal(size=(200, 3)))
+    strings = tmp_path / "strings.npy"
+    np.save(strings, np.array(["a", "b", "c"]))
+    argv = [a.format(tmp=tmp_path, cloud=cloud, strings=strings) for a in case]
+    assert _run(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert len(errors) == 1, err
