@@ -8,9 +8,10 @@ import json
 
 import numpy as np
 import pytest
+import trimesh
 
 from drake_holegrasp.cli import main
-from drake_holegrasp.errors import ObjectError
+from drake_holegrasp.errors import InputFileError, ObjectError
 from drake_holegrasp.objects import make_object, resolve_input, sample_surface
 
 
@@ -87,3 +88,21 @@ def test_mm_mesh_without_units_exits_2_with_the_hint(torus_mm, capsys):
     assert main(["loops", str(torus_mm[0])]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "pass --units mm" in err[0]
+
+
+def test_a_mesh_with_nan_vertices_is_refused_in_one_line(tmp_path):
+    import struct
+
+    from drake_holegrasp.objects import load_mesh
+
+    mesh = trimesh.creation.icosphere(2, radius=0.05)
+    path = tmp_path / "damaged.stl"
+    mesh.export(path)
+    raw = bytearray(path.read_bytes())
+    # Binary STL: 80-byte header, count, then 50 bytes per face (normal, 3 vertices, attr).
+    for face in range(0, len(mesh.faces), 3):
+        struct.pack_into("<f", raw, 84 + 50 * face + 12, float("nan"))
+    path.write_bytes(bytes(raw))
+    with pytest.raises(InputFileError, match="vertices are NaN or infinite") as err:
+        load_mesh(path)
+    assert "\n" not in str(err.value)

@@ -60,3 +60,24 @@ def test_subsample_is_seeded_and_ordered():
     np.testing.assert_array_equal(a, b)
     assert len(a) == 10 and np.all(np.diff(a[:, 0]) > 0)
     assert subsample(pts, 500) is pts
+
+
+@pytest.mark.parametrize("encoding", ["ascii", "binary"])
+def test_a_pcd_whose_header_and_data_disagree_is_refused(tmp_path, encoding):
+    path = tmp_path / f"cut_{encoding}.pcd"
+    _write_pcd(path, np.random.default_rng(1).normal(size=(50, 3)), encoding)
+    raw = path.read_bytes()
+    if encoding == "ascii":
+        lines = raw.splitlines(keepends=True)
+        path.write_bytes(b"".join(lines[:-5]))  # five rows lost
+    else:
+        path.write_bytes(raw[:-12 * 5])  # cut short by five points
+    with pytest.raises(InputFileError, match="header and data disagree") as err:
+        load_pcd(path)
+    assert "\n" not in str(err.value)
+    # A POINTS count that the header's own WIDTH x HEIGHT contradicts.
+    _write_pcd(path, np.random.default_rng(1).normal(size=(50, 3)), "ascii")
+    text = path.read_text().replace("WIDTH 50", "WIDTH 60")
+    path.write_text(text)
+    with pytest.raises(InputFileError, match="WIDTH x HEIGHT = 60 but POINTS = 50|disagree"):
+        load_pcd(path)

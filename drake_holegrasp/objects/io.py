@@ -83,11 +83,21 @@ def load_mesh(path) -> trimesh.Trimesh:
             f"{path}: unknown mesh type {path.suffix!r}; use one of {', '.join(MESH_SUFFIXES)}"
         )
     try:
-        mesh = trimesh.load(path, force="mesh")
+        raw = trimesh.load(path, force="mesh", process=False)
     except Exception as exc:  # noqa: BLE001
         raise InputFileError(f"{path}: could not read as a mesh ({exc})") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+    if not isinstance(raw, trimesh.Trimesh) or len(raw.faces) == 0:
         raise InputFileError(f"{path}: the file has no triangles")
+    bad = int((~np.isfinite(raw.vertices).all(axis=1)).sum())
+    if bad:
+        used = int((~np.isfinite(raw.vertices[raw.faces]).all(axis=2)).any(axis=1).sum())
+        raise InputFileError(f"{path}: {bad} of {len(raw.vertices)} vertices are NaN or "
+                             f"infinite ({used} of {len(raw.faces)} faces use them): the file "
+                             "is damaged; repair or re-export it")
+    mesh = trimesh.Trimesh(raw.vertices, raw.faces, process=True)
+    if len(mesh.faces) < len(raw.faces):
+        log.warning("%s: %d of %d faces were dropped on loading (degenerate or repeated)",
+                    path, len(raw.faces) - len(mesh.faces), len(raw.faces))
     return mesh
 
 

@@ -28,7 +28,46 @@ def load_pcd(path: str | Path) -> np.ndarray:
     if missing:
         raise InputFileError(f"{path}: the .pcd file has no {', '.join(missing)} field "
                              f"(it has {', '.join(cloud.fields)})")
-    return np.asarray(cloud.numpy(("x", "y", "z")), dtype=float)
+    points = np.asarray(cloud.numpy(("x", "y", "z")), dtype=float)
+    _check_pcd_counts(Path(path), len(points))
+    return points
+
+
+def _check_pcd_counts(path: Path, parsed: int) -> None:
+    """A .pcd whose header and data disagree is a damaged file, not a smaller cloud."""
+    raw = path.read_bytes()
+    end = raw.find(b"\nDATA")
+    header, body = raw[:end], raw[raw.find(b"\n", end + 1) + 1:]
+    fields = {}
+    for line in header.decode("ascii", "replace").splitlines():
+        parts = line.split()
+        if parts and not parts[0].startswith("#"):
+            fields[parts[0].upper()] = parts[1:]
+    data = raw[end + 1:].split(b"\n", 1)[0].split()[-1].decode("ascii", "replace")
+    try:
+        declared = int(fields["POINTS"][0])
+        width, height = int(fields["WIDTH"][0]), int(fields["HEIGHT"][0])
+    except (KeyError, IndexError, ValueError):
+        raise InputFileError(f"{path}: the .pcd header lacks a valid POINTS, WIDTH or HEIGHT")\
+            from None
+    problems = []
+    if width * height != declared:
+        problems.append(f"WIDTH x HEIGHT = {width * height} but POINTS = {declared}")
+    if data == "ascii":
+        rows = sum(1 for line in body.splitlines() if line.strip())
+        if rows != declared:
+            problems.append(f"the header declares {declared} points, the data has {rows} rows")
+    elif data == "binary":
+        row = sum(int(s) * int(c) for s, c in zip(fields.get("SIZE", []),
+                                                  fields.get("COUNT", [])))
+        if row and len(body) not in (declared * row, declared * row + 1):
+            problems.append(f"the header declares {declared} points of {row} bytes, the data "
+                            f"holds {len(body)} bytes")
+    if parsed != declared:
+        problems.append(f"{parsed} points were read of the {declared} declared")
+    if problems:
+        raise InputFileError(f"{path}: the .pcd header and data disagree ({problems[0]}); "
+                             "the file is damaged or was cut short")
 
 
 def finite_points(points: np.ndarray, source: str = "the cloud") -> np.ndarray:
