@@ -220,6 +220,11 @@ def _object_mesh(src, max_edge: float):
 
 def _grasp_settings(args: argparse.Namespace) -> dict:
     """The GraspConfig fields the command line sets (the rest keep their defaults)."""
+    shortest = DEFAULTS.settle_time + DEFAULTS.control_period
+    if args.max_time < shortest:
+        raise HolegraspError(f"--max-time {args.max_time:g} s is shorter than the hand's "
+                             f"settling ({DEFAULTS.settle_time:g} s) and one control step: "
+                             f"give at least {shortest:g} s (default {DEFAULTS.max_time:g})")
     return {"max_edge": args.max_edge, "fill_voids": not args.keep_voids,
             "min_persistence": args.min_persistence, "clearance": args.clearance,
             "max_time": args.max_time, "controller": controller_params(args.controller),

@@ -30,6 +30,8 @@ CASES = [
     ["grasp", "torus", "--segment", "999"],
     ["grasp", "torus", "--controller", "nope"],
     ["grasp", "torus", "--max-time", "0"],
+    ["grasp", "torus", "--max-time", "1e-9"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--max-time", "1e-9"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--workers", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--record-best", "-1"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--max-hypotheses", "0"],

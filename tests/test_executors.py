@@ -81,3 +81,21 @@ def test_dask_keeps_the_set_up_when_every_worker_is_restarted(dask_executor):
                                       timeout=4))
     assert outcomes[("hang", 1)].kind == outcomes[("hang", 2)].kind == "timeout"
     assert [outcomes[("ok", n)] for n in (3, 4, 5)] == [16, 18, 20]
+
+
+def test_a_listener_that_is_not_a_dask_scheduler_is_one_line_within_the_timeout(monkeypatch):
+    import socket
+
+    from drake_holegrasp.errors import HolegraspError
+    from drake_holegrasp.experiments import executors
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)  # accepts connections (the kernel's backlog) and never speaks Dask
+    monkeypatch.setattr(executors, "CONNECT_TIMEOUT", 1.0)
+    try:
+        with pytest.raises(HolegraspError, match="cannot reach a Dask scheduler") as err:
+            executors.make_executor(2, "dask", f"tcp://127.0.0.1:{server.getsockname()[1]}")
+    finally:
+        server.close()
+    assert "\n" not in str(err.value)

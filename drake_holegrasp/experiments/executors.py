@@ -28,6 +28,8 @@ from concurrent.futures import as_completed
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from ..errors import HolegraspError
+
 log = logging.getLogger(__name__)
 
 
@@ -177,11 +179,7 @@ class DaskExecutor:
                                              processes=True, dashboard_address=None)
             self.client = Client(self._cluster)
         else:
-            try:
-                self.client = Client(address, timeout=20)
-            except OSError as exc:
-                raise ConnectionError(f"cannot reach the Dask scheduler at {address}: {exc}; "
-                                      "start one with `dask scheduler`") from None
+            self.client = _connect(address, CONNECT_TIMEOUT)
 
     def close(self) -> None:
         self.client.close()
@@ -286,6 +284,40 @@ def _finished(running: dict, poll: float = 0.5) -> list:
     except (TimeoutError, FuturesCancelledError):  # none finished, or one was cancelled
         pass
     return [f for f in running if f.status in ("finished", "error", "cancelled")]
+
+
+#: Seconds to wait for a scheduler's answer before giving up.
+CONNECT_TIMEOUT = 20.0
+
+
+def _connect(address: str, timeout: float):
+    """A Client of the scheduler at ``address``, or one line on why not, within ``timeout``.
+
+    distributed's own timeout does not bound a listener that accepts the connection and never
+    speaks Dask's protocol (an HTTP server, say), so the connection runs in a daemon thread
+    under a deadline of our own.
+    """
+    import threading
+
+    from distributed import Client
+
+    box: dict = {}
+
+    def attempt() -> None:
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except Exception as exc:  # noqa: BLE001  (reported below, in one line)
+            box["error"] = exc
+
+    thread = threading.Thread(target=attempt, daemon=True)
+    thread.start()
+    thread.join(timeout + 5)
+    if "client" in box:
+        return box["client"]
+    why = (f"{type(box['error']).__name__}: {str(box['error']).splitlines()[0]}"
+           if "error" in box else f"no answer within {timeout:g} s")
+    raise HolegraspError(f"cannot reach a Dask scheduler at {address} ({why}); start one "
+                         "with `dask scheduler` and pass its address") from None
 
 
 def make_executor(workers: int, engine: str = "local", address: str | None = None):

@@ -136,16 +136,14 @@ def shortest_homology_basis(
         length is minimal among all bases of H1(K; Z2).
     """
     timings: dict[str, float] = {}
-    if complex_.betti[1] == 0:  # no class to find (an edge-less complex among them)
+    g = complex_.betti[1]
+    if g == 0:  # no class to find (an edge-less complex among them)
         return HomologyBasis(loops=[], betti1=0, timings=timings,
                              annotations=np.zeros((len(complex_.edges), 0), dtype=np.uint64))
     t0 = time.perf_counter()
     search = annotated_search(complex_, seed, collapse)
     ann = np.ascontiguousarray(search.ann_words.T)
-    g = complex_.betti[1]
     timings["annotations"] = time.perf_counter() - t0
-    if g == 0:
-        return HomologyBasis(loops=[], betti1=0, annotations=ann, timings=timings)
 
     t1 = time.perf_counter()
     roots = annotation_vertex_cover(complex_.edges[search.cut_edges])
