@@ -155,6 +155,9 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--package-path", action="append", default=[], metavar="FOLDER",
                    help="a folder of packages for package:// URIs in .sdf / .urdf models "
                    "(repeatable)")
+    p.add_argument("--strict-paths", action="store_true",
+                   help="refuse a .sdf / .urdf model whose meshes lie outside its folder and "
+                   "its packages (by default they are read, with a warning)")
     p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
                    "sparse surface); default: keep all")
@@ -166,7 +169,7 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
 def _resolve(args: argparse.Namespace):
     return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
                          units=args.units, voxel=args.voxel, max_points=args.max_points,
-                         package_paths=args.package_path)
+                         package_paths=args.package_path, strict_paths=args.strict_paths)
 
 
 def _input_doc(src, args: argparse.Namespace) -> dict:
@@ -370,7 +373,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     with _engine(args) as executor:
         report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
                            args.seed, args.scale, units=args.units, voxel=args.voxel,
-                           max_points=args.max_points, package_paths=args.package_path)
+                           max_points=args.max_points, package_paths=args.package_path,
+                           strict_paths=args.strict_paths)
     index = write_index(Path(args.out))
     print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
     return 0

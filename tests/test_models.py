@@ -101,3 +101,24 @@ def test_model_errors_exit_2_with_one_line(models, tmp_path, capsys):
     assert main(["loops", str(unresolved), "--package-path", str(root.parent)]) == 0
     with pytest.raises(InputFileError, match="no such folder"):
         load_object_model(unresolved, ["/nonexistent/folder"])
+
+
+def test_a_relative_model_path_beside_its_package_xml_is_read(models, monkeypatch):
+    root, _ = models
+    monkeypatch.chdir(root)
+    model = load_object_model("ring.sdf")  # package://rings resolves through ./package.xml
+    assert model.geometries == 2
+
+
+def test_a_mesh_outside_the_models_folder_is_reported_or_refused(models, tmp_path, caplog):
+    root, _ = models
+    inside = tmp_path / "model"
+    inside.mkdir()
+    (inside / "ring.urdf").write_text(URDF.replace('filename="torus_mm.obj"',
+                                                   f'filename="{root / "torus_mm.obj"}"'))
+    with caplog.at_level("WARNING"):
+        load_object_model(inside / "ring.urdf")
+    assert "lies outside the model's folder" in caplog.text
+    with pytest.raises(InputFileError, match="refused by --strict-paths"):
+        load_object_model(inside / "ring.urdf", strict_paths=True)
+    load_object_model(root / "ring.urdf", strict_paths=True)  # its own folder: fine

@@ -101,7 +101,8 @@ class _Planned:
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
               points: int = 2100, noise: float = 0.003, seed: int = 0, scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
-              max_points: int | None = None, package_paths: tuple | list = ()) -> Path:
+              max_points: int | None = None, package_paths: tuple | list = (),
+              strict_paths: bool = False) -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`); the input
     options are those of objects.resolve_input, for every object.
 
@@ -116,7 +117,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     for name, spec in zip(_names(specs), specs):
         try:
             src = resolve_input(spec, points, noise, seed, scale, units=units, voxel=voxel,
-                                max_points=max_points, package_paths=package_paths)
+                                max_points=max_points, package_paths=package_paths,
+                                strict_paths=strict_paths)
             mesh = (src.mesh if src.mesh is not None
                     else cloud_surface_mesh(src.points, config.max_edge))
             planned.append(_Planned(name, spec, src, mesh,

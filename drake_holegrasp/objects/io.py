@@ -151,7 +151,7 @@ class ResolvedInput:
 def resolve_input(
     spec: str, num_points: int = 2100, noise: float = 0.0, seed: int = 0, scale: float = 1.0,
     *, units: str | None = None, voxel: float | None = None, max_points: int | None = None,
-    package_paths: tuple | list = (),
+    package_paths: tuple | list = (), strict_paths: bool = False,
 ) -> ResolvedInput:
     """Turn a command-line INPUT into a point cloud in metres.
 
@@ -164,18 +164,19 @@ def resolve_input(
             (an object over 3 m across is refused as likely millimetres).
         voxel: voxel-grid downsampling of the cloud (m); max_points: a seeded subsample.
         package_paths: folders of packages for ``package://`` URIs in .sdf / .urdf models.
+        strict_paths: refuse a model whose meshes lie outside its folder and packages.
     """
     if not scale > 0:
         raise ObjectError(f"scale must be positive, got {scale}")
     if units is not None and units not in UNITS:
         raise InputFileError(f"unknown units {units!r}; use one of {', '.join(UNITS)}")
-    src = _resolve(spec, num_points, noise, seed, scale, units, package_paths)
+    src = _resolve(spec, num_points, noise, seed, scale, units, package_paths, strict_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
     return src
 
 
 def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
-             units: str | None, package_paths) -> ResolvedInput:
+             units: str | None, package_paths, strict_paths: bool = False) -> ResolvedInput:
     if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
         if units not in (None, "m"):
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
@@ -205,7 +206,7 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
         _check_size(spec, np.ptp(points, axis=0).max(), units)
         return ResolvedInput(points, None, "points", spec, factor, units or "m")
     if suffix in MODEL_SUFFIXES:
-        model = load_object_model(path, package_paths)
+        model = load_object_model(path, package_paths, strict_paths)
         model.mesh.apply_scale(factor)
         _check_size(spec, model.mesh.extents.max(), units)
         return ResolvedInput(sample_surface(model.mesh, num_points, noise, seed), model.mesh,

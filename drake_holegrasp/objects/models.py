@@ -5,6 +5,7 @@ the model's mass when it gives one."""
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -12,6 +13,8 @@ import numpy as np
 import trimesh
 
 from ..errors import InputFileError
+
+log = logging.getLogger(__name__)
 
 MODEL_SUFFIXES = (".sdf", ".urdf")
 
@@ -31,15 +34,18 @@ class ObjectModel:
     geometries: int
 
 
-def load_object_model(path: str | Path, package_paths: list[str] | tuple = ()) -> ObjectModel:
+def load_object_model(path: str | Path, package_paths: list[str] | tuple = (),
+                      strict_paths: bool = False) -> ObjectModel:
     """Read an ``.sdf`` or ``.urdf`` model's collision geometry with Drake's Parser.
 
     ``package://`` URIs resolve through a ``package.xml`` in the file's folder or one of
-    its parents, and through ``package_paths`` (folders holding packages).
+    its parents, and through ``package_paths`` (folders holding packages). A mesh outside
+    the model's folder (its package's, if it has one) and ``package_paths`` is read with a
+    warning, or refused with ``strict_paths``.
 
     Raises:
-        InputFileError: unreadable model, unresolved package, or no usable collision
-            geometry.
+        InputFileError: unreadable model, unresolved package, no usable collision
+            geometry, or (``strict_paths``) a mesh outside the model's folders.
     """
     from pydrake.multibody.parsing import Parser
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -52,7 +58,7 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = ()) -
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
     parser = Parser(plant)
-    _add_packages(parser, path, package_paths)
+    roots = [_add_packages(parser, path, package_paths), *map(Path, package_paths)]
     try:
         instances = parser.AddModels(str(path))
     except Exception as exc:  # noqa: BLE001  (Drake's parse errors are bad input here)
@@ -68,7 +74,7 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = ()) -
             body = plant.get_body(index)
             X_MB = body.EvalPoseInWorld(context)
             for gid in plant.GetCollisionGeometriesForBody(body):
-                part = _shape_mesh(inspector.GetShape(gid), path)
+                part = _shape_mesh(inspector.GetShape(gid), path, roots, strict_paths)
                 if part is not None:
                     X_MG = X_MB.multiply(inspector.GetPoseInFrame(gid))
                     part.apply_transform(X_MG.GetAsMatrix4())
@@ -84,19 +90,25 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = ()) -
     return ObjectModel(mesh, mass if masses_given else None, len(parts))
 
 
-def _add_packages(parser, path: Path, package_paths) -> None:
+def _add_packages(parser, path: Path, package_paths) -> Path:
+    """Map the model's package and ``package_paths``; returns the model's own root folder
+    (its package's, or the folder it is in)."""
     package_map = parser.package_map()
+    root = path.parent
     for folder in [path.parent, *path.parents]:
         if (folder / "package.xml").is_file():
             package_map.AddPackageXml(str(folder / "package.xml"))
+            root = folder
             break
     for folder in package_paths:
         if not Path(folder).is_dir():
             raise InputFileError(f"--package-path {folder}: no such folder")
         package_map.PopulateFromFolder(str(folder))
+    return root
 
 
-def _shape_mesh(shape, model_path: Path) -> trimesh.Trimesh | None:
+def _shape_mesh(shape, model_path: Path, roots=(), strict_paths: bool = False
+                ) -> trimesh.Trimesh | None:
     """A collision shape as a mesh in its geometry frame (None for half-spaces)."""
     from pydrake.geometry import Box, Capsule, Convex, Cylinder, Ellipsoid, Mesh, Sphere
 
@@ -104,6 +116,7 @@ def _shape_mesh(shape, model_path: Path) -> trimesh.Trimesh | None:
         source = shape.source()
         if not source.is_path():
             raise InputFileError(f"{model_path}: an in-memory mesh cannot be read back")
+        _check_inside(Path(source.path()).resolve(), model_path, roots, strict_paths)
         try:
             mesh = trimesh.load(str(source.path()), force="mesh")
         except Exception as exc:  # noqa: BLE001
@@ -127,6 +140,16 @@ def _shape_mesh(shape, model_path: Path) -> trimesh.Trimesh | None:
         sphere.apply_scale([shape.a(), shape.b(), shape.c()])
         return sphere
     return None
+
+
+def _check_inside(mesh_path: Path, model_path: Path, roots, strict_paths: bool) -> None:
+    if not roots or any(mesh_path.is_relative_to(Path(r).resolve()) for r in roots):
+        return
+    message = (f"{model_path}: its mesh {mesh_path} lies outside the model's folder "
+               f"{Path(roots[0]).resolve()} and its --package-path folders")
+    if strict_paths:
+        raise InputFileError(message + " (refused by --strict-paths)")
+    log.warning("%s; read anyway (--strict-paths refuses such models)", message)
 
 
 def _first_line(exc: Exception) -> str:
