@@ -29,6 +29,7 @@ from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .provenance import provenance
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
+from .topology.loops import HOLE_MODES
 
 DEFAULTS = GraspConfig()
 
@@ -159,8 +160,11 @@ def _add_sampling_args(p: argparse.ArgumentParser) -> None:
                    help="refuse a .sdf / .urdf model whose meshes lie outside its folder and "
                    "its packages (by default they are read, with a warning)")
     p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
-                   help="drop loops whose H1 bar has death / birth below RATIO (tears in a "
-                   "sparse surface); default: keep all")
+                   help="drop loops whose H1 bar has death / birth below RATIO (an expert "
+                   "override; default: none)")
+    p.add_argument("--holes", choices=HOLE_MODES, default="holes",
+                   help="holes (default): keep the loops round a hole, dropping the tears of "
+                   "a sparse surface by the empty-disc test; all: every class of H1")
     p.add_argument("--keep-voids", action="store_true",
                    help="keep the voids the complex encloses (the paper's raw complex; by "
                    "default they are filled, so a hollow shell's extra loops go)")
@@ -184,7 +188,7 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     t1 = time.perf_counter()
     args.max_edge = _resolve_max_edge(src.points, args.max_edge)
     result = compute_loops(src.points, args.max_edge, fill_voids=not args.keep_voids,
-                           min_persistence=args.min_persistence)
+                           min_persistence=args.min_persistence, holes=args.holes)
     result.timings["input"] = t1 - t0
     doc = result.to_json()
     doc["input"] = _input_doc(src, args)
@@ -196,7 +200,8 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     for i, lp in enumerate(result.loops):
         b, d = lp.persistence
         print(f"  loop {i}: {len(lp.vertices)} vertices, length {lp.length:.4f} m, "
-              f"persistence [{b:.4f}, {d:.4f}] m")
+              f"persistence [{b:.4f}, {d:.4f}] m, hole aperture {lp.hole.aperture:.3f} m "
+              f"({lp.hole.ratio:.1f} x the point spacing)")
     print(f"  complex {result.timings['complex']:.3f} s, loops {result.timings['loops']:.3f} s")
     if args.json:
         out = Path(args.json)
@@ -229,7 +234,8 @@ def _grasp_settings(args: argparse.Namespace) -> dict:
                              f"settling ({DEFAULTS.settle_time:g} s) and one control step: "
                              f"give at least {shortest:g} s (default {DEFAULTS.max_time:g})")
     return {"max_edge": args.max_edge, "fill_voids": not args.keep_voids,
-            "min_persistence": args.min_persistence, "clearance": args.clearance,
+            "min_persistence": args.min_persistence, "holes": args.holes,
+            "clearance": args.clearance,
             "max_time": args.max_time, "controller": controller_params(args.controller),
             "footprint": HAND_FOOTPRINT if getattr(args, "footprint", False) else None,
             "approach_fallback": bool(getattr(args, "approach_fallback", False))}

@@ -16,6 +16,7 @@ from .grasping.planning import DEFAULT_CLEARANCE
 from .grasping.start_pose import DEFAULT_STANDOFF
 from .grasping.task_map import ControllerParams
 from .topology import DEFAULT_MAX_EDGE
+from .topology.holes import DEFAULT_HOLE_RATIO
 from .topology.loops import DEFAULT_MAX_SEGMENT
 
 #: The plant's discrete step (s). 10 ms gives the GLI >= 0.75 shares of 8 ms on the five
@@ -60,6 +61,9 @@ class GraspConfig:
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
         min_persistence: drop loops whose death / birth ratio is below this (None: keep).
+        holes: ``"holes"`` drops the tears of a sparse surface by the empty-disc test
+            (topology.holes); ``"all"`` keeps every class of H1.
+        hole_ratio: the empty-disc test's threshold (aperture / local point spacing).
         min_loop_length: loops shorter than this cannot be grasped (m).
         clearance: the approach is obstructed by cloud points closer than this to the
             palm's path (m).
@@ -92,6 +96,8 @@ class GraspConfig:
     max_segment: float = DEFAULT_MAX_SEGMENT
     fill_voids: bool = True
     min_persistence: float | None = None
+    holes: str = "holes"
+    hole_ratio: float = DEFAULT_HOLE_RATIO
     min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF

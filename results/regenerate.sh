@@ -15,5 +15,5 @@ $HG experiment real-objects --out results/real_objects --cage
 $HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback
 $HG experiment cup-scale --out results/cup_scale
 $HG experiment partial-view --out results/partial_view --cage
-$HG hypotheses chair --scale 1.6 --noise 0.003 --min-persistence 1.6 --out results/chair_adult
+$HG hypotheses chair --scale 1.6 --noise 0.003 --out results/chair_adult
 $HG experiment baselines --out results/baselines --cage --max-hypotheses 10

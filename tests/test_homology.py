@@ -135,7 +135,9 @@ def test_persistence_birth_and_death():
     radius = 0.05
     pts = np.vstack([ring(24, radius), [[0, 0, 0.001]]])
     pts = pts + np.random.default_rng(1).normal(0, 1e-4, pts.shape)
-    result = compute_loops(pts, 0.02)
+    # (The point at the centre stands inside the hole: the empty-disc test would call the
+    # ring a tear, so the raw classes are asked for.)
+    result = compute_loops(pts, 0.02, holes="all")
     (lp,) = result.loops
     birth, death = lp.persistence
     assert birth == pytest.approx(2 * radius * np.sin(np.pi / 24), rel=0.05)

@@ -14,7 +14,7 @@ def test_sparse_thick_torus_gives_the_loop_round_its_hole():
     # A 3 cm tube on an 8 cm circle, sampled on its surface: at 4 cm the complex is a
     # shell, with the tube's meridian as a second class.
     pts = torus_points(1500, 0.08, 0.03, seed=2)
-    raw = compute_loops(pts, 0.04, fill_voids=False)
+    raw = compute_loops(pts, 0.04, fill_voids=False, holes="all")
     assert len(raw.loops) == 2
     core = 0.08 * np.stack([np.cos(t := np.linspace(0, 2 * np.pi, 200, endpoint=False)),
                             np.sin(t), 0 * t], axis=1)
@@ -37,10 +37,15 @@ def test_sparse_thick_torus_gives_the_loop_round_its_hole():
 @pytest.mark.parametrize("scale", [120, 140])
 def test_large_cups_give_one_loop(scale):
     pts = fixture_cloud(f"cup_{scale}_1000.npy")
-    assert len(compute_loops(pts, 0.04).loops) > 1  # tears in the sparse surface
-    result = compute_loops(pts, 0.04, min_persistence=1.6)
+    raw = compute_loops(pts, 0.04, holes="all")
+    assert len(raw.loops) > 1  # tears in the sparse surface
+    result = compute_loops(pts, 0.04, min_persistence=1.6, holes="all")
     assert len(result.loops) == 1, result.message
     assert result.to_json()["dropped_loops"] == result.dropped
+    # The default empty-disc test drops the same tears, with no ratio to choose.
+    default = compute_loops(pts, 0.04)
+    assert len(default.loops) == 1 and default.tears == len(raw.loops) - 1
+    assert default.loops[0].length == pytest.approx(result.loops[0].length, rel=1e-12)
 
 
 def test_min_persistence_is_checked():

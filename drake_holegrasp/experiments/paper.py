@@ -44,12 +44,9 @@ from .reporting import (  # noqa: E402
 
 log = logging.getLogger(__name__)
 
+# At ~1000 points the larger cups' surfaces tear; the default empty-disc test drops the
+# tears (topology.holes), so the run needs no filter of its own.
 CUP_SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4)
-# At ~1000 points the larger cups' surfaces tear (loops with death / birth up to 1.56
-# at 140 %; the handle's bar is at 2.8 or more from 100 % up): drop those, as the paper
-# finds one loop at every size. The filter keeps the most persistent loop, which at
-# 40 % is the handle (its bar is short, 1.2-1.3, next to the 4 cm edges).
-CUP_SCALE_MIN_PERSISTENCE = 1.6
 FIVE_OBJECTS = ("chair", "scissors", "double_torus", "toy", "cup")
 REAL_OBJECTS = tuple(THIRD_PARTY_OBJECTS)
 
@@ -193,7 +190,6 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
               controller: ControllerParams | None = None) -> Path:
     """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise."""
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              min_persistence=CUP_SCALE_MIN_PERSISTENCE,
                               controller=controller or ControllerParams())
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     paper = {spec.label: {"loops": PAPER_CUP_SCALE["loops"][s],

@@ -25,6 +25,7 @@ from tqdm import tqdm
 from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
 from ..provenance import provenance
+from ..topology.holes import mean_spacing
 from .executors import Executor, TaskFailure, make_executor
 from .run_folder import run_setup
 from .run_store import RunStore
@@ -202,7 +203,9 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
 
     t0 = time.perf_counter()
     loops = loops_for(points, config)
-    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length)
+    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length,
+                               [lp.hole.aperture if lp.hole is not None else np.inf
+                                for lp in loops.loops], mean_spacing(points), len(points))
     records, tasks = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.max_hypotheses)
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
@@ -236,6 +239,9 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     records = plan.records + [done[_task_key(t)] for t in tasks]
     records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
+                  "graspable": v.graspable,
+                  "hole": (loops.loops[v.loop].hole.to_json()
+                           if loops.loops[v.loop].hole is not None else None),
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
                   "points": loops.loops[v.loop].points.tolist()} for v in plan.verdicts]
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}

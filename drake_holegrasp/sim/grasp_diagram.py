@@ -55,6 +55,7 @@ from ..systems import (
     to_point_cloud,
 )
 from ..topology import DEFAULT_MAX_EDGE, compute_loops
+from ..topology.holes import DEFAULT_HOLE_RATIO
 from ..topology.loops import DEFAULT_MAX_SEGMENT
 from .curve_drawing import ControlCurveDrawer, draw_target
 from .meshcat_draw import draw_points, look_at, write_html
@@ -94,20 +95,21 @@ def potential_field(points: np.ndarray, object_mesh: trimesh.Trimesh,
 
 def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
              max_segment: float = DEFAULT_MAX_SEGMENT, fill_voids: bool = True,
-             min_persistence: float | None = None) -> LoopSet:
+             min_persistence: float | None = None, holes: str = "holes",
+             hole_ratio: float = DEFAULT_HOLE_RATIO) -> LoopSet:
     """The loops of these points as a LoopSet (see compute_loops for the options;
     :func:`loops_for` takes them from a GraspConfig)."""
     pts = port_points(points)
     r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
-                      min_persistence=min_persistence)
+                      min_persistence=min_persistence, holes=holes, hole_ratio=hole_ratio)
     return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts),
-                   fill_voids, min_persistence)
+                   fill_voids, min_persistence, holes, hole_ratio)
 
 
 def loops_for(points: np.ndarray, config: GraspConfig) -> LoopSet:
     """The loops of these points with a run's settings."""
     return loops_of(points, config.max_edge, config.max_segment, config.fill_voids,
-                    config.min_persistence)
+                    config.min_persistence, config.holes, config.hole_ratio)
 
 
 def target_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False) -> SegmentFrame:
@@ -380,7 +382,8 @@ def _add_loop_source(builder, loops: LoopSet, extract_loops: bool):
     """
     if extract_loops:
         extractor = builder.AddSystem(LoopExtractor(loops.max_edge, loops.max_segment,
-                                                    loops.fill_voids, loops.min_persistence))
+                                                    loops.fill_voids, loops.min_persistence,
+                                                    loops.holes, loops.hole_ratio))
         extractor.set_name("loop_extractor")
         builder.ExportInput(extractor.get_input_port(), "point_cloud")
         return extractor, extractor.get_output_port()

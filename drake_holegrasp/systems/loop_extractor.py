@@ -11,6 +11,7 @@ from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
 from ..topology import DEFAULT_MAX_EDGE, Loop, compute_loops
+from ..topology.holes import DEFAULT_HOLE_RATIO
 from ..topology.loops import DEFAULT_MAX_SEGMENT
 
 
@@ -22,8 +23,8 @@ class LoopSet:
         loops: exact loops (shortest first).
         refined: (k_i, 3) each loop resampled to at most ``max_segment``.
         betti: Betti numbers of the complex.
-        max_edge, max_segment, fill_voids, min_persistence: the parameters used (see
-            topology.compute_loops).
+        max_edge, max_segment, fill_voids, min_persistence, holes, hole_ratio: the
+            parameters used (see topology.compute_loops).
         num_points: finite points the loops were computed from.
     """
 
@@ -35,6 +36,8 @@ class LoopSet:
     num_points: int = 0
     fill_voids: bool = True
     min_persistence: float | None = None
+    holes: str = "holes"
+    hole_ratio: float = DEFAULT_HOLE_RATIO
 
 
 def finite_points(cloud: PointCloud) -> np.ndarray:
@@ -70,15 +73,17 @@ class LoopExtractor(LeafSystem):
     Args:
         max_edge: edge threshold of the filtered Delaunay complex (m).
         max_segment: segment length of the refined loops (m).
-        fill_voids, min_persistence: see topology.compute_loops.
+        fill_voids, min_persistence, holes, hole_ratio: see topology.compute_loops.
     """
 
     def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = DEFAULT_MAX_SEGMENT,
-                 fill_voids: bool = True, min_persistence: float | None = None):
+                 fill_voids: bool = True, min_persistence: float | None = None,
+                 holes: str = "holes", hole_ratio: float = DEFAULT_HOLE_RATIO):
         super().__init__()
         self._max_edge = float(max_edge)
         self._max_segment = float(max_segment)
         self._fill_voids, self._min_persistence = bool(fill_voids), min_persistence
+        self._holes, self._hole_ratio = holes, float(hole_ratio)
         # Drake may invalidate the output whenever time advances (a constant
         # source is not known to be constant), so remember the last cloud.
         self._memo: tuple[bytes, LoopSet] | None = None
@@ -94,8 +99,10 @@ class LoopExtractor(LeafSystem):
         if self._memo is None or self._memo[0] != key:
             result = compute_loops(pts, self._max_edge, self._max_segment,
                                    fill_voids=self._fill_voids,
-                                   min_persistence=self._min_persistence)
+                                   min_persistence=self._min_persistence,
+                                   holes=self._holes, hole_ratio=self._hole_ratio)
             self._memo = (key, LoopSet(result.loops, result.refined, result.complex.betti,
                                        self._max_edge, self._max_segment, len(pts),
-                                       self._fill_voids, self._min_persistence))
+                                       self._fill_voids, self._min_persistence,
+                                       self._holes, self._hole_ratio))
         output.set_value(self._memo[1])

@@ -57,6 +57,7 @@ class Loop:
         birth: filtration value (longest edge, m) at which this cycle exists.
         death: filtration value at which its class becomes a boundary in the
             Delaunay edge-length filtration (m); inf if it never does.
+        hole: the empty-disc test's evidence (topology.holes), when it was run.
     """
 
     vertices: np.ndarray
@@ -64,6 +65,7 @@ class Loop:
     length: float
     birth: float
     death: float = float("inf")
+    hole: object = None
 
     @property
     def persistence(self) -> tuple[float, float]:
@@ -75,6 +77,7 @@ class Loop:
             "points": self.points.tolist(),
             "length": float(self.length),
             "persistence": [float(self.birth), _json_float(self.death)],
+            **({"hole": self.hole.to_json()} if self.hole is not None else {}),
         }
 
 

@@ -6,15 +6,19 @@ The one call behind ``holegrasp loops`` and the ``LoopExtractor`` system.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.spatial import cKDTree
 
 from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay
 from .errors import ComplexParameterError
+from .holes import DEFAULT_HOLE_RATIO, hole_evidence
 from .homology import Loop, resample_loop, shortest_homology_basis
 from .persistence import persistence_ratio
+
+#: ``holes`` modes of compute_loops: drop the tears (the default), or keep every class.
+HOLE_MODES = ("holes", "all")
 
 DEFAULT_MAX_SEGMENT = 0.015  # m, refined loops: the Barrett finger is 18 mm thick
 
@@ -33,6 +37,9 @@ class LoopResult:
         min_persistence: the death / birth ratio below which loops were dropped (None:
             none were).
         dropped: how many loops that filter dropped (tears in a sparse surface).
+        holes: "holes" (tears dropped by the empty-disc test) or "all" (every class).
+        hole_ratio: the empty-disc test's ratio.
+        tears: how many loops the empty-disc test dropped as tears.
     """
 
     complex: SimplicialComplex
@@ -42,6 +49,9 @@ class LoopResult:
     timings: dict[str, float] = field(default_factory=dict)
     min_persistence: float | None = None
     dropped: int = 0
+    holes: str = "holes"
+    hole_ratio: float = DEFAULT_HOLE_RATIO
+    tears: int = 0
 
     @property
     def message(self) -> str:
@@ -49,6 +59,9 @@ class LoopResult:
         dropped = (f"; dropped {self.dropped} short-lived loop(s) (death / birth < "
                    f"{self.min_persistence:g}: tears in the sampled surface)"
                    if self.dropped else "")
+        if self.tears:
+            dropped += (f"; dropped {self.tears} tear(s) (an empty disc under "
+                        f"{self.hole_ratio:g} x the point spacing; --holes all keeps them)")
         if not self.loops:
             return (
                 f"no loop found: the complex has Betti numbers {list(b)} (b1 = 0), so the "
@@ -67,6 +80,9 @@ class LoopResult:
             "voids_filled": int(self.complex.voids_filled),
             "min_persistence": self.min_persistence,
             "dropped_loops": int(self.dropped),
+            "holes": self.holes,
+            "hole_ratio": float(self.hole_ratio),
+            "dropped_tears": int(self.tears),
             "loops": [lp.to_json() for lp in self.loops],
             "refined_loops": {
                 "max_segment": float(self.max_segment),
@@ -76,6 +92,28 @@ class LoopResult:
         }
 
 
+def _check_filters(min_persistence, holes: str, hole_ratio: float) -> None:
+    if min_persistence is not None and not (np.isfinite(min_persistence)
+                                            and min_persistence >= 1.0):
+        raise ComplexParameterError(
+            f"min_persistence is a death / birth ratio of at least 1, got {min_persistence}")
+    if holes not in HOLE_MODES:
+        raise ComplexParameterError(f"holes must be one of {', '.join(HOLE_MODES)}, got "
+                                    f"{holes!r}")
+    if not (np.isfinite(hole_ratio) and hole_ratio > 0):
+        raise ComplexParameterError(f"hole_ratio must be a positive number, got {hole_ratio}")
+
+
+def _persistent(loops: list[Loop], min_persistence: float | None) -> list[Loop]:
+    """The loops whose bar has death / birth >= min_persistence, the most persistent always."""
+    if min_persistence is None or not loops:
+        return loops
+    ratio = persistence_ratio([lp.birth for lp in loops], [lp.death for lp in loops])
+    keep = ratio >= min_persistence
+    keep[np.argmax(ratio)] = True
+    return [lp for lp, k in zip(loops, keep) if k]
+
+
 def compute_loops(
     points,
     max_edge: float = DEFAULT_MAX_EDGE,
@@ -83,6 +121,8 @@ def compute_loops(
     compute_persistence: bool = True,
     fill_voids: bool = True,
     min_persistence: float | None = None,
+    holes: str = "holes",
+    hole_ratio: float = DEFAULT_HOLE_RATIO,
 ) -> LoopResult:
     """Loops of a point cloud: an exact shortest basis of H1 of its filtered complex.
 
@@ -98,10 +138,16 @@ def compute_loops(
             the object. The most persistent loop is always kept (a cloud that shows
             loops shows at least its clearest hole). None keeps every loop. The loops
             kept are still the shortest basis's; the dropped classes are not replaced.
+        holes: "holes" keeps the loops that go round a hole by the empty-disc test
+            (topology.holes: the largest empty ball on the loop's spanning disc is at least
+            ``hole_ratio`` times the local point spacing) and drops the tears; "all" keeps
+            every class of H1. Either way every loop carries its evidence (``Loop.hole``).
+        hole_ratio: the empty-disc test's threshold.
 
     Raises:
         PointCloudError, ComplexParameterError: for bad input (see filtered_delaunay).
     """
+    _check_filters(min_persistence, holes, hole_ratio)
     t0 = time.perf_counter()
     cx = filtered_delaunay(points, max_edge, fill_voids)
     if len(cx.edges) == 0:
@@ -111,22 +157,17 @@ def compute_loops(
             f"nearest-neighbour spacing is {spacing:.3g} m), so the complex has no edges: "
             "use a larger --max-edge or a denser cloud, or check --units and --scale")
     t1 = time.perf_counter()
-    if min_persistence is not None and not (np.isfinite(min_persistence)
-                                            and min_persistence >= 1.0):
-        raise ComplexParameterError(
-            f"min_persistence is a death / birth ratio of at least 1, got {min_persistence}")
     basis = shortest_homology_basis(
         cx, compute_persistence=compute_persistence or min_persistence is not None)
-    loops = basis.loops
-    if min_persistence is not None:
-        ratio = persistence_ratio([lp.birth for lp in loops], [lp.death for lp in loops])
-        keep = ratio >= min_persistence
-        if len(loops):
-            keep[np.argmax(ratio)] = True
-        loops = [lp for lp, k in zip(loops, keep) if k]
+    loops = _persistent(basis.loops, min_persistence)
+    kept = len(loops)
+    t_holes = time.perf_counter()
+    evidence = hole_evidence(cx.points, [lp.points for lp in loops])
+    loops = [replace(lp, hole=e) for lp, e in zip(loops, evidence)
+             if holes == "all" or e.is_hole(hole_ratio)]
     t2 = time.perf_counter()
     refined = [resample_loop(lp.points, max_segment) for lp in loops]
-    timings = {"complex": t1 - t0, "loops": t2 - t1, **{f"loops.{k}": v for k, v in
-                                                       basis.timings.items()}}
+    timings = {"complex": t1 - t0, "loops": t2 - t1, "loops.holes": t2 - t_holes,
+               **{f"loops.{k}": v for k, v in basis.timings.items()}}
     return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
-                      len(basis.loops) - len(loops))
+                      len(basis.loops) - kept, holes, hole_ratio, kept - len(loops))
