@@ -2,18 +2,21 @@
 # Regenerate every committed result from scratch (about 40 min on 2 cores).
 # Usage: bash results/regenerate.sh   (from the repository root, after `make install`)
 # Runs resume: an interrupted regeneration picks up where it stopped, and a folder run with
-# other settings is refused. FRESH=1 deletes the run logs first, for a change of code that
-# the settings do not show.
+# other settings (or another loop set) is refused. FRESH=1 deletes the run databases and logs
+# first, for a change of code that the settings do not show. ONLY="a b" runs only the named
+# steps (ablation five real fallback cups view chair baselines).
 set -euo pipefail
 if [ "${FRESH:-0}" = 1 ]; then
-  find results -name hypotheses.jsonl -delete
+  find results \( -name hypotheses.jsonl -o -name 'run.sqlite*' -o -name run.lock \) -delete
 fi
 HG=.venv/bin/holegrasp
-$HG experiment controller-ablation --out results/controller_ablation --max-hypotheses 8
-$HG experiment five-objects --out results/five_objects --cage --ablation results/controller_ablation
-$HG experiment real-objects --out results/real_objects --cage
-$HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback
-$HG experiment cup-scale --out results/cup_scale
-$HG experiment partial-view --out results/partial_view --cage
-$HG hypotheses chair --scale 1.6 --noise 0.003 --out results/chair_adult
-$HG experiment baselines --out results/baselines --cage --max-hypotheses 10
+step() { [ -z "${ONLY:-}" ] || [[ " $ONLY " == *" $1 "* ]]; }
+step ablation && $HG experiment controller-ablation --out results/controller_ablation --max-hypotheses 8
+step five && $HG experiment five-objects --out results/five_objects --cage --ablation results/controller_ablation
+step real && $HG experiment real-objects --out results/real_objects --cage
+step fallback && $HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback
+step cups && $HG experiment cup-scale --out results/cup_scale
+step view && $HG experiment partial-view --out results/partial_view --cage
+step chair && $HG hypotheses chair --scale 1.6 --noise 0.003 --out results/chair_adult
+step baselines && $HG experiment baselines --out results/baselines --cage --max-hypotheses 10
+true

@@ -227,7 +227,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
-                      mesh.vertices, mesh.faces)
+                      mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops])
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:

@@ -17,17 +17,27 @@ from ..provenance import provenance
 
 
 def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
-              points: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> dict:
+              points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
+              loops: list[np.ndarray] | None = None) -> dict:
     """What a folder's hypothesis records depend on (JSON-ready).
 
     Args:
         grasp_settings: the grasp run's settings (``GraspConfig.to_json()``).
         cage: whether the records hold cage tests; object_mass: the cage test's (kg).
         points: (N, 3) the cloud; vertices (V, 3), faces (F, 3): the object's mesh.
+        loops: each planned loop's vertex indices. Records are keyed by loop index, so a
+            change of the loop set (a new default filter, say) must not resume: it is
+            compared whatever settings the package has gained since.
     """
     digest = hashlib.sha1()
     for array in (points, vertices, faces):
         digest.update(np.ascontiguousarray(array).tobytes())
     setup = {"grasp": grasp_settings, "cage": bool(cage), "object_mass": object_mass,
              "object_sha1": digest.hexdigest(), "provenance": provenance()}
+    if loops is not None:
+        loop_digest = hashlib.sha1()
+        for vertices_of_loop in loops:
+            loop_digest.update(np.ascontiguousarray(vertices_of_loop, dtype=np.int64).tobytes())
+            loop_digest.update(b"|")
+        setup["loops_sha1"] = loop_digest.hexdigest()
     return json.loads(json.dumps(setup))  # tuples as lists, as read back

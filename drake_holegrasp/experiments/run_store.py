@@ -42,9 +42,12 @@ def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
     """The settings that differ between two run set-ups, as ``name: old -> new``.
 
     Only settings both record are compared: one added to the package since the old run
-    defaults to what the package did before it existed. The versions that made a run are not
-    settings (see :class:`RunStore`)."""
+    defaults to what the package did before it existed, except the loop set's digest, which
+    a folder from before it was recorded cannot show to be the same (its records are keyed by
+    loop index). The versions that made a run are not settings (see :class:`RunStore`)."""
     out = []
+    if prefix == "" and "loops_sha1" in new and "loops_sha1" not in old:
+        out.append("loops_sha1: not recorded -> " + new["loops_sha1"][:12])
     for key in sorted((set(old) & set(new)) - {"provenance", "earlier_provenance"}):
         a, b = old.get(key), new.get(key)
         if isinstance(a, dict) and isinstance(b, dict):
