@@ -332,7 +332,8 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
         for path in record_best(src.points, mesh, result, out,
                                 args.record_best, config):
             print(f"wrote {path}")
-    (out / "input.json").write_text(json.dumps(_input_doc(src, args), indent=1))
+    (out / "input.json").write_text(json.dumps({**_input_doc(src, args),
+                                                "provenance": provenance()}, indent=1))
     index = write_index(out, Path(args.input).stem)
     print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'}, {out / 'input.json'} "
           f"and {index}")

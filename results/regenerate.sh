@@ -19,4 +19,4 @@ step cups && $HG experiment cup-scale --out results/cup_scale
 step view && $HG experiment partial-view --out results/partial_view --cage
 step chair && $HG hypotheses chair --scale 1.6 --noise 0.003 --out results/chair_adult
 step baselines && $HG experiment baselines --out results/baselines --cage --max-hypotheses 10
-true
+python3 results/headline.py --write

@@ -42,6 +42,9 @@ def write_index(folder: str | Path, title: str | None = None) -> Path:
         parts.append(_embed_images(text, folder))
     else:
         parts.append(f"<h1>{html.escape(title or folder.name)}</h1>")
+        made = _provenance_of(folder)
+        if made:
+            parts.append(markdown.markdown(made))
         parts += [f'<p><img alt="{p.stem}" src="{_data_uri(p)}"></p>'
                   for p in sorted(folder.glob("*.png"))]
     for doc_path in _hypothesis_files(folder):
@@ -50,6 +53,17 @@ def write_index(folder: str | Path, title: str | None = None) -> Path:
     out = folder / "index.html"
     out.write_text(page)
     return out
+
+
+def _provenance_of(folder: Path) -> str | None:
+    """The line naming what made a run folder's results, from its hypotheses.json."""
+    from ..provenance import provenance_line
+
+    path = folder / "hypotheses.json"
+    if not path.exists():
+        return None
+    prov = json.loads(path.read_text()).get("provenance")
+    return provenance_line(prov) if prov else None
 
 
 def _hypothesis_files(folder: Path) -> list[Path]:

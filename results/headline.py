@@ -1,0 +1,106 @@
+"""The headline table of results/README.md, generated from the committed summary files.
+
+    python results/headline.py            # print the table
+    python results/headline.py --write    # replace the table in results/README.md
+
+Every figure comes from a file in results/ (summary.json, ablation.json, baselines.json, the
+adult chair's hypotheses.csv), so the README cannot drift from the runs; tests/test_results.py
+checks that the committed table is the one these files give. Standard library only.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+from pathlib import Path
+
+RESULTS = Path(__file__).resolve().parent
+README = RESULTS / "README.md"
+START, END = "<!-- headline:start -->", "<!-- headline:end -->"
+
+
+def _objects(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k != "provenance"}
+
+
+def _pct(x) -> str:
+    return "-" if x is None else f"{100 * x:.0f} %"
+
+
+def _share_row(summary: dict) -> str:
+    parts, caged, tested = [], 0, 0
+    for name, m in _objects(summary).items():
+        if m["simulated"]:
+            parts.append(f"{name} {_pct(m['share_075'])} of {m['simulated']}")
+        else:
+            parts.append(f"{name}: nothing simulated ({m['rejected']} of "
+                         f"{m['initial_poses']} approaches obstructed)")
+        flags = [c for c in m.get("caged", []) if c is not None]
+        caged, tested = caged + sum(flags), tested + len(flags)
+    return "; ".join(parts) + (f"; {caged} of {tested} grasps caged" if tested else "")
+
+
+def _load(name: str) -> dict:
+    return json.loads((RESULTS / name).read_text())
+
+
+def rows() -> list[tuple[str, str]]:
+    """(set, figures) rows of the table."""
+    out = []
+    five = _load("five_objects/summary.json")
+    loops = ", ".join(f"{n} {m['loops']}" for n, m in _objects(five).items())
+    out.append(("five objects", f"{_share_row(five)}; loops: {loops}"))
+    out.append(("third-party objects", _share_row(_load("real_objects/summary.json"))))
+    out.append(("third-party, approach fallback",
+                _share_row(_load("real_objects_fallback/summary.json"))))
+    cups = _objects(_load("cup_scale/summary.json"))
+    out.append(("cup scale", "; ".join(
+        f"{n.removeprefix('cup_')} %: {m['loops']} loop(s), {_pct(m['share_075'])} of "
+        f"{m['simulated']}" for n, m in cups.items())))
+    view = _load("partial_view/summary.json")
+    variants = view["variants"]
+    out.append(("partial view", f"{view['points']} points, {view['loops']} loop(s), the handle "
+                + ("found" if view["handle_loop"] is not None else "not found") + "; " + "; ".join(
+                    f"potential on the {k}: GLI >= 1.0 in {v['count_100']} of {v['simulated']}"
+                    for k, v in variants.items())))
+    ablation = _load("controller_ablation/ablation.json")
+    out.append(("controller ablation", "GLI >= 0.75 / >= 1.0 / caged: " + ", ".join(
+        f"{row} {_pct(t['all']['share_075'])} / {_pct(t['all']['share_100'])} / "
+        f"{_pct(t['all']['cage_rate'])}" for row, t in ablation.items() if row != "provenance")))
+    with (RESULTS / "chair_adult" / "hypotheses.csv").open() as fh:
+        chair = [r for r in csv.DictReader(fh)]
+    gli = [float(r["max_linking"]) for r in chair if r["max_linking"]]
+    loops_kept = len({r["loop"] for r in chair})
+    out.append(("chair x1.6", f"{loops_kept} loops; {_pct(sum(g >= 0.75 for g in gli) / len(gli))}"
+                f" of {len(gli)} reach GLI >= 0.75"))
+    baselines = _load("baselines/baselines.json")
+    out.append(("baselines", "caged without friction, pooled: " + ", ".join(
+        f"{method} {_pct(t['all']['cage_rate'])} of {t['all']['simulated']}"
+        for method, t in baselines.items() if method != "provenance")))
+    return out
+
+
+def table() -> str:
+    lines = [START, "", "| set | figures |", "|---|---|"]
+    lines += [f"| {name} | {text} |" for name, text in rows()]
+    return "\n".join(lines + ["", END])
+
+
+def main(argv: list[str]) -> int:
+    text = table()
+    if "--write" not in argv:
+        print(text)
+        return 0
+    readme = README.read_text()
+    if START not in readme or END not in readme:
+        print(f"{README} has no {START} ... {END} block", file=sys.stderr)
+        return 1
+    head, rest = readme.split(START, 1)
+    README.write_text(head + text + rest.split(END, 1)[1])
+    print(f"wrote the headline table of {README}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
