@@ -14,7 +14,6 @@ import glob
 import hashlib
 import json
 import logging
-import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -130,7 +129,6 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     with tqdm(total=total, desc=f"{len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
         for p in planned:
-            t0 = time.perf_counter()
             try:
                 run_planned(p.plan, p.src.points, p.mesh, out / p.name,
                             replace(config, object_mass=p.src.mass), executor, bar, p.name)
@@ -138,14 +136,16 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                 log.warning("%s: not run: %s", p.spec, _failure(exc))
                 rows[p.name] = {"object": p.name, "status": "failed", "error": _failure(exc)}
                 continue
-            rows[p.name] = _object_row(p.name, out / p.name, time.perf_counter() - t0)
+            rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units)
     ordered = [rows[n] for n in _names(specs) if n in rows]
     write_batch_summary(out, ordered, config)
     return out / "report.md"
 
 
-def _object_row(name: str, folder: Path, wall: float) -> dict:
+def _object_row(name: str, folder: Path) -> dict:
+    """One object's summary row; its wall time is the work its hypotheses took (planning and
+    each simulation, summed), so a resumed batch reports the whole run's, not the rerun's."""
     m = summarise(folder)
     doc = json.loads((folder / "hypotheses.json").read_text())
     caged = [c for c in m["caged"] if c is not None]
@@ -153,7 +153,7 @@ def _object_row(name: str, folder: Path, wall: float) -> dict:
             "initial_poses": m["initial_poses"], "rejected": m["rejected"],
             "simulated": m["simulated"], "failed": m["failed"], "share_075": m["share_075"],
             "share_100": m["share_100"], "cage_rate": float(np.mean(caged)) if caged else None,
-            "wall_s": wall, "betti": doc["betti"]}
+            "wall_s": m["wall_s"], "betti": doc["betti"]}
 
 
 def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:

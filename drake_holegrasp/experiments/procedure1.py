@@ -12,6 +12,7 @@ set-up the folder was run with, see ``run_folder``). Results are sorted by
 from __future__ import annotations
 
 import csv
+import io
 import json
 import logging
 import time
@@ -24,6 +25,7 @@ from tqdm import tqdm
 
 from ..config import GraspConfig
 from ..grasping.hypotheses import graspable_loops, hypothesis_key
+from ..objects.cache import write_atomically
 from ..provenance import provenance
 from ..topology.holes import mean_spacing
 from .executors import Executor, TaskFailure, make_executor
@@ -336,12 +338,14 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
     doc = {"config": config.to_json(), "provenance": provenance(),
            "betti": list(result.betti), "loops": result.loops,
            "hypotheses": result.records, "timings": result.timings}
-    (out / "hypotheses.json").write_text(json.dumps(doc, indent=1, allow_nan=False))
-    with (out / "hypotheses.csv").open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, CSV_FIELDS)
-        writer.writeheader()
-        for r in result.records:
-            writer.writerow(_csv_row(r))
+    # Replaced atomically: a crash or a full disk leaves the last complete files.
+    write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))
+    table = io.StringIO(newline="")
+    writer = csv.DictWriter(table, CSV_FIELDS)
+    writer.writeheader()
+    for r in result.records:
+        writer.writerow(_csv_row(r))
+    write_atomically(out / "hypotheses.csv", table.getvalue())
 
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
