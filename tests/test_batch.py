@@ -88,3 +88,29 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
             assert a[key]["max_linking"] == pytest.approx(b[key]["max_linking"], abs=1e-9)
     failed = [r for r in timed_out.records if r.get("failed")]
     assert len(failed) == 2 and all(r["reason"].startswith("timeout") for r in failed)
+
+
+def test_object_folder_names_do_not_depend_on_the_order_of_the_arguments():
+    from drake_holegrasp.experiments.batch import _names
+
+    specs = ["scans/a/mug.obj", "scans/b/mug.obj", "cup", "scans/ring.ply"]
+    forward = dict(zip(specs, _names(specs)))
+    backward = dict(zip(specs[::-1], _names(specs[::-1])))
+    assert forward == backward
+    assert forward["cup"] == "cup" and forward["scans/ring.ply"] == "ring"
+    assert forward["scans/a/mug.obj"] != forward["scans/b/mug.obj"]
+    assert all(forward[s].startswith("mug_") for s in specs[:2])
+
+
+def test_an_object_that_raises_anything_is_recorded_and_the_batch_goes_on(tmp_path):
+    np.save(tmp_path / "strings.npy", np.array(["not", "a", "cloud"]))
+    grid = np.stack(np.meshgrid(*[np.arange(3.0)] * 3), -1).reshape(-1, 3)  # 27 points, 1 m
+    np.save(tmp_path / "sparse_grid.npy", grid)
+    argv = ["batch", str(tmp_path / "strings.npy"), str(tmp_path / "sparse_grid.npy"), "torus",
+            "--out", str(tmp_path / "out"), "--max-hypotheses", "1", "--workers", "1",
+            "--max-time", "2"]
+    assert main(argv) == 0
+    rows = {r["object"]: r for r in csv.DictReader((tmp_path / "out" / "summary.csv").open())}
+    assert rows["strings"]["status"] == rows["sparse_grid"]["status"] == "failed"
+    assert "\n" not in rows["sparse_grid"]["error"] and rows["sparse_grid"]["error"]
+    assert rows["torus"]["status"] == "done"
