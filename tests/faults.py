@@ -33,3 +33,8 @@ def remember(value) -> None:
 
 def add_remembered(task: tuple[str, int]) -> int:
     return _STATE["value"] + faulty(task)
+
+
+def pid_of_worker(task) -> int:
+    """The worker process's PID (for the pool-recycling test)."""
+    return os.getpid()

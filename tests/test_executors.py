@@ -99,3 +99,17 @@ def test_a_listener_that_is_not_a_dask_scheduler_is_one_line_within_the_timeout(
     finally:
         server.close()
     assert "\n" not in str(err.value)
+
+
+def test_the_process_pool_is_started_anew_after_its_objects():
+    # pydrake leaves part of every dropped diagram behind, so workers are replaced after
+    # objects_per_pool objects rather than serving a long batch.
+    ex = ProcessExecutor(1, objects_per_pool=2)
+    try:
+        pids = [dict(ex.run(faults.pid_of_worker, [k], faults.remember, (k,)))[k]
+                for k in range(3)]
+        again = dict(ex.run(faults.pid_of_worker, [9], faults.remember, (1,)))[9]
+    finally:
+        ex.close()
+    assert pids[0] == pids[1] != pids[2]  # two objects, then a fresh pool for the third
+    assert again == pids[2]  # the fresh pool serves its second object itself

@@ -91,17 +91,22 @@ class ProcessExecutor:
 
     The pool lives until :meth:`close`, across runs (a batch's objects): each worker
     sets an object up once, in a cache keyed by the object's hash, so a new object
-    costs no new processes.
+    costs no new processes. Every ``objects_per_pool`` objects the pool is started anew:
+    pydrake does not free a dropped diagram entirely (about 11 MB an object stays,
+    benchmarks/worker_memory.py), so a long batch's workers would grow without it.
 
     Args:
         workers: number of processes.
+        objects_per_pool: objects a pool serves before it is replaced.
     """
 
-    def __init__(self, workers: int = 2):
+    def __init__(self, workers: int = 2, objects_per_pool: int = 8):
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
+        self.objects_per_pool = objects_per_pool
         self._pool = None
+        self._objects: list[str] = []  # the objects the current pool has served
 
     def close(self) -> None:
         if self._pool is not None:
@@ -112,9 +117,14 @@ class ProcessExecutor:
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
         from pebble import ProcessExpired, ProcessPool
 
+        key = _object_key(initargs)
+        if key not in self._objects:
+            if len(self._objects) >= self.objects_per_pool:
+                self.close()  # a fresh pool: the old workers' leftovers go with them
+            self._objects.append(key)
         if self._pool is None:
             self._pool = ProcessPool(self.workers, context=multiprocessing.get_context("spawn"))
-        key = _object_key(initargs)
+            self._objects = [key]
         futures = {self._pool.schedule(_call_with_setup,
                                        args=(fn, initializer, key, initargs, t),
                                        timeout=timeout): t for t in tasks}

@@ -117,7 +117,9 @@ _WORKER: dict = {}
 
 def _init_worker(points, vertices, faces, loops, config) -> None:
     logging.getLogger("drake").setLevel(logging.WARNING)
-    _WORKER.clear()  # a new object: drop the last one's diagram
+    if "diagram" in _WORKER:  # a new object: free the last one's diagram data
+        _WORKER["diagram"].release()
+    _WORKER.clear()
     _WORKER.update(points=points, mesh=trimesh.Trimesh(vertices, faces, process=False),
                    loops=loops, config=config)
 

@@ -206,6 +206,21 @@ class GraspDiagram:
     config: GraspConfig
     _cloud: object = field(default=None, repr=False)
 
+    def release(self) -> None:
+        """Drop this diagram's per-object data (distance fields, cloud, loops).
+
+        pydrake keeps a diagram's Python systems alive through references that Python's
+        garbage collector cannot see, so a diagram dropped by a worker that moves on to
+        the next object is never freed, and with it the tens of MB of that object's distance
+        field. Releasing the data first keeps a long batch's workers flat
+        (benchmarks/worker_memory.py). The diagram cannot run afterwards.
+        """
+        for system in (self.coordinates, self.extractor):
+            if system is not None:
+                system.release()
+        self.distance = self.potential = None
+        self.points = self._cloud = None
+
     def prepare(self, root_context, loop: int, segment: int,
                 approach: float = 0.0) -> tuple[SegmentFrame, StartPose]:
         """Set hypothesis (loop, segment) in a root context of this diagram, approached at

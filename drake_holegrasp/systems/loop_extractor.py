@@ -93,6 +93,10 @@ class LoopExtractor(LeafSystem):
             "loops", lambda: AbstractValue.Make(LoopSet()), self._calc_loops,
             prerequisites_of_calc={self.all_input_ports_ticket()})
 
+    def release(self) -> None:
+        """Drop the remembered loops (see GraspDiagram.release)."""
+        self._memo = None
+
     def _calc_loops(self, context, output) -> None:
         pts = finite_points(self._cloud.Eval(context))
         key = hashlib.sha1(pts.tobytes()).digest()

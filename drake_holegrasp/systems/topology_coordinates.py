@@ -67,6 +67,10 @@ class TopologyCoordinates(LeafSystem):
             "hand_state", STATE_SIZE, self._out_state,
             prerequisites_of_calc={self._reader.plant_state.ticket()})
 
+    def release(self) -> None:
+        """Drop the distance field (see GraspDiagram.release); the system cannot run after."""
+        self._distance = None
+
     def _calc_task(self, context, output) -> None:
         kin = self._hand.kinematics(self._reader.hand_context(context))
         frame = self._segment.Eval(context)
