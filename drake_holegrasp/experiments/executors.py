@@ -100,7 +100,7 @@ class ProcessExecutor:
         objects_per_pool: objects a pool serves before it is replaced.
     """
 
-    def __init__(self, workers: int = 2, objects_per_pool: int = 8):
+    def __init__(self, workers: int = 2, objects_per_pool: int = 5):
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
