@@ -31,5 +31,6 @@ REPORTS = sorted([p.relative_to(RESULTS).as_posix() for p in RESULTS.glob("*/rep
 @pytest.mark.parametrize("report", REPORTS)
 def test_every_committed_report_names_its_versions_and_commit(report):
     text = (RESULTS / report).read_text()
-    assert "Ran with drake_holegrasp" in text and "at commit `" in text
+    assert "Ran with drake_holegrasp" in text
+    assert "at commit `" in text or "at commit <code>" in text  # Markdown, or rendered
     assert "(uncommitted changes)" not in text
