@@ -18,6 +18,7 @@ import argparse
 import contextlib
 import json
 import math
+import os
 import sys
 import time
 from dataclasses import replace
@@ -27,6 +28,7 @@ from .config import GraspConfig
 from .experiments.index_page import write_index
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
+from .objects.cache import write_atomically
 from .provenance import provenance
 from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
 from .topology.loops import HOLE_MODES
@@ -206,7 +208,7 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     if args.json:
         out = Path(args.json)
         out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(doc, indent=1, allow_nan=False))
+        write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
     if args.html:
         from pydrake.geometry import Meshcat
@@ -302,7 +304,7 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
         doc["input"] = _input_doc(src, args)
         doc["config"] = config.to_json()
         doc["provenance"] = provenance()
-        out.write_text(json.dumps(doc, indent=1, allow_nan=False))
+        write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
     if args.record:
         print(f"wrote {args.record}")
@@ -332,7 +334,7 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
         for path in record_best(src.points, mesh, result, out,
                                 args.record_best, config):
             print(f"wrote {path}")
-    (out / "input.json").write_text(json.dumps({**_input_doc(src, args),
+    write_atomically(out / "input.json", json.dumps({**_input_doc(src, args),
                                                 "provenance": provenance()}, indent=1))
     index = write_index(out, Path(args.input).stem)
     print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'}, {out / 'input.json'} "
@@ -576,6 +578,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"holegrasp: error: {exc.strerror or exc}"
               + (f": {exc.filename}" if exc.filename else ""), file=sys.stderr)
         return 2
+    except Exception as exc:  # noqa: BLE001  (a bug of ours: one line, the traceback on ask)
+        if os.environ.get("HOLEGRASP_DEBUG") == "1":
+            raise
+        text = str(exc).strip().splitlines()
+        print(f"holegrasp: internal error: {type(exc).__name__}: "
+              f"{text[0] if text else 'no message'} (a bug in drake_holegrasp, not in the "
+              "input: please report it; HOLEGRASP_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -61,3 +61,19 @@ def test_bad_value_exits_2_with_one_line(case, tmp_path, capsys):
     assert "Traceback" not in err
     errors = [line for line in err.splitlines() if "error:" in line]
     assert len(errors) == 1, err
+
+
+def test_an_internal_error_is_one_line_and_the_traceback_is_there_on_ask(monkeypatch, capsys):
+    from drake_holegrasp import cli
+
+    def broken(args):
+        raise ZeroDivisionError("division by zero\nmore detail")
+
+    monkeypatch.setattr(cli, "_cmd_loops", broken)
+    monkeypatch.delenv("HOLEGRASP_DEBUG", raising=False)
+    assert _run(["loops", "torus"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "internal error: ZeroDivisionError" in err
+    monkeypatch.setenv("HOLEGRASP_DEBUG", "1")
+    with pytest.raises(ZeroDivisionError):
+        main(["loops", "torus"])

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..grasping.task_map import CONTROLLERS
 from ..objects import make_object, sample_surface
+from ..objects.cache import write_atomically
 from ..provenance import provenance, provenance_line
 from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import fmt
@@ -50,13 +51,13 @@ def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_t
             run_procedure1(pts, mesh, out / row / name, config, workers=workers,
                            label=f"{row} {name}")
     table = read_ablation(out, rows, objects)
-    (out / "ablation.json").write_text(json.dumps({**table, "provenance": provenance()},
+    write_atomically(out / "ablation.json", json.dumps({**table, "provenance": provenance()},
                                                   indent=1))
     settings = (f"{points} points, noise {noise} m, seed {seed}; "
                 + (f"the same {max_hypotheses} evenly spaced accepted hypotheses per object"
                    if max_hypotheses else "every accepted hypothesis")
                 + (", each cage-tested" if cage else "") + ".")
-    (out / "report.md").write_text("\n".join(
+    write_atomically(out / "report.md", "\n".join(
         ["# Controller ablation", "", settings, "", provenance_line(), "",
          *ablation_table(table), ""]) + "\n")
     return out / "report.md"

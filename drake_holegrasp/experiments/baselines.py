@@ -23,6 +23,7 @@ import numpy as np
 from ..config import AutoGraspParams
 from ..grasping.task_map import ControllerParams
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
+from ..objects.cache import write_atomically
 from ..provenance import provenance, provenance_line
 from .ablation import read_ablation
 from .procedure1 import Procedure1Config, run_procedure1
@@ -60,7 +61,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
             run_procedure1(pts, mesh, out / method / name, config, workers=workers,
                            label=f"{method} {name}")
     table = read_baselines(out, objects)
-    (out / "baselines.json").write_text(json.dumps({**table, "provenance": provenance()},
+    write_atomically(out / "baselines.json", json.dumps({**table, "provenance": provenance()},
                                                    indent=1))
     _plots(out, objects)
     lines = ["# Is topology worth it? Baselines on the same objects", "",
@@ -72,7 +73,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
              provenance_line(), "",
              *baselines_table(table, objects), "", *conclusion(table, objects), "",
              "![max linking by method](gli_by_method.png)", ""]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
     return out / "report.md"
 
 

@@ -27,6 +27,7 @@ from tqdm import tqdm  # noqa: E402
 from ..errors import HolegraspError, InputFileError  # noqa: E402
 from ..grasping.planning import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
+from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .executors import Executor  # noqa: E402
@@ -158,7 +159,7 @@ def _object_row(name: str, folder: Path) -> dict:
 
 def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:
     """summary.csv, summary.json, plots and report.md of a batch."""
-    (out / "summary.json").write_text(json.dumps(
+    write_atomically(out / "summary.json", json.dumps(
         {"config": config.to_json(), "provenance": provenance(), "objects": rows}, indent=1))
     with (out / "summary.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, SUMMARY_FIELDS, extrasaction="ignore")
@@ -183,7 +184,7 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
     if failed:
         lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
                   ""]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
 
 
 def _batch_plots(out: Path, rows: list[dict], cage: bool) -> list[Path]:

@@ -15,6 +15,8 @@ import json
 import re
 from pathlib import Path
 
+from ..objects.cache import write_atomically
+
 PAGE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
 <style>
@@ -50,8 +52,7 @@ def write_index(folder: str | Path, title: str | None = None) -> Path:
     for doc_path in _hypothesis_files(folder):
         parts.append(_hypothesis_table(doc_path, folder))
     page = PAGE.format(title=html.escape(title or folder.name), body="\n".join(parts))
-    out = folder / "index.html"
-    out.write_text(page)
+    out = write_atomically(folder / "index.html", page)
     return out
 
 

@@ -27,6 +27,7 @@ from ..objects import (  # noqa: E402
     make_object,
     sample_surface,
 )
+from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.shapes import cup_hole_centre  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
@@ -131,7 +132,7 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     summaries = _run_specs(objects.specs, out, workers, config, seed, recordings)
-    (out / "summary.json").write_text(json.dumps({**summaries, "provenance": provenance()},
+    write_atomically(out / "summary.json", json.dumps({**summaries, "provenance": provenance()},
                                                  indent=1))
     names = [s.label for s in objects.specs]
     cf = f" ({objects.figure})" if objects.figure else ""
@@ -153,7 +154,7 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
         *objects.sections,
         common_notes(),
     ]
-    (out / "report.md").write_text("\n".join(report) + "\n")
+    write_atomically(out / "report.md", "\n".join(report) + "\n")
     return out / "report.md"
 
 
@@ -334,10 +335,10 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
             summary["variants"][surface] = summarise(sub)
     summary["sweep"] = _view_sweep(mesh, target, seed, partial_view, view_pose)
     summary["provenance"] = provenance()
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    write_atomically(out / "summary.json", json.dumps(summary, indent=1))
     _plot_sweep(summary["sweep"], out / "handle_found_by_view.png")
     lines = _partial_view_report(summary, handle is not None, out)
-    (out / "report.md").write_text("\n".join(lines) + "\n")
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
     return out / "report.md"
 
 
