@@ -25,6 +25,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .config import GraspConfig
+from .errors import one_line
 from .experiments.index_page import write_index
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
@@ -581,10 +582,9 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # noqa: BLE001  (a bug of ours: one line, the traceback on ask)
         if os.environ.get("HOLEGRASP_DEBUG") == "1":
             raise
-        text = str(exc).strip().splitlines()
-        print(f"holegrasp: internal error: {type(exc).__name__}: "
-              f"{text[0] if text else 'no message'} (a bug in drake_holegrasp, not in the "
-              "input: please report it; HOLEGRASP_DEBUG=1 shows the traceback)", file=sys.stderr)
+        print(f"holegrasp: internal error: {one_line(exc)} (a bug in drake_holegrasp, not in "
+              "the input: please report it; HOLEGRASP_DEBUG=1 shows the traceback)",
+              file=sys.stderr)
         return 1
 
 

@@ -35,3 +35,15 @@ class UnknownObjectError(ObjectError, KeyError):
 
 class RunFolderError(HolegraspError):
     """An output folder holds results of another set-up, which a resumed run would mix in."""
+
+
+def first_line(exc: BaseException) -> str:
+    """The first line of an exception's message (its type's name if it has none)."""
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception as one line: the package's own message, or ``Type: first line``."""
+    return str(exc) if isinstance(exc, HolegraspError) else \
+        f"{type(exc).__name__}: {first_line(exc)}"

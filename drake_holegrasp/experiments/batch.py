@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from ..errors import HolegraspError, InputFileError  # noqa: E402
+from ..errors import InputFileError, one_line  # noqa: E402
 from ..grasping.planning import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
@@ -81,14 +81,6 @@ def _names(specs: list[str]) -> list[str]:
             for s in specs]
 
 
-def _failure(exc: BaseException) -> str:
-    """One line for an object's failure: the package's own message, or the exception's."""
-    if isinstance(exc, HolegraspError):
-        return str(exc)
-    text = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {text[0] if text else 'no message'}"
-
-
 @dataclass
 class _Planned:
     name: str
@@ -124,8 +116,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
         except Exception as exc:  # noqa: BLE001  (any object's failure is recorded, not fatal)
-            log.warning("%s: not run: %s", spec, _failure(exc))
-            rows[name] = {"object": name, "status": "failed", "error": _failure(exc)}
+            log.warning("%s: not run: %s", spec, one_line(exc))
+            rows[name] = {"object": name, "status": "failed", "error": one_line(exc)}
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"{len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
@@ -134,8 +126,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                 run_planned(p.plan, p.src.points, p.mesh, out / p.name,
                             replace(config, object_mass=p.src.mass), executor, bar, p.name)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
-                log.warning("%s: not run: %s", p.spec, _failure(exc))
-                rows[p.name] = {"object": p.name, "status": "failed", "error": _failure(exc)}
+                log.warning("%s: not run: %s", p.spec, one_line(exc))
+                rows[p.name] = {"object": p.name, "status": "failed", "error": one_line(exc)}
                 continue
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units)

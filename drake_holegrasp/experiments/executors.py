@@ -28,7 +28,7 @@ from concurrent.futures import as_completed
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from ..errors import HolegraspError
+from ..errors import HolegraspError, one_line
 
 log = logging.getLogger(__name__)
 
@@ -324,8 +324,7 @@ def _connect(address: str, timeout: float):
     thread.join(timeout + 5)
     if "client" in box:
         return box["client"]
-    why = (f"{type(box['error']).__name__}: {str(box['error']).splitlines()[0]}"
-           if "error" in box else f"no answer within {timeout:g} s")
+    why = one_line(box["error"]) if "error" in box else f"no answer within {timeout:g} s"
     raise HolegraspError(f"cannot reach a Dask scheduler at {address} ({why}); start one "
                          "with `dask scheduler` and pass its address") from None
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ..errors import InputFileError
+from ..errors import InputFileError, first_line
 
 log = logging.getLogger(__name__)
 
@@ -63,7 +63,7 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = (),
         instances = parser.AddModels(str(path))
     except Exception as exc:  # noqa: BLE001  (Drake's parse errors are bad input here)
         raise InputFileError(f"{path}: Drake could not read the model: "
-                             f"{_first_line(exc)} (for package:// paths, pass "
+                             f"{first_line(exc)} (for package:// paths, pass "
                              "--package-path FOLDER)") from None
     plant.Finalize()
     context = plant.CreateDefaultContext()
@@ -152,6 +152,3 @@ def _check_inside(mesh_path: Path, model_path: Path, roots, strict_paths: bool) 
     log.warning("%s; read anyway (--strict-paths refuses such models)", message)
 
 
-def _first_line(exc: Exception) -> str:
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
