@@ -72,3 +72,13 @@ def test_bounded_cache_keeps_the_recently_used():
     assert made == ["a", "b", "c", "b"]  # "a" kept by its use; "b" dropped for "c"
     with pytest.raises(ValueError, match="at least one"):
         BoundedCache(0)
+
+
+def test_an_atomic_write_gets_the_mode_of_a_plain_write(tmp_path):
+    from drake_holegrasp.objects.cache import write_atomically
+
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    atomic = write_atomically(tmp_path / "atomic.txt", "x")
+    assert (atomic.stat().st_mode & 0o777) == (plain.stat().st_mode & 0o777)
+    assert atomic.read_text() == "x"

@@ -39,8 +39,20 @@ def array_digest(*arrays: np.ndarray, length: int = 16) -> str:
     return digest.hexdigest()[:length]
 
 
+def _file_mode() -> int:
+    """The mode a plain ``open(path, "w")`` would give a new file (0o666 less the umask)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+_FILE_MODE = _file_mode()
+
+
 def write_atomically(path: Path, data: str | bytes) -> Path:
     """Write ``data`` to ``path`` so that no reader, and no concurrent writer, sees a part.
+
+    The file gets the permissions a plain write would give it (mkstemp's own are 0o600).
 
     Returns:
         ``path``.
@@ -51,6 +63,7 @@ def write_atomically(path: Path, data: str | bytes) -> Path:
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
+            os.fchmod(fh.fileno(), _FILE_MODE)
             fh.write(payload)
             fh.flush()
             os.fsync(fh.fileno())
