@@ -8,7 +8,8 @@ import trimesh
 from scipy.stats import chi2_contingency
 
 from drake_holegrasp.objects import BUILTIN_OBJECTS, make_object, sample_surface
-from drake_holegrasp.objects.solid import Box, Solid, sample_triangles
+from drake_holegrasp.objects.solid import Box, Solid
+from drake_holegrasp.topology.triangles import sample_triangles
 
 
 @pytest.mark.parametrize("name", sorted(BUILTIN_OBJECTS))

@@ -12,7 +12,8 @@ import numpy as np
 import trimesh
 
 from ..errors import ObjectError
-from .solid import Solid, sample_triangles
+from ..topology.triangles import sample_triangles
+from .solid import Solid
 
 
 def sample_surface(

@@ -20,38 +20,21 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import trimesh
 
+from ..topology.triangles import sample_triangles
+
 # Points sampled on a face are within rounding of it; ties between coincident faces of two
 # parts are broken by part order within this distance (m). A part's depth(p) is the signed
 # distance-like margin of p inside it (> 0 inside, 0 on its surface).
 _TIE = 1e-9
 
 
-def sample_triangles(vertices: np.ndarray, faces: np.ndarray, num: int,
-                     rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Area-uniform samples on a triangle soup.
-
-    Args:
-        vertices: (V, 3) positions; faces: (F, 3) vertex indices.
-        num: number of samples N.
-        rng: the random generator (its stream alone decides the sample).
-
-    Returns:
-        (N, 3) points and (N,) the index of the face each lies on.
-    """
-    tri = vertices[faces]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    cumulative = np.cumsum(area)
-    face = np.searchsorted(cumulative, rng.random(num) * cumulative[-1], side="right")
-    face = np.minimum(face, len(faces) - 1)
-    uv = rng.random((num, 2))
-    flip = uv.sum(axis=1) > 1.0
-    uv[flip] = 1.0 - uv[flip]
-    a, b, c = tri[face, 0], tri[face, 1], tri[face, 2]
-    return a + uv[:, :1] * (b - a) + uv[:, 1:] * (c - a), face
-
-
 def _quads_to_triangles(quads: np.ndarray) -> np.ndarray:
     return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+
+
+# The six faces of a hexahedron whose corner 4 i + 2 j + k sits at (i, j, k) of a cube.
+_HEXAHEDRON_QUADS = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6],
+                              [0, 2, 6, 4], [1, 5, 7, 3]])
 
 
 def tube_triangles(curve: np.ndarray, radius: float,
@@ -118,9 +101,7 @@ class Box:
     def triangles(self) -> tuple[np.ndarray, np.ndarray]:
         corner = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
         verts = np.asarray(self.center) + 0.5 * corner * np.asarray(self.extents)
-        quads = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6],
-                          [0, 2, 6, 4], [1, 5, 7, 3]])
-        return verts, _quads_to_triangles(quads)
+        return verts, _quads_to_triangles(_HEXAHEDRON_QUADS)
 
     def depth(self, p: np.ndarray) -> np.ndarray:
         half = 0.5 * np.asarray(self.extents)
@@ -180,9 +161,7 @@ class Slab:
     corners: tuple
 
     def triangles(self) -> tuple[np.ndarray, np.ndarray]:
-        quads = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6],
-                          [0, 2, 6, 4], [1, 5, 7, 3]])
-        return np.asarray(self.corners, float), _quads_to_triangles(quads)
+        return np.asarray(self.corners, float), _quads_to_triangles(_HEXAHEDRON_QUADS)
 
     def depth(self, p: np.ndarray) -> np.ndarray:
         verts, faces = self.triangles()

@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .triangles import sample_triangles
+
 #: A loop is a hole when its empty disc's radius is this many times the local point spacing
 #: (median nearest-neighbour distance); tears stay below (benchmarks/hole_tests.py).
 DEFAULT_HOLE_RATIO = 3.5
@@ -63,15 +65,12 @@ def spanning_fan_samples(loop_points: np.ndarray, num: int,
     b = np.roll(a, -1, axis=0)
     seg = np.linalg.norm(b - a, axis=1)
     centre = ((a + b) / 2 * seg[:, None]).sum(axis=0) / seg.sum()
-    area = 0.5 * np.linalg.norm(np.cross(a - centre, b - centre), axis=1)
-    if not area.sum() > 0:
+    if not np.linalg.norm(np.cross(a - centre, b - centre), axis=1).sum() > 0:
         return np.repeat(centre[None], num, axis=0)
-    tri = np.searchsorted(np.cumsum(area), rng.random(num) * area.sum(), side="right")
-    tri = np.minimum(tri, len(a) - 1)
-    uv = rng.random((num, 2))
-    flip = uv.sum(axis=1) > 1
-    uv[flip] = 1 - uv[flip]
-    return centre + uv[:, :1] * (a[tri] - centre) + uv[:, 1:] * (b[tri] - centre)
+    k = len(a)
+    fan = np.stack([np.zeros(k, dtype=np.int64), 1 + np.arange(k), 1 + (np.arange(k) + 1) % k],
+                   axis=1)
+    return sample_triangles(np.vstack([centre, a]), fan, num, rng)[0]
 
 
 def hole_evidence(points: np.ndarray, loops: list[np.ndarray], samples: int = 400,
