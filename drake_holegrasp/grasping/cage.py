@@ -87,6 +87,8 @@ class CageOutcome:
     displacement: float  # of the centre of mass (m), for information
     loop_to_palm: float  # nearest loop point to the palm centre at the end (m)
     min_linking: float
+    end_time: float | None = None  # when the run stopped (s): escaped, settled or the horizon
+    settled: bool = False  # stopped early because the object had come to rest, held
 
 
 @dataclass
@@ -108,3 +110,98 @@ class CageResult:
         return {"caged_without_friction": self.caged_without_friction,
                 "caged_with_friction": self.caged_with_friction,
                 "outcomes": [o.__dict__ for o in self.outcomes], "wall_time": self.wall_time}
+
+
+# -- validation protocols ----------------------------------------------------------
+DEXGRASPBENCH_ACCELERATION = 10.0  # m/s^2: the force is this times the object's mass
+DEXGRASPBENCH_DURATION = 2.0  # s per direction
+DEXGRASPBENCH_FAIL_DISTANCE = 0.10  # m of centre-of-mass travel
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """A way to validate a final grasp: its perturbations, contact and failure rule.
+
+    Attributes:
+        name: "cage" or "dexgraspbench" (the JSON key of its result).
+        mu: Coulomb friction between hand and object.
+        fingers: "locked" (the worm drives hold the posture) or "motors" (the finger
+            drives keep pushing towards closing, ``squeeze`` rad past the grasp).
+        perturbations: applied one at a time, each from the grasp's final state.
+        duration: simulated seconds per perturbation at most.
+        rule: "cage" (fails when the loop leaves the ball of ``escape_radius`` around the
+            palm or unlinks from the fingers) or "displacement" (fails when the centre of
+            mass travels ``fail_distance`` or more).
+        squeeze: finger drive offset past the final proximal angles (motors only).
+    """
+
+    name: str
+    mu: float
+    fingers: str
+    perturbations: tuple
+    duration: float
+    rule: str
+    fail_distance: float = DEXGRASPBENCH_FAIL_DISTANCE
+    escape_radius: float = 0.15
+    min_linking: float = 0.5
+    squeeze: float = 0.15
+
+
+def cage_protocol(mass: float, seed: int = 0, duration: float = 0.4) -> Protocol:
+    """Ours: fingers locked, no friction, :func:`standard_perturbations` (a cage in the
+    paper's sense must hold without friction)."""
+    return Protocol("cage", 0.0, "locked", tuple(standard_perturbations(mass, seed)),
+                    duration, "cage")
+
+
+def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION) -> Protocol:
+    """DexGraspBench's (BODex, Dexonomy) test, in Drake: friction 0.6, the hand holding with
+    its motors, the free object pulled along +-x, +-y, +-z by 10 m/s^2 times its mass for 2 s
+    each; a grasp fails if the object moves 10 cm or more."""
+    perturbations = tuple(
+        Perturbation(f"pull {n}", force=tuple(DEXGRASPBENCH_ACCELERATION * np.asarray(d, float)))
+        for n, d in SIX_DIRECTIONS)
+    return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement")
+
+
+def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float = 0.005,
+               angular_limit: float = 0.05) -> bool:
+    """Whether an object under a constant load has come to rest: its last samples of
+    speed (m/s) and angular speed (rad/s), shapes (k,), all below the limits.
+
+    A held object at rest under a constant force and a held hand is at an equilibrium
+    of the simulated system, so its verdict cannot change any more.
+    """
+    return bool(len(speed) and np.all(np.asarray(speed) < speed_limit)
+                and np.all(np.asarray(angular_speed) < angular_limit))
+
+
+@dataclass
+class ProtocolResult:
+    """One protocol's outcomes on one grasp.
+
+    Attributes:
+        outcomes: those run, in order (a run stops at the first failure: the verdict is
+            decided then).
+        skipped: perturbations not run because an earlier one failed.
+        simulated_time: seconds simulated over all outcomes.
+    """
+
+    protocol: str
+    outcomes: list = field(default_factory=list)
+    skipped: list = field(default_factory=list)
+    simulated_time: float = 0.0
+    wall_time: float = 0.0
+
+    @property
+    def held(self) -> bool:
+        return bool(self.outcomes) and all(o.caged for o in self.outcomes)
+
+    @property
+    def first_failure(self) -> str | None:
+        return next((o.name for o in self.outcomes if not o.caged), None)
+
+    def to_json(self) -> dict:
+        return {"held": self.held, "first_failure": self.first_failure,
+                "outcomes": [o.__dict__ for o in self.outcomes], "skipped": self.skipped,
+                "simulated_time": self.simulated_time, "wall_time": self.wall_time}

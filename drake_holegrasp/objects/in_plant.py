@@ -25,6 +25,7 @@ from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
 from .cache import array_digest, cache_dir, write_atomically
+from .mass import mass_properties
 
 
 def obj_text(mesh: trimesh.Trimesh) -> str:
@@ -51,16 +52,13 @@ def write_obj(mesh: trimesh.Trimesh, path: Path | None = None) -> Path:
 
 
 def mesh_spatial_inertia(mesh: trimesh.Trimesh, density: float) -> SpatialInertia:
-    """Mass, centre of mass and inertia of a solid mesh of uniform density."""
-    if not mesh.is_volume:
-        raise ValueError("the object mesh is not a closed volume; cannot compute its inertia")
-    m = mesh.copy()
-    m.density = density
-    inertia = np.asarray(m.moment_inertia)
+    """Mass, centre of mass and inertia of a mesh of uniform density, closed or open
+    (the rule for open meshes: objects.mass.mass_properties)."""
+    props = mass_properties(mesh, density)
+    i = props.inertia
     return SpatialInertia.MakeFromCentralInertia(
-        float(m.mass), np.asarray(m.center_mass), RotationalInertia(
-            inertia[0, 0], inertia[1, 1], inertia[2, 2],
-            inertia[0, 1], inertia[0, 2], inertia[1, 2]))
+        props.mass, props.centre,
+        RotationalInertia(i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]))
 
 
 def rigid_proximity(mu: float = 0.6) -> ProximityProperties:
@@ -97,8 +95,7 @@ def add_mesh_object(
     pose = pose or RigidTransform()
     path = write_obj(mesh)
     instance = plant.AddModelInstance(name)
-    inertia = mesh_spatial_inertia(mesh, density) if mesh.is_volume else \
-        SpatialInertia.SolidSphereWithMass(1.0, 0.05)
+    inertia = mesh_spatial_inertia(mesh, density)
     body = plant.AddRigidBody(name, instance, inertia)
     plant.RegisterCollisionGeometry(body, RigidTransform(), Mesh(str(path)), f"{name}_collision",
                                     rigid_proximity(mu))

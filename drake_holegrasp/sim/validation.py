@@ -1,0 +1,213 @@
+"""Validating final grasps on one object, fast: one diagram per friction, every
+hypothesis, every protocol (grasping.cage.Protocol), early verdicts.
+
+Against the reference test (:mod:`.cage_diagram`, which builds two diagrams per
+hypothesis and runs every perturbation to its horizon) this
+
+- shares its set-ups: the hand's start frame is a parameter of the context
+  (``BarrettHand.set_start``), so the diagrams are built once per object and friction;
+- stops a perturbation as soon as its outcome is decided: the object escaped, or it has
+  come to rest held (an equilibrium of the simulated system under a constant load);
+- stops a protocol at its first failing perturbation (the grasp has failed it).
+
+``benchmarks/validation_speed.py`` measures the cost and the verdicts against the
+reference on the five objects' hypotheses.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import trimesh
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..grasping.cage import CageOutcome, Perturbation, Protocol, ProtocolResult, is_settled
+from ..hand.plant import MOTOR_INDEX, BarrettHand
+from ..topology.linking import gauss_linking
+from .cage_diagram import CAGE_TIME_STEP
+from .scene import make_hand_scene
+
+CHECK_PERIOD = 0.05  # s between verdict checks
+SETTLE_SAMPLES = 3  # consecutive resting checks that decide "held"
+SETTLE_AFTER = 0.1  # s after the last impulse before rest can be declared
+
+
+class HoldSource(LeafSystem):
+    """Outputs the perturbation's wrench on the object and the hand's desired state.
+
+    Both the perturbation and the held posture are abstract parameters of the context
+    (``set_hold``), so one diagram serves every hypothesis and perturbation.
+
+    Output ports:
+        spatial_forces: the perturbation's wrench on the object.
+        desired_state: the hand held at ``p_hold`` (the base shaken by the perturbation).
+    """
+
+    def __init__(self, hand: BarrettHand, body, mass: float):
+        super().__init__()
+        self._hand, self._body, self._mass = hand, body, mass
+        self._hold = self.DeclareAbstractParameter(
+            AbstractValue.Make((Perturbation("none"), np.zeros(10), None)))
+        self.DeclareAbstractOutputPort(
+            "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc_forces)
+        self.DeclareVectorOutputPort("desired_state", 2 * len(hand.actuator_order),
+                                     self._calc_desired)
+
+    def set_hold(self, context, perturbation: Perturbation, p_hold: np.ndarray,
+                 distal_hold: np.ndarray | None) -> None:
+        """Apply ``perturbation`` with the hand driven to ``p_hold`` (in this system's
+        context)."""
+        context.get_mutable_abstract_parameter(self._hold).set_value(
+            (perturbation, np.asarray(p_hold, float), distal_hold))
+
+    def _calc_forces(self, context, output) -> None:
+        perturbation = context.get_abstract_parameter(self._hold).get_value()[0]
+        f = ExternallyAppliedSpatialForce()
+        f.body_index = self._body.index()
+        f.p_BoBq_B = self._body.default_com()
+        w = perturbation.wrench(context.get_time(), self._mass)
+        f.F_Bq_W = SpatialForce(w[:3], w[3:])
+        output.set_value([f])
+
+    def _calc_desired(self, context, output: BasicVector) -> None:
+        perturbation, p_hold, distal = context.get_abstract_parameter(self._hold).get_value()
+        p = p_hold.copy()
+        p[:3] += perturbation.shake(context.get_time())
+        output.SetFromVector(self._hand.desired_state(p, distal=distal))
+
+
+class GraspValidator:
+    """Runs validation protocols on final grasps of one object.
+
+    Args:
+        object_mesh: the object's contact mesh at its pose in the world.
+        density: kg/m^3 for its mass and inertia (see objects.mass_properties).
+        time_step: the plant's step (s).
+    """
+
+    def __init__(self, object_mesh: trimesh.Trimesh, density: float = 600.0,
+                 time_step: float = CAGE_TIME_STEP):
+        self.mesh, self.density, self.time_step = object_mesh, density, time_step
+        self._setups: dict[float, tuple] = {}
+
+    def _setup(self, mu: float):
+        if mu not in self._setups:
+            scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
+                                    object_welded=False, object_density=self.density,
+                                    object_mu=mu, object_gravity=False,
+                                    time_step=self.time_step)
+            body = scene.object_body
+            source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
+            scene.builder.Connect(source.GetOutputPort("spatial_forces"),
+                                  scene.plant.get_applied_spatial_force_input_port())
+            scene.builder.Connect(source.GetOutputPort("desired_state"),
+                                  scene.plant.get_desired_state_input_port(scene.hand.instance))
+            diagram = scene.builder.Build()
+            simulator = Simulator(diagram)
+            scratch = scene.plant.CreateDefaultContext()
+            self._setups[mu] = (scene, source, diagram, simulator, scratch)
+        return self._setups[mu]
+
+    def validate(self, protocol: Protocol, start: RigidTransform, p_final, distal_final,
+                 loop: np.ndarray, stop_at_failure: bool = True,
+                 early: bool = True) -> ProtocolResult:
+        """One protocol on one grasp.
+
+        Args:
+            start: X_WS of the grasp.
+            p_final: (10,) the grasp's final hand state; distal_final: (3,) or None.
+            loop: (k, 3) the grasped loop in world coordinates (moves with the object).
+            stop_at_failure: skip the perturbations after the first failing one.
+            early: stop a perturbation once it is decided (False: run every horizon).
+        """
+        t0 = time.perf_counter()
+        result = ProtocolResult(protocol.name)
+        for k, pert in enumerate(protocol.perturbations):
+            outcome = self._run_one(protocol, pert, start, np.asarray(p_final, float),
+                                    None if distal_final is None else np.asarray(distal_final),
+                                    np.asarray(loop, float), early)
+            result.outcomes.append(outcome)
+            result.simulated_time += outcome.end_time
+            if not outcome.caged and stop_at_failure:
+                result.skipped = [p.name for p in protocol.perturbations[k + 1:]]
+                break
+        result.wall_time = time.perf_counter() - t0
+        return result
+
+    def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
+                 p_final: np.ndarray, distal_final, loop: np.ndarray,
+                 early: bool) -> CageOutcome:
+        scene, source, diagram, simulator, scratch = self._setup(protocol.mu)
+        plant, hand, body = scene.plant, scene.hand, scene.object_body
+        root = simulator.get_mutable_context()
+        root.SetTime(0.0)
+        diagram.SetDefaultContext(root)
+        pc = plant.GetMyMutableContextFromRoot(root)
+        hand.set_start(pc, start)
+        hand.set_start(scratch, start)
+        hand.set_positions(pc, p_final, distal_final)
+        p_hold, distal_hold = p_final, distal_final
+        if protocol.fingers == "locked":
+            hand.lock_fingers(pc)
+        else:  # the motors keep closing: drive each proximal (and its distal) past the grasp
+            p_hold = p_final.copy()
+            p_hold[MOTOR_INDEX] += protocol.squeeze
+            if distal_final is not None:
+                distal_hold = distal_final + protocol.squeeze / 3.0
+        source.set_hold(source.GetMyMutableContextFromRoot(root), pert, p_hold, distal_hold)
+        plant.SetFreeBodyPose(pc, body, RigidTransform())
+        simulator.Initialize()
+        com0 = body.default_com()
+        steady_from = max(pert.impulse_time if any(pert.impulse) else 0.0, 0.0) + SETTLE_AFTER
+        shaking = bool(np.any(pert.shake_amplitude))
+        speeds, spins = [], []
+        min_link, escape, settled = np.inf, None, False
+        displacement = to_palm = 0.0
+        t = 0.0
+        while t < protocol.duration - 1e-9:
+            t = min(t + CHECK_PERIOD, protocol.duration)
+            simulator.AdvanceTo(t)
+            X = plant.EvalBodyPoseInWorld(pc, body)
+            displacement = float(np.linalg.norm(X.multiply(com0) - com0))
+            if protocol.rule == "cage":
+                moved = X.multiply(loop.T).T
+                plant.SetPositions(scratch, plant.GetPositions(pc))
+                palm = hand.palm_centre_and_normal(scratch)[0]
+                to_palm = float(np.linalg.norm(moved - palm, axis=1).min())
+                link = max(abs(gauss_linking(c, moved, False, True))
+                           for c in hand.control_curves(scratch))
+                min_link = min(min_link, link)
+                failed = to_palm > protocol.escape_radius or link < protocol.min_linking
+            else:
+                failed = displacement >= protocol.fail_distance
+            if failed:
+                escape = t
+                break
+            if early and not shaking and t >= steady_from:
+                V = plant.EvalBodySpatialVelocityInWorld(pc, body)
+                speeds.append(np.linalg.norm(V.translational()))
+                spins.append(np.linalg.norm(V.rotational()))
+                if len(speeds) >= SETTLE_SAMPLES and is_settled(speeds[-SETTLE_SAMPLES:],
+                                                                spins[-SETTLE_SAMPLES:]):
+                    settled = True
+                    break
+        return CageOutcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
+                           to_palm, float(min_link) if np.isfinite(min_link) else None,
+                           end_time=t, settled=settled)
+
+
+def validate_grasp(validator: GraspValidator, grasp_result, loop_points, protocols,
+                   **kwargs) -> dict[str, ProtocolResult]:
+    """Every protocol on a finished :class:`GraspResult` (its start pose and final state)."""
+    X = np.asarray(grasp_result.start_pose)
+    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
+    p_final = np.array(list(grasp_result.final_state.values()))
+    return {p.name: validator.validate(p, start, p_final, grasp_result.final_distal,
+                                       loop_points, **kwargs) for p in protocols}
