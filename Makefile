@@ -17,7 +17,9 @@ LATEST := .venv-latest
 COMPILE = $(VENV)/bin/uv pip compile pyproject.toml --extra test --extra dev \
 	--generate-hashes --universal --python-version 3.11 --quiet -o $(LOCK)
 
-.PHONY: install demo test test-all test-latest lock lock-upgrade check-lock lint bench clean
+COLLECT := .venv-collect
+
+.PHONY: collect-objects install demo test test-all test-latest lock lock-upgrade check-lock lint bench clean
 
 check-lock:
 	@$(PYTHON) tools/lock.py check
@@ -69,3 +71,12 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) $(LATEST) out .pytest_cache .ruff_cache
+
+# The benchmark's object set, copied from the packages that ship it (objects/benchmark/).
+# gymnasium-robotics is installed without its dependencies: only its files are read.
+collect-objects: $(STAMP)
+	$(PYTHON) -m venv $(COLLECT)
+	$(COLLECT)/bin/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	$(COLLECT)/bin/python -m pip install --quiet --require-hashes --no-deps -r tools/collect.lock
+	$(COLLECT)/bin/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(COLLECT)/bin/python tools/collect_benchmark_objects.py

@@ -398,6 +398,16 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
     if args.approach_fallback and args.name != "real-objects":
         raise HolegraspError("--approach-fallback applies to real-objects only (the other "
                              "experiments reproduce the paper's approach)")
+    if args.name == "benchmark":
+        from .experiments.benchmark import BENCHMARK_HYPOTHESES, benchmark_experiment
+
+        with _engine(args) as executor:
+            report = benchmark_experiment(
+                args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
+                names=args.objects, retry_failed=args.retry_failed,
+                hypothesis_timeout=args.hypothesis_timeout)
+        print(f"wrote {report} and {report.parent / 'index.html'}")
+        return 0
     if args.name == "cup-scale":
         report = paper.cup_scale(args.out, **kwargs)
     elif args.name == "five-objects":
@@ -530,10 +540,12 @@ def _add_batch_parser(sub) -> None:
 def _add_experiment_parser(sub) -> None:
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
-                                    "controller-ablation", "baselines"])
+                                    "controller-ablation", "baselines", "benchmark"])
     p.add_argument("--out", required=True, type=_writable_dir,
                    help="output folder (resumable)")
-    p.add_argument("--workers", type=_positive_int, default=2, help="processes (default 2)")
+    _add_engine_args(p)
+    p.add_argument("--objects", nargs="+", metavar="NAME", default=None,
+                   help="benchmark: only these objects of the set (default: all)")
     p.add_argument("--max-hypotheses", type=_positive_int, default=None,
                    help="per object: run only this many accepted hypotheses (quick runs)")
     p.add_argument("--cage", action="store_true",

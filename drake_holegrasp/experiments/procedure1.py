@@ -63,6 +63,10 @@ class Procedure1Config(GraspConfig):
             None: 600 kg/m^3 times its volume.
         retry_failed: run again the hypotheses a resumed folder holds as failed (a
             timeout, a dead worker, an error); without it they stay failed.
+        validate: validate every final grasp with the benchmark's two protocols (our
+            frictionless cage test and DexGraspBench's, sim.validation), on one shared
+            diagram per object and worker.
+        density: the object's density (kg/m^3) for validation, when ``object_mass`` is None.
     """
 
     max_hypotheses: int | None = None
@@ -70,6 +74,8 @@ class Procedure1Config(GraspConfig):
     hypothesis_timeout: float | None = None
     object_mass: float | None = None
     retry_failed: bool = False
+    validate: bool = False
+    density: float = 600.0
 
     @property
     def grasp(self) -> GraspConfig:
@@ -145,7 +151,27 @@ def _run_one(task: Task) -> dict:
             extra["density"] = cfg.object_mass / w["mesh"].volume
         doc["cage"] = cage_test_of(result, w["mesh"], w["loops"].loops[loop].points,
                                    **extra).to_json()
+    if cfg.validate:
+        doc["validation"] = _validate(result, w["loops"].loops[loop].points)
     return doc
+
+
+def _validate(result, loop_points: np.ndarray) -> dict:
+    """Both benchmark protocols on a finished grasp, on the worker's shared validator."""
+    from ..grasping.cage import cage_protocol, dexgraspbench_protocol
+    from ..objects.mass import mass_properties
+    from ..sim.validation import GraspValidator, validate_grasp
+
+    w, cfg = _WORKER, _WORKER["config"]
+    if "validator" not in w:
+        props = mass_properties(w["mesh"], cfg.density)
+        density = cfg.density if cfg.object_mass is None else \
+            cfg.density * cfg.object_mass / props.mass
+        w["validator"] = GraspValidator(w["mesh"], density)
+        w["protocols"] = (cage_protocol(props.mass * density / cfg.density),
+                          dexgraspbench_protocol())
+    found = validate_grasp(w["validator"], result, loop_points, w["protocols"])
+    return {name: r.to_json() for name, r in found.items()}
 
 
 # -- orchestration -----------------------------------------------------------------
@@ -231,7 +257,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
-                      mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops])
+                      mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops],
+                      validation=config.density if config.validate else None)
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:

@@ -18,7 +18,8 @@ from ..provenance import provenance
 
 def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
               points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
-              loops: list[np.ndarray] | None = None) -> dict:
+              loops: list[np.ndarray] | None = None,
+              validation: float | None = None) -> dict:
     """What a folder's hypothesis records depend on (JSON-ready).
 
     Args:
@@ -28,12 +29,16 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
         loops: each planned loop's vertex indices. Records are keyed by loop index, so a
             change of the loop set (a new default filter, say) must not resume: it is
             compared whatever settings the package has gained since.
+        validation: the density the benchmark's validations ran with; None: none ran
+            (then the key is left out, so folders from before it still resume).
     """
     digest = hashlib.sha1()
     for array in (points, vertices, faces):
         digest.update(np.ascontiguousarray(array).tobytes())
     setup = {"grasp": grasp_settings, "cage": bool(cage), "object_mass": object_mass,
              "object_sha1": digest.hexdigest(), "provenance": provenance()}
+    if validation is not None:
+        setup["validation_density"] = validation
     if loops is not None:
         loop_digest = hashlib.sha1()
         for vertices_of_loop in loops:

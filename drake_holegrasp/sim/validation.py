@@ -30,9 +30,11 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from ..grasping.cage import CageOutcome, Perturbation, Protocol, ProtocolResult, is_settled
 from ..hand.plant import MOTOR_INDEX, BarrettHand
 from ..topology.linking import gauss_linking
-from .cage_diagram import CAGE_TIME_STEP
 from .scene import make_hand_scene
 
+# 8 ms: the same verdict on each of 300 perturbations (30 of the cup's and the toy's
+# grasps, both protocols) as the reference test's 4 ms, at half the cost.
+VALIDATION_TIME_STEP = 0.008
 CHECK_PERIOD = 0.05  # s between verdict checks
 SETTLE_SAMPLES = 3  # consecutive resting checks that decide "held"
 SETTLE_AFTER = 0.1  # s after the last impulse before rest can be declared
@@ -93,7 +95,7 @@ class GraspValidator:
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, density: float = 600.0,
-                 time_step: float = CAGE_TIME_STEP):
+                 time_step: float = VALIDATION_TIME_STEP):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
         self._setups: dict[float, tuple] = {}
 

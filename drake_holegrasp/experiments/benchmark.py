@@ -1,0 +1,308 @@
+"""The caging benchmark: Procedure 1 at default settings on every third-party object of
+objects/benchmark (see objects.benchmark_set), every simulated grasp validated twice.
+
+- ``cage``: our cage test without friction, fingers locked (grasping.cage.cage_protocol);
+- ``dexgraspbench``: DexGraspBench's protocol in Drake (friction 0.6, the hand holding with
+  its motors, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at >= 10 cm).
+
+Mass rule: 600 kg/m^3 of the object's solid (the closed mesh, or the voxel solid of an open
+one: objects.mass). Per object: *solved* = the best-ranked grasp (highest max GLI, the
+ranking Procedure 1 gives a user) passes; *any* = at least one passes. Shares come with
+Wilson 95 % intervals. Every object's results are resumable, like a batch's.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from ..errors import one_line  # noqa: E402
+from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
+from ..objects.cache import write_atomically  # noqa: E402
+from ..objects.sampling import sample_surface  # noqa: E402
+from ..provenance import provenance, provenance_line  # noqa: E402
+from .executors import Executor  # noqa: E402
+from .index_page import write_index  # noqa: E402
+from .procedure1 import (  # noqa: E402
+    Procedure1Config,
+    Procedure1Result,
+    plan_procedure1,
+    record_best,
+    run_planned,
+)
+from .reporting import BLOCKED_DISTANCE  # noqa: E402
+from .statistics import wilson_interval  # noqa: E402
+
+log = logging.getLogger(__name__)
+
+PROTOCOLS = ("cage", "dexgraspbench")
+BENCHMARK_HYPOTHESES = 10  # per object, evenly spaced over its accepted hypotheses
+
+
+@dataclass
+class _Planned:
+    name: str
+    obj: object
+    mesh: object
+    points: np.ndarray
+    plan: object
+
+
+def grasp_outcome(record: dict, protocol: str) -> str:
+    """Why a simulated grasp passed or failed ``protocol``: "held", "blocked" (the hand
+    stopped short of its target), "unlinked" (it reached it, max GLI < 0.75) or "escaped"
+    (linked, yet the object got away)."""
+    if record["validation"][protocol]["held"]:
+        return "held"
+    if record["max_linking"] < 0.75:
+        return "blocked" if record.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE \
+            else "unlinked"
+    return "escaped"
+
+
+def object_row(name: str, obj, result: Procedure1Result | None, error: str | None) -> dict:
+    """One object's figures (JSON-ready); ``result`` None when nothing could run."""
+    row = {"object": name, "package": obj.dist, "version": obj.version, "path": obj.path,
+           "licence": obj.licence, "kind": obj.kind, "scale": obj.scale,
+           "genus_voxel": obj.genus_voxel, "procedural": obj.procedural,
+           "extents_m": list(obj.extents_m), "error": error}
+    if result is None:
+        return {**row, "status": "not run", "simulated": 0, "why_nothing": error}
+    hyps = [r for r in result.records if r.get("segment") is not None]
+    sim = [r for r in result.simulated if r.get("validation")]
+    row.update(status="done", loops=len(result.loops),
+               graspable_loops=sum(1 for lp in result.loops if lp["accepted"]),
+               initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r["accepted"]),
+               simulated=len(sim), failed=sum(1 for r in hyps if r.get("failed")),
+               gli=[r["max_linking"] for r in sim])
+    if not sim:
+        row["why_nothing"] = _why_nothing(result)
+    best = max(sim, key=lambda r: r["max_linking"]) if sim else None
+    row["best"] = best["key"] if best else None
+    for p in PROTOCOLS:
+        outcomes = [grasp_outcome(r, p) for r in sim]
+        row[p] = {"solved": bool(best and best["validation"][p]["held"]),
+                  "any": "held" in outcomes, "held": outcomes.count("held"),
+                  "modes": {m: outcomes.count(m)
+                            for m in ("held", "blocked", "unlinked", "escaped")},
+                  "wall_s": float(sum(r["validation"][p]["wall_time"] for r in sim))}
+    row["grasp_wall_s"] = float(sum(r["wall_time"] for r in sim))
+    row["gli_caged"] = [[r["max_linking"], r["validation"]["cage"]["held"]] for r in sim]
+    return row
+
+
+def _why_nothing(result: Procedure1Result) -> str:
+    if not result.loops:
+        return "no loop"
+    if not any(lp["accepted"] for lp in result.loops):
+        reasons = sorted({lp["reason"] for lp in result.loops if lp.get("reason")})
+        return "no loop a hand can use: " + "; ".join(reasons)
+    hyps = [r for r in result.records if r.get("segment") is not None]
+    if hyps and all(not r["accepted"] for r in hyps):
+        return f"every approach obstructed ({len(hyps)} of {len(hyps)})"
+    return "every simulated hypothesis failed (error or timeout)"
+
+
+def pooled(rows: list[dict]) -> dict:
+    """Pooled figures over objects and grasps, each share with its Wilson 95 % interval."""
+    done = [r for r in rows if r["status"] == "done"]
+    n_obj = len(rows)
+    sims = sum(r["simulated"] for r in done)
+    out = {"objects": n_obj, "packages": sorted({r["package"] for r in rows}),
+           "simulated": sims, "objects_with_grasps": sum(1 for r in done if r["simulated"])}
+    for p in PROTOCOLS:
+        solved = sum(1 for r in done if r[p]["solved"])
+        any_ = sum(1 for r in done if r[p]["any"])
+        held = sum(r[p]["held"] for r in done)
+        modes = {m: sum(r[p]["modes"][m] for r in done)
+                 for m in ("held", "blocked", "unlinked", "escaped")}
+        out[p] = {"solved": solved, "any": any_, "held": held,
+                  "solved_share": _share(solved, n_obj), "any_share": _share(any_, n_obj),
+                  "held_share": _share(held, sims), "modes": modes}
+    pairs = [tuple(x) for r in done for x in r["gli_caged"]]
+    linked = [caged for gli, caged in pairs if gli >= 1.0]
+    out["gli_precision"] = {"predicted": len(linked), "caged": sum(linked),
+                            "share": _share(sum(linked), len(linked))}
+    out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
+    return out
+
+
+def _share(k: int, n: int) -> dict:
+    lo, hi = wilson_interval(k, n)
+    return {"k": k, "n": n, "share": k / n if n else None, "low": lo, "high": hi}
+
+
+def benchmark_experiment(out: str | Path, executor: Executor,
+                         max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
+                         points: int = 2100, noise: float = 0.003, seed: int = 0,
+                         names: list[str] | None = None, record: bool = True,
+                         progress: bool = True, retry_failed: bool = False,
+                         hypothesis_timeout: float | None = None) -> Path:
+    """Run the benchmark into ``out`` (resumable); returns the path of ``report.md``.
+
+    Args:
+        executor: the engine (process pool or Dask) that simulates the hypotheses.
+        max_hypotheses: per object (None: all of them).
+        names: a subset of the manifest's objects (default: all).
+        record: write the best grasp's Meshcat recording and plot per object.
+        retry_failed, hypothesis_timeout: as for a batch (Procedure1Config).
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    config = Procedure1Config(max_hypotheses=max_hypotheses, validate=True,
+                              retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout)
+    objects = [o for o in benchmark_objects() if names is None or o.name in names]
+    unknown = sorted(set(names or ()) - {o.name for o in objects})
+    if unknown:
+        from ..errors import UnknownObjectError
+
+        raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}")
+    rows: dict[str, dict] = {}
+    planned: list[_Planned] = []
+    for obj in objects:
+        mesh = None
+        try:
+            mesh = load_benchmark_mesh(obj)
+            cloud = sample_surface(mesh, points, noise, seed)
+            planned.append(_Planned(obj.name, obj, mesh, cloud,
+                                    plan_procedure1(cloud, config, obj.name)))
+        except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
+            log.warning("%s: not run: %s", obj.name, one_line(exc))
+            rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
+        _thumbnail(obj.name, mesh, out)
+    total = sum(len(p.plan.tasks) for p in planned)
+    with tqdm(total=total, desc=f"benchmark, {len(planned)} objects", unit="grasp",
+              disable=not progress) as bar:
+        for p in planned:
+            try:
+                result = run_planned(p.plan, p.points, p.mesh, out / p.name, config,
+                                     executor, bar, p.name)
+            except Exception as exc:  # noqa: BLE001
+                log.warning("%s: not run: %s", p.name, one_line(exc))
+                rows[p.name] = object_row(p.name, p.obj, None, one_line(exc))
+                continue
+            rows[p.name] = object_row(p.name, p.obj, result, None)
+            if record and result.simulated:
+                rows[p.name]["recording"] = [
+                    str(path.relative_to(out)) for path in
+                    record_best(p.points, p.mesh, result, out / p.name, 1, config)]
+    ordered = [rows[o.name] for o in objects if o.name in rows]
+    return write_benchmark_report(out, ordered, config, points, noise, seed)
+
+
+def _thumbnail(name: str, mesh, out: Path) -> None:
+    if mesh is None:
+        return
+    path = out / "thumbnails" / f"{name}.png"
+    path.parent.mkdir(exist_ok=True)
+    fig = plt.figure(figsize=(1.6, 1.6))
+    ax = fig.add_subplot(projection="3d")
+    faces = mesh.faces if len(mesh.faces) <= 6000 else mesh.faces[
+        np.random.default_rng(0).choice(len(mesh.faces), 6000, replace=False)]
+    v = mesh.vertices
+    ax.plot_trisurf(v[:, 0], v[:, 1], v[:, 2], triangles=faces, color="#d98c40",
+                    linewidth=0, shade=True)
+    ax.set_box_aspect(np.maximum(mesh.extents, 1e-3 * mesh.extents.max()))
+    ax.set_axis_off()
+    fig.subplots_adjust(0, 0, 1, 1)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def _pct(share: dict) -> str:
+    if not share["n"]:
+        return "n/a"
+    return (f"{share['k']}/{share['n']} = {100 * share['share']:.0f} % "
+            f"[{100 * share['low']:.0f}, {100 * share['high']:.0f}]")
+
+
+def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
+                           points: int, noise: float, seed: int) -> Path:
+    """summary.json, report.md, plots and index.html of a benchmark folder."""
+    summary = pooled(rows)
+    write_atomically(out / "summary.json", json.dumps(
+        {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
+         "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
+    plot = _solved_plot(out, rows)
+    c, d = summary["cage"], summary["dexgraspbench"]
+    lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
+             f"{len(summary['packages'])} packages", "",
+             provenance_line(), "",
+             f"Procedure 1 at default settings, {points} points with {noise * 100:.1f} cm "
+             f"noise (seed {seed}), at most {config.max_hypotheses} hypotheses per object; "
+             f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
+             "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
+             "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "
+             ">= 10 cm); mass: 600 kg/m^3 of the solid (voxel solid for open meshes). "
+             "Shares with Wilson 95 % intervals.", "",
+             "| | frictionless cage | DexGraspBench |", "|---|---|---|",
+             f"| solved (best-ranked grasp holds) | {_pct(c['solved_share'])} "
+             f"| {_pct(d['solved_share'])} |",
+             f"| any grasp holds | {_pct(c['any_share'])} | {_pct(d['any_share'])} |",
+             f"| simulated grasps that hold | {_pct(c['held_share'])} "
+             f"| {_pct(d['held_share'])} |", "",
+             f"GLI >= 1.0 predicts the frictionless cage with precision "
+             f"{_pct(summary['gli_precision']['share'])}.", "",
+             "Failures by mode (simulated grasps): "
+             + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
+                         for p in PROTOCOLS) + ".", "",
+             f"![solved by object]({plot.name})", "",
+             "| | object | package | kind | genus | loops | poses | rejected | simulated "
+             "| cage solved / any / held | DGB solved / any / held | best grasp |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        thumb = f"![](thumbnails/{r['object']}.png)" if (
+            out / "thumbnails" / f"{r['object']}.png").exists() else ""
+        if r["status"] != "done" or not r["simulated"]:
+            lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
+                         f"| {r['genus_voxel']} | {r.get('loops', '-')} "
+                         f"| {r.get('initial_poses', '-')} | {r.get('rejected', '-')} | 0 "
+                         f"| nothing simulated: {r.get('why_nothing')} | | |")
+            continue
+        cells = [f"{'yes' if r[p]['solved'] else 'no'} / {'yes' if r[p]['any'] else 'no'} / "
+                 f"{r[p]['held']}" for p in PROTOCOLS]
+        rec = r.get("recording") or []
+        best = f"[{r['best']}]({rec[0]})" if rec else (r["best"] or "")
+        lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
+                     f"| {r['genus_voxel']} | {r['loops']} | {r['initial_poses']} "
+                     f"| {r['rejected']} | {r['simulated']} | {cells[0]} | {cells[1]} | {best} |")
+    lines += ["", "## Objects with nothing simulated", ""]
+    lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
+    lines += ["", "## Sources", "",
+              "| object | package | version | path | licence | scale |",
+              "|---|---|---|---|---|---|"]
+    lines += [f"| {r['object']} | {r['package']} | {r['version']} | {r['path']} "
+              f"| {r['licence']} | {r['scale']} |" for r in rows]
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
+    write_index(out, "Caging benchmark")
+    return out / "report.md"
+
+
+def _solved_plot(out: Path, rows: list[dict]) -> Path:
+    names = [r["object"] for r in rows]
+    fig, ax = plt.subplots(figsize=(max(7.0, 0.3 * len(names) + 2), 3.4))
+    x = np.arange(len(names))
+    for k, (p, colour) in enumerate(zip(PROTOCOLS, ("#2a6fb0", "#d98c40"))):
+        held = [r[p]["held"] / r["simulated"] if r.get("simulated") else 0.0 for r in rows]
+        ax.bar(x + (k - 0.5) * 0.4, held, 0.4, color=colour, label=f"{p}: share held")
+        solved = [i for i, r in enumerate(rows) if r.get("simulated") and r[p]["solved"]]
+        ax.plot(x[solved] + (k - 0.5) * 0.4, np.full(len(solved), 1.04), "v", color=colour,
+                markersize=4)
+    ax.set_xticks(x, names, rotation=60, ha="right", fontsize=7)
+    ax.set_ylim(0, 1.1)
+    ax.set_ylabel("share of simulated grasps held\n(triangle: best-ranked holds)")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    path = out / "held_by_object.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,105 @@
+"""The fast grasp validation (sim.validation): its LeafSystem in isolation, its verdicts
+against the full-horizon runs, and the DexGraspBench rule on objects nothing holds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from pydrake.math import RigidTransform
+
+from drake_holegrasp.grasping.cage import (
+    DEXGRASPBENCH_ACCELERATION,
+    ProtocolResult,
+    cage_protocol,
+    dexgraspbench_protocol,
+    is_settled,
+)
+from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.sim.grasp_diagram import loops_of, run_grasp
+from drake_holegrasp.sim.scene import make_hand_scene
+from drake_holegrasp.sim.validation import GraspValidator, HoldSource, validate_grasp
+
+
+@pytest.fixture(scope="module")
+def torus_grasp():
+    mesh = make_object("torus")
+    pts = sample_surface(mesh, 1500, 0.002, seed=0)
+    loops = loops_of(pts)
+    result = run_grasp(pts, mesh, 0, 0, loops=loops)
+    assert result.max_linking >= 1.0
+    return result, mesh, loops.loops[0].points
+
+
+def test_hold_source_outputs_follow_the_context():
+    scene = make_hand_scene(object_mesh=make_object("torus"), object_welded=False,
+                            object_gravity=False)
+    source = HoldSource(scene.hand, scene.object_body, 2.0)
+    ctx = source.CreateDefaultContext()
+    np.testing.assert_allclose(
+        source.GetOutputPort("spatial_forces").Eval(ctx)[0].F_Bq_W.translational(), 0.0)
+    pull = dexgraspbench_protocol().perturbations[2]  # pull +y
+    p_hold = np.r_[np.zeros(6), 0.3, 1.0, 1.1, 1.2]
+    source.set_hold(ctx, pull, p_hold, None)
+    force = source.GetOutputPort("spatial_forces").Eval(ctx)[0].F_Bq_W.translational()
+    np.testing.assert_allclose(force, [0.0, 2.0 * DEXGRASPBENCH_ACCELERATION, 0.0])
+    np.testing.assert_allclose(source.GetOutputPort("desired_state").Eval(ctx),
+                               scene.hand.desired_state(p_hold))
+    other = source.CreateDefaultContext()
+    np.testing.assert_allclose(
+        source.GetOutputPort("spatial_forces").Eval(other)[0].F_Bq_W.translational(), 0.0)
+
+
+def test_dexgraspbench_protocol_is_the_stated_one():
+    p = dexgraspbench_protocol()
+    assert (p.mu, p.fingers, p.duration, p.rule, p.fail_distance) == (
+        0.6, "motors", 2.0, "displacement", 0.10)
+    forces = np.array([q.force for q in p.perturbations])
+    np.testing.assert_allclose(np.abs(forces).sum(axis=1), 10.0)  # one axis each, 10 m/s^2
+    np.testing.assert_allclose(forces.sum(axis=0), 0.0)  # +- each axis
+    assert len({tuple(f) for f in forces}) == 6
+
+
+def test_an_object_no_finger_touches_fails_both_protocols_in_the_time_free_fall_takes():
+    # An open hand far from a free box: a 10 m/s^2 pull moves it 10 cm in sqrt(0.02) s.
+    box = trimesh.creation.box(extents=(0.05, 0.05, 0.05))
+    box.apply_translation([0.0, 0.0, 0.6])
+    validator = GraspValidator(box)
+    loop = np.array([[0, 0, 0.6], [0.01, 0, 0.6], [0, 0.01, 0.6]])
+    dex = validator.validate(dexgraspbench_protocol(), RigidTransform(), np.zeros(10), None,
+                             loop)
+    assert not dex.held and dex.first_failure == "pull +x"
+    assert dex.outcomes[0].end_time <= 0.2 and len(dex.skipped) == 5
+    cage = validator.validate(cage_protocol(0.075), RigidTransform(), np.zeros(10), None,
+                              loop)
+    assert not cage.held and cage.first_failure == "gravity +x"
+
+
+def test_early_verdicts_match_the_full_horizons_on_a_ring_grasp(torus_grasp):
+    result, mesh, loop = torus_grasp
+    validator = GraspValidator(mesh)
+    protocols = (cage_protocol(600 * mesh.volume), dexgraspbench_protocol())
+    fast = validate_grasp(validator, result, loop, protocols)
+    full = validate_grasp(validator, result, loop, protocols, early=False,
+                          stop_at_failure=False)
+    for name in ("cage", "dexgraspbench"):
+        assert fast[name].held == full[name].held, name
+        assert fast[name].simulated_time <= full[name].simulated_time
+    assert fast["cage"].held  # a ring in a closed hand is caged without friction
+    for outcome in full["dexgraspbench"].outcomes:
+        assert outcome.end_time == pytest.approx(2.0) or not outcome.caged
+    # settled outcomes stopped early and were held
+    assert all(o.caged for o in fast["dexgraspbench"].outcomes if o.settled)
+    doc = fast["dexgraspbench"].to_json()
+    assert doc["held"] == fast["dexgraspbench"].held and "outcomes" in doc
+
+
+def test_settled_needs_every_sample_below_both_limits():
+    assert is_settled([0.001, 0.002, 0.004], [0.01, 0.01, 0.04])
+    assert not is_settled([0.001, 0.006, 0.004], [0.01, 0.01, 0.04])
+    assert not is_settled([0.001, 0.002, 0.004], [0.01, 0.06, 0.04])
+    assert not is_settled([], [])
+
+
+def test_a_protocol_result_without_outcomes_has_not_held():
+    assert not ProtocolResult("cage").held

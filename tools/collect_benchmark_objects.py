@@ -1,0 +1,208 @@
+"""Collect the benchmark's third-party meshes from the installed packages.
+
+    make collect-objects      (installs the source packages in .venv-collect, runs this)
+
+Copies each file byte for byte into drake_holegrasp/objects/benchmark/meshes/, computes
+its genus independently of our loop extractor (gudhi's cubical homology of a voxelised
+solid; the Euler characteristic too for a closed mesh) and writes manifest.json.
+pybullet's procedural ``random_urdfs`` fill at most 10 places: taken in numeric order,
+kept when the voxel solid has a loop and our own extractor (defaults) finds a hole a
+finger fits, until 10 are kept.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import importlib.util
+import json
+import re
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_holegrasp.objects.benchmark_set import (
+    BENCHMARK_DIR,
+    MANIFEST,
+    BenchmarkSource,
+    file_sha256,
+)
+
+MW = "assets/objects/meshes/"
+KITCHEN = "envs/assets/kitchen_franka/kitchen_assets/meshes/"
+METRES = "the package models its scenes in metres; used at that size"
+MM = "an STL in millimetres (the printed part's real size)"
+LICENCES = {"metaworld": "MIT", "pybullet": "zlib", "gymnasium-robotics": "MIT"}
+
+SOURCES = (
+    BenchmarkSource("drawer_handle_mw", "metaworld", "metaworld", MW + "drawer/drawerhandle.stl",
+                    1.0, METRES, "drawer pull"),
+    BenchmarkSource("window_frame_mw", "metaworld", "metaworld", MW + "window/window_frame.stl",
+                    1.0, METRES, "window frame"),
+    BenchmarkSource("window_sash_a_mw", "metaworld", "metaworld",
+                    MW + "window/windowa_frame.stl", 1.0, METRES, "pair of window sashes"),
+    BenchmarkSource("window_sash_b_mw", "metaworld", "metaworld",
+                    MW + "window/windowb_frame.stl", 1.0, METRES, "pair of window sashes"),
+    BenchmarkSource("soccer_goal_mw", "metaworld", "metaworld", MW + "soccer/soccer_frame.stl",
+                    1.0, METRES, "goal frame"),
+    BenchmarkSource("hockey_goal_rim_mw", "metaworld", "metaworld", MW + "puck/goal_rim.stl",
+                    1.0, METRES, "goal rim"),
+    BenchmarkSource("hoop_mw", "metaworld", "metaworld", MW + "basketball/hoop.stl", 1.0,
+                    METRES, "basketball hoop"),
+    BenchmarkSource("peg_ring_mw", "metaworld", "metaworld",
+                    MW + "assembly_peg/assembly_peg_ring.stl", 1.0, METRES, "ring"),
+    BenchmarkSource("button_ring_mw", "metaworld", "metaworld", MW + "buttonbox/buttonring.stl",
+                    1.0, METRES, "ring"),
+    BenchmarkSource("stop_button_rim_mw", "metaworld", "metaworld",
+                    MW + "buttonbox/stopbuttonrim.stl", 1.0, METRES, "ring"),
+    BenchmarkSource("peg_block_mw", "metaworld", "metaworld", MW + "peg_block/block_inner.stl",
+                    1.0, METRES, "block with a through hole"),
+    BenchmarkSource("plug_wall_mw", "metaworld", "metaworld", MW + "plug/plug_wall.stl", 1.0,
+                    METRES, "wall plate with a socket hole"),
+    BenchmarkSource("table_hole_mw", "metaworld", "metaworld", MW + "table/table_hole.stl",
+                    1.0, METRES, "table top with a hole"),
+    BenchmarkSource("mug_pb", "pybullet_data", "pybullet", "objects/mug.obj", 1.0,
+                    "no units stated; at 1.0 it is a 12 cm mug, a real mug's size", "mug"),
+    BenchmarkSource("torus_pb", "pybullet_data", "pybullet", "torus/torus_textured.obj", 0.15,
+                    "no real size (1.5 m across as shipped); 0.15 makes a 22.5 cm ring, "
+                    "the size of a hoop a hand grasps", "torus"),
+    BenchmarkSource("ring_gear_pb", "pybullet_data", "pybullet", "differential/diff_ring.stl",
+                    0.001, MM, "ring gear"),
+    BenchmarkSource("diff_stand_pb", "pybullet_data", "pybullet",
+                    "differential/diff_stand.stl", 0.001, MM, "stand with holes"),
+    BenchmarkSource("shape_sorter_pb", "pybullet_data", "pybullet", "toys/shape_sorter.obj",
+                    1.0, "no units stated; used as shipped (a 40 cm box)", "box with holes"),
+    BenchmarkSource("countertop_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    KITCHEN + "countertop.stl", 1.0, METRES, "counter top with a sink hole"),
+    BenchmarkSource("stove_rim_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    KITCHEN + "stoverim.stl", 1.0, METRES, "burner rim"),
+    BenchmarkSource("microwave_door_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    KITCHEN + "microdoor.stl", 1.0, METRES, "door with a window"),
+)
+MAX_PROCEDURAL = 10
+
+
+def package_root(package: str, dist: str) -> Path:
+    spec = importlib.util.find_spec(package)
+    if spec is None or not spec.submodule_search_locations:
+        sys.exit(f"{dist} is not installed: run `make collect-objects` (it installs the "
+                 f"source packages in .venv-collect)")
+    return Path(list(spec.submodule_search_locations)[0])
+
+
+def voxel_betti(mesh, voxels_across: int = 64) -> tuple[int, int, int]:
+    """Betti numbers of the mesh's voxel solid (surface voxels and what they enclose), by
+    gudhi's cubical homology: independent of our Rips complexes and loop search."""
+    import gudhi
+
+    grid = mesh.voxelized(float(np.max(mesh.extents)) / voxels_across).fill()
+    solid = np.pad(grid.matrix.astype(float), 2)
+    complex_ = gudhi.CubicalComplex(top_dimensional_cells=1.0 - solid)
+    pairs = complex_.persistence()
+    return tuple(sum(1 for d, (b, e) in pairs if d == k and b <= 0.0 < e) for k in range(3))
+
+
+def euler_genus(mesh) -> int | None:
+    """sum of genera from chi = 2 (components) - 2 g, for a closed mesh; None otherwise."""
+    if not mesh.is_watertight:
+        return None
+    parts = mesh.split(only_watertight=False)
+    return int((2 * len(parts) - mesh.euler_number) // 2)
+
+
+def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
+    from drake_holegrasp.objects.benchmark_set import BenchmarkObject, load_benchmark_mesh
+
+    suffix = file.suffix.lower()
+    target = out_dir / "meshes" / f"{src.name}{suffix}"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(file, target)
+    sha = file_sha256(target)
+    doc = {"name": src.name, "package": src.package, "dist": src.dist,
+           "version": importlib.metadata.version(src.dist), "path": src.path,
+           "licence": LICENCES[src.dist], "sha256": sha,
+           "file": str(target.relative_to(out_dir)), "scale": src.scale, "why": src.why,
+           "kind": src.kind, "procedural": src.procedural, "genus_voxel": 0,
+           "components": 0, "genus_euler": None, "extents_m": [0.0, 0.0, 0.0]}
+    mesh = load_benchmark_mesh(BenchmarkObject(**{**doc, "extents_m": (0, 0, 0)}), False)
+    b0, b1, _ = voxel_betti(mesh)
+    doc.update(genus_voxel=int(b1), components=int(b0), genus_euler=euler_genus(mesh),
+               extents_m=[round(float(x), 4) for x in mesh.extents])
+    return doc
+
+
+def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
+    """pybullet's random_urdfs in numeric order, screened (see the module's docstring)."""
+    from drake_holegrasp.grasping.hypotheses import graspable_loops
+    from drake_holegrasp.topology.holes import mean_spacing
+    from drake_holegrasp.topology.loops import compute_loops
+
+    kept: list[dict] = []
+    for folder in sorted((root / "random_urdfs").iterdir()):
+        urdf = folder / f"{folder.name}.urdf"
+        match = re.search(r'scale="([0-9.]+)', urdf.read_text()) if urdf.is_file() else None
+        if match is None:
+            continue
+        src = BenchmarkSource(f"random_{folder.name}_pb", "pybullet_data", "pybullet",
+                              f"random_urdfs/{folder.name}/{folder.name}.obj",
+                              float(match.group(1)), "the scale its URDF gives",
+                              "procedural shape", procedural=True)
+        try:
+            doc = _entry(src, root / src.path, out_dir)
+        except Exception as exc:  # noqa: BLE001  (an unreadable shape is skipped)
+            print(f"  {src.name}: skipped ({exc})")
+            continue
+        if doc["genus_voxel"] < 1 or not _finger_fits(src, out_dir, compute_loops,
+                                                       graspable_loops, mean_spacing):
+            (out_dir / doc["file"]).unlink()
+            continue
+        print(f"  {src.name}: kept (voxel genus {doc['genus_voxel']})")
+        kept.append(doc)
+        if len(kept) == limit:
+            break
+    return kept
+
+
+def _finger_fits(src, out_dir, compute_loops, graspable_loops, mean_spacing) -> bool:
+    from drake_holegrasp.objects.benchmark_set import BenchmarkObject, load_benchmark_mesh
+    from drake_holegrasp.objects.sampling import sample_surface
+
+    doc = {"name": src.name, "package": "", "dist": "", "version": "", "path": "",
+           "licence": "", "sha256": "", "file": f"meshes/{src.name}.obj", "scale": src.scale,
+           "why": "", "kind": "", "procedural": True, "genus_voxel": 0, "components": 0,
+           "genus_euler": None, "extents_m": (0, 0, 0)}
+    mesh = load_benchmark_mesh(BenchmarkObject(**doc), check=False)
+    points = sample_surface(mesh, 2100, 0.003, 0)
+    loops = compute_loops(points)
+    verdicts = graspable_loops([lp.length for lp in loops.loops],
+                               apertures=[lp.hole.aperture if lp.hole else np.inf
+                                          for lp in loops.loops],
+                               spacing=mean_spacing(points), num_points=len(points))
+    return any(v.accepted for v in verdicts)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=BENCHMARK_DIR)
+    parser.add_argument("--procedural", type=int, default=MAX_PROCEDURAL)
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    objects = []
+    for src in SOURCES:
+        doc = _entry(src, package_root(src.package, src.dist) / src.path, args.out)
+        print(f"{src.name}: {doc['dist']} {doc['version']} {src.path}, voxel genus "
+              f"{doc['genus_voxel']} in {doc['components']} part(s)")
+        objects.append(doc)
+    objects += _procedural(package_root("pybullet_data", "pybullet"), args.out,
+                           args.procedural)
+    manifest = args.out / MANIFEST.name
+    manifest.write_text(json.dumps({"objects": objects}, indent=1) + "\n")
+    print(f"{len(objects)} objects from {len({o['dist'] for o in objects})} packages "
+          f"-> {manifest}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
