@@ -73,7 +73,8 @@ clean:
 	rm -rf $(VENV) $(LATEST) out .pytest_cache .ruff_cache
 
 # The benchmark's object set, copied from the packages that ship it (objects/benchmark/).
-# gymnasium-robotics is installed without its dependencies: only its files are read.
+# gymnasium-robotics and robosuite are installed without their dependencies (tools/collect.in,
+# locked in tools/collect.lock by `uv pip compile --no-deps`): only their files are read.
 collect-objects: $(STAMP)
 	$(PYTHON) -m venv $(COLLECT)
 	$(COLLECT)/bin/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)

@@ -6,7 +6,8 @@ grasp is simulated, then validated four ways:
 - reference cage test: sim.cage_diagram (a new diagram per grasp, 4 ms, every
   perturbation to its horizon, with and without friction), the test every earlier result
   used; its frictionless verdict is the one the benchmark's cage protocol reproduces;
-- fast cage protocol: the shared diagram, 8 ms, early verdicts, stop at the first failure;
+- fast cage protocol: the shared diagram, 4 ms, early verdicts, stop at the first failure
+  (and, for the record, the same at 8 ms, which DexGraspBench uses but the cage does not);
 - DexGraspBench in full: 4 ms, every direction for its whole 2 s;
 - DexGraspBench fast: 8 ms, early verdicts, stop at the first failure.
 
@@ -40,6 +41,8 @@ def _plan(name: str, per_object: int | None):
 
 
 def _one(job) -> dict:
+    from pydrake.math import RigidTransform, RotationMatrix
+
     from drake_holegrasp.grasping.cage import cage_protocol, dexgraspbench_protocol
     from drake_holegrasp.objects.mass import mass_properties
     from drake_holegrasp.sim.cage_diagram import CAGE_TIME_STEP, cage_test_of
@@ -56,7 +59,9 @@ def _one(job) -> dict:
                       diagram=build_grasp_diagram(src.points, src.mesh, loops=plan.loops),
                       fast=GraspValidator(src.mesh),
                       full=GraspValidator(src.mesh, time_step=CAGE_TIME_STEP),
-                      cage=cage_protocol(mass), dex=dexgraspbench_protocol())
+                      fast8=GraspValidator(src.mesh, time_step=0.008),
+                      cage=cage_protocol(mass), dex=dexgraspbench_protocol(),
+                      cage_short=cage_protocol(mass))
     s = _STATE
     loop, segment, approach = s["plan"].tasks[index]
     grasp = run_grasp(s["src"].points, s["src"].mesh, loop, segment, loops=s["plan"].loops,
@@ -67,6 +72,9 @@ def _one(job) -> dict:
     t1 = time.perf_counter()
     fast = validate_grasp(s["fast"], grasp, points, (s["cage"], s["dex"]))
     t2 = time.perf_counter()
+    short = s["fast8"].validate(s["cage_short"], RigidTransform(
+        RotationMatrix(np.asarray(grasp.start_pose)[:3, :3]), np.asarray(grasp.start_pose)[:3, 3]),
+        np.array(list(grasp.final_state.values())), grasp.final_distal, points)
     full_dex = validate_grasp(s["full"], grasp, points, (s["dex"],), early=False,
                               stop_at_failure=False)["dexgraspbench"]
     return {"object": name, "task": index, "gli": grasp.max_linking,
@@ -78,7 +86,8 @@ def _one(job) -> dict:
             "fast_dex_s": fast["dexgraspbench"].wall_time,
             "fast_simulated_s": fast["cage"].simulated_time
             + fast["dexgraspbench"].simulated_time,
-            "full_dex": full_dex.held, "full_dex_s": full_dex.wall_time}
+            "full_dex": full_dex.held, "full_dex_s": full_dex.wall_time,
+            "short_cage": short.held, "short_cage_s": short.wall_time}
 
 
 def confusion(fast: list[bool], reference: list[bool]) -> dict:
@@ -114,10 +123,14 @@ def main() -> int:
                       flush=True)
     cage = confusion([r["fast_cage"] for r in rows], [r["reference_cage"] for r in rows])
     dex = confusion([r["fast_dex"] for r in rows], [r["full_dex"] for r in rows])
+    short = confusion([r["short_cage"] for r in rows], [r["reference_cage"] for r in rows])
     times = {k: float(np.median([r[k] for r in rows])) for k in
-             ("fast_s", "fast_cage_s", "fast_dex_s", "reference_s", "full_dex_s")}
+             ("fast_s", "fast_cage_s", "fast_dex_s", "reference_s", "full_dex_s",
+              "short_cage_s")}
     print("\nfrictionless cage: reference (4 ms, full horizons) -> fast protocol")
     print("  " + ", ".join(f"{k}: {v}" for k, v in cage.items()))
+    print("frictionless cage: reference -> the fast protocol at 8 ms (not the default)")
+    print("  " + ", ".join(f"{k}: {v}" for k, v in short.items()))
     print("DexGraspBench: full (4 ms, 2 s each, every direction) -> fast")
     print("  " + ", ".join(f"{k}: {v}" for k, v in dex.items()))
     print("median wall time per hypothesis (s): " + ", ".join(f"{k} {v:.2f}"
@@ -125,8 +138,8 @@ def main() -> int:
     print(f"p90 fast: {np.percentile([r['fast_s'] for r in rows], 90):.2f} s")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"cage": cage, "dexgraspbench": dex, "median_s": times, "rows": rows},
-                      fh, indent=1)
+            json.dump({"cage": cage, "cage_8ms": short, "dexgraspbench": dex,
+                       "median_s": times, "rows": rows}, fh, indent=1)
     return 0
 
 

@@ -5,6 +5,8 @@
     holegrasp hypotheses INPUT --out DIR [--workers N] [--cage] [--controller NAME]
     holegrasp experiment cup-scale|five-objects|real-objects|partial-view|controller-ablation
         --out DIR [--workers N]
+    holegrasp experiment benchmark --out DIR [--workers N] [--executor local|dask]
+        [--scheduler ADDRESS] [--objects NAME ...]
 
 Every default comes from ``drake_holegrasp.config.GraspConfig``.
 

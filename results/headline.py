@@ -78,6 +78,21 @@ def rows() -> list[tuple[str, str]]:
     out.append(("baselines", "caged without friction, pooled: " + ", ".join(
         f"{method} {_pct(t['all']['cage_rate'])} of {t['all']['simulated']}"
         for method, t in baselines.items() if method != "provenance")))
+    bench = RESULTS / "benchmark" / "summary.json"
+    if bench.exists():
+        b = _load("benchmark/summary.json")["pooled"]
+
+        def share(x: dict) -> str:
+            return f"{x['k']} of {x['n']} ({_pct(x['share'])}, 95 % CI {_pct(x['low'])}-" \
+                   f"{_pct(x['high'])})"
+
+        out.append(("caging benchmark", f"{b['objects']} third-party objects, "
+                    f"{b['simulated']} grasps; solved (best-ranked grasp holds): cage "
+                    f"{share(b['cage']['solved_share'])}, DexGraspBench "
+                    f"{share(b['dexgraspbench']['solved_share'])}; grasps held: cage "
+                    f"{share(b['cage']['held_share'])}, DexGraspBench "
+                    f"{share(b['dexgraspbench']['held_share'])}; GLI >= 1.0 precision "
+                    f"{share(b['gli_precision']['share'])}"))
     return out
 
 

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).parent))  # for mjcf_compose
+
 from drake_holegrasp.objects.benchmark_set import (
     BENCHMARK_DIR,
     MANIFEST,
@@ -34,7 +36,12 @@ MW = "assets/objects/meshes/"
 KITCHEN = "envs/assets/kitchen_franka/kitchen_assets/meshes/"
 METRES = "the package models its scenes in metres; used at that size"
 MM = "an STL in millimetres (the printed part's real size)"
-LICENCES = {"metaworld": "MIT", "pybullet": "zlib", "gymnasium-robotics": "MIT"}
+RS = "models/assets/objects/"
+LICENCES = {"metaworld": "MIT", "pybullet": "zlib", "gymnasium-robotics": "MIT",
+            "robosuite": "MIT"}
+#: Files under another licence than their package's.
+FILE_LICENCES = {"bicycle/": "CC-BY-SA-3.0 (Functional Bicycle by thomasgivan, Thingiverse "
+                             "309158; see pybullet_data/bicycle/LICENSE.txt)"}
 
 SOURCES = (
     BenchmarkSource("drawer_handle_mw", "metaworld", "metaworld", MW + "drawer/drawerhandle.stl",
@@ -74,6 +81,29 @@ SOURCES = (
                     "differential/diff_stand.stl", 0.001, MM, "stand with holes"),
     BenchmarkSource("shape_sorter_pb", "pybullet_data", "pybullet", "toys/shape_sorter.obj",
                     1.0, "no units stated; used as shipped (a 40 cm box)", "box with holes"),
+    BenchmarkSource("bike_frame_pb", "pybullet_data", "pybullet", "bicycle/files/frame_scaled.stl",
+                    1.0, "used unscaled by pybullet's bike.urdf (a 1.5 m bicycle)",
+                    "bicycle frame"),
+    BenchmarkSource("bike_handlebar_pb", "pybullet_data", "pybullet",
+                    "bicycle/files/handlebar_scaled.stl", 1.0,
+                    "used unscaled by pybullet's bike.urdf", "handlebar"),
+    BenchmarkSource("bike_wheel_pb", "pybullet_data", "pybullet",
+                    "bicycle/files/wheel_scaled.stl", 1.0,
+                    "used unscaled by pybullet's bike.urdf", "spoked wheel"),
+    BenchmarkSource("racecar_chassis_pb", "pybullet_data", "pybullet",
+                    "racecar/meshes/chassis_differential.STL", 1.0,
+                    "used unscaled by pybullet's racecar_differential.urdf", "chassis"),
+    BenchmarkSource("round_nut_rs", "robosuite", "robosuite", RS + "round-nut.xml", 1.0,
+                    METRES, "nut with a handle", compose="all"),
+    BenchmarkSource("square_nut_rs", "robosuite", "robosuite", RS + "square-nut.xml", 1.0,
+                    METRES, "nut with a handle", compose="all"),
+    BenchmarkSource("plate_with_hole_rs", "robosuite", "robosuite",
+                    RS + "plate-with-hole.xml", 1.0, METRES, "plate with a hole",
+                    compose="all"),
+    BenchmarkSource("kettle_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    "envs/assets/kitchen_franka/kitchen_assets/item_assets/kettle_chain.xml",
+                    1.0, METRES + " (its collision model: box, spout and handle)", "kettle",
+                    compose="kettle_collision"),
     BenchmarkSource("countertop_gr", "gymnasium_robotics", "gymnasium-robotics",
                     KITCHEN + "countertop.stl", 1.0, METRES, "counter top with a sink hole"),
     BenchmarkSource("stove_rim_gr", "gymnasium_robotics", "gymnasium-robotics",
@@ -115,18 +145,26 @@ def euler_genus(mesh) -> int | None:
 def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
     from drake_holegrasp.objects.benchmark_set import BenchmarkObject, load_benchmark_mesh
 
-    suffix = file.suffix.lower()
-    target = out_dir / "meshes" / f"{src.name}{suffix}"
+    target = out_dir / "meshes" / f"{src.name}{'.stl' if src.compose else file.suffix.lower()}"
     target.parent.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(file, target)
+    if src.compose:
+        from mjcf_compose import compose
+
+        compose(file, None if src.compose == "all" else src.compose).export(target)
+    else:
+        shutil.copyfile(file, target)
     sha = file_sha256(target)
+    licence = next((v for k, v in FILE_LICENCES.items() if src.path.startswith(k)),
+                   LICENCES[src.dist])
     doc = {"name": src.name, "package": src.package, "dist": src.dist,
            "version": importlib.metadata.version(src.dist), "path": src.path,
-           "licence": LICENCES[src.dist], "sha256": sha,
+           "licence": licence, "sha256": sha, "composed": bool(src.compose),
+           "source_sha256": file_sha256(file),
            "file": str(target.relative_to(out_dir)), "scale": src.scale, "why": src.why,
            "kind": src.kind, "procedural": src.procedural, "genus_voxel": 0,
            "components": 0, "genus_euler": None, "extents_m": [0.0, 0.0, 0.0]}
-    mesh = load_benchmark_mesh(BenchmarkObject(**{**doc, "extents_m": (0, 0, 0)}), False)
+    mesh = load_benchmark_mesh(BenchmarkObject(**{**doc, "extents_m": (0, 0, 0)}), False,
+                               out_dir)
     b0, b1, _ = voxel_betti(mesh)
     doc.update(genus_voxel=int(b1), components=int(b0), genus_euler=euler_genus(mesh),
                extents_m=[round(float(x), 4) for x in mesh.extents])
@@ -152,13 +190,14 @@ def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
         try:
             doc = _entry(src, root / src.path, out_dir)
         except Exception as exc:  # noqa: BLE001  (an unreadable shape is skipped)
-            print(f"  {src.name}: skipped ({exc})")
+            print(f"  {src.name}: skipped ({exc})", flush=True)
+            (out_dir / "meshes" / f"{src.name}.obj").unlink(missing_ok=True)
             continue
         if doc["genus_voxel"] < 1 or not _finger_fits(src, out_dir, compute_loops,
                                                        graspable_loops, mean_spacing):
             (out_dir / doc["file"]).unlink()
             continue
-        print(f"  {src.name}: kept (voxel genus {doc['genus_voxel']})")
+        print(f"  {src.name}: kept (voxel genus {doc['genus_voxel']})", flush=True)
         kept.append(doc)
         if len(kept) == limit:
             break
@@ -173,7 +212,7 @@ def _finger_fits(src, out_dir, compute_loops, graspable_loops, mean_spacing) -> 
            "licence": "", "sha256": "", "file": f"meshes/{src.name}.obj", "scale": src.scale,
            "why": "", "kind": "", "procedural": True, "genus_voxel": 0, "components": 0,
            "genus_euler": None, "extents_m": (0, 0, 0)}
-    mesh = load_benchmark_mesh(BenchmarkObject(**doc), check=False)
+    mesh = load_benchmark_mesh(BenchmarkObject(**doc), check=False, root=out_dir)
     points = sample_surface(mesh, 2100, 0.003, 0)
     loops = compute_loops(points)
     verdicts = graspable_loops([lp.length for lp in loops.loops],

@@ -28,6 +28,7 @@ from tqdm import tqdm  # noqa: E402
 from ..errors import one_line  # noqa: E402
 from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
+from ..objects.mass import mass_properties  # noqa: E402
 from ..objects.sampling import sample_surface  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .executors import Executor  # noqa: E402
@@ -55,6 +56,7 @@ class _Planned:
     mesh: object
     points: np.ndarray
     plan: object
+    mass: object
 
 
 def grasp_outcome(record: dict, protocol: str) -> str:
@@ -69,12 +71,16 @@ def grasp_outcome(record: dict, protocol: str) -> str:
     return "escaped"
 
 
-def object_row(name: str, obj, result: Procedure1Result | None, error: str | None) -> dict:
-    """One object's figures (JSON-ready); ``result`` None when nothing could run."""
+def object_row(name: str, obj, result: Procedure1Result | None, error: str | None,
+               mass=None) -> dict:
+    """One object's figures (JSON-ready); ``result`` None when nothing could run;
+    ``mass`` its objects.mass.MassProperties."""
     row = {"object": name, "package": obj.dist, "version": obj.version, "path": obj.path,
            "licence": obj.licence, "kind": obj.kind, "scale": obj.scale,
            "genus_voxel": obj.genus_voxel, "procedural": obj.procedural,
-           "extents_m": list(obj.extents_m), "error": error}
+           "extents_m": list(obj.extents_m), "error": error,
+           "mass_kg": None if mass is None else mass.mass,
+           "mass_rule": None if mass is None else mass.rule}
     if result is None:
         return {**row, "status": "not run", "simulated": 0, "why_nothing": error}
     hyps = [r for r in result.records if r.get("segment") is not None]
@@ -174,7 +180,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
             mesh = load_benchmark_mesh(obj)
             cloud = sample_surface(mesh, points, noise, seed)
             planned.append(_Planned(obj.name, obj, mesh, cloud,
-                                    plan_procedure1(cloud, config, obj.name)))
+                                    plan_procedure1(cloud, config, obj.name),
+                                    mass_properties(mesh, config.density)))
         except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
             log.warning("%s: not run: %s", obj.name, one_line(exc))
             rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
@@ -190,7 +197,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                 log.warning("%s: not run: %s", p.name, one_line(exc))
                 rows[p.name] = object_row(p.name, p.obj, None, one_line(exc))
                 continue
-            rows[p.name] = object_row(p.name, p.obj, result, None)
+            rows[p.name] = object_row(p.name, p.obj, result, None, p.mass)
             if record and result.simulated:
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in
@@ -278,10 +285,12 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     lines += ["", "## Objects with nothing simulated", ""]
     lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
     lines += ["", "## Sources", "",
-              "| object | package | version | path | licence | scale |",
-              "|---|---|---|---|---|---|"]
+              "| object | package | version | path | licence | scale | mass (rule) |",
+              "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['object']} | {r['package']} | {r['version']} | {r['path']} "
-              f"| {r['licence']} | {r['scale']} |" for r in rows]
+              f"| {r['licence']} | {r['scale']} | "
+              + (f"{r['mass_kg']:.3g} kg ({r['mass_rule']})" if r["mass_kg"] else "-") + " |"
+              for r in rows]
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"

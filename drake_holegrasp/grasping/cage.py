@@ -89,6 +89,8 @@ class CageOutcome:
     min_linking: float
     end_time: float | None = None  # when the run stopped (s): escaped, settled or the horizon
     settled: bool = False  # stopped early because the object had come to rest, held
+    peak_loop_to_palm: float | None = None  # the farthest the loop got from the palm (m)
+    confirmed: bool = False  # re-run at the reference time step (see sim.validation)
 
 
 @dataclass
@@ -132,7 +134,12 @@ class Protocol:
         rule: "cage" (fails when the loop leaves the ball of ``escape_radius`` around the
             palm or unlinks from the fingers) or "displacement" (fails when the centre of
             mass travels ``fail_distance`` or more).
-        squeeze: finger drive offset past the final proximal angles (motors only).
+        squeeze: finger drive offset past the final proximal angles (motors only): with
+            the finger drives' 8 N m/rad that is 1.2 N m, under their 1.8 N m limit.
+        time_step: the plant's step (s). Measured against 4 ms full-horizon runs
+            (benchmarks/validation_speed.py): DexGraspBench's verdict is the same at 8 ms
+            on every hypothesis; the frictionless cage's is not (a frictionless ring
+            slipping between fingers is sensitive to it), so it keeps 4 ms.
     """
 
     name: str
@@ -145,6 +152,7 @@ class Protocol:
     escape_radius: float = 0.15
     min_linking: float = 0.5
     squeeze: float = 0.15
+    time_step: float = 0.004
 
 
 def cage_protocol(mass: float, seed: int = 0, duration: float = 0.4) -> Protocol:
@@ -161,7 +169,8 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION) -> Protocol
     perturbations = tuple(
         Perturbation(f"pull {n}", force=tuple(DEXGRASPBENCH_ACCELERATION * np.asarray(d, float)))
         for n, d in SIX_DIRECTIONS)
-    return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement")
+    return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement",
+                    time_step=0.008)
 
 
 def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float = 0.005,

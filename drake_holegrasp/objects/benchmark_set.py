@@ -42,6 +42,9 @@ class BenchmarkSource:
         why: why this scale.
         kind: what the object is (a mug, a frame, ...).
         procedural: one of pybullet's procedurally generated shapes (at most 10 of the set).
+        compose: None: the file is a mesh, copied as it is; otherwise the file is MJCF and
+            the object is the union of its primitive geoms ("all", or only those of this
+            geom class), written as an STL (tools/mjcf_compose.py).
     """
 
     name: str
@@ -52,6 +55,7 @@ class BenchmarkSource:
     why: str
     kind: str
     procedural: bool = False
+    compose: str | None = None
 
 
 @dataclass(frozen=True)
@@ -74,6 +78,8 @@ class BenchmarkObject:
     components: int
     genus_euler: int | None
     extents_m: tuple
+    composed: bool = False  # the file is the union of the source's MJCF primitives
+    source_sha256: str = ""  # of the source file (the same as sha256 unless composed)
 
 
 def benchmark_objects(manifest: Path = MANIFEST) -> list[BenchmarkObject]:
@@ -107,17 +113,22 @@ def file_sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def load_benchmark_mesh(obj: BenchmarkObject, check: bool = True) -> trimesh.Trimesh:
+def load_benchmark_mesh(obj: BenchmarkObject, check: bool = True,
+                        root: Path | None = None) -> trimesh.Trimesh:
     """The object's mesh in metres, as shipped: texture seams welded, one uniform scale.
+
+    Args:
+        check: compare the file's SHA-256 with the manifest's.
+        root: the folder holding ``obj.file`` (default: the package's object set).
 
     Raises:
         InputFileError: the copied file is missing or differs from its source (SHA-256).
     """
-    path = BENCHMARK_DIR / obj.file
+    path = (BENCHMARK_DIR if root is None else Path(root)) / obj.file
     if not path.is_file():
         raise InputFileError(f"{obj.name}: {path} is missing; run `make collect-objects`")
     if check and file_sha256(path) != obj.sha256:
-        raise InputFileError(f"{obj.name}: {path} is not the file of {obj.dist} "
+        raise InputFileError(f"{obj.name}: {path} is not the file collected from {obj.dist} "
                              f"{obj.version} (SHA-256 differs); run `make collect-objects`")
     mesh = trimesh.load(path, force="mesh", process=True)
     mesh.merge_vertices(merge_tex=True, merge_norm=True)

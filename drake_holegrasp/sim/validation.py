@@ -5,7 +5,9 @@ Against the reference test (:mod:`.cage_diagram`, which builds two diagrams per
 hypothesis and runs every perturbation to its horizon) this
 
 - shares its set-ups: the hand's start frame is a parameter of the context
-  (``BarrettHand.set_start``), so the diagrams are built once per object and friction;
+  (``BarrettHand.set_start``), so the diagrams are built once per object and protocol;
+- steps DexGraspBench's protocol at 8 ms where it was shown to give the same verdicts
+  (the cage protocol keeps 4 ms: see grasping.cage.Protocol);
 - stops a perturbation as soon as its outcome is decided: the object escaped, or it has
   come to rest held (an equilibrium of the simulated system under a constant load);
 - stops a protocol at its first failing perturbation (the grasp has failed it).
@@ -32,9 +34,6 @@ from ..hand.plant import MOTOR_INDEX, BarrettHand
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 
-# 8 ms: the same verdict on each of 300 perturbations (30 of the cup's and the toy's
-# grasps, both protocols) as the reference test's 4 ms, at half the cost.
-VALIDATION_TIME_STEP = 0.008
 CHECK_PERIOD = 0.05  # s between verdict checks
 SETTLE_SAMPLES = 3  # consecutive resting checks that decide "held"
 SETTLE_AFTER = 0.1  # s after the last impulse before rest can be declared
@@ -91,20 +90,20 @@ class GraspValidator:
     Args:
         object_mesh: the object's contact mesh at its pose in the world.
         density: kg/m^3 for its mass and inertia (see objects.mass_properties).
-        time_step: the plant's step (s).
+        time_step: the plant's step (s) for every protocol; None: each protocol's own.
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, density: float = 600.0,
-                 time_step: float = VALIDATION_TIME_STEP):
+                 time_step: float | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
-        self._setups: dict[float, tuple] = {}
+        self._setups: dict[tuple, tuple] = {}
 
-    def _setup(self, mu: float):
-        if mu not in self._setups:
+    def _setup(self, mu: float, time_step: float):
+        key = (mu, self.time_step or time_step)
+        if key not in self._setups:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
                                     object_welded=False, object_density=self.density,
-                                    object_mu=mu, object_gravity=False,
-                                    time_step=self.time_step)
+                                    object_mu=mu, object_gravity=False, time_step=key[1])
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
             scene.builder.Connect(source.GetOutputPort("spatial_forces"),
@@ -114,8 +113,8 @@ class GraspValidator:
             diagram = scene.builder.Build()
             simulator = Simulator(diagram)
             scratch = scene.plant.CreateDefaultContext()
-            self._setups[mu] = (scene, source, diagram, simulator, scratch)
-        return self._setups[mu]
+            self._setups[key] = (scene, source, diagram, simulator, scratch)
+        return self._setups[key]
 
     def validate(self, protocol: Protocol, start: RigidTransform, p_final, distal_final,
                  loop: np.ndarray, stop_at_failure: bool = True,
@@ -146,7 +145,8 @@ class GraspValidator:
     def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
                  p_final: np.ndarray, distal_final, loop: np.ndarray,
                  early: bool) -> CageOutcome:
-        scene, source, diagram, simulator, scratch = self._setup(protocol.mu)
+        scene, source, diagram, simulator, scratch = self._setup(protocol.mu,
+                                                                 protocol.time_step)
         plant, hand, body = scene.plant, scene.hand, scene.object_body
         root = simulator.get_mutable_context()
         root.SetTime(0.0)
@@ -171,7 +171,7 @@ class GraspValidator:
         shaking = bool(np.any(pert.shake_amplitude))
         speeds, spins = [], []
         min_link, escape, settled = np.inf, None, False
-        displacement = to_palm = 0.0
+        displacement = to_palm = peak = 0.0
         t = 0.0
         while t < protocol.duration - 1e-9:
             t = min(t + CHECK_PERIOD, protocol.duration)
@@ -183,6 +183,7 @@ class GraspValidator:
                 plant.SetPositions(scratch, plant.GetPositions(pc))
                 palm = hand.palm_centre_and_normal(scratch)[0]
                 to_palm = float(np.linalg.norm(moved - palm, axis=1).min())
+                peak = max(peak, to_palm)
                 link = max(abs(gauss_linking(c, moved, False, True))
                            for c in hand.control_curves(scratch))
                 min_link = min(min_link, link)
@@ -202,7 +203,8 @@ class GraspValidator:
                     break
         return CageOutcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
                            to_palm, float(min_link) if np.isfinite(min_link) else None,
-                           end_time=t, settled=settled)
+                           end_time=t, settled=settled,
+                           peak_loop_to_palm=peak if protocol.rule == "cage" else None)
 
 
 def validate_grasp(validator: GraspValidator, grasp_result, loop_points, protocols,

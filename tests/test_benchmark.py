@@ -1,0 +1,83 @@
+"""The benchmark experiment end to end on two objects (fast), and its bookkeeping on
+made-up records: outcomes by failure mode, solved and any, pooled shares."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from drake_holegrasp.experiments.benchmark import (
+    benchmark_experiment,
+    grasp_outcome,
+    object_row,
+    pooled,
+)
+from drake_holegrasp.experiments.executors import SerialExecutor
+from drake_holegrasp.experiments.procedure1 import Procedure1Result
+from drake_holegrasp.objects.benchmark_set import benchmark_object
+
+
+def _record(key, gli, cage, dex, palm=0.01):
+    return {"key": key, "loop": 0, "segment": int(key[-1]), "accepted": True,
+            "max_linking": gli, "palm_to_target_m": palm, "wall_time": 1.0,
+            "validation": {"cage": {"held": cage, "wall_time": 0.5},
+                           "dexgraspbench": {"held": dex, "wall_time": 0.5}}}
+
+
+def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
+    records = [_record("L00S0", 1.6, False, True), _record("L00S1", 1.2, True, True),
+               _record("L00S2", 0.3, False, False, palm=0.2),
+               _record("L00S3", 0.5, False, False)]
+    assert [grasp_outcome(r, "cage") for r in records] == [
+        "escaped", "held", "blocked", "unlinked"]
+    loops = [{"accepted": True, "reason": None}]
+    row = object_row("x", benchmark_object("hoop_mw"),
+                     Procedure1Result(records, loops, (1, 1)), None)
+    assert row["best"] == "L00S0"
+    assert row["cage"]["solved"] is False and row["cage"]["any"] is True
+    assert row["dexgraspbench"]["solved"] is True and row["dexgraspbench"]["held"] == 2
+    summary = pooled([row, {**row, "object": "y"}])
+    assert summary["cage"]["held_share"]["k"] == 2 and summary["cage"]["held_share"]["n"] == 8
+    assert summary["gli_precision"]["predicted"] == 4 and summary["gli_precision"]["caged"] == 2
+    lo, hi = summary["cage"]["held_share"]["low"], summary["cage"]["held_share"]["high"]
+    assert lo < 0.25 < hi
+
+
+def test_an_object_without_a_usable_loop_is_recorded_with_its_reason():
+    loops = [{"accepted": False, "reason": "hole narrower than a finger"}]
+    row = object_row("x", benchmark_object("hoop_mw"), Procedure1Result([], loops, (1, 1)),
+                     None)
+    assert row["simulated"] == 0 and "narrower than a finger" in row["why_nothing"]
+    assert pooled([row])["not_run"] == {"x": row["why_nothing"]}
+
+
+@pytest.mark.slow
+def test_benchmark_on_every_object_one_hypothesis(tmp_path):
+    report = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1,
+                                  record=False, progress=False)
+    assert report.exists()
+
+
+def test_benchmark_end_to_end_on_two_objects(tmp_path):
+    names = ["peg_ring_mw", "stove_rim_gr"]
+    report = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1, names=names,
+                                  progress=False)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert [r["object"] for r in summary["objects"]] == names
+    assert summary["pooled"]["objects"] == 2
+    text = report.read_text()
+    assert "Wilson" in text and "DexGraspBench" in text and "commit" in text
+    for row in summary["objects"]:
+        assert (tmp_path / "thumbnails" / f"{row['object']}.png").exists()
+        if row["simulated"]:
+            v = json.loads((tmp_path / row["object"] / "hypotheses.json").read_text())
+            sim = [h for h in v["hypotheses"] if h.get("validation")]
+            assert {"cage", "dexgraspbench"} <= set(sim[0]["validation"])
+            assert row["recording"] and (tmp_path / row["recording"][0]).exists()
+    assert (tmp_path / "index.html").exists()
+    # resumable: a second run simulates nothing new and reports the same figures
+    again = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1, names=names,
+                                 progress=False, record=False)
+    summary2 = json.loads((again.parent / "summary.json").read_text())
+    assert summary2["pooled"]["cage"] == summary["pooled"]["cage"]
