@@ -29,7 +29,7 @@ def test_the_set_has_30_objects_from_3_packages_at_most_10_procedural():
 def test_each_file_is_its_sources_with_a_hole_and_a_licence(obj):
     path = BENCHMARK_DIR / obj.file
     assert file_sha256(path) == obj.sha256
-    assert obj.licence in ("MIT", "zlib")
+    assert obj.licence.split()[0] in ("MIT", "zlib", "CC-BY-SA-3.0")
     assert obj.version and obj.path and obj.why
     assert obj.genus_voxel >= 1  # an independent computation says it has a loop
     if obj.genus_euler is not None:

@@ -34,6 +34,7 @@ from drake_holegrasp.objects.benchmark_set import (
 
 MW = "assets/objects/meshes/"
 KITCHEN = "envs/assets/kitchen_franka/kitchen_assets/meshes/"
+KITCHEN_ITEMS = "envs/assets/kitchen_franka/kitchen_assets/item_assets/"
 METRES = "the package models its scenes in metres; used at that size"
 MM = "an STL in millimetres (the printed part's real size)"
 RS = "models/assets/objects/"
@@ -101,9 +102,17 @@ SOURCES = (
                     RS + "plate-with-hole.xml", 1.0, METRES, "plate with a hole",
                     compose="all"),
     BenchmarkSource("kettle_gr", "gymnasium_robotics", "gymnasium-robotics",
-                    "envs/assets/kitchen_franka/kitchen_assets/item_assets/kettle_chain.xml",
+                    KITCHEN_ITEMS + "kettle_chain.xml",
                     1.0, METRES + " (its collision model: box, spout and handle)", "kettle",
                     compose="kettle_collision"),
+    BenchmarkSource("hinge_door_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    KITCHEN_ITEMS + "hingecabinet_chain.xml", 1.0,
+                    METRES + " (its collision model)", "cabinet door with a bar handle",
+                    compose="hinge_collision/hingeleftdoor"),
+    BenchmarkSource("slide_door_gr", "gymnasium_robotics", "gymnasium-robotics",
+                    KITCHEN_ITEMS + "slidecabinet_chain.xml", 1.0,
+                    METRES + " (its collision model)", "sliding door with a bar handle",
+                    compose="slide_collision/slidelink"),
     BenchmarkSource("countertop_gr", "gymnasium_robotics", "gymnasium-robotics",
                     KITCHEN + "countertop.stl", 1.0, METRES, "counter top with a sink hole"),
     BenchmarkSource("stove_rim_gr", "gymnasium_robotics", "gymnasium-robotics",
@@ -150,7 +159,8 @@ def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
     if src.compose:
         from mjcf_compose import compose
 
-        compose(file, None if src.compose == "all" else src.compose).export(target)
+        geom_class, _, body = src.compose.partition("/")
+        compose(file, None if geom_class == "all" else geom_class, body or None).export(target)
     else:
         shutil.copyfile(file, target)
     sha = file_sha256(target)
@@ -178,6 +188,8 @@ def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
     from drake_holegrasp.topology.loops import compute_loops
 
     kept: list[dict] = []
+    if limit <= 0:
+        return kept
     for folder in sorted((root / "random_urdfs").iterdir()):
         urdf = folder / f"{folder.name}.urdf"
         match = re.search(r'scale="([0-9.]+)', urdf.read_text()) if urdf.is_file() else None
@@ -222,10 +234,36 @@ def _finger_fits(src, out_dir, compute_loops, graspable_loops, mean_spacing) -> 
     return any(v.accepted for v in verdicts)
 
 
+BICYCLE_NOTICE = (
+    "pybullet's bicycle files carry their own licence: Functional Bicycle "
+    "(http://www.thingiverse.com/thing:309158) by thomasgivan, licensed under Creative "
+    "Commons Attribution-ShareAlike 3.0 (http://creativecommons.org/licenses/by-sa/3.0/), "
+    "as pybullet_data/bicycle/LICENSE.txt says; the copies here are under the same licence.")
+
+
+def write_licences(out_dir: Path, dists: list[str]) -> None:
+    """LICENSES.md: each source package's licence text, from its installed metadata."""
+    lines = ["# Licences of the benchmark's object files", "",
+             "Each file in meshes/ is copied from (or, where manifest.json says `composed`, "
+             "made from the MJCF primitives of) a file of the package manifest.json names, "
+             "under that package's licence below. " + BICYCLE_NOTICE, ""]
+    for dist in dists:
+        d = importlib.metadata.distribution(dist)
+        texts = [Path(d.locate_file(f)) for f in d.files or []
+                 if "licen" in f.name.lower() or "copying" in f.name.lower()]
+        text = next((p.read_text(errors="replace").strip() for p in texts
+                     if p.is_file() and p.stat().st_size < 40000), "")
+        lines += [f"## {dist} {d.version}", "", f"Licence: {LICENCES[dist]}", "",
+                  "```", text, "```", ""]
+    (out_dir / "LICENSES.md").write_text("\n".join(lines) + "\n")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=BENCHMARK_DIR)
-    parser.add_argument("--procedural", type=int, default=MAX_PROCEDURAL)
+    parser.add_argument("--procedural", type=int, default=MAX_PROCEDURAL,
+                        help="how many of pybullet's random_urdfs to keep at most (0: none; "
+                             "screening all 1000 takes about 45 min)")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     objects = []
@@ -236,6 +274,7 @@ def main() -> int:
         objects.append(doc)
     objects += _procedural(package_root("pybullet_data", "pybullet"), args.out,
                            args.procedural)
+    write_licences(args.out, sorted({o["dist"] for o in objects}))
     manifest = args.out / MANIFEST.name
     manifest.write_text(json.dumps({"objects": objects}, indent=1) + "\n")
     print(f"{len(objects)} objects from {len({o['dist'] for o in objects})} packages "

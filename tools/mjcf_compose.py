@@ -68,10 +68,18 @@ def _geom_mesh(g) -> trimesh.Trimesh:
     return m
 
 
-def compose(xml_path: Path, geom_class: str | None = None) -> trimesh.Trimesh:
+def compose(xml_path: Path, geom_class: str | None = None,
+            body: str | None = None) -> trimesh.Trimesh:
     """The union of every primitive geom under the file's bodies (only those of
-    ``geom_class`` if given), in the file's frame."""
+    ``geom_class`` if given), in the file's frame; with ``body``, those of that body and
+    its children, in that body's frame."""
     root = ET.parse(xml_path).getroot()
+    if body is not None:
+        found = [el for el in root.iter("body") if el.get("name") == body]
+        if not found:
+            raise ValueError(f"{xml_path}: no body named {body!r}")
+        root = ET.Element("worldbody")
+        root.extend(list(found[0]))
     parts: list[trimesh.Trimesh] = []
 
     def walk(el, X: np.ndarray) -> None:
@@ -87,9 +95,10 @@ def compose(xml_path: Path, geom_class: str | None = None) -> trimesh.Trimesh:
                 m.apply_transform(X)
                 parts.append(m)
 
-    for top in root.iter():
-        if top.tag in ("worldbody", "mujocoinclude"):
-            walk(top, np.eye(4))
+    tops = [root] if body is not None else [
+        el for el in root.iter() if el.tag in ("worldbody", "mujocoinclude")]
+    for top in tops:
+        walk(top, np.eye(4))
     if not parts:
         raise ValueError(f"{xml_path}: no primitive geom found")
     return trimesh.boolean.union(parts, engine="manifold") if len(parts) > 1 else parts[0]

@@ -44,7 +44,8 @@ class BenchmarkSource:
         procedural: one of pybullet's procedurally generated shapes (at most 10 of the set).
         compose: None: the file is a mesh, copied as it is; otherwise the file is MJCF and
             the object is the union of its primitive geoms ("all", or only those of this
-            geom class), written as an STL (tools/mjcf_compose.py).
+            geom class; "CLASS/BODY": of that body only), written as an STL
+            (tools/mjcf_compose.py).
     """
 
     name: str
