@@ -46,7 +46,7 @@ from .statistics import wilson_interval  # noqa: E402
 log = logging.getLogger(__name__)
 
 PROTOCOLS = ("cage", "dexgraspbench")
-BENCHMARK_HYPOTHESES = 10  # per object, evenly spaced over its accepted hypotheses
+BENCHMARK_HYPOTHESES = 30  # per object, evenly spaced over its accepted hypotheses
 
 
 @dataclass
