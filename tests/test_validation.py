@@ -94,6 +94,16 @@ def test_early_verdicts_match_the_full_horizons_on_a_ring_grasp(torus_grasp):
     assert doc["held"] == fast["dexgraspbench"].held and "outcomes" in doc
 
 
+def test_dexgraspbench_weighs_every_object_100_g_and_the_cage_keeps_its_density():
+    ring = make_object("torus")
+    validator = GraspValidator(ring, density=600.0)
+    dex = validator._setup(dexgraspbench_protocol())[0].object_body
+    cage = validator._setup(cage_protocol(1.0))[0].object_body
+    assert dex.default_mass() == pytest.approx(0.1)
+    assert cage.default_mass() == pytest.approx(600.0 * ring.volume)
+    np.testing.assert_allclose(dex.default_com(), cage.default_com(), atol=1e-12)
+
+
 def test_settled_needs_every_sample_below_both_limits():
     assert is_settled([0.001, 0.002, 0.004], [0.01, 0.01, 0.04])
     assert not is_settled([0.001, 0.006, 0.004], [0.01, 0.01, 0.04])

@@ -5,10 +5,11 @@ objects/benchmark (see objects.benchmark_set), every simulated grasp validated t
 - ``dexgraspbench``: DexGraspBench's protocol in Drake (friction 0.6, the hand holding with
   its motors, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at >= 10 cm).
 
-Mass rule: 600 kg/m^3 of the object's solid (the closed mesh, or the voxel solid of an open
-one: objects.mass). Per object: *solved* = the best-ranked grasp (highest max GLI, the
-ranking Procedure 1 gives a user) passes; *any* = at least one passes. Shares come with
-Wilson 95 % intervals. Every object's results are resumable, like a batch's.
+Mass rule: for the cage test, 600 kg/m^3 of the object's solid (the closed mesh, or the
+voxel solid of an open one: objects.mass); for DexGraspBench, 100 g whatever the object, as
+DexGraspBench sets it, the inertia following the same solid. Per object: *solved* = the
+best-ranked grasp (highest max GLI, the ranking Procedure 1 gives a user) passes; *any* = at
+least one passes. Shares come with Wilson 95 % intervals. Every object's results are resumable, like a batch's.
 """
 
 from __future__ import annotations
@@ -249,7 +250,8 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
              "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
              "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "
-             ">= 10 cm); mass: 600 kg/m^3 of the solid (voxel solid for open meshes). "
+             ">= 10 cm, every object 100 g as DexGraspBench sets it); the cage test's mass: "
+             "600 kg/m^3 of the solid (voxel solid for open meshes). "
              "Shares with Wilson 95 % intervals.", "",
              "| | frictionless cage | DexGraspBench |", "|---|---|---|",
              f"| solved (best-ranked grasp holds) | {_pct(c['solved_share'])} "
@@ -263,7 +265,24 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in PROTOCOLS) + ".", "",
              f"![solved by object]({plot.name})", "",
-             "| | object | package | kind | genus | loops | poses | rejected | simulated "
+             *_object_lines(out, rows)]
+    lines += ["", "## Objects with nothing simulated", ""]
+    lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
+    lines += ["", "## Sources", "",
+              "| object | package | version | path | licence | scale | cage test's mass (rule) |",
+              "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['object']} | {r['package']} | {r['version']} | {r['path']} "
+              f"| {r['licence']} | {r['scale']} | "
+              + (f"{r['mass_kg']:.3g} kg ({r['mass_rule']})" if r["mass_kg"] else "-") + " |"
+              for r in rows]
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
+    write_index(out, "Caging benchmark")
+    return out / "report.md"
+
+
+def _object_lines(out: Path, rows: list[dict]) -> list[str]:
+    """The report's per-object table."""
+    lines = ["| | object | package | kind | genus | loops | poses | rejected | simulated "
              "| cage solved / any / held | DGB solved / any / held | best grasp |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -282,18 +301,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
         lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
                      f"| {r['genus_voxel']} | {r['loops']} | {r['initial_poses']} "
                      f"| {r['rejected']} | {r['simulated']} | {cells[0]} | {cells[1]} | {best} |")
-    lines += ["", "## Objects with nothing simulated", ""]
-    lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
-    lines += ["", "## Sources", "",
-              "| object | package | version | path | licence | scale | mass (rule) |",
-              "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['object']} | {r['package']} | {r['version']} | {r['path']} "
-              f"| {r['licence']} | {r['scale']} | "
-              + (f"{r['mass_kg']:.3g} kg ({r['mass_rule']})" if r["mass_kg"] else "-") + " |"
-              for r in rows]
-    write_atomically(out / "report.md", "\n".join(lines) + "\n")
-    write_index(out, "Caging benchmark")
-    return out / "report.md"
+    return lines
 
 
 def _solved_plot(out: Path, rows: list[dict]) -> Path:

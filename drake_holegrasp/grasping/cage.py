@@ -118,6 +118,9 @@ class CageResult:
 DEXGRASPBENCH_ACCELERATION = 10.0  # m/s^2: the force is this times the object's mass
 DEXGRASPBENCH_DURATION = 2.0  # s per direction
 DEXGRASPBENCH_FAIL_DISTANCE = 0.10  # m of centre-of-mass travel
+# DexGraspBench gives every object the same mass: 100 g on its main branch (30 g in the
+# BODex paper's version), whatever its size.
+DEXGRASPBENCH_MASS = 0.1  # kg
 
 
 @dataclass(frozen=True)
@@ -136,6 +139,8 @@ class Protocol:
             mass travels ``fail_distance`` or more).
         squeeze: finger drive offset past the final proximal angles (motors only): with
             the finger drives' 8 N m/rad that is 1.2 N m, under their 1.8 N m limit.
+        mass: the object's mass for this protocol (kg), its inertia scaled to match;
+            None: the object's own (its density times its solid's volume).
         time_step: the plant's step (s). Measured against 4 ms full-horizon runs
             (benchmarks/validation_speed.py): DexGraspBench's verdict is the same at 8 ms
             on every hypothesis; the frictionless cage's is not (a frictionless ring
@@ -152,6 +157,7 @@ class Protocol:
     escape_radius: float = 0.15
     min_linking: float = 0.5
     squeeze: float = 0.15
+    mass: float | None = None
     time_step: float = 0.004
 
 
@@ -162,15 +168,17 @@ def cage_protocol(mass: float, seed: int = 0, duration: float = 0.4) -> Protocol
                     duration, "cage")
 
 
-def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION) -> Protocol:
+def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
+                           mass: float | None = DEXGRASPBENCH_MASS) -> Protocol:
     """DexGraspBench's (BODex, Dexonomy) test, in Drake: friction 0.6, the hand holding with
-    its motors, the free object pulled along +-x, +-y, +-z by 10 m/s^2 times its mass for 2 s
-    each; a grasp fails if the object moves 10 cm or more."""
+    its motors, the free object (100 g, as DexGraspBench sets every object) pulled along
+    +-x, +-y, +-z by 10 m/s^2 times its mass for 2 s each; a grasp fails if the object moves
+    10 cm or more. ``mass=None`` uses the object's own mass instead."""
     perturbations = tuple(
         Perturbation(f"pull {n}", force=tuple(DEXGRASPBENCH_ACCELERATION * np.asarray(d, float)))
         for n, d in SIX_DIRECTIONS)
     return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement",
-                    time_step=0.008)
+                    mass=mass, time_step=0.008)
 
 
 def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float = 0.005,

@@ -31,6 +31,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.cage import CageOutcome, Perturbation, Protocol, ProtocolResult, is_settled
 from ..hand.plant import MOTOR_INDEX, BarrettHand
+from ..objects.mass import mass_properties
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 
@@ -97,13 +98,23 @@ class GraspValidator:
                  time_step: float | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
         self._setups: dict[tuple, tuple] = {}
+        self._own_mass: float | None = None
 
-    def _setup(self, mu: float, time_step: float):
-        key = (mu, self.time_step or time_step)
+    def _density(self, protocol: Protocol) -> float:
+        """The density that gives the object the protocol's mass."""
+        if protocol.mass is None:
+            return self.density
+        if self._own_mass is None:
+            self._own_mass = mass_properties(self.mesh, self.density).mass
+        return self.density * protocol.mass / self._own_mass
+
+    def _setup(self, protocol: Protocol):
+        key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol))
         if key not in self._setups:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
-                                    object_welded=False, object_density=self.density,
-                                    object_mu=mu, object_gravity=False, time_step=key[1])
+                                    object_welded=False, object_density=key[2],
+                                    object_mu=protocol.mu, object_gravity=False,
+                                    time_step=key[1])
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
             scene.builder.Connect(source.GetOutputPort("spatial_forces"),
@@ -145,9 +156,46 @@ class GraspValidator:
     def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
                  p_final: np.ndarray, distal_final, loop: np.ndarray,
                  early: bool) -> CageOutcome:
-        scene, source, diagram, simulator, scratch = self._setup(protocol.mu,
-                                                                 protocol.time_step)
-        plant, hand, body = scene.plant, scene.hand, scene.object_body
+        scene, source, diagram, simulator, scratch = self._setup(protocol)
+        plant, body = scene.plant, scene.object_body
+        pc = self._start(protocol, pert, start, p_final, distal_final)
+        com0 = body.default_com()
+        steady_from = max(pert.impulse_time if any(pert.impulse) else 0.0, 0.0) + SETTLE_AFTER
+        shaking = bool(np.any(pert.shake_amplitude))
+        speeds, spins = [], []
+        min_link, escape, settled = np.inf, None, False
+        displacement = to_palm = peak = 0.0
+        t = 0.0
+        while t < protocol.duration - 1e-9:
+            t = min(t + CHECK_PERIOD, protocol.duration)
+            simulator.AdvanceTo(t)
+            failed, displacement, to_palm, link = self._check(protocol, scene, pc, scratch,
+                                                              loop, com0)
+            peak = max(peak, to_palm)
+            min_link = min(min_link, link)
+            if failed:
+                escape = t
+                break
+            if early and not shaking and t >= steady_from:
+                V = plant.EvalBodySpatialVelocityInWorld(pc, body)
+                speeds.append(np.linalg.norm(V.translational()))
+                spins.append(np.linalg.norm(V.rotational()))
+                if len(speeds) >= SETTLE_SAMPLES and is_settled(speeds[-SETTLE_SAMPLES:],
+                                                                spins[-SETTLE_SAMPLES:]):
+                    settled = True
+                    break
+        return CageOutcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
+                           to_palm, float(min_link) if np.isfinite(min_link) else None,
+                           end_time=t, settled=settled,
+                           peak_loop_to_palm=peak if protocol.rule == "cage" else None)
+
+
+    def _start(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
+               p_final: np.ndarray, distal_final):
+        """Reset the protocol's simulator to the grasp, held as the protocol says, with
+        ``pert`` applied; returns the plant's context."""
+        scene, source, diagram, simulator, scratch = self._setup(protocol)
+        plant, hand = scene.plant, scene.hand
         root = simulator.get_mutable_context()
         root.SetTime(0.0)
         diagram.SetDefaultContext(root)
@@ -164,47 +212,27 @@ class GraspValidator:
             if distal_final is not None:
                 distal_hold = distal_final + protocol.squeeze / 3.0
         source.set_hold(source.GetMyMutableContextFromRoot(root), pert, p_hold, distal_hold)
-        plant.SetFreeBodyPose(pc, body, RigidTransform())
+        plant.SetFreeBodyPose(pc, scene.object_body, RigidTransform())
         simulator.Initialize()
-        com0 = body.default_com()
-        steady_from = max(pert.impulse_time if any(pert.impulse) else 0.0, 0.0) + SETTLE_AFTER
-        shaking = bool(np.any(pert.shake_amplitude))
-        speeds, spins = [], []
-        min_link, escape, settled = np.inf, None, False
-        displacement = to_palm = peak = 0.0
-        t = 0.0
-        while t < protocol.duration - 1e-9:
-            t = min(t + CHECK_PERIOD, protocol.duration)
-            simulator.AdvanceTo(t)
-            X = plant.EvalBodyPoseInWorld(pc, body)
-            displacement = float(np.linalg.norm(X.multiply(com0) - com0))
-            if protocol.rule == "cage":
-                moved = X.multiply(loop.T).T
-                plant.SetPositions(scratch, plant.GetPositions(pc))
-                palm = hand.palm_centre_and_normal(scratch)[0]
-                to_palm = float(np.linalg.norm(moved - palm, axis=1).min())
-                peak = max(peak, to_palm)
-                link = max(abs(gauss_linking(c, moved, False, True))
-                           for c in hand.control_curves(scratch))
-                min_link = min(min_link, link)
-                failed = to_palm > protocol.escape_radius or link < protocol.min_linking
-            else:
-                failed = displacement >= protocol.fail_distance
-            if failed:
-                escape = t
-                break
-            if early and not shaking and t >= steady_from:
-                V = plant.EvalBodySpatialVelocityInWorld(pc, body)
-                speeds.append(np.linalg.norm(V.translational()))
-                spins.append(np.linalg.norm(V.rotational()))
-                if len(speeds) >= SETTLE_SAMPLES and is_settled(speeds[-SETTLE_SAMPLES:],
-                                                                spins[-SETTLE_SAMPLES:]):
-                    settled = True
-                    break
-        return CageOutcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
-                           to_palm, float(min_link) if np.isfinite(min_link) else None,
-                           end_time=t, settled=settled,
-                           peak_loop_to_palm=peak if protocol.rule == "cage" else None)
+        return pc
+
+    @staticmethod
+    def _check(protocol: Protocol, scene, pc, scratch, loop: np.ndarray,
+               com0: np.ndarray) -> tuple[bool, float, float, float]:
+        """(failed, centre-of-mass travel, loop-to-palm distance, linking) now."""
+        plant, hand, body = scene.plant, scene.hand, scene.object_body
+        X = plant.EvalBodyPoseInWorld(pc, body)
+        displacement = float(np.linalg.norm(X.multiply(com0) - com0))
+        if protocol.rule != "cage":
+            return displacement >= protocol.fail_distance, displacement, 0.0, np.inf
+        moved = X.multiply(loop.T).T
+        plant.SetPositions(scratch, plant.GetPositions(pc))
+        palm = hand.palm_centre_and_normal(scratch)[0]
+        to_palm = float(np.linalg.norm(moved - palm, axis=1).min())
+        link = max(abs(gauss_linking(c, moved, False, True))
+                   for c in hand.control_curves(scratch))
+        failed = to_palm > protocol.escape_radius or link < protocol.min_linking
+        return failed, displacement, to_palm, link
 
 
 def validate_grasp(validator: GraspValidator, grasp_result, loop_points, protocols,
