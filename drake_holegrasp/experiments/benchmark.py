@@ -9,7 +9,8 @@ Mass rule: for the cage test, 600 kg/m^3 of the object's solid (the closed mesh,
 voxel solid of an open one: objects.mass); for DexGraspBench, 100 g whatever the object, as
 DexGraspBench sets it, the inertia following the same solid. Per object: *solved* = the
 best-ranked grasp (highest max GLI, the ranking Procedure 1 gives a user) passes; *any* = at
-least one passes. Shares come with Wilson 95 % intervals. Every object's results are resumable, like a batch's.
+least one passes. Shares come with Wilson 95 % intervals. Every object's results are
+resumable, like a batch's.
 """
 
 from __future__ import annotations
