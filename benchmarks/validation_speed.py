@@ -7,9 +7,9 @@ grasp is simulated, then validated four ways:
   perturbation to its horizon, with and without friction), the test every earlier result
   used; its frictionless verdict is the one the benchmark's cage protocol reproduces;
 - fast cage protocol: the shared diagram, 4 ms, early verdicts, stop at the first failure
-  (and, for the record, the same at 8 ms, which DexGraspBench uses but the cage does not);
+  (and, for the record, the same at 8 ms, which changed verdicts and is not used);
 - DexGraspBench in full: 4 ms, every direction for its whole 2 s;
-- DexGraspBench fast: 8 ms, early verdicts, stop at the first failure.
+- DexGraspBench fast: 4 ms, early verdicts, stop at the first failure.
 
 Prints the confusion tables (fast against reference) and the median wall time per
 hypothesis of both fast validations together, each process on one core.

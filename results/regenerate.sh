@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every committed result from scratch (about 40 min on 2 cores).
+# Regenerate every committed result from scratch (about 50 min on 2 cores).
 # Usage: bash results/regenerate.sh   (from the repository root, after `make install`)
 # Runs resume: an interrupted regeneration picks up where it stopped, and a folder run with
 # other settings (or another loop set) is refused. FRESH=1 deletes the run databases and logs

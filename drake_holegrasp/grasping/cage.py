@@ -141,10 +141,11 @@ class Protocol:
             the finger drives' 8 N m/rad that is 1.2 N m, under their 1.8 N m limit.
         mass: the object's mass for this protocol (kg), its inertia scaled to match;
             None: the object's own (its density times its solid's volume).
-        time_step: the plant's step (s). Measured against 4 ms full-horizon runs
-            (benchmarks/validation_speed.py): DexGraspBench's verdict is the same at 8 ms
-            on every hypothesis; the frictionless cage's is not (a frictionless ring
-            slipping between fingers is sensitive to it), so it keeps 4 ms.
+        time_step: the plant's step (s). 4 ms for both: measured against 4 ms
+            full-horizon runs on 78 of the five objects' hypotheses
+            (benchmarks/validation_speed.py), 8 ms changed 4 cage verdicts and 3
+            DexGraspBench verdicts (a ring slipping between fingers, a chair bar
+            sliding out), while the early verdicts at 4 ms changed none.
     """
 
     name: str
@@ -178,7 +179,7 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
         Perturbation(f"pull {n}", force=tuple(DEXGRASPBENCH_ACCELERATION * np.asarray(d, float)))
         for n, d in SIX_DIRECTIONS)
     return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement",
-                    mass=mass, time_step=0.008)
+                    mass=mass)
 
 
 def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float = 0.005,

@@ -6,8 +6,7 @@ hypothesis and runs every perturbation to its horizon) this
 
 - shares its set-ups: the hand's start frame is a parameter of the context
   (``BarrettHand.set_start``), so the diagrams are built once per object and protocol;
-- steps DexGraspBench's protocol at 8 ms where it was shown to give the same verdicts
-  (the cage protocol keeps 4 ms: see grasping.cage.Protocol);
+- keeps the reference's 4 ms step (8 ms changed verdicts: see grasping.cage.Protocol);
 - stops a perturbation as soon as its outcome is decided: the object escaped, or it has
   come to rest held (an equilibrium of the simulated system under a constant load);
 - stops a protocol at its first failing perturbation (the grasp has failed it).
