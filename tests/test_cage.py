@@ -70,22 +70,3 @@ def test_plate_without_a_hole_escapes_without_friction():
     assert not cage.caged_without_friction
     escaped = [o.name for o in cage.outcomes if not o.caged]
     assert "gravity +x" in escaped or "gravity -x" in escaped
-
-
-def test_perturbation_source_reads_its_perturbation_from_the_context():
-    # A LeafSystem in isolation: the perturbation is a context value, not an attribute.
-    from drake_holegrasp.sim.cage_diagram import PerturbationSource
-
-    scene = make_hand_scene(object_mesh=make_object("torus"), object_welded=False,
-                            object_gravity=False)
-    source = PerturbationSource(scene.hand, scene.object_body, 2.0, np.zeros(10))
-    ctx = source.CreateDefaultContext()
-    none = source.GetOutputPort("spatial_forces").Eval(ctx)[0]
-    np.testing.assert_allclose(none.F_Bq_W.translational(), 0.0)
-    down = next(p for p in standard_perturbations(2.0) if p.name == "gravity -z")
-    source.set_perturbation(ctx, down)
-    force = source.GetOutputPort("spatial_forces").Eval(ctx)[0].F_Bq_W.translational()
-    assert force[2] < 0 and abs(force[0]) < 1e-9 and abs(force[1]) < 1e-9
-    other = source.CreateDefaultContext()  # another run's context is untouched
-    np.testing.assert_allclose(
-        source.GetOutputPort("spatial_forces").Eval(other)[0].F_Bq_W.translational(), 0.0)

@@ -14,66 +14,16 @@ import time
 
 import numpy as np
 import trimesh
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.cage import CageOutcome, CageResult, Perturbation, standard_perturbations
-from ..hand.plant import BarrettHand
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
+from .validation import HoldSource
 
 # 4 ms: the same 20/20 outcomes as 2 ms on the cup's grasp, in 3.3 s instead of 5.6 s.
 CAGE_TIME_STEP = 0.004
-
-
-class PerturbationSource(LeafSystem):
-    """Outputs the object's applied wrench and the hand's desired state over time.
-
-    The perturbation is an abstract parameter of the context (``set_perturbation``), so
-    one diagram runs every perturbation, each in its own context.
-
-    Output ports:
-        spatial_forces: the perturbation's wrench on the object.
-        desired_state: the hand held at its grasp (the base shaken by ``shake``).
-    """
-
-    def __init__(self, hand: BarrettHand, body, mass: float, p_hold: np.ndarray,
-                 distal_hold: np.ndarray | None = None):
-        super().__init__()
-        self._hand, self._body, self._mass = hand, body, mass
-        self._p_hold = np.asarray(p_hold, float)
-        self._distal_hold = distal_hold
-        self._perturbation = self.DeclareAbstractParameter(
-            AbstractValue.Make(Perturbation("none")))
-        self.DeclareAbstractOutputPort(
-            "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc_forces)
-        self.DeclareVectorOutputPort("desired_state", 2 * len(hand.actuator_order),
-                                     self._calc_desired)
-
-    def perturbation(self, context) -> Perturbation:
-        return context.get_abstract_parameter(self._perturbation).get_value()
-
-    def set_perturbation(self, context, perturbation: Perturbation) -> None:
-        """Apply ``perturbation`` in this (the source's) context."""
-        context.get_mutable_abstract_parameter(self._perturbation).set_value(perturbation)
-
-    def _calc_forces(self, context, output) -> None:
-        f = ExternallyAppliedSpatialForce()
-        f.body_index = self._body.index()
-        f.p_BoBq_B = self._body.default_com()
-        w = self.perturbation(context).wrench(context.get_time(), self._mass)
-        f.F_Bq_W = SpatialForce(w[:3], w[3:])
-        output.set_value([f])
-
-    def _calc_desired(self, context, output: BasicVector) -> None:
-        p = self._p_hold.copy()
-        p[:3] += self.perturbation(context).shake(context.get_time())
-        output.SetFromVector(self._hand.desired_state(p, distal=self._distal_hold))
 
 
 class CageTester:
@@ -113,8 +63,7 @@ class CageTester:
                                 time_step=self.time_step)
         plant, hand, body = scene.plant, scene.hand, scene.object_body
         mass = body.default_mass()
-        source = scene.builder.AddSystem(
-            PerturbationSource(hand, body, mass, self.p_final, self.distal_final))
+        source = scene.builder.AddSystem(HoldSource(hand, body, mass))
         scene.builder.Connect(source.GetOutputPort("spatial_forces"),
                               plant.get_applied_spatial_force_input_port())
         scene.builder.Connect(source.GetOutputPort("desired_state"),
@@ -130,7 +79,8 @@ class CageTester:
         root = simulator.get_mutable_context()
         root.SetTime(0.0)
         diagram.SetDefaultContext(root)
-        source.set_perturbation(source.GetMyMutableContextFromRoot(root), perturbation)
+        source.set_hold(source.GetMyMutableContextFromRoot(root), perturbation, self.p_final,
+                        self.distal_final)
         pc = plant.GetMyMutableContextFromRoot(root)
         hand.set_positions(pc, self.p_final, self.distal_final)
         hand.lock_fingers(pc)
