@@ -41,10 +41,7 @@ def _plan(name: str, per_object: int | None):
 
 
 def _one(job) -> dict:
-    from pydrake.math import RigidTransform, RotationMatrix
-
     from drake_holegrasp.grasping.cage import cage_protocol, dexgraspbench_protocol
-    from drake_holegrasp.objects.mass import mass_properties
     from drake_holegrasp.sim.cage_diagram import CAGE_TIME_STEP, cage_test_of
     from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram, run_grasp
     from drake_holegrasp.sim.validation import GraspValidator, validate_grasp
@@ -53,15 +50,14 @@ def _one(job) -> dict:
     name, index, per_object = job
     if _STATE.get("name") != name:
         src, plan = _plan(name, per_object)
-        mass = mass_properties(src.mesh, 600.0).mass
+        fast = GraspValidator(src.mesh)
         _STATE.clear()
         _STATE.update(name=name, src=src, plan=plan,
                       diagram=build_grasp_diagram(src.points, src.mesh, loops=plan.loops),
-                      fast=GraspValidator(src.mesh),
-                      full=GraspValidator(src.mesh, time_step=CAGE_TIME_STEP),
+                      fast=fast, full=GraspValidator(src.mesh, time_step=CAGE_TIME_STEP),
                       fast8=GraspValidator(src.mesh, time_step=0.008),
-                      cage=cage_protocol(mass), dex=dexgraspbench_protocol(),
-                      cage_short=cage_protocol(mass))
+                      cage=cage_protocol(fast.mass), dex=dexgraspbench_protocol(),
+                      cage_short=cage_protocol(fast.mass))
     s = _STATE
     loop, segment, approach = s["plan"].tasks[index]
     grasp = run_grasp(s["src"].points, s["src"].mesh, loop, segment, loops=s["plan"].loops,
@@ -72,9 +68,7 @@ def _one(job) -> dict:
     t1 = time.perf_counter()
     fast = validate_grasp(s["fast"], grasp, points, (s["cage"], s["dex"]))
     t2 = time.perf_counter()
-    short = s["fast8"].validate(s["cage_short"], RigidTransform(
-        RotationMatrix(np.asarray(grasp.start_pose)[:3, :3]), np.asarray(grasp.start_pose)[:3, 3]),
-        np.array(list(grasp.final_state.values())), grasp.final_distal, points)
+    short = validate_grasp(s["fast8"], grasp, points, (s["cage_short"],))["cage"]
     full_dex = validate_grasp(s["full"], grasp, points, (s["dex"],), early=False,
                               stop_at_failure=False)["dexgraspbench"]
     return {"object": name, "task": index, "gli": grasp.max_linking,

@@ -30,6 +30,7 @@ from drake_holegrasp.objects.benchmark_set import (
     MANIFEST,
     BenchmarkSource,
     file_sha256,
+    load_mesh_file,
 )
 
 MW = "assets/objects/meshes/"
@@ -152,8 +153,6 @@ def euler_genus(mesh) -> int | None:
 
 
 def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
-    from drake_holegrasp.objects.benchmark_set import BenchmarkObject, load_benchmark_mesh
-
     target = out_dir / "meshes" / f"{src.name}{'.stl' if src.compose else file.suffix.lower()}"
     target.parent.mkdir(parents=True, exist_ok=True)
     if src.compose:
@@ -173,8 +172,7 @@ def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
            "file": str(target.relative_to(out_dir)), "scale": src.scale, "why": src.why,
            "kind": src.kind, "procedural": src.procedural, "genus_voxel": 0,
            "components": 0, "genus_euler": None, "extents_m": [0.0, 0.0, 0.0]}
-    mesh = load_benchmark_mesh(BenchmarkObject(**{**doc, "extents_m": (0, 0, 0)}), False,
-                               out_dir)
+    mesh = load_mesh_file(target, src.scale)
     b0, b1, _ = voxel_betti(mesh)
     doc.update(genus_voxel=int(b1), components=int(b0), genus_euler=euler_genus(mesh),
                extents_m=[round(float(x), 4) for x in mesh.extents])
@@ -183,10 +181,6 @@ def _entry(src: BenchmarkSource, file: Path, out_dir: Path) -> dict:
 
 def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
     """pybullet's random_urdfs in numeric order, screened (see the module's docstring)."""
-    from drake_holegrasp.grasping.hypotheses import graspable_loops
-    from drake_holegrasp.topology.holes import mean_spacing
-    from drake_holegrasp.topology.loops import compute_loops
-
     kept: list[dict] = []
     if limit <= 0:
         return kept
@@ -205,8 +199,7 @@ def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
             print(f"  {src.name}: skipped ({exc})", flush=True)
             (out_dir / "meshes" / f"{src.name}.obj").unlink(missing_ok=True)
             continue
-        if doc["genus_voxel"] < 1 or not _finger_fits(src, out_dir, compute_loops,
-                                                       graspable_loops, mean_spacing):
+        if doc["genus_voxel"] < 1 or not _finger_fits(out_dir / doc["file"], src.scale):
             (out_dir / doc["file"]).unlink()
             continue
         print(f"  {src.name}: kept (voxel genus {doc['genus_voxel']})", flush=True)
@@ -216,22 +209,13 @@ def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
     return kept
 
 
-def _finger_fits(src, out_dir, compute_loops, graspable_loops, mean_spacing) -> bool:
-    from drake_holegrasp.objects.benchmark_set import BenchmarkObject, load_benchmark_mesh
+def _finger_fits(path: Path, scale: float) -> bool:
+    """Whether Procedure 1's planning at defaults accepts a loop of the shape's cloud."""
+    from drake_holegrasp.experiments.procedure1 import Procedure1Config, plan_procedure1
     from drake_holegrasp.objects.sampling import sample_surface
 
-    doc = {"name": src.name, "package": "", "dist": "", "version": "", "path": "",
-           "licence": "", "sha256": "", "file": f"meshes/{src.name}.obj", "scale": src.scale,
-           "why": "", "kind": "", "procedural": True, "genus_voxel": 0, "components": 0,
-           "genus_euler": None, "extents_m": (0, 0, 0)}
-    mesh = load_benchmark_mesh(BenchmarkObject(**doc), check=False, root=out_dir)
-    points = sample_surface(mesh, 2100, 0.003, 0)
-    loops = compute_loops(points)
-    verdicts = graspable_loops([lp.length for lp in loops.loops],
-                               apertures=[lp.hole.aperture if lp.hole else np.inf
-                                          for lp in loops.loops],
-                               spacing=mean_spacing(points), num_points=len(points))
-    return any(v.accepted for v in verdicts)
+    points = sample_surface(load_mesh_file(path, scale), 2100, 0.003, 0)
+    return any(v.accepted for v in plan_procedure1(points, Procedure1Config()).verdicts)
 
 
 BICYCLE_NOTICE = (

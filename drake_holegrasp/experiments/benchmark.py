@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from ..errors import one_line  # noqa: E402
+from ..errors import UnknownObjectError, one_line  # noqa: E402
 from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
@@ -171,8 +171,6 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     objects = [o for o in benchmark_objects() if names is None or o.name in names]
     unknown = sorted(set(names or ()) - {o.name for o in objects})
     if unknown:
-        from ..errors import UnknownObjectError
-
         raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}")
     rows: dict[str, dict] = {}
     planned: list[_Planned] = []

@@ -159,17 +159,12 @@ def _run_one(task: Task) -> dict:
 def _validate(result, loop_points: np.ndarray) -> dict:
     """Both benchmark protocols on a finished grasp, on the worker's shared validator."""
     from ..grasping.cage import cage_protocol, dexgraspbench_protocol
-    from ..objects.mass import mass_properties
     from ..sim.validation import GraspValidator, validate_grasp
 
     w, cfg = _WORKER, _WORKER["config"]
     if "validator" not in w:
-        props = mass_properties(w["mesh"], cfg.density)
-        density = cfg.density if cfg.object_mass is None else \
-            cfg.density * cfg.object_mass / props.mass
-        w["validator"] = GraspValidator(w["mesh"], density)
-        w["protocols"] = (cage_protocol(props.mass * density / cfg.density),
-                          dexgraspbench_protocol())
+        w["validator"] = GraspValidator(w["mesh"], cfg.density, cfg.object_mass)
+        w["protocols"] = (cage_protocol(w["validator"].mass), dexgraspbench_protocol())
     found = validate_grasp(w["validator"], result, loop_points, w["protocols"])
     return {name: r.to_json() for name, r in found.items()}
 

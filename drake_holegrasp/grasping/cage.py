@@ -90,7 +90,6 @@ class CageOutcome:
     end_time: float | None = None  # when the run stopped (s): escaped, settled or the horizon
     settled: bool = False  # stopped early because the object had come to rest, held
     peak_loop_to_palm: float | None = None  # the farthest the loop got from the palm (m)
-    confirmed: bool = False  # re-run at the reference time step (see sim.validation)
 
 
 @dataclass

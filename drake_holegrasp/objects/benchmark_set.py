@@ -114,24 +114,27 @@ def file_sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def load_benchmark_mesh(obj: BenchmarkObject, check: bool = True,
-                        root: Path | None = None) -> trimesh.Trimesh:
+def load_benchmark_mesh(obj: BenchmarkObject, check: bool = True) -> trimesh.Trimesh:
     """The object's mesh in metres, as shipped: texture seams welded, one uniform scale.
 
     Args:
         check: compare the file's SHA-256 with the manifest's.
-        root: the folder holding ``obj.file`` (default: the package's object set).
 
     Raises:
         InputFileError: the copied file is missing or differs from its source (SHA-256).
     """
-    path = (BENCHMARK_DIR if root is None else Path(root)) / obj.file
+    path = BENCHMARK_DIR / obj.file
     if not path.is_file():
         raise InputFileError(f"{obj.name}: {path} is missing; run `make collect-objects`")
     if check and file_sha256(path) != obj.sha256:
         raise InputFileError(f"{obj.name}: {path} is not the file collected from {obj.dist} "
                              f"{obj.version} (SHA-256 differs); run `make collect-objects`")
+    return load_mesh_file(path, obj.scale)
+
+
+def load_mesh_file(path: Path, scale: float) -> trimesh.Trimesh:
+    """A mesh file as the set uses it: texture seams welded, one uniform scale."""
     mesh = trimesh.load(path, force="mesh", process=True)
     mesh.merge_vertices(merge_tex=True, merge_norm=True)
-    mesh.apply_scale(obj.scale)
+    mesh.apply_scale(scale)
     return mesh

@@ -1,5 +1,5 @@
-"""Validating final grasps on one object, fast: one diagram per friction, every
-hypothesis, every protocol (grasping.cage.Protocol), early verdicts.
+"""Validating final grasps on one object, fast: one diagram per protocol for every
+hypothesis (grasping.cage.Protocol), early verdicts.
 
 Against the reference test (:mod:`.cage_diagram`, which builds two diagrams per
 hypothesis and runs every perturbation to its horizon) this
@@ -89,23 +89,24 @@ class GraspValidator:
 
     Args:
         object_mesh: the object's contact mesh at its pose in the world.
-        density: kg/m^3 for its mass and inertia (see objects.mass_properties).
+        density: kg/m^3 of its solid (objects.mass.mass_properties), for its mass and
+            inertia.
+        mass: the object's own mass (kg), e.g. from its model file; None: from ``density``.
+            A protocol with a mass of its own (DexGraspBench's) overrides it.
         time_step: the plant's step (s) for every protocol; None: each protocol's own.
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, density: float = 600.0,
-                 time_step: float | None = None):
+                 mass: float | None = None, time_step: float | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
         self._setups: dict[tuple, tuple] = {}
-        self._own_mass: float | None = None
+        self._solid_mass = mass_properties(object_mesh, density).mass
+        self.mass = self._solid_mass if mass is None else float(mass)
 
     def _density(self, protocol: Protocol) -> float:
-        """The density that gives the object the protocol's mass."""
-        if protocol.mass is None:
-            return self.density
-        if self._own_mass is None:
-            self._own_mass = mass_properties(self.mesh, self.density).mass
-        return self.density * protocol.mass / self._own_mass
+        """The density that gives the object the protocol's mass (or its own)."""
+        mass = self.mass if protocol.mass is None else protocol.mass
+        return self.density * mass / self._solid_mass
 
     def _setup(self, protocol: Protocol):
         key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol))
@@ -155,11 +156,11 @@ class GraspValidator:
     def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
                  p_final: np.ndarray, distal_final, loop: np.ndarray,
                  early: bool) -> CageOutcome:
-        scene, source, diagram, simulator, scratch = self._setup(protocol)
+        scene, simulator, scratch, pc = self._start(protocol, pert, start, p_final,
+                                                    distal_final)
         plant, body = scene.plant, scene.object_body
-        pc = self._start(protocol, pert, start, p_final, distal_final)
         com0 = body.default_com()
-        steady_from = max(pert.impulse_time if any(pert.impulse) else 0.0, 0.0) + SETTLE_AFTER
+        steady_from = (pert.impulse_time if any(pert.impulse) else 0.0) + SETTLE_AFTER
         shaking = bool(np.any(pert.shake_amplitude))
         speeds, spins = [], []
         min_link, escape, settled = np.inf, None, False
@@ -192,7 +193,7 @@ class GraspValidator:
     def _start(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
                p_final: np.ndarray, distal_final):
         """Reset the protocol's simulator to the grasp, held as the protocol says, with
-        ``pert`` applied; returns the plant's context."""
+        ``pert`` applied; returns (scene, simulator, scratch context, plant context)."""
         scene, source, diagram, simulator, scratch = self._setup(protocol)
         plant, hand = scene.plant, scene.hand
         root = simulator.get_mutable_context()
@@ -213,7 +214,7 @@ class GraspValidator:
         source.set_hold(source.GetMyMutableContextFromRoot(root), pert, p_hold, distal_hold)
         plant.SetFreeBodyPose(pc, scene.object_body, RigidTransform())
         simulator.Initialize()
-        return pc
+        return scene, simulator, scratch, pc
 
     @staticmethod
     def _check(protocol: Protocol, scene, pc, scratch, loop: np.ndarray,
