@@ -1,21 +1,35 @@
-"""Benchmark: which loops are holes? Candidate tests against the true number of holes.
+"""Benchmark: which loops are holes a finger passes? Scales and hole tests against an oracle.
 
-For the built-in objects at 0.6, 1, 1.6 and 2x and the third-party objects at their stated
-scales, 5 seeds each (2100 points, 0.3 cm noise, the 4 cm rule), the loop count of each
-candidate test against the object's genus, and the share of cases right:
-- ``raw``: every class of H1 (today's default);
-- ``persistence>=R``: the loops whose bar has death / birth >= R;
-- ``disc>=K``: the empty-disc test (topology/holes.py), aperture >= K x local spacing.
-A case is "lost" when a test keeps fewer loops than the object has holes. The cost of the
-empty-disc test is printed beside the loops' own.
+Cases: the built-in objects at 0.6, 1, 1.6 and 2x (and the cup at 0.4x), the third-party
+objects of ``objects.third_party`` and the 31 objects of the caging benchmark's set, each at
+its stated scale. The truth for each comes from the mesh, not from a cloud: the oracle of
+``objects.voxel_topology`` (b1 of the voxel solid: every hole; b1 of the solid dilated by the
+finger's 9 mm radius: the holes a finger passes). It is cached in ``hole_truth.json`` beside
+this script, keyed by each mesh's digest, and recomputed for a mesh that changed.
 
-    python benchmarks/hole_tests.py [--seeds 5] [--points 2100] [--noise 0.003]
+Each cloud (``--points``, ``--noise``, ``--seeds`` seeds) gets its exact H1 at every candidate
+scale (the paper's 4 cm; ``c`` x the median point spacing, at most 4 cm), and each candidate
+test labels its classes: ``raw`` (every class), ``persistence>=R`` (death / birth), and
+``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing). A loop is
+counted as a finger-sized hole when the test keeps it and its empty disc is at least the
+finger's radius (``graspable``, as Procedure 1 decides). A case is right when that count
+equals the oracle's finger-sized holes, and "lost" when it is smaller.
+
+    python benchmarks/hole_tests.py                      # every candidate, 2100 points, 0.3 cm
+    python benchmarks/hole_tests.py --points 1000 --scales spacing6 --tests disc>=3.5
+    python benchmarks/hole_tests.py --noise 0 --seeds 3 --scales spacing6,paper4cm
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
 import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
 
 from drake_holegrasp.objects import (
     EXPECTED_HOLES,
@@ -24,22 +38,110 @@ from drake_holegrasp.objects import (
     make_object,
     sample_surface,
 )
-from drake_holegrasp.topology import compute_loops
-from drake_holegrasp.topology.holes import hole_evidence
+from drake_holegrasp.objects.benchmark_set import (
+    benchmark_object,
+    benchmark_objects,
+    load_benchmark_mesh,
+)
+from drake_holegrasp.objects.voxel_topology import voxel_holes
+from drake_holegrasp.topology import PAPER_MAX_EDGE, compute_loops
+from drake_holegrasp.topology.complex import median_spacing
 
-#: The third-party objects' holes, by inspection of their meshes (each a single ring or handle).
-THIRD_PARTY_HOLES = {name: 1 for name in THIRD_PARTY_OBJECTS}
-SCALES = (0.6, 1.0, 1.6, 2.0)
-PERSISTENCE = (1.3, 1.6)
-DISC = (3.0, 3.5, 4.0)
+TRUTH = Path(__file__).with_name("hole_truth.json")
+FINGER_RADIUS = 0.009  # m: the Barrett finger is 18 mm thick (grasping.hypotheses)
+#: candidate scales: (factor x the median spacing, cap); None: the paper's 4 cm.
+SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0, PAPER_MAX_EDGE),
+          "spacing6": (6.0, PAPER_MAX_EDGE), "spacing8": (8.0, PAPER_MAX_EDGE),
+          "spacing5-uncapped": (5.0, np.inf), "spacing6-uncapped": (6.0, np.inf),
+          "spacing8-uncapped": (8.0, np.inf)}
+TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4")
 
 
-def cases():
-    for name, holes in sorted(EXPECTED_HOLES.items()):
-        for scale in SCALES:
-            yield f"{name} x{scale:g}", lambda n=name, s=scale: make_object(n, s), holes
-    for name, holes in sorted(THIRD_PARTY_HOLES.items()):
-        yield name, lambda n=name: load_third_party(n), holes
+def cases() -> list[tuple[str, str, object]]:
+    """(label, group, mesh builder) of every case."""
+    out = []
+    for name in sorted(EXPECTED_HOLES):
+        for scale in ((0.4,) if name == "cup" else ()) + (0.6, 1.0, 1.6, 2.0):
+            out.append((f"{name} x{scale:g}", "stand-in", (name, scale)))
+    for name in sorted(THIRD_PARTY_OBJECTS):
+        out.append((name, "third-party", ("third_party", name)))
+    for obj in benchmark_objects():
+        out.append((obj.name, "benchmark set", ("benchmark", obj.name)))
+    return out
+
+
+def build(spec):
+    kind, name = spec
+    if kind == "third_party":
+        return load_third_party(name)
+    if kind == "benchmark":
+        return load_benchmark_mesh(benchmark_object(name))
+    return make_object(kind, name)
+
+
+def mesh_digest(mesh) -> str:
+    h = hashlib.sha256(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
+    return h.hexdigest()[:16]
+
+
+def _truth_of(args):
+    label, spec = args
+    mesh = build(spec)
+    return label, {"digest": mesh_digest(mesh), **voxel_holes(mesh, FINGER_RADIUS).to_json()}
+
+
+def truth(all_cases, workers: int) -> dict:
+    """The oracle's answer for every case, from the cache where the mesh is unchanged."""
+    cached = json.loads(TRUTH.read_text()) if TRUTH.exists() else {}
+    todo = []
+    for label, _, spec in all_cases:
+        entry = cached.get(label)
+        if entry is None or entry["digest"] != mesh_digest(build(spec)):
+            todo.append((label, spec))
+    if todo:
+        print(f"oracle: voxel holes of {len(todo)} mesh(es) ...", flush=True)
+        with ProcessPoolExecutor(workers) as pool:
+            for label, entry in pool.map(_truth_of, todo):
+                cached[label] = entry
+                TRUTH.write_text(json.dumps(dict(sorted(cached.items())), indent=1) + "\n")
+                print(f"  {label}: genus {entry['genus']}, finger-sized {entry['finger_holes']}",
+                      flush=True)
+    return cached
+
+
+def _labels(result, test: str) -> list[bool]:
+    """Which of the classes a test keeps."""
+    if test == "raw":
+        return [True] * len(result.loops)
+    kind, value = test.split(">=")
+    if kind == "persistence":
+        return [lp.death / lp.birth >= float(value) for lp in result.loops]
+    return [lp.hole.ratio >= float(value) for lp in result.loops]
+
+
+def _run_case(args):
+    label, spec, points, noise, seeds, scales, tests = args
+    mesh = build(spec)
+    rows = []
+    for seed in range(seeds):
+        pts = sample_surface(mesh, points, noise, seed)
+        spacing = median_spacing(pts)
+        for scale in scales:
+            rule = SCALES[scale]
+            max_edge = PAPER_MAX_EDGE if rule is None else min(rule[0] * spacing, rule[1])
+            t0 = time.perf_counter()
+            result = compute_loops(pts, max_edge, holes="all")
+            seconds = time.perf_counter() - t0
+            for test in tests:
+                keep = _labels(result, test)
+                holes = sum(keep)
+                finger = sum(k and lp.hole.aperture >= FINGER_RADIUS
+                             for k, lp in zip(keep, result.loops))
+                rows.append({"case": label, "seed": seed, "scale": scale, "test": test,
+                             "holes": holes, "finger": finger, "classes": len(result.loops),
+                             "seconds": seconds, "hole_seconds": result.timings["loops.holes"]})
+    return rows
 
 
 def main() -> None:
@@ -47,41 +149,70 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--points", type=int, default=2100)
     parser.add_argument("--noise", type=float, default=0.003)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--scales", default=",".join(SCALES),
+                        help="comma-separated candidate scales (default: all)")
+    parser.add_argument("--tests", default=",".join(TESTS),
+                        help="comma-separated candidate tests (default: all)")
+    parser.add_argument("--cases", default=None, help="only cases whose label has this text")
+    parser.add_argument("--json", default=None, help="write every row here")
     args = parser.parse_args()
-    tests = ["raw", *(f"persistence>={r:g}" for r in PERSISTENCE),
-             *(f"disc>={k:g}" for k in DISC)]
-    right = {t: 0 for t in tests}
-    lost = {t: 0 for t in tests}
-    total, t_loops, t_disc = 0, 0.0, 0.0
-    print("case | holes | " + " | ".join(tests))
-    for label, build, holes in cases():
-        mesh = build()
-        counts = {t: [] for t in tests}
-        for seed in range(args.seeds):
-            pts = sample_surface(mesh, args.points, args.noise, seed)
-            t0 = time.perf_counter()
-            result = compute_loops(pts, 0.04)
-            t1 = time.perf_counter()
-            evidence = hole_evidence(pts, [lp.points for lp in result.loops])
-            t2 = time.perf_counter()
-            t_loops, t_disc = t_loops + t1 - t0, t_disc + t2 - t1
-            bars = [lp.death / lp.birth for lp in result.loops]
-            counts["raw"].append(len(result.loops))
-            for r in PERSISTENCE:
-                counts[f"persistence>={r:g}"].append(sum(b >= r for b in bars))
-            for k in DISC:
-                counts[f"disc>={k:g}"].append(sum(e.ratio >= k for e in evidence))
-            total += 1
-        for t in tests:
-            right[t] += sum(c == holes for c in counts[t])
-            lost[t] += sum(c < holes for c in counts[t])
-        print(f"{label} | {holes} | " + " | ".join(",".join(map(str, counts[t])) for t in tests),
-              flush=True)
-    print(f"\n{total} clouds; share with the right count (lost: fewer loops than holes):")
-    for t in tests:
-        print(f"  {t:16s} {right[t]:4d} of {total} ({100 * right[t] / total:.0f} %), "
-              f"lost in {lost[t]}")
-    print(f"time: loops {t_loops:.1f} s, empty-disc test {t_disc:.1f} s in all")
+    scales, tests = args.scales.split(","), args.tests.split(",")
+    unknown = sorted(set(scales) - set(SCALES)) + sorted(set(tests) - set(TESTS))
+    if unknown:
+        parser.error(f"unknown candidate(s) {', '.join(unknown)}; scales: {', '.join(SCALES)}; "
+                     f"tests: {', '.join(TESTS)}")
+    shown_candidate = ("spacing6" if "spacing6" in scales else scales[0],
+                       "disc>=3.5" if "disc>=3.5" in tests else tests[0])
+    all_cases = [c for c in cases() if args.cases is None or args.cases in c[0]]
+    oracle = truth(all_cases, args.workers)
+    jobs = [(label, spec, args.points, args.noise, args.seeds, scales, tests)
+            for label, _, spec in all_cases]
+    rows = []
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(args.workers) as pool:
+        for i, case_rows in enumerate(pool.map(_run_case, jobs)):
+            rows += case_rows
+            label = jobs[i][0]
+            truth_ = oracle[label]
+            shown = [r for r in case_rows if (r["scale"], r["test"]) == shown_candidate]
+            print(f"{label:24s} genus {truth_['genus']:2d} finger {truth_['finger_holes']:2d} | "
+                  f"{shown[0]['scale']}:{shown[0]['test']} "
+                  f"{','.join(str(r['finger']) for r in shown)}  (classes "
+                  f"{','.join(str(r['classes']) for r in shown)})", flush=True)
+    wall = time.perf_counter() - t0
+    groups = {label: group for label, group, _ in all_cases}
+    clouds = len(all_cases) * args.seeds
+    print(f"\n{clouds} clouds ({args.points} points, noise {args.noise} m, {args.seeds} seeds); "
+          "share whose finger-sized loops equal the oracle's finger-sized holes (lost: fewer):")
+    print("candidate | all | stand-ins | third-party | benchmark set | lost | median s")
+    best = None
+    for scale in scales:
+        for test in tests:
+            sel = [r for r in rows if r["scale"] == scale and r["test"] == test]
+            right = [r["finger"] == oracle[r["case"]]["finger_holes"] for r in sel]
+            lost = sum(r["finger"] < oracle[r["case"]]["finger_holes"] for r in sel)
+            by = {g: [ok for r, ok in zip(sel, right) if groups[r["case"]] == g]
+                  for g in ("stand-in", "third-party", "benchmark set")}
+            share = 100 * np.mean(right)
+            cells = " | ".join(f"{100 * np.mean(v):.0f} %" if v else "-" for v in by.values())
+            print(f"{scale}:{test} | {sum(right)}/{len(sel)} = {share:.1f} % | {cells} | "
+                  f"{lost} | {np.median([r['seconds'] for r in sel]):.3f}")
+            if best is None or share > best[0]:
+                best = (share, f"{scale}:{test}")
+    sel = [r for r in rows if f"{r['scale']}:{r['test']}" == best[1]]
+    wrong = [r for r in sel if r["finger"] != oracle[r["case"]]["finger_holes"]]
+    print(f"\nbest {best[1]}: wrong on {len(wrong)} clouds:")
+    for r in wrong:
+        print(f"  {r['case']} seed {r['seed']}: {r['finger']} finger-sized loops, oracle "
+              f"{oracle[r['case']]['finger_holes']} (classes {r['classes']})")
+    secs = np.array([r["seconds"] for r in sel])
+    hole = np.array([r["hole_seconds"] for r in sel])
+    print(f"time of {best[1]}: loops median {np.median(secs):.3f} s (max {secs.max():.2f}), of "
+          f"which the empty-disc test median {np.median(hole):.3f} s (max {hole.max():.2f}); "
+          f"wall {wall:.0f} s")
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows))
 
 
 if __name__ == "__main__":

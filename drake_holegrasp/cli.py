@@ -33,7 +33,14 @@ from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .objects.cache import write_atomically
 from .provenance import provenance
-from .topology import DEFAULT_MAX_EDGE, HolegraspError, compute_loops
+from .topology import (
+    DEFAULT_MAX_EDGE,
+    MAX_EDGE_MODES,
+    HolegraspError,
+    compute_loops,
+    resolve_max_edge,
+    validate_points,
+)
 from .topology.loops import HOLE_MODES
 
 DEFAULTS = GraspConfig()
@@ -114,14 +121,17 @@ def _writable_dir(text: str) -> Path:
 
 
 def _max_edge(text: str):
-    if text == "auto":
-        return "auto"
+    if text in MAX_EDGE_MODES:
+        return text
     return _number(text)
 
 
 def _resolve_max_edge(points, max_edge) -> float:
-    """A number, or 'auto': chosen from the persistence of H1 (the bars that live at least
-    3 times as long as they took to form; see topology.persistence.choose_max_edge)."""
+    """A number; 'spacing' (6 x the cloud's median point spacing); or 'auto': chosen
+    from the persistence of H1 (the bars that live at least 3 times as long as they took to
+    form; see topology.persistence.choose_max_edge)."""
+    if max_edge == "spacing":
+        return resolve_max_edge(validate_points(points), max_edge)
     if max_edge != "auto":
         return max_edge
     from .topology.persistence import choose_max_edge
@@ -142,8 +152,10 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
 
 def _add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
-                   help="edge threshold of the filtered Delaunay complex in metres (default "
-                   "0.04, the paper's), or 'auto' to choose it from the persistence of H1")
+                   help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
+                   "the paper's); 'spacing' (default): 6 x the cloud's median point spacing, "
+                   "so the scale follows the sampling and holes a finger passes stay open; "
+                   "'auto': chosen from the persistence of H1")
     p.add_argument("--points", type=_positive_int, default=2100,
                    help="points sampled from a mesh or built-in object (default 2100)")
     p.add_argument("--noise", type=_non_negative_number, default=0.0,
@@ -199,6 +211,7 @@ def _cmd_loops(args: argparse.Namespace) -> int:
     doc["input"] = _input_doc(src, args)
     doc["provenance"] = provenance()
     print(result.message)
+    print(f"  {result.scale_note}")
     if result.complex.voids_filled:
         print(f"  filled {result.complex.voids_filled} enclosed void(s): Betti numbers "
               f"{list(result.complex.betti_unfilled)} before")

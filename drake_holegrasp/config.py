@@ -57,7 +57,9 @@ class GraspConfig:
     """The settings of a grasp run, with their defaults.
 
     Attributes:
-        max_edge: the filtered Delaunay complex keeps edges up to this long (m).
+        max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
+            scale resolved per cloud: "spacing" (the default, 6 x the median point spacing)
+            or "auto" (from persistence).
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
         min_persistence: drop loops whose death / birth ratio is below this (None: keep).
@@ -92,7 +94,7 @@ class GraspConfig:
         auto_grasp: the approach and closing settings.
     """
 
-    max_edge: float = DEFAULT_MAX_EDGE
+    max_edge: float | str = DEFAULT_MAX_EDGE
     max_segment: float = DEFAULT_MAX_SEGMENT
     fill_voids: bool = True
     min_persistence: float | None = None

@@ -18,7 +18,10 @@ def test_loops_json_and_html(tmp_path, capsys):
     assert main(["loops", "cup", "--points", "2100", "--noise", "0.003", "--json", str(out),
                  "--html", str(html)]) == 0
     doc = json.loads(out.read_text())
-    assert doc["num_points"] == 2100 and doc["max_edge"] == 0.04
+    assert doc["num_points"] == 2100
+    # the default scale: 6 x the median spacing, and what it cannot show
+    assert doc["max_edge"] == pytest.approx(6 * doc["spacing"])
+    assert doc["smallest_hole"] == pytest.approx(2 * doc["max_edge"] / np.sqrt(3))
     assert doc["betti"] == [1, 1, 0]
     assert set(doc["complex"]) == {"vertices", "edges", "triangles", "tetrahedra"}
     (lp,) = doc["loops"]
@@ -26,7 +29,7 @@ def test_loops_json_and_html(tmp_path, capsys):
     assert pts.shape == (len(lp["vertices"]), 3)
     assert lp["length"] == pytest.approx(np.linalg.norm(np.roll(pts, -1, 0) - pts, axis=1).sum())
     birth, death = lp["persistence"]
-    assert birth <= 0.04 < death
+    assert birth <= doc["max_edge"] < death
     assert {"complex", "loops"} <= set(doc["timings"])
     text = html.read_text()
     assert len(text) > 100_000 and "three" in text.lower()
@@ -104,7 +107,9 @@ def test_unknown_object_names_the_known_ones():
 
 def test_grasp_with_approach_fallback_and_a_trace_plot(tmp_path, capsys):
     out, png = tmp_path / "torus.json", tmp_path / "torus.png"
-    assert main(["grasp", "torus_pybullet", "--approach-fallback", "--json", str(out),
+    # at the paper's 4 cm every segment's approach in its plane crosses the tube
+    assert main(["grasp", "torus_pybullet", "--max-edge", "0.04", "--approach-fallback",
+                 "--json", str(out),
                  "--plot", str(png)]) == 0
     assert "approached at" in capsys.readouterr().out
     doc = json.loads(out.read_text())

@@ -84,9 +84,26 @@ def test_faces_respect_max_edge():
     assert cx.euler_characteristic == cx.betti[0] - cx.betti[1] + cx.betti[2]
 
 
-def test_default_max_edge_is_four_centimetres():
-    cx = filtered_delaunay(torus_points(300, 0.08, 0.015, seed=5))
-    assert cx.max_edge == 0.04
+def test_default_max_edge_is_six_spacings_and_scale_free():
+    """The default scale: 6 x the median nearest-neighbour spacing, so a cloud scaled by k
+    gets k x the edge and the same complex; a length is used as given."""
+    from scipy.spatial import cKDTree
+
+    for n in (300, 3000, 20000):
+        pts = torus_points(n, 0.08, 0.015, seed=5)
+        spacing = np.median(cKDTree(pts).query(pts, k=2)[0][:, 1])
+        cx = filtered_delaunay(pts)
+        assert cx.max_edge == pytest.approx(6 * spacing, rel=1e-12)
+        assert filtered_delaunay(pts, 0.04).max_edge == 0.04
+        big = filtered_delaunay(pts * 7.0)
+        assert big.max_edge == pytest.approx(7.0 * cx.max_edge, rel=1e-9)
+        assert big.betti == cx.betti and big.sizes() == cx.sizes()
+
+
+@pytest.mark.parametrize("value", ["fine", "-1", -0.01, float("nan"), None])
+def test_max_edge_that_is_neither_a_length_nor_a_scale_is_refused(value):
+    with pytest.raises(ComplexParameterError, match="max_edge"):
+        filtered_delaunay(torus_points(300, 0.08, 0.015, seed=5), value)
 
 
 @pytest.mark.parametrize(

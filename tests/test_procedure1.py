@@ -145,7 +145,7 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     paper_plan = plan_procedure1(src.points, CONFIG)
-    assert paper_plan.tasks == [] and len(paper_plan.records) == 6
+    assert paper_plan.tasks == [] and paper_plan.records
     assert all("obstructed" in r["reason"] for r in paper_plan.records)
     config = Procedure1Config(max_hypotheses=1, approach_fallback=True)
     result = run_procedure1(src.points, src.mesh, tmp_path, config, workers=1, progress=False)

@@ -87,7 +87,7 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
         return {**row, "status": "not run", "simulated": 0, "why_nothing": error}
     hyps = [r for r in result.records if r.get("segment") is not None]
     sim = [r for r in result.simulated if r.get("validation")]
-    row.update(status="done", loops=len(result.loops),
+    row.update(status="done", loops=len(result.loops), resolution=result.resolution,
                graspable_loops=sum(1 for lp in result.loops if lp["accepted"]),
                initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r["accepted"]),
                simulated=len(sim), failed=sum(1 for r in hyps if r.get("failed")),
@@ -110,7 +110,8 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
 
 def _why_nothing(result: Procedure1Result) -> str:
     if not result.loops:
-        return "no loop"
+        note = (result.resolution or {}).get("note")
+        return "no loop" + (f" ({note})" if note else "")
     if not any(lp["accepted"] for lp in result.loops):
         reasons = sorted({lp["reason"] for lp in result.loops if lp.get("reason")})
         return "no loop a hand can use: " + "; ".join(reasons)

@@ -177,8 +177,11 @@ def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
     persistence = ("" if config.min_persistence is None else
                    f", loops with death / birth below {config.min_persistence} dropped (tears; "
                    "the most persistent is kept)")
+    scale = (f"{config.max_edge} m" if not isinstance(config.max_edge, str) else
+             "6 x the cloud's median point spacing" if config.max_edge == "spacing"
+             else "chosen from H1 persistence")
     return (f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "
-            f"{config.max_edge} m, {voids}{persistence}; obstruction clearance "
+            f"{scale}, {voids}{persistence}; obstruction clearance "
             f"{config.clearance} m; hand-size rule: loops shorter than "
             f"{config.min_loop_length:.3f} m rejected"
             + (f"; at most {max_hypotheses} hypotheses per {what} (evenly spaced)"
@@ -253,7 +256,7 @@ def real_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
                  controller: ControllerParams | None = None,
                  approach_fallback: bool = False) -> Path:
     """Procedure 1 on the third-party meshes (objects.third_party), as they come, at the
-    five-objects settings: 2100 points, 0.3 cm noise, 4 cm edges; with
+    five-objects settings: 2100 points, 0.3 cm noise, the default complex scale; with
     ``approach_fallback``, obstructed approaches turned in the segment's plane (see
     GraspConfig)."""
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,

@@ -24,9 +24,16 @@ import trimesh
 from tqdm import tqdm
 
 from ..config import GraspConfig
-from ..grasping.hypotheses import graspable_loops, hypothesis_key
+from ..grasping.hypotheses import (
+    HoleResolution,
+    graspable_loops,
+    hole_resolution,
+    hypothesis_key,
+)
+from ..grasping.planning import port_points
 from ..objects.cache import write_atomically
 from ..provenance import provenance
+from ..topology.complex import median_spacing
 from ..topology.holes import mean_spacing
 from .executors import Executor, TaskFailure, make_executor
 from .run_folder import run_setup
@@ -100,6 +107,8 @@ class Procedure1Result:
         betti: the complex's Betti numbers.
         timings: seconds.
         loop_set: the LoopSet itself, computed once and passed on (recordings reuse it).
+        resolution: the complex's scale against the finger (grasping.hypotheses.
+            HoleResolution, JSON-ready).
     """
 
     records: list[dict]
@@ -107,6 +116,7 @@ class Procedure1Result:
     betti: tuple
     timings: dict = field(default_factory=dict)
     loop_set: object = None
+    resolution: dict | None = None
 
     @property
     def accepted(self) -> list[dict]:
@@ -218,6 +228,7 @@ class Procedure1Plan:
     records: list[dict]
     tasks: list[Task]
     plan_time: float
+    resolution: HoleResolution | None = None
 
 
 def plan_procedure1(points: np.ndarray, config: Procedure1Config,
@@ -233,9 +244,14 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
                                 for lp in loops.loops], mean_spacing(points), len(points))
     records, tasks = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.max_hypotheses)
+    resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
+                                 len(points))
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
              len(tasks), len(records))
-    return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0)
+    if resolution.note:
+        log.info("%s: %s", label, resolution.note)
+    return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
+                          resolution)
 
 
 def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
@@ -271,7 +287,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                   "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
                   "points": loops.loops[v.loop].points.tolist()} for v in plan.verdicts]
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
-    result = Procedure1Result(records, loop_docs, loops.betti, timings, loops)
+    result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
+                              plan.resolution.to_json() if plan.resolution else None)
     write_results(out, result, config)
     return result
 
@@ -283,7 +300,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     (with the fallback approaches if the config asks for them)."""
     from ..sim.grasp_diagram import delaunay_surface, plan_segments
 
-    vertices, surface = delaunay_surface(points, config.max_edge)
+    vertices, surface = delaunay_surface(points, loops.max_edge)
     records: list[dict] = []
     tasks: list[Task] = []
     for v in verdicts:
@@ -360,7 +377,8 @@ def _csv_row(r: dict) -> dict:
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
     doc = {"config": config.to_json(), "provenance": provenance(),
-           "betti": list(result.betti), "loops": result.loops,
+           "betti": list(result.betti), "resolution": result.resolution,
+           "loops": result.loops,
            "hypotheses": result.records, "timings": result.timings}
     # Replaced atomically: a crash or a full disk leaves the last complete files.
     write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))

@@ -230,8 +230,8 @@ def common_notes() -> str:
         "(the paper's proportions: a 1 cm mug handle scaled x2.5); the third-party objects "
         "come as their packages ship them, at one stated scale each.",
         "- Initial poses are the segments of the exact shortest loops (our loops are exact, "
-        "ShortLoop's approximate; the segment count follows from the 4 cm edges), so counts "
-        "differ from the paper's with the stand-ins' sizes.",
+        "ShortLoop's approximate; the segment count follows from the complex's edge length), "
+        "so counts differ from the paper's with the stand-ins' sizes.",
         "- The hand is a simulated BH8-280 in Drake (hydroelastic contact, SAP), driven by the "
         "paper's Jacobian-transpose controller in topology coordinates, then auto-grasp. "
         "Linking is the Gauss linking integral of each open control curve with the closed loop; "

@@ -71,6 +71,55 @@ def graspable_loops(lengths, min_length: float = DEFAULT_MIN_LOOP_LENGTH, apertu
     return out
 
 
+@dataclass(frozen=True)
+class HoleResolution:
+    """What the complex's scale lets a cloud show, against the finger.
+
+    A triangle with edges up to ``max_edge`` spans any hole of inradius below
+    max_edge / sqrt(3); where that is wider than the finger, a hole the finger would pass
+    may have been filled, and ``points_needed`` says how dense a cloud would show every one.
+
+    Attributes:
+        max_edge: the complex's edge threshold (m).
+        spacing: the cloud's median point spacing (m).
+        smallest_hole: the narrowest hole the complex shows (m across).
+        finger_holes_visible: every hole a finger passes is wider than ``smallest_hole``.
+        points_needed: None if visible, else about how many points would show them all
+            (at the same spacing factor).
+    """
+
+    max_edge: float
+    spacing: float
+    smallest_hole: float
+    finger_holes_visible: bool
+    points_needed: int | None
+
+    @property
+    def note(self) -> str | None:
+        if self.finger_holes_visible:
+            return None
+        return (f"holes narrower than {self.smallest_hole:.3f} m across are filled at this "
+                f"sampling (max edge {self.max_edge:.3f} m), so a hole a finger passes may be "
+                f"missed; about {self.points_needed} points would show every one")
+
+    def to_json(self) -> dict:
+        return {"max_edge": self.max_edge, "spacing": self.spacing,
+                "smallest_hole": self.smallest_hole,
+                "finger_holes_visible": self.finger_holes_visible,
+                "points_needed": self.points_needed, "note": self.note}
+
+
+def hole_resolution(max_edge: float, spacing: float, num_points: int,
+                    finger_thickness: float = FINGER_THICKNESS) -> HoleResolution:
+    """Whether a complex at ``max_edge`` on a cloud of ``num_points`` at median ``spacing``
+    can show every hole a finger of ``finger_thickness`` passes (see HoleResolution)."""
+    smallest = 2.0 * float(max_edge) / np.sqrt(3.0)
+    visible = bool(smallest <= finger_thickness)
+    # the spacing scales as 1 / sqrt(points): the max edge that shows a finger's hole
+    needed = None if visible else int(np.ceil(num_points * (smallest / finger_thickness) ** 2))
+    return HoleResolution(float(max_edge), float(spacing), smallest, visible, needed)
+
+
 def hypothesis_key(loop: int, segment: int) -> str:
     """The stable identifier of a hypothesis, used to resume runs."""
     return f"L{loop:02d}S{segment:03d}"

@@ -29,14 +29,14 @@ def port_points(points: np.ndarray) -> np.ndarray:
     return np.asarray(points, dtype=np.float32).astype(np.float64)
 
 
-def delaunay_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
+def delaunay_surface(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE):
     """(vertices (N, 3), triangles (F, 3)) of the filtered Delaunay surface of the points as
     the diagram sees them: the surface the obstruction test checks."""
     cx = filtered_delaunay(port_points(points), max_edge)  # voids filled: the outer surface
     return cx.points, cx.boundary_triangles()
 
 
-def cloud_surface_mesh(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE):
+def cloud_surface_mesh(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE):
     """The mesh a cloud without one is grasped against: its filtered Delaunay surface,
     merged and with consistent normals (a trimesh.Trimesh)."""
     import trimesh

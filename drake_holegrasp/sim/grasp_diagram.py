@@ -77,7 +77,8 @@ def object_distance(mesh: trimesh.Trimesh, signed: bool = True) -> MeshDistanceF
     return _DISTANCE_CACHE.get(key, lambda: mesh_distance_field(mesh, signed))
 
 
-def view_surface(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
+def view_surface(points: np.ndarray,
+                 max_edge: float | str = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
     """The filtered Delaunay surface of a cloud as a mesh: all a robot has of an object
     it sees from one side (open, so its distance field is unsigned)."""
     vertices, triangles = delaunay_surface(points, max_edge)
@@ -93,7 +94,7 @@ def potential_field(points: np.ndarray, object_mesh: trimesh.Trimesh,
     return object_distance(object_mesh)
 
 
-def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
+def loops_of(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE,
              max_segment: float = DEFAULT_MAX_SEGMENT, fill_voids: bool = True,
              min_persistence: float | None = None, holes: str = "holes",
              hole_ratio: float = DEFAULT_HOLE_RATIO) -> LoopSet:
@@ -102,7 +103,8 @@ def loops_of(points: np.ndarray, max_edge: float = DEFAULT_MAX_EDGE,
     pts = port_points(points)
     r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
                       min_persistence=min_persistence, holes=holes, hole_ratio=hole_ratio)
-    return LoopSet(r.loops, r.refined, r.complex.betti, max_edge, max_segment, len(pts),
+    # the length the scale resolved to, so every later complex of this cloud matches
+    return LoopSet(r.loops, r.refined, r.complex.betti, r.complex.max_edge, max_segment, len(pts),
                    fill_voids, min_persistence, holes, hole_ratio)
 
 

@@ -10,7 +10,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
-from ..topology import DEFAULT_MAX_EDGE, Loop, compute_loops
+from ..topology import DEFAULT_MAX_EDGE, MAX_EDGE_MODES, Loop, compute_loops, resolve_max_edge
 from ..topology.holes import DEFAULT_HOLE_RATIO
 from ..topology.loops import DEFAULT_MAX_SEGMENT
 
@@ -31,7 +31,7 @@ class LoopSet:
     loops: list[Loop] = field(default_factory=list)
     refined: list[np.ndarray] = field(default_factory=list)
     betti: tuple[int, int, int] = (0, 0, 0)
-    max_edge: float = DEFAULT_MAX_EDGE
+    max_edge: float | str = DEFAULT_MAX_EDGE
     max_segment: float = DEFAULT_MAX_SEGMENT
     num_points: int = 0
     fill_voids: bool = True
@@ -71,16 +71,20 @@ class LoopExtractor(LeafSystem):
         loops: AbstractValue[LoopSet].
 
     Args:
-        max_edge: edge threshold of the filtered Delaunay complex (m).
+        max_edge: edge threshold of the filtered Delaunay complex (m), or a named scale
+            resolved against each cloud ("spacing", the default; see compute_loops).
         max_segment: segment length of the refined loops (m).
         fill_voids, min_persistence, holes, hole_ratio: see topology.compute_loops.
     """
 
-    def __init__(self, max_edge: float = DEFAULT_MAX_EDGE, max_segment: float = DEFAULT_MAX_SEGMENT,
+    def __init__(self, max_edge: float | str = DEFAULT_MAX_EDGE,
+                 max_segment: float = DEFAULT_MAX_SEGMENT,
                  fill_voids: bool = True, min_persistence: float | None = None,
                  holes: str = "holes", hole_ratio: float = DEFAULT_HOLE_RATIO):
         super().__init__()
-        self._max_edge = float(max_edge)
+        # a named scale is resolved against each cloud; a length is checked now
+        self._max_edge = (max_edge if isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES
+                          else resolve_max_edge(None, max_edge))
         self._max_segment = float(max_segment)
         self._fill_voids, self._min_persistence = bool(fill_voids), min_persistence
         self._holes, self._hole_ratio = holes, float(hole_ratio)
@@ -106,7 +110,7 @@ class LoopExtractor(LeafSystem):
                                    min_persistence=self._min_persistence,
                                    holes=self._holes, hole_ratio=self._hole_ratio)
             self._memo = (key, LoopSet(result.loops, result.refined, result.complex.betti,
-                                       self._max_edge, self._max_segment, len(pts),
+                                       result.complex.max_edge, self._max_segment, len(pts),
                                        self._fill_voids, self._min_persistence,
                                        self._holes, self._hole_ratio))
         output.set_value(self._memo[1])

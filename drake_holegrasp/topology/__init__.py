@@ -3,7 +3,15 @@
 Pure numpy/scipy; nothing here imports Drake.
 """
 
-from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay, validate_points
+from .complex import (
+    DEFAULT_MAX_EDGE,
+    MAX_EDGE_MODES,
+    PAPER_MAX_EDGE,
+    SimplicialComplex,
+    filtered_delaunay,
+    resolve_max_edge,
+    validate_points,
+)
 from .errors import ComplexParameterError, HolegraspError, InputFileError, PointCloudError
 from .homology import HomologyBasis, Loop, resample_loop, shortest_homology_basis
 from .linking import gauss_linking, gauss_linking_matrix
@@ -12,6 +20,8 @@ from .winding import winding_number, winding_number_gradient
 
 __all__ = [
     "DEFAULT_MAX_EDGE",
+    "MAX_EDGE_MODES",
+    "PAPER_MAX_EDGE",
     "ComplexParameterError",
     "HolegraspError",
     "HomologyBasis",
@@ -25,6 +35,7 @@ __all__ = [
     "gauss_linking",
     "gauss_linking_matrix",
     "resample_loop",
+    "resolve_max_edge",
     "shortest_homology_basis",
     "validate_points",
     "winding_number",

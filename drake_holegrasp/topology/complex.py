@@ -10,6 +10,16 @@ numbers over Z2 are computed exactly without any matrix reduction:
   tetrahedra are joined through removed triangles, and hull triangles join a
   tetrahedron to the unbounded outside;
 * b1 = b0 + b2 - chi, from the Euler characteristic (b3 = 0 in R^3).
+
+The scale. The paper fixes ``max_edge`` at 4 cm. A triangle with edges up to e spans any
+hole of inradius below e / sqrt(3), so at 4 cm every hole narrower than 4.6 cm is filled,
+and a finger (18 mm) passes through many of those (nuts, mug handles, rims), while a large
+object sampled sparsely tears at 4 cm. The default is therefore the cloud's own scale:
+``SPACING_FACTOR`` (6) times its median nearest-neighbour spacing. It is scale free (an
+object and its cloud scaled together give the same complex), and it was chosen by the
+numbers against an independent oracle on 66 objects (benchmarks/hole_tests.py): 6 beat 4, 5
+and 8, and beat the same rule capped at the paper's 4 cm at 1000 points (the tie at 2100).
+What a scale cannot show is said with the loops: holes narrower than 2 e / sqrt(3).
 """
 
 from __future__ import annotations
@@ -19,11 +29,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import Delaunay, QhullError
+from scipy.spatial import Delaunay, QhullError, cKDTree
 
 from .errors import ComplexParameterError, PointCloudError
 
-DEFAULT_MAX_EDGE = 0.04  # metres; the paper's 4 cm rule
+PAPER_MAX_EDGE = 0.04  # metres; the paper's 4 cm rule
+#: max_edge = this many times the cloud's median point spacing (the default, "spacing").
+SPACING_FACTOR = 6.0
+#: The named scales: "spacing" (the default, see the module notes) and "auto" (from the
+#: persistence of H1, topology.persistence.choose_max_edge); a number is used as it is.
+MAX_EDGE_MODES = ("spacing", "auto")
+DEFAULT_MAX_EDGE = "spacing"
 
 # The six edges and four triangles of a tetrahedron (v0, v1, v2, v3).
 _TET_EDGES = np.array([[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]])
@@ -307,7 +323,46 @@ def betti_numbers_in_r3(
     return int(b0), int(b1), int(b2)
 
 
-def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE,
+def median_spacing(points: np.ndarray) -> float:
+    """The median distance from a point of an (N, 3) cloud to its nearest neighbour (m)."""
+    pts = np.asarray(points, dtype=float)
+    return float(np.median(cKDTree(pts).query(pts, k=2)[0][:, 1]))
+
+
+def spacing_max_edge(points: np.ndarray, factor: float = SPACING_FACTOR) -> float:
+    """The default scale of a cloud: ``factor`` x its median point spacing (m)."""
+    return float(factor * median_spacing(points))
+
+
+def resolve_max_edge(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE) -> float:
+    """The edge threshold (m) for this cloud: a number as it is, or a named scale.
+
+    Args:
+        points: (N, 3) a validated cloud (unused, may be None, when max_edge is a number).
+        max_edge: a length in metres, "spacing" (see :func:`spacing_max_edge`) or "auto"
+            (see topology.persistence.choose_max_edge).
+
+    Raises:
+        ComplexParameterError: if max_edge is neither a positive length nor a named scale.
+    """
+    if isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES:
+        if max_edge == "spacing":
+            return spacing_max_edge(points)
+        from .persistence import choose_max_edge  # persistence imports this module
+
+        return choose_max_edge(points).max_edge
+    try:
+        value = float(max_edge)
+    except (TypeError, ValueError):
+        raise ComplexParameterError(
+            f"max_edge must be a length in metres or one of {', '.join(MAX_EDGE_MODES)}, got "
+            f"{max_edge!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise ComplexParameterError(f"max_edge must be a positive length in metres, got {value}")
+    return value
+
+
+def filtered_delaunay(points, max_edge: float | str = DEFAULT_MAX_EDGE,
                       fill_voids: bool = True) -> SimplicialComplex:
     """The paper's filtered Delaunay complex of a point cloud, with its voids filled.
 
@@ -321,7 +376,8 @@ def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE,
 
     Args:
         points: (N, 3) point cloud in metres.
-        max_edge: edge-length threshold in metres (the paper uses 0.04).
+        max_edge: edge-length threshold in metres (the paper uses 0.04), or a named scale
+            (see :func:`resolve_max_edge`); the complex records the length used.
         fill_voids: fill enclosed voids (False: the paper's raw complex).
 
     Returns:
@@ -329,17 +385,12 @@ def filtered_delaunay(points, max_edge: float = DEFAULT_MAX_EDGE,
 
     Raises:
         PointCloudError: for empty, non-finite, tiny, duplicate or coplanar clouds.
-        ComplexParameterError: if max_edge is not a positive finite number.
+        ComplexParameterError: if max_edge is not a positive finite number or a named scale.
     """
-    try:
-        max_edge = float(max_edge)
-    except (TypeError, ValueError):
-        raise ComplexParameterError(f"max_edge must be a number, got {max_edge!r}") from None
-    if not np.isfinite(max_edge) or max_edge <= 0:
-        raise ComplexParameterError(
-            f"max_edge must be a positive length in metres, got {max_edge}"
-        )
+    if not (isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES):
+        max_edge = resolve_max_edge(None, max_edge)  # a bad value fails before the cloud
     pts = validate_points(points)
+    max_edge = resolve_max_edge(pts, max_edge)
     dt = delaunay_complex(pts)
     return subcomplex_at(pts, dt, max_edge, fill_voids)
 

@@ -9,9 +9,8 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.spatial import cKDTree
 
-from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay
+from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay, median_spacing
 from .errors import ComplexParameterError
 from .holes import DEFAULT_HOLE_RATIO, hole_evidence
 from .homology import Loop, resample_loop, shortest_homology_basis
@@ -40,6 +39,7 @@ class LoopResult:
         holes: "holes" (tears dropped by the empty-disc test) or "all" (every class).
         hole_ratio: the empty-disc test's ratio.
         tears: how many loops the empty-disc test dropped as tears.
+        spacing: the cloud's median nearest-neighbour spacing (m).
     """
 
     complex: SimplicialComplex
@@ -52,6 +52,13 @@ class LoopResult:
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
     tears: int = 0
+    spacing: float = float("nan")
+
+    @property
+    def smallest_hole(self) -> float:
+        """The narrowest hole (m across) the complex can show: a triangle with edges up to
+        max_edge spans a hole of inradius below max_edge / sqrt(3)."""
+        return 2.0 * float(self.complex.max_edge) / np.sqrt(3.0)
 
     @property
     def message(self) -> str:
@@ -69,10 +76,20 @@ class LoopResult:
             ) if not self.dropped else f"no loop kept{dropped}; Betti numbers {list(b)}"
         return f"{len(self.loops)} loop(s); Betti numbers {list(b)}{dropped}"
 
+    @property
+    def scale_note(self) -> str:
+        """The scale the complex was built at, and what it cannot show."""
+        factor = self.complex.max_edge / self.spacing
+        return (f"max edge {self.complex.max_edge:.4f} m ({factor:.1f} x the median spacing"
+                f" {self.spacing:.4f} m): holes narrower than "
+                f"{self.smallest_hole:.3f} m across are filled")
+
     def to_json(self) -> dict:
         return {
             "num_points": int(len(self.complex.points)),
             "max_edge": float(self.complex.max_edge),
+            "spacing": float(self.spacing),
+            "smallest_hole": float(self.smallest_hole),
             "complex": self.complex.sizes(),
             "betti": [int(x) for x in self.complex.betti],
             "betti_unfilled": [int(x) for x in (self.complex.betti_unfilled
@@ -116,7 +133,7 @@ def _persistent(loops: list[Loop], min_persistence: float | None) -> list[Loop]:
 
 def compute_loops(
     points,
-    max_edge: float = DEFAULT_MAX_EDGE,
+    max_edge: float | str = DEFAULT_MAX_EDGE,
     max_segment: float = DEFAULT_MAX_SEGMENT,
     compute_persistence: bool = True,
     fill_voids: bool = True,
@@ -128,7 +145,9 @@ def compute_loops(
 
     Args:
         points: (N, 3) point cloud (m).
-        max_edge: the complex's edge threshold (m); the paper's 4 cm by default.
+        max_edge: the complex's edge threshold (m), or "spacing" (the default: 6 x the
+            cloud's median point spacing) or "auto" (from persistence);
+            see topology.complex.resolve_max_edge.
         max_segment: segment length of the refined loops (m).
         compute_persistence: also compute each loop's death in the filtration.
         fill_voids: fill the voids the complex encloses first, so the loops are those
@@ -150,10 +169,10 @@ def compute_loops(
     _check_filters(min_persistence, holes, hole_ratio)
     t0 = time.perf_counter()
     cx = filtered_delaunay(points, max_edge, fill_voids)
+    spacing = median_spacing(cx.points)
     if len(cx.edges) == 0:
-        spacing = np.median(cKDTree(cx.points).query(cx.points, k=2)[0][:, 1])
         raise ComplexParameterError(
-            f"no two points are within max_edge = {max_edge:.3g} m of each other (the median "
+            f"no two points are within max_edge = {cx.max_edge:.3g} m of each other (the median "
             f"nearest-neighbour spacing is {spacing:.3g} m), so the complex has no edges: "
             "use a larger --max-edge or a denser cloud, or check --units and --scale")
     t1 = time.perf_counter()
@@ -170,4 +189,4 @@ def compute_loops(
     timings = {"complex": t1 - t0, "loops": t2 - t1, "loops.holes": t2 - t_holes,
                **{f"loops.{k}": v for k, v in basis.timings.items()}}
     return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
-                      len(basis.loops) - kept, holes, hole_ratio, kept - len(loops))
+                      len(basis.loops) - kept, holes, hole_ratio, kept - len(loops), spacing)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .complex import DEFAULT_MAX_EDGE, DelaunayData, delaunay_complex, validate_points
+from .complex import PAPER_MAX_EDGE, DelaunayData, delaunay_complex, validate_points
 from .gf2 import XorBasis
 
 
@@ -76,7 +76,7 @@ class ScaleChoice:
 
 
 def choose_max_edge(points, min_ratio: float = 3.0,
-                    default: float = DEFAULT_MAX_EDGE) -> ScaleChoice:
+                    default: float = PAPER_MAX_EDGE) -> ScaleChoice:
     """Choose max_edge from the persistence of H1 (see the module notes).
 
     Args:
