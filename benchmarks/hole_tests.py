@@ -8,7 +8,8 @@ finger's 9 mm radius: the holes a finger passes). It is cached in ``hole_truth.j
 this script, keyed by each mesh's digest, and recomputed for a mesh that changed.
 
 Each cloud (``--points``, ``--noise``, ``--seeds`` seeds) gets its exact H1 at every candidate
-scale (the paper's 4 cm; ``c`` x the median point spacing, at most 4 cm), and each candidate
+scale (the paper's 4 cm; ``c`` x the median nearest-neighbour spacing, capped at 4 cm or not;
+``c`` x the median distance to the k-th neighbour: ``knn6x3`` is the default), and each candidate
 test labels its classes: ``raw`` (every class), ``persistence>=R`` (death / birth), and
 ``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing). A loop is
 counted as a finger-sized hole when the test keeps it and its empty disc is at least the
@@ -53,7 +54,10 @@ FINGER_RADIUS = 0.009  # m: the Barrett finger is 18 mm thick (grasping.hypothes
 SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0, PAPER_MAX_EDGE),
           "spacing6": (6.0, PAPER_MAX_EDGE), "spacing8": (8.0, PAPER_MAX_EDGE),
           "spacing5-uncapped": (5.0, np.inf), "spacing6-uncapped": (6.0, np.inf),
-          "spacing8-uncapped": (8.0, np.inf)}
+          "spacing8-uncapped": (8.0, np.inf),
+          # factor x the median distance to the k-th neighbour (k, factor)
+          "knn6x3": ("knn", 6, 3.0), "knn6x4": ("knn", 6, 4.0), "knn10x2.5": ("knn", 10, 2.5),
+          "knn10x3": ("knn", 10, 3.0)}
 TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4")
 
 
@@ -120,6 +124,13 @@ def _labels(result, test: str) -> list[bool]:
     return [lp.hole.ratio >= float(value) for lp in result.loops]
 
 
+def knn_spacing(points: np.ndarray, k: int) -> float:
+    """The median distance from a point to its k-th nearest neighbour (m)."""
+    from scipy.spatial import cKDTree
+
+    return float(np.median(cKDTree(points).query(points, k=k + 1)[0][:, k]))
+
+
 def _run_case(args):
     label, spec, points, noise, seeds, scales, tests = args
     mesh = build(spec)
@@ -129,7 +140,12 @@ def _run_case(args):
         spacing = median_spacing(pts)
         for scale in scales:
             rule = SCALES[scale]
-            max_edge = PAPER_MAX_EDGE if rule is None else min(rule[0] * spacing, rule[1])
+            if rule is None:
+                max_edge = PAPER_MAX_EDGE
+            elif rule[0] == "knn":
+                max_edge = rule[2] * knn_spacing(pts, rule[1])
+            else:
+                max_edge = min(rule[0] * spacing, rule[1])
             t0 = time.perf_counter()
             result = compute_loops(pts, max_edge, holes="all")
             seconds = time.perf_counter() - t0

@@ -127,8 +127,8 @@ def _max_edge(text: str):
 
 
 def _resolve_max_edge(points, max_edge) -> float:
-    """A number; 'spacing' (6 x the cloud's median point spacing); or 'auto': chosen
-    from the persistence of H1 (the bars that live at least 3 times as long as they took to
+    """A number; 'spacing' (3 x the median distance to the 6th nearest neighbour); or 'auto':
+    chosen from the persistence of H1 (the bars that live at least 3 times as long as they took to
     form; see topology.persistence.choose_max_edge)."""
     if max_edge == "spacing":
         return resolve_max_edge(validate_points(points), max_edge)
@@ -153,7 +153,8 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
 def _add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
                    help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
-                   "the paper's); 'spacing' (default): 6 x the cloud's median point spacing, "
+                   "the paper's); 'spacing' (default): 3 x the median distance to the 6th "
+                   "nearest neighbour, "
                    "so the scale follows the sampling and holes a finger passes stay open; "
                    "'auto': chosen from the persistence of H1")
     p.add_argument("--points", type=_positive_int, default=2100,

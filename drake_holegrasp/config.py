@@ -58,8 +58,8 @@ class GraspConfig:
 
     Attributes:
         max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
-            scale resolved per cloud: "spacing" (the default, 6 x the median point spacing)
-            or "auto" (from persistence).
+            scale resolved per cloud: "spacing" (the default, 3 x the median 6th-neighbour
+            distance) or "auto" (from persistence).
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
         min_persistence: drop loops whose death / birth ratio is below this (None: keep).

@@ -104,8 +104,8 @@ def test_object_folder_names_do_not_depend_on_the_order_of_the_arguments():
 
 def test_an_object_that_raises_anything_is_recorded_and_the_batch_goes_on(tmp_path):
     np.save(tmp_path / "strings.npy", np.array(["not", "a", "cloud"]))
-    grid = np.stack(np.meshgrid(*[np.arange(3.0)] * 3), -1).reshape(-1, 3)  # 27 points, 1 m
-    np.save(tmp_path / "sparse_grid.npy", grid)
+    grid = np.stack(np.meshgrid(np.arange(9.0), np.arange(9.0), [0.0]), -1).reshape(-1, 3)
+    np.save(tmp_path / "sparse_grid.npy", grid * 0.01)  # a flat 9 x 9 grid: no 3-D complex
     argv = ["batch", str(tmp_path / "strings.npy"), str(tmp_path / "sparse_grid.npy"), "torus",
             "--out", str(tmp_path / "out"), "--max-hypotheses", "1", "--workers", "1",
             "--max-time", "2"]

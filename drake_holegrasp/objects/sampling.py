@@ -15,6 +15,9 @@ from ..errors import ObjectError
 from ..topology.triangles import sample_triangles
 from .solid import Solid
 
+#: A noise above this fraction of the object's size leaves nothing of its shape to sample.
+MAX_NOISE_FRACTION = 0.25
+
 
 def sample_surface(
     mesh: trimesh.Trimesh, num_points: int, noise: float = 0.0, seed: int = 0
@@ -35,6 +38,12 @@ def sample_surface(
         raise ObjectError(f"num_points must be positive, got {num_points}")
     if noise < 0 or not np.isfinite(noise):
         raise ObjectError(f"noise must be a non-negative standard deviation, got {noise}")
+    size = float(np.max(mesh.extents))
+    if noise > MAX_NOISE_FRACTION * size:
+        raise ObjectError(
+            f"noise {noise:g} m is more than {MAX_NOISE_FRACTION:g} x the object's size "
+            f"({size:.3g} m across): the cloud would show nothing of its shape; give the noise in "
+            "metres (the paper's is 0.003), or check --scale and --units")
     rng = np.random.default_rng(seed)
     solid = _solid_of(mesh)
     if solid is not None:

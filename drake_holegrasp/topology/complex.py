@@ -15,11 +15,13 @@ The scale. The paper fixes ``max_edge`` at 4 cm. A triangle with edges up to e s
 hole of inradius below e / sqrt(3), so at 4 cm every hole narrower than 4.6 cm is filled,
 and a finger (18 mm) passes through many of those (nuts, mug handles, rims), while a large
 object sampled sparsely tears at 4 cm. The default is therefore the cloud's own scale:
-``SPACING_FACTOR`` (6) times its median nearest-neighbour spacing. It is scale free (an
-object and its cloud scaled together give the same complex), and it was chosen by the
-numbers against an independent oracle on 66 objects (benchmarks/hole_tests.py): 6 beat 4, 5
-and 8, and beat the same rule capped at the paper's 4 cm at 1000 points (the tie at 2100).
-What a scale cannot show is said with the loops: holes narrower than 2 e / sqrt(3).
+``SPACING_FACTOR`` (3) times the median distance from a point to its ``SPACING_NEIGHBOUR``-th
+(6th) nearest neighbour, a measure of the surface's sampling density that sensor noise barely
+moves (the nearest neighbour's distance grows with the noise's thickness). It is scale free:
+an object and its cloud scaled together give the same complex. It was chosen by the numbers
+against an independent oracle on 66 objects (benchmarks/hole_tests.py), over 4-8 x the
+nearest-neighbour spacing (noise-free clouds tore) and the same rules capped at 4 cm. What a
+scale cannot show is said with the loops: holes narrower than 2 e / sqrt(3).
 """
 
 from __future__ import annotations
@@ -34,8 +36,10 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 from .errors import ComplexParameterError, PointCloudError
 
 PAPER_MAX_EDGE = 0.04  # metres; the paper's 4 cm rule
-#: max_edge = this many times the cloud's median point spacing (the default, "spacing").
-SPACING_FACTOR = 6.0
+#: max_edge = this many times the median distance to the SPACING_NEIGHBOUR-th nearest
+#: neighbour (the default scale, "spacing").
+SPACING_FACTOR = 3.0
+SPACING_NEIGHBOUR = 6
 #: The named scales: "spacing" (the default, see the module notes) and "auto" (from the
 #: persistence of H1, topology.persistence.choose_max_edge); a number is used as it is.
 MAX_EDGE_MODES = ("spacing", "auto")
@@ -329,9 +333,17 @@ def median_spacing(points: np.ndarray) -> float:
     return float(np.median(cKDTree(pts).query(pts, k=2)[0][:, 1]))
 
 
-def spacing_max_edge(points: np.ndarray, factor: float = SPACING_FACTOR) -> float:
-    """The default scale of a cloud: ``factor`` x its median point spacing (m)."""
-    return float(factor * median_spacing(points))
+def neighbour_distance(points: np.ndarray, k: int = SPACING_NEIGHBOUR) -> float:
+    """The median distance from a point of an (N, 3) cloud to its k-th nearest neighbour (m)."""
+    pts = np.asarray(points, dtype=float)
+    k = min(int(k), len(pts) - 1)
+    return float(np.median(cKDTree(pts).query(pts, k=k + 1)[0][:, k]))
+
+
+def spacing_max_edge(points: np.ndarray, factor: float = SPACING_FACTOR,
+                     k: int = SPACING_NEIGHBOUR) -> float:
+    """The default scale of a cloud: ``factor`` x the median k-th neighbour distance (m)."""
+    return float(factor * neighbour_distance(points, k))
 
 
 def resolve_max_edge(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE) -> float:

@@ -10,7 +10,14 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .complex import DEFAULT_MAX_EDGE, SimplicialComplex, filtered_delaunay, median_spacing
+from .complex import (
+    DEFAULT_MAX_EDGE,
+    SPACING_NEIGHBOUR,
+    SimplicialComplex,
+    filtered_delaunay,
+    median_spacing,
+    neighbour_distance,
+)
 from .errors import ComplexParameterError
 from .holes import DEFAULT_HOLE_RATIO, hole_evidence
 from .homology import Loop, resample_loop, shortest_homology_basis
@@ -40,6 +47,8 @@ class LoopResult:
         hole_ratio: the empty-disc test's ratio.
         tears: how many loops the empty-disc test dropped as tears.
         spacing: the cloud's median nearest-neighbour spacing (m).
+        neighbour_distance: its median distance to the 6th nearest neighbour (m), which the
+            default scale is a multiple of.
     """
 
     complex: SimplicialComplex
@@ -53,6 +62,7 @@ class LoopResult:
     hole_ratio: float = DEFAULT_HOLE_RATIO
     tears: int = 0
     spacing: float = float("nan")
+    neighbour_distance: float = float("nan")
 
     @property
     def smallest_hole(self) -> float:
@@ -73,22 +83,24 @@ class LoopResult:
             return (
                 f"no loop found: the complex has Betti numbers {list(b)} (b1 = 0), so the "
                 "object shows no hole at this max_edge; try a smaller --max-edge or more points"
-            ) if not self.dropped else f"no loop kept{dropped}; Betti numbers {list(b)}"
+            ) if not (self.dropped or self.tears) else (
+                f"no loop kept{dropped}; Betti numbers {list(b)}")
         return f"{len(self.loops)} loop(s); Betti numbers {list(b)}{dropped}"
 
     @property
     def scale_note(self) -> str:
         """The scale the complex was built at, and what it cannot show."""
-        factor = self.complex.max_edge / self.spacing
-        return (f"max edge {self.complex.max_edge:.4f} m ({factor:.1f} x the median spacing"
-                f" {self.spacing:.4f} m): holes narrower than "
-                f"{self.smallest_hole:.3f} m across are filled")
+        factor = self.complex.max_edge / self.neighbour_distance
+        return (f"max edge {self.complex.max_edge:.4f} m ({factor:.1f} x the median distance "
+                f"{self.neighbour_distance:.4f} m to the {SPACING_NEIGHBOUR}th neighbour): holes "
+                f"narrower than {self.smallest_hole:.3f} m across are filled")
 
     def to_json(self) -> dict:
         return {
             "num_points": int(len(self.complex.points)),
             "max_edge": float(self.complex.max_edge),
             "spacing": float(self.spacing),
+            "neighbour_distance": float(self.neighbour_distance),
             "smallest_hole": float(self.smallest_hole),
             "complex": self.complex.sizes(),
             "betti": [int(x) for x in self.complex.betti],
@@ -145,8 +157,8 @@ def compute_loops(
 
     Args:
         points: (N, 3) point cloud (m).
-        max_edge: the complex's edge threshold (m), or "spacing" (the default: 6 x the
-            cloud's median point spacing) or "auto" (from persistence);
+        max_edge: the complex's edge threshold (m), or "spacing" (the default: 3 x the
+            median distance to the 6th nearest neighbour) or "auto" (from persistence);
             see topology.complex.resolve_max_edge.
         max_segment: segment length of the refined loops (m).
         compute_persistence: also compute each loop's death in the filtration.
@@ -189,4 +201,5 @@ def compute_loops(
     timings = {"complex": t1 - t0, "loops": t2 - t1, "loops.holes": t2 - t_holes,
                **{f"loops.{k}": v for k, v in basis.timings.items()}}
     return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
-                      len(basis.loops) - kept, holes, hole_ratio, kept - len(loops), spacing)
+                      len(basis.loops) - kept, holes, hole_ratio, kept - len(loops), spacing,
+                      neighbour_distance(cx.points))
