@@ -9,7 +9,7 @@ this script, keyed by each mesh's digest, and recomputed for a mesh that changed
 
 Each cloud (``--points``, ``--noise``, ``--seeds`` seeds) gets its exact H1 at every candidate
 scale (the paper's 4 cm; ``c`` x the median nearest-neighbour spacing, capped at 4 cm or not;
-``c`` x the median distance to the k-th neighbour: ``knn6x3`` is the default), and each candidate
+``c`` x the median distance to the k-th neighbour: ``knn6x2.5`` is the default), and each candidate
 test labels its classes: ``raw`` (every class), ``persistence>=R`` (death / birth), and
 ``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing). A loop is
 counted as a finger-sized hole when the test keeps it and its empty disc is at least the
@@ -56,7 +56,8 @@ SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0,
           "spacing5-uncapped": (5.0, np.inf), "spacing6-uncapped": (6.0, np.inf),
           "spacing8-uncapped": (8.0, np.inf),
           # factor x the median distance to the k-th neighbour (k, factor)
-          "knn6x3": ("knn", 6, 3.0), "knn6x4": ("knn", 6, 4.0), "knn10x2.5": ("knn", 10, 2.5),
+          "knn6x2.5": ("knn", 6, 2.5), "knn6x3": ("knn", 6, 3.0), "knn6x4": ("knn", 6, 4.0),
+          "knn10x2.5": ("knn", 10, 2.5),
           "knn10x3": ("knn", 10, 3.0)}
 TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4")
 

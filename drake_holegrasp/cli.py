@@ -127,7 +127,7 @@ def _max_edge(text: str):
 
 
 def _resolve_max_edge(points, max_edge) -> float:
-    """A number; 'spacing' (3 x the median distance to the 6th nearest neighbour); or 'auto':
+    """A number; 'spacing' (2.5 x the median distance to the 6th nearest neighbour); or 'auto':
     chosen from the persistence of H1 (the bars that live at least 3 times as long as they took to
     form; see topology.persistence.choose_max_edge)."""
     if max_edge == "spacing":
@@ -153,7 +153,7 @@ def _add_input_args(p: argparse.ArgumentParser) -> None:
 def _add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
                    help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
-                   "the paper's); 'spacing' (default): 3 x the median distance to the 6th "
+                   "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
                    "nearest neighbour, "
                    "so the scale follows the sampling and holes a finger passes stay open; "
                    "'auto': chosen from the persistence of H1")

@@ -58,7 +58,7 @@ class GraspConfig:
 
     Attributes:
         max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
-            scale resolved per cloud: "spacing" (the default, 3 x the median 6th-neighbour
+            scale resolved per cloud: "spacing" (the default, 2.5 x the median 6th-neighbour
             distance) or "auto" (from persistence).
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.

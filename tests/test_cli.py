@@ -19,8 +19,8 @@ def test_loops_json_and_html(tmp_path, capsys):
                  "--html", str(html)]) == 0
     doc = json.loads(out.read_text())
     assert doc["num_points"] == 2100
-    # the default scale: 3 x the median 6th-neighbour distance, and what it cannot show
-    assert doc["max_edge"] == pytest.approx(3 * doc["neighbour_distance"])
+    # the default scale: 2.5 x the median 6th-neighbour distance, and what it cannot show
+    assert doc["max_edge"] == pytest.approx(2.5 * doc["neighbour_distance"])
     assert doc["smallest_hole"] == pytest.approx(2 * doc["max_edge"] / np.sqrt(3))
     assert doc["betti"] == [1, 1, 0]
     assert set(doc["complex"]) == {"vertices", "edges", "triangles", "tetrahedra"}

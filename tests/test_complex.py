@@ -84,8 +84,8 @@ def test_faces_respect_max_edge():
     assert cx.euler_characteristic == cx.betti[0] - cx.betti[1] + cx.betti[2]
 
 
-def test_default_max_edge_is_three_sixth_neighbour_distances_and_scale_free():
-    """The default scale: 3 x the median distance to the 6th nearest neighbour, so a cloud
+def test_default_max_edge_is_two_and_a_half_sixth_neighbour_distances_and_scale_free():
+    """The default scale: 2.5 x the median distance to the 6th nearest neighbour, so a cloud
     scaled by k gets k x the edge and the same complex; a length is used as given."""
     from scipy.spatial import cKDTree
 
@@ -93,7 +93,7 @@ def test_default_max_edge_is_three_sixth_neighbour_distances_and_scale_free():
         pts = torus_points(n, 0.08, 0.015, seed=5)
         sixth = np.median(cKDTree(pts).query(pts, k=7)[0][:, 6])
         cx = filtered_delaunay(pts)
-        assert cx.max_edge == pytest.approx(3 * sixth, rel=1e-12)
+        assert cx.max_edge == pytest.approx(2.5 * sixth, rel=1e-12)
         assert filtered_delaunay(pts, 0.04).max_edge == 0.04
         big = filtered_delaunay(pts * 7.0)
         assert big.max_edge == pytest.approx(7.0 * cx.max_edge, rel=1e-9)

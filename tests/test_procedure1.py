@@ -143,11 +143,14 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
     from drake_holegrasp.objects import resolve_input
 
+    from dataclasses import replace
+
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
-    paper_plan = plan_procedure1(src.points, CONFIG)
+    # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
+    paper_plan = plan_procedure1(src.points, replace(CONFIG, max_edge=0.04))
     assert paper_plan.tasks == [] and paper_plan.records
     assert all("obstructed" in r["reason"] for r in paper_plan.records)
-    config = Procedure1Config(max_hypotheses=1, approach_fallback=True)
+    config = Procedure1Config(max_hypotheses=1, approach_fallback=True, max_edge=0.04)
     result = run_procedure1(src.points, src.mesh, tmp_path, config, workers=1, progress=False)
     (grasp,) = result.simulated
     assert np.deg2rad(abs(grasp["approach_deg"])) == pytest.approx(FALLBACK_APPROACHES[0])

@@ -178,7 +178,7 @@ def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
                    f", loops with death / birth below {config.min_persistence} dropped (tears; "
                    "the most persistent is kept)")
     scale = (f"{config.max_edge} m" if not isinstance(config.max_edge, str) else
-             "3 x the median distance to the 6th nearest neighbour"
+             "2.5 x the median distance to the 6th nearest neighbour"
              if config.max_edge == "spacing"
              else "chosen from H1 persistence")
     return (f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "

@@ -15,13 +15,15 @@ The scale. The paper fixes ``max_edge`` at 4 cm. A triangle with edges up to e s
 hole of inradius below e / sqrt(3), so at 4 cm every hole narrower than 4.6 cm is filled,
 and a finger (18 mm) passes through many of those (nuts, mug handles, rims), while a large
 object sampled sparsely tears at 4 cm. The default is therefore the cloud's own scale:
-``SPACING_FACTOR`` (3) times the median distance from a point to its ``SPACING_NEIGHBOUR``-th
+``SPACING_FACTOR`` (2.5) times the median distance from a point to its ``SPACING_NEIGHBOUR``-th
 (6th) nearest neighbour, a measure of the surface's sampling density that sensor noise barely
 moves (the nearest neighbour's distance grows with the noise's thickness). It is scale free:
 an object and its cloud scaled together give the same complex. It was chosen by the numbers
 against an independent oracle on 66 objects (benchmarks/hole_tests.py), over 4-8 x the
-nearest-neighbour spacing (noise-free clouds tore) and the same rules capped at 4 cm. What a
-scale cannot show is said with the loops: holes narrower than 2 e / sqrt(3).
+nearest-neighbour spacing (noise-free clouds tore), the same capped at 4 cm, and 3 or 4 x
+the 6th-neighbour distance (3 is better on noise-free clouds, worse at the 0.3 cm noise of
+every run here). What a scale cannot show is said with the loops: holes narrower than
+2 e / sqrt(3).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from .errors import ComplexParameterError, PointCloudError
 PAPER_MAX_EDGE = 0.04  # metres; the paper's 4 cm rule
 #: max_edge = this many times the median distance to the SPACING_NEIGHBOUR-th nearest
 #: neighbour (the default scale, "spacing").
-SPACING_FACTOR = 3.0
+SPACING_FACTOR = 2.5
 SPACING_NEIGHBOUR = 6
 #: The named scales: "spacing" (the default, see the module notes) and "auto" (from the
 #: persistence of H1, topology.persistence.choose_max_edge); a number is used as it is.
