@@ -406,14 +406,36 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     return 0
 
 
+PAPER_EXPERIMENTS = ("cup-scale", "five-objects", "real-objects", "partial-view")
+#: Each experiment flag, its default, and the experiments that read it: a flag given to an
+#: experiment that would ignore it is refused rather than silently dropped.
+EXPERIMENT_FLAGS = {
+    "controller": ("ours", PAPER_EXPERIMENTS),
+    "cage": (False, PAPER_EXPERIMENTS + ("baselines", "controller-ablation")),
+    "ablation": (None, ("five-objects",)),
+    "approach_fallback": (False, ("real-objects",)),
+    "objects": (None, ("benchmark",)),
+    "executor": ("local", ("benchmark",)),
+    "scheduler": (None, ("benchmark",)),
+    "hypothesis_timeout": (None, ("benchmark",)),
+    "retry_failed": (False, ("benchmark",)),
+}
+
+
+def _refuse_ignored_flags(args: argparse.Namespace) -> None:
+    for dest, (default, readers) in EXPERIMENT_FLAGS.items():
+        if getattr(args, dest) != default and args.name not in readers:
+            raise HolegraspError(
+                f"--{dest.replace('_', '-')} does not apply to experiment {args.name} (it is "
+                f"read by {', '.join(readers)}); leave it out")
+
+
 def _cmd_experiment(args: argparse.Namespace) -> int:
     from .experiments import paper
 
+    _refuse_ignored_flags(args)
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
               "cage": args.cage, "controller": controller_params(args.controller)}
-    if args.approach_fallback and args.name != "real-objects":
-        raise HolegraspError("--approach-fallback applies to real-objects only (the other "
-                             "experiments reproduce the paper's approach)")
     if args.name == "benchmark":
         from .experiments.benchmark import BENCHMARK_HYPOTHESES, benchmark_experiment
 

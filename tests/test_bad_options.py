@@ -39,6 +39,13 @@ CASES = [
     ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "5", "--workers", "1"],
     ["batch", "{tmp}/nothing/*.obj", "--out", "{tmp}/b"],
     ["experiment", "no-such-experiment", "--out", "{tmp}/e"],
+    # a flag the experiment would ignore is refused, not dropped
+    ["experiment", "baselines", "--controller", "paper", "--out", "{tmp}/e"],
+    ["experiment", "controller-ablation", "--controller", "paper", "--out", "{tmp}/e"],
+    ["experiment", "benchmark", "--cage", "--out", "{tmp}/e"],
+    ["experiment", "cup-scale", "--objects", "hoop_mw", "--out", "{tmp}/e"],
+    ["experiment", "five-objects", "--executor", "dask", "--out", "{tmp}/e"],
+    ["experiment", "baselines", "--approach-fallback", "--out", "{tmp}/e"],
 ]
 
 

@@ -139,11 +139,11 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # pybullet's torus (a 7.4 cm tube round a 7.7 cm hole): every approach of the paper,
     # from outside in the segment's plane, crosses the tube. A quarter turn about the
     # segment comes along the torus's axis instead, and the fingers go through the hole.
+    from dataclasses import replace
+
     from drake_holegrasp.experiments.procedure1 import plan_procedure1
     from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
     from drake_holegrasp.objects import resolve_input
-
-    from dataclasses import replace
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
