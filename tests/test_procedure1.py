@@ -57,6 +57,12 @@ def test_procedure1_on_a_torus(serial_run):
     assert max(r["max_linking"] for r in result.simulated) >= 1.0
     doc = json.loads((out / "hypotheses.json").read_text())
     assert len(doc["hypotheses"]) == len(result.records)
+    # the scale the loops were found at, and what it cannot show, against the finger
+    res = doc["resolution"]
+    assert res["max_edge"] == pytest.approx(result.loop_set.max_edge)
+    assert res["smallest_hole"] == pytest.approx(2 * res["max_edge"] / np.sqrt(3))
+    assert res["finger_holes_visible"] == (res["smallest_hole"] <= 0.018)
+    assert (res["note"] is None) == res["finger_holes_visible"]
     assert (out / "hypotheses.csv").read_text().count("\n") == len(result.records) + 1
 
 
