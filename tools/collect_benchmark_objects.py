@@ -3,8 +3,8 @@
     make collect-objects      (installs the source packages in .venv-collect, runs this)
 
 Copies each file byte for byte into drake_holegrasp/objects/benchmark/meshes/, computes
-its genus independently of our loop extractor (gudhi's cubical homology of a voxelised
-solid; the Euler characteristic too for a closed mesh) and writes manifest.json.
+its genus independently of our loop extractor (the homology of a voxelised solid,
+objects/voxel_topology.py; the Euler characteristic too for a closed mesh) and writes manifest.json.
 pybullet's procedural ``random_urdfs`` fill at most 10 places: taken in numeric order,
 kept when the voxel solid has a loop and our own extractor (defaults) finds a hole a
 finger fits, until 10 are kept.
@@ -133,15 +133,12 @@ def package_root(package: str, dist: str) -> Path:
 
 
 def voxel_betti(mesh, voxels_across: int = 64) -> tuple[int, int, int]:
-    """Betti numbers of the mesh's voxel solid (surface voxels and what they enclose), by
-    gudhi's cubical homology: independent of our Rips complexes and loop search."""
-    import gudhi
+    """Betti numbers of the mesh's voxel solid (surface voxels and what they enclose):
+    independent of our Delaunay complexes and loop search (objects.voxel_topology, checked
+    against gudhi's cubical homology in its tests)."""
+    from drake_holegrasp.objects.voxel_topology import cubical_betti, voxel_solid
 
-    grid = mesh.voxelized(float(np.max(mesh.extents)) / voxels_across).fill()
-    solid = np.pad(grid.matrix.astype(float), 2)
-    complex_ = gudhi.CubicalComplex(top_dimensional_cells=1.0 - solid)
-    pairs = complex_.persistence()
-    return tuple(sum(1 for d, (b, e) in pairs if d == k and b <= 0.0 < e) for k in range(3))
+    return cubical_betti(voxel_solid(mesh, float(np.max(mesh.extents)) / voxels_across))
 
 
 def euler_genus(mesh) -> int | None:
