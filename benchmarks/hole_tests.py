@@ -46,7 +46,7 @@ from drake_holegrasp.objects.benchmark_set import (
 )
 from drake_holegrasp.objects.voxel_topology import voxel_holes
 from drake_holegrasp.topology import PAPER_MAX_EDGE, compute_loops
-from drake_holegrasp.topology.complex import median_spacing
+from drake_holegrasp.topology.complex import median_spacing, neighbour_distance
 
 TRUTH = Path(__file__).with_name("hole_truth.json")
 FINGER_RADIUS = 0.009  # m: the Barrett finger is 18 mm thick (grasping.hypotheses)
@@ -125,13 +125,6 @@ def _labels(result, test: str) -> list[bool]:
     return [lp.hole.ratio >= float(value) for lp in result.loops]
 
 
-def knn_spacing(points: np.ndarray, k: int) -> float:
-    """The median distance from a point to its k-th nearest neighbour (m)."""
-    from scipy.spatial import cKDTree
-
-    return float(np.median(cKDTree(points).query(points, k=k + 1)[0][:, k]))
-
-
 def _run_case(args):
     label, spec, points, noise, seeds, scales, tests = args
     mesh = build(spec)
@@ -144,7 +137,7 @@ def _run_case(args):
             if rule is None:
                 max_edge = PAPER_MAX_EDGE
             elif rule[0] == "knn":
-                max_edge = rule[2] * knn_spacing(pts, rule[1])
+                max_edge = rule[2] * neighbour_distance(pts, rule[1])
             else:
                 max_edge = min(rule[0] * spacing, rule[1])
             t0 = time.perf_counter()
