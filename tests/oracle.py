@@ -1,5 +1,5 @@
-"""Independent oracles for the tests: gudhi Betti numbers and a brute-force
-shortest homology basis (networkx minimum cycle basis + H1 greedy)."""
+"""Independent oracles for the tests: gudhi Betti numbers (simplicial and cubical) and a
+brute-force shortest homology basis (networkx minimum cycle basis + H1 greedy)."""
 
 from __future__ import annotations
 
@@ -25,6 +25,13 @@ def gudhi_betti_of(num_vertices, edges, triangles, tetrahedra) -> list[int]:
     st.compute_persistence(persistence_dim_max=True)
     b = st.betti_numbers()
     return [int(x) for x in (b + [0, 0, 0])[:3]]
+
+
+def gudhi_cubical_betti(solid: np.ndarray) -> tuple[int, int, int]:
+    """Betti numbers (b0, b1, b2) of a voxel solid's closed voxels by gudhi's cubical homology."""
+    cx = gudhi.CubicalComplex(top_dimensional_cells=1.0 - np.pad(solid, 1).astype(float))
+    pairs = cx.persistence()
+    return tuple(sum(1 for d, (b, e) in pairs if d == k and b <= 0.0 < e) for k in range(3))
 
 
 def brute_force_shortest_basis(cx) -> tuple[float, int]:

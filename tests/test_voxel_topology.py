@@ -6,16 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
+from oracle import gudhi_cubical_betti
 
 from drake_holegrasp.grasping.hypotheses import hole_resolution
 from drake_holegrasp.objects.voxel_topology import cubical_betti, dilate, voxel_holes
-
-
-def _gudhi_betti(solid: np.ndarray) -> tuple[int, int, int]:
-    gudhi = pytest.importorskip("gudhi")
-    cx = gudhi.CubicalComplex(top_dimensional_cells=1.0 - np.pad(solid, 1).astype(float))
-    pairs = cx.persistence()
-    return tuple(sum(1 for d, (b, e) in pairs if d == k and b <= 0.0 < e) for k in range(3))
 
 
 def test_cubical_betti_equals_gudhi_on_random_solids():
@@ -24,7 +18,7 @@ def test_cubical_betti_equals_gudhi_on_random_solids():
     for _ in range(120):
         solid = rng.random(rng.integers(2, 9, 3)) < rng.uniform(0.2, 0.8)
         ours = cubical_betti(solid)
-        assert ours == _gudhi_betti(solid)
+        assert ours == gudhi_cubical_betti(solid)
         nontrivial += ours[1] > 0
     assert nontrivial > 30  # the sample exercises loops, not only balls
 

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..topology.complex import smallest_hole
+
 FINGER_THICKNESS = 0.018  # m, the Barrett's finger links
 DEFAULT_MIN_LOOP_LENGTH = float(np.pi * 2 * FINGER_THICKNESS)
 
@@ -113,7 +115,7 @@ def hole_resolution(max_edge: float, spacing: float, num_points: int,
                     finger_thickness: float = FINGER_THICKNESS) -> HoleResolution:
     """Whether a complex at ``max_edge`` on a cloud of ``num_points`` at median ``spacing``
     can show every hole a finger of ``finger_thickness`` passes (see HoleResolution)."""
-    smallest = 2.0 * float(max_edge) / np.sqrt(3.0)
+    smallest = smallest_hole(max_edge)
     visible = bool(smallest <= finger_thickness)
     # the spacing scales as 1 / sqrt(points): the max edge that shows a finger's hole
     needed = None if visible else int(np.ceil(num_points * (smallest / finger_thickness) ** 2))

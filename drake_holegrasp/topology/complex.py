@@ -331,15 +331,27 @@ def betti_numbers_in_r3(
 
 def median_spacing(points: np.ndarray) -> float:
     """The median distance from a point of an (N, 3) cloud to its nearest neighbour (m)."""
+    return neighbour_distance(points, 1)
+
+
+def neighbour_distances(points: np.ndarray, ks: tuple[int, ...]) -> tuple[float, ...]:
+    """The median distance from a point of an (N, 3) cloud to its k-th nearest neighbour (m),
+    for each k of ``ks``, from one neighbour query."""
     pts = np.asarray(points, dtype=float)
-    return float(np.median(cKDTree(pts).query(pts, k=2)[0][:, 1]))
+    ks = [min(int(k), len(pts) - 1) for k in ks]
+    dist = cKDTree(pts).query(pts, k=max(ks) + 1)[0]
+    return tuple(float(np.median(dist[:, k])) for k in ks)
 
 
 def neighbour_distance(points: np.ndarray, k: int = SPACING_NEIGHBOUR) -> float:
     """The median distance from a point of an (N, 3) cloud to its k-th nearest neighbour (m)."""
-    pts = np.asarray(points, dtype=float)
-    k = min(int(k), len(pts) - 1)
-    return float(np.median(cKDTree(pts).query(pts, k=k + 1)[0][:, k]))
+    return neighbour_distances(points, (k,))[0]
+
+
+def smallest_hole(max_edge: float) -> float:
+    """The narrowest hole (m across) a complex at ``max_edge`` shows: a triangle with edges up
+    to max_edge spans a hole of inradius below max_edge / sqrt(3)."""
+    return 2.0 * float(max_edge) / np.sqrt(3.0)
 
 
 def spacing_max_edge(points: np.ndarray, factor: float = SPACING_FACTOR,

@@ -15,8 +15,8 @@ from .complex import (
     SPACING_NEIGHBOUR,
     SimplicialComplex,
     filtered_delaunay,
-    median_spacing,
-    neighbour_distance,
+    neighbour_distances,
+    smallest_hole,
 )
 from .errors import ComplexParameterError
 from .holes import DEFAULT_HOLE_RATIO, hole_evidence
@@ -66,9 +66,8 @@ class LoopResult:
 
     @property
     def smallest_hole(self) -> float:
-        """The narrowest hole (m across) the complex can show: a triangle with edges up to
-        max_edge spans a hole of inradius below max_edge / sqrt(3)."""
-        return 2.0 * float(self.complex.max_edge) / np.sqrt(3.0)
+        """The narrowest hole (m across) the complex can show (topology.complex.smallest_hole)."""
+        return smallest_hole(self.complex.max_edge)
 
     @property
     def message(self) -> str:
@@ -181,7 +180,7 @@ def compute_loops(
     _check_filters(min_persistence, holes, hole_ratio)
     t0 = time.perf_counter()
     cx = filtered_delaunay(points, max_edge, fill_voids)
-    spacing = median_spacing(cx.points)
+    spacing, sixth = neighbour_distances(cx.points, (1, SPACING_NEIGHBOUR))
     if len(cx.edges) == 0:
         raise ComplexParameterError(
             f"no two points are within max_edge = {cx.max_edge:.3g} m of each other (the median "
@@ -202,4 +201,4 @@ def compute_loops(
                **{f"loops.{k}": v for k, v in basis.timings.items()}}
     return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
                       len(basis.loops) - kept, holes, hole_ratio, kept - len(loops), spacing,
-                      neighbour_distance(cx.points))
+                      sixth)
