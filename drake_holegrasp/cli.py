@@ -26,9 +26,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from .config import GraspConfig
+from .config import FINISHES, GraspConfig
 from .errors import one_line
 from .experiments.index_page import write_index
+from .experiments.methods import METHODS
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .objects.cache import write_atomically
@@ -362,9 +363,13 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
 def _procedure1_config(args: argparse.Namespace):
     from .experiments.procedure1 import Procedure1Config
 
+    if args.no_score and args.finish == "best-of":
+        raise HolegraspError("--no-score needs --finish controller: the best-of finish "
+                             "chooses between two grasps by their escape load")
     return Procedure1Config(**_grasp_settings(args), max_hypotheses=args.max_hypotheses,
                             cage=args.cage, hypothesis_timeout=args.hypothesis_timeout,
-                            retry_failed=args.retry_failed)
+                            retry_failed=args.retry_failed, finish=args.finish,
+                            score=not args.no_score)
 
 
 @contextlib.contextmanager
@@ -411,6 +416,8 @@ PAPER_EXPERIMENTS = ("cup-scale", "five-objects", "real-objects", "partial-view"
 #: experiment that would ignore it is refused rather than silently dropped.
 EXPERIMENT_FLAGS = {
     "controller": ("ours", PAPER_EXPERIMENTS),
+    "finish": ("best-of", PAPER_EXPERIMENTS),
+    "methods": (None, ("baselines",)),
     "cage": (False, PAPER_EXPERIMENTS + ("baselines", "controller-ablation")),
     "ablation": (None, ("five-objects",)),
     "approach_fallback": (False, ("real-objects",)),
@@ -435,7 +442,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
 
     _refuse_ignored_flags(args)
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
-              "cage": args.cage, "controller": controller_params(args.controller)}
+              "cage": args.cage, "controller": controller_params(args.controller),
+              "finish": args.finish}
     if args.name == "benchmark":
         from .experiments.benchmark import BENCHMARK_HYPOTHESES, benchmark_experiment
 
@@ -459,7 +467,8 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         from .experiments.baselines import baselines_experiment
 
         report = baselines_experiment(args.out, workers=args.workers, cage=args.cage,
-                                      max_hypotheses=args.max_hypotheses or 10)
+                                      max_hypotheses=args.max_hypotheses or 10,
+                                      methods=args.methods or METHODS)
     elif args.name == "controller-ablation":
         from .experiments.ablation import controller_ablation
 
@@ -484,6 +493,18 @@ def _add_engine_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--retry-failed", action="store_true",
                    help="on a resumed run, run again the hypotheses recorded as failed "
                         "(timeout, dead worker, error)")
+
+
+def _add_finish_args(p: argparse.ArgumentParser, score: bool = True) -> None:
+    p.add_argument("--finish", choices=list(FINISHES), default="best-of",
+                   help="best-of (default): the controller's grasp and, unless it holds the "
+                   "escape test's full load, the straight approach-and-close from the same "
+                   "start, keeping the one with the higher escape load; controller: the "
+                   "controller's grasp alone, as the paper runs it")
+    if score:
+        p.add_argument("--no-score", action="store_true",
+                       help="skip the escape-load score (faster; hypotheses are then ranked "
+                       "by GLI alone; needs --finish controller)")
 
 
 def _add_controller_arg(p: argparse.ArgumentParser) -> None:
@@ -562,6 +583,7 @@ def _add_procedure1_args(p: argparse.ArgumentParser) -> None:
                    help="per object: run only this many accepted hypotheses (evenly spaced)")
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp")
+    _add_finish_args(p)
     _add_engine_args(p)
 
 
@@ -589,6 +611,10 @@ def _add_experiment_parser(sub) -> None:
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp (slower)")
     _add_controller_arg(p)
+    _add_finish_args(p, score=False)
+    p.add_argument("--methods", nargs="+", choices=list(METHODS), default=None,
+                   metavar="NAME", help="baselines: only these variants and baselines "
+                   f"(default all: {', '.join(METHODS)})")
     p.add_argument("--ablation", metavar="DIR", default=None,
                    help="five-objects: put the controller ablation in DIR into the report")
     p.add_argument("--approach-fallback", action="store_true",

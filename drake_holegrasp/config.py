@@ -9,7 +9,7 @@ No Drake import.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 from .grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH
 from .grasping.planning import DEFAULT_CLEARANCE
@@ -26,6 +26,8 @@ from .topology.loops import DEFAULT_MAX_SEGMENT
 DEFAULT_TIME_STEP = 0.010
 #: Period of the controller (s); the auto-grasp and the TorqueSwitch run at the plant step.
 DEFAULT_CONTROL_PERIOD = 0.005
+#: How Procedure 1 finishes a hypothesis (experiments.procedure1.Procedure1Config.finish).
+FINISHES = ("best-of", "controller")
 
 
 @dataclass(frozen=True)
@@ -127,3 +129,13 @@ class GraspConfig:
     def to_json(self) -> dict:
         """The settings as JSON-ready nested dicts (recorded beside the results)."""
         return asdict(self)
+
+
+def straight_finish(config: GraspConfig) -> GraspConfig:
+    """The approach-and-close finish of a config: no controller iterations (converged at
+    once), the open flat hand, and an approach long enough to reach the target from the
+    start pose; everything else as ``config``."""
+    controller = replace(config.controller, max_iterations=0, preshape_fingers=0.0)
+    auto = replace(config.auto_grasp, max_travel=config.standoff + 0.1)
+    return replace(config, controller=controller, auto_grasp=auto)
+

@@ -75,9 +75,18 @@ def rows() -> list[tuple[str, str]]:
     out.append(("chair x1.6", f"{loops_kept} loops; {_pct(sum(g >= 0.75 for g in gli) / len(gli))}"
                 f" of {len(gli)} reach GLI >= 0.75"))
     baselines = _load("baselines/baselines.json")
-    out.append(("baselines", "caged without friction, pooled: " + ", ".join(
+    methods = {m: t for m, t in baselines.items() if m not in ("provenance", "graspit")}
+    text = "caged without friction, pooled: " + ", ".join(
         f"{method} {_pct(t['all']['cage_rate'])} of {t['all']['simulated']}"
-        for method, t in baselines.items() if method != "provenance")))
+        for method, t in methods.items())
+    if all("top_holds" in t["all"] for t in methods.values()):
+        text += "; top-ranked grasp holds on: " + ", ".join(
+            f"{m} {t['all']['top_holds']} of {t['all']['objects']}" for m, t in methods.items())
+    if "graspit" in baselines:
+        g = baselines["graspit"]["all"]
+        text += (f"; GraspIt!-style best-scored grasp holds on {g['top_holds']} of "
+                 f"{g['objects']} ({g['attempts']} attempts)")
+    out.append(("baselines", text))
     bench = RESULTS / "benchmark" / "summary.json"
     if bench.exists():
         b = _load("benchmark/summary.json")["pooled"]
@@ -92,7 +101,10 @@ def rows() -> list[tuple[str, str]]:
                     f"{share(b['dexgraspbench']['solved_share'])}; grasps held: cage "
                     f"{share(b['cage']['held_share'])}, DexGraspBench "
                     f"{share(b['dexgraspbench']['held_share'])}; GLI >= 1.0 precision "
-                    f"{share(b['gli_precision']['share'])}"))
+                    f"{share(b['gli_precision']['share'])}" + (
+                        f"; AUROC against the cage test: escape load "
+                        f"{b['auroc']['escape load']:.2f}, GLI {b['auroc']['max GLI']:.2f}"
+                        if b.get("auroc", {}).get("escape load") is not None else "")))
     return out
 
 

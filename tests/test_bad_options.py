@@ -46,6 +46,12 @@ CASES = [
     ["experiment", "cup-scale", "--objects", "hoop_mw", "--out", "{tmp}/e"],
     ["experiment", "five-objects", "--executor", "dask", "--out", "{tmp}/e"],
     ["experiment", "baselines", "--approach-fallback", "--out", "{tmp}/e"],
+    ["experiment", "baselines", "--methods", "ours", "squeeze", "--out", "{tmp}/e"],
+    ["experiment", "five-objects", "--methods", "ours", "--out", "{tmp}/e"],
+    ["experiment", "baselines", "--finish", "controller", "--out", "{tmp}/e"],
+    ["experiment", "five-objects", "--finish", "squeeze", "--out", "{tmp}/e"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--no-score"],  # best-of needs the score
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--finish", "squeeze"],
 ]
 
 
@@ -84,3 +90,12 @@ def test_an_internal_error_is_one_line_and_the_traceback_is_there_on_ask(monkeyp
     monkeypatch.setenv("HOLEGRASP_DEBUG", "1")
     with pytest.raises(ZeroDivisionError):
         main(["loops", "torus"])
+
+
+def test_an_unknown_method_lists_the_methods(tmp_path, capsys):
+    from drake_holegrasp.experiments.methods import METHODS
+
+    assert _run(["experiment", "baselines", "--methods", "squeeze", "--out",
+                 str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert all(name in err for name in METHODS)

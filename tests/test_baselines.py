@@ -11,14 +11,16 @@ import pytest
 
 from drake_holegrasp.experiments.ablation import read_ablation
 from drake_holegrasp.experiments.baselines import (
-    METHODS,
     baselines_experiment,
     baselines_table,
     cage_margin,
     method_configs,
     read_baselines,
+    spent_simulated_time,
 )
+from drake_holegrasp.experiments.methods import METHODS, PROCEDURE_METHODS
 from drake_holegrasp.grasping.baselines import sampled_direction, sampled_start_pose
+from drake_holegrasp.grasping.task_map import CONTROLLERS
 
 
 def test_sampled_start_pose_faces_its_target_from_outside():
@@ -38,37 +40,54 @@ def test_sampled_start_pose_faces_its_target_from_outside():
     np.testing.assert_array_equal(a, b)
 
 
-def test_approach_and_close_has_no_controller_and_reaches_far_enough():
+def test_the_methods_differ_in_their_finish_and_start_only():
     configs = method_configs(4, False)
-    assert list(configs) == list(METHODS)
+    assert list(configs) == list(PROCEDURE_METHODS)
+    assert configs["ours"].finish == "best-of" and configs["ours"].score
+    assert configs["topological"].finish == "controller"
+    assert configs["paper"].controller == CONTROLLERS["paper"]
     direct = configs["approach-and-close"]
+    assert direct.finish == "controller"
     assert direct.controller.max_iterations == 0 and direct.controller.preshape_fingers == 0
     assert direct.auto_grasp.max_travel > direct.standoff
     assert configs["sampled-power"].start_mode == "sampled"
+    assert all(c.score for c in configs.values())  # every method ranked the same way
+
+
+def test_an_unknown_method_is_refused_with_the_list(tmp_path):
+    with pytest.raises(ValueError, match="unknown method.*squeeze.*the methods are ours"):
+        baselines_experiment(tmp_path, objects=("torus",), methods=("ours", "squeeze"))
 
 
 def test_small_baselines_run_reads_its_results(tmp_path):
+    methods = ("ours", "approach-and-close", "sampled-power", "graspit")
     report = baselines_experiment(tmp_path, objects=("torus",), max_hypotheses=1, cage=False,
-                                  workers=1)
+                                  workers=1, methods=methods)
     table = json.loads((tmp_path / "baselines.json").read_text())
     assert table.pop("provenance")["versions"]["drake"]
-    assert table == json.loads(json.dumps(read_baselines(tmp_path, ("torus",))))
-    assert table["topological"]["torus"]["share_075"] == read_ablation(
-        tmp_path, METHODS, ("torus",))["topological"]["torus"]["share_075"]
-    docs = {m: json.loads((tmp_path / m / "torus" / "hypotheses.json").read_text())
-            for m in METHODS}
-    sims = {m: [h for h in d["hypotheses"] if h.get("max_linking") is not None]
-            for m, d in docs.items()}
+    assert table == json.loads(json.dumps(read_baselines(tmp_path, ("torus",), methods)))
+    assert table["ours"]["torus"]["share_075"] == read_ablation(
+        tmp_path, ["ours"], ("torus",))["ours"]["torus"]["share_075"]
+    sims = {m: [h for h in json.loads((tmp_path / m / "torus" / "hypotheses.json").read_text())
+                ["hypotheses"] if h.get("max_linking") is not None] for m in methods[:3]}
     assert all(len(s) == 1 for s in sims.values())
     assert sims["approach-and-close"][0]["controller_iterations"] == 0
-    assert sims["topological"][0]["controller_iterations"] > 50
-    # The paper's start pose for both first methods; a sampled one for the third.
-    assert sims["topological"][0]["start_pose"] == sims["approach-and-close"][0]["start_pose"]
-    assert sims["sampled-power"][0]["start_pose"] != sims["topological"][0]["start_pose"]
+    # The paper's start pose for ours and approach-and-close; a sampled one for the third.
+    assert sims["ours"][0]["start_pose"] == sims["approach-and-close"][0]["start_pose"]
+    assert sims["sampled-power"][0]["start_pose"] != sims["ours"][0]["start_pose"]
+    # GraspIt!-style: ours' simulated time is its budget, spent to within one attempt.
+    plan = json.loads((tmp_path / "graspit" / "torus" / "graspit.json").read_text())
+    assert plan["budget"] == pytest.approx(spent_simulated_time(sims["ours"]))
+    runs = [a for a in plan["attempts"] if a.get("result")]
+    assert plan["simulated_time"] >= plan["budget"] > plan["simulated_time"] - runs[-1]["sim_time"]
+    best = max(runs, key=lambda a: (a["epsilon"], len(a["result"]["contact_points"])))
+    assert plan["best"] == best["attempt"] and plan["judged"]["epsilon"] == best["epsilon"]
+    assert isinstance(plan["judged"]["cage"]["caged_without_friction"], bool)
     text = report.read_text()
-    for line in baselines_table(table, ("torus",)):
+    for line in baselines_table(table, ("torus",), methods):
         assert line in text
-    assert cage_margin(table, ("torus",)) == (None, [])  # no cage test in this run
+    assert "GraspIt!-style search at the same simulated time" in text
+    assert cage_margin(table, ("torus",)) == (None, [])  # no cage test of the methods
 
 
 RESULTS = Path(__file__).resolve().parent.parent / "results" / "baselines"
@@ -78,10 +97,11 @@ RESULTS = Path(__file__).resolve().parent.parent / "results" / "baselines"
 def test_committed_baselines_report_matches_its_result_files():
     table = json.loads((RESULTS / "baselines.json").read_text())
     table.pop("provenance", None)  # runs before provenance was recorded have none
-    objects = [n for n in table["topological"] if n != "all"]
-    assert json.loads(json.dumps(read_baselines(RESULTS, objects))) == table
+    methods = [m for m in METHODS if m in table]
+    objects = [n for n in table["ours"] if n != "all"]
+    assert json.loads(json.dumps(read_baselines(RESULTS, objects, methods))) == table
     text = (RESULTS / "report.md").read_text()
-    for line in baselines_table(table, objects):
+    for line in baselines_table(table, objects, methods):
         assert line in text
     margin, _ = cage_margin(table, objects)
     assert f"{margin:+.0f} points" in text

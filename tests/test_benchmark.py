@@ -18,15 +18,17 @@ from drake_holegrasp.experiments.procedure1 import Procedure1Result
 from drake_holegrasp.objects.benchmark_set import benchmark_object
 
 
-def _record(key, gli, cage, dex, palm=0.01):
+def _record(key, gli, cage, dex, palm=0.01, load=0.25):
     return {"key": key, "loop": 0, "segment": int(key[-1]), "accepted": True,
-            "max_linking": gli, "palm_to_target_m": palm, "wall_time": 1.0,
+            "max_linking": gli, "palm_to_target_m": palm, "wall_time": 1.0, "sim_time": 3.0,
+            "escape_load": {"g": load, "simulated_time": 0.5},
             "validation": {"cage": {"held": cage, "wall_time": 0.5},
                            "dexgraspbench": {"held": dex, "wall_time": 0.5}}}
 
 
 def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
-    records = [_record("L00S0", 1.6, False, True), _record("L00S1", 1.2, True, True),
+    # The best-ranked grasp is the one with the highest escape load, not the highest GLI.
+    records = [_record("L00S0", 1.6, False, True), _record("L00S1", 1.2, True, True, load=4.0),
                _record("L00S2", 0.3, False, False, palm=0.2),
                _record("L00S3", 0.5, False, False)]
     assert [grasp_outcome(r, "cage") for r in records] == [
@@ -34,12 +36,17 @@ def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
     loops = [{"accepted": True, "reason": None}]
     row = object_row("x", benchmark_object("hoop_mw"),
                      Procedure1Result(records, loops, (1, 1)), None)
-    assert row["best"] == "L00S0"
-    assert row["cage"]["solved"] is False and row["cage"]["any"] is True
+    assert row["best"] == "L00S1"
+    assert row["cage"]["solved"] is True and row["cage"]["any"] is True
+    assert row["cage"]["solved_by_gli"] is False  # GLI alone would rank L00S0 first
+    assert row["grasp_sim_s"] == pytest.approx(12.0) and row["score_sim_s"] == pytest.approx(2.0)
     assert row["dexgraspbench"]["solved"] is True and row["dexgraspbench"]["held"] == 2
     summary = pooled([row, {**row, "object": "y"}])
     assert summary["cage"]["held_share"]["k"] == 2 and summary["cage"]["held_share"]["n"] == 8
     assert summary["gli_precision"]["predicted"] == 4 and summary["gli_precision"]["caged"] == 2
+    # One caged grasp of four per object: the escape load puts it above every other.
+    assert summary["auroc"]["escape load"] == 1.0 and summary["auroc"]["grasps"] == 8
+    assert summary["auroc"]["max GLI"] == pytest.approx(4 / 6)
     lo, hi = summary["cage"]["held_share"]["low"], summary["cage"]["held_share"]["high"]
     assert lo < 0.25 < hi
 

@@ -34,7 +34,7 @@ def test_procedure1_config_is_a_grasp_config_plus_its_own():
     assert type(grasp) is GraspConfig and grasp.clearance == 0.02
     assert {f.name for f in fields(Procedure1Config)} - {f.name for f in fields(GraspConfig)} \
         == {"max_hypotheses", "cage", "hypothesis_timeout", "object_mass", "retry_failed",
-            "validate", "density"}
+            "validate", "density", "score", "finish"}
     doc = cfg.to_json()
     assert tuple(doc["controller"]["weights"]) == ControllerParams().weights
     assert doc["cage"] is True

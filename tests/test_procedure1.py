@@ -171,3 +171,46 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     assert "does not replay" not in caplog.text
     assert_recording(html)
     assert_plot(html.with_suffix(".png"))
+
+
+def test_every_simulated_grasp_is_scored_and_best_of_keeps_the_higher_escape_load(serial_run):
+    from drake_holegrasp.grasping.cage import ESCAPE_LOAD_MAX
+
+    result, _ = serial_run
+    for r in result.simulated:
+        load = r["escape_load"]["g"]
+        assert 0.0 < load <= ESCAPE_LOAD_MAX and r["finish"] in ("controller", "straight")
+        if "alternative" in r:  # the controller's grasp did not hold the full load
+            other = r["alternative"]
+            assert {r["finish"], other["finish"]} == {"controller", "straight"}
+            assert (load, r["max_linking"]) >= (other["escape_load"]["g"], other["max_linking"])
+            assert r["grasp_sim_time"] == pytest.approx(r["sim_time"] + other["sim_time"])
+        else:
+            assert r["finish"] == "controller" and load == ESCAPE_LOAD_MAX
+            assert r["grasp_sim_time"] == r["sim_time"]
+
+
+def test_ranking_puts_the_highest_escape_load_first_then_the_highest_gli():
+    from drake_holegrasp.experiments.ranking import hold_rank, ranked
+
+    records = [{"key": "a", "max_linking": 1.9, "escape_load": {"g": 1.0}},
+               {"key": "b", "max_linking": 0.4, "escape_load": {"g": 4.0}},
+               {"key": "c", "max_linking": 1.2, "escape_load": {"g": 4.0}},
+               {"key": "d", "max_linking": 2.0},  # not scored: after every scored one
+               {"key": "e", "max_linking": None}]  # not simulated: left out
+    assert [r["key"] for r in ranked(records)] == ["c", "b", "a", "d"]
+    assert hold_rank(records[3]) == (-1.0, 2.0)
+
+
+def test_the_controller_finish_runs_one_grasp_and_best_of_needs_the_score(torus, tmp_path):
+    from dataclasses import replace
+
+    pts, mesh = torus
+    config = replace(CONFIG, max_hypotheses=1, finish="controller", score=False)
+    result = run_procedure1(pts, mesh, tmp_path, config, workers=1, progress=False)
+    (r,) = result.simulated
+    assert r["finish"] == "controller" and "escape_load" not in r and "alternative" not in r
+    with pytest.raises(ValueError, match="score=True"):
+        replace(CONFIG, score=False)
+    with pytest.raises(ValueError, match="best-of, controller"):
+        replace(CONFIG, finish="squeeze")

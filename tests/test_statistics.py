@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from drake_holegrasp.experiments.statistics import Z95, wilson_interval
@@ -27,3 +28,22 @@ def test_known_values():
     assert wilson_interval(0, 0) == (None, None)
     with pytest.raises(ValueError):
         wilson_interval(11, 10)
+
+
+def test_auroc_is_the_pairwise_share_of_positives_above_negatives():
+    from scipy.stats import mannwhitneyu
+
+    from drake_holegrasp.experiments.statistics import auroc, roc_curve
+
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        y = rng.random(40) < 0.4
+        s = np.round(rng.normal(size=40) + y, 1)  # ties on purpose
+        pairs = [(a > b) + 0.5 * (a == b) for a in s[y] for b in s[~y]]
+        assert auroc(s, y) == pytest.approx(np.mean(pairs))
+        u = mannwhitneyu(s[y], s[~y]).statistic
+        assert auroc(s, y) == pytest.approx(u / (y.sum() * (~y).sum()))
+        fpr, tpr = roc_curve(s, y)
+        assert np.trapezoid(tpr, fpr) == pytest.approx(auroc(s, y))
+    assert auroc([1, 2], [True, True]) is None
+    assert auroc([1, 2, 3], [False, True, True]) == 1.0

@@ -6,13 +6,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_holegrasp.grasping.cage import (
     DEXGRASPBENCH_ACCELERATION,
+    ESCAPE_LOAD_MAX,
+    GRAVITY,
+    CageOutcome,
     ProtocolResult,
     cage_protocol,
     dexgraspbench_protocol,
+    escape_load_of,
+    escape_load_protocol,
     is_settled,
 )
 from drake_holegrasp.objects import make_object, sample_surface
@@ -113,3 +118,47 @@ def test_settled_needs_every_sample_below_both_limits():
 
 def test_a_protocol_result_without_outcomes_has_not_held():
     assert not ProtocolResult("cage").held
+
+
+def test_the_escape_load_ramps_rise_to_the_full_load_along_six_directions():
+    p = escape_load_protocol(4.0, 0.4)
+    assert (p.mu, p.fingers, p.rule, p.duration) == (0.0, "locked", "cage", 0.4)
+    forces = np.array([q.force for q in p.perturbations])
+    np.testing.assert_allclose(np.linalg.norm(forces, axis=1), 4.0 * GRAVITY)
+    np.testing.assert_allclose(forces.sum(axis=0), 0.0)
+    ramp = p.perturbations[0]
+    for t, share in ((0.0, 0.0), (0.1, 0.25), (0.4, 1.0), (0.8, 1.0)):
+        assert ramp.load_scale(t) == pytest.approx(share)
+        np.testing.assert_allclose(ramp.wrench(t, 2.0)[3:], 2.0 * share * np.array(ramp.force))
+
+
+def test_the_escape_load_is_the_load_at_the_earliest_escape():
+    p = escape_load_protocol(4.0, 0.4)
+    held = [CageOutcome(q.name, False, True, None, 0.0, 0.0, 1.0, 0.4) for q in p.perturbations]
+    result = ProtocolResult("escape_load", held)
+    assert escape_load_of(result, p) == pytest.approx(4.0)
+    result.outcomes[2] = CageOutcome("ramp +y", False, False, 0.2, 0.1, 0.2, 0.1, 0.2)
+    result.outcomes[4] = CageOutcome("ramp +z", False, False, 0.1, 0.1, 0.2, 0.1, 0.1)
+    assert escape_load_of(result, p) == pytest.approx(1.0)  # 0.1 s of a 0.4 s ramp to 4 g
+
+
+def test_a_ring_in_a_closed_hand_holds_the_full_escape_load_and_an_open_hand_none(
+        torus_grasp):
+    result, mesh, loop = torus_grasp
+    validator = GraspValidator(mesh)
+    protocol = escape_load_protocol()
+    X = np.asarray(result.start_pose)
+    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
+    p_final = np.array(list(result.final_state.values()))
+    load, runs = validator.escape_load(protocol, start, p_final, result.final_distal, loop)
+    assert load == pytest.approx(ESCAPE_LOAD_MAX)
+    assert len(runs.outcomes) == 6 and all(o.caged for o in runs.outcomes)
+    assert runs.simulated_time == pytest.approx(6 * protocol.duration)
+    # The same hand opened flat: the ring falls out under the first ramp, and every later
+    # direction runs no longer than that escape.
+    open_hand = p_final.copy()
+    open_hand[7:] = 0.0
+    load, runs = validator.escape_load(protocol, start, open_hand, None, loop)
+    first = runs.outcomes[0].escape_time
+    assert first is not None and load < 1.0
+    assert all(o.end_time <= first + 1e-9 for o in runs.outcomes[1:])

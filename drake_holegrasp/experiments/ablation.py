@@ -45,8 +45,9 @@ def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_t
         mesh = make_object(name)
         clouds[name] = (sample_surface(mesh, points, noise, seed), mesh)
     for row in rows:
+        # The controller's grasp alone, so that the rows differ in the controller only.
         config = Procedure1Config(controller=CONTROLLERS[row], max_hypotheses=max_hypotheses,
-                                  cage=cage)
+                                  cage=cage, finish="controller")
         for name, (pts, mesh) in clouds.items():
             run_procedure1(pts, mesh, out / row / name, config, workers=workers,
                            label=f"{row} {name}")

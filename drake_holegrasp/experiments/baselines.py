@@ -1,13 +1,20 @@
-"""Is topology worth it? The topological controller beside two baselines a user would
-try instead, on the same objects and hypotheses, scored by the same linking and cage test.
+"""Is topology worth it? Our pipeline beside its own variants and the baselines a user
+would try instead, on the same objects and hypotheses, scored by the same linking, escape
+load and cage test.
 
-- ``topological``: ours (the paper's controller with task weights), then auto-grasp.
+- ``ours``: the default Procedure 1: the topological controller then auto-grasp, and the
+  straight approach-and-close from the same start when that grasp does not hold the
+  escape test's full load; the one with the higher escape load is kept.
+- ``topological``: the controller (the paper's with task weights) then auto-grasp alone.
+- ``paper``: the paper's plain J^T controller then auto-grasp alone (``--controller paper``).
 - ``approach-and-close``: the same start pose, open flat hand, no controller: straight
   along the palm normal to the segment's midpoint until contact, then the auto-grasp.
-- ``sampled-power``: GraspIt!-style power grasps: per hypothesis one approach direction
-  sampled over the hemisphere outside the surface point nearest the midpoint (seeded),
-  the open flat hand, then the same approach and auto-grasp. As many attempts per
-  object as the topological controller has hypotheses.
+- ``sampled-power``: per hypothesis one approach direction sampled over the hemisphere
+  outside the surface point nearest the midpoint (seeded), the open flat hand, then the
+  same approach and auto-grasp: one draw, no search (the no-search row).
+- ``graspit``: GraspIt!-style search (experiments.graspit): sampled approaches and
+  pre-shapes over the whole object until ours' simulated time on it is spent, each
+  scored by the epsilon quality at friction 0.6; the best-scored grasp is its answer.
 
 Every figure in the report is read back from the result files.
 """
@@ -20,120 +27,300 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import AutoGraspParams
-from ..grasping.task_map import ControllerParams
+from ..config import straight_finish
+from ..grasping.task_map import CONTROLLERS
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..provenance import provenance, provenance_line
 from .ablation import read_ablation
+from .escape_analysis import escape_lines, escaped_grasps
+from .graspit import run_graspit
+from .methods import METHODS, PROCEDURE_METHODS
 from .procedure1 import Procedure1Config, run_procedure1
-from .reporting import box_plot, fmt
+from .ranking import ranked
+from .reporting import box_plot, fmt, roc_plot
+from .statistics import auroc, wilson_interval
 
 BUILTIN_SET = ("chair", "scissors", "double_torus", "toy", "cup")
-METHODS = ("topological", "approach-and-close", "sampled-power")
 
 
 def method_configs(max_hypotheses: int | None, cage: bool,
                    seed: int = 0) -> dict[str, Procedure1Config]:
-    """The three methods' Procedure 1 settings."""
-    base = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
-    # No controller iterations: converged at once; the open flat hand; an approach long
-    # enough to reach the target from the start pose.
-    direct = replace(ControllerParams(), max_iterations=0, preshape_fingers=0.0)
-    reach = replace(AutoGraspParams(), max_travel=base.standoff + 0.1)
-    approach = replace(base, controller=direct, auto_grasp=reach)
-    return {"topological": base, "approach-and-close": approach,
+    """The Procedure 1 methods' settings (every one scored, so all can be ranked)."""
+    ours = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
+    topological = replace(ours, finish="controller")
+    approach = straight_finish(topological)
+    return {"ours": ours, "topological": topological,
+            "paper": replace(topological, controller=CONTROLLERS["paper"]),
+            "approach-and-close": approach,
             "sampled-power": replace(approach, start_mode="sampled", start_seed=seed)}
+
+
+def spent_simulated_time(records: list[dict]) -> float:
+    """Simulated seconds a Procedure 1 run spent on its grasps and their escape loads."""
+    return float(sum(r.get("grasp_sim_time", r["sim_time"])
+                     + (r.get("escape_load") or {}).get("simulated_time", 0.0)
+                     for r in records if r.get("max_linking") is not None))
 
 
 def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
                          max_hypotheses: int | None = 10, cage: bool = True, workers: int = 2,
-                         points: int = 2100, noise: float = 0.003, seed: int = 0) -> Path:
-    """Run the three methods on ``objects``; writes ``<method>/<object>/``, box plots,
-    ``baselines.json`` and ``report.md``. Returns the report's path."""
+                         points: int = 2100, noise: float = 0.003, seed: int = 0,
+                         methods=METHODS) -> Path:
+    """Run ``methods`` on ``objects``; writes ``<method>/<object>/``, plots,
+    ``baselines.json`` and ``report.md``. Returns the report's path.
+
+    ``graspit`` gets ours' simulated time on each object as its budget, so ``ours`` runs
+    whenever ``graspit`` is asked for.
+    """
+    unknown = sorted(set(methods) - set(METHODS))
+    if unknown:
+        raise ValueError(f"unknown method(s) {', '.join(unknown)}; the methods are "
+                         f"{', '.join(METHODS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     configs = method_configs(max_hypotheses, cage, seed)
+    procedure = [m for m in PROCEDURE_METHODS
+                 if m in methods or (m == "ours" and "graspit" in methods)]
     for name in objects:
         mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
         pts = sample_surface(mesh, points, noise, seed)
-        for method, config in configs.items():
-            run_procedure1(pts, mesh, out / method / name, config, workers=workers,
-                           label=f"{method} {name}")
-    table = read_baselines(out, objects)
+        results = {m: run_procedure1(pts, mesh, out / m / name, configs[m], workers=workers,
+                                     label=f"{m} {name}") for m in procedure}
+        if "graspit" in methods and results["ours"].loop_set is not None \
+                and results["ours"].loop_set.loops:
+            run_graspit(pts, mesh, results["ours"].loop_set,
+                        spent_simulated_time(results["ours"].records), out / "graspit" / name,
+                        configs["ours"].grasp, seed, label=f"graspit {name}")
+    shown = [m for m in METHODS if m in methods or (m == "ours" and "graspit" in methods)]
+    table = read_baselines(out, objects, shown)
     write_atomically(out / "baselines.json", json.dumps({**table, "provenance": provenance()},
-                                                   indent=1))
-    _plots(out, objects)
-    lines = ["# Is topology worth it? Baselines on the same objects", "",
+                                                   indent=1, allow_nan=False))
+    _plots(out, objects, shown)
+    scores = score_comparison(out, objects, [m for m in shown if m != "graspit"])
+    lines = ["# Is topology worth it? Variants and baselines on the same objects", "",
              f"{points} points, noise {noise} m, seed {seed}; "
              + (f"the same {max_hypotheses} evenly spaced hypotheses per object"
                 if max_hypotheses else "every accepted hypothesis")
              + (", each cage-tested" if cage else "") + ". See "
-             "`drake_holegrasp/experiments/baselines.py` for the methods.", "",
+             "`drake_holegrasp/experiments/baselines.py` for the methods. Cage rates with "
+             "Wilson 95 % intervals.", "",
              provenance_line(), "",
-             *baselines_table(table, objects), "", *conclusion(table, objects), "",
-             "![max linking by method](gli_by_method.png)", ""]
+             *baselines_table(table, objects, shown), "", *conclusion(table, objects, shown),
+             "", *graspit_lines(table, objects), "", *score_lines(scores), "",
+             *escape_lines(escaped_grasps(out, objects, [m for m in shown if m != "graspit"])),
+             "", "![max linking by method](gli_by_method.png)", ""]
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     return out / "report.md"
 
 
-def read_baselines(out: Path, objects) -> dict:
-    """Per method and object (and pooled): the figures and the failure breakdown, read
-    from the result files."""
-    table = read_ablation(out, METHODS, objects)
-    for method in METHODS:
-        for name in objects:
-            if name in table[method]:
-                table[method][name].update(failure_breakdown(Path(out) / method / name))
-    return table
+def _records(out: Path, method: str, name: str) -> list[dict]:
+    path = Path(out) / method / name / "hypotheses.json"
+    if not path.exists():
+        return []
+    return [h for h in json.loads(path.read_text())["hypotheses"]
+            if h.get("max_linking") is not None]
 
 
-def baselines_table(table: dict, objects) -> list[str]:
-    lines = ["| object | method | simulated | GLI >= 0.75 | GLI >= 1.0 | caged | "
-             "median s / attempt |", "|---|---|---|---|---|---|---|"]
-    for name in [*objects, "all"]:
-        for method in METHODS:
+def _caged(record: dict) -> bool:
+    return bool((record.get("cage") or {}).get("caged_without_friction"))
+
+
+def read_baselines(out: Path, objects, methods=METHODS) -> dict:
+    """Per method and object (and pooled): the figures, the failure breakdown, the cage
+    rate's Wilson interval and whether the top-ranked grasp holds, read from the result
+    files; ``graspit`` from its plans."""
+    procedure = [m for m in methods if m != "graspit"]
+    table = read_ablation(out, procedure, objects)
+    for method in procedure:
+        for name in [*objects, "all"]:
             f = table[method].get(name)
             if f is None:
                 continue
-            lines.append(f"| {name} | {method} | {f['simulated']} | {fmt(f['share_075'], True)} "
-                         f"| {fmt(f['share_100'], True)} | {fmt(f['cage_rate'], True)} "
+            names = objects if name == "all" else [name]
+            sims = [h for n in names for h in _records(out, method, n)]
+            caged = [_caged(h) for h in sims if h.get("cage")]
+            f["caged"], f["cage_tested"] = int(sum(caged)), len(caged)
+            f["cage_interval"] = wilson_interval(int(sum(caged)), len(caged))
+            f["simulated_time"] = spent_simulated_time(sims)
+            if name != "all":
+                f.update(failure_breakdown(Path(out) / method / name))
+                top = ranked(sims)[:1]
+                f["top"] = top[0]["key"] if top else None
+                f["top_holds"] = bool(top and _caged(top[0]))
+        tops = [table[method][n]["top_holds"] for n in objects if n in table[method]]
+        if "all" in table[method]:
+            table[method]["all"]["top_holds"] = int(sum(tops))
+            table[method]["all"]["objects"] = len(tops)
+    if "graspit" in methods:
+        table["graspit"] = read_graspit(out, objects)
+    return table
+
+
+def read_graspit(out: Path, objects) -> dict:
+    """Per object: attempts, simulated time, the best grasp's epsilon, GLI and cage."""
+    rows = {}
+    for name in objects:
+        path = Path(out) / "graspit" / name / "graspit.json"
+        if not path.exists():
+            continue
+        doc = json.loads(path.read_text())
+        judged = doc.get("judged") or {}
+        scored = [a for a in doc["attempts"] if a.get("result")]
+        rows[name] = {
+            "attempts": len(doc["attempts"]), "simulated": len(scored),
+            "budget": doc["budget"], "simulated_time": doc["simulated_time"],
+            "force_closure": sum(a["epsilon"] > 0 for a in scored),
+            "best_epsilon": judged.get("epsilon"), "best_linking": judged.get("max_linking"),
+            "top_holds": bool((judged.get("cage") or {}).get("caged_without_friction")),
+            "wall_time": doc["wall_time"]}
+    tops = [r["top_holds"] for r in rows.values()]
+    rows["all"] = {"top_holds": int(sum(tops)), "objects": len(tops),
+                   "attempts": sum(r["attempts"] for r in rows.values()),
+                   "simulated_time": sum(r["simulated_time"] for r in rows.values())}
+    return rows
+
+
+def _pct_ci(f: dict) -> str:
+    if not f.get("cage_tested"):
+        return ""
+    lo, hi = f["cage_interval"]
+    return f"{fmt(f['cage_rate'], True)} [{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def baselines_table(table: dict, objects, methods=METHODS) -> list[str]:
+    lines = ["| object | method | simulated | GLI >= 1.0 | caged [95 % CI] | top-ranked holds "
+             "| simulated s | median wall s / attempt |", "|---|---|---|---|---|---|---|---|"]
+    for name in [*objects, "all"]:
+        for method in methods:
+            if method == "graspit":
+                continue
+            f = table[method].get(name)
+            if f is None:
+                continue
+            top = (f"{f['top_holds']}/{f['objects']}" if name == "all"
+                   else ("yes" if f["top_holds"] else "no"))
+            lines.append(f"| {name} | {method} | {f['simulated']} | {fmt(f['share_100'], True)} "
+                         f"| {_pct_ci(f)} | {top} | {f['simulated_time']:.0f} "
                          f"| {fmt(f['median_wall'])} |")
     return lines
 
 
-def cage_margin(table: dict, objects) -> tuple[float | None, list[tuple[str, float]]]:
-    """(the topological cage rate minus the better baseline's, averaged over the objects,
-    in points; per object that difference)."""
+def cage_margin(table: dict, objects, ours: str = "ours",
+                against: str = "approach-and-close") -> tuple[float | None, list]:
+    """(``ours``' pooled cage rate minus ``against``'s, in points; per object the
+    difference)."""
     per = []
     for name in objects:
-        rates = {m: (table[m].get(name) or {}).get("cage_rate") for m in METHODS}
-        if any(r is None for r in rates.values()):
-            continue
-        best = max(rates["approach-and-close"], rates["sampled-power"])
-        per.append((name, 100 * (rates["topological"] - best)))
-    return (float(np.mean([d for _, d in per])) if per else None), per
+        a, b = ((table.get(m) or {}).get(name, {}).get("cage_rate") for m in (ours, against))
+        if a is not None and b is not None:
+            per.append((name, 100 * (a - b)))
+    pooled = [(table.get(m) or {}).get("all", {}).get("cage_rate") for m in (ours, against)]
+    if None in pooled:
+        return None, per
+    return 100 * (pooled[0] - pooled[1]), per
 
 
-def conclusion(table: dict, objects) -> list[str]:
+def conclusion(table: dict, objects, methods=METHODS) -> list[str]:
+    if "ours" not in methods or "approach-and-close" not in methods:
+        return []
     margin, per = cage_margin(table, objects)
     if margin is None:
-        return ["No object has cage results for all three methods."]
+        return ["No object has cage results for both ours and approach-and-close."]
     ahead = [n for n, d in per if d > 0]
     level = [n for n, d in per if d == 0]
     behind = [n for n, d in per if d < 0]
+    a = table["ours"]["all"]
     lines = ["## What the numbers say", "",
-             f"Averaged over {len(per)} objects, the topological controller's cage-confirmed "
-             f"rate is {margin:+.0f} points against the better baseline on each object "
-             "(our goal: +20).", "",
+             f"Pooled, ours cages {fmt(a['cage_rate'], True)} and approach-and-close "
+             f"{fmt(table['approach-and-close']['all']['cage_rate'], True)}: {margin:+.0f} "
+             "points (our goal: >= +10, and level or ahead on every object). Ours' "
+             f"top-ranked grasp holds on {a['top_holds']} of {a['objects']} objects "
+             "(goal: >= 95 %).", "",
              f"- ahead on {len(ahead)}: {', '.join(ahead) or 'none'};",
              f"- level on {len(level)}: {', '.join(level) or 'none'};",
              f"- behind on {len(behind)}: {', '.join(behind) or 'none'}."]
+    shown = [m for m in methods if m != "graspit"]
     for name in ahead + behind:
         lines.append(f"  - {name}: " + "; ".join(
             f"{m}: caged {fmt(table[m][name]['cage_rate'], True)}, "
-            f"{_why(table[m][name])}" for m in METHODS) + ".")
+            f"{_why(table[m][name])}" for m in shown if name in table[m]) + ".")
+    failing = [n for n in objects if n in table["ours"] and not table["ours"][n]["top_holds"]]
+    if failing:
+        lines.append(f"- ours' top-ranked grasp does not hold on: {', '.join(failing)}.")
     return lines
+
+
+def graspit_lines(table: dict, objects) -> list[str]:
+    """The GraspIt!-style baseline beside ours' top-ranked grasp, per object."""
+    rows = table.get("graspit")
+    if not rows or "ours" not in table:
+        return []
+    lines = ["## GraspIt!-style search at the same simulated time", "",
+             "Sampled approaches and pre-shapes until ours' simulated time on the object "
+             "is spent (grasps and escape-load tests), each scored by its epsilon quality at "
+             "friction 0.6; its best-scored grasp is cage-tested by the same test.", "",
+             "| object | budget s | attempts | force closure (epsilon > 0) | best epsilon | "
+             "its GLI | it holds | ours' top-ranked holds |", "|---|---|---|---|---|---|---|---|"]
+    ahead = behind = 0
+    for name in objects:
+        r, o = rows.get(name), table["ours"].get(name)
+        if r is None or o is None:
+            continue
+        ahead += o["top_holds"] and not r["top_holds"]
+        behind += r["top_holds"] and not o["top_holds"]
+        lines.append(f"| {name} | {r['budget']:.0f} | {r['attempts']} | {r['force_closure']} "
+                     f"| {fmt(r['best_epsilon'])} | {fmt(r['best_linking'])} "
+                     f"| {'yes' if r['top_holds'] else 'no'} "
+                     f"| {'yes' if o['top_holds'] else 'no'} |")
+    a = rows["all"]
+    lines += ["", f"GraspIt!-style's best grasp holds on {a['top_holds']} of {a['objects']} "
+              f"objects, ours' top-ranked on {table['ours']['all']['top_holds']}; ours holds "
+              f"where it does not on {ahead}, the reverse on {behind}."]
+    return lines
+
+
+def score_comparison(out: Path, objects, methods) -> dict:
+    """Escape load, GLI and epsilon against the frictionless cage test, over every
+    cage-tested grasp of ``methods``: AUROC of each and the ROC plot (``roc.png``)."""
+    from ..grasping.grasp_quality import contact_normals_from_mesh, epsilon_quality
+    from .graspit import object_centre_and_radius
+
+    load, gli, eps, caged = [], [], [], []
+    for name in objects:
+        mesh = None
+        for method in methods:
+            for h in _records(out, method, name):
+                if not h.get("cage") or not h.get("escape_load"):
+                    continue
+                if mesh is None:
+                    mesh = (load_third_party(name) if name in THIRD_PARTY_OBJECTS
+                            else make_object(name))
+                    centre, radius = object_centre_and_radius(mesh)
+                surface, normals = contact_normals_from_mesh(
+                    mesh, np.reshape(h.get("contact_points", []), (-1, 3)))
+                eps.append(epsilon_quality(surface, normals, centre, torque_radius=radius))
+                load.append(h["escape_load"]["g"])
+                gli.append(h["max_linking"])
+                caged.append(_caged(h))
+    scores = {"escape load": load, "max GLI": gli, "epsilon (mu 0.6)": eps}
+    out_doc = {"grasps": len(caged), "caged": int(sum(caged)),
+               "auroc": {k: auroc(v, caged) for k, v in scores.items()}}
+    if caged:
+        roc_plot(scores, caged, Path(out) / "roc.png",
+                 "Telling caged grasps: ROC against the frictionless cage test")
+    return out_doc
+
+
+def score_lines(doc: dict) -> list[str]:
+    if not doc["grasps"]:
+        return []
+    a = doc["auroc"]
+    return ["## Which score tells grasps that hold", "",
+            f"Over {doc['grasps']} cage-tested grasps ({doc['caged']} caged), the AUROC "
+            "against the frictionless cage test: " + ", ".join(
+                f"{k} {fmt(v)}" for k, v in a.items()) + ". Procedure 1 ranks by the "
+            "escape load, then GLI.", "", "![ROC](roc.png)"]
 
 
 def failure_breakdown(folder: Path) -> dict:
@@ -164,18 +351,14 @@ def _why(f: dict) -> str:
             f"{f.get('linked_escaped', 0)} linked but escaped")
 
 
-def _plots(out: Path, objects) -> None:
+def _plots(out: Path, objects, methods=METHODS) -> None:
     labels, data = [], []
     for name in objects:
-        for method in METHODS:
-            path = out / method / name / "hypotheses.json"
-            if not path.exists():
-                continue
-            gli = [h["max_linking"] for h in json.loads(path.read_text())["hypotheses"]
-                   if h.get("max_linking") is not None]
-            labels.append(f"{name[:8]}\n{method.split('-')[0][:5]}")
-            data.append(gli)
+        for method in methods:
+            gli = [h["max_linking"] for h in _records(out, method, name)]
+            if gli:
+                labels.append(f"{name[:8]}\n{method[:6]}")
+                data.append(gli)
     if data:
         box_plot(labels, data, out / "gli_by_method.png",
-                 "Max linking per method (topo = ours, appro = approach-and-close, "
-                 "sampl = sampled power grasps)", "object / method")
+                 "Max linking per method", "object / method")

@@ -8,9 +8,9 @@ objects/benchmark (see objects.benchmark_set), every simulated grasp validated t
 Mass rule: for the cage test, 600 kg/m^3 of the object's solid (the closed mesh, or the
 voxel solid of an open one: objects.mass); for DexGraspBench, 100 g whatever the object, as
 DexGraspBench sets it, the inertia following the same solid. Per object: *solved* = the
-best-ranked grasp (highest max GLI, the ranking Procedure 1 gives a user) passes; *any* = at
-least one passes. Shares come with Wilson 95 % intervals. Every object's results are
-resumable, like a batch's.
+best-ranked grasp (highest escape load, then max GLI: the ranking Procedure 1 gives a user)
+passes; *any* = at least one passes. Shares come with Wilson 95 % intervals. Every
+object's results are resumable, like a batch's.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
 from ..objects.sampling import sample_surface  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
+from .escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from .executors import Executor  # noqa: E402
 from .index_page import write_index  # noqa: E402
 from .procedure1 import (  # noqa: E402
@@ -42,8 +43,9 @@ from .procedure1 import (  # noqa: E402
     record_best,
     run_planned,
 )
-from .reporting import BLOCKED_DISTANCE  # noqa: E402
-from .statistics import wilson_interval  # noqa: E402
+from .ranking import ranked  # noqa: E402
+from .reporting import BLOCKED_DISTANCE, fmt, roc_plot  # noqa: E402
+from .statistics import auroc, wilson_interval  # noqa: E402
 
 log = logging.getLogger(__name__)
 
@@ -94,17 +96,24 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
                gli=[r["max_linking"] for r in sim])
     if not sim:
         row["why_nothing"] = _why_nothing(result)
-    best = max(sim, key=lambda r: r["max_linking"]) if sim else None
+    best = ranked(sim)[0] if sim else None
+    by_gli = max(sim, key=lambda r: r["max_linking"]) if sim else None
     row["best"] = best["key"] if best else None
     for p in PROTOCOLS:
         outcomes = [grasp_outcome(r, p) for r in sim]
         row[p] = {"solved": bool(best and best["validation"][p]["held"]),
+                  "solved_by_gli": bool(by_gli and by_gli["validation"][p]["held"]),
                   "any": "held" in outcomes, "held": outcomes.count("held"),
                   "modes": {m: outcomes.count(m)
                             for m in ("held", "blocked", "unlinked", "escaped")},
                   "wall_s": float(sum(r["validation"][p]["wall_time"] for r in sim))}
     row["grasp_wall_s"] = float(sum(r["wall_time"] for r in sim))
     row["gli_caged"] = [[r["max_linking"], r["validation"]["cage"]["held"]] for r in sim]
+    row["load_caged"] = [[(r.get("escape_load") or {}).get("g"), r["validation"]["cage"]["held"]]
+                         for r in sim]
+    row["grasp_sim_s"] = float(sum(r.get("grasp_sim_time", r["sim_time"]) for r in sim))
+    row["score_sim_s"] = float(sum((r.get("escape_load") or {}).get("simulated_time", 0.0)
+                                   for r in sim))
     return row
 
 
@@ -134,13 +143,21 @@ def pooled(rows: list[dict]) -> dict:
         held = sum(r[p]["held"] for r in done)
         modes = {m: sum(r[p]["modes"][m] for r in done)
                  for m in ("held", "blocked", "unlinked", "escaped")}
+        by_gli = sum(1 for r in done if r[p]["solved_by_gli"])
         out[p] = {"solved": solved, "any": any_, "held": held,
                   "solved_share": _share(solved, n_obj), "any_share": _share(any_, n_obj),
+                  "solved_by_gli_share": _share(by_gli, n_obj),
                   "held_share": _share(held, sims), "modes": modes}
     pairs = [tuple(x) for r in done for x in r["gli_caged"]]
     linked = [caged for gli, caged in pairs if gli >= 1.0]
     out["gli_precision"] = {"predicted": len(linked), "caged": sum(linked),
                             "share": _share(sum(linked), len(linked))}
+    scored = [(x[0], x[1]) for r in done for x in r["load_caged"] if x[0] is not None]
+    gli = [g for r in done for g, _ in r["gli_caged"]]
+    caged = [c for r in done for _, c in r["gli_caged"]]
+    out["auroc"] = {"escape load": auroc([g for g, _ in scored], [c for _, c in scored])
+                    if len(scored) == len(caged) else None,
+                    "max GLI": auroc(gli, caged), "grasps": len(caged)}
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
     return out
 
@@ -241,6 +258,13 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
          "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
     plot = _solved_plot(out, rows)
+    done = [r for r in rows if r["status"] == "done"]
+    pairs = [(x[0], g[0], x[1]) for r in done for x, g in zip(r["load_caged"], r["gli_caged"])
+             if x[0] is not None]
+    if pairs:
+        roc_plot({"escape load": [p[0] for p in pairs], "max GLI": [p[1] for p in pairs]},
+                 [p[2] for p in pairs], out / "roc.png",
+                 "Benchmark: ROC against the frictionless cage test")
     c, d = summary["cage"], summary["dexgraspbench"]
     lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
              f"{len(summary['packages'])} packages", "",
@@ -259,13 +283,20 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"| any grasp holds | {_pct(c['any_share'])} | {_pct(d['any_share'])} |",
              f"| simulated grasps that hold | {_pct(c['held_share'])} "
              f"| {_pct(d['held_share'])} |", "",
+             f"| solved, ranked by max GLI alone | {_pct(c['solved_by_gli_share'])} "
+             f"| {_pct(d['solved_by_gli_share'])} |", "",
              f"GLI >= 1.0 predicts the frictionless cage with precision "
-             f"{_pct(summary['gli_precision']['share'])}.", "",
+             f"{_pct(summary['gli_precision']['share'])}. AUROC against the frictionless "
+             f"cage test over the {summary['auroc']['grasps']} grasps: escape load "
+             f"{fmt(summary['auroc']['escape load'])}, max GLI "
+             f"{fmt(summary['auroc']['max GLI'])} ([ROC](roc.png)).", "",
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in PROTOCOLS) + ".", "",
              f"![solved by object]({plot.name})", "",
              *_object_lines(out, rows)]
+    lines += ["", *escape_lines(escaped_grasps(out, [r["object"] for r in rows
+                                                    if r.get("simulated")], [""]))]
     lines += ["", "## Objects with nothing simulated", ""]
     lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
     lines += ["", "## Sources", "",

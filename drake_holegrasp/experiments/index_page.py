@@ -16,6 +16,7 @@ import re
 from pathlib import Path
 
 from ..objects.cache import write_atomically
+from .ranking import ranked
 
 PAGE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
@@ -86,8 +87,11 @@ def _read_hypotheses(path: Path) -> list[dict]:
     rows = []
     for r in csv.DictReader(path.open()):
         caged = r.get("caged_without_friction")
+        load = r.get("escape_load_g")
         rows.append({"key": r["key"], "accepted": r["accepted"] == "True",
                      "failed": r.get("failed") == "True", "reason": r.get("reason"),
+                     "finish": r.get("finish") or None,
+                     "escape_load": {"g": float(load)} if load else None,
                      "max_linking": float(r["max_linking"]) if r["max_linking"] else None,
                      "cage": {"caged_without_friction": {"True": True, "False": False}.get(
                          caged)} if caged else None})
@@ -120,9 +124,15 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
     where = doc_path.parent
     name = where.relative_to(root).as_posix() if where != root else root.name
     rows = []
-    for h in _read_hypotheses(doc_path):
+    hypotheses = _read_hypotheses(doc_path)
+    # Most likely to hold first (Procedure 1's ranking), then the rest in their order.
+    order = ranked(hypotheses) + [h for h in hypotheses if h.get("max_linking") is None]
+    for h in order:
         outcome, cls = _outcome(h)
         gli = "" if h.get("max_linking") is None else f"{h['max_linking']:.2f}"
+        load = (h.get("escape_load") or {}).get("g")
+        load = "" if load is None else f"{load:.2f}"
+        finish = html.escape(h.get("finish") or "")
         cage = h.get("cage") or {}
         caged = {True: "held", False: "escaped"}.get(cage.get("caged_without_friction"), "")
         link = " ".join(
@@ -130,8 +140,11 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
             for f, label in ((where / f"best_{h['key']}.html", "recording"),
                              (where / f"best_{h['key']}.png", "over time")) if f.exists())
         rows.append(f"<tr><td>{html.escape(h['key'])}</td><td class=\"{cls}\">"
-                    f"{html.escape(outcome)}</td><td>{gli}</td><td>{caged}</td>"
-                    f"<td>{link}</td></tr>")
-    return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<table><tr><th>key</th><th>outcome</th>"
-            "<th>max GLI</th><th>cage (no friction)</th><th>recording</th></tr>\n"
+                    f"{html.escape(outcome)}</td><td>{finish}</td><td>{load}</td><td>{gli}</td>"
+                    f"<td>{caged}</td><td>{link}</td></tr>")
+    return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<p>Most likely to hold first: by "
+            "escape load (the load in g the frictionless grasp withstood), then max GLI.</p>"
+            "\n<table><tr><th>key</th><th>outcome</th><th>finish</th>"
+            "<th>escape load (g)</th><th>max GLI</th><th>cage (no friction)</th>"
+            "<th>recording</th></tr>\n"
             + "\n".join(rows) + "</table>")

@@ -192,10 +192,10 @@ def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
 def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int = 0,
               max_hypotheses: int | None = None, recordings: int = 1,
               scales=CUP_SCALES, cage: bool = False,
-              controller: ControllerParams | None = None) -> Path:
+              controller: ControllerParams | None = None, finish: str = "best-of") -> Path:
     """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise."""
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams())
+                              controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     paper = {spec.label: {"loops": PAPER_CUP_SCALE["loops"][s],
                           "initial_poses": PAPER_CUP_SCALE["initial_poses"].get(s, "11-15"),
@@ -212,7 +212,7 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
 def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=FIVE_OBJECTS, cage: bool = False,
-                 controller: ControllerParams | None = None,
+                 controller: ControllerParams | None = None, finish: str = "best-of",
                  ablation: str | Path | None = None) -> Path:
     """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise.
 
@@ -221,7 +221,7 @@ def five_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: f
             back from its result files, goes into the report.
     """
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams())
+                              controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     paper = {n: {"loops": PAPER_FIVE["loops"][n], "initial_poses": PAPER_FIVE["initial_poses"][n],
                  "notes": f"GLI > 1.0: {PAPER_FIVE['gli_above_1'][n]}"} for n in objects}
@@ -254,14 +254,14 @@ def _ablation_section(folder: str | Path | None) -> list[str]:
 def real_objects(out: str | Path, workers: int = 2, points: int = 2100, noise: float = 0.003,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=REAL_OBJECTS, cage: bool = False,
-                 controller: ControllerParams | None = None,
+                 controller: ControllerParams | None = None, finish: str = "best-of",
                  approach_fallback: bool = False) -> Path:
     """Procedure 1 on the third-party meshes (objects.third_party), as they come, at the
     five-objects settings: 2100 points, 0.3 cm noise, the default complex scale; with
     ``approach_fallback``, obstructed approaches turned in the segment's plane (see
     GraspConfig)."""
     config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams(),
+                              controller=controller or ControllerParams(), finish=finish,
                               approach_fallback=approach_fallback)
     specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)
              for n in objects]
@@ -309,7 +309,8 @@ PARTIAL_VIEW_SURFACES = {
 def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
                             max_hypotheses: int | None = None, cage: bool = False,
                             azimuth: float = -30.0, elevation: float = 35.0,
-                            controller: ControllerParams | None = None) -> Path:
+                            controller: ControllerParams | None = None,
+                            finish: str = "best-of") -> Path:
     """Fig. 10 with a simulated sensor: one depth view of the cup, its loops and grasps
     with the collision potential on the view's own surface (the paper) and on the true
     mesh, and a sweep over view angles showing when the handle's hole is lost. The
@@ -330,7 +331,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
     for surface in PARTIAL_VIEW_SURFACES:
         config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
                                   potential_surface=surface,
-                                  controller=controller or ControllerParams())
+                                  controller=controller or ControllerParams(), finish=finish)
         sub = out / f"hypotheses_{surface}"
         if view.loops.loops:
             result = run_procedure1(view.points, mesh, sub, config, workers=workers,

@@ -23,7 +23,8 @@ import numpy as np
 import trimesh
 from tqdm import tqdm
 
-from ..config import GraspConfig
+from ..config import FINISHES, GraspConfig, straight_finish
+from ..grasping.cage import ESCAPE_LOAD_MAX, escape_load_protocol
 from ..grasping.hypotheses import (
     HoleResolution,
     graspable_loops,
@@ -36,6 +37,7 @@ from ..provenance import provenance
 from ..topology.complex import median_spacing
 from ..topology.holes import mean_spacing
 from .executors import Executor, TaskFailure, make_executor
+from .ranking import hold_rank, ranked
 from .run_folder import run_setup
 from .run_store import RunStore
 
@@ -49,7 +51,8 @@ def _task_key(task: Task) -> str:
     """The record key of a task: its (loop, segment); the approach is planned from them."""
     return hypothesis_key(task[0], task[1])
 
-CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "max_linking", "linking_1",
+CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish",
+              "escape_load_g", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
               "caged_without_friction", "caged_with_friction")
@@ -74,6 +77,13 @@ class Procedure1Config(GraspConfig):
             frictionless cage test and DexGraspBench's, sim.validation), on one shared
             diagram per object and worker.
         density: the object's density (kg/m^3) for validation, when ``object_mass`` is None.
+        score: give every simulated grasp its graded cage score, the escape load
+            (grasping.cage.escape_load_protocol); hypotheses are ranked by it.
+        finish: ``"best-of"`` (the default): the configured grasp (controller, then
+            auto-grasp) and, unless it already holds the escape test's full load, the
+            straight approach-and-close from the same start pose; the grasp with the
+            higher escape load is kept (needs ``score``). ``"controller"``: the
+            configured grasp alone, as the paper runs it.
     """
 
     max_hypotheses: int | None = None
@@ -83,6 +93,17 @@ class Procedure1Config(GraspConfig):
     retry_failed: bool = False
     validate: bool = False
     density: float = 600.0
+    score: bool = True
+    finish: str = "best-of"
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.finish not in FINISHES:
+            raise ValueError(f"Procedure1Config.finish must be one of {', '.join(FINISHES)}, "
+                             f"got {self.finish!r}")
+        if self.finish == "best-of" and not self.score:
+            raise ValueError("Procedure1Config: finish='best-of' chooses by the escape load; "
+                             "set score=True or finish='controller'")
 
     @property
     def grasp(self) -> GraspConfig:
@@ -133,26 +154,58 @@ _WORKER: dict = {}
 
 def _init_worker(points, vertices, faces, loops, config) -> None:
     logging.getLogger("drake").setLevel(logging.WARNING)
-    if "diagram" in _WORKER:  # a new object: free the last one's diagram data
-        _WORKER["diagram"].release()
+    for key in [k for k in _WORKER if k.startswith("diagram_")]:
+        _WORKER[key].release()  # a new object: free the last one's diagram data
     _WORKER.clear()
     _WORKER.update(points=points, mesh=trimesh.Trimesh(vertices, faces, process=False),
                    loops=loops, config=config)
 
 
-def _run_one(task: Task) -> dict:
-    from ..sim.grasp_diagram import build_grasp_diagram, run_grasp
+def _diagram(finish: str):
+    """The worker's grasp diagram of this object for a finish ("controller": the run's
+    config, "straight": its approach-and-close), built once and reused."""
+    from ..sim.grasp_diagram import build_grasp_diagram
 
+    w = _WORKER
+    key = f"diagram_{finish}"
+    if key not in w:
+        grasp = w["config"].grasp
+        w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
+                                     config=grasp if finish == "controller"
+                                     else straight_finish(grasp))
+    return w[key]
+
+
+def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
+    """(GraspResult, its record, its escape load test or None) of one finish."""
+    from ..sim.grasp_diagram import run_grasp
+
+    w = _WORKER
+    result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
+                       diagram=_diagram(finish), approach=approach)
+    doc = result.to_json()
+    doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None, finish=finish)
+    if w["config"].score:
+        doc["escape_load"] = _escape_load(result, w["loops"].loops[loop].points)
+    return result, doc
+
+
+def _run_one(task: Task) -> dict:
     loop, segment, approach = task
     w = _WORKER
     cfg: Procedure1Config = w["config"]
-    if "diagram" not in w:  # one diagram per object and worker, reused for every hypothesis
-        w["diagram"] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
-                                           config=cfg.grasp)
-    result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
-                       diagram=w["diagram"], approach=approach)
-    doc = result.to_json()
-    doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None)
+    result, doc = _grasp(loop, segment, approach, "controller")
+    if cfg.finish == "best-of" and doc["escape_load"]["g"] < ESCAPE_LOAD_MAX:
+        other, other_doc = _grasp(loop, segment, approach, "straight")
+        tried = [doc, other_doc]
+        if hold_rank(other_doc) > hold_rank(doc):
+            result, doc, other_doc = other, other_doc, doc
+        doc["alternative"] = {k: other_doc[k] for k in
+                              ("finish", "max_linking", "escape_load", "sim_time",
+                               "wall_time", "phase")}
+        doc["grasp_sim_time"] = sum(d["sim_time"] for d in tried)
+    else:
+        doc["grasp_sim_time"] = doc["sim_time"]
     if cfg.cage:
         from ..sim.cage_diagram import cage_test_of
 
@@ -166,16 +219,40 @@ def _run_one(task: Task) -> dict:
     return doc
 
 
-def _validate(result, loop_points: np.ndarray) -> dict:
-    """Both benchmark protocols on a finished grasp, on the worker's shared validator."""
-    from ..grasping.cage import cage_protocol, dexgraspbench_protocol
-    from ..sim.validation import GraspValidator, validate_grasp
+def _validator():
+    """The worker's validator of this object (shared by the score and the protocols)."""
+    from ..sim.validation import GraspValidator
 
     w, cfg = _WORKER, _WORKER["config"]
     if "validator" not in w:
         w["validator"] = GraspValidator(w["mesh"], cfg.density, cfg.object_mass)
-        w["protocols"] = (cage_protocol(w["validator"].mass), dexgraspbench_protocol())
-    found = validate_grasp(w["validator"], result, loop_points, w["protocols"])
+    return w["validator"]
+
+
+def _escape_load(result, loop_points: np.ndarray) -> dict:
+    """The graded cage score of a finished grasp (JSON-ready): the escape load in g, and
+    the ramps run."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    X = np.asarray(result.start_pose)
+    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
+    load, runs = _validator().escape_load(
+        escape_load_protocol(), start, np.array(list(result.final_state.values())),
+        result.final_distal, loop_points)
+    doc = runs.to_json()
+    return {"g": load, "outcomes": doc["outcomes"], "simulated_time": doc["simulated_time"],
+            "wall_time": doc["wall_time"]}
+
+
+def _validate(result, loop_points: np.ndarray) -> dict:
+    """Both benchmark protocols on a finished grasp, on the worker's shared validator."""
+    from ..grasping.cage import cage_protocol, dexgraspbench_protocol
+    from ..sim.validation import validate_grasp
+
+    w = _WORKER
+    if "protocols" not in w:
+        w["protocols"] = (cage_protocol(_validator().mass), dexgraspbench_protocol())
+    found = validate_grasp(_validator(), result, loop_points, w["protocols"])
     return {name: r.to_json() for name, r in found.items()}
 
 
@@ -269,7 +346,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     loops, tasks = plan.loops, plan.tasks
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
                       mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops],
-                      validation=config.density if config.validate else None)
+                      validation=config.density if config.validate else None,
+                      procedure={"finish": config.finish, "score": config.score})
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:
@@ -365,6 +443,7 @@ def _csv_row(r: dict) -> dict:
     wd = r.get("windings") or [None, None]
     return {"key": r["key"], "loop": r["loop"], "segment": r["segment"],
             "accepted": r["accepted"], "failed": bool(r.get("failed")), "reason": r.get("reason"),
+            "finish": r.get("finish"), "escape_load_g": (r.get("escape_load") or {}).get("g"),
             "max_linking": r.get("max_linking"), "linking_1": lk[0], "linking_2": lk[1],
             "winding_1": wd[0], "winding_2": wd[1],
             "fingers_in_contact": r.get("fingers_in_contact"),
@@ -392,20 +471,22 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
-    """Re-run the ``count`` best hypotheses (by max GLI) with a Meshcat recording and a
-    plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops and
-    approaches Procedure 1 planned them on. Returns the recordings' paths."""
+    """Re-run the ``count`` best-ranked hypotheses (:func:`ranked`) with a Meshcat recording
+    and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,
+    approaches and finishes Procedure 1 ran them with. Returns the recordings' paths."""
     from ..sim.grasp_diagram import run_grasp
     from .reporting import trace_plot
 
     config = config or Procedure1Config()
-    best = sorted(result.simulated, key=lambda r: -r["max_linking"])[:count]
+    best = ranked(result.simulated)[:count]
     loops = result.loop_set
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"
         rerun = run_grasp(points, mesh, r["loop"], r["segment"], loops=loops,
-                          record_html=path, config=config.grasp, log_period=0.05,
+                          record_html=path, log_period=0.05,
+                          config=(straight_finish(config.grasp)
+                                  if r.get("finish") == "straight" else config.grasp),
                           approach=float(np.deg2rad(r.get("approach_deg", 0.0))))
         trace_plot(rerun.traces, path.with_suffix(".png"),
                    f"{r['key']}: max GLI {rerun.max_linking:.2f}")

@@ -75,6 +75,29 @@ def box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
     plt.close(fig)
 
 
+def roc_plot(scores: dict, labels, path: Path, title: str) -> None:
+    """ROC curves of several scores against the same labels, AUROC in the legend.
+
+    Args:
+        scores: {name: (n,) scores}; labels: (n,) bools.
+    """
+    from .statistics import auroc, roc_curve
+
+    fig, ax = plt.subplots(figsize=(4.6, 4.2))
+    for name, values in scores.items():
+        fpr, tpr = roc_curve(values, labels)
+        area = auroc(values, labels)
+        ax.plot(fpr, tpr, lw=1.5, label=f"{name} (AUROC {fmt(area)})")
+    ax.plot([0, 1], [0, 1], ls=":", color="grey", lw=1)
+    ax.set_xlabel("false positive rate")
+    ax.set_ylabel("true positive rate")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def trace_plot(traces: dict, path: Path, title: str) -> None:
     """One grasp over time: the windings and the linking of both control curves, the
     plane distance d, the aim offset r and the collision potential c, and the phase.

@@ -19,7 +19,7 @@ from ..provenance import provenance
 def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
               points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
               loops: list[np.ndarray] | None = None,
-              validation: float | None = None) -> dict:
+              validation: float | None = None, procedure: dict | None = None) -> dict:
     """What a folder's hypothesis records depend on (JSON-ready).
 
     Args:
@@ -31,6 +31,8 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
             compared whatever settings the package has gained since.
         validation: the density the benchmark's validations ran with; None: none ran
             (then the key is left out, so folders from before it still resume).
+        procedure: Procedure 1's own settings that change the records (its finish and
+            scoring); None leaves the key out.
     """
     digest = hashlib.sha1()
     for array in (points, vertices, faces):
@@ -39,6 +41,8 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
              "object_sha1": digest.hexdigest(), "provenance": provenance()}
     if validation is not None:
         setup["validation_density"] = validation
+    if procedure is not None:
+        setup["procedure"] = procedure
     if loops is not None:
         loop_digest = hashlib.sha1()
         for vertices_of_loop in loops:

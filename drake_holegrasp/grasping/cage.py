@@ -32,6 +32,8 @@ class Perturbation:
         impulse: (6,) torque (N m) and force (N) applied for ``impulse_time`` at t = 0.
         shake_amplitude: (3,) wrist (base) oscillation amplitude (m); zero for none.
         shake_frequency: Hz.
+        ramp: if > 0, ``force`` grows from zero at t = 0 to its full value at t = ramp
+            (s), then stays (the escape-load test's slowly rising load).
     """
 
     name: str
@@ -40,11 +42,16 @@ class Perturbation:
     impulse_time: float = 0.02
     shake_amplitude: tuple = (0.0, 0.0, 0.0)
     shake_frequency: float = 3.0
+    ramp: float = 0.0
+
+    def load_scale(self, t: float) -> float:
+        """The share of ``force`` acting at time t (1 without a ramp)."""
+        return min(t / self.ramp, 1.0) if self.ramp > 0 else 1.0
 
     def wrench(self, t: float, mass: float) -> np.ndarray:
         """(6,) torque and force on the object at time t."""
         w = np.zeros(6)
-        w[3:] = mass * np.asarray(self.force, float)
+        w[3:] = mass * self.load_scale(t) * np.asarray(self.force, float)
         if t < self.impulse_time:
             w += np.asarray(self.impulse, float)
         return w
@@ -179,6 +186,34 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
         for n, d in SIX_DIRECTIONS)
     return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement",
                     mass=mass)
+
+
+#: The escape-load test's largest load, in g, reached at the end of its ramp.
+ESCAPE_LOAD_MAX = 4.0
+ESCAPE_LOAD_DURATION = 0.4  # s per direction, the cage test's horizon
+
+
+def escape_load_protocol(max_load: float = ESCAPE_LOAD_MAX,
+                         duration: float = ESCAPE_LOAD_DURATION) -> Protocol:
+    """The graded cage score's test: as the cage test (no friction, fingers locked, the
+    loop must stay in the hand), but a load along each of +-x, +-y, +-z rising from 0 to
+    ``max_load`` g over ``duration``. The escape load is the load when the first
+    direction lets the object go (:func:`escape_load_of`)."""
+    perturbations = tuple(
+        Perturbation(f"ramp {n}", force=tuple(max_load * GRAVITY * np.asarray(d, float)),
+                     ramp=duration) for n, d in SIX_DIRECTIONS)
+    return Protocol("escape_load", 0.0, "locked", perturbations, duration, "cage")
+
+
+def escape_load_of(result: ProtocolResult, protocol: Protocol) -> float:
+    """The load (in g) at which the object first escaped under ``protocol``'s ramps; the
+    ramps' full load if it never did (a grasp that holds every direction to the end)."""
+    full = max(float(np.linalg.norm(p.force)) for p in protocol.perturbations) / GRAVITY
+    times = [o.escape_time for o in result.outcomes if o.escape_time is not None]
+    if not times:
+        return full
+    pert = protocol.perturbations[0]
+    return round(full * pert.load_scale(min(times)), 6)
 
 
 def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float = 0.005,

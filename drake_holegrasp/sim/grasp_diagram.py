@@ -172,6 +172,7 @@ class GraspResult:
     timings: dict = field(default_factory=dict)
     recording: str | None = None
     traces: dict | None = None  # {name: {"t": [...], "values": [[...]]}} if logged
+    contact_points: list = field(default_factory=list)  # (k, 3) hand-object patch centroids
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -223,11 +224,15 @@ class GraspDiagram:
         self.distance = self.potential = None
         self.points = self._cloud = None
 
-    def prepare(self, root_context, loop: int, segment: int,
-                approach: float = 0.0) -> tuple[SegmentFrame, StartPose]:
+    def prepare(self, root_context, loop: int, segment: int, approach: float = 0.0,
+                start: StartPose | None = None) -> tuple[SegmentFrame, StartPose]:
         """Set hypothesis (loop, segment) in a root context of this diagram, approached at
         ``approach`` (rad about the segment's tangent; 0: the paper's approach).
 
+        Args:
+            start: a start pose of the caller's own (e.g. a sampled grasp planner's)
+                instead of the planned one; the segment still names the loop that the
+                linking is measured against.
         Returns:
             The target's frame and the start pose.
         """
@@ -239,7 +244,7 @@ class GraspDiagram:
                                  loop, segment, approach)
         frame = self.selector.get_output_port().Eval(
             self.selector.GetMyContextFromRoot(root_context))
-        start = self._start_pose(frame, loop, segment)
+        start = start if start is not None else self._start_pose(frame, loop, segment)
         X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
         self.diagram.GetInputPort("start_pose").FixValue(root_context, AbstractValue.Make(X_WS))
         plant_context = self.scene.plant.GetMyMutableContextFromRoot(root_context)
@@ -430,6 +435,7 @@ def run_grasp(
     max_time: float | None = None,
     diagram: GraspDiagram | None = None,
     approach: float = 0.0,
+    start: StartPose | None = None,
     **kwargs,
 ) -> GraspResult:
     """Run one hypothesis: start -> controller -> auto-grasp -> score.
@@ -443,6 +449,7 @@ def run_grasp(
         diagram: a diagram of this object to reuse (see :func:`build_grasp_diagram`);
             None builds one. Reusing one gives the same results.
         approach: angle (rad) about the segment's tangent, 0 the paper's (SegmentPlan's).
+        start: a start pose of one's own instead of the planned one (GraspDiagram.prepare).
         kwargs: passed to :func:`build_grasp_diagram`.
     """
     t_wall = time.perf_counter()
@@ -460,7 +467,7 @@ def run_grasp(
     max_time = g.config.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
-    frame, start = g.prepare(root, loop, segment, approach)
+    frame, start = g.prepare(root, loop, segment, approach, start)
     simulator = Simulator(g.diagram, root)
     if record_html:
         g.scene.visualizer.DeleteRecording()
@@ -532,6 +539,7 @@ def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: Sta
     results = plant.get_contact_results_output_port().Eval(pc)
     _, fingers = g.auto_grasp.touching(results)
     patches = results.num_hydroelastic_contacts()
+    centroids = g.auto_grasp.object_contact_points(results)
     kin = hand.kinematics(pc)
     dist, _ = g.distance.evaluate(kin.samples)
     penetration = float(max(0.0, -(dist - kin.sample_radius).min()))
@@ -549,4 +557,4 @@ def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: Sta
         palm_to_target_m=float(np.linalg.norm(kin.palm - frame.midpoint)),
         controller_iterations=g.controller.iterations(g.controller.GetMyContextFromRoot(root)),
         converged_time=converged_at, sim_time=float(sim_time), wall_time=float(wall),
-        phase=phase)
+        phase=phase, contact_points=centroids.tolist())

@@ -28,7 +28,14 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..grasping.cage import CageOutcome, Perturbation, Protocol, ProtocolResult, is_settled
+from ..grasping.cage import (
+    CageOutcome,
+    Perturbation,
+    Protocol,
+    ProtocolResult,
+    escape_load_of,
+    is_settled,
+)
 from ..hand.plant import MOTOR_INDEX, BarrettHand
 from ..objects.mass import mass_properties
 from ..topology.linking import gauss_linking
@@ -153,9 +160,33 @@ class GraspValidator:
         result.wall_time = time.perf_counter() - t0
         return result
 
+    def escape_load(self, protocol: Protocol, start: RigidTransform, p_final, distal_final,
+                    loop: np.ndarray) -> tuple[float, ProtocolResult]:
+        """The graded cage score: the load (g) at which the object first escapes under
+        ``protocol``'s ramps (grasping.cage.escape_load_protocol), and the runs.
+
+        Only the smallest escape load counts, so each direction runs only until the
+        earliest escape so far: a grasp that lets go early costs little.
+        """
+        t0 = time.perf_counter()
+        result = ProtocolResult(protocol.name)
+        horizon = protocol.duration
+        for pert in protocol.perturbations:
+            outcome = self._run_one(protocol, pert, start, np.asarray(p_final, float),
+                                    None if distal_final is None else np.asarray(distal_final),
+                                    np.asarray(loop, float), early=False, duration=horizon)
+            result.outcomes.append(outcome)
+            result.simulated_time += outcome.end_time
+            if outcome.escape_time is not None:
+                horizon = min(horizon, outcome.escape_time)
+        result.wall_time = time.perf_counter() - t0
+        return escape_load_of(result, protocol), result
+
     def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
                  p_final: np.ndarray, distal_final, loop: np.ndarray,
-                 early: bool) -> CageOutcome:
+                 early: bool, duration: float | None = None) -> CageOutcome:
+        """One perturbation for ``duration`` s at most (None: the protocol's)."""
+        duration = protocol.duration if duration is None else duration
         scene, simulator, scratch, pc = self._start(protocol, pert, start, p_final,
                                                     distal_final)
         plant, body = scene.plant, scene.object_body
@@ -166,8 +197,10 @@ class GraspValidator:
         min_link, escape, settled = np.inf, None, False
         displacement = to_palm = peak = 0.0
         t = 0.0
-        while t < protocol.duration - 1e-9:
-            t = min(t + CHECK_PERIOD, protocol.duration)
+        # A ramp's escape load is read at the check that sees it go: check it finer.
+        check = CHECK_PERIOD / 2 if pert.ramp else CHECK_PERIOD
+        while t < duration - 1e-9:
+            t = min(t + check, duration)
             simulator.AdvanceTo(t)
             failed, displacement, to_palm, link = self._check(protocol, scene, pc, scratch,
                                                               loop, com0)
@@ -176,7 +209,8 @@ class GraspValidator:
             if failed:
                 escape = t
                 break
-            if early and not shaking and t >= steady_from:
+            # Rest decides a constant load only: a ramp's load keeps rising.
+            if early and not shaking and not pert.ramp and t >= steady_from:
                 V = plant.EvalBodySpatialVelocityInWorld(pc, body)
                 speeds.append(np.linalg.norm(V.translational()))
                 spins.append(np.linalg.norm(V.rotational()))

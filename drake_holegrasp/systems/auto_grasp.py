@@ -126,6 +126,16 @@ class AutoGrasp(LeafSystem):
                     fingers[k] = True
         return any_contact, fingers
 
+    def object_contact_points(self, results: ContactResults) -> np.ndarray:
+        """(k, 3) world centroids of the hand's contact patches with the object."""
+        points = []
+        for i in range(results.num_hydroelastic_contacts()):
+            s = results.hydroelastic_contact_info(i).contact_surface()
+            pair = {s.id_M(), s.id_N()}
+            if pair & self._object and pair & self._hand_geoms:
+                points.append(s.centroid())
+        return np.reshape(points, (-1, 3))
+
     def _update(self, context, discrete_state) -> None:
         xd = context.get_discrete_state(self._state).get_value().copy()
         phase = Phase(int(xd[0]))

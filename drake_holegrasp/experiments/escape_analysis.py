@@ -1,0 +1,175 @@
+"""Why linked grasps escape: where the loop sits in the hand when the cage test starts,
+and how it leaves, for every grasp that linked (max GLI >= 1) but failed the frictionless
+cage test, beside the same figures of the linked grasps that held.
+
+Per grasp, from its record (final hand state, start pose, loop, cage outcomes):
+
+- palm to loop: the nearest loop point to the palm centre (m);
+- enclosing fingers: the control curves alpha_j (Fj, palm, F3) linking the loop by 0.5 or
+  more: "F1-F3 and F2-F3" when both pairs close round it;
+- finger gaps: each finger's clearance from the bar (nearest distance from its link axis
+  to the loop, which runs on the bar's surface, minus the finger's radius); the loosest
+  finger's gap is the room the bar has before that finger stops it;
+- how it left: the first failing perturbation, whether the loop unlinked from the
+  fingers or left the ball around the palm, and when.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+#: A grasp is "linked" from this max GLI on (the paper's caging threshold).
+LINKED = 1.0
+_AXIS_SAMPLES = 8
+
+
+def _hand():
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from ..hand.plant import add_barrett_hand
+
+    plant = MultibodyPlant(0.001)
+    hand = add_barrett_hand(plant)
+    plant.Finalize()
+    return hand, plant.CreateDefaultContext()
+
+
+def _finger_axes(hand, context) -> np.ndarray:
+    """(3, m, 3) points along each finger's link axes (knuckle -> distal joint -> tip)."""
+    plant = hand.plant
+    world = plant.world_frame()
+    out = []
+    for f in ("f1", "f2", "f3"):
+        joints = [plant.CalcPointsPositions(context, hand.frame(name), np.zeros((3, 1)),
+                                            world)[:, 0]
+                  for name in (f"{f}_proximal_link", f"{f}_distal_link", f"{f}_tip")]
+        t = np.linspace(0.0, 1.0, _AXIS_SAMPLES)[:, None]
+        out.append(np.vstack([a + t * (b - a) for a, b in zip(joints[:-1], joints[1:])]))
+    return np.array(out)
+
+
+def grasp_geometry(record: dict, loop: np.ndarray, kinematics=None) -> dict:
+    """Where the loop sits in the final hand of one record (see the module docstring)."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from ..hand.barrett_sdf import FINGER_RADIUS
+    from ..hand.plant import STATE_NAMES
+
+    hand, context = kinematics or _hand()
+    X = np.asarray(record["start_pose"])
+    hand.set_start(context, RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]))
+    hand.set_positions(context, np.array([record["final_state"][n] for n in STATE_NAMES]),
+                       np.asarray(record["final_distal"]))
+    palm = hand.palm_centre_and_normal(context)[0]
+    axes = _finger_axes(hand, context)
+    dist = np.linalg.norm(axes[:, :, None] - loop[None, None], axis=-1).min(axis=(1, 2))
+    gaps = np.maximum(dist - FINGER_RADIUS, 0.0)
+    enclosing = [f"F{j + 1}-F3" for j, v in enumerate(record.get("linking") or [])
+                 if abs(v) >= 0.5]
+    return {"palm_to_loop": float(np.linalg.norm(loop - palm, axis=1).min()),
+            "enclosing": " and ".join(enclosing) if enclosing else "none",
+            "finger_gaps": gaps.tolist(), "loosest_gap": float(gaps.max())}
+
+
+def _cage_of(record: dict) -> dict | None:
+    """The frictionless cage verdict of a record: Procedure 1's cage test or the
+    benchmark's validation."""
+    if record.get("cage"):
+        c = record["cage"]
+        outcomes = [o for o in c["outcomes"] if not o["friction"]]
+        return {"held": c["caged_without_friction"], "outcomes": outcomes}
+    v = (record.get("validation") or {}).get("cage")
+    return None if v is None else {"held": v["held"], "outcomes": v["outcomes"]}
+
+
+def how_it_left(outcomes: list[dict], min_linking: float = 0.5) -> dict:
+    """The first failing perturbation: its name, "unlinked" or "left the hand", when."""
+    first = next((o for o in outcomes if not o["caged"]), None)
+    if first is None:
+        return {"perturbation": None, "mode": None, "time": None}
+    unlinked = first.get("min_linking") is not None and first["min_linking"] < min_linking
+    return {"perturbation": first["name"], "mode": "unlinked" if unlinked else "left the hand",
+            "time": first.get("escape_time")}
+
+
+def linked_grasps(records: list[dict], loops: dict, kinematics=None) -> list[dict]:
+    """The linked, cage-tested records of one object with their geometry and verdict."""
+    out = []
+    for r in records:
+        cage = _cage_of(r)
+        if cage is None or r.get("max_linking") is None or r["max_linking"] < LINKED:
+            continue
+        row = {"key": r["key"], "max_linking": r["max_linking"], "held": bool(cage["held"]),
+               "fingers_in_contact": int(sum(r.get("fingers_in_contact") or []))}
+        row.update(grasp_geometry(r, loops[r["loop"]], kinematics))
+        if not cage["held"]:
+            row.update(how_it_left(cage["outcomes"]))
+        out.append(row)
+    return out
+
+
+def escaped_grasps(out: Path, objects, methods) -> dict:
+    """{method: [linked grasp rows, with their object]} of a baselines-style folder
+    (``out/<method>/<object>/hypotheses.json``; a method "" reads ``out/<object>/``)."""
+    kinematics = _hand()
+    rows: dict[str, list] = {m: [] for m in methods}
+    for name in objects:
+        for method in methods:
+            path = Path(out) / method / name / "hypotheses.json"
+            if not path.exists():
+                continue
+            doc = json.loads(path.read_text())
+            loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"]
+                     if lp.get("points")}
+            for row in linked_grasps(doc["hypotheses"], loops, kinematics):
+                rows[method].append({"object": name, **row})
+    return rows
+
+
+def _median_mm(rows, key) -> str:
+    return f"{1000 * np.median([r[key] for r in rows]):.0f}" if rows else "-"
+
+
+def escape_lines(rows_by_method: dict) -> list[str]:
+    """The report section: linked-but-escaped grasps against linked grasps that held."""
+    rows = [r for rs in rows_by_method.values() for r in rs]
+    if not rows:
+        return []
+    esc = [r for r in rows if not r["held"]]
+    held = [r for r in rows if r["held"]]
+    lines = ["## Why linked grasps escape", "",
+             f"{len(esc)} of {len(rows)} linked grasps (max GLI >= {LINKED}) failed the "
+             "frictionless cage test. Where the loop sat when the test started (medians) "
+             "and how it left:", "",
+             "| | grasps | palm to loop mm | loosest finger gap mm | fingers in contact "
+             "| enclosing |", "|---|---|---|---|---|---|"]
+    for label, group in (("escaped", esc), ("held", held)):
+        if not group:
+            continue
+        contact = Counter(r["fingers_in_contact"] for r in group)
+        enclosing = Counter(r["enclosing"] for r in group)
+        lines.append(f"| {label} | {len(group)} | {_median_mm(group, 'palm_to_loop')} "
+                     f"| {_median_mm(group, 'loosest_gap')} "
+                     f"| {', '.join(f'{k}: {v}' for k, v in sorted(contact.items()))} "
+                     f"| {', '.join(f'{k}: {v}' for k, v in enclosing.most_common())} |")
+    if esc:
+        modes = Counter(r["mode"] for r in esc)
+        first = Counter(r["perturbation"] for r in esc)
+        lines += ["", "How they left: " + ", ".join(f"{k} {v}" for k, v in modes.most_common())
+                  + "; first failing perturbation: "
+                  + ", ".join(f"{k} {v}" for k, v in first.most_common()) + ".", "",
+                  "| method | object | grasp | GLI | palm to loop mm | finger gaps mm "
+                  "| enclosing | left by | under | at s |", "|---" * 10 + "|"]
+        for method, group in rows_by_method.items():
+            for r in group:
+                if r["held"]:
+                    continue
+                gaps = " / ".join(f"{1000 * g:.0f}" for g in r["finger_gaps"])
+                lines.append(f"| {method} | {r['object']} | {r['key']} | {r['max_linking']:.2f} "
+                             f"| {1000 * r['palm_to_loop']:.0f} | {gaps} | {r['enclosing']} "
+                             f"| {r['mode']} | {r['perturbation']} | {r['time']:.2f} |")
+    return lines

@@ -1,0 +1,188 @@
+"""A fair GraspIt!-style baseline: a grasp planner that searches, with no topology.
+
+Per object, sampled attempts until the simulated time the topological pipeline spent on
+that object is used up (the same budget): each attempt draws a surface point of the
+object's mesh (area-uniform), an approach direction over the hemisphere outside it, a
+roll about the approach and one of the Barrett pre-shapes (spread 0, 45 or 90 deg, fingers
+open), starts the open hand ``STANDOFF`` from the surface (poses whose open hand would
+start inside the object are redrawn, as GraspIt! rejects colliding poses), approaches
+until contact and closes with the same auto-grasp as ours. Each final grasp is scored
+by the Ferrari-Canny epsilon quality of its contacts at friction 0.6
+(grasping.grasp_quality), GraspIt!'s default measure; the best-scored grasp is the
+baseline's answer, and it alone is cage-tested by the same test as ours. The object's
+loops are used only by that judge (the loop the final hand links most), never by the
+planner.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from pydrake.math import RigidTransform, RotationMatrix
+from tqdm import tqdm
+
+from ..config import GraspConfig, straight_finish
+from ..grasping.baselines import sampled_start_pose
+from ..grasping.grasp_quality import (
+    DEFAULT_FRICTION,
+    contact_normals_from_mesh,
+    epsilon_quality,
+)
+from ..hand.plant import STATE_NAMES, palm_height
+from ..objects.cache import write_atomically
+from ..topology.linking import gauss_linking
+
+log = logging.getLogger(__name__)
+
+#: The Barrett pre-shapes the planner draws from: spread angles (rad), fingers open.
+PRESHAPE_SPREADS = (0.0, np.pi / 4, np.pi / 2)
+#: Palm-to-surface distance of a sampled start (m): the approach is short, as GraspIt!'s
+#: planner starts the hand near the object.
+STANDOFF = 0.08
+MAX_REDRAWS = 50  # per attempt, for a start whose open hand is clear of the object
+
+
+def graspit_config(config: GraspConfig, spread: float) -> GraspConfig:
+    """The planner's grasp run for one pre-shape: the straight approach-and-close of
+    ``config`` from an open hand at ``spread``."""
+    straight = straight_finish(config)
+    return replace(straight, controller=replace(straight.controller, preshape_spread=spread),
+                   auto_grasp=replace(straight.auto_grasp, max_travel=STANDOFF + 0.1))
+
+
+def object_centre_and_radius(mesh: trimesh.Trimesh) -> tuple[np.ndarray, float]:
+    """The point torques are taken about (the centre of mass of a closed mesh, else the
+    area centroid) and the largest distance from it to the mesh (epsilon's torque
+    scale)."""
+    centre = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, float)
+    return centre, float(np.linalg.norm(mesh.vertices - centre, axis=1).max())
+
+
+def _clear_start(g, X_WS: RigidTransform, p0: np.ndarray, scratch) -> bool:
+    """Whether the open hand at its start pose is clear of the object."""
+    hand = g.scene.hand
+    hand.set_start(scratch, X_WS)
+    hand.set_positions(scratch, p0)
+    kin = hand.kinematics(scratch)
+    dist, _ = g.distance.evaluate(kin.samples)
+    return bool((dist - kin.sample_radius).min() > 0.0)
+
+
+def _draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, p0: np.ndarray, scratch):
+    """A start pose whose open hand is clear of the object, or None after MAX_REDRAWS."""
+    for _ in range(MAX_REDRAWS):
+        point, face = trimesh.sample.sample_surface(mesh, 1, seed=rng)
+        start = sampled_start_pose(point[0], mesh.face_normals[face[0]], palm_height(),
+                                   STANDOFF, rng)
+        X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
+        if _clear_start(g, X_WS, p0, scratch):
+            return start
+    return None
+
+
+def linking_with_loops(g, result, loops: list[np.ndarray], scratch) -> list[float]:
+    """Max |GLI| of the final hand's control curves with each loop (the judge's)."""
+    hand = g.scene.hand
+    X = np.asarray(result.start_pose)
+    hand.set_start(scratch, RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]))
+    hand.set_positions(scratch, np.array([result.final_state[n] for n in STATE_NAMES]),
+                       np.asarray(result.final_distal))
+    curves = hand.control_curves(scratch)
+    return [max(abs(gauss_linking(c, loop, False, True)) for c in curves) for loop in loops]
+
+
+def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float,
+                 config: GraspConfig | None = None, seed: int = 0, mu: float = DEFAULT_FRICTION,
+                 label: str = "graspit") -> dict:
+    """Sampled attempts on one object until ``budget`` simulated seconds are spent.
+
+    Args:
+        points: (N, 3) the cloud (the diagram's; the planner samples the mesh).
+        mesh: the object's mesh; loops: its LoopSet (for the judge only).
+        budget: simulated seconds to spend.
+        config: the grasp settings the straight finishes are made from.
+    Returns:
+        JSON-ready: ``attempts`` (start, final state, epsilon, contacts, sim time,
+        linking with each loop), ``best`` (index), ``simulated_time``, ``wall_time``.
+    """
+    from ..sim.grasp_diagram import build_grasp_diagram, run_grasp
+
+    t0 = time.perf_counter()
+    config = config or GraspConfig()
+    centre, radius = object_centre_and_radius(mesh)
+    loop_points = [lp.points for lp in loops.loops]
+    diagrams = [build_grasp_diagram(points, mesh, loops=loops,
+                                    config=graspit_config(config, s), extract_loops=False)
+                for s in PRESHAPE_SPREADS]
+    scratches = [g.scene.plant.CreateDefaultContext() for g in diagrams]
+    attempts, spent = [], 0.0
+    bar = tqdm(total=round(budget, 1), desc=label, unit="sim s", leave=False)
+    while spent < budget:
+        k = len(attempts)
+        rng = np.random.default_rng([seed, k])
+        which = k % len(PRESHAPE_SPREADS)
+        g, scratch = diagrams[which], scratches[which]
+        start = _draw_start(g, mesh, rng, g.config.controller.initial_state(), scratch)
+        if start is None:
+            attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which], "start": None,
+                             "sim_time": 0.0, "epsilon": 0.0})
+            continue
+        result = run_grasp(points, mesh, 0, 0, loops=loops, diagram=g, start=start)
+        contacts = np.asarray(result.contact_points).reshape(-1, 3)
+        surface, normals = contact_normals_from_mesh(mesh, contacts)
+        eps = epsilon_quality(surface, normals, centre, mu, torque_radius=radius)
+        links = linking_with_loops(g, result, loop_points, scratch)
+        attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which],
+                         "epsilon": eps, "linking": links, "result": result.to_json(),
+                         "sim_time": result.sim_time})
+        spent += result.sim_time
+        bar.update(round(result.sim_time, 1))
+    bar.close()
+    for g in diagrams:
+        g.release()
+    scored = [a for a in attempts if "result" in a]
+    # Ties (most often no force closure at all, epsilon 0) go to more contact patches.
+    best = max(range(len(scored)), key=lambda i: (
+        scored[i]["epsilon"], len(scored[i]["result"]["contact_points"]))) if scored else None
+    return {"attempts": attempts, "best": None if best is None else scored[best]["attempt"],
+            "budget": budget, "simulated_time": spent, "friction": mu,
+            "preshape_spreads": list(PRESHAPE_SPREADS), "standoff": STANDOFF,
+            "wall_time": time.perf_counter() - t0}
+
+
+def judge_best(plan: dict, mesh: trimesh.Trimesh, loops) -> dict | None:
+    """The cage test (ours, sim.cage_diagram) of the plan's best-scored grasp, against the
+    loop its final hand links most; None if the planner has no grasp."""
+    from ..sim.cage_diagram import cage_test_of
+    from ..sim.grasp_diagram import GraspResult
+
+    if plan["best"] is None:
+        return None
+    best = next(a for a in plan["attempts"] if a["attempt"] == plan["best"])
+    loop = int(np.argmax(best["linking"]))
+    result = GraspResult(**best["result"])
+    cage = cage_test_of(result, mesh, loops.loops[loop].points).to_json()
+    return {"attempt": best["attempt"], "loop": loop, "epsilon": best["epsilon"],
+            "max_linking": best["linking"][loop], "cage": cage}
+
+
+def run_graspit(points, mesh, loops, budget: float, out: Path, config=None,
+                seed: int = 0, label: str = "graspit") -> dict:
+    """Plan, judge the best grasp and write ``out/graspit.json`` (resumable: an existing
+    file with the same budget and seed is read back)."""
+    path = Path(out) / "graspit.json"
+    if path.exists():
+        doc = json.loads(path.read_text())
+        if doc.get("budget") == budget and doc.get("seed") == seed:
+            return doc
+    plan = plan_graspit(points, mesh, loops, budget, config, seed, label=label)
+    plan.update(seed=seed, judged=judge_best(plan, mesh, loops))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, json.dumps(plan, indent=1, allow_nan=False))
+    return plan
