@@ -30,6 +30,7 @@ from .config import FINISHES, GraspConfig
 from .errors import one_line
 from .experiments.index_page import write_index
 from .experiments.methods import METHODS
+from .experiments.ranking import ranked
 from .grasping.task_map import CONTROLLERS, controller_params
 from .objects import BUILTIN_OBJECTS, resolve_input
 from .objects.cache import write_atomically
@@ -348,6 +349,12 @@ def _cmd_hypotheses(args: argparse.Namespace) -> int:
           f"{rejected} rejected, {failed} failed"
           f"{' (--retry-failed runs them again)' if failed else ''}; max GLI >= 1.0 in "
           f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
+    top = ranked(sims)[:1]
+    if top:
+        load = (top[0].get("escape_load") or {}).get("g")
+        print(f"best-ranked: {top[0]['key']} ("
+              + (f"escape load {load:.2f} g, " if load is not None else "")
+              + f"max GLI {top[0]['max_linking']:.2f}, finish {top[0].get('finish')})")
     if args.record_best:
         for path in record_best(src.points, mesh, result, out,
                                 args.record_best, config):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -130,7 +131,8 @@ def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsy
     argv = ["hypotheses", "torus", "--out", str(tmp_path), "--max-hypotheses", "1",
             "--record-best", "0", "--workers", "1"]
     assert main(argv) == 0
-    capsys.readouterr()
+    out = capsys.readouterr().out
+    assert re.search(r"best-ranked: L\d\dS\d{3} \(escape load \d\.\d\d g, max GLI", out)
     assert main(argv + ["--clearance", "0.06"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("holegrasp: error:") and len(err.splitlines()) == 1

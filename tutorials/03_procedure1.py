@@ -2,8 +2,10 @@
 
 Extracts the loops, applies the hand-size rule, plans a start pose and an
 obstruction test per segment, and runs the accepted hypotheses on two worker
-processes with a progress bar. The output folder is resumable: run the script
-again and finished hypotheses are skipped.
+processes with a progress bar. Each grasp gets its escape load (the load in g it
+holds without friction), and the list comes ranked by it: the first is the one to
+execute. The output folder is resumable: run the script again and finished
+hypotheses are skipped.
 
     .venv/bin/python tutorials/03_procedure1.py [--out out/tutorial_03] [--max 8]
 """
@@ -14,6 +16,7 @@ import argparse
 from pathlib import Path
 
 from drake_holegrasp.experiments.procedure1 import Procedure1Config, record_best, run_procedure1
+from drake_holegrasp.experiments.ranking import ranked
 from drake_holegrasp.objects import make_object, sample_surface
 
 
@@ -30,12 +33,14 @@ def main() -> None:
     result = run_procedure1(points, mesh, args.out, config, workers=args.workers)
     print(f"Betti numbers {result.betti}; loops: "
           + ", ".join(f"{lp['length']:.3f} m" for lp in result.loops))
-    print("hypothesis  accepted  max GLI  fingers touching  reason")
+    print("most likely to hold first:")
+    print("hypothesis  escape load (g)  max GLI  finish")
+    for r in ranked(result.records):
+        print(f"{r['key']:<10}  {r['escape_load']['g']:>15.2f}  {r['max_linking']:>7.2f}  "
+              f"{r['finish']}")
     for r in result.records:
-        gli = f"{r['max_linking']:.2f}" if r.get("max_linking") is not None else "   - "
-        touching = r.get("fingers_in_contact", "-")
-        print(f"{r['key']:<10}  {r['accepted']!s:<8}  {gli:>7}  {touching!s:<17} "
-              f"{r.get('reason') or ''}")
+        if not r["accepted"]:
+            print(f"{r['key']:<10}  rejected: {r['reason']}")
     for path in record_best(points, mesh, result, Path(args.out), 1, config):
         print(f"wrote {path}")
 
