@@ -480,7 +480,7 @@ def _cmd_experiment(args: argparse.Namespace) -> int:
         from .experiments.ablation import controller_ablation
 
         report = controller_ablation(args.out, workers=args.workers, cage=True,
-                                     max_hypotheses=args.max_hypotheses or 10)
+                                     max_hypotheses=args.max_hypotheses or 8)
     else:  # argparse restricts the choices
         raise HolegraspError(f"unknown experiment {args.name!r}")
     index = write_index(report.parent)

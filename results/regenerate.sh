@@ -11,7 +11,7 @@ if [ "${FRESH:-0}" = 1 ]; then
 fi
 HG=.venv/bin/holegrasp
 step() { [ -z "${ONLY:-}" ] || [[ " $ONLY " == *" $1 "* ]]; }
-step ablation && $HG experiment controller-ablation --out results/controller_ablation --max-hypotheses 8
+step ablation && $HG experiment controller-ablation --out results/controller_ablation
 step five && $HG experiment five-objects --out results/five_objects --cage --ablation results/controller_ablation
 step real && $HG experiment real-objects --out results/real_objects --cage
 step fallback && $HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback

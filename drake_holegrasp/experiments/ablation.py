@@ -33,7 +33,7 @@ ROW_LABELS = {
 
 def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_torus", "toy",
                                                   "cup"),
-                        rows=ABLATION_ROWS, max_hypotheses: int | None = 10,
+                        rows=ABLATION_ROWS, max_hypotheses: int | None = 8,
                         cage: bool = True, workers: int = 2, points: int = 2100,
                         noise: float = 0.003, seed: int = 0) -> Path:
     """Run the ablation; writes ``<row>/<object>/hypotheses.json``, ``ablation.json``
@@ -57,7 +57,9 @@ def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_t
     settings = (f"{points} points, noise {noise} m, seed {seed}; "
                 + (f"the same {max_hypotheses} evenly spaced accepted hypotheses per object"
                    if max_hypotheses else "every accepted hypothesis")
-                + (", each cage-tested" if cage else "") + ".")
+                + (", each cage-tested" if cage else "") + "; each row the controller's "
+                "grasp alone (`--finish controller`), so the rows differ in the controller "
+                "only.")
     write_atomically(out / "report.md", "\n".join(
         ["# Controller ablation", "", settings, "", provenance_line(), "",
          *ablation_table(table), ""]) + "\n")
