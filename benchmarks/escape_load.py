@@ -1,0 +1,76 @@
+"""The graded cage score against the reference cage test, from committed records.
+
+Reads the cage-tested grasps of a committed results folder (by default the controller
+ablation's, whose records carry the reference frictionless cage test of sim.cage_diagram),
+recomputes each grasp's escape load (grasping.cage.escape_load_protocol on the shared
+validator) from its final state, and prints the AUROC of the escape load and of max GLI
+against the reference verdict, with the median wall and simulated time of the score.
+
+    python benchmarks/escape_load.py [--folder results/controller_ablation] [--limit N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from drake_holegrasp.experiments.statistics import auroc
+from drake_holegrasp.grasping.cage import escape_load_protocol
+from drake_holegrasp.hand.plant import STATE_NAMES
+from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
+from drake_holegrasp.sim.validation import GraspValidator
+
+
+def cage_tested(folder: Path):
+    """(object name, loops by index, record) of every cage-tested simulated record."""
+    for path in sorted(folder.glob("**/hypotheses.json")):
+        doc = json.loads(path.read_text())
+        loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"] if lp.get("points")}
+        for r in doc["hypotheses"]:
+            if r.get("cage") and r.get("final_state"):
+                yield path.parent.name, loops, r
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--folder", default="results/controller_ablation")
+    parser.add_argument("--limit", type=int, default=None, help="at most N grasps")
+    args = parser.parse_args()
+    protocol = escape_load_protocol()
+    validators: dict[str, GraspValidator] = {}
+    rows = []
+    for name, loops, r in cage_tested(Path(args.folder)):
+        if args.limit is not None and len(rows) >= args.limit:
+            break
+        if name not in validators:
+            mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
+            validators[name] = GraspValidator(mesh)
+        X = np.asarray(r["start_pose"])
+        start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
+        t0 = time.perf_counter()
+        load, runs = validators[name].escape_load(
+            protocol, start, np.array([r["final_state"][k] for k in STATE_NAMES]),
+            r["final_distal"], loops[r["loop"]])
+        rows.append((load, r["max_linking"], r["cage"]["caged_without_friction"],
+                     time.perf_counter() - t0, runs.simulated_time))
+        if len(rows) % 20 == 0:
+            print(f"{len(rows)} grasps scored", flush=True)
+    load, gli, caged, wall, sim = (np.array(c) for c in zip(*rows))
+    print(f"{len(rows)} grasps from {args.folder}, {int(caged.sum())} caged (reference test)")
+    print(f"AUROC against the reference cage test: escape load {auroc(load, caged):.3f}, "
+          f"max GLI {auroc(gli, caged):.3f}")
+    print(f"escape load per grasp: median wall {np.median(wall):.2f} s (p90 "
+          f"{np.percentile(wall, 90):.2f}), median simulated {np.median(sim):.2f} s")
+    for level in (1.0, 2.0, 4.0):
+        held = load >= level - 1e-9
+        print(f"  escape load >= {level:g} g: {int(held.sum())} grasps, "
+              f"{int((held & caged).sum())} caged")
+
+
+if __name__ == "__main__":
+    main()
