@@ -84,9 +84,12 @@ def main(argv=None) -> dict:
     coords = builder.AddSystem(TopologyCoordinates(hand, object_distance(ring)))
     controller = builder.AddSystem(JacobianTransposeController(
         hand, p0=p0, params=params, period=config.control_period))
+    # The auto-grasp and the motors act on contacts and motor angles, which change only at
+    # the plant's step: they run at it, as build_grasp_diagram runs them.
     auto = builder.AddSystem(AutoGrasp(hand, plant.GetCollisionGeometriesForBody(body),
-                                       period=config.control_period, params=config.auto_grasp))
-    switch = builder.AddSystem(TorqueSwitch(hand, motor_initial=p0[7:]))
+                                       period=plant.time_step(), params=config.auto_grasp))
+    switch = builder.AddSystem(TorqueSwitch(hand, period=plant.time_step(),
+                                            motor_initial=p0[7:]))
     linking = builder.AddSystem(LinkingMonitor(hand))
     state = plant.get_state_output_port()
     connect = builder.Connect
