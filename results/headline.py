@@ -102,9 +102,11 @@ def rows() -> list[tuple[str, str]]:
                     f"{share(b['cage']['held_share'])}, DexGraspBench "
                     f"{share(b['dexgraspbench']['held_share'])}; GLI >= 1.0 precision "
                     f"{share(b['gli_precision']['share'])}" + (
-                        f"; AUROC against the cage test: escape load "
-                        f"{b['auroc']['escape load']:.2f}, GLI {b['auroc']['max GLI']:.2f}"
-                        if b.get("auroc", {}).get("escape load") is not None else "")))
+                        "; AUROC against the cage test: escape load then GLI (the ranking) "
+                        f"{b['auroc']['all']['escape load, then GLI']:.3f}, GLI "
+                        f"{b['auroc']['all']['max GLI']:.3f}"
+                        if "escape load, then GLI" in b.get("auroc", {}).get("all", {})
+                        else "")))
     return out
 
 

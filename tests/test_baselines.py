@@ -87,6 +87,8 @@ def test_small_baselines_run_reads_its_results(tmp_path):
     for line in baselines_table(table, ("torus",), methods):
         assert line in text
     assert "GraspIt!-style search at the same simulated time" in text
+    scores = json.loads((tmp_path / "scores.json").read_text())
+    assert scores["grasps"] == 0  # no cage test of the methods: nothing to compare
     assert cage_margin(table, ("torus",)) == (None, [])  # no cage test of the methods
 
 

@@ -45,8 +45,11 @@ def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
     assert summary["cage"]["held_share"]["k"] == 2 and summary["cage"]["held_share"]["n"] == 8
     assert summary["gli_precision"]["predicted"] == 4 and summary["gli_precision"]["caged"] == 2
     # One caged grasp of four per object: the escape load puts it above every other.
-    assert summary["auroc"]["escape load"] == 1.0 and summary["auroc"]["grasps"] == 8
-    assert summary["auroc"]["max GLI"] == pytest.approx(4 / 6)
+    a = summary["auroc"]
+    assert a["all"]["escape load"] == 1.0 and a["all"]["escape load, then GLI"] == 1.0
+    assert a["grasps"] == 8 and a["all"]["max GLI"] == pytest.approx(4 / 6)
+    # Linked (GLI >= 1): L00S0 escaped at 1.6, L00S1 held at 1.2, in each object.
+    assert a["linked"] == 4 and a["linked_only"]["max GLI"] == 0.0
     lo, hi = summary["cage"]["held_share"]["low"], summary["cage"]["held_share"]["high"]
     assert lo < 0.25 < hi
 

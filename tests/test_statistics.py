@@ -47,3 +47,15 @@ def test_auroc_is_the_pairwise_share_of_positives_above_negatives():
         assert np.trapezoid(tpr, fpr) == pytest.approx(auroc(s, y))
     assert auroc([1, 2], [True, True]) is None
     assert auroc([1, 2, 3], [False, True, True]) == 1.0
+
+
+def test_lexicographic_scores_order_keys_as_tuples_do():
+    from drake_holegrasp.experiments.statistics import auroc, lexicographic_scores
+
+    keys = [(4.0, 0.4), (4.0, 1.2), (1.0, 1.9), (4.0, 1.2), (0.25, 0.1)]
+    s = lexicographic_scores(keys)
+    assert list(s) == [2, 3, 1, 3, 0]
+    # A primary score that ties everything leaves the tie-break to rank alone.
+    labels = [False, True, False, True, False]
+    assert auroc(lexicographic_scores([(1.0, k[1]) for k in keys]), labels) == auroc(
+        [k[1] for k in keys], labels)

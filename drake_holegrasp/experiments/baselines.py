@@ -37,9 +37,9 @@ from .escape_analysis import escape_lines, escaped_grasps
 from .graspit import run_graspit
 from .methods import METHODS, PROCEDURE_METHODS
 from .procedure1 import Procedure1Config, run_procedure1
-from .ranking import ranked
+from .ranking import hold_rank, ranked
 from .reporting import box_plot, fmt, roc_plot
-from .statistics import auroc, wilson_interval
+from .statistics import auroc, lexicographic_scores, wilson_interval
 
 BUILTIN_SET = ("chair", "scissors", "double_torus", "toy", "cup")
 
@@ -98,6 +98,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
                                                    indent=1, allow_nan=False))
     _plots(out, objects, shown)
     scores = score_comparison(out, objects, [m for m in shown if m != "graspit"])
+    write_atomically(out / "scores.json", json.dumps(scores, indent=1, allow_nan=False))
     lines = ["# Is topology worth it? Variants and baselines on the same objects", "",
              f"{points} points, noise {noise} m, seed {seed}; "
              + (f"the same {max_hypotheses} evenly spaced hypotheses per object"
@@ -280,13 +281,22 @@ def graspit_lines(table: dict, objects) -> list[str]:
     return lines
 
 
+def graded_scores(records: list[dict]) -> dict[str, np.ndarray]:
+    """The scores compared against the cage test, each (n,) over ``records``: the ranking
+    Procedure 1 uses (escape load, ties broken by GLI), the escape load alone, and GLI."""
+    return {"escape load, then GLI": lexicographic_scores([hold_rank(r) for r in records]),
+            "escape load": np.array([r["escape_load"]["g"] for r in records]),
+            "max GLI": np.array([r["max_linking"] for r in records])}
+
+
 def score_comparison(out: Path, objects, methods) -> dict:
-    """Escape load, GLI and epsilon against the frictionless cage test, over every
-    cage-tested grasp of ``methods``: AUROC of each and the ROC plot (``roc.png``)."""
+    """The graded scores and epsilon against the frictionless cage test, over every
+    cage-tested grasp of ``methods``, and over the linked ones (GLI >= 1): AUROC of each,
+    and the ROC plot (``roc.png``)."""
     from ..grasping.grasp_quality import contact_normals_from_mesh, epsilon_quality
     from .graspit import object_centre_and_radius
 
-    load, gli, eps, caged = [], [], [], []
+    records, eps = [], []
     for name in objects:
         mesh = None
         for method in methods:
@@ -300,27 +310,36 @@ def score_comparison(out: Path, objects, methods) -> dict:
                 surface, normals = contact_normals_from_mesh(
                     mesh, np.reshape(h.get("contact_points", []), (-1, 3)))
                 eps.append(epsilon_quality(surface, normals, centre, torque_radius=radius))
-                load.append(h["escape_load"]["g"])
-                gli.append(h["max_linking"])
-                caged.append(_caged(h))
-    scores = {"escape load": load, "max GLI": gli, "epsilon (mu 0.6)": eps}
-    out_doc = {"grasps": len(caged), "caged": int(sum(caged)),
-               "auroc": {k: auroc(v, caged) for k, v in scores.items()}}
-    if caged:
+                records.append(h)
+    caged = np.array([_caged(h) for h in records], bool)
+    linked = np.array([h["max_linking"] >= 1.0 for h in records], bool)
+    scores = {**graded_scores(records), "epsilon (mu 0.6)": np.array(eps)} if records else {}
+    doc = {"grasps": len(records), "caged": int(caged.sum()), "linked": int(linked.sum()),
+           "linked_caged": int((caged & linked).sum()),
+           "auroc": {k: auroc(v, caged) for k, v in scores.items()},
+           "auroc_linked": {k: auroc(v[linked], caged[linked]) for k, v in scores.items()}}
+    if records:
         roc_plot(scores, caged, Path(out) / "roc.png",
                  "Telling caged grasps: ROC against the frictionless cage test")
-    return out_doc
+    return doc
 
 
 def score_lines(doc: dict) -> list[str]:
     if not doc["grasps"]:
         return []
-    a = doc["auroc"]
-    return ["## Which score tells grasps that hold", "",
-            f"Over {doc['grasps']} cage-tested grasps ({doc['caged']} caged), the AUROC "
-            "against the frictionless cage test: " + ", ".join(
-                f"{k} {fmt(v)}" for k, v in a.items()) + ". Procedure 1 ranks by the "
-            "escape load, then GLI.", "", "![ROC](roc.png)"]
+    lines = ["## Which score tells grasps that hold", "",
+             "AUROC against the frictionless cage test (1 is a perfect ranking, 0.5 a coin). "
+             "Procedure 1 ranks by the escape load, ties broken by GLI (the first row).", "",
+             f"| score | all {doc['grasps']} cage-tested grasps ({doc['caged']} caged) "
+             f"| the {doc['linked']} linked ones, GLI >= 1 ({doc['linked_caged']} caged) |",
+             "|---|---|---|"]
+    lines += [f"| {k} | {_auroc(v)} | {_auroc(doc['auroc_linked'][k])} |"
+              for k, v in doc["auroc"].items()]
+    return lines + ["", "![ROC](roc.png)"]
+
+
+def _auroc(x) -> str:
+    return "-" if x is None else f"{x:.3f}"
 
 
 def failure_breakdown(folder: Path) -> dict:

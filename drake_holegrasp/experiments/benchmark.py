@@ -44,8 +44,8 @@ from .procedure1 import (  # noqa: E402
     run_planned,
 )
 from .ranking import ranked  # noqa: E402
-from .reporting import BLOCKED_DISTANCE, fmt, roc_plot  # noqa: E402
-from .statistics import auroc, wilson_interval  # noqa: E402
+from .reporting import BLOCKED_DISTANCE, roc_plot  # noqa: E402
+from .statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
 
 log = logging.getLogger(__name__)
 
@@ -152,14 +152,26 @@ def pooled(rows: list[dict]) -> dict:
     linked = [caged for gli, caged in pairs if gli >= 1.0]
     out["gli_precision"] = {"predicted": len(linked), "caged": sum(linked),
                             "share": _share(sum(linked), len(linked))}
-    scored = [(x[0], x[1]) for r in done for x in r["load_caged"] if x[0] is not None]
-    gli = [g for r in done for g, _ in r["gli_caged"]]
-    caged = [c for r in done for _, c in r["gli_caged"]]
-    out["auroc"] = {"escape load": auroc([g for g, _ in scored], [c for _, c in scored])
-                    if len(scored) == len(caged) else None,
-                    "max GLI": auroc(gli, caged), "grasps": len(caged)}
+    out["auroc"] = score_aurocs(done)
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
     return out
+
+
+def score_aurocs(rows: list[dict]) -> dict:
+    """AUROC against the frictionless cage test, over every simulated grasp of ``rows``
+    and over the linked ones (GLI >= 1): Procedure 1's ranking (escape load, then GLI),
+    the escape load alone and GLI alone (None where a grasp was not scored)."""
+    load = [x[0] for r in rows for x in r["load_caged"]]
+    gli = np.array([g for r in rows for g, _ in r["gli_caged"]], float)
+    caged = np.array([c for r in rows for _, c in r["gli_caged"]], bool)
+    linked = gli >= 1.0
+    scores = {"max GLI": gli}
+    if load and None not in load:
+        scores = {"escape load, then GLI": lexicographic_scores(list(zip(load, gli))),
+                  "escape load": np.array(load, float), **scores}
+    return {"grasps": len(caged), "linked": int(linked.sum()),
+            "all": {k: auroc(v, caged) for k, v in scores.items()},
+            "linked_only": {k: auroc(v[linked], caged[linked]) for k, v in scores.items()}}
 
 
 def _share(k: int, n: int) -> dict:
@@ -286,10 +298,8 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"| solved, ranked by max GLI alone | {_pct(c['solved_by_gli_share'])} "
              f"| {_pct(d['solved_by_gli_share'])} |", "",
              f"GLI >= 1.0 predicts the frictionless cage with precision "
-             f"{_pct(summary['gli_precision']['share'])}. AUROC against the frictionless "
-             f"cage test over the {summary['auroc']['grasps']} grasps: escape load "
-             f"{fmt(summary['auroc']['escape load'])}, max GLI "
-             f"{fmt(summary['auroc']['max GLI'])} ([ROC](roc.png)).", "",
+             f"{_pct(summary['gli_precision']['share'])}.", "",
+             *_auroc_lines(summary["auroc"]), "",
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in PROTOCOLS) + ".", "",
@@ -309,6 +319,18 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _auroc_lines(a: dict) -> list[str]:
+    """The report's AUROC table (Procedure 1's ranking, escape load, GLI)."""
+    def cell(x):
+        return "-" if x is None else f"{x:.3f}"
+
+    return ["AUROC against the frictionless cage test ([ROC](roc.png)); Procedure 1 ranks by "
+            "the first row:", "",
+            f"| score | all {a['grasps']} grasps | the {a['linked']} linked ones (GLI >= 1) |",
+            "|---|---|---|"] + [f"| {k} | {cell(v)} | {cell(a['linked_only'][k])} |"
+                                for k, v in a["all"].items()]
 
 
 def _object_lines(out: Path, rows: list[dict]) -> list[str]:

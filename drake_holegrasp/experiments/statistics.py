@@ -43,6 +43,14 @@ def auroc(scores, labels) -> float | None:
     return float(u / (len(pos) * len(neg)))
 
 
+def lexicographic_scores(keys) -> np.ndarray:
+    """(n,) scores that order ``keys`` (n tuples) as tuples compare: each key's rank among
+    the distinct keys, so a ranking by (primary, tie-break) gets one ROC."""
+    distinct = sorted(set(map(tuple, keys)))
+    index = {k: i for i, k in enumerate(distinct)}
+    return np.array([index[tuple(k)] for k in keys], float)
+
+
 def roc_curve(scores, labels) -> tuple[np.ndarray, np.ndarray]:
     """(false positive rates, true positive rates), each (k,), from (0, 0) to (1, 1), one
     point per distinct score threshold (highest first)."""
