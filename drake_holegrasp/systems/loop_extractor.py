@@ -3,41 +3,15 @@
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
-from ..topology import DEFAULT_MAX_EDGE, MAX_EDGE_MODES, Loop, compute_loops, resolve_max_edge
+from ..topology import DEFAULT_MAX_EDGE, MAX_EDGE_MODES, LoopSet, compute_loops, resolve_max_edge
 from ..topology.holes import DEFAULT_HOLE_RATIO
 from ..topology.loops import DEFAULT_MAX_SEGMENT
-
-
-@dataclass
-class LoopSet:
-    """The light-weight value on the ``loops`` port (ports deep-copy their values).
-
-    Attributes:
-        loops: exact loops (shortest first).
-        refined: (k_i, 3) each loop resampled to at most ``max_segment``.
-        betti: Betti numbers of the complex.
-        max_edge, max_segment, fill_voids, min_persistence, holes, hole_ratio: the
-            parameters used (see topology.compute_loops).
-        num_points: finite points the loops were computed from.
-    """
-
-    loops: list[Loop] = field(default_factory=list)
-    refined: list[np.ndarray] = field(default_factory=list)
-    betti: tuple[int, int, int] = (0, 0, 0)
-    max_edge: float | str = DEFAULT_MAX_EDGE
-    max_segment: float = DEFAULT_MAX_SEGMENT
-    num_points: int = 0
-    fill_voids: bool = True
-    min_persistence: float | None = None
-    holes: str = "holes"
-    hole_ratio: float = DEFAULT_HOLE_RATIO
 
 
 def finite_points(cloud: PointCloud) -> np.ndarray:

@@ -7,7 +7,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, NumericParameterIndex
 
 from ..grasping.frames import SegmentFrame, segment_frame
-from .loop_extractor import LoopSet
+from ..topology import LoopSet
 
 PLACEHOLDER_SEGMENT = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]),
                             np.array([0, 0, 1.0]), np.zeros(3), np.zeros((3, 3)))

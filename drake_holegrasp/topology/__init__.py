@@ -15,6 +15,7 @@ from .complex import (
 from .errors import ComplexParameterError, HolegraspError, InputFileError, PointCloudError
 from .homology import HomologyBasis, Loop, resample_loop, shortest_homology_basis
 from .linking import gauss_linking, gauss_linking_matrix
+from .loop_set import LoopSet
 from .loops import LoopResult, compute_loops
 from .winding import winding_number, winding_number_gradient
 
@@ -28,6 +29,7 @@ __all__ = [
     "InputFileError",
     "Loop",
     "LoopResult",
+    "LoopSet",
     "PointCloudError",
     "SimplicialComplex",
     "compute_loops",
