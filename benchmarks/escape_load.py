@@ -17,11 +17,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_holegrasp.experiments.statistics import auroc
 from drake_holegrasp.grasping.cage import escape_load_protocol
-from drake_holegrasp.hand.plant import STATE_NAMES
+from drake_holegrasp.hand.plant import final_grasp
 from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
 from drake_holegrasp.sim.validation import GraspValidator
 
@@ -50,12 +49,10 @@ def main() -> None:
         if name not in validators:
             mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
             validators[name] = GraspValidator(mesh)
-        X = np.asarray(r["start_pose"])
-        start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
+        start, p_final, distal = final_grasp(r)
         t0 = time.perf_counter()
-        load, runs = validators[name].escape_load(
-            protocol, start, np.array([r["final_state"][k] for k in STATE_NAMES]),
-            r["final_distal"], loops[r["loop"]])
+        load, runs = validators[name].escape_load(protocol, start, p_final, distal,
+                                                  loops[r["loop"]])
         rows.append((load, r["max_linking"], r["cage"]["caged_without_friction"],
                      time.perf_counter() - t0, runs.simulated_time))
         if len(rows) % 20 == 0:

@@ -54,16 +54,10 @@ def _finger_axes(hand, context) -> np.ndarray:
 
 def grasp_geometry(record: dict, loop: np.ndarray, kinematics=None) -> dict:
     """Where the loop sits in the final hand of one record (see the module docstring)."""
-    from pydrake.math import RigidTransform, RotationMatrix
-
     from ..hand.barrett_sdf import FINGER_RADIUS
-    from ..hand.plant import STATE_NAMES
 
     hand, context = kinematics or _hand()
-    X = np.asarray(record["start_pose"])
-    hand.set_start(context, RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]))
-    hand.set_positions(context, np.array([record["final_state"][n] for n in STATE_NAMES]),
-                       np.asarray(record["final_distal"]))
+    hand.set_final_grasp(context, record)
     palm = hand.palm_centre_and_normal(context)[0]
     axes = _finger_axes(hand, context)
     dist = np.linalg.norm(axes[:, :, None] - loop[None, None], axis=-1).min(axis=(1, 2))

@@ -34,7 +34,7 @@ from ..grasping.grasp_quality import (
     contact_normals_from_mesh,
     epsilon_quality,
 )
-from ..hand.plant import STATE_NAMES, palm_height
+from ..hand.plant import palm_height
 from ..objects.cache import write_atomically
 from ..topology.linking import gauss_linking
 
@@ -88,12 +88,8 @@ def _draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, p0: np.ndarr
 
 def linking_with_loops(g, result, loops: list[np.ndarray], scratch) -> list[float]:
     """Max |GLI| of the final hand's control curves with each loop (the judge's)."""
-    hand = g.scene.hand
-    X = np.asarray(result.start_pose)
-    hand.set_start(scratch, RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]))
-    hand.set_positions(scratch, np.array([result.final_state[n] for n in STATE_NAMES]),
-                       np.asarray(result.final_distal))
-    curves = hand.control_curves(scratch)
+    g.scene.hand.set_final_grasp(scratch, result)
+    curves = g.scene.hand.control_curves(scratch)
     return [max(abs(gauss_linking(c, loop, False, True)) for c in curves) for loop in loops]
 
 

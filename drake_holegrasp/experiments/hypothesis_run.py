@@ -43,7 +43,8 @@ def _diagram(finish: str):
 
 
 def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
-    """(GraspResult, its record, its escape load test or None) of one finish."""
+    """(GraspResult, its record) of one finish; the record holds its escape load when the
+    run scores grasps."""
     from ..sim.grasp_diagram import run_grasp
 
     w = _WORKER
@@ -98,13 +99,11 @@ def _validator():
 def _escape_load(result, loop_points: np.ndarray) -> dict:
     """The graded cage score of a finished grasp (JSON-ready): the escape load in g, and
     the ramps run."""
-    from pydrake.math import RigidTransform, RotationMatrix
+    from ..hand.plant import final_grasp
 
-    X = np.asarray(result.start_pose)
-    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
-    load, runs = _validator().escape_load(
-        escape_load_protocol(), start, np.array(list(result.final_state.values())),
-        result.final_distal, loop_points)
+    start, p_final, distal = final_grasp(result)
+    load, runs = _validator().escape_load(escape_load_protocol(), start, p_final, distal,
+                                          loop_points)
     doc = runs.to_json()
     return {"g": load, "outcomes": doc["outcomes"], "simulated_time": doc["simulated_time"],
             "wall_time": doc["wall_time"]}

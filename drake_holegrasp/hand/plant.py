@@ -24,7 +24,7 @@ from functools import cached_property
 
 import numpy as np
 from pydrake.common.containers import namedview
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import (
@@ -61,6 +61,20 @@ STATE_SIZE = 10
 # p by name: HandState(p).spread, HandState(p).f3, ... (a view: writes go to p).
 HandState = namedview("HandState", STATE_NAMES)
 MOTOR_INDEX = np.array([STATE_NAMES.index(f) for f in ("f1", "f2", "f3")])
+
+def final_grasp(grasp) -> tuple[RigidTransform, np.ndarray, np.ndarray | None]:
+    """Where a finished grasp left the hand: X_WS, p (10,) and the distal angles (3,) (None
+    if not recorded), from a GraspResult or its JSON record (``start_pose`` 4 x 4,
+    ``final_state`` by STATE_NAMES, ``final_distal``)."""
+    def read(name):
+        return grasp.get(name) if isinstance(grasp, dict) else getattr(grasp, name)
+
+    X = np.asarray(read("start_pose"), float)
+    state, distal = read("final_state"), read("final_distal")
+    return (RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]),
+            np.array([state[n] for n in STATE_NAMES], float),
+            None if distal is None else np.asarray(distal, float))
+
 
 # Default PD gains: (kp, kd) per DoF kind.
 BASE_TRANSLATION_GAINS = (4000.0, 150.0)
@@ -183,6 +197,13 @@ class BarrettHand:
         self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
         self.start_frame = start_frame
         self._frames: dict[str, object] = {}
+
+    def set_final_grasp(self, context, grasp) -> None:
+        """Pose the hand in a plant context where a finished grasp left it (its start frame,
+        state and distal angles; see :func:`final_grasp`)."""
+        start, p, distal = final_grasp(grasp)
+        self.set_start(context, start)
+        self.set_positions(context, p, distal)
 
     def set_start(self, context, X_WS: RigidTransform) -> None:
         """Move the start frame (the pose p = 0 stands for) in a plant context."""

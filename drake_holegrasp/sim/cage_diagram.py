@@ -14,10 +14,11 @@ import time
 
 import numpy as np
 import trimesh
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 
 from ..grasping.cage import CageOutcome, CageResult, Perturbation, standard_perturbations
+from ..hand.plant import final_grasp
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 from .validation import HoldSource
@@ -125,8 +126,6 @@ class CageTester:
 
 def cage_test_of(grasp_result, object_mesh, loop_points, **kwargs) -> CageResult:
     """The cage test of a finished :class:`GraspResult` (its start pose and final state)."""
-    X = np.asarray(grasp_result.start_pose)
-    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
-    p_final = np.array(list(grasp_result.final_state.values()))
-    return CageTester(object_mesh, start, p_final, loop_points,
-                      distal_final=grasp_result.final_distal, **kwargs).run()
+    start, p_final, distal = final_grasp(grasp_result)
+    return CageTester(object_mesh, start, p_final, loop_points, distal_final=distal,
+                      **kwargs).run()

@@ -22,7 +22,7 @@ import time
 import numpy as np
 import trimesh
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
@@ -36,7 +36,7 @@ from ..grasping.cage import (
     escape_load_of,
     is_settled,
 )
-from ..hand.plant import MOTOR_INDEX, BarrettHand
+from ..hand.plant import MOTOR_INDEX, BarrettHand, final_grasp
 from ..objects.mass import mass_properties
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
@@ -171,10 +171,11 @@ class GraspValidator:
         t0 = time.perf_counter()
         result = ProtocolResult(protocol.name)
         horizon = protocol.duration
+        p_final, loop = np.asarray(p_final, float), np.asarray(loop, float)
+        distal_final = None if distal_final is None else np.asarray(distal_final, float)
         for pert in protocol.perturbations:
-            outcome = self._run_one(protocol, pert, start, np.asarray(p_final, float),
-                                    None if distal_final is None else np.asarray(distal_final),
-                                    np.asarray(loop, float), early=False, duration=horizon)
+            outcome = self._run_one(protocol, pert, start, p_final, distal_final, loop,
+                                    early=False, duration=horizon)
             result.outcomes.append(outcome)
             result.simulated_time += outcome.end_time
             if outcome.escape_time is not None:
@@ -272,8 +273,6 @@ class GraspValidator:
 def validate_grasp(validator: GraspValidator, grasp_result, loop_points, protocols,
                    **kwargs) -> dict[str, ProtocolResult]:
     """Every protocol on a finished :class:`GraspResult` (its start pose and final state)."""
-    X = np.asarray(grasp_result.start_pose)
-    start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
-    p_final = np.array(list(grasp_result.final_state.values()))
-    return {p.name: validator.validate(p, start, p_final, grasp_result.final_distal,
-                                       loop_points, **kwargs) for p in protocols}
+    start, p_final, distal = final_grasp(grasp_result)
+    return {p.name: validator.validate(p, start, p_final, distal, loop_points, **kwargs)
+            for p in protocols}
