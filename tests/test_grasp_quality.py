@@ -126,3 +126,22 @@ def test_contact_normals_point_into_a_closed_mesh():
     surface, normals = contact_normals_from_mesh(box, points)
     np.testing.assert_allclose(normals, [[-1, 0, 0], [0, 1, 0], [0, 0, -1]], atol=1e-12)
     assert np.abs(surface).max() <= 0.05 + 1e-12
+
+
+def test_a_grasp_on_a_mesh_is_scored_at_its_nearest_surface_points_about_the_centre():
+    import trimesh
+
+    from drake_holegrasp.grasping.grasp_quality import grasp_epsilon, object_centre_and_radius
+
+    box = trimesh.creation.box(extents=(0.1, 0.1, 0.1))
+    centre, radius = object_centre_and_radius(box)
+    np.testing.assert_allclose(centre, 0.0, atol=1e-12)
+    assert radius == pytest.approx(0.05 * np.sqrt(3))
+    # Patch centroids a little inside each face, as hydroelastic contact puts them.
+    contacts = 0.049 * FACES
+    expected = epsilon_quality(0.05 * FACES, -FACES, centre, 0.6, torque_radius=radius)
+    assert expected > 0
+    assert grasp_epsilon(box, contacts) == pytest.approx(expected)
+    assert grasp_epsilon(box, contacts, centre_and_radius=(centre, radius)) == pytest.approx(
+        expected)
+    assert grasp_epsilon(box, []) == 0.0

@@ -293,8 +293,7 @@ def score_comparison(out: Path, objects, methods) -> dict:
     """The graded scores and epsilon against the frictionless cage test, over every
     cage-tested grasp of ``methods``, and over the linked ones (GLI >= 1): AUROC of each,
     and the ROC plot (``roc.png``)."""
-    from ..grasping.grasp_quality import contact_normals_from_mesh, epsilon_quality
-    from .graspit import object_centre_and_radius
+    from ..grasping.grasp_quality import grasp_epsilon, object_centre_and_radius
 
     records, eps = [], []
     for name in objects:
@@ -306,10 +305,9 @@ def score_comparison(out: Path, objects, methods) -> dict:
                 if mesh is None:
                     mesh = (load_third_party(name) if name in THIRD_PARTY_OBJECTS
                             else make_object(name))
-                    centre, radius = object_centre_and_radius(mesh)
-                surface, normals = contact_normals_from_mesh(
-                    mesh, np.reshape(h.get("contact_points", []), (-1, 3)))
-                eps.append(epsilon_quality(surface, normals, centre, torque_radius=radius))
+                    object_frame = object_centre_and_radius(mesh)
+                eps.append(grasp_epsilon(mesh, h.get("contact_points", []),
+                                         centre_and_radius=object_frame))
                 records.append(h)
     caged = np.array([_caged(h) for h in records], bool)
     linked = np.array([h["max_linking"] >= 1.0 for h in records], bool)

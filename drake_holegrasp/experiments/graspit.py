@@ -29,11 +29,7 @@ from tqdm import tqdm
 
 from ..config import GraspConfig, straight_finish
 from ..grasping.baselines import sampled_start_pose
-from ..grasping.grasp_quality import (
-    DEFAULT_FRICTION,
-    contact_normals_from_mesh,
-    epsilon_quality,
-)
+from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon, object_centre_and_radius
 from ..hand.plant import palm_height
 from ..objects.cache import write_atomically
 from ..topology.linking import gauss_linking
@@ -54,14 +50,6 @@ def graspit_config(config: GraspConfig, spread: float) -> GraspConfig:
     straight = straight_finish(config)
     return replace(straight, controller=replace(straight.controller, preshape_spread=spread),
                    auto_grasp=replace(straight.auto_grasp, max_travel=STANDOFF + 0.1))
-
-
-def object_centre_and_radius(mesh: trimesh.Trimesh) -> tuple[np.ndarray, float]:
-    """The point torques are taken about (the centre of mass of a closed mesh, else the
-    area centroid) and the largest distance from it to the mesh (epsilon's torque
-    scale)."""
-    centre = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, float)
-    return centre, float(np.linalg.norm(mesh.vertices - centre, axis=1).max())
 
 
 def _clear_start(g, X_WS: RigidTransform, p0: np.ndarray, scratch) -> bool:
@@ -111,7 +99,7 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
 
     t0 = time.perf_counter()
     config = config or GraspConfig()
-    centre, radius = object_centre_and_radius(mesh)
+    object_frame = object_centre_and_radius(mesh)
     loop_points = [lp.points for lp in loops.loops]
     diagrams = [build_grasp_diagram(points, mesh, loops=loops,
                                     config=graspit_config(config, s), extract_loops=False)
@@ -130,9 +118,7 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
                              "sim_time": 0.0, "epsilon": 0.0})
             continue
         result = run_grasp(points, mesh, 0, 0, loops=loops, diagram=g, start=start)
-        contacts = np.asarray(result.contact_points).reshape(-1, 3)
-        surface, normals = contact_normals_from_mesh(mesh, contacts)
-        eps = epsilon_quality(surface, normals, centre, mu, torque_radius=radius)
+        eps = grasp_epsilon(mesh, result.contact_points, mu, object_frame)
         links = linking_with_loops(g, result, loop_points, scratch)
         attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which],
                          "epsilon": eps, "linking": links, "result": result.to_json(),

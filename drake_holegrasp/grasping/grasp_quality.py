@@ -112,3 +112,27 @@ def contact_normals_from_mesh(mesh, points: np.ndarray) -> tuple[np.ndarray, np.
         return p, p.copy()
     surface, _, faces = closest_point(mesh, p)
     return surface, -np.asarray(mesh.face_normals)[faces]
+
+
+def object_centre_and_radius(mesh) -> tuple[np.ndarray, float]:
+    """The point torques are taken about (the centre of mass of a closed mesh, else the
+    area centroid) and the largest distance from it to the mesh (epsilon's torque
+    scale, GraspIt!'s object radius)."""
+    centre = np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, float)
+    return centre, float(np.linalg.norm(mesh.vertices - centre, axis=1).max())
+
+
+def grasp_epsilon(mesh, contact_points, mu: float = DEFAULT_FRICTION,
+                  centre_and_radius: tuple[np.ndarray, float] | None = None) -> float:
+    """The epsilon quality of a grasp's contacts on a mesh: each contact moved to the
+    nearest surface point with its inward face normal, torques about the object's centre
+    over its radius.
+
+    Args:
+        mesh: the object (trimesh.Trimesh); contact_points: (k, 3) contact points.
+        centre_and_radius: :func:`object_centre_and_radius` of ``mesh``, if already known.
+    """
+    centre, radius = centre_and_radius or object_centre_and_radius(mesh)
+    surface, normals = contact_normals_from_mesh(mesh, np.reshape(contact_points, (-1, 3)))
+    return epsilon_quality(surface, normals, centre, mu, torque_radius=radius)
+
