@@ -110,31 +110,28 @@ class AutoGrasp(LeafSystem):
                                      prerequisites_of_calc={self.xd_ticket()})
 
     # -- contact bookkeeping ---------------------------------------------------
+    def _object_contacts(self, results: ContactResults):
+        """Each hydroelastic contact surface with the object: (surface, its geometry pair)."""
+        for i in range(results.num_hydroelastic_contacts()):
+            s = results.hydroelastic_contact_info(i).contact_surface()
+            pair = {s.id_M(), s.id_N()}
+            if pair & self._object:
+                yield s, pair
+
     def touching(self, results: ContactResults) -> tuple[bool, list[bool]]:
         """(any hand part touches the object, per-finger contact with the object)."""
         fingers = [False, False, False]
         any_contact = False
-        for i in range(results.num_hydroelastic_contacts()):
-            s = results.hydroelastic_contact_info(i).contact_surface()
-            pair = {s.id_M(), s.id_N()}
-            if not pair & self._object:
-                continue
-            if pair & self._hand_geoms:
-                any_contact = True
+        for _, pair in self._object_contacts(results):
+            any_contact |= bool(pair & self._hand_geoms)
             for k in range(3):
-                if pair & self._finger_geoms[k]:
-                    fingers[k] = True
+                fingers[k] |= bool(pair & self._finger_geoms[k])
         return any_contact, fingers
 
     def object_contact_points(self, results: ContactResults) -> np.ndarray:
         """(k, 3) world centroids of the hand's contact patches with the object."""
-        points = []
-        for i in range(results.num_hydroelastic_contacts()):
-            s = results.hydroelastic_contact_info(i).contact_surface()
-            pair = {s.id_M(), s.id_N()}
-            if pair & self._object and pair & self._hand_geoms:
-                points.append(s.centroid())
-        return np.reshape(points, (-1, 3))
+        return np.reshape([s.centroid() for s, pair in self._object_contacts(results)
+                           if pair & self._hand_geoms], (-1, 3))
 
     def _update(self, context, discrete_state) -> None:
         xd = context.get_discrete_state(self._state).get_value().copy()
