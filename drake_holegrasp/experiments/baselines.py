@@ -134,18 +134,18 @@ def read_baselines(out: Path, objects, methods=METHODS) -> dict:
     procedure = [m for m in methods if m != "graspit"]
     table = read_ablation(out, procedure, objects)
     for method in procedure:
-        for name in [*objects, "all"]:
+        per_object = {n: _records(out, method, n) for n in objects}  # each file read once
+        per_object["all"] = [h for n in objects for h in per_object[n]]
+        for name, sims in per_object.items():
             f = table[method].get(name)
             if f is None:
                 continue
-            names = objects if name == "all" else [name]
-            sims = [h for n in names for h in _records(out, method, n)]
             caged = [_caged(h) for h in sims if h.get("cage")]
             f["caged"], f["cage_tested"] = int(sum(caged)), len(caged)
             f["cage_interval"] = wilson_interval(int(sum(caged)), len(caged))
             f["simulated_time"] = spent_simulated_time(sims)
             if name != "all":
-                f.update(failure_breakdown(Path(out) / method / name))
+                f.update(failure_breakdown(sims))
                 top = ranked(sims)[:1]
                 f["top"] = top[0]["key"] if top else None
                 f["top_holds"] = bool(top and _caged(top[0]))
@@ -340,18 +340,15 @@ def _auroc(x) -> str:
     return "-" if x is None else f"{x:.3f}"
 
 
-def failure_breakdown(folder: Path) -> dict:
-    """Why the attempts of one method on one object did not cage: the palm stopped more
-    than 10 cm short of the target (blocked on the way), it reached the target without
-    a linking of 1, or it linked but the object escaped the cage test."""
+def failure_breakdown(sims: list[dict]) -> dict:
+    """Why the simulated attempts of one method on one object did not cage: the palm
+    stopped more than 10 cm short of the target (blocked on the way), it reached the target
+    without a linking of 1, or it linked but the object escaped the cage test."""
     from .reporting import BLOCKED_DISTANCE
 
-    path = folder / "hypotheses.json"
-    sims = [h for h in json.loads(path.read_text())["hypotheses"]
-            if h.get("max_linking") is not None] if path.exists() else []
     out = {"blocked": 0, "reached_unlinked": 0, "linked_escaped": 0}
     for h in sims:
-        if (h.get("cage") or {}).get("caged_without_friction"):
+        if _caged(h):
             continue
         if h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE:
             out["blocked"] += 1
