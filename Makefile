@@ -3,6 +3,7 @@
 #   make test   - the test suite (fast: slow end-to-end tests deselected)
 # Both create .venv and install exactly the locked set (requirements.lock, with hashes) and
 # the package itself when needed.
+#   make docs        - the API reference and design notes (Sphinx, warnings as errors)
 #   make lock        - recompile requirements.lock after a change to pyproject.toml
 #   make lock-upgrade - the same, taking the newest versions the ranges allow
 #   make test-latest - the suite on the newest versions, in .venv-latest (not run by CI)
@@ -14,12 +15,12 @@ STAMP  := $(VENV)/.installed
 LOCK   := requirements.lock
 LATEST := .venv-latest
 # One lock for every platform and Python >= 3.11; CI tests its Python 3.11 branch.
-COMPILE = $(VENV)/bin/uv pip compile pyproject.toml --extra test --extra dev \
+COMPILE = $(VENV)/bin/uv pip compile pyproject.toml --extra test --extra docs --extra dev \
 	--generate-hashes --universal --python-version 3.11 --quiet -o $(LOCK)
 
 COLLECT := .venv-collect
 
-.PHONY: collect-objects install demo test test-all test-latest lock lock-upgrade check-lock lint bench clean
+.PHONY: collect-objects install demo test test-all test-latest lock lock-upgrade check-lock lint bench docs clean
 
 check-lock:
 	@$(PYTHON) tools/lock.py check
@@ -69,8 +70,12 @@ test-latest:
 bench: $(STAMP)
 	$(PY) benchmarks/loops.py
 
+# The API reference and design notes, as HTML in docs/_build/html; any warning fails it.
+docs: $(STAMP)
+	$(VENV)/bin/sphinx-build -W --keep-going -q -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) $(LATEST) out .pytest_cache .ruff_cache
+	rm -rf $(VENV) $(LATEST) out .pytest_cache .ruff_cache docs/_build
 
 # The benchmark's object set, copied from the packages that ship it (objects/benchmark/).
 # gymnasium-robotics and robosuite are installed without their dependencies (tools/collect.in,

@@ -6,22 +6,29 @@ paper's 30 cm (DESIGN: the paper's text gives 30 cm and reports 6-8 rejections p
 
 from __future__ import annotations
 
+from drake_holegrasp.config import GraspConfig
+from drake_holegrasp.grasping.distance import delaunay_surface
 from drake_holegrasp.grasping.hypotheses import graspable_loops
+from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
+from drake_holegrasp.topology import compute_loop_set
 
 
 def rejections(name: str, scale: float, points: int, noise: float, clearances) -> list[int]:
     mesh = make_object(name, scale)
     pts = sample_surface(mesh, points, noise, seed=0)
-    loops = loops_of(pts)
+    loops = compute_loop_set(pts)
     vertices, tris = delaunay_surface(pts)
-    ok = [v.loop for v in graspable_loops([lp.length for lp in loops.loops]) if v.accepted]
+    config = GraspConfig()
+    ok = [v.loop for v in graspable_loops([lp.length for lp in loops.loops],
+                                          config.min_loop_length,
+                                          finger_thickness=config.finger_thickness)
+          if v.accepted]
     out = []
     for c in clearances:
         n = 0
         for i in ok:
-            n += sum(p.obstructed for p in plan_segments(pts, loops, i, vertices, tris, c))
+            n += sum(p.obstructed for p in plan_loop_segments(pts, loops, i, vertices, tris, c))
         out.append(n)
     total = sum(len(loops.loops[i].vertices) for i in ok)
     return [total, *out]

@@ -14,15 +14,12 @@ import argparse
 import os
 import time
 
+from drake_holegrasp.grasping.distance import delaunay_surface, object_distance
+from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import resolve_input
-from drake_holegrasp.sim.grasp_diagram import (
-    build_grasp_diagram,
-    delaunay_surface,
-    loops_of,
-    object_distance,
-    plan_segments,
-    run_grasp,
-)
+from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
+from drake_holegrasp.sim.grasp_run import run_grasp
+from drake_holegrasp.topology import compute_loop_set
 
 
 def main() -> None:
@@ -35,12 +32,12 @@ def main() -> None:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     src = resolve_input(args.object, 2100, 0.003, 0)
     mesh, points = src.mesh, src.points
-    loops = loops_of(points)
+    loops = compute_loop_set(points)
     t0 = time.perf_counter()
     object_distance(mesh)
     print(f"{args.object}: {len(mesh.faces)} triangles; distance field (once per "
           f"object): {time.perf_counter() - t0:.2f} s")
-    free = [p for p in plan_segments(points, loops, 0, *delaunay_surface(points))
+    free = [p for p in plan_loop_segments(points, loops, 0, *delaunay_surface(points))
             if not p.obstructed][: args.segments]
     t0 = time.perf_counter()
     reused = build_grasp_diagram(points, mesh, loops=loops)
@@ -50,7 +47,7 @@ def main() -> None:
               "  max GLI")
         walls = []
         for p in free:
-            r = run_grasp(points, mesh, 0, p.segment, loops=loops, diagram=diagram)
+            r = run_grasp(loop=0, segment=p.segment, diagram=diagram)
             walls.append(r.wall_time)
             print(f"{p.segment:7d}  {r.controller_iterations:10d}  {r.sim_time:5.1f}  "
                   f"{r.wall_time:6.2f} ({r.timings['build']:.2f} + "

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_holegrasp.hand.barrett_sdf import FINGER_RADIUS
 from drake_holegrasp.objects import (
     EXPECTED_HOLES,
     THIRD_PARTY_OBJECTS,
@@ -46,10 +47,9 @@ from drake_holegrasp.objects.benchmark_set import (
 )
 from drake_holegrasp.objects.voxel_topology import voxel_holes
 from drake_holegrasp.topology import PAPER_MAX_EDGE, compute_loops
-from drake_holegrasp.topology.complex import median_spacing, neighbour_distance
+from drake_holegrasp.topology.scale import median_spacing, neighbour_distance
 
 TRUTH = Path(__file__).with_name("hole_truth.json")
-FINGER_RADIUS = 0.009  # m: the Barrett finger is 18 mm thick (grasping.hypotheses)
 #: candidate scales: (factor x the median spacing, cap); None: the paper's 4 cm.
 SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0, PAPER_MAX_EDGE),
           "spacing6": (6.0, PAPER_MAX_EDGE), "spacing8": (8.0, PAPER_MAX_EDGE),

@@ -44,13 +44,15 @@ VARIANTS = {
 
 
 def _sample(name: str, per_object: int):
-    from drake_holegrasp.sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
+    from drake_holegrasp.grasping.distance import delaunay_surface
+    from drake_holegrasp.hand.planning import plan_loop_segments
+    from drake_holegrasp.topology import compute_loop_set
 
     src = resolve_input(name, 2100, 0.003, 0)
-    loops = loops_of(src.points)
+    loops = compute_loop_set(src.points)
     surface = delaunay_surface(src.points)
     plans = [p for k in range(len(loops.loops))
-             for p in plan_segments(src.points, loops, k, *surface) if not p.obstructed]
+             for p in plan_loop_segments(src.points, loops, k, *surface) if not p.obstructed]
     idx = np.unique(np.linspace(0, len(plans) - 1, per_object).round().astype(int))
     return [(plans[i].loop, plans[i].segment) for i in idx]
 
@@ -58,11 +60,13 @@ def _sample(name: str, per_object: int):
 def _run(task):
     variant, name, loop, segment = task
     logging.getLogger("drake").setLevel(logging.WARNING)
-    from drake_holegrasp.sim.grasp_diagram import loops_of, object_distance, run_grasp
+    from drake_holegrasp.grasping.distance import object_distance
+    from drake_holegrasp.sim.grasp_run import run_grasp
+    from drake_holegrasp.topology import compute_loop_set
 
     src = resolve_input(name, 2100, 0.003, 0)
     object_distance(src.mesh)  # built once per object and process, not timed per hypothesis
-    loops = loops_of(src.points)
+    loops = compute_loop_set(src.points)
     t0 = time.perf_counter()
     r = run_grasp(src.points, src.mesh, loop, segment, loops=loops, config=VARIANTS[variant])
     return variant, name, r.max_linking, time.perf_counter() - t0

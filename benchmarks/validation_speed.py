@@ -43,7 +43,8 @@ def _plan(name: str, per_object: int | None):
 def _one(job) -> dict:
     from drake_holegrasp.grasping.cage import cage_protocol, dexgraspbench_protocol
     from drake_holegrasp.sim.cage_diagram import CAGE_TIME_STEP, cage_test_of
-    from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram, run_grasp
+    from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.sim.grasp_run import run_grasp
     from drake_holegrasp.sim.validation import GraspValidator, validate_grasp
 
     logging.getLogger("drake").setLevel(logging.WARNING)
@@ -60,8 +61,7 @@ def _one(job) -> dict:
                       cage_short=cage_protocol(fast.mass))
     s = _STATE
     loop, segment, approach = s["plan"].tasks[index]
-    grasp = run_grasp(s["src"].points, s["src"].mesh, loop, segment, loops=s["plan"].loops,
-                      diagram=s["diagram"], approach=approach)
+    grasp = run_grasp(loop=loop, segment=segment, diagram=s["diagram"], approach=approach)
     points = s["plan"].loops.loops[loop].points
     t0 = time.perf_counter()
     reference = cage_test_of(grasp, s["src"].mesh, points)

@@ -21,8 +21,10 @@ import numpy as np
 
 from drake_holegrasp.experiments import procedure1
 from drake_holegrasp.experiments.executors import ProcessExecutor
+from drake_holegrasp.grasping.distance import delaunay_surface
+from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import delaunay_surface, loops_of, plan_segments
+from drake_holegrasp.topology import compute_loop_set
 
 NAMES = ("torus", "cup", "double_torus", "scissors", "toy")
 
@@ -44,8 +46,8 @@ def object_job(k: int, config) -> tuple[tuple, tuple]:
     """(the worker's set-up arguments, one task) for the k-th object."""
     mesh = make_object(NAMES[k % len(NAMES)], 1.0 + 0.01 * k)
     points = sample_surface(mesh, 2100, 0.003, seed=k)
-    loops = loops_of(points)
-    plans = plan_segments(points, loops, 0, *delaunay_surface(points))
+    loops = compute_loop_set(points)
+    plans = plan_loop_segments(points, loops, 0, *delaunay_surface(points))
     segment = next((p.segment for p in plans if not p.obstructed), 0)
     initargs = (points, np.asarray(mesh.vertices), np.asarray(mesh.faces), loops, config)
     return initargs, (0, segment, 0.0)

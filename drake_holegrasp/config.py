@@ -9,49 +9,33 @@ No Drake import.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+import json
+from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
+from pathlib import Path
 
-from .grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH
+from .errors import InputFileError
+from .grasping.closing import AutoGraspParams
+from .grasping.hypotheses import min_loop_length
 from .grasping.planning import DEFAULT_CLEARANCE
 from .grasping.start_pose import DEFAULT_STANDOFF
 from .grasping.task_map import ControllerParams
+from .hand.barrett_sdf import FINGER_THICKNESS
 from .topology import DEFAULT_MAX_EDGE
 from .topology.holes import DEFAULT_HOLE_RATIO
 from .topology.loops import DEFAULT_MAX_SEGMENT
 
-#: The plant's discrete step (s). 10 ms gives the GLI >= 0.75 shares of 8 ms on the five
-#: objects (within 3 points) and Meta-World's hoop, one hypothesis of 8 fewer on
-#: pybullet's mug, at 77-92 % of the wall time; 8 ms gave those of 4 ms, and 4 ms those
-#: of 2 ms (``benchmarks/tuning.py``). Two control periods fit in each step.
+
+class ConfigFileError(InputFileError):
+    """A config file that cannot be read, or names a setting that does not exist."""
+
+
+#: The plant's discrete step (s): two control periods fit in each. ``benchmarks/tuning.py``
+#: measures the outcomes and wall time of this step against finer ones.
 DEFAULT_TIME_STEP = 0.010
 #: Period of the controller (s); the auto-grasp and the TorqueSwitch run at the plant step.
 DEFAULT_CONTROL_PERIOD = 0.005
 #: How Procedure 1 finishes a hypothesis (experiments.procedure1.Procedure1Config.finish).
 FINISHES = ("best-of", "controller")
-
-
-@dataclass(frozen=True)
-class AutoGraspParams:
-    """Settings of the auto-grasp.
-
-    Attributes:
-        approach_speed: palm speed along its normal until contact (m/s).
-        max_travel: the approach gives up after this far (m).
-        close_speed: motor speed while closing (rad/s); the BH8-280's motor closes a
-            finger from flat to 140 deg in about a second.
-        stall: motor lag (rad) that means the finger is blocked.
-        period: update period (s); None: the plant's step (it acts on contacts and motor
-            angles, which change only then).
-
-    0.15 m/s and 2.4 rad/s give the outcomes of 0.05 m/s and 1.2 rad/s at half the
-    simulated time (``benchmarks/tuning.py``).
-    """
-
-    approach_speed: float = 0.15
-    max_travel: float = 0.12
-    close_speed: float = 2.4
-    stall: float = 0.3
-    period: float | None = None
 
 
 @dataclass(frozen=True)
@@ -68,7 +52,9 @@ class GraspConfig:
         holes: ``"holes"`` drops the tears of a sparse surface by the empty-disc test
             (topology.holes); ``"all"`` keeps every class of H1.
         hole_ratio: the empty-disc test's threshold (aperture / local point spacing).
-        min_loop_length: loops shorter than this cannot be grasped (m).
+        finger_thickness: the hand's finger thickness (m): a hole must be wider.
+        min_loop_length: loops shorter than this cannot be grasped (m): pi times two
+            finger thicknesses.
         clearance: the approach is obstructed by cloud points closer than this to the
             palm's path (m).
         standoff: start distance from the palm centre to the segment midpoint (m).
@@ -102,7 +88,8 @@ class GraspConfig:
     min_persistence: float | None = None
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
-    min_loop_length: float = DEFAULT_MIN_LOOP_LENGTH
+    finger_thickness: float = FINGER_THICKNESS
+    min_loop_length: float = min_loop_length(FINGER_THICKNESS)
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
@@ -130,6 +117,28 @@ class GraspConfig:
         """The settings as JSON-ready nested dicts (recorded beside the results)."""
         return asdict(self)
 
+    def loop_options(self) -> dict:
+        """The loop settings, as ``topology.compute_loop_set`` and ``LoopExtractor`` take
+        them (keyword arguments)."""
+        return {"max_edge": self.max_edge, "max_segment": self.max_segment,
+                "fill_voids": self.fill_voids, "min_persistence": self.min_persistence,
+                "holes": self.holes, "hole_ratio": self.hole_ratio}
+
+    def periods(self, plant_step: float | None = None) -> dict[str, float]:
+        """The update periods (s) of the discrete systems, resolved once.
+
+        Args:
+            plant_step: the plant's discrete step (None: ``time_step``). The auto-grasp
+                and the motors default to it: they act on contacts and motor angles, which
+                change only at the plant's step.
+        Returns:
+            {"controller", "auto_grasp", "motors"}.
+        """
+        step = self.time_step if plant_step is None else float(plant_step)
+        return {"controller": self.control_period,
+                "auto_grasp": self.auto_grasp.period or step,
+                "motors": self.motor_period or step}
+
 
 def straight_finish(config: GraspConfig) -> GraspConfig:
     """The approach-and-close finish of a config: no controller iterations (converged at
@@ -139,3 +148,62 @@ def straight_finish(config: GraspConfig) -> GraspConfig:
     auto = replace(config.auto_grasp, max_travel=config.standoff + 0.1)
     return replace(config, controller=controller, auto_grasp=auto)
 
+
+
+def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the config"):
+    """A config dataclass (``cls``, e.g. GraspConfig or Procedure1Config) from nested
+    mappings, as ``to_json`` writes them: settings left out keep their defaults, lists
+    become tuples, and a setting ``cls`` does not have is refused with the ones it has.
+
+    Args:
+        doc: {setting: value}, with a mapping for each nested dataclass (``controller``,
+            ``auto_grasp``, ...).
+        cls: the dataclass to build.
+        where: how to name the source in an error (e.g. the file).
+    """
+    if not isinstance(doc, dict):
+        raise ValueError(f"{where}: expected a mapping of settings, got {type(doc).__name__}")
+    known = {f.name: f for f in fields(cls)}
+    unknown = sorted(set(doc) - set(known))
+    if unknown:
+        raise ValueError(f"{where}: unknown setting(s) {', '.join(unknown)}; "
+                         f"{cls.__name__} has: {', '.join(known)}")
+    values = {}
+    defaults = cls()
+    for name, value in doc.items():
+        default = getattr(defaults, name)
+        if is_dataclass(default):
+            value = config_from_dict(value, type(default), f"{where}: {name}")
+        elif isinstance(value, list):
+            value = tuple(value)
+        values[name] = value
+    return cls(**values)
+
+
+def load_config(path, cls: type = GraspConfig):
+    """A config read from a YAML (or JSON) file of settings (see :func:`config_from_dict`),
+    as Drake's ``LoadScenario`` reads a scenario; ``save_config`` writes one."""
+    import yaml
+
+    path = Path(path)
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigFileError(f"cannot read config file {path}: {exc.strerror or exc}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigFileError(f"config file {path} is not valid YAML: "
+                              f"{str(exc).splitlines()[0]}") from None
+    try:
+        return config_from_dict(doc or {}, cls, str(path))
+    except (TypeError, ValueError) as exc:
+        raise ConfigFileError(str(exc)) from None
+
+
+def save_config(config, path) -> Path:
+    """Write a config as YAML (every setting, nested dataclasses as mappings)."""
+    import yaml
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(json.loads(json.dumps(asdict(config))), sort_keys=False))
+    return path

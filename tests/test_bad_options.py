@@ -82,7 +82,7 @@ def test_an_internal_error_is_one_line_and_the_traceback_is_there_on_ask(monkeyp
     def broken(args):
         raise ZeroDivisionError("division by zero\nmore detail")
 
-    monkeypatch.setattr(cli, "_cmd_loops", broken)
+    monkeypatch.setattr(cli.commands, "cmd_loops", broken)
     monkeypatch.delenv("HOLEGRASP_DEBUG", raising=False)
     assert _run(["loops", "torus"]) == 1
     err = capsys.readouterr().err

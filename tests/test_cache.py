@@ -58,11 +58,11 @@ def test_digest_tells_contents_apart():
 
 
 def test_the_distance_field_cache_is_bounded():
-    from drake_holegrasp.sim import grasp_diagram
+    from drake_holegrasp.grasping import distance
 
-    for k in range(3 * grasp_diagram._DISTANCE_CACHE.size):
-        grasp_diagram.object_distance(trimesh.creation.icosphere(1, radius=0.05 + 0.001 * k))
-    assert len(grasp_diagram._DISTANCE_CACHE) == grasp_diagram._DISTANCE_CACHE.size
+    for k in range(3 * distance._DISTANCE_CACHE.size):
+        distance.object_distance(trimesh.creation.icosphere(1, radius=0.05 + 0.001 * k))
+    assert len(distance._DISTANCE_CACHE) == distance._DISTANCE_CACHE.size
 
 
 def test_bounded_cache_keeps_the_recently_used():

@@ -1,13 +1,17 @@
-"""Code health the issues ask for, checked on the package's source: short functions and
-no private names imported across modules."""
+"""Code health the issues ask for, checked on the package's source and the tutorials: short
+functions, modules one person can hold, and no private names imported across modules."""
 
 from __future__ import annotations
 
 import ast
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parent.parent / "drake_holegrasp"
+import nbformat
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGE = ROOT / "drake_holegrasp"
 MAX_FUNCTION_LINES = 60
+MAX_MODULE_LINES = 400
 
 
 def _modules():
@@ -15,9 +19,17 @@ def _modules():
         yield path, ast.parse(path.read_text())
 
 
+def _tutorials():
+    """Each tutorial notebook's code cells, as one module."""
+    for path in sorted((ROOT / "tutorials").glob("*.ipynb")):
+        book = nbformat.read(path, as_version=4)
+        code = "\n\n".join(c.source for c in book.cells if c.cell_type == "code")
+        yield path, ast.parse(code)
+
+
 def test_no_function_longer_than_60_lines():
-    long = [f"{path.relative_to(PACKAGE)}:{node.name} ({node.end_lineno - node.lineno + 1})"
-            for path, tree in _modules() for node in ast.walk(tree)
+    long = [f"{path.relative_to(ROOT)}:{node.name} ({node.end_lineno - node.lineno + 1})"
+            for path, tree in [*_modules(), *_tutorials()] for node in ast.walk(tree)
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
             and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES]
     assert not long, long
@@ -30,3 +42,9 @@ def test_no_private_names_imported_across_modules():
                for alias in node.names
                if alias.name.startswith("_") and not alias.name.startswith("__")]
     assert not private, private
+
+
+def test_no_module_longer_than_400_lines():
+    long = [f"{path.relative_to(PACKAGE)} ({n})" for path in sorted(PACKAGE.rglob("*.py"))
+            if (n := len(path.read_text().splitlines())) > MAX_MODULE_LINES]
+    assert not long, long

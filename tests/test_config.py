@@ -34,10 +34,63 @@ def test_procedure1_config_is_a_grasp_config_plus_its_own():
     assert type(grasp) is GraspConfig and grasp.clearance == 0.02
     assert {f.name for f in fields(Procedure1Config)} - {f.name for f in fields(GraspConfig)} \
         == {"max_hypotheses", "cage", "hypothesis_timeout", "object_mass", "retry_failed",
-            "validate", "density", "score", "finish"}
+            "validate", "density", "score", "finish", "validation"}
     doc = cfg.to_json()
     assert tuple(doc["controller"]["weights"]) == ControllerParams().weights
     assert doc["cage"] is True
+
+
+def test_a_config_file_round_trips_and_the_flags_given_override_it(tmp_path):
+    from drake_holegrasp.cli.options import run_config
+    from drake_holegrasp.config import load_config, save_config
+    from drake_holegrasp.grasping.cage import ValidationParams
+
+    config = Procedure1Config(clearance=0.03, max_hypotheses=4, finish="controller",
+                              controller=replace(ControllerParams(), gain=0.04),
+                              validation=ValidationParams(escape_radius=0.2))
+    path = save_config(config, tmp_path / "run.yaml")
+    assert load_config(path, Procedure1Config) == config
+    # the file, then the options written on the command line on top of it
+    argv = ["hypotheses", "cup", "--out", str(tmp_path / "o"), "--config", str(path),
+            "--max-time", "9"]
+    args = build_parser().parse_args(argv)
+    args.given = {"max_time", "out", "config"}
+    got = run_config(args, procedure1=True)
+    assert got == replace(config, max_time=9.0)
+    # without a file every flag's value (and default) is the run's
+    args = build_parser().parse_args(["hypotheses", "cup", "--out", str(tmp_path / "o")])
+    assert run_config(args, procedure1=True) == Procedure1Config()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("clearence: 0.1\n", "unknown setting(s) clearence"),
+    ("controller:\n  gian: 1\n", "controller: unknown setting(s) gian"),
+    ("[1, 2\n", "not valid YAML"),
+    ("- 1\n- 2\n", "expected a mapping"),
+])
+def test_a_bad_config_file_says_what_is_wrong(tmp_path, text, message):
+    from drake_holegrasp.config import ConfigFileError, load_config
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigFileError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        load_config(path)
+    with pytest.raises(ConfigFileError, match="cannot read"):
+        load_config(tmp_path / "missing.yaml")
+
+
+def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
+    from drake_holegrasp.cli import main
+    from drake_holegrasp.config import save_config
+
+    path = save_config(GraspConfig(max_time=0.5, clearance=0.07), tmp_path / "run.yaml")
+    out = tmp_path / "grasp.json"
+    assert main(["grasp", "cup", "--segment", "0", "--config", str(path), "--json",
+                 str(out)]) == 0
+    import json
+
+    recorded = json.loads(out.read_text())["config"]
+    assert recorded["max_time"] == 0.5 and recorded["clearance"] == 0.07
 
 
 def _step(params, gamma, jac):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from drake_holegrasp.experiments.paper import handle_loop
+from drake_holegrasp.experiments.partial_view import handle_loop
 from drake_holegrasp.objects import make_object
 from drake_holegrasp.sim.depth_view import camera_pose_looking_at, partial_view, view_pose
 

@@ -9,7 +9,7 @@ import trimesh
 
 from drake_holegrasp.grasping.distance import closest_points_on_triangles, mesh_distance_field
 from drake_holegrasp.grasping.task_map import COLLISION_INFLUENCE, collision_potential
-from drake_holegrasp.hand.plant import COLLISION_SAMPLES, SAMPLE_SPACING
+from drake_holegrasp.hand.layout import COLLISION_SAMPLES, SAMPLE_SPACING
 
 
 def test_closest_points_on_a_triangle_against_brute_force():
@@ -148,13 +148,13 @@ def test_band_covers_the_potential_range_of_every_sample():
 
 def test_view_potential_is_the_clouds_own_unsigned_surface():
     from drake_holegrasp.config import GraspConfig
+    from drake_holegrasp.grasping.distance import potential_field
     from drake_holegrasp.objects import make_object, sample_surface
-    from drake_holegrasp.sim.grasp_diagram import potential_field
 
     mesh = make_object("cup")
     cloud = sample_surface(mesh, 2100, 0.0, seed=0)
-    view = potential_field(cloud, mesh, GraspConfig(potential_surface="view"))
-    true = potential_field(cloud, mesh, GraspConfig())
+    view = potential_field(cloud, mesh, "view")
+    true = potential_field(cloud, mesh)
     assert not view.signed and true.signed
     d_view, _ = view.evaluate(cloud)
     assert np.all(d_view >= 0) and np.median(d_view) < 1e-6  # the cloud lies on its surface
@@ -169,3 +169,5 @@ def test_view_potential_is_the_clouds_own_unsigned_surface():
     assert np.median(view.evaluate(surface - 0.002 * normal)[0]) == pytest.approx(0.002, abs=1e-3)
     with pytest.raises(ValueError, match="potential_surface"):
         GraspConfig(potential_surface="camera")
+    with pytest.raises(ValueError, match="potential surface"):
+        potential_field(cloud, mesh, "camera")

@@ -12,16 +12,18 @@ from drake_holegrasp.experiments.escape_analysis import (
     how_it_left,
     linked_grasps,
 )
-from drake_holegrasp.hand.plant import STATE_NAMES, hand_curves
+from drake_holegrasp.hand.layout import STATE_NAMES
+from drake_holegrasp.hand.planning import hand_curves
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import loops_of, run_grasp
+from drake_holegrasp.sim.grasp_run import run_grasp
+from drake_holegrasp.topology import compute_loop_set
 
 
 @pytest.fixture(scope="module")
 def torus_record():
     mesh = make_object("torus")
     pts = sample_surface(mesh, 1500, 0.002, seed=0)
-    loops = loops_of(pts)
+    loops = compute_loop_set(pts)
     result = run_grasp(pts, mesh, 0, 0, loops=loops)
     return result.to_json(), loops.loops[0].points
 

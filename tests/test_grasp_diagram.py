@@ -11,17 +11,14 @@ import trimesh
 from conftest import fixture_cloud
 from pydrake.systems.analysis import Simulator
 
+from drake_holegrasp.grasping.distance import delaunay_surface
+from drake_holegrasp.grasping.planning import best_segment
+from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import (
-    best_segment,
-    build_grasp_diagram,
-    delaunay_surface,
-    loops_of,
-    plan_segments,
-    run_grasp,
-)
+from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
+from drake_holegrasp.sim.grasp_run import run_grasp
 from drake_holegrasp.systems import LoopSet
-from drake_holegrasp.topology import Loop, gauss_linking
+from drake_holegrasp.topology import Loop, compute_loop_set, gauss_linking
 
 
 def _bar_setup():
@@ -92,8 +89,8 @@ def test_wraps_a_straight_bar():
 def cup_grasp(tmp_path_factory):
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
-    loops = loops_of(pts)
-    plans = plan_segments(pts, loops, 0, *delaunay_surface(pts))
+    loops = compute_loop_set(pts)
+    plans = plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
     html = tmp_path_factory.mktemp("rec") / "cup.html"
     result = run_grasp(pts, mesh, 0, best_segment(plans).segment, loops=loops,
                        record_html=html)
@@ -171,8 +168,8 @@ def test_recording_renders_in_a_headless_browser(cup_grasp, tmp_path):
 def test_cup_every_unobstructed_handle_segment():
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
-    loops = loops_of(pts)
-    plans = [p for p in plan_segments(pts, loops, 0, *delaunay_surface(pts))
+    loops = compute_loop_set(pts)
+    plans = [p for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
              if not p.obstructed]
     results = [run_grasp(pts, mesh, 0, p.segment, loops=loops) for p in plans]
     best = max(r.max_linking for r in results)
@@ -185,11 +182,11 @@ def test_one_diagram_serves_many_hypotheses_with_the_same_results():
     # pose there. The results are those of a diagram built for that hypothesis alone.
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
-    loops = loops_of(pts)
-    free = [p.segment for p in plan_segments(pts, loops, 0, *delaunay_surface(pts))
+    loops = compute_loop_set(pts)
+    free = [p.segment for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
             if not p.obstructed][:2]
     g = build_grasp_diagram(pts, mesh, loops=loops)
-    reused = [run_grasp(pts, mesh, 0, s, loops=loops, diagram=g, max_time=6) for s in free]
+    reused = [run_grasp(loop=0, segment=s, diagram=g, max_time=6) for s in free]
     for s, r in zip(free, reused):
         fresh = run_grasp(pts, mesh, 0, s, loops=loops, max_time=6)
         assert r.segment == s and r.controller_iterations == fresh.controller_iterations
@@ -203,7 +200,7 @@ def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
     # computed with (here the tear filter of a large, sparse cup).
     mesh = make_object("cup", 1.4)
     pts = fixture_cloud("cup_140_1000.npy")
-    loops = loops_of(pts, min_persistence=1.6)
+    loops = compute_loop_set(pts, min_persistence=1.6)
     g = build_grasp_diagram(pts, mesh, 0, 0, loops=loops)
     ctx = g.diagram.CreateDefaultContext()
     g.prepare(ctx, 0, 0)  # fixes the point cloud input, among others
@@ -222,7 +219,7 @@ def test_logs_are_opt_in_and_change_nothing():
         plain.traces(plain.diagram.CreateDefaultContext())
     logged = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False,
                                  log_period=0.05)
-    runs = [run_grasp(bar.vertices, bar, 0, 0, loops=loops, diagram=g, max_time=1.0)
+    runs = [run_grasp(loop=0, segment=0, diagram=g, max_time=1.0)
             for g in (plain, logged)]
     np.testing.assert_array_equal(list(runs[0].final_state.values()),
                                   list(runs[1].final_state.values()))

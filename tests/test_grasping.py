@@ -18,7 +18,8 @@ from drake_holegrasp.grasping import (
     task_map,
 )
 from drake_holegrasp.grasping.start_pose import segment_triangle_hits
-from drake_holegrasp.hand.plant import STATE_LOWER, STATE_UPPER, hand_curves, palm_height
+from drake_holegrasp.hand.layout import STATE_LOWER, STATE_UPPER, palm_height
+from drake_holegrasp.hand.planning import hand_curves
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.topology import winding_number
 

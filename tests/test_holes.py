@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from conftest import assert_share
 
-from drake_holegrasp.grasping.hypotheses import FINGER_THICKNESS, graspable_loops
+from drake_holegrasp.grasping.hypotheses import graspable_loops
+from drake_holegrasp.hand import FINGER_THICKNESS
 from drake_holegrasp.objects import EXPECTED_HOLES, make_object, sample_surface
 from drake_holegrasp.topology import compute_loops
 from drake_holegrasp.topology.holes import hole_evidence, spanning_fan_samples
@@ -66,7 +67,8 @@ def test_every_loop_reports_its_hole_in_json():
 
 
 def test_a_hole_too_small_for_a_finger_is_rejected_with_its_reason():
-    v = graspable_loops([0.3, 0.3], apertures=[0.05, 0.006], spacing=0.005, num_points=2000)
+    v = graspable_loops([0.3, 0.3], 0.1, apertures=[0.05, 0.006], spacing=0.005,
+                        num_points=2000, finger_thickness=FINGER_THICKNESS)
     assert v[0].accepted and v[0].graspable is True
     assert not v[1].accepted and v[1].graspable is False
     assert "too small for a finger" in v[1].reason
@@ -74,6 +76,7 @@ def test_a_hole_too_small_for_a_finger_is_rejected_with_its_reason():
 
 def test_a_cloud_too_sparse_to_tell_is_unknown_with_the_points_needed():
     spacing = 2 * FINGER_THICKNESS
-    (v,) = graspable_loops([0.5], apertures=[0.1], spacing=spacing, num_points=500)
+    (v,) = graspable_loops([0.5], 0.1, apertures=[0.1], spacing=spacing, num_points=500,
+                           finger_thickness=FINGER_THICKNESS)
     assert v.accepted and v.graspable == "unknown"
     assert "about 2000 points would be needed" in v.reason

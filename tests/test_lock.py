@@ -18,14 +18,12 @@ ROOT = Path(__file__).resolve().parent.parent
 def _locked() -> dict[str, str]:
     pins = re.findall(r"^([A-Za-z0-9_.-]+)==([^ ;\\]+)(?: ;([^\\]*))?", (ROOT / "requirements.lock")
                       .read_text(), re.MULTILINE)
-    py = f"{sys.version_info.major}.{sys.version_info.minor}"
+    from packaging.markers import Marker
+
     out = {}
     for name, version, marker in pins:
-        marker = marker or ""
-        # The universal lock forks by Python version; keep this interpreter's branch.
-        if ">= '3.12'" in marker and py < "3.12" or "< '3.12'" in marker and py >= "3.12":
-            continue
-        if "sys_platform == 'win32'" in marker:
+        # The universal lock forks by Python version and platform; keep this one's branch.
+        if marker and not Marker(marker.strip()).evaluate():
             continue
         out[re.sub(r"[-_.]+", "-", name).lower()] = version
     return out

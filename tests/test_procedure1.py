@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 from conftest import assert_plot, assert_recording
 
+from drake_holegrasp.config import GraspConfig
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.experiments.executors import ProcessExecutor, SerialExecutor
 from drake_holegrasp.experiments.procedure1 import Procedure1Config, run_procedure1
-from drake_holegrasp.grasping.hypotheses import DEFAULT_MIN_LOOP_LENGTH, graspable_loops
+from drake_holegrasp.grasping.hypotheses import graspable_loops
 from drake_holegrasp.objects import make_object, sample_surface
 
 CONFIG = Procedure1Config(max_hypotheses=3, max_time=15.0)
@@ -89,9 +90,13 @@ def test_resume_skips_finished_hypotheses(torus, serial_run, tmp_path):
 
 
 def test_hand_size_rule():
-    v = graspable_loops([0.05, 0.2])
+    config = GraspConfig()
+    v = graspable_loops([0.05, 0.2], config.min_loop_length,
+                        finger_thickness=config.finger_thickness)
     assert not v[0].accepted and "too short" in v[0].reason and v[1].accepted
-    assert DEFAULT_MIN_LOOP_LENGTH == pytest.approx(np.pi * 0.036)
+    # the BH8-280's fingers are 18 mm thick (its public data): loops under pi x 36 mm go
+    assert config.finger_thickness == pytest.approx(0.018)
+    assert config.min_loop_length == pytest.approx(np.pi * 0.036)
 
 
 def test_report_numbers_come_from_the_results(tmp_path):

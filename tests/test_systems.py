@@ -11,8 +11,7 @@ from pydrake.systems.analysis import Simulator
 
 from drake_holegrasp.grasping import ControllerParams, jacobian_transpose_step, segment_frame
 from drake_holegrasp.grasping.task_map import task_map
-from drake_holegrasp.hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER
-from drake_holegrasp.sim.grasp_diagram import port_points
+from drake_holegrasp.hand.layout import STATE_LOWER, STATE_SIZE, STATE_UPPER
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.systems import (
     AutoGrasp,
@@ -25,7 +24,7 @@ from drake_holegrasp.systems import (
     TopologyCoordinates,
     to_point_cloud,
 )
-from drake_holegrasp.topology import compute_loops, gauss_linking
+from drake_holegrasp.topology import compute_loops, gauss_linking, port_points
 
 LOOP = np.array([[0.0, -0.1, 0.3], [0.0, 0.1, 0.3], [0.0, 0.1, 0.6], [0.0, -0.1, 0.6]])
 
@@ -111,7 +110,7 @@ def test_controller_one_update_and_convergence(scene):
     assert system.GetOutputPort("converged").Eval(ctx)[0] == 0.0
     sim = Simulator(system, ctx)
     sim.AdvanceTo(0.005)  # the t = 0 update
-    p = system.GetOutputPort("target").Eval(ctx)
+    p = system.GetOutputPort("p_command").Eval(ctx)
     expected = np.clip(jacobian_transpose_step(np.zeros(10), gamma, jac, params, STATE_LOWER,
                                                STATE_UPPER), -np.r_[[0.02] * 3, [0.15] * 7],
                        np.r_[[0.02] * 3, [0.15] * 7])
@@ -130,7 +129,7 @@ def test_auto_grasp_passes_through_then_approaches(scene):
     ctx = system.CreateDefaultContext()
     x, _ = _plant_state(scene, np.zeros(STATE_SIZE))
     p_in = np.arange(10, dtype=float) / 10
-    system.GetInputPort("p_command_in").FixValue(ctx, p_in)
+    system.GetInputPort("p_command").FixValue(ctx, p_in)
     system.GetInputPort("converged").FixValue(ctx, [0.0])
     system.GetInputPort("plant_state").FixValue(ctx, x)
     system.GetInputPort("contact_results").FixValue(ctx, AbstractValue.Make(ContactResults()))

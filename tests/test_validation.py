@@ -21,16 +21,17 @@ from drake_holegrasp.grasping.cage import (
     is_settled,
 )
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import loops_of, run_grasp
+from drake_holegrasp.sim.grasp_run import run_grasp
 from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.sim.validation import GraspValidator, HoldSource, validate_grasp
+from drake_holegrasp.topology import compute_loop_set
 
 
 @pytest.fixture(scope="module")
 def torus_grasp():
     mesh = make_object("torus")
     pts = sample_surface(mesh, 1500, 0.002, seed=0)
-    loops = loops_of(pts)
+    loops = compute_loop_set(pts)
     result = run_grasp(pts, mesh, 0, 0, loops=loops)
     assert result.max_linking >= 1.0
     return result, mesh, loops.loops[0].points

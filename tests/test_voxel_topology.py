@@ -46,9 +46,9 @@ def test_a_torus_has_one_hole_a_finger_passes():
 
 
 def test_hole_resolution_says_what_the_scale_cannot_show():
-    fine = hole_resolution(0.012, 0.002, 2100)
+    fine = hole_resolution(0.012, 0.002, 2100, finger_thickness=0.018)
     assert fine.finger_holes_visible and fine.points_needed is None and fine.note is None
-    coarse = hole_resolution(0.04, 0.012, 2100)
+    coarse = hole_resolution(0.04, 0.012, 2100, finger_thickness=0.018)
     assert coarse.smallest_hole == pytest.approx(2 * 0.04 / np.sqrt(3))
     assert not coarse.finger_holes_visible
     # spacing ~ 1 / sqrt(points): the points that bring max_edge to sqrt(3) x 9 mm

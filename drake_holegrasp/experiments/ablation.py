@@ -16,6 +16,7 @@ import numpy as np
 from ..grasping.task_map import CONTROLLERS
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line
 from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import fmt
@@ -34,8 +35,8 @@ ROW_LABELS = {
 def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_torus", "toy",
                                                   "cup"),
                         rows=ABLATION_ROWS, max_hypotheses: int | None = 8,
-                        cage: bool = True, workers: int = 2, points: int = 2100,
-                        noise: float = 0.003, seed: int = 0) -> Path:
+                        cage: bool = True, workers: int = 2, points: int = DEFAULT_POINTS,
+                        noise: float = PAPER_NOISE, seed: int = 0) -> Path:
     """Run the ablation; writes ``<row>/<object>/hypotheses.json``, ``ablation.json``
     and ``report.md`` under ``out``. Returns the report's path."""
     out = Path(out)

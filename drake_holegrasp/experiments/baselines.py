@@ -31,6 +31,7 @@ from ..config import straight_finish
 from ..grasping.task_map import CONTROLLERS
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line
 from .ablation import read_ablation
 from .escape_analysis import escape_lines, escaped_grasps
@@ -65,7 +66,7 @@ def spent_simulated_time(records: list[dict]) -> float:
 
 def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
                          max_hypotheses: int | None = 10, cage: bool = True, workers: int = 2,
-                         points: int = 2100, noise: float = 0.003, seed: int = 0,
+                         points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
                          methods=METHODS) -> Path:
     """Run ``methods`` on ``objects``; writes ``<method>/<object>/``, plots,
     ``baselines.json`` and ``report.md``. Returns the report's path.

@@ -25,10 +25,11 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from ..errors import InputFileError, one_line  # noqa: E402
-from ..grasping.planning import cloud_surface_mesh  # noqa: E402
+from ..grasping.distance import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .executors import Executor  # noqa: E402
 from .procedure1 import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
@@ -91,7 +92,8 @@ class _Planned:
 
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
-              points: int = 2100, noise: float = 0.003, seed: int = 0, scale: float = 1.0,
+              points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
+              scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
               strict_paths: bool = False) -> Path:

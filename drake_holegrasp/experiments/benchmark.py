@@ -31,7 +31,11 @@ from ..errors import UnknownObjectError, one_line  # noqa: E402
 from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
-from ..objects.sampling import sample_surface  # noqa: E402
+from ..objects.sampling import (
+    DEFAULT_POINTS,
+    PAPER_NOISE,
+    sample_surface,  # noqa: E402
+)
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from .executors import Executor  # noqa: E402
@@ -181,7 +185,7 @@ def _share(k: int, n: int) -> dict:
 
 def benchmark_experiment(out: str | Path, executor: Executor,
                          max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
-                         points: int = 2100, noise: float = 0.003, seed: int = 0,
+                         points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
                          names: list[str] | None = None, record: bool = True,
                          progress: bool = True, retry_failed: bool = False,
                          hypothesis_timeout: float | None = None) -> Path:

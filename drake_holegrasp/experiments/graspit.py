@@ -30,7 +30,7 @@ from tqdm import tqdm
 from ..config import GraspConfig, straight_finish
 from ..grasping.baselines import sampled_start_pose
 from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon, object_centre_and_radius
-from ..hand.plant import palm_height
+from ..hand.layout import palm_height
 from ..objects.cache import write_atomically
 from ..topology.linking import gauss_linking
 
@@ -95,7 +95,8 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
         JSON-ready: ``attempts`` (start, final state, epsilon, contacts, sim time,
         linking with each loop), ``best`` (index), ``simulated_time``, ``wall_time``.
     """
-    from ..sim.grasp_diagram import build_grasp_diagram, run_grasp
+    from ..sim.grasp_diagram import build_grasp_diagram
+    from ..sim.grasp_run import run_grasp
 
     t0 = time.perf_counter()
     config = config or GraspConfig()
@@ -117,7 +118,7 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
             attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which], "start": None,
                              "sim_time": 0.0, "epsilon": 0.0})
             continue
-        result = run_grasp(points, mesh, 0, 0, loops=loops, diagram=g, start=start)
+        result = run_grasp(loop=0, segment=0, diagram=g, start=start)
         eps = grasp_epsilon(mesh, result.contact_points, mu, object_frame)
         links = linking_with_loops(g, result, loop_points, scratch)
         attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which],
@@ -142,7 +143,7 @@ def judge_best(plan: dict, mesh: trimesh.Trimesh, loops) -> dict | None:
     """The cage test (ours, sim.cage_diagram) of the plan's best-scored grasp, against the
     loop its final hand links most; None if the planner has no grasp."""
     from ..sim.cage_diagram import cage_test_of
-    from ..sim.grasp_diagram import GraspResult
+    from ..sim.grasp_run import GraspResult
 
     if plan["best"] is None:
         return None

@@ -11,7 +11,6 @@ import numpy as np
 import trimesh
 
 from ..config import straight_finish
-from ..grasping.cage import ESCAPE_LOAD_MAX, escape_load_protocol
 from ..grasping.hypotheses import hypothesis_key
 from .ranking import hold_rank
 
@@ -45,11 +44,11 @@ def _diagram(finish: str):
 def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
     """(GraspResult, its record) of one finish; the record holds its escape load when the
     run scores grasps."""
-    from ..sim.grasp_diagram import run_grasp
+    from ..sim.grasp_run import run_grasp
 
     w = _WORKER
-    result = run_grasp(w["points"], w["mesh"], loop, segment, loops=w["loops"],
-                       diagram=_diagram(finish), approach=approach)
+    result = run_grasp(loop=loop, segment=segment, diagram=_diagram(finish),
+                       approach=approach)
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None, finish=finish)
     if w["config"].score:
@@ -62,7 +61,7 @@ def run_hypothesis(task: tuple[int, int, float]) -> dict:
     w = _WORKER
     cfg = w["config"]
     result, doc = _grasp(loop, segment, approach, "controller")
-    if cfg.finish == "best-of" and doc["escape_load"]["g"] < ESCAPE_LOAD_MAX:
+    if cfg.finish == "best-of" and doc["escape_load"]["g"] < cfg.validation.escape_max_load:
         other, other_doc = _grasp(loop, segment, approach, "straight")
         tried = [doc, other_doc]
         if hold_rank(other_doc) > hold_rank(doc):
@@ -102,8 +101,8 @@ def _escape_load(result, loop_points: np.ndarray) -> dict:
     from ..hand.plant import final_grasp
 
     start, p_final, distal = final_grasp(result)
-    load, runs = _validator().escape_load(escape_load_protocol(), start, p_final, distal,
-                                          loop_points)
+    protocol = _WORKER["config"].validation.escape_load()
+    load, runs = _validator().escape_load(protocol, start, p_final, distal, loop_points)
     doc = runs.to_json()
     return {"g": load, "outcomes": doc["outcomes"], "simulated_time": doc["simulated_time"],
             "wall_time": doc["wall_time"]}
@@ -116,6 +115,8 @@ def _validate(result, loop_points: np.ndarray) -> dict:
 
     w = _WORKER
     if "protocols" not in w:
-        w["protocols"] = (cage_protocol(_validator().mass), dexgraspbench_protocol())
+        rule = w["config"].validation.rule
+        w["protocols"] = (rule(cage_protocol(_validator().mass)),
+                          rule(dexgraspbench_protocol()))
     found = validate_grasp(_validator(), result, loop_points, w["protocols"])
     return {name: r.to_json() for name, r in found.items()}

@@ -16,7 +16,7 @@ import io
 import json
 import logging
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -24,17 +24,19 @@ import trimesh
 from tqdm import tqdm
 
 from ..config import FINISHES, GraspConfig, straight_finish
+from ..grasping.cage import ValidationParams
+from ..grasping.distance import delaunay_surface
 from ..grasping.hypotheses import (
     HoleResolution,
     graspable_loops,
     hole_resolution,
     hypothesis_key,
 )
-from ..grasping.planning import port_points
 from ..objects.cache import write_atomically
 from ..provenance import provenance
-from ..topology.complex import median_spacing
+from ..topology import compute_loop_set, port_points
 from ..topology.holes import mean_spacing
+from ..topology.scale import median_spacing
 from .executors import Executor, TaskFailure, make_executor
 from .hypothesis_run import init_worker, run_hypothesis
 from .ranking import ranked
@@ -84,6 +86,8 @@ class Procedure1Config(GraspConfig):
             straight approach-and-close from the same start pose; the grasp with the
             higher escape load is kept (needs ``score``). ``"controller"``: the
             configured grasp alone, as the paper runs it.
+        validation: the escape-load and cage-rule settings of the physics tests
+            (``grasping.cage.ValidationParams``).
     """
 
     max_hypotheses: int | None = None
@@ -95,6 +99,7 @@ class Procedure1Config(GraspConfig):
     density: float = 600.0
     score: bool = True
     finish: str = "best-of"
+    validation: ValidationParams = field(default_factory=ValidationParams)
 
     def __post_init__(self):
         super().__post_init__()
@@ -204,17 +209,16 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
                     label: str = "hypotheses") -> Procedure1Plan:
     """The loops of the cloud, the hand-size rule, and every segment's start pose and
     obstruction test (cheap: a batch plans all its objects first)."""
-    from ..sim.grasp_diagram import loops_for
-
     t0 = time.perf_counter()
-    loops = loops_for(points, config)
+    loops = compute_loop_set(points, **config.loop_options())
     verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length,
                                [lp.hole.aperture if lp.hole is not None else np.inf
-                                for lp in loops.loops], mean_spacing(points), len(points))
+                                for lp in loops.loops], mean_spacing(points), len(points),
+                               finger_thickness=config.finger_thickness)
     records, tasks = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
-                                 len(points))
+                                 len(points), finger_thickness=config.finger_thickness)
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
              len(tasks), len(records))
     if resolution.note:
@@ -239,7 +243,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
                       mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops],
                       validation=config.density if config.validate else None,
-                      procedure={"finish": config.finish, "score": config.score})
+                      procedure={"finish": config.finish, "score": config.score,
+                                 "validation": asdict(config.validation)})
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:
@@ -268,7 +273,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     """(records of the rejected loops and segments, the accepted (loop, segment, approach)
     tasks): the hand-size rule, then the start pose and obstruction test of every segment
     (with the fallback approaches if the config asks for them)."""
-    from ..sim.grasp_diagram import delaunay_surface, plan_segments
+    from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
 
     vertices, surface = delaunay_surface(points, loops.max_edge)
     records: list[dict] = []
@@ -278,7 +283,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
             records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
                             "segment": None, "accepted": False, "reason": v.reason})
             continue
-        for plan in plan_segments(points, loops, v.loop, vertices, surface, config.clearance,
+        for plan in plan_loop_segments(points, loops, v.loop, vertices, surface, config.clearance,
                                   config.standoff, footprint=config.footprint,
                                   params=config.controller,
                                   approach_fallback=config.approach_fallback):
@@ -366,7 +371,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
     """Re-run the ``count`` best-ranked hypotheses (:func:`ranked`) with a Meshcat recording
     and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,
     approaches and finishes Procedure 1 ran them with. Returns the recordings' paths."""
-    from ..sim.grasp_diagram import run_grasp
+    from ..sim.grasp_run import run_grasp
     from .reporting import trace_plot
 
     config = config or Procedure1Config()

@@ -3,9 +3,17 @@
 Plain numpy; no Drake import.
 """
 
-from .distance import MeshDistanceField, mesh_distance_field
+from .distance import (
+    MeshDistanceField,
+    cloud_surface_mesh,
+    delaunay_surface,
+    mesh_distance_field,
+    object_distance,
+    potential_field,
+    view_surface,
+)
 from .frames import SegmentFrame, loop_centre, segment_frame, segment_frames
-from .planning import SegmentPlan, best_segment, delaunay_surface, plan_segments
+from .planning import SegmentPlan, best_segment, plan_segments
 from .start_pose import StartPose, obstruction, start_pose
 from .task_map import (
     TASK_NAMES,
@@ -24,6 +32,7 @@ __all__ = [
     "MeshDistanceField",
     "StartPose",
     "best_segment",
+    "cloud_surface_mesh",
     "delaunay_surface",
     "jacobian_transpose_step",
     "loop_centre",
@@ -32,6 +41,9 @@ __all__ = [
     "segment_frame",
     "segment_frames",
     "mesh_distance_field",
+    "object_distance",
+    "potential_field",
     "start_pose",
     "task_map",
+    "view_surface",
 ]

@@ -13,7 +13,7 @@ the object far, but keeps its loop in the hand, so it does not count.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -147,11 +147,9 @@ class Protocol:
             the finger drives' 8 N m/rad that is 1.2 N m, under their 1.8 N m limit.
         mass: the object's mass for this protocol (kg), its inertia scaled to match;
             None: the object's own (its density times its solid's volume).
-        time_step: the plant's step (s). 4 ms for both: measured against 4 ms
-            full-horizon runs on 78 of the five objects' hypotheses
-            (benchmarks/validation_speed.py), 8 ms changed 4 cage verdicts and 3
-            DexGraspBench verdicts (a ring slipping between fingers, a chair bar
-            sliding out), while the early verdicts at 4 ms changed none.
+        time_step: the plant's step (s), the same for both protocols;
+            ``benchmarks/validation_speed.py`` compares the verdicts at this step and at a
+            coarser one with full-horizon runs.
     """
 
     name: str
@@ -203,6 +201,37 @@ def escape_load_protocol(max_load: float = ESCAPE_LOAD_MAX,
         Perturbation(f"ramp {n}", force=tuple(max_load * GRAVITY * np.asarray(d, float)),
                      ramp=duration) for n, d in SIX_DIRECTIONS)
     return Protocol("escape_load", 0.0, "locked", perturbations, duration, "cage")
+
+
+@dataclass(frozen=True)
+class ValidationParams:
+    """The physics tests' settings that a run's records depend on (recorded with the run,
+    so a resumed run with other ones is refused rather than mixed).
+
+    Attributes:
+        escape_max_load: the escape-load ramps' full load (g).
+        escape_duration: each escape-load ramp's length (s).
+        escape_radius: the cage rule's ball around the palm (m) the loop must stay in.
+        min_linking: the cage rule's smallest |GLI| that still counts as linked.
+        time_step: the test plant's step (s).
+    """
+
+    escape_max_load: float = ESCAPE_LOAD_MAX
+    escape_duration: float = ESCAPE_LOAD_DURATION
+    escape_radius: float = Protocol.escape_radius
+    min_linking: float = Protocol.min_linking
+    time_step: float = Protocol.time_step
+
+    def escape_load(self) -> Protocol:
+        """The escape-load protocol with these settings."""
+        return replace(escape_load_protocol(self.escape_max_load, self.escape_duration),
+                       escape_radius=self.escape_radius, min_linking=self.min_linking,
+                       time_step=self.time_step)
+
+    def rule(self, protocol: Protocol) -> Protocol:
+        """``protocol`` with these settings' cage rule and time step."""
+        return replace(protocol, escape_radius=self.escape_radius,
+                       min_linking=self.min_linking, time_step=self.time_step)
 
 
 def escape_load_of(result: ProtocolResult, protocol: Protocol) -> float:

@@ -10,6 +10,11 @@ is differentiable (off the medial axis).
 
 Signed for an object's mesh (negative inside); unsigned for an open surface, such
 as the filtered Delaunay surface of a single view, which has no inside.
+
+The surfaces a cloud gives live here too: the filtered Delaunay surface the obstruction test
+reads (:func:`delaunay_surface`), the same surface as the view the controller's potential
+may keep the hand from (:func:`view_surface`), and the repaired mesh a cloud without a mesh
+is simulated against (:func:`cloud_surface_mesh`).
 """
 
 from __future__ import annotations
@@ -19,6 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 from scipy.spatial import cKDTree
+
+from ..objects.cache import BoundedCache, array_digest
+from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay, port_points
 
 #: Beyond this distance (m) a query reads ``band`` with a zero gradient: the
 #: collision potential needs only its 1 cm range plus the hand's sample radii (9 mm).
@@ -207,3 +215,59 @@ def _near_voxels(centroids: np.ndarray, reach: float,
     empty = np.ones(shape, dtype=bool)
     empty[idx[:, 0], idx[:, 1], idx[:, 2]] = False
     return distance_transform_edt(empty) * size <= margin, origin
+
+
+#: Distance fields of the last few meshes: a worker meets one object's hypotheses together,
+#: and a long batch must not keep every object's field.
+_DISTANCE_CACHE = BoundedCache(size=4)
+
+
+def object_distance(mesh: trimesh.Trimesh, signed: bool = True) -> MeshDistanceField:
+    """The distance field of a mesh (unsigned for an open surface), built once per mesh
+    (the last few are kept, keyed by the mesh's vertices and faces)."""
+    key = (array_digest(mesh.vertices, mesh.faces), signed)
+    return _DISTANCE_CACHE.get(key, lambda: mesh_distance_field(mesh, signed))
+
+
+def delaunay_surface(points: np.ndarray,
+                     max_edge: float | str = DEFAULT_MAX_EDGE) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices (N, 3), triangles (F, 3)) of the filtered Delaunay surface of the points as
+    a cloud port holds them (voids filled: the outer surface), which the obstruction test
+    checks."""
+    cx = filtered_delaunay(port_points(points), max_edge)
+    return cx.points, cx.boundary_triangles()
+
+
+def view_surface(points: np.ndarray,
+                 max_edge: float | str = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
+    """:func:`delaunay_surface` as a mesh, unprocessed: all a robot has of an object it sees
+    from one side (open, so its distance field is unsigned)."""
+    vertices, triangles = delaunay_surface(points, max_edge)
+    return trimesh.Trimesh(vertices, triangles, process=False)
+
+
+def cloud_surface_mesh(points: np.ndarray,
+                       max_edge: float | str = DEFAULT_MAX_EDGE) -> trimesh.Trimesh:
+    """The mesh a cloud without one is simulated against: its filtered Delaunay surface,
+    merged and with consistent normals."""
+    cx = filtered_delaunay(points, max_edge)
+    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
+    mesh.fix_normals()
+    return mesh
+
+
+def potential_field(points: np.ndarray, object_mesh: trimesh.Trimesh, surface: str = "object",
+                    max_edge: float | str = DEFAULT_MAX_EDGE) -> MeshDistanceField:
+    """The distance field the controller's collision potential reads.
+
+    Args:
+        points: (N, 3) the cloud. object_mesh: the true object.
+        surface: ``"object"``, the true mesh's (signed) field; ``"view"``, that of the
+            cloud's own surface (unsigned; see GraspConfig.potential_surface).
+        max_edge: the complex's scale for the view surface.
+    """
+    if surface == "view":
+        return object_distance(view_surface(points, max_edge), signed=False)
+    if surface != "object":
+        raise ValueError(f"potential surface must be 'object' or 'view', got {surface!r}")
+    return object_distance(object_mesh)

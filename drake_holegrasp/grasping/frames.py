@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..topology.loop_set import LoopSet
+
 
 @dataclass(frozen=True)
 class SegmentFrame:
@@ -103,3 +105,13 @@ def segment_frame(points: np.ndarray, index: int, approach: float = 0.0) -> Segm
 def segment_frames(points: np.ndarray) -> list[SegmentFrame]:
     """Frames of every segment of a closed loop."""
     return [segment_frame(points, i) for i in range(len(points))]
+
+
+def loop_segment_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False,
+                       approach: float = 0.0) -> SegmentFrame:
+    """The frame of segment ``segment`` of loop ``loop`` of a LoopSet (its exact loop, or
+    its refined copy), approached at ``approach`` (rad; see :func:`segment_frame`)."""
+    if not 0 <= loop < len(loops.loops):
+        raise IndexError(f"loop {loop} requested but there are {len(loops.loops)} loop(s)")
+    pts = loops.refined[loop] if refined else loops.loops[loop].points
+    return segment_frame(pts, segment, approach)

@@ -3,8 +3,8 @@
 Hand-size rule (the paper's "Remove-Incompatible-Loops"): a finger can pass
 through a hole only if the hole is wider than the finger. A loop shorter than
 pi times the hole diameter a finger needs cannot go around one; the default
-diameter is two Barrett finger thicknesses (2 x 18 mm), so loops shorter than
-``pi * 0.036 = 0.113 m`` are rejected.
+diameter is two finger thicknesses (``GraspConfig.min_loop_length``, from the hand's facts in
+``hand.barrett_sdf``).
 
 Where the loops carry the empty-disc test's aperture (topology.holes), a hole whose aperture
 (inradius) is below the finger's radius is rejected too: a finger cannot pass, whatever the
@@ -19,10 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..topology.complex import smallest_hole
+from ..topology.scale import smallest_hole
 
-FINGER_THICKNESS = 0.018  # m, the Barrett's finger links
-DEFAULT_MIN_LOOP_LENGTH = float(np.pi * 2 * FINGER_THICKNESS)
+
+def min_loop_length(finger_thickness: float) -> float:
+    """The shortest loop a hand with fingers this thick can go round (m): pi times two
+    finger thicknesses."""
+    return float(np.pi * 2 * finger_thickness)
 
 
 @dataclass(frozen=True)
@@ -38,9 +41,9 @@ class LoopVerdict:
     aperture: float | None = None
 
 
-def graspable_loops(lengths, min_length: float = DEFAULT_MIN_LOOP_LENGTH, apertures=None,
-                    spacing: float | None = None, num_points: int | None = None,
-                    finger_thickness: float = FINGER_THICKNESS) -> list[LoopVerdict]:
+def graspable_loops(lengths, min_length: float, apertures=None,
+                    spacing: float | None = None, num_points: int | None = None, *,
+                    finger_thickness: float) -> list[LoopVerdict]:
     """Apply the hand-size rule to loops.
 
     Args:
@@ -111,8 +114,8 @@ class HoleResolution:
                 "points_needed": self.points_needed, "note": self.note}
 
 
-def hole_resolution(max_edge: float, spacing: float, num_points: int,
-                    finger_thickness: float = FINGER_THICKNESS) -> HoleResolution:
+def hole_resolution(max_edge: float, spacing: float, num_points: int, *,
+                    finger_thickness: float) -> HoleResolution:
     """Whether a complex at ``max_edge`` on a cloud of ``num_points`` at median ``spacing``
     can show every hole a finger of ``finger_thickness`` passes (see HoleResolution)."""
     smallest = smallest_hole(max_edge)

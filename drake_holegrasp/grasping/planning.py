@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay
 from .frames import SegmentFrame, segment_frame
 from .start_pose import (
     DEFAULT_STANDOFF,
@@ -22,29 +21,6 @@ from .start_pose import (
 )
 
 DEFAULT_CLEARANCE = 0.05  # m: obstruction hits nearer the target are its own surface
-
-
-def port_points(points: np.ndarray) -> np.ndarray:
-    """(N, 3) the points as a Drake PointCloud port holds them (float32), back in float64."""
-    return np.asarray(points, dtype=np.float32).astype(np.float64)
-
-
-def delaunay_surface(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE):
-    """(vertices (N, 3), triangles (F, 3)) of the filtered Delaunay surface of the points as
-    the diagram sees them: the surface the obstruction test checks."""
-    cx = filtered_delaunay(port_points(points), max_edge)  # voids filled: the outer surface
-    return cx.points, cx.boundary_triangles()
-
-
-def cloud_surface_mesh(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE):
-    """The mesh a cloud without one is grasped against: its filtered Delaunay surface,
-    merged and with consistent normals (a trimesh.Trimesh)."""
-    import trimesh
-
-    cx = filtered_delaunay(points, max_edge)
-    mesh = trimesh.Trimesh(cx.points, cx.boundary_triangles(), process=True)
-    mesh.fix_normals()
-    return mesh
 
 
 @dataclass
@@ -82,7 +58,7 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         points: (N, 3) the cloud (for the approach clearance).
         loop_points: (k, 3) the loop's vertices in order; loop: its index (for the records).
         surface_vertices, surface_triangles: the filtered Delaunay surface
-            (:func:`delaunay_surface`) for the obstruction test.
+            (``grasping.distance.delaunay_surface``) for the obstruction test.
         curves_in_hand: (2, 8, 3) the control curves of the hand as it starts (pre-shaped),
             in the hand's base frame.
         palm_height: height of the palm centre in that frame (m).

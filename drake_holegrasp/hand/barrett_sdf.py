@@ -59,6 +59,12 @@ DISTAL_RATIO = 1.0 / 3.0
 FINGER_RADIUS = 0.009
 PALM_PAD = (0.076, 0.046, 0.012)  # x, y, z extents of the pad; its top is the palm surface
 BASE_BOX = (0.090, 0.090, PALM_SURFACE_Z - 0.012)  # the motor housing below it
+#: A finger link's thickness (m): the hand-size rule's hole must be wider.
+FINGER_THICKNESS = 2 * FINGER_RADIUS
+#: Half-widths of the hand seen along its approach (m): along the finger spread (the
+#: knuckles' proximal joints, A1 out) and across it (the motor housing), for the
+#: obstruction test's footprint lines (GraspConfig.footprint).
+HAND_FOOTPRINT = (PROXIMAL_RADIAL, BASE_BOX[0] / 2)
 
 MASS = {"palm": 0.66, "knuckle": 0.03, "proximal": 0.09, "distal": 0.06}
 EFFORT = {"spread": 1.0, "proximal": 1.8, "distal": 1.0}  # N m: about 15 N at a fingertip

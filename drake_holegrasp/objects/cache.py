@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
+import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from pathlib import Path
@@ -86,16 +87,20 @@ class BoundedCache:
             raise ValueError(f"a cache holds at least one entry, got size={size}")
         self.size = size
         self._items: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()  # threads of one worker share it
 
     def get(self, key: Hashable, make: Callable[[], object]):
         """The value for ``key``, made by ``make()`` and kept if it is not held."""
-        if key in self._items:
+        with self._lock:
+            if key in self._items:
+                self._items.move_to_end(key)
+                return self._items[key]
+        value = make()  # outside the lock: two threads may both make it, and agree
+        with self._lock:
+            self._items[key] = value
             self._items.move_to_end(key)
-            return self._items[key]
-        value = make()
-        self._items[key] = value
-        while len(self._items) > self.size:
-            self._items.popitem(last=False)
+            while len(self._items) > self.size:
+                self._items.popitem(last=False)
         return value
 
     def __len__(self) -> int:

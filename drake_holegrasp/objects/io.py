@@ -17,7 +17,7 @@ import trimesh
 
 from ..errors import InputFileError, ObjectError
 from .models import MODEL_SUFFIXES, load_object_model
-from .sampling import sample_surface
+from .sampling import DEFAULT_POINTS, sample_surface
 from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
 from .third_party import THIRD_PARTY_OBJECTS, load_third_party
@@ -149,7 +149,8 @@ class ResolvedInput:
 
 
 def resolve_input(
-    spec: str, num_points: int = 2100, noise: float = 0.0, seed: int = 0, scale: float = 1.0,
+    spec: str, num_points: int = DEFAULT_POINTS, noise: float = 0.0, seed: int = 0,
+    scale: float = 1.0,
     *, units: str | None = None, voxel: float | None = None, max_points: int | None = None,
     package_paths: tuple | list = (), strict_paths: bool = False,
 ) -> ResolvedInput:

@@ -15,6 +15,10 @@ from ..errors import ObjectError
 from ..topology.triangles import sample_triangles
 from .solid import Solid
 
+#: Points sampled from a mesh by default: the paper's clouds (Section V).
+DEFAULT_POINTS = 2100
+#: The sensor noise of the paper's experiments (m, per coordinate).
+PAPER_NOISE = 0.003
 #: A noise above this fraction of the object's size leaves nothing of its shape to sample.
 MAX_NOISE_FRACTION = 0.25
 

@@ -30,7 +30,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from ..objects.in_plant import add_mesh_object
-from ..systems import LoopExtractor, LoopSet, finite_points, to_point_cloud
+from ..systems import LoopExtractor, LoopSet, cloud_points, to_point_cloud
 from ..topology import DEFAULT_MAX_EDGE
 
 RENDERER = "holegrasp_vtk"
@@ -81,7 +81,7 @@ class PointCloudNoise(LeafSystem):
                                        self._calc)
 
     def _calc(self, context, output) -> None:
-        xyz = finite_points(self.get_input_port().Eval(context))
+        xyz = cloud_points(self.get_input_port().Eval(context))
         if self._max is not None and len(xyz) > self._max:
             idx = np.unique(np.linspace(0, len(xyz) - 1, self._max).round().astype(int))
             xyz = xyz[idx]

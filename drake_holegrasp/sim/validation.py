@@ -36,7 +36,8 @@ from ..grasping.cage import (
     escape_load_of,
     is_settled,
 )
-from ..hand.plant import MOTOR_INDEX, BarrettHand, final_grasp
+from ..hand.layout import MOTOR_INDEX
+from ..hand.plant import BarrettHand, final_grasp
 from ..objects.mass import mass_properties
 from ..topology.linking import gauss_linking
 from .scene import make_hand_scene

@@ -3,7 +3,7 @@
 from .auto_grasp import AutoGrasp, AutoGraspParams, Phase
 from .controller import JacobianTransposeController
 from .linking_monitor import LinkingMonitor
-from .loop_extractor import LoopExtractor, LoopSet, finite_points, to_point_cloud
+from .loop_extractor import LoopExtractor, LoopSet, cloud_points, to_point_cloud
 from .segment_target import SegmentSelector
 from .topology_coordinates import TopologyCoordinates
 from .torque_switch import TorqueSwitch
@@ -19,6 +19,6 @@ __all__ = [
     "SegmentSelector",
     "TopologyCoordinates",
     "TorqueSwitch",
-    "finite_points",
+    "cloud_points",
     "to_point_cloud",
 ]

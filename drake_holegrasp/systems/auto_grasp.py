@@ -11,8 +11,9 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..config import AutoGraspParams
-from ..hand.plant import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+from ..grasping.closing import AutoGraspParams
+from ..hand.layout import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER
+from ..hand.plant import BarrettHand
 from .hand_reader import HandStateReader
 
 __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
@@ -40,7 +41,7 @@ class AutoGrasp(LeafSystem):
 
         name: AutoGrasp
         input_ports:
-        - p_command_in
+        - p_command
         - converged
         - plant_state
         - start_pose
@@ -52,7 +53,7 @@ class AutoGrasp(LeafSystem):
         - phase
 
     Input ports:
-        p_command_in: (10,) the controller's p (passed through while tracking).
+        p_command: (10,) the controller's p (passed through while tracking).
         converged: (1,) the controller's convergence flag.
         plant_state: the plant's full state.
         start_pose: AbstractValue[RigidTransform], X_WS of this run (optional; see
@@ -71,7 +72,7 @@ class AutoGrasp(LeafSystem):
         params: AutoGraspParams.
     """
 
-    def __init__(self, hand: BarrettHand, object_geometries, period: float = 0.01,
+    def __init__(self, hand: BarrettHand, object_geometries, *, period: float,
                  params: AutoGraspParams | None = None):
         super().__init__()
         self._hand = hand
@@ -94,7 +95,7 @@ class AutoGrasp(LeafSystem):
         self._close_step = params.close_speed * period
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
-        self._p_in = self.DeclareVectorInputPort("p_command_in", STATE_SIZE)
+        self._p_in = self.DeclareVectorInputPort("p_command", STATE_SIZE)
         self._converged = self.DeclareVectorInputPort("converged", 1)
         self._reader = HandStateReader(self, hand)
         self._contacts = self.DeclareAbstractInputPort(

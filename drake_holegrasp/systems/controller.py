@@ -6,7 +6,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.task_map import ControllerParams, jacobian_transpose_step
-from ..hand.plant import STATE_LOWER, STATE_SIZE, STATE_UPPER, BarrettHand
+from ..hand.layout import STATE_LOWER, STATE_SIZE, STATE_UPPER
+from ..hand.plant import BarrettHand
 
 
 class JacobianTransposeController(LeafSystem):
@@ -26,13 +27,13 @@ class JacobianTransposeController(LeafSystem):
         - jacobian
         - hand_state
         output_ports:
-        - target
+        - p_command
         - converged
 
     Input ports:
         gamma: (5,); jacobian: AbstractValue[(5, 10)]; hand_state: (10,) measured p.
     Output ports:
-        target: (10,) the controller's p: the base pose and the four motor
+        p_command: (10,) the controller's p: the base pose and the four motor
             commands (to AutoGrasp, then the hand's TorqueSwitch).
         converged: (1,) 1.0 once converged.
 
@@ -40,11 +41,11 @@ class JacobianTransposeController(LeafSystem):
         hand: hand handles.
         p0: initial p (10,): the start pose (zeros) with the finger pre-shape.
         params: ControllerParams.
-        period: update period (s).
+        period: update period (s) (a run's: ``GraspConfig.periods()``).
     """
 
-    def __init__(self, hand: BarrettHand, p0=None, params: ControllerParams | None = None,
-                 period: float = 0.01):
+    def __init__(self, hand: BarrettHand, *, period: float, p0=None,
+                 params: ControllerParams | None = None):
         super().__init__()
         self.params = params or ControllerParams()
         band = self.params.tracking_band
@@ -60,7 +61,7 @@ class JacobianTransposeController(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareVectorOutputPort("converged", 1, self._out_converged,
                                      prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("target", STATE_SIZE, self._out_target,
+        self.DeclareVectorOutputPort("p_command", STATE_SIZE, self._out_target,
                                      prerequisites_of_calc={self.xd_ticket()})
 
     def is_converged(self, xd: np.ndarray) -> bool:

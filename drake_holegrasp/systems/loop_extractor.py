@@ -2,19 +2,29 @@
 
 from __future__ import annotations
 
-import hashlib
-
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
-from ..topology import DEFAULT_MAX_EDGE, MAX_EDGE_MODES, LoopSet, compute_loops, resolve_max_edge
+from ..objects.cache import BoundedCache, array_digest
+from ..topology import (
+    DEFAULT_MAX_EDGE,
+    MAX_EDGE_MODES,
+    LoopSet,
+    compute_loop_set,
+    resolve_max_edge,
+)
 from ..topology.holes import DEFAULT_HOLE_RATIO
 from ..topology.loops import DEFAULT_MAX_SEGMENT
 
+#: The loops of the last few clouds, by the cloud's bytes and the options: a pure
+#: function's results, shared by every context (a reused diagram's runs each get a fresh
+#: context, and each would otherwise recompute the same loops).
+_LOOP_CACHE = BoundedCache(size=4)
 
-def finite_points(cloud: PointCloud) -> np.ndarray:
+
+def cloud_points(cloud: PointCloud) -> np.ndarray:
     """(N, 3) finite xyz of a Drake PointCloud (depth images give many inf points)."""
     xyz = np.asarray(cloud.xyzs(), dtype=np.float64).T
     return xyz[np.isfinite(xyz).all(axis=1)]
@@ -62,29 +72,16 @@ class LoopExtractor(LeafSystem):
         self._max_segment = float(max_segment)
         self._fill_voids, self._min_persistence = bool(fill_voids), min_persistence
         self._holes, self._hole_ratio = holes, float(hole_ratio)
-        # Drake may invalidate the output whenever time advances (a constant
-        # source is not known to be constant), so remember the last cloud.
-        self._memo: tuple[bytes, LoopSet] | None = None
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort(
             "loops", lambda: AbstractValue.Make(LoopSet()), self._calc_loops,
             prerequisites_of_calc={self.all_input_ports_ticket()})
 
-    def release(self) -> None:
-        """Drop the remembered loops (see GraspDiagram.release)."""
-        self._memo = None
-
     def _calc_loops(self, context, output) -> None:
-        pts = finite_points(self._cloud.Eval(context))
-        key = hashlib.sha1(pts.tobytes()).digest()
-        if self._memo is None or self._memo[0] != key:
-            result = compute_loops(pts, self._max_edge, self._max_segment,
-                                   fill_voids=self._fill_voids,
-                                   min_persistence=self._min_persistence,
-                                   holes=self._holes, hole_ratio=self._hole_ratio)
-            self._memo = (key, LoopSet(result.loops, result.refined, result.complex.betti,
-                                       result.complex.max_edge, self._max_segment, len(pts),
-                                       self._fill_voids, self._min_persistence,
-                                       self._holes, self._hole_ratio))
-        output.set_value(self._memo[1])
+        pts = cloud_points(self._cloud.Eval(context))
+        options = {"max_edge": self._max_edge, "max_segment": self._max_segment,
+                   "fill_voids": self._fill_voids, "min_persistence": self._min_persistence,
+                   "holes": self._holes, "hole_ratio": self._hole_ratio}
+        key = (array_digest(pts, length=40), tuple(sorted(options.items())))
+        output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, **options)))

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, NumericParameterIndex
 
-from ..grasping.frames import SegmentFrame, segment_frame
+from ..grasping.frames import SegmentFrame, loop_segment_frame
 from ..topology import LoopSet
 
 PLACEHOLDER_SEGMENT = SegmentFrame(0, np.zeros(3), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]),
@@ -68,8 +68,5 @@ class SegmentSelector(LeafSystem):
     def _calc(self, context, output) -> None:
         loops: LoopSet = self._loops.Eval(context)
         loop, segment = self.target(context)
-        if not 0 <= loop < len(loops.loops):
-            raise IndexError(f"loop {loop} requested but the cloud has "
-                             f"{len(loops.loops)} loop(s)")
-        pts = loops.refined[loop] if self._refined else loops.loops[loop].points
-        output.set_value(segment_frame(pts, segment, self.approach(context)))
+        output.set_value(loop_segment_frame(loops, loop, segment, self._refined,
+                                            self.approach(context)))

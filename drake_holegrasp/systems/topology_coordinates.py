@@ -8,7 +8,8 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..grasping.distance import MeshDistanceField
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
-from ..hand.plant import STATE_SIZE, BarrettHand
+from ..hand.layout import STATE_SIZE
+from ..hand.plant import BarrettHand
 from .hand_reader import HandStateReader
 from .segment_target import PLACEHOLDER_SEGMENT
 

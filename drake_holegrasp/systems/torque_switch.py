@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..hand.plant import MOTOR_INDEX, STATE_SIZE, BarrettHand
+from ..hand.layout import MOTOR_INDEX, STATE_SIZE
+from ..hand.plant import BarrettHand
 from ..hand.transmission import (
     TorqueSwitchParams,
     joint_targets,
@@ -53,8 +54,8 @@ class TorqueSwitch(LeafSystem):
         motor_initial: (3,) the motor angles at the start (the hand's initial fingers).
     """
 
-    def __init__(self, hand: BarrettHand, params: TorqueSwitchParams | None = None,
-                 period: float = 0.004, motor_initial=(0.0, 0.0, 0.0)):
+    def __init__(self, hand: BarrettHand, *, period: float,
+                 params: TorqueSwitchParams | None = None, motor_initial=(0.0, 0.0, 0.0)):
         super().__init__()
         self._hand = hand
         self.params = params or TorqueSwitchParams()

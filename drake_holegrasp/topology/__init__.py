@@ -3,20 +3,13 @@
 Pure numpy/scipy; nothing here imports Drake.
 """
 
-from .complex import (
-    DEFAULT_MAX_EDGE,
-    MAX_EDGE_MODES,
-    PAPER_MAX_EDGE,
-    SimplicialComplex,
-    filtered_delaunay,
-    resolve_max_edge,
-    validate_points,
-)
+from .complex import PAPER_MAX_EDGE, SimplicialComplex, validate_points
 from .errors import ComplexParameterError, HolegraspError, InputFileError, PointCloudError
 from .homology import HomologyBasis, Loop, resample_loop, shortest_homology_basis
 from .linking import gauss_linking, gauss_linking_matrix
-from .loop_set import LoopSet
+from .loop_set import LoopSet, compute_loop_set, port_points
 from .loops import LoopResult, compute_loops
+from .scale import DEFAULT_MAX_EDGE, MAX_EDGE_MODES, filtered_delaunay, resolve_max_edge
 from .winding import winding_number, winding_number_gradient
 
 __all__ = [
@@ -32,10 +25,12 @@ __all__ = [
     "LoopSet",
     "PointCloudError",
     "SimplicialComplex",
+    "compute_loop_set",
     "compute_loops",
     "filtered_delaunay",
     "gauss_linking",
     "gauss_linking_matrix",
+    "port_points",
     "resample_loop",
     "resolve_max_edge",
     "shortest_homology_basis",

@@ -7,10 +7,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .complex import DEFAULT_MAX_EDGE
 from .holes import DEFAULT_HOLE_RATIO
 from .homology import Loop
-from .loops import DEFAULT_MAX_SEGMENT
+from .loops import DEFAULT_MAX_SEGMENT, compute_loops
+from .scale import DEFAULT_MAX_EDGE
 
 
 @dataclass
@@ -36,3 +36,26 @@ class LoopSet:
     min_persistence: float | None = None
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
+
+
+def port_points(points: np.ndarray) -> np.ndarray:
+    """(N, 3) the points as a Drake PointCloud port holds them (float32), back in float64."""
+    return np.asarray(points, dtype=np.float32).astype(np.float64)
+
+
+def compute_loop_set(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE,
+                     max_segment: float = DEFAULT_MAX_SEGMENT, fill_voids: bool = True,
+                     min_persistence: float | None = None, holes: str = "holes",
+                     hole_ratio: float = DEFAULT_HOLE_RATIO) -> LoopSet:
+    """The loops of (N, 3) points as a LoopSet, computed from the points as a cloud port
+    holds them (float32), so the LoopExtractor of a diagram finds the same loops.
+
+    See :func:`~drake_holegrasp.topology.compute_loops` for the options;
+    ``GraspConfig.loop_options()`` gives a run's.
+    """
+    pts = port_points(points)
+    r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
+                      min_persistence=min_persistence, holes=holes, hole_ratio=hole_ratio)
+    # the length the scale resolved to, so every later complex of this cloud matches
+    return LoopSet(r.loops, r.refined, r.complex.betti, r.complex.max_edge, max_segment, len(pts),
+                   fill_voids, min_persistence, holes, hole_ratio)

@@ -10,18 +10,18 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .complex import (
-    DEFAULT_MAX_EDGE,
-    SPACING_NEIGHBOUR,
-    SimplicialComplex,
-    filtered_delaunay,
-    neighbour_distances,
-    smallest_hole,
-)
+from .complex import SimplicialComplex
 from .errors import ComplexParameterError
 from .holes import DEFAULT_HOLE_RATIO, hole_evidence
 from .homology import Loop, resample_loop, shortest_homology_basis
 from .persistence import persistence_ratio
+from .scale import (
+    DEFAULT_MAX_EDGE,
+    SPACING_NEIGHBOUR,
+    filtered_delaunay,
+    neighbour_distances,
+    smallest_hole,
+)
 
 #: ``holes`` modes of compute_loops: drop the tears (the default), or keep every class.
 HOLE_MODES = ("holes", "all")

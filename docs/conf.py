@@ -1,0 +1,34 @@
+"""Sphinx configuration of drake_holegrasp's documentation (``make docs``)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "_ext"))
+
+project = "drake_holegrasp"
+author = "the drake_holegrasp developers"
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.viewcode",
+    "myst_parser",
+    "pydrake_system",
+]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+exclude_patterns = ["_build"]
+html_theme = "alabaster"
+html_static_path: list[str] = []
+
+# The docstrings' "Args:" / "Returns:" sections (Google style, as pydrake's examples write them).
+napoleon_google_docstring = True
+napoleon_numpy_docstring = False
+napoleon_use_rtype = False
+autodoc_member_order = "bysource"
+autodoc_typehints = "description"
+autodoc_default_options = {"members": True, "show-inheritance": False}
+# pydrake's own types are not documented here; their names are enough.
+autodoc_type_aliases: dict[str, str] = {}
+myst_heading_anchors = 3

@@ -1,0 +1,140 @@
+"""The ``holegrasp`` command.
+
+    holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
+    holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
+    holegrasp hypotheses INPUT --out DIR [--workers N] [--cage] [--controller NAME]
+    holegrasp experiment cup-scale|five-objects|real-objects|partial-view|controller-ablation
+        --out DIR [--workers N]
+    holegrasp experiment benchmark --out DIR [--workers N] [--executor local|dask]
+        [--scheduler ADDRESS] [--objects NAME ...]
+
+Every default comes from ``drake_holegrasp.config.GraspConfig``.
+
+INPUT is a point cloud file (.npy, .ply, .xyz/.txt), a mesh file (sampled) or
+a built-in object name. Bad input exits with code 2 and a one-line message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from ..errors import one_line
+from ..topology import HolegraspError
+from . import commands
+from .experiment import add_experiment_parser
+from .options import (
+    add_input_args,
+    add_procedure1_args,
+    add_run_args,
+    add_sampling_args,
+    given_options,
+    non_negative_int,
+    writable_file,
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="holegrasp",
+        description="Caging grasps on objects with holes (Pokorny, Stork, Kragic) in Drake.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_single_object_parsers(sub)
+    _add_batch_parser(sub)
+    add_experiment_parser(sub)
+    for command in sub.choices.values():  # each command knows its options (given_options)
+        command.allow_abbrev = False
+        command.set_defaults(parser=command)
+    return parser
+
+
+def _add_single_object_parsers(sub) -> None:
+    """loops, grasp and hypotheses: one INPUT each."""
+    p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
+    add_input_args(p)
+    p.add_argument("--json", metavar="OUT", type=writable_file, help="write the results as JSON")
+    p.add_argument("--html", metavar="OUT", type=writable_file,
+                   help="write a self-contained Meshcat HTML scene")
+    p.set_defaults(func=commands.cmd_loops)
+    p = sub.add_parser("grasp", help="one grasp hypothesis on a loop segment, simulated")
+    add_input_args(p)
+    p.add_argument("--loop", type=non_negative_int, default=0,
+                   help="loop index (default 0, the shortest)")
+    p.add_argument("--segment", type=non_negative_int, default=None,
+                   help="segment index (default: the unobstructed segment with the freest "
+                   "approach)")
+    add_run_args(p)
+    p.add_argument("--record", metavar="OUT", type=writable_file,
+                   help="write a Meshcat HTML recording")
+    p.add_argument("--json", metavar="OUT", type=writable_file, help="write the result as JSON")
+    p.add_argument("--plot", metavar="OUT", type=writable_file,
+                   help="log the run at 20 Hz and plot windings, linking, d, c, r and the "
+                   "phase over time (PNG); the JSON then holds the traces too")
+    p.set_defaults(func=commands.cmd_grasp)
+
+    p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")
+    add_input_args(p)
+    add_procedure1_args(p)
+    p.add_argument("--record-best", type=non_negative_int, default=2,
+                   help="write recordings of the N best grasps (default 2)")
+    p.add_argument("--footprint", action="store_true",
+                   help="obstruction test along the hand's whole footprint (5 offset lines), "
+                   "not only the paper's centre line")
+    p.set_defaults(func=commands.cmd_hypotheses)
+
+
+def _add_batch_parser(sub) -> None:
+    p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
+                       "or globs, with a summary across objects")
+    p.add_argument("inputs", nargs="+", metavar="INPUT",
+                   help="mesh or point cloud files, folders of them, globs, or object names")
+    add_sampling_args(p)
+    add_procedure1_args(p)
+    p.set_defaults(func=commands.cmd_batch, footprint=False)
+
+
+OUTPUT_OPTIONS = ("json", "html", "record", "plot")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """An output file must not be the input file (it would overwrite the mesh or cloud)."""
+    source = getattr(args, "input", None)
+    if not source or not Path(source).exists():
+        return
+    for option in OUTPUT_OPTIONS:
+        target = getattr(args, option, None)
+        if target and Path(target).resolve() == Path(source).resolve():
+            raise HolegraspError(f"--{option} {target} is the input file: writing it would "
+                                 "overwrite the input; choose another path")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse_args(argv)
+    args.given = given_options(args.parser, argv)  # what --config FILE does not override
+    try:
+        _check_outputs(args)
+        return args.func(args)
+    except HolegraspError as exc:
+        print(f"holegrasp: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("holegrasp: interrupted (finished hypotheses are kept; rerun to resume)",
+              file=sys.stderr)
+        return 130
+    except OSError as exc:  # a full disk, a permission: the system's word, in one line
+        print(f"holegrasp: error: {exc.strerror or exc}"
+              + (f": {exc.filename}" if exc.filename else ""), file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001  (a bug of ours: one line, the traceback on ask)
+        if os.environ.get("HOLEGRASP_DEBUG") == "1":
+            raise
+        print(f"holegrasp: internal error: {one_line(exc)} (a bug in drake_holegrasp, not in "
+              "the input: please report it; HOLEGRASP_DEBUG=1 shows the traceback)",
+              file=sys.stderr)
+        return 1
+

@@ -1,0 +1,199 @@
+"""The single-object and batch commands: ``loops``, ``grasp``, ``hypotheses``, ``batch``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from ..config import GraspConfig
+from ..experiments.index_page import write_index
+from ..experiments.ranking import ranked
+from ..objects.cache import write_atomically
+from ..provenance import provenance
+from ..topology import (
+    HolegraspError,
+    compute_loops,
+)
+from .options import (
+    engine,
+    input_doc,
+    resolve_max_edge_arg,
+    resolve_source,
+    run_config,
+)
+
+
+def cmd_loops(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    src = resolve_source(args)
+    t1 = time.perf_counter()
+    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
+    result = compute_loops(src.points, args.max_edge, fill_voids=not args.keep_voids,
+                           min_persistence=args.min_persistence, holes=args.holes)
+    result.timings["input"] = t1 - t0
+    doc = result.to_json()
+    doc["input"] = input_doc(src, args)
+    doc["provenance"] = provenance()
+    print(result.message)
+    print(f"  {result.scale_note}")
+    if result.complex.voids_filled:
+        print(f"  filled {result.complex.voids_filled} enclosed void(s): Betti numbers "
+              f"{list(result.complex.betti_unfilled)} before")
+    for i, lp in enumerate(result.loops):
+        b, d = lp.persistence
+        print(f"  loop {i}: {len(lp.vertices)} vertices, length {lp.length:.4f} m, "
+              f"persistence [{b:.4f}, {d:.4f}] m, hole aperture {lp.hole.aperture:.3f} m "
+              f"({lp.hole.ratio:.1f} x the point spacing)")
+    print(f"  complex {result.timings['complex']:.3f} s, loops {result.timings['loops']:.3f} s")
+    if args.json:
+        out = Path(args.json)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
+        print(f"wrote {out}")
+    if args.html:
+        from pydrake.geometry import Meshcat
+
+        from ..sim.meshcat_draw import draw_loops_scene, write_html
+
+        meshcat = Meshcat()
+        draw_loops_scene(meshcat, src.points, result.complex, result.loops)
+        print(f"wrote {write_html(meshcat, args.html)}")
+    return 0
+
+
+def _object_mesh(src, max_edge: float):
+    """The mesh the hand grasps: the input mesh, else the filtered Delaunay surface."""
+    from ..grasping.distance import cloud_surface_mesh
+
+    return src.mesh if src.mesh is not None else cloud_surface_mesh(src.points, max_edge)
+
+
+def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[int, float]:
+    """(segment, approach angle) to grasp: ``--segment`` from the paper's approach, or the
+    unobstructed segment with the freest approach; the planning runs only when the
+    segment or its approach has to be chosen."""
+    from ..grasping.distance import delaunay_surface
+    from ..grasping.planning import best_segment
+    from ..hand.planning import plan_loop_segments
+
+    if args.segment is not None and not config.approach_fallback:
+        return args.segment, 0.0
+    vertices, triangles = delaunay_surface(src.points, args.max_edge)
+    plans = plan_loop_segments(src.points, loops, args.loop, vertices, triangles, config.clearance,
+                          config.standoff, params=config.controller,
+                          approach_fallback=config.approach_fallback)
+    plan = best_segment(plans) if args.segment is None else plans[args.segment]
+    if args.segment is None:
+        print(f"segment {plan.segment} of {n_seg} chosen (approach clearance "
+              f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
+    if plan.approach:
+        print(f"approached at {math.degrees(plan.approach):+.0f} deg from the paper's direction")
+    return plan.segment, plan.approach
+
+
+def cmd_grasp(args: argparse.Namespace) -> int:
+    from ..sim.grasp_run import run_grasp
+    from ..topology import compute_loop_set
+
+    src = resolve_source(args)
+    config = run_config(args)
+    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
+    config = replace(config, max_edge=args.max_edge)
+    loops = compute_loop_set(src.points, **config.loop_options())
+    if not loops.loops:
+        raise HolegraspError(
+            f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
+            "try a smaller --max-edge or more points")
+    if not 0 <= args.loop < len(loops.loops):
+        raise HolegraspError(f"--loop {args.loop} out of range: the object has "
+                             f"{len(loops.loops)} loop(s), numbered from 0")
+    n_seg = len(loops.loops[args.loop].vertices)
+    if args.segment is not None and not 0 <= args.segment < n_seg:
+        raise HolegraspError(f"--segment {args.segment} out of range: loop {args.loop} has "
+                             f"{n_seg} segments, numbered from 0")
+    segment, approach = _grasp_target(args, src, loops, config, n_seg)
+    result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
+                       loops=loops, record_html=args.record, config=config,
+                       approach=approach, log_period=0.05 if args.plot else None)
+    if args.plot:
+        from ..experiments.reporting import trace_plot
+
+        trace_plot(result.traces, Path(args.plot), f"{src.name}: loop {args.loop} segment "
+                   f"{segment}, max GLI {result.max_linking:.2f}")
+        print(f"wrote {args.plot}")
+    print(f"loop {args.loop} segment {segment}: windings "
+          f"{result.windings[0]:.2f} {result.windings[1]:.2f}, linking "
+          f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
+          f"{result.fingers_in_contact}, {result.controller_iterations} controller iterations, "
+          f"{result.sim_time:.1f} s simulated in {result.wall_time:.1f} s")
+    if args.json:
+        out = Path(args.json)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        doc = result.to_json()
+        doc["input"] = input_doc(src, args)
+        doc["config"] = config.to_json()
+        doc["provenance"] = provenance()
+        write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
+        print(f"wrote {out}")
+    if args.record:
+        print(f"wrote {args.record}")
+    return 0
+
+
+def cmd_hypotheses(args: argparse.Namespace) -> int:
+    from ..experiments.procedure1 import record_best, run_procedure1
+
+    src = resolve_source(args)
+    config = run_config(args, procedure1=True)
+    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
+    config = replace(config, max_edge=args.max_edge, object_mass=src.mass)
+    out = Path(args.out)
+    with engine(args) as executor:
+        mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings
+        result = run_procedure1(src.points, mesh, out, config,
+                                executor=executor, label=Path(args.input).stem)
+    sims = result.simulated
+    gli = [r["max_linking"] for r in sims]
+    failed = sum(1 for r in result.records if r.get("failed"))
+    rejected = sum(1 for r in result.records if not r["accepted"])
+    print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
+          f"{rejected} rejected, {failed} failed"
+          f"{' (--retry-failed runs them again)' if failed else ''}; max GLI >= 1.0 in "
+          f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
+    top = ranked(sims)[:1]
+    if top:
+        load = (top[0].get("escape_load") or {}).get("g")
+        print(f"best-ranked: {top[0]['key']} ("
+              + (f"escape load {load:.2f} g, " if load is not None else "")
+              + f"max GLI {top[0]['max_linking']:.2f}, finish {top[0].get('finish')})")
+    if args.record_best:
+        for path in record_best(src.points, mesh, result, out,
+                                args.record_best, config):
+            print(f"wrote {path}")
+    write_atomically(out / "input.json", json.dumps({**input_doc(src, args),
+                                                "provenance": provenance()}, indent=1))
+    index = write_index(out, Path(args.input).stem)
+    print(f"wrote {out / 'hypotheses.json'}, {out / 'hypotheses.csv'}, {out / 'input.json'} "
+          f"and {index}")
+    return 0
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from ..experiments.batch import run_batch
+
+    config = run_config(args, procedure1=True)
+    if args.max_edge == "auto":
+        raise HolegraspError("batch takes a fixed --max-edge (auto chooses per object; run "
+                             "hypotheses on each for that)")
+    with engine(args) as executor:
+        report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
+                           args.seed, args.scale, units=args.units, voxel=args.voxel,
+                           max_points=args.max_points, package_paths=args.package_path,
+                           strict_paths=args.strict_paths)
+    index = write_index(Path(args.out))
+    print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
+    return 0

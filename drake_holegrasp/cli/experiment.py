@@ -1,0 +1,120 @@
+"""``holegrasp experiment``: the paper's experiments, the baselines and the benchmark, each
+with its report."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..experiments.index_page import write_index
+from ..experiments.methods import METHODS
+from ..grasping.task_map import controller_params
+from ..topology import (
+    HolegraspError,
+)
+from .options import (
+    add_controller_arg,
+    add_engine_args,
+    add_finish_args,
+    engine,
+    positive_int,
+    writable_dir,
+)
+
+PAPER_EXPERIMENTS = ("cup-scale", "five-objects", "real-objects", "partial-view")
+
+
+#: Each experiment flag, its default, and the experiments that read it: a flag given to an
+#: experiment that would ignore it is refused rather than silently dropped.
+EXPERIMENT_FLAGS = {
+    "controller": ("ours", PAPER_EXPERIMENTS),
+    "finish": ("best-of", PAPER_EXPERIMENTS),
+    "methods": (None, ("baselines",)),
+    "cage": (False, PAPER_EXPERIMENTS + ("baselines", "controller-ablation")),
+    "ablation": (None, ("five-objects",)),
+    "approach_fallback": (False, ("real-objects",)),
+    "objects": (None, ("benchmark",)),
+    "executor": ("local", ("benchmark",)),
+    "scheduler": (None, ("benchmark",)),
+    "hypothesis_timeout": (None, ("benchmark",)),
+    "retry_failed": (False, ("benchmark",)),
+}
+
+
+def _refuse_ignored_flags(args: argparse.Namespace) -> None:
+    for dest, (default, readers) in EXPERIMENT_FLAGS.items():
+        if getattr(args, dest) != default and args.name not in readers:
+            raise HolegraspError(
+                f"--{dest.replace('_', '-')} does not apply to experiment {args.name} (it is "
+                f"read by {', '.join(readers)}); leave it out")
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from ..experiments import paper
+
+    _refuse_ignored_flags(args)
+    kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
+              "cage": args.cage, "controller": controller_params(args.controller),
+              "finish": args.finish}
+    if args.name == "benchmark":
+        from ..experiments.benchmark import BENCHMARK_HYPOTHESES, benchmark_experiment
+
+        with engine(args) as executor:
+            report = benchmark_experiment(
+                args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
+                names=args.objects, retry_failed=args.retry_failed,
+                hypothesis_timeout=args.hypothesis_timeout)
+        print(f"wrote {report} and {report.parent / 'index.html'}")
+        return 0
+    if args.name == "cup-scale":
+        report = paper.cup_scale(args.out, **kwargs)
+    elif args.name == "five-objects":
+        report = paper.five_objects(args.out, ablation=args.ablation, **kwargs)
+    elif args.name == "real-objects":
+        report = paper.real_objects(args.out, approach_fallback=args.approach_fallback,
+                                    **kwargs)
+    elif args.name == "partial-view":
+        from ..experiments.partial_view import partial_view_experiment
+
+        report = partial_view_experiment(args.out, **kwargs)
+    elif args.name == "baselines":
+        from ..experiments.baselines import baselines_experiment
+
+        report = baselines_experiment(args.out, workers=args.workers, cage=args.cage,
+                                      max_hypotheses=args.max_hypotheses or 10,
+                                      methods=args.methods or METHODS)
+    elif args.name == "controller-ablation":
+        from ..experiments.ablation import controller_ablation
+
+        report = controller_ablation(args.out, workers=args.workers, cage=True,
+                                     max_hypotheses=args.max_hypotheses or 8)
+    else:  # argparse restricts the choices
+        raise HolegraspError(f"unknown experiment {args.name!r}")
+    index = write_index(report.parent)
+    print(f"wrote {report} and {index}")
+    return 0
+
+
+def add_experiment_parser(sub) -> None:
+    p = sub.add_parser("experiment", help="the paper's experiments, with a report")
+    p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
+                                    "controller-ablation", "baselines", "benchmark"])
+    p.add_argument("--out", required=True, type=writable_dir,
+                   help="output folder (resumable)")
+    add_engine_args(p)
+    p.add_argument("--objects", nargs="+", metavar="NAME", default=None,
+                   help="benchmark: only these objects of the set (default: all)")
+    p.add_argument("--max-hypotheses", type=positive_int, default=None,
+                   help="per object: run only this many accepted hypotheses (quick runs)")
+    p.add_argument("--cage", action="store_true",
+                   help="also run the physics cage test on every final grasp (slower)")
+    add_controller_arg(p)
+    add_finish_args(p, score=False)
+    p.add_argument("--methods", nargs="+", choices=list(METHODS), default=None,
+                   metavar="NAME", help="baselines: only these variants and baselines "
+                   f"(default all: {', '.join(METHODS)})")
+    p.add_argument("--ablation", metavar="DIR", default=None,
+                   help="five-objects: put the controller ablation in DIR into the report")
+    p.add_argument("--approach-fallback", action="store_true",
+                   help="real-objects: where the paper's approach is obstructed, approach "
+                   "from the freest of three other directions in the segment's plane")
+    p.set_defaults(func=cmd_experiment)

@@ -1,0 +1,329 @@
+"""The command line's options: argument types, the option groups the commands share, and
+the run settings they give (a GraspConfig or Procedure1Config, from ``--config FILE`` and the
+flags given)."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+from pathlib import Path
+
+from ..config import FINISHES, GraspConfig
+from ..grasping.task_map import CONTROLLERS, controller_params
+from ..hand import HAND_FOOTPRINT
+from ..objects import BUILTIN_OBJECTS, DEFAULT_POINTS, resolve_input
+from ..topology import (
+    DEFAULT_MAX_EDGE,
+    MAX_EDGE_MODES,
+    HolegraspError,
+    resolve_max_edge,
+    validate_points,
+)
+from ..topology.loops import HOLE_MODES
+
+DEFAULTS = GraspConfig()
+
+
+def positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {v}")
+    return v
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def _positive_number(text: str) -> float:
+    v = _number(text)
+    if not v > 0 or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return v
+
+
+def _non_negative_number(text: str) -> float:
+    v = _number(text)
+    if not 0 <= v < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be zero or more, got {text}")
+    return v
+
+
+def non_negative_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be zero or more, got {v}")
+    return v
+
+
+def writable_file(text: str) -> Path:
+    """An output file that can be written: checked (and its folder made) before any work."""
+    path = Path(text)
+    existed = path.exists()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with path.open("a"):
+            pass
+        if not existed:
+            path.unlink()
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(
+            f"cannot write {text} ({exc.strerror}); choose a writable path") from None
+    return path
+
+
+def writable_dir(text: str) -> Path:
+    """An output folder that can be written: checked (and made) before any work."""
+    path = Path(text)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".holegrasp-write-test"
+        probe.touch()
+        probe.unlink()
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(
+            f"cannot write to the folder {text} ({exc.strerror}); choose a writable one") from None
+    return path
+
+
+def _max_edge(text: str):
+    if text in MAX_EDGE_MODES:
+        return text
+    return _number(text)
+
+
+def resolve_max_edge_arg(points, max_edge) -> float:
+    """A number; 'spacing' (2.5 x the median distance to the 6th nearest neighbour); or 'auto':
+    chosen from the persistence of H1 (the bars that live at least 3 times as long as they took to
+    form; see topology.persistence.choose_max_edge)."""
+    if max_edge == "spacing":
+        return resolve_max_edge(validate_points(points), max_edge)
+    if max_edge != "auto":
+        return max_edge
+    from ..topology.persistence import choose_max_edge
+
+    choice = choose_max_edge(points)
+    how = "no persistent hole: the paper's default" if choice.fallback else \
+        f"{len(choice.significant)} persistent hole(s), {choice.noise_alive} noise bar(s) alive"
+    print(f"max edge chosen from H1 persistence: {choice.max_edge:.4f} m ({how})")
+    return choice.max_edge
+
+
+def add_input_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", metavar="INPUT",
+                   help="point cloud (.npy .ply .xyz .txt), mesh (.obj .stl .ply), or one of: "
+                   + ", ".join(sorted(BUILTIN_OBJECTS)))
+    add_sampling_args(p)
+
+
+def add_sampling_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
+                   help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
+                   "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
+                   "nearest neighbour, "
+                   "so the scale follows the sampling and holes a finger passes stay open; "
+                   "'auto': chosen from the persistence of H1")
+    p.add_argument("--points", type=positive_int, default=DEFAULT_POINTS,
+                   help=f"points sampled from a mesh or built-in object (default {DEFAULT_POINTS})")
+    p.add_argument("--noise", type=_non_negative_number, default=0.0,
+                   help="std. dev. of Gaussian noise added to sampled points, metres (default 0)")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="sampling seed (default 0)")
+    p.add_argument("--scale", type=_positive_number, default=1.0,
+                   help="scale factor for any input, after --units (e.g. 2.5, the paper's mug)")
+    p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
+                   help="units of a mesh or cloud file (default m; a file object over 3 m "
+                   "across is refused as likely millimetres)")
+    p.add_argument("--voxel", type=_positive_number, default=None, metavar="SIZE",
+                   help="downsample the cloud on a voxel grid of SIZE metres")
+    p.add_argument("--max-points", type=positive_int, default=None, metavar="N",
+                   help="keep at most N points of the cloud (a seeded subsample)")
+    p.add_argument("--package-path", action="append", default=[], metavar="FOLDER",
+                   help="a folder of packages for package:// URIs in .sdf / .urdf models "
+                   "(repeatable)")
+    p.add_argument("--strict-paths", action="store_true",
+                   help="refuse a .sdf / .urdf model whose meshes lie outside its folder and "
+                   "its packages (by default they are read, with a warning)")
+    p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
+                   help="drop loops whose H1 bar has death / birth below RATIO (an expert "
+                   "override; default: none)")
+    p.add_argument("--holes", choices=HOLE_MODES, default="holes",
+                   help="holes (default): keep the loops round a hole, dropping the tears of "
+                   "a sparse surface by the empty-disc test; all: every class of H1")
+    p.add_argument("--keep-voids", action="store_true",
+                   help="keep the voids the complex encloses (the paper's raw complex; by "
+                   "default they are filled, so a hollow shell's extra loops go)")
+
+
+def resolve_source(args: argparse.Namespace):
+    return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
+                         units=args.units, voxel=args.voxel, max_points=args.max_points,
+                         package_paths=args.package_path, strict_paths=args.strict_paths)
+
+
+def input_doc(src, args: argparse.Namespace) -> dict:
+    """What was read and how, for every result JSON."""
+    return {**src.to_json(), "noise": args.noise, "seed": args.seed, "voxel": args.voxel,
+            "max_points": args.max_points, "max_edge": args.max_edge}
+
+
+#: The run settings the command line sets: {setting: (option dest, its value from args)}.
+GRASP_FLAGS = {
+    "max_edge": ("max_edge", lambda a: a.max_edge),
+    "fill_voids": ("keep_voids", lambda a: not a.keep_voids),
+    "min_persistence": ("min_persistence", lambda a: a.min_persistence),
+    "holes": ("holes", lambda a: a.holes),
+    "clearance": ("clearance", lambda a: a.clearance),
+    "max_time": ("max_time", lambda a: a.max_time),
+    "controller": ("controller", lambda a: controller_params(a.controller)),
+    "footprint": ("footprint",
+                  lambda a: HAND_FOOTPRINT if getattr(a, "footprint", False) else None),
+    "approach_fallback": ("approach_fallback",
+                          lambda a: bool(getattr(a, "approach_fallback", False))),
+}
+#: Procedure 1's own settings the command line sets (hypotheses, batch).
+PROCEDURE1_FLAGS = {
+    "max_hypotheses": ("max_hypotheses", lambda a: a.max_hypotheses),
+    "cage": ("cage", lambda a: a.cage),
+    "hypothesis_timeout": ("hypothesis_timeout", lambda a: a.hypothesis_timeout),
+    "retry_failed": ("retry_failed", lambda a: a.retry_failed),
+    "finish": ("finish", lambda a: a.finish),
+    "score": ("no_score", lambda a: not a.no_score),
+}
+
+
+def given_options(parser: argparse.ArgumentParser, argv: list[str]) -> set[str]:
+    """The dests of the options written out in ``argv`` (abbreviations are off)."""
+    return {action.dest for action in parser._actions for option in action.option_strings
+            if any(tok == option or tok.startswith(option + "=") for tok in argv)}
+
+
+def run_config(args: argparse.Namespace, procedure1: bool = False):
+    """The run's settings: ``--config FILE`` if given (every setting it leaves out at its
+    default), with the flags written on the command line on top; without a file, the flags
+    and their defaults. Also sets ``args.max_edge`` to the config's (the commands resolve
+    it against the cloud).
+
+    Returns:
+        A GraspConfig, or a Procedure1Config with ``procedure1``.
+    """
+    from dataclasses import replace
+
+    from ..config import load_config
+
+    if procedure1:
+        from ..experiments.procedure1 import Procedure1Config as cls
+    else:
+        cls = GraspConfig
+    flags = {**GRASP_FLAGS, **(PROCEDURE1_FLAGS if procedure1 else {})}
+    if getattr(args, "config", None) is None:
+        base, settings = cls(), {k: get(args) for k, (_, get) in flags.items()}
+    else:
+        given = getattr(args, "given", set())
+        base = load_config(args.config, cls)
+        settings = {k: get(args) for k, (dest, get) in flags.items() if dest in given}
+    merged = {**{k: getattr(base, k) for k in flags}, **settings}
+    if procedure1 and merged["finish"] == "best-of" and not merged["score"]:
+        raise HolegraspError("--no-score needs --finish controller: the best-of finish "
+                             "chooses between two grasps by their escape load")
+    config = replace(base, **settings)
+    shortest = config.settle_time + config.control_period
+    if config.max_time < shortest:
+        raise HolegraspError(f"--max-time {config.max_time:g} s is shorter than the hand's "
+                             f"settling ({config.settle_time:g} s) and one control step: "
+                             f"give at least {shortest:g} s (default {DEFAULTS.max_time:g})")
+    args.max_edge = config.max_edge
+    return config
+
+
+@contextlib.contextmanager
+def engine(args: argparse.Namespace):
+    """The engine the command line asks for, closed afterwards."""
+    from ..experiments.executors import make_executor
+
+    if args.executor == "local" and args.scheduler:
+        raise HolegraspError("--scheduler needs --executor dask")
+    if args.executor == "local" and args.hypothesis_timeout and args.workers < 2:
+        raise HolegraspError("--hypothesis-timeout needs --workers 2 or more, or --executor "
+                             "dask: one process cannot stop its own hung simulation")
+    try:
+        executor = make_executor(args.workers, args.executor, args.scheduler)
+    except ConnectionError as exc:
+        raise HolegraspError(str(exc)) from None
+    try:
+        yield executor
+    finally:
+        close = getattr(executor, "close", None)
+        if close is not None:
+            close()
+
+
+def add_engine_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
+    p.add_argument("--executor", choices=["local", "dask"], default="local",
+                   help="local: a process pool on this machine; dask: a Dask cluster (a "
+                   "LocalCluster of --workers processes, or the one at --scheduler)")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--hypothesis-timeout", type=_positive_number, default=None, metavar="S",
+                   help="record a hypothesis that runs longer than S wall seconds as failed")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="on a resumed run, run again the hypotheses recorded as failed "
+                        "(timeout, dead worker, error)")
+
+
+def add_finish_args(p: argparse.ArgumentParser, score: bool = True) -> None:
+    p.add_argument("--finish", choices=list(FINISHES), default="best-of",
+                   help="best-of (default): the controller's grasp and, unless it holds the "
+                   "escape test's full load, the straight approach-and-close from the same "
+                   "start, keeping the one with the higher escape load; controller: the "
+                   "controller's grasp alone, as the paper runs it")
+    if score:
+        p.add_argument("--no-score", action="store_true",
+                       help="skip the escape-load score (faster; hypotheses are then ranked "
+                       "by GLI alone; needs --finish controller)")
+
+
+def add_controller_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--controller", choices=list(CONTROLLERS), default="ours",
+                   help="controller configuration: ours (default: the paper's with task "
+                   "weights W), paper (plain J^T), paper-eq5 (Eq. 5 as printed), or an "
+                   "ablation row (ours-with-band, ours-no-clamp)")
+
+
+def add_run_args(p: argparse.ArgumentParser) -> None:
+    """The settings of a simulated grasp run (defaults from GraspConfig)."""
+    p.add_argument("--config", metavar="FILE.yaml", type=Path, default=None,
+                   help="the run's settings from a YAML file (as written by "
+                   "drake_holegrasp.config.save_config; settings it leaves out keep their "
+                   "defaults); the options given here override it")
+    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.clearance,
+                   help="obstruction test: hits nearer than this to the target are ignored (m)")
+    p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.max_time,
+                   help=f"simulated-time limit per grasp (s, default {DEFAULTS.max_time:g})")
+    p.add_argument("--approach-fallback", action="store_true",
+                   help="where the paper's approach to a segment is obstructed, approach it "
+                   "from the freest of three other directions in the segment's plane")
+    add_controller_arg(p)
+
+
+def add_procedure1_args(p: argparse.ArgumentParser) -> None:
+    """What hypotheses and batch share: the output folder, the run's settings, the subset,
+    the cage test and the engine."""
+    p.add_argument("--out", required=True, type=writable_dir,
+                   help="output folder (resumable, per object and per hypothesis)")
+    add_run_args(p)
+    p.add_argument("--max-hypotheses", type=positive_int, default=None,
+                   help="per object: run only this many accepted hypotheses (evenly spaced)")
+    p.add_argument("--cage", action="store_true",
+                   help="also run the physics cage test on every final grasp")
+    add_finish_args(p)
+    add_engine_args(p)

@@ -1,0 +1,63 @@
+"""Planning for our hand: the Drake-free planning of ``grasping.planning`` given the
+BH8-280's control curves as it starts (pre-shaped as the controller has it) and its palm
+height.
+
+The curves come from the hand's forward kinematics in a plant of its own (:func:`hand_curves`);
+nothing here builds a diagram.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+
+from ..grasping import planning
+from ..grasping.frames import SegmentFrame
+from ..grasping.planning import DEFAULT_CLEARANCE, SegmentPlan
+from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
+from ..grasping.task_map import ControllerParams
+from ..topology.loop_set import LoopSet
+from .layout import palm_height
+from .plant import add_barrett_hand
+
+#: One plant of the hand alone, made on first use, for its forward kinematics.
+_KINEMATICS: tuple | None = None
+
+
+def hand_curves(p) -> np.ndarray:
+    """(2, 8, 3) control curves at p (10,) in the start frame (p's base part is usually 0)."""
+    global _KINEMATICS
+    if _KINEMATICS is None:
+        plant = MultibodyPlant(0.001)
+        hand = add_barrett_hand(plant)
+        plant.Finalize()
+        _KINEMATICS = (hand, plant.CreateDefaultContext())
+    hand, ctx = _KINEMATICS
+    hand.set_positions(ctx, p)
+    return hand.control_curves(ctx)
+
+
+def start_curves(params: ControllerParams | None = None) -> np.ndarray:
+    """(2, 8, 3) our hand's control curves as it starts (pre-shaped), in its base frame."""
+    return hand_curves((params or ControllerParams()).initial_state())
+
+
+def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
+               params: ControllerParams | None = None) -> StartPose:
+    """The start pose of a segment, with the hand in the controller's pre-shape."""
+    return start_pose(frame, start_curves(params), palm_height(), standoff)
+
+
+def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
+                       surface_vertices: np.ndarray, surface_triangles: np.ndarray,
+                       clearance: float = DEFAULT_CLEARANCE,
+                       standoff: float = DEFAULT_STANDOFF, refined: bool = False,
+                       footprint: tuple[float, float] | None = None,
+                       params: ControllerParams | None = None,
+                       approach_fallback: bool = False) -> list[SegmentPlan]:
+    """:func:`grasping.planning.plan_segments` for loop ``loop`` of a LoopSet, with our hand
+    pre-shaped as ``params`` has it (see that function for the other arguments)."""
+    pts = loops.refined[loop] if refined else loops.loops[loop].points
+    return planning.plan_segments(points, pts, loop, surface_vertices, surface_triangles,
+                                  start_curves(params), palm_height(), clearance, standoff,
+                                  footprint, approach_fallback)
