@@ -26,6 +26,8 @@ html_static_path: list[str] = []
 napoleon_google_docstring = True
 napoleon_numpy_docstring = False
 napoleon_use_rtype = False
+# The systems' port lists read like arguments: one entry a port, with its type and meaning.
+napoleon_custom_sections = [("Input ports", "params_style"), ("Output ports", "params_style")]
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 autodoc_default_options = {"members": True, "show-inheritance": False}

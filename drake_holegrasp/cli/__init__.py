@@ -1,4 +1,4 @@
-"""The ``holegrasp`` command.
+"""The ``holegrasp`` command::
 
     holegrasp loops INPUT [--max-edge M] [--points N --noise S --seed K] [--json OUT] [--html OUT]
     holegrasp grasp INPUT [--loop I] [--segment K] [--record OUT.html] [--json OUT.json]
@@ -37,6 +37,8 @@ from .options import (
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``holegrasp`` argument parser: one sub-command each (loops, grasp, hypotheses, batch,
+    experiment)."""
     parser = argparse.ArgumentParser(
         prog="holegrasp",
         description="Caging grasps on objects with holes (Pokorny, Stork, Kragic) in Drake.",
@@ -112,6 +114,8 @@ def _check_outputs(args: argparse.Namespace) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the ``holegrasp`` command on ``argv`` (default: the process's); returns the exit code: 0,
+    2 for bad input (one line), 1 for a bug, 130 on Ctrl-C."""
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)

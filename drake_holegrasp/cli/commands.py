@@ -28,6 +28,7 @@ from .options import (
 
 
 def cmd_loops(args: argparse.Namespace) -> int:
+    """``holegrasp loops``: the loops of an input, printed, and as JSON and an HTML scene."""
     t0 = time.perf_counter()
     src = resolve_source(args)
     t1 = time.perf_counter()
@@ -96,6 +97,7 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
 
 
 def cmd_grasp(args: argparse.Namespace) -> int:
+    """``holegrasp grasp``: one grasp hypothesis simulated, with its JSON, recording and plot."""
     from ..sim.grasp_run import run_grasp
     from ..topology import compute_loop_set
 
@@ -145,6 +147,8 @@ def cmd_grasp(args: argparse.Namespace) -> int:
 
 
 def cmd_hypotheses(args: argparse.Namespace) -> int:
+    """``holegrasp hypotheses``: Procedure 1 on one input, ranked, with its recordings and index
+    page."""
     from ..experiments.procedure1 import record_best, run_procedure1
 
     src = resolve_source(args)
@@ -183,6 +187,7 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
 
 
 def cmd_batch(args: argparse.Namespace) -> int:
+    """``holegrasp batch``: Procedure 1 on every object of a set, with a summary across them."""
     from ..experiments.batch import run_batch
 
     config = run_config(args, procedure1=True)

@@ -49,6 +49,8 @@ def _refuse_ignored_flags(args: argparse.Namespace) -> None:
 
 
 def cmd_experiment(args: argparse.Namespace) -> int:
+    """``holegrasp experiment NAME``: one of the paper's experiments, the baselines or the
+    benchmark, with its report."""
     from ..experiments import paper
 
     _refuse_ignored_flags(args)
@@ -95,6 +97,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
 
 def add_experiment_parser(sub) -> None:
+    """Add the ``experiment`` sub-command and its options."""
     p = sub.add_parser("experiment", help="the paper's experiments, with a report")
     p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
                                     "controller-ablation", "baselines", "benchmark"])

@@ -25,6 +25,7 @@ DEFAULTS = GraspConfig()
 
 
 def positive_int(text: str) -> int:
+    """An argparse type: a whole number above zero."""
     try:
         v = int(text)
     except ValueError:
@@ -56,6 +57,7 @@ def _non_negative_number(text: str) -> float:
 
 
 def non_negative_int(text: str) -> int:
+    """An argparse type: a whole number, zero or more."""
     try:
         v = int(text)
     except ValueError:
@@ -119,6 +121,7 @@ def resolve_max_edge_arg(points, max_edge) -> float:
 
 
 def add_input_args(p: argparse.ArgumentParser) -> None:
+    """The INPUT argument and the options of how it is read and sampled."""
     p.add_argument("input", metavar="INPUT",
                    help="point cloud (.npy .ply .xyz .txt), mesh (.obj .stl .ply), or one of: "
                    + ", ".join(sorted(BUILTIN_OBJECTS)))
@@ -126,6 +129,7 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 
 def add_sampling_args(p: argparse.ArgumentParser) -> None:
+    """The options of how an input is read, sampled and turned into loops."""
     p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
                    help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
                    "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
@@ -164,6 +168,7 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
 
 
 def resolve_source(args: argparse.Namespace):
+    """The object the command's INPUT names, read and sampled as the options say."""
     return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
                          units=args.units, voxel=args.voxel, max_points=args.max_points,
                          package_paths=args.package_path, strict_paths=args.strict_paths)
@@ -267,6 +272,7 @@ def engine(args: argparse.Namespace):
 
 
 def add_engine_args(p: argparse.ArgumentParser) -> None:
+    """The options of the engine that runs hypotheses: local processes or a Dask cluster."""
     p.add_argument("--workers", type=positive_int, default=2, help="processes (default 2)")
     p.add_argument("--executor", choices=["local", "dask"], default="local",
                    help="local: a process pool on this machine; dask: a Dask cluster (a "
@@ -281,6 +287,7 @@ def add_engine_args(p: argparse.ArgumentParser) -> None:
 
 
 def add_finish_args(p: argparse.ArgumentParser, score: bool = True) -> None:
+    """The options of how a hypothesis is finished and scored (``--finish``, ``--no-score``)."""
     p.add_argument("--finish", choices=list(FINISHES), default="best-of",
                    help="best-of (default): the controller's grasp and, unless it holds the "
                    "escape test's full load, the straight approach-and-close from the same "
@@ -293,6 +300,7 @@ def add_finish_args(p: argparse.ArgumentParser, score: bool = True) -> None:
 
 
 def add_controller_arg(p: argparse.ArgumentParser) -> None:
+    """The ``--controller`` option: a named controller configuration."""
     p.add_argument("--controller", choices=list(CONTROLLERS), default="ours",
                    help="controller configuration: ours (default: the paper's with task "
                    "weights W), paper (plain J^T), paper-eq5 (Eq. 5 as printed), or an "

@@ -191,6 +191,8 @@ def _pct_ci(f: dict) -> str:
 
 
 def baselines_table(table: dict, objects, methods=METHODS) -> list[str]:
+    """The report's table: per object and pooled, each method's caged share and whether its top-
+    ranked grasp holds."""
     lines = ["| object | method | simulated | GLI >= 1.0 | caged [95 % CI] | top-ranked holds "
              "| simulated s | median wall s / attempt |", "|---|---|---|---|---|---|---|---|"]
     for name in [*objects, "all"]:
@@ -224,6 +226,8 @@ def cage_margin(table: dict, objects, ours: str = "ours",
 
 
 def conclusion(table: dict, objects, methods=METHODS) -> list[str]:
+    """The report's conclusion, read from the pooled figures: which method cages most, and by how
+    much."""
     if "ours" not in methods or "approach-and-close" not in methods:
         return []
     margin, per = cage_margin(table, objects)
@@ -324,6 +328,8 @@ def score_comparison(out: Path, objects, methods) -> dict:
 
 
 def score_lines(doc: dict) -> list[str]:
+    """The report's section on which score tells grasps that hold: each score's AUROC against the
+    cage test."""
     if not doc["grasps"]:
         return []
     lines = ["## Which score tells grasps that hold", "",

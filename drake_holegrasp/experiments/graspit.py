@@ -75,7 +75,7 @@ def _draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, p0: np.ndarr
 
 
 def linking_with_loops(g, result, loops: list[np.ndarray], scratch) -> list[float]:
-    """Max |GLI| of the final hand's control curves with each loop (the judge's)."""
+    """Max abs(GLI) of the final hand's control curves with each loop (the judge's)."""
     g.scene.hand.set_final_grasp(scratch, result)
     curves = g.scene.hand.control_curves(scratch)
     return [max(abs(gauss_linking(c, loop, False, True)) for c in curves) for loop in loops]

@@ -18,6 +18,7 @@ _WORKER: dict = {}
 
 
 def init_worker(points, vertices, faces, loops, config) -> None:
+    """Set up a worker process for one object's hypotheses (its cloud, mesh, loops and config)."""
     logging.getLogger("drake").setLevel(logging.WARNING)
     for key in [k for k in _WORKER if k.startswith("diagram_")]:
         _WORKER[key].release()  # a new object: free the last one's diagram data
@@ -57,6 +58,8 @@ def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
 
 
 def run_hypothesis(task: tuple[int, int, float]) -> dict:
+    """Run one (loop, segment, approach) hypothesis on this worker's object; returns its JSON
+    record."""
     loop, segment, approach = task
     w = _WORKER
     cfg = w["config"]

@@ -352,6 +352,7 @@ def _csv_row(r: dict) -> dict:
 
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
+    """Write a run's ``hypotheses.json`` and ``hypotheses.csv`` (atomically)."""
     doc = {"config": config.to_json(), "provenance": provenance(),
            "betti": list(result.betti), "resolution": result.resolution,
            "loops": result.loops,

@@ -57,6 +57,7 @@ def summarise(out: Path) -> dict:
 
 
 def box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
+    """A box plot of max GLI per group, styled like the paper's figures, saved as PNG."""
     fig, ax = plt.subplots(figsize=(max(7.0, 0.45 * len(labels)), 3.6))
     present = [d if len(d) else [np.nan] for d in data]
     ax.boxplot(present, whis=(0, 100), widths=0.5)
@@ -132,6 +133,7 @@ def trace_plot(traces: dict, path: Path, title: str) -> None:
 
 
 def pose_bars(labels, generated, rejected, path: Path, title: str) -> None:
+    """Bars of initial, rejected and simulated poses per group, saved as PNG."""
     fig, ax = plt.subplots(figsize=(7, 3.2))
     x = np.arange(len(labels))
     ax.bar(x - 0.2, generated, 0.4, label="initial poses")
@@ -146,6 +148,7 @@ def pose_bars(labels, generated, rejected, path: Path, title: str) -> None:
 
 
 def fmt(x, pct=False):
+    """A figure for a report: two decimals, or a dash when there is none."""
     if x is None:
         return "n/a"
     return f"{100 * x:.0f} %" if pct else (f"{x:.2f}" if isinstance(x, float) else str(x))
@@ -204,6 +207,7 @@ def linking_vs_caging(gli: np.ndarray, caged: np.ndarray) -> dict:
 
 def cage_section(summaries: dict, names, out: Path,
                  plot_name: str = "cage_rate_by_linking.png") -> list[str]:
+    """The report's cage-test section: how well GLI predicts a frictionless cage, with its plot."""
     gli, caged = [], []
     for n in names:
         for g, c in zip(summaries[n]["gli"], summaries[n]["caged"]):
@@ -245,6 +249,7 @@ def cage_section(summaries: dict, names, out: Path,
 
 
 def common_notes() -> str:
+    """The notes every report ends with: how the runs were set up."""
     return "\n".join([
         "## How to read this",
         "",

@@ -212,7 +212,7 @@ class ValidationParams:
         escape_max_load: the escape-load ramps' full load (g).
         escape_duration: each escape-load ramp's length (s).
         escape_radius: the cage rule's ball around the palm (m) the loop must stay in.
-        min_linking: the cage rule's smallest |GLI| that still counts as linked.
+        min_linking: the cage rule's smallest abs(GLI) that still counts as linked.
         time_step: the test plant's step (s).
     """
 

@@ -2,7 +2,7 @@
 
 * w_j: winding number of the projection of control curve alpha_j onto the
   plane Pi_i, about M_i.
-* d: mean |<x - M_i, T_i>| over the control-curve vertices (distance to Pi_i).
+* d: mean ``|<x - M_i, T_i>|`` over the control-curve vertices (distance to Pi_i).
 * c: collision potential, zero when every hand sample point is more than
   ``influence`` (1 cm) from the object, rising smoothly towards contact:
   sum_k ((rho - delta_k) / rho)^2 over points with clearance delta_k < rho.

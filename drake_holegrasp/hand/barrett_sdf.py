@@ -288,6 +288,7 @@ def barrett_sdf_text() -> str:
 
 
 def write_barrett_sdf(path: Path = MODEL_PATH) -> Path:
+    """Write the BH8-280's SDFormat model (``models/barrett_bh8_280.sdf``) from the facts above."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(barrett_sdf_text())
     return path

@@ -111,6 +111,7 @@ def benchmark_object(name: str) -> BenchmarkObject:
 
 
 def file_sha256(path: Path) -> str:
+    """The SHA-256 of a file's bytes (hex), as the benchmark set's manifest records it."""
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 

@@ -62,6 +62,7 @@ def mesh_spatial_inertia(mesh: trimesh.Trimesh, density: float) -> SpatialInerti
 
 
 def rigid_proximity(mu: float = 0.6) -> ProximityProperties:
+    """Proximity properties of a rigid hydroelastic object with Coulomb friction ``mu``."""
     props = ProximityProperties()
     AddRigidHydroelasticProperties(props)
     AddContactMaterial(dissipation=3.0, friction=CoulombFriction(mu, mu), properties=props)

@@ -20,6 +20,13 @@ CURVE_COLOURS = (Rgba(0.9, 0.1, 0.1, 1.0), Rgba(0.1, 0.3, 0.95, 1.0))
 class ControlCurveDrawer(LeafSystem):
     """Periodically draws alpha_1 and alpha_2; in a recording, one slice at a time.
 
+    .. pydrake_system::
+
+        name: ControlCurveDrawer
+        input_ports:
+        - plant_state
+        - start_pose
+
     Input ports:
         plant_state: the plant's full state.
         start_pose: X_WS of this run (optional; see HandStateReader).

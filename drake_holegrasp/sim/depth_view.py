@@ -60,6 +60,14 @@ def view_pose(target, distance: float, azimuth_deg: float, elevation_deg: float)
 class PointCloudNoise(LeafSystem):
     """Keeps the finite points of a cloud, subsamples them, adds Gaussian noise.
 
+    .. pydrake_system::
+
+        name: PointCloudNoise
+        input_ports:
+        - point_cloud
+        output_ports:
+        - point_cloud
+
     Input ports:
         point_cloud: AbstractValue[PointCloud] (e.g. from DepthImageToPointCloud).
     Output ports:

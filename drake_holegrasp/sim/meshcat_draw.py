@@ -22,6 +22,7 @@ LOOP_COLOURS = np.array([
 
 
 def loop_colour(i: int, alpha: float = 1.0) -> Rgba:
+    """The colour of loop ``i`` in a scene (a cycle of distinct colours)."""
     r, g, b = LOOP_COLOURS[i % len(LOOP_COLOURS)]
     return Rgba(float(r), float(g), float(b), alpha)
 

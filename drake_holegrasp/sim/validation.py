@@ -53,6 +53,13 @@ class HoldSource(LeafSystem):
     Both the perturbation and the held posture are abstract parameters of the context
     (``set_hold``), so one diagram serves every hypothesis and perturbation.
 
+    .. pydrake_system::
+
+        name: HoldSource
+        output_ports:
+        - spatial_forces
+        - desired_state
+
     Output ports:
         spatial_forces: the perturbation's wrench on the object.
         desired_state: the hand held at ``p_hold`` (the base shaken by the perturbation).

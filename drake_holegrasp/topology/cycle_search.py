@@ -81,7 +81,7 @@ def shortest_cycle_per_class(search: CycleSearch, roots: np.ndarray, g: int,
     basis, whose longest element U bounds the rest: later roots search to
     U / 2 * (1 + reach), so each also certifies the length m_r of its shortest
     non-trivial candidate, or that m_r > U * (1 + reach). A non-trivial cycle through
-    another root s gives a closed walk through r of length |C| + 2 d(r, s), whose
+    another root s gives a closed walk through r of length ``|C| + 2 d(r, s)``, whose
     fundamental cycles from r sum to its class, so one is non-trivial and no longer:
     every non-trivial cycle through s is at least m_r - 2 d(r, s) long, and s is
     skipped once that exceeds U.

@@ -49,7 +49,7 @@ def winding_number_gradient(
     """Winding number and its gradient with respect to the vertices and the centre.
 
     Each segment's angle is phi(a_{i+1}) - phi(a_i) with phi the polar angle,
-    whose gradient is (-a_y, a_x) / |a|^2; interior vertices cancel, so only the
+    whose gradient is (-a_y, a_x) / ``|a|^2``; interior vertices cancel, so only the
     two end vertices of an open curve have non-zero gradient (none for closed).
 
     Returns:
