@@ -70,7 +70,7 @@ class GraspConfig:
             Fig. 10). The obstruction test always uses the cloud's surface, and the
             physics always the true object.
         start_mode: ``"paper"``, the paper's start pose per segment; ``"sampled"``, the
-            sampled power-grasp baseline's (grasping.baselines), seeded by ``start_seed``
+            sampled power-grasp baseline's (grasping.sampled_grasps), seeded by ``start_seed``
             and the hypothesis.
         time_step: the plant's discrete step (s).
         control_period: the controller's period (s).

@@ -1,11 +1,11 @@
 """The headline table of results/README.md, generated from the committed summary files.
 
-    python results/headline.py            # print the table
-    python results/headline.py --write    # replace the table in results/README.md
+    python results/headline.py            # print the tables
+    python results/headline.py --write    # replace them in results/README.md and README.md
 
 Every figure comes from a file in results/ (summary.json, ablation.json, baselines.json, the
-adult chair's hypotheses.csv), so the README cannot drift from the runs; tests/test_results.py
-checks that the committed table is the one these files give. Standard library only.
+adult chair's hypotheses.csv), so neither README can drift from the runs; tests/test_results.py
+checks that the committed tables are the ones these files give. Standard library only.
 """
 
 from __future__ import annotations
@@ -17,7 +17,9 @@ from pathlib import Path
 
 RESULTS = Path(__file__).resolve().parent
 README = RESULTS / "README.md"
+PROJECT_README = RESULTS.parent / "README.md"
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
+SHORT_START, SHORT_END = "<!-- readme:start -->", "<!-- readme:end -->"
 
 
 def _objects(summary: dict) -> dict:
@@ -110,25 +112,71 @@ def rows() -> list[tuple[str, str]]:
     return out
 
 
+def _caged(summary: dict) -> str:
+    flags = [c for m in _objects(summary).values() for c in m.get("caged", []) if c is not None]
+    return f"{sum(flags)} of {len(flags)} grasps caged without friction"
+
+
+def short_rows() -> list[tuple[str, str]]:
+    """(set, figures) rows of the project README's short table."""
+    five = _load("five_objects/summary.json")
+    loops = ", ".join(f"{n} {m['loops']}" for n, m in _objects(five).items())
+    out = [("five objects", f"{_caged(five)}; loops: {loops}"),
+           ("third-party objects", _caged(_load("real_objects/summary.json")))]
+    baselines = _load("baselines/baselines.json")
+    methods = {m: t["all"] for m, t in baselines.items() if m not in ("provenance", "graspit")}
+    sizes = {t["simulated"] for t in methods.values()}
+    each = f" of {sizes.pop()} each" if len(sizes) == 1 else ""
+    text = ", ".join(f"{m} {_pct(t['cage_rate'])}" + ("" if each else f" of {t['simulated']}")
+                     for m, t in methods.items()) + each
+    if "graspit" in baselines and "top_holds" in methods.get("ours", {}):
+        g = baselines["graspit"]["all"]
+        text += (f"; GraspIt!-style best-scored grasp holds on {g['top_holds']} of "
+                 f"{g['objects']} objects, ours' top-ranked on {methods['ours']['top_holds']}")
+    out.append(("baselines, caged without friction", text))
+    if (RESULTS / "benchmark" / "summary.json").exists():
+        b = _load("benchmark/summary.json")["pooled"]
+        cage, dex = b["cage"]["solved_share"], b["dexgraspbench"]["solved_share"]
+        out.append((f"caging benchmark ({b['objects']} third-party objects)",
+                    f"solved (best-ranked grasp holds): cage {cage['k']} "
+                    f"({_pct(cage['share'])}), DexGraspBench {dex['k']} ({_pct(dex['share'])})"))
+    return out
+
+
+def _table(start: str, end: str, table_rows) -> str:
+    lines = [start, "", "| set | figures |", "|---|---|"]
+    lines += [f"| {name} | {text} |" for name, text in table_rows]
+    return "\n".join(lines + ["", end])
+
+
 def table() -> str:
-    lines = [START, "", "| set | figures |", "|---|---|"]
-    lines += [f"| {name} | {text} |" for name, text in rows()]
-    return "\n".join(lines + ["", END])
+    """results/README.md's headline table."""
+    return _table(START, END, rows())
+
+
+def short_table() -> str:
+    """The project README's table."""
+    return _table(SHORT_START, SHORT_END, short_rows())
+
+
+def _replace(path: Path, start: str, end: str, text: str) -> bool:
+    readme = path.read_text()
+    if start not in readme or end not in readme:
+        print(f"{path} has no {start} ... {end} block", file=sys.stderr)
+        return False
+    head, rest = readme.split(start, 1)
+    path.write_text(head + text + rest.split(end, 1)[1])
+    print(f"wrote the table of {path}")
+    return True
 
 
 def main(argv: list[str]) -> int:
-    text = table()
     if "--write" not in argv:
-        print(text)
+        print(table() + "\n\n" + short_table())
         return 0
-    readme = README.read_text()
-    if START not in readme or END not in readme:
-        print(f"{README} has no {START} ... {END} block", file=sys.stderr)
-        return 1
-    head, rest = readme.split(START, 1)
-    README.write_text(head + text + rest.split(END, 1)[1])
-    print(f"wrote the headline table of {README}")
-    return 0
+    ok = _replace(README, START, END, table())
+    ok = _replace(PROJECT_README, SHORT_START, SHORT_END, short_table()) and ok
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every committed result from scratch (about 85 min on 2 cores without the
-# ablation, measured at 25a1d18).
+# Regenerate every committed result from scratch (how long it took: docs/design/history.md).
 # Usage: bash results/regenerate.sh   (from the repository root, after `make install`)
 # Runs resume: an interrupted regeneration picks up where it stopped, and a folder run with
 # other settings (or another loop set) is refused. FRESH=1 deletes the run databases and logs

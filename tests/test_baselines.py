@@ -19,7 +19,7 @@ from drake_holegrasp.experiments.baselines import (
     spent_simulated_time,
 )
 from drake_holegrasp.experiments.methods import METHODS, PROCEDURE_METHODS
-from drake_holegrasp.grasping.baselines import sampled_direction, sampled_start_pose
+from drake_holegrasp.grasping.sampled_grasps import sampled_direction, sampled_start_pose
 from drake_holegrasp.grasping.task_map import CONTROLLERS
 
 

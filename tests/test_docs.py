@@ -35,3 +35,18 @@ def test_every_system_documents_its_ports_in_a_pydrake_system_block():
     assert len(systems) >= 7
     missing = [name for name, obj in systems if ".. pydrake_system::" not in obj.__doc__]
     assert not missing, missing
+
+
+def test_the_api_pages_list_every_module():
+    """docs/api is what tools/api_pages.py writes for today's modules (run it after adding,
+    moving or renaming one)."""
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    spec = importlib.util.spec_from_file_location("api_pages", root / "tools" / "api_pages.py")
+    api_pages = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(api_pages)
+    for name, text in api_pages.pages().items():
+        assert (root / "docs" / "api" / name).read_text() == text, (
+            f"docs/api/{name} is stale: run python tools/api_pages.py")

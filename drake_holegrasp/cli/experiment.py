@@ -79,16 +79,16 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
         report = partial_view_experiment(args.out, **kwargs)
     elif args.name == "baselines":
-        from ..experiments.baselines import baselines_experiment
+        from ..experiments.baselines import BASELINE_HYPOTHESES, baselines_experiment
 
         report = baselines_experiment(args.out, workers=args.workers, cage=args.cage,
-                                      max_hypotheses=args.max_hypotheses or 10,
+                                      max_hypotheses=args.max_hypotheses or BASELINE_HYPOTHESES,
                                       methods=args.methods or METHODS)
     elif args.name == "controller-ablation":
-        from ..experiments.ablation import controller_ablation
+        from ..experiments.ablation import ABLATION_HYPOTHESES, controller_ablation
 
         report = controller_ablation(args.out, workers=args.workers, cage=True,
-                                     max_hypotheses=args.max_hypotheses or 8)
+                                     max_hypotheses=args.max_hypotheses or ABLATION_HYPOTHESES)
     else:  # argparse restricts the choices
         raise HolegraspError(f"unknown experiment {args.name!r}")
     index = write_index(report.parent)

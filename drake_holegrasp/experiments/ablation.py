@@ -32,9 +32,13 @@ ROW_LABELS = {
 }
 
 
+#: Hypotheses per object of the ablation (evenly spaced), as the committed run has them.
+ABLATION_HYPOTHESES = 8
+
+
 def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_torus", "toy",
                                                   "cup"),
-                        rows=ABLATION_ROWS, max_hypotheses: int | None = 8,
+                        rows=ABLATION_ROWS, max_hypotheses: int | None = ABLATION_HYPOTHESES,
                         cage: bool = True, workers: int = 2, points: int = DEFAULT_POINTS,
                         noise: float = PAPER_NOISE, seed: int = 0) -> Path:
     """Run the ablation; writes ``<row>/<object>/hypotheses.json``, ``ablation.json``

@@ -64,8 +64,13 @@ def spent_simulated_time(records: list[dict]) -> float:
                      for r in records if r.get("max_linking") is not None))
 
 
+#: Hypotheses per object and method (evenly spaced), as the committed run has them.
+BASELINE_HYPOTHESES = 10
+
+
 def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
-                         max_hypotheses: int | None = 10, cage: bool = True, workers: int = 2,
+                         max_hypotheses: int | None = BASELINE_HYPOTHESES, cage: bool = True,
+                         workers: int = 2,
                          points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
                          methods=METHODS) -> Path:
     """Run ``methods`` on ``objects``; writes ``<method>/<object>/``, plots,

@@ -28,8 +28,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from tqdm import tqdm
 
 from ..config import GraspConfig, straight_finish
-from ..grasping.baselines import sampled_start_pose
 from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon, object_centre_and_radius
+from ..grasping.sampled_grasps import sampled_start_pose
 from ..hand.layout import palm_height
 from ..objects.cache import write_atomically
 from ..topology.linking import gauss_linking

@@ -9,12 +9,11 @@ to M_i meets the filtered Delaunay surface farther than ``clearance`` from
 M_i (nearer hits are the loop's own surface). The paper's text gives 30 cm,
 which can never reject on a small object; the clearance is a parameter. On
 a thick ring (a 7 cm tube) every approach is rejected, since the line from
-outside crosses the ring's own tube beyond the clearance. Ignoring the
-material at M up to 15 cm (the widest bar the BH8-280 wraps) was tried: it
-accepted all 6 approaches to pybullet's torus, of which 1 reached GLI >= 0.75,
-and 4 approaches through the double torus's junction, of which none did. What does
-work is another approach in the same plane (``planning.FALLBACK_APPROACHES``): along
-the torus's axis, the hand wraps the tube through the hole.
+outside crosses the ring's own tube beyond the clearance. Ignoring more of the
+material at M lets those approaches through but they do not link (what was tried:
+``docs/design/history.md``); another approach in the same plane
+(``planning.FALLBACK_APPROACHES``) does: along the torus's axis, the hand wraps the tube
+through the hole.
 """
 
 from __future__ import annotations

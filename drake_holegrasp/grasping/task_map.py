@@ -113,13 +113,9 @@ class ControllerParams:
 
     The paper's update is p <- p + alpha J^T (g_t - Gamma) with the step clamped
     (Sec. V-B). Ours is that equation with one named change, the task weights W. The
-    controller ablation (``benchmarks/controller_ablation.py``, ``results/
-    controller_ablation``) measured, on 40 cage-tested hypotheses of the five objects:
-    W raises the share with GLI >= 0.75 from 65 % to 82 %, GLI >= 1.0 from 65 % to 75 %
-    and the cage rate from 45 % to 57 %; without the step clamp 9 in 40 reach 0.75; a
-    tracking band (the target held near the measured state) linked as many and caged five
-    more, at 28 % more time (one and two fewer linked at an 8 ms step, level at 4 ms),
-    so it is off by default (see :data:`CONTROLLERS`).
+    controller ablation (``holegrasp experiment controller-ablation``; its committed report
+    is ``results/controller_ablation/report.md``) measures what W, the step clamp and a
+    tracking band each change; the band is off by default (see :data:`CONTROLLERS`).
 
     Attributes:
         delta: winding increase asked for at each step (the paper's 0.8).

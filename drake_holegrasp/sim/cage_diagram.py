@@ -23,7 +23,7 @@ from ..topology.linking import gauss_linking
 from .scene import make_hand_scene
 from .validation import HoldSource
 
-# 4 ms: the same 20/20 outcomes as 2 ms on the cup's grasp, in 3.3 s instead of 5.6 s.
+# The cage test's plant step (benchmarks/validation_speed.py compares its verdicts with finer ones).
 CAGE_TIME_STEP = 0.004
 
 

@@ -11,7 +11,7 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, Rgba
 from pydrake.systems.framework import LeafSystem
 
 from ..hand.plant import BarrettHand
-from ..systems.hand_reader import HandStateReader
+from ..systems.hand_state_reader import HandStateReader
 from .meshcat_draw import draw_tube
 
 CURVE_COLOURS = (Rgba(0.9, 0.1, 0.1, 1.0), Rgba(0.1, 0.3, 0.95, 1.0))

@@ -25,9 +25,9 @@ from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from ..config import GraspConfig
-from ..grasping.baselines import sampled_start_pose
 from ..grasping.distance import MeshDistanceField, object_distance, potential_field
 from ..grasping.frames import SegmentFrame, loop_segment_frame
+from ..grasping.sampled_grasps import sampled_start_pose
 from ..grasping.start_pose import StartPose
 from ..hand.layout import palm_height
 from ..hand.planning import plan_start
@@ -76,7 +76,7 @@ class TopologicalGrasp:
     outputs: dict[str, OutputPort]
 
     @property
-    def hand_readers(self) -> tuple:
+    def hand_state_readers(self) -> tuple:
         """The systems that pose the hand: each has ``plant_state`` (connected) and
         ``start_pose`` (optional; unconnected, the pose the hand was added with)."""
         return (self.coordinates, self.auto_grasp, self.linking)
@@ -86,7 +86,7 @@ class TopologicalGrasp:
         """Export one ``start_pose`` input feeding every hand reader (and ``more_readers``),
         for a diagram that serves many start poses (set it with the plant's start frame,
         as :meth:`GraspDiagram.set_start_pose` does)."""
-        readers = (*self.hand_readers, *more_readers)
+        readers = (*self.hand_state_readers, *more_readers)
         start_in = builder.ExportInput(readers[0].GetInputPort("start_pose"), name)
         for system in readers[1:]:
             builder.ConnectInput(start_in, system.GetInputPort("start_pose"))

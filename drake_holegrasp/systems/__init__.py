@@ -4,7 +4,7 @@ from .auto_grasp import AutoGrasp, AutoGraspParams, Phase
 from .controller import JacobianTransposeController
 from .linking_monitor import LinkingMonitor
 from .loop_extractor import LoopExtractor, LoopSet, cloud_points, to_point_cloud
-from .segment_target import SegmentSelector
+from .segment_selector import SegmentSelector
 from .topology_coordinates import TopologyCoordinates
 from .torque_switch import TorqueSwitch
 

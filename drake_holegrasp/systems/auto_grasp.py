@@ -14,7 +14,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from ..grasping.closing import AutoGraspParams
 from ..hand.layout import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER
 from ..hand.plant import BarrettHand
-from .hand_reader import HandStateReader
+from .hand_state_reader import HandStateReader
 
 __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
 

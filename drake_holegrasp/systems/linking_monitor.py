@@ -7,8 +7,8 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..hand.plant import BarrettHand
 from ..topology.linking import gauss_linking
-from .hand_reader import HandStateReader
-from .segment_target import PLACEHOLDER_SEGMENT
+from .hand_state_reader import HandStateReader
+from .segment_selector import PLACEHOLDER_SEGMENT
 
 
 class LinkingMonitor(LeafSystem):

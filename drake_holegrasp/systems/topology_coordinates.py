@@ -10,8 +10,8 @@ from ..grasping.distance import MeshDistanceField
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
 from ..hand.layout import STATE_SIZE
 from ..hand.plant import BarrettHand
-from .hand_reader import HandStateReader
-from .segment_target import PLACEHOLDER_SEGMENT
+from .hand_state_reader import HandStateReader
+from .segment_selector import PLACEHOLDER_SEGMENT
 
 
 class TopologyCoordinates(LeafSystem):

@@ -7,12 +7,11 @@ column the set of its edges, the pivot its youngest edge; a nonzero reduced
 column pairs (pivot edge, triangle) into the bar [len(edge), value(triangle)).
 
 Automatic scale: a bar is a real hole when it lives at least ``min_ratio``
-(3) times longer than it took to form (death / birth, scale free). On the
-sampled built-in objects noise bars stay below 2.5 and holes are at 3.3 or
-more; a largest-gap split was tried first and cut the chair's seven holes at
-four on one seed, so the ratio threshold is what decides. max_edge is then
-chosen inside the range where every real hole is alive, where the fewest
-noise bars are (the quietest scale, centred).
+(3) times longer than it took to form (death / birth, scale free); a threshold on
+the ratio, not the largest gap between bars, decides (``benchmarks/hole_tests.py``
+compares them against the voxel oracle). max_edge is then chosen inside the range
+where every real hole is alive, where the fewest noise bars are (the quietest
+scale, centred).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Benchmark: Procedure 1 wall times (targets: 100 % cup <= 60 s on 2 workers;
 the whole five-objects experiment <= 20 min).
 
-    python benchmarks/procedure1.py [--five-objects]
+    python benchmarks/procedure1_speed.py [--five-objects]
 """
 
 from __future__ import annotations
