@@ -99,11 +99,13 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
                         spent_simulated_time(results["ours"].records), out / "graspit" / name,
                         configs["ours"].grasp, seed, label=f"graspit {name}")
     shown = [m for m in METHODS if m in methods or (m == "ours" and "graspit" in methods)]
-    table = read_baselines(out, objects, shown)
+    simulated = [m for m in shown if m != "graspit"]
+    records = read_records(out, objects, simulated)  # every result file read once
+    table = read_baselines(out, objects, shown, records)
     write_atomically(out / "baselines.json", json.dumps({**table, "provenance": provenance()},
                                                    indent=1, allow_nan=False))
-    _plots(out, objects, shown)
-    scores = score_comparison(out, objects, [m for m in shown if m != "graspit"])
+    _plots(out, objects, simulated, records)
+    scores = score_comparison(out, objects, simulated, records)
     write_atomically(out / "scores.json", json.dumps(scores, indent=1, allow_nan=False))
     lines = ["# Is topology worth it? Variants and baselines on the same objects", "",
              f"{points} points, noise {noise} m, seed {seed}; "
@@ -129,18 +131,24 @@ def _records(out: Path, method: str, name: str) -> list[dict]:
             if h.get("max_linking") is not None]
 
 
+def read_records(out: Path, objects, methods) -> dict[tuple[str, str], list[dict]]:
+    """{(method, object): its simulated hypotheses' records}, each result file read once."""
+    return {(m, n): _records(out, m, n) for m in methods for n in objects}
+
+
 def _caged(record: dict) -> bool:
     return bool((record.get("cage") or {}).get("caged_without_friction"))
 
 
-def read_baselines(out: Path, objects, methods=METHODS) -> dict:
+def read_baselines(out: Path, objects, methods=METHODS, records: dict | None = None) -> dict:
     """Per method and object (and pooled): the figures, the failure breakdown, the cage
     rate's Wilson interval and whether the top-ranked grasp holds, read from the result
-    files; ``graspit`` from its plans."""
+    files (or ``records``, :func:`read_records`'s); ``graspit`` from its plans."""
     procedure = [m for m in methods if m != "graspit"]
+    records = records if records is not None else read_records(out, objects, procedure)
     table = read_ablation(out, procedure, objects)
     for method in procedure:
-        per_object = {n: _records(out, method, n) for n in objects}  # each file read once
+        per_object = {n: records[(method, n)] for n in objects}
         per_object["all"] = [h for n in objects for h in per_object[n]]
         for name, sims in per_object.items():
             f = table[method].get(name)
@@ -299,17 +307,18 @@ def graded_scores(records: list[dict]) -> dict[str, np.ndarray]:
             "max GLI": np.array([r["max_linking"] for r in records])}
 
 
-def score_comparison(out: Path, objects, methods) -> dict:
+def score_comparison(out: Path, objects, methods, records: dict | None = None) -> dict:
     """The graded scores and epsilon against the frictionless cage test, over every
     cage-tested grasp of ``methods``, and over the linked ones (GLI >= 1): AUROC of each,
-    and the ROC plot (``roc.png``)."""
+    and the ROC plot (``roc.png``). ``records``: :func:`read_records`'s (None reads them)."""
     from ..grasping.grasp_quality import grasp_epsilon, object_centre_and_radius
 
+    by_method = records if records is not None else read_records(out, objects, methods)
     records, eps = [], []
     for name in objects:
         mesh = None
         for method in methods:
-            for h in _records(out, method, name):
+            for h in by_method[(method, name)]:
                 if not h.get("cage") or not h.get("escape_load"):
                     continue
                 if mesh is None:
@@ -377,11 +386,11 @@ def _why(f: dict) -> str:
             f"{f.get('linked_escaped', 0)} linked but escaped")
 
 
-def _plots(out: Path, objects, methods=METHODS) -> None:
+def _plots(out: Path, objects, methods, records: dict) -> None:
     labels, data = [], []
     for name in objects:
         for method in methods:
-            gli = [h["max_linking"] for h in _records(out, method, name)]
+            gli = [h["max_linking"] for h in records[(method, name)]]
             if gli:
                 labels.append(f"{name[:8]}\n{method[:6]}")
                 data.append(gli)

@@ -161,18 +161,25 @@ def pooled(rows: list[dict]) -> dict:
     return out
 
 
-def score_aurocs(rows: list[dict]) -> dict:
-    """AUROC against the frictionless cage test, over every simulated grasp of ``rows``
-    and over the linked ones (GLI >= 1): Procedure 1's ranking (escape load, then GLI),
-    the escape load alone and GLI alone (None where a grasp was not scored)."""
+def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """The scores of every simulated grasp of ``rows`` and whether each was caged: Procedure
+    1's ranking (escape load, then GLI) and the escape load alone where every grasp was
+    scored, and GLI. Returns ({name: (n,)}, caged (n,))."""
     load = [x[0] for r in rows for x in r["load_caged"]]
     gli = np.array([g for r in rows for g, _ in r["gli_caged"]], float)
     caged = np.array([c for r in rows for _, c in r["gli_caged"]], bool)
-    linked = gli >= 1.0
     scores = {"max GLI": gli}
     if load and None not in load:
         scores = {"escape load, then GLI": lexicographic_scores(list(zip(load, gli))),
                   "escape load": np.array(load, float), **scores}
+    return scores, caged
+
+
+def score_aurocs(rows: list[dict]) -> dict:
+    """AUROC against the frictionless cage test, over every simulated grasp of ``rows``
+    and over the linked ones (GLI >= 1), of each of :func:`cage_scores`."""
+    scores, caged = cage_scores(rows)
+    linked = scores["max GLI"] >= 1.0
     return {"grasps": len(caged), "linked": int(linked.sum()),
             "all": {k: auroc(v, caged) for k, v in scores.items()},
             "linked_only": {k: auroc(v[linked], caged[linked]) for k, v in scores.items()}}
@@ -274,13 +281,10 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
          "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
     plot = _solved_plot(out, rows)
-    done = [r for r in rows if r["status"] == "done"]
-    pairs = [(x[0], g[0], x[1]) for r in done for x, g in zip(r["load_caged"], r["gli_caged"])
-             if x[0] is not None]
-    if pairs:
-        roc_plot({"escape load": [p[0] for p in pairs], "max GLI": [p[1] for p in pairs]},
-                 [p[2] for p in pairs], out / "roc.png",
-                 "Benchmark: ROC against the frictionless cage test")
+    scores, caged = cage_scores([r for r in rows if r["status"] == "done"])
+    if len(caged):
+        roc_plot({k: scores[k] for k in ("escape load", "max GLI") if k in scores}, caged,
+                 out / "roc.png", "Benchmark: ROC against the frictionless cage test")
     c, d = summary["cage"], summary["dexgraspbench"]
     lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
              f"{len(summary['packages'])} packages", "",
