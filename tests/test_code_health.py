@@ -48,3 +48,34 @@ def test_no_module_longer_than_400_lines():
     long = [f"{path.relative_to(PACKAGE)} ({n})" for path in sorted(PACKAGE.rglob("*.py"))
             if (n := len(path.read_text().splitlines())) > MAX_MODULE_LINES]
     assert not long, long
+
+
+#: The package's layers, bottom up: a module imports only from its own layer or lower ones
+#: (docs/design/layout.md). Lazy imports inside functions count too.
+RANK = {"errors": 0, "provenance": 0, "topology": 1, "objects": 2, "grasping": 3, "hand": 4,
+        "config": 5, "systems": 6, "sim": 7, "experiments": 8, "cli": 9}
+
+
+def _layer(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 and parts[0] == "drake_holegrasp" else None
+
+
+def test_imports_only_go_down_the_layers():
+    upward = []
+    for path, tree in _modules():
+        rel = path.relative_to(PACKAGE).with_suffix("")
+        here = ".".join(("drake_holegrasp", *rel.parts)).removesuffix(".__init__")
+        own = _layer(here)
+        if own is None:
+            continue
+        package = here if path.name == "__init__.py" else here.rsplit(".", 1)[0]
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.ImportFrom) or not node.level:
+                continue
+            base = package.split(".")[: len(package.split(".")) - node.level + 1]
+            target = ".".join(base + ([node.module] if node.module else []))
+            other = _layer(target)
+            if other is not None and RANK[other] > RANK[own]:
+                upward.append(f"{here} imports {target}")
+    assert not upward, upward
