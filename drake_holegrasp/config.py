@@ -20,6 +20,7 @@ from .grasping.planning import DEFAULT_CLEARANCE
 from .grasping.start_pose import DEFAULT_STANDOFF
 from .grasping.task_map import ControllerParams
 from .hand.barrett_sdf import FINGER_THICKNESS
+from .objects.sampling import SamplingParams
 from .topology import DEFAULT_MAX_EDGE
 from .topology.holes import DEFAULT_HOLE_RATIO
 from .topology.loops import DEFAULT_MAX_SEGMENT
@@ -80,6 +81,8 @@ class GraspConfig:
         settle_time: simulated time after the last finger closed (s).
         controller: the Jacobian-transpose controller's parameters (gains, weights).
         auto_grasp: the approach and closing settings.
+        sampling: how a mesh input was sampled into the cloud (points, noise, seed); None
+            for a cloud that was not sampled (a file's, a camera's).
     """
 
     max_edge: float | str = DEFAULT_MAX_EDGE
@@ -104,6 +107,7 @@ class GraspConfig:
     settle_time: float = 0.3
     controller: ControllerParams = field(default_factory=ControllerParams)
     auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
+    sampling: SamplingParams | None = field(default_factory=SamplingParams)
 
     def __post_init__(self):
         if self.start_mode not in ("paper", "sampled"):
@@ -172,7 +176,7 @@ def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the confi
     defaults = cls()
     for name, value in doc.items():
         default = getattr(defaults, name)
-        if is_dataclass(default):
+        if is_dataclass(default) and value is not None:
             value = config_from_dict(value, type(default), f"{where}: {name}")
         elif isinstance(value, list):
             value = tuple(value)

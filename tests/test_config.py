@@ -83,14 +83,21 @@ def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
     from drake_holegrasp.cli import main
     from drake_holegrasp.config import save_config
 
-    path = save_config(GraspConfig(max_time=0.5, clearance=0.07), tmp_path / "run.yaml")
+    from drake_holegrasp.objects import SamplingParams
+
+    config = GraspConfig(max_time=0.5, clearance=0.07, sampling=SamplingParams(900, 0.002, 3))
+    path = save_config(config, tmp_path / "run.yaml")
     out = tmp_path / "grasp.json"
     assert main(["grasp", "cup", "--segment", "0", "--config", str(path), "--json",
-                 str(out)]) == 0
+                 str(out), "--seed", "4"]) == 0
     import json
 
-    recorded = json.loads(out.read_text())["config"]
+    doc = json.loads(out.read_text())
+    recorded = doc["config"]
     assert recorded["max_time"] == 0.5 and recorded["clearance"] == 0.07
+    # the file's sampling, with the seed written on the command line on top
+    assert recorded["sampling"] == {"points": 900, "noise": 0.002, "seed": 4}
+    assert doc["input"]["points"] == 900 and doc["input"]["seed"] == 4
 
 
 def _step(params, gamma, jac):

@@ -101,8 +101,9 @@ def cmd_grasp(args: argparse.Namespace) -> int:
     from ..sim.grasp_run import run_grasp
     from ..topology import compute_loop_set
 
-    src = resolve_source(args)
     config = run_config(args)
+    src = resolve_source(args)
+    config = replace(config, sampling=None) if src.kind == "points" else config
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
     config = replace(config, max_edge=args.max_edge)
     loops = compute_loop_set(src.points, **config.loop_options())
@@ -151,8 +152,9 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     page."""
     from ..experiments.procedure1 import record_best, run_procedure1
 
-    src = resolve_source(args)
     config = run_config(args, procedure1=True)
+    src = resolve_source(args)
+    config = replace(config, sampling=None) if src.kind == "points" else config
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
     config = replace(config, max_edge=args.max_edge, object_mass=src.mass)
     out = Path(args.out)

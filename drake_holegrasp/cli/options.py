@@ -11,7 +11,7 @@ from pathlib import Path
 from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
-from ..objects import BUILTIN_OBJECTS, DEFAULT_POINTS, resolve_input
+from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
 from ..topology import (
     DEFAULT_MAX_EDGE,
     MAX_EDGE_MODES,
@@ -22,6 +22,7 @@ from ..topology import (
 from ..topology.loops import HOLE_MODES
 
 DEFAULTS = GraspConfig()
+SAMPLING = SamplingParams()
 
 
 def positive_int(text: str) -> int:
@@ -136,11 +137,14 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "nearest neighbour, "
                    "so the scale follows the sampling and holes a finger passes stay open; "
                    "'auto': chosen from the persistence of H1")
-    p.add_argument("--points", type=positive_int, default=DEFAULT_POINTS,
-                   help=f"points sampled from a mesh or built-in object (default {DEFAULT_POINTS})")
-    p.add_argument("--noise", type=_non_negative_number, default=0.0,
-                   help="std. dev. of Gaussian noise added to sampled points, metres (default 0)")
-    p.add_argument("--seed", type=non_negative_int, default=0, help="sampling seed (default 0)")
+    p.add_argument("--points", type=positive_int, default=SAMPLING.points,
+                   help="points sampled from a mesh or built-in object "
+                   f"(default {SAMPLING.points})")
+    p.add_argument("--noise", type=_non_negative_number, default=SAMPLING.noise,
+                   help="std. dev. of Gaussian noise added to sampled points, metres "
+                   f"(default {SAMPLING.noise:g})")
+    p.add_argument("--seed", type=non_negative_int, default=SAMPLING.seed,
+                   help=f"sampling seed (default {SAMPLING.seed})")
     p.add_argument("--scale", type=_positive_number, default=1.0,
                    help="scale factor for any input, after --units (e.g. 2.5, the paper's mug)")
     p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
@@ -214,8 +218,8 @@ def given_options(parser: argparse.ArgumentParser, argv: list[str]) -> set[str]:
 def run_config(args: argparse.Namespace, procedure1: bool = False):
     """The run's settings: ``--config FILE`` if given (every setting it leaves out at its
     default), with the flags written on the command line on top; without a file, the flags
-    and their defaults. Also sets ``args.max_edge`` to the config's (the commands resolve
-    it against the cloud).
+    and their defaults. Also sets ``args.max_edge`` (the commands resolve it against the
+    cloud) and the sampling options to the config's, so the input is read as it says.
 
     Returns:
         A GraspConfig, or a Procedure1Config with ``procedure1``.
@@ -235,6 +239,9 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
         given = getattr(args, "given", set())
         base = load_config(args.config, cls)
         settings = {k: get(args) for k, (dest, get) in flags.items() if dest in given}
+    sampled = {k: getattr(args, k) for k in ("points", "noise", "seed")
+               if getattr(args, "config", None) is None or k in getattr(args, "given", set())}
+    settings["sampling"] = replace(base.sampling or SamplingParams(), **sampled)
     merged = {**{k: getattr(base, k) for k in flags}, **settings}
     if procedure1 and merged["finish"] == "best-of" and not merged["score"]:
         raise HolegraspError("--no-score needs --finish controller: the best-of finish "
@@ -246,6 +253,8 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
                              f"settling ({config.settle_time:g} s) and one control step: "
                              f"give at least {shortest:g} s (default {DEFAULTS.max_time:g})")
     args.max_edge = config.max_edge
+    args.points, args.noise, args.seed = (config.sampling.points, config.sampling.noise,
+                                          config.sampling.seed)
     return config
 
 

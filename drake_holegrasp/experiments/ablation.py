@@ -16,7 +16,7 @@ import numpy as np
 from ..grasping.task_map import CONTROLLERS
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
-from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..provenance import provenance, provenance_line
 from .procedure1 import Procedure1Config, run_procedure1
 from .reporting import fmt
@@ -52,7 +52,8 @@ def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_t
     for row in rows:
         # The controller's grasp alone, so that the rows differ in the controller only.
         config = Procedure1Config(controller=CONTROLLERS[row], max_hypotheses=max_hypotheses,
-                                  cage=cage, finish="controller")
+                                  cage=cage, finish="controller",
+                                  sampling=SamplingParams(points, noise, seed))
         for name, (pts, mesh) in clouds.items():
             run_procedure1(pts, mesh, out / row / name, config, workers=workers,
                            label=f"{row} {name}")

@@ -31,7 +31,7 @@ from ..config import straight_finish
 from ..grasping.task_map import CONTROLLERS
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
-from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..provenance import provenance, provenance_line
 from .ablation import read_ablation
 from .escape_analysis import escape_lines, escaped_grasps
@@ -45,10 +45,11 @@ from .statistics import auroc, lexicographic_scores, wilson_interval
 BUILTIN_SET = ("chair", "scissors", "double_torus", "toy", "cup")
 
 
-def method_configs(max_hypotheses: int | None, cage: bool,
-                   seed: int = 0) -> dict[str, Procedure1Config]:
-    """The Procedure 1 methods' settings (every one scored, so all can be ranked)."""
-    ours = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage)
+def method_configs(max_hypotheses: int | None, cage: bool, seed: int = 0,
+                   sampling: SamplingParams | None = None) -> dict[str, Procedure1Config]:
+    """The Procedure 1 methods' settings (each scored, so all can be ranked) on the clouds."""
+    ours = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
+                            sampling=sampling or SamplingParams())
     topological = replace(ours, finish="controller")
     approach = straight_finish(topological)
     return {"ours": ours, "topological": topological,
@@ -85,7 +86,7 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
                          f"{', '.join(METHODS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    configs = method_configs(max_hypotheses, cage, seed)
+    configs = method_configs(max_hypotheses, cage, seed, SamplingParams(points, noise, seed))
     procedure = [m for m in PROCEDURE_METHODS
                  if m in methods or (m == "ours" and "graspit" in methods)]
     for name in objects:

@@ -31,10 +31,11 @@ from ..errors import UnknownObjectError, one_line  # noqa: E402
 from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
-from ..objects.sampling import (
+from ..objects.sampling import (  # noqa: E402
     DEFAULT_POINTS,
     PAPER_NOISE,
-    sample_surface,  # noqa: E402
+    SamplingParams,
+    sample_surface,
 )
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .escape_analysis import escape_lines, escaped_grasps  # noqa: E402
@@ -208,7 +209,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     config = Procedure1Config(max_hypotheses=max_hypotheses, validate=True,
-                              retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout)
+                              retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
+                              sampling=SamplingParams(points, noise, seed))
     objects = [o for o in benchmark_objects() if names is None or o.name in names]
     unknown = sorted(set(names or ()) - {o.name for o in objects})
     if unknown:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import matplotlib
@@ -26,7 +26,7 @@ from ..objects import (  # noqa: E402
     sample_surface,
 )
 from ..objects.cache import write_atomically  # noqa: E402
-from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..provenance import provenance, provenance_line  # noqa: E402
 from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from .reporting import (  # noqa: E402
@@ -90,9 +90,10 @@ def _run_specs(specs: list[ExperimentSpec], out: Path, workers: int, config: Pro
         mesh = spec.mesh()
         pts = sample_surface(mesh, spec.points, spec.noise, seed)
         t0 = time.perf_counter()
-        result = run_procedure1(pts, mesh, sub, config, workers=workers, label=spec.label)
+        run = replace(config, sampling=SamplingParams(spec.points, spec.noise, seed))
+        result = run_procedure1(pts, mesh, sub, run, workers=workers, label=spec.label)
         if recordings:
-            record_best(pts, mesh, result, sub, recordings, config)
+            record_best(pts, mesh, result, sub, recordings, run)
         summaries[spec.label] = summarise(sub)
         log.info("%s done in %.1f s", spec.label, time.perf_counter() - t0)
     return summaries

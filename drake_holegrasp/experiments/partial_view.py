@@ -82,7 +82,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
                "handle_loop": handle, "variants": {}}
     for surface in PARTIAL_VIEW_SURFACES:
         config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                                  potential_surface=surface,
+                                  potential_surface=surface, sampling=None,  # a camera's cloud
                                   controller=controller or ControllerParams(), finish=finish)
         sub = out / f"hypotheses_{surface}"
         if view.loops.loops:

@@ -8,6 +8,8 @@ so it does not depend on how the boolean engine triangulated the mesh either.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import trimesh
 
@@ -19,6 +21,23 @@ from .solid import Solid
 DEFAULT_POINTS = 2100
 #: The sensor noise of the paper's experiments (m, per coordinate).
 PAPER_NOISE = 0.003
+
+
+@dataclass(frozen=True)
+class SamplingParams:
+    """How a mesh input is sampled into a cloud (a cloud given as a file is used as it is).
+
+    Attributes:
+        points: how many points (N).
+        noise: standard deviation of the Gaussian noise per coordinate (m).
+        seed: the sampling and noise seed.
+    """
+
+    points: int = DEFAULT_POINTS
+    noise: float = 0.0
+    seed: int = 0
+
+
 #: A noise above this fraction of the object's size leaves nothing of its shape to sample.
 MAX_NOISE_FRACTION = 0.25
 
