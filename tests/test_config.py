@@ -82,7 +82,6 @@ def test_a_bad_config_file_says_what_is_wrong(tmp_path, text, message):
 def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
     from drake_holegrasp.cli import main
     from drake_holegrasp.config import save_config
-
     from drake_holegrasp.objects import SamplingParams
 
     config = GraspConfig(max_time=0.5, clearance=0.07, sampling=SamplingParams(900, 0.002, 3))

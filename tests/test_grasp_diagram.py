@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import textwrap
 
 import numpy as np
 import pytest
@@ -232,3 +233,32 @@ def test_logs_are_opt_in_and_change_nothing():
     np.testing.assert_allclose(times, np.arange(11) * 0.05, atol=1e-9)
     assert gamma.shape == (11, 5) and traces["linking"][1].shape == (11, 2)
     assert traces["phase"][1][0, 0] == 0.0  # tracking at the start
+
+
+def test_run_grasp_refuses_an_object_given_with_a_diagram():
+    """A reused diagram holds its own cloud, mesh and loops: giving others is an error that
+    says so, not silently ignored."""
+    bar, loops = _bar_setup()
+    g = build_grasp_diagram(bar.vertices, bar, loops=loops, extract_loops=False)
+    with pytest.raises(ValueError, match="points, loops cannot be given with a diagram"):
+        run_grasp(bar.vertices, None, 0, 0, loops=loops, diagram=g)
+    with pytest.raises(ValueError, match="needs points and object_mesh"):
+        run_grasp(loop=0, segment=0)
+
+
+def test_the_documented_ports_are_the_diagrams():
+    """GraspDiagram's pydrake_system block names exactly the ports build_grasp_diagram
+    exports, in order."""
+    import yaml
+
+    from drake_holegrasp.sim.grasp_diagram import GraspDiagram
+
+    doc = GraspDiagram.__doc__
+    block = doc[doc.index(".. pydrake_system::"):].split("\n\n")[1]
+    spec = yaml.safe_load(textwrap.dedent(block))
+    bar, loops = _bar_setup()
+    d = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops).diagram
+    assert [d.get_input_port(i).get_name() for i in range(d.num_input_ports())] \
+        == spec["input_ports"]
+    assert [d.get_output_port(i).get_name() for i in range(d.num_output_ports())] \
+        == spec["output_ports"]

@@ -173,3 +173,24 @@ def test_linking_monitor(scene):
     out = system.get_output_port().Eval(ctx)
     curves = scene.hand.control_curves(pctx)
     np.testing.assert_allclose(out, [gauss_linking(c, LOOP, False, True) for c in curves])
+
+
+def test_two_contexts_of_one_system_keep_their_own_hand_pose(scene):
+    """The posed plant context lives in each system context (a cache entry), so two contexts
+    of one LinkingMonitor, evaluated in turn, each give what a fresh one gives."""
+    system = LinkingMonitor(scene.hand)
+    frame = AbstractValue.Make(segment_frame(LOOP, 0))
+    poses = [np.r_[np.zeros(6), 0.0, 1.0, 1.0, 1.0], np.r_[0.05, 0, 0, 0, 0, 0, 0.5, 0.2, 0.2, 0.2]]
+    contexts, expected = [], []
+    for p in poses:
+        x, pctx = _plant_state(scene, p)
+        ctx = system.CreateDefaultContext()
+        system.GetInputPort("plant_state").FixValue(ctx, x)
+        system.GetInputPort("segment").FixValue(ctx, frame)
+        contexts.append(ctx)
+        expected.append([gauss_linking(c, LOOP, False, True)
+                         for c in scene.hand.control_curves(pctx)])
+    assert not np.allclose(expected[0], expected[1])  # the two poses link differently
+    for _ in range(2):  # interleaved, twice
+        for ctx, want in zip(contexts, expected):
+            np.testing.assert_allclose(system.get_output_port().Eval(ctx), want, atol=1e-12)

@@ -352,9 +352,9 @@ def build_grasp_diagram(
         drawer.set_name("curve_drawer")
         b.Connect(plant.get_state_output_port(), drawer.GetInputPort("plant_state"))
         draw_points(meshcat, "/holegrasp/points", points, 0.003)
-    grasp.export_start_pose(b, [drawer] if drawer else [])
     if grasp.point_cloud is not None:
         b.ExportInput(grasp.point_cloud, "point_cloud")
+    grasp.export_start_pose(b, [drawer] if drawer else [])
     outputs = {**grasp.outputs, "contact_results": plant.get_contact_results_output_port()}
     logs = _export_outputs(b, outputs, log_period)
     diagram = b.Build()
