@@ -23,6 +23,7 @@ from .hand.barrett_sdf import FINGER_THICKNESS
 from .objects.sampling import SamplingParams
 from .topology import DEFAULT_MAX_EDGE
 from .topology.holes import DEFAULT_HOLE_RATIO
+from .topology.loop_set import LOOP_OPTIONS
 from .topology.loops import DEFAULT_MAX_SEGMENT
 
 
@@ -124,9 +125,7 @@ class GraspConfig:
     def loop_options(self) -> dict:
         """The loop settings, as ``topology.compute_loop_set`` and ``LoopExtractor`` take
         them (keyword arguments)."""
-        return {"max_edge": self.max_edge, "max_segment": self.max_segment,
-                "fill_voids": self.fill_voids, "min_persistence": self.min_persistence,
-                "holes": self.holes, "hole_ratio": self.hole_ratio}
+        return {name: getattr(self, name) for name in LOOP_OPTIONS}
 
     def periods(self, plant_step: float | None = None) -> dict[str, float]:
         """The update periods (s) of the discrete systems, resolved once.

@@ -233,14 +233,14 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
     else:
         cls = GraspConfig
     flags = {**GRASP_FLAGS, **(PROCEDURE1_FLAGS if procedure1 else {})}
-    if getattr(args, "config", None) is None:
-        base, settings = cls(), {k: get(args) for k, (_, get) in flags.items()}
-    else:
-        given = getattr(args, "given", set())
-        base = load_config(args.config, cls)
-        settings = {k: get(args) for k, (dest, get) in flags.items() if dest in given}
-    sampled = {k: getattr(args, k) for k in ("points", "noise", "seed")
-               if getattr(args, "config", None) is None or k in getattr(args, "given", set())}
+    path, given = getattr(args, "config", None), getattr(args, "given", set())
+    base = cls() if path is None else load_config(path, cls)
+
+    def applies(dest: str) -> bool:  # without a file every option's value is the run's
+        return path is None or dest in given
+
+    settings = {k: get(args) for k, (dest, get) in flags.items() if applies(dest)}
+    sampled = {k: getattr(args, k) for k in ("points", "noise", "seed") if applies(k)}
     settings["sampling"] = replace(base.sampling or SamplingParams(), **sampled)
     merged = {**{k: getattr(base, k) for k in flags}, **settings}
     if procedure1 and merged["finish"] == "best-of" and not merged["score"]:

@@ -14,7 +14,7 @@ pose in a fresh context: :meth:`GraspDiagram.prepare`). Running one hypothesis i
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import trimesh
@@ -95,7 +95,8 @@ class TopologicalGrasp:
 def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, object_body,
                           potential: MeshDistanceField, config: GraspConfig | None = None,
                           loops: LoopSet | None = None, target: tuple[int, int] = (0, 0),
-                          refined: bool = False) -> TopologicalGrasp:
+                          refined: bool = False,
+                          loop_options: dict | None = None) -> TopologicalGrasp:
     """Add the paper's grasp chain for ``hand`` and ``object_body`` to a builder, wired.
 
     The plant must be finalised, with the hand added by ``hand.add_barrett_hand``. The
@@ -115,13 +116,16 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, obj
             on :attr:`TopologicalGrasp.point_cloud`.
         target: the (loop, segment) the SegmentSelector selects by default.
         refined: target segments of the refined loop instead of the exact one.
+        loop_options: the LoopExtractor's options (None: ``config.loop_options()``), e.g.
+            ``LoopSet.options()`` of loops computed before, so it finds the same ones.
     Returns:
         The systems and their ports.
     """
     config = config or GraspConfig()
     periods = config.periods(plant.time_step())
     p0 = config.controller.initial_state()
-    extractor, loop_port = _add_loop_source(builder, loops, config)
+    extractor, loop_port = _add_loop_source(builder, loops,
+                                            loop_options or config.loop_options())
 
     def add(system, name):
         builder.AddSystem(system).set_name(name)
@@ -169,10 +173,10 @@ def _connect_chain(builder, plant, hand: BarrettHand, grasp: TopologicalGrasp) -
             plant.get_desired_state_input_port(hand.instance))
 
 
-def _add_loop_source(builder, loops: LoopSet | None, config: GraspConfig):
+def _add_loop_source(builder, loops: LoopSet | None, options: dict):
     """(LoopExtractor or None, the port the loops come from)."""
     if loops is None:
-        extractor = builder.AddSystem(LoopExtractor(**config.loop_options()))
+        extractor = builder.AddSystem(LoopExtractor(**options))
         extractor.set_name("loop_extractor")
         return extractor, extractor.GetOutputPort("loops")
     given = builder.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
@@ -342,10 +346,9 @@ def build_grasp_diagram(
     b, plant = scene.builder, scene.plant
     potential = potential_field(points, object_mesh, config.potential_surface, config.max_edge)
     # the extractor finds the loops with the options they were computed with
-    extractor_config = _with_loop_options(config, loops)
-    grasp = add_topological_grasp(b, plant, scene.hand, scene.object_body, potential,
-                                  extractor_config, None if extract_loops else loops,
-                                  (loop, segment), refined)
+    grasp = add_topological_grasp(b, plant, scene.hand, scene.object_body, potential, config,
+                                  None if extract_loops else loops, (loop, segment), refined,
+                                  loops.options())
     drawer = None
     if meshcat is not None:
         drawer = b.AddSystem(ControlCurveDrawer(meshcat, scene.hand, scene.visualizer))
@@ -361,13 +364,6 @@ def build_grasp_diagram(
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, grasp, drawer, logs, object_distance(object_mesh),
                         potential, meshcat, np.asarray(points, float), config)
-
-
-def _with_loop_options(config: GraspConfig, loops: LoopSet) -> GraspConfig:
-    """``config`` with the loop options ``loops`` was computed with."""
-    return replace(config, max_edge=loops.max_edge, max_segment=loops.max_segment,
-                   fill_voids=loops.fill_voids, min_persistence=loops.min_persistence,
-                   holes=loops.holes, hole_ratio=loops.hole_ratio)
 
 
 def _export_outputs(builder, outputs: dict, log_period: float | None) -> dict:

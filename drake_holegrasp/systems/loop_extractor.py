@@ -67,11 +67,11 @@ class LoopExtractor(LeafSystem):
                  holes: str = "holes", hole_ratio: float = DEFAULT_HOLE_RATIO):
         super().__init__()
         # a named scale is resolved against each cloud; a length is checked now
-        self._max_edge = (max_edge if isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES
-                          else resolve_max_edge(None, max_edge))
-        self._max_segment = float(max_segment)
-        self._fill_voids, self._min_persistence = bool(fill_voids), min_persistence
-        self._holes, self._hole_ratio = holes, float(hole_ratio)
+        max_edge = (max_edge if isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES
+                    else resolve_max_edge(None, max_edge))
+        self._options = {"max_edge": max_edge, "max_segment": float(max_segment),
+                         "fill_voids": bool(fill_voids), "min_persistence": min_persistence,
+                         "holes": holes, "hole_ratio": float(hole_ratio)}
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort(
@@ -80,8 +80,5 @@ class LoopExtractor(LeafSystem):
 
     def _calc_loops(self, context, output) -> None:
         pts = cloud_points(self._cloud.Eval(context))
-        options = {"max_edge": self._max_edge, "max_segment": self._max_segment,
-                   "fill_voids": self._fill_voids, "min_persistence": self._min_persistence,
-                   "holes": self._holes, "hole_ratio": self._hole_ratio}
-        key = (array_digest(pts, length=40), tuple(sorted(options.items())))
-        output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, **options)))
+        key = (array_digest(pts, length=40), tuple(sorted(self._options.items())))
+        output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, **self._options)))

@@ -12,6 +12,10 @@ from .homology import Loop
 from .loops import DEFAULT_MAX_SEGMENT, compute_loops
 from .scale import DEFAULT_MAX_EDGE
 
+#: The options of a loop computation (see :func:`compute_loop_set`), by name.
+LOOP_OPTIONS = ("max_edge", "max_segment", "fill_voids", "min_persistence", "holes",
+                "hole_ratio")
+
 
 @dataclass
 class LoopSet:
@@ -36,6 +40,11 @@ class LoopSet:
     min_persistence: float | None = None
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
+
+    def options(self) -> dict:
+        """The options these loops were computed with, as :func:`compute_loop_set` and the
+        LoopExtractor take them (``max_edge`` the length the scale resolved to)."""
+        return {name: getattr(self, name) for name in LOOP_OPTIONS}
 
 
 def port_points(points: np.ndarray) -> np.ndarray:
