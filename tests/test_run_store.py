@@ -171,3 +171,22 @@ def test_kill_9_at_random_instants_then_rerun_gives_every_record_once(tmp_path):
         proc.wait()
     subprocess.run(_hypotheses_cmd(out), check=True, capture_output=True)
     assert _keys_and_results(out) == expected
+
+
+def test_a_resumed_run_with_another_escape_radius_is_refused(tmp_path):
+    """The physics tests' settings are part of a run's set-up: a folder run with one escape
+    radius refuses a rerun with another instead of mixing the two."""
+    from drake_holegrasp.experiments.procedure1 import Procedure1Config
+    from drake_holegrasp.grasping.cage import ValidationParams
+
+    def setup(config):
+        cloud = np.zeros((4, 3))
+        return run_setup(config.grasp.to_json(), config.cage, None, cloud, cloud,
+                         np.zeros((1, 3), int), procedure=config.procedure_settings())
+
+    first = Procedure1Config()
+    with RunStore(tmp_path, setup(first)) as store:
+        store.add({"key": "L00S000", "accepted": False, "reason": "test"})
+    other = Procedure1Config(validation=ValidationParams(escape_radius=0.2))
+    with pytest.raises(RunFolderError, match="escape_radius: 0.15 -> 0.2"):
+        RunStore(tmp_path, setup(other))

@@ -110,6 +110,12 @@ class Procedure1Config(GraspConfig):
             raise ValueError("Procedure1Config: finish='best-of' chooses by the escape load; "
                              "set score=True or finish='controller'")
 
+    def procedure_settings(self) -> dict:
+        """Procedure 1's own settings that its records depend on (its finish, scoring and
+        physics tests), for the run set-up a resumed run is compared against."""
+        return {"finish": self.finish, "score": self.score,
+                "validation": asdict(self.validation)}
+
     @property
     def grasp(self) -> GraspConfig:
         """The grasp-run part alone (what a diagram is built with)."""
@@ -243,8 +249,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
                       mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops],
                       validation=config.density if config.validate else None,
-                      procedure={"finish": config.finish, "score": config.score,
-                                 "validation": asdict(config.validation)})
+                      procedure=config.procedure_settings())
     initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
                 config)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:
