@@ -30,16 +30,21 @@ def _pct(x) -> str:
     return "-" if x is None else f"{100 * x:.0f} %"
 
 
+def _cage_counts(summary: dict) -> tuple[int, int]:
+    """(grasps caged, grasps cage-tested) over a summary's objects."""
+    flags = [c for m in _objects(summary).values() for c in m.get("caged", []) if c is not None]
+    return sum(flags), len(flags)
+
+
 def _share_row(summary: dict) -> str:
-    parts, caged, tested = [], 0, 0
+    parts = []
     for name, m in _objects(summary).items():
         if m["simulated"]:
             parts.append(f"{name} {_pct(m['share_075'])} of {m['simulated']}")
         else:
             parts.append(f"{name}: nothing simulated ({m['rejected']} of "
                          f"{m['initial_poses']} approaches obstructed)")
-        flags = [c for c in m.get("caged", []) if c is not None]
-        caged, tested = caged + sum(flags), tested + len(flags)
+    caged, tested = _cage_counts(summary)
     return "; ".join(parts) + (f"; {caged} of {tested} grasps caged" if tested else "")
 
 
@@ -113,8 +118,8 @@ def rows() -> list[tuple[str, str]]:
 
 
 def _caged(summary: dict) -> str:
-    flags = [c for m in _objects(summary).values() for c in m.get("caged", []) if c is not None]
-    return f"{sum(flags)} of {len(flags)} grasps caged without friction"
+    caged, tested = _cage_counts(summary)
+    return f"{caged} of {tested} grasps caged without friction"
 
 
 def short_rows() -> list[tuple[str, str]]:

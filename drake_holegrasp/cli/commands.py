@@ -96,16 +96,22 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
     return plan.segment, plan.approach
 
 
+def configured_source(args: argparse.Namespace, procedure1: bool = False):
+    """(the run's config, the input read as it says): the config's sampling (None for a cloud
+    that was not sampled) and its scale resolved against the cloud."""
+    config = run_config(args, procedure1)
+    src = resolve_source(args)
+    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
+    return replace(config, max_edge=args.max_edge,
+                   sampling=None if src.kind == "points" else config.sampling), src
+
+
 def cmd_grasp(args: argparse.Namespace) -> int:
     """``holegrasp grasp``: one grasp hypothesis simulated, with its JSON, recording and plot."""
     from ..sim.grasp_run import run_grasp
     from ..topology import compute_loop_set
 
-    config = run_config(args)
-    src = resolve_source(args)
-    config = replace(config, sampling=None) if src.kind == "points" else config
-    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    config = replace(config, max_edge=args.max_edge)
+    config, src = configured_source(args)
     loops = compute_loop_set(src.points, **config.loop_options())
     if not loops.loops:
         raise HolegraspError(
@@ -152,11 +158,8 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     page."""
     from ..experiments.procedure1 import record_best, run_procedure1
 
-    config = run_config(args, procedure1=True)
-    src = resolve_source(args)
-    config = replace(config, sampling=None) if src.kind == "points" else config
-    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    config = replace(config, max_edge=args.max_edge, object_mass=src.mass)
+    config, src = configured_source(args, procedure1=True)
+    config = replace(config, object_mass=src.mass)
     out = Path(args.out)
     with engine(args) as executor:
         mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings

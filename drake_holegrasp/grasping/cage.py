@@ -224,9 +224,7 @@ class ValidationParams:
 
     def escape_load(self) -> Protocol:
         """The escape-load protocol with these settings."""
-        return replace(escape_load_protocol(self.escape_max_load, self.escape_duration),
-                       escape_radius=self.escape_radius, min_linking=self.min_linking,
-                       time_step=self.time_step)
+        return self.rule(escape_load_protocol(self.escape_max_load, self.escape_duration))
 
     def rule(self, protocol: Protocol) -> Protocol:
         """``protocol`` with these settings' cage rule and time step."""

@@ -111,7 +111,4 @@ def loop_segment_frame(loops: LoopSet, loop: int, segment: int, refined: bool = 
                        approach: float = 0.0) -> SegmentFrame:
     """The frame of segment ``segment`` of loop ``loop`` of a LoopSet (its exact loop, or
     its refined copy), approached at ``approach`` (rad; see :func:`segment_frame`)."""
-    if not 0 <= loop < len(loops.loops):
-        raise IndexError(f"loop {loop} requested but there are {len(loops.loops)} loop(s)")
-    pts = loops.refined[loop] if refined else loops.loops[loop].points
-    return segment_frame(pts, segment, approach)
+    return segment_frame(loops.loop_points(loop, refined), segment, approach)

@@ -57,7 +57,7 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                        approach_fallback: bool = False) -> list[SegmentPlan]:
     """:func:`grasping.planning.plan_segments` for loop ``loop`` of a LoopSet, with our hand
     pre-shaped as ``params`` has it (see that function for the other arguments)."""
-    pts = loops.refined[loop] if refined else loops.loops[loop].points
-    return planning.plan_segments(points, pts, loop, surface_vertices, surface_triangles,
-                                  start_curves(params), palm_height(), clearance, standoff,
-                                  footprint, approach_fallback)
+    return planning.plan_segments(points, loops.loop_points(loop, refined), loop,
+                                  surface_vertices, surface_triangles, start_curves(params),
+                                  palm_height(), clearance, standoff, footprint,
+                                  approach_fallback)

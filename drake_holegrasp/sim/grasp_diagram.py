@@ -217,6 +217,8 @@ class GraspDiagram:
         distance: the object's distance field (for the penetration estimate).
         potential: the field the collision potential reads.
         points: (N, 3) the cloud. config: the settings it was built with.
+        cloud: the cloud as the ``point_cloud`` port's value, made once (each run's context
+            gets a copy); None without a LoopExtractor.
     """
 
     diagram: object
@@ -229,6 +231,7 @@ class GraspDiagram:
     meshcat: Meshcat | None
     points: np.ndarray | None
     config: GraspConfig
+    cloud: AbstractValue | None = None
 
     def release(self) -> None:
         """Drop this diagram's per-object data (distance fields, cloud, loops).
@@ -240,7 +243,7 @@ class GraspDiagram:
         (``benchmarks/worker_memory.py`` measures it). The diagram cannot run afterwards.
         """
         self.grasp.coordinates.release()
-        self.distance = self.potential = self.points = None
+        self.distance = self.potential = self.points = self.cloud = None
 
     def set_start_pose(self, root_context, X_WS: RigidTransform) -> None:
         """Put the hand's start frame at X_WS in this context: the plant's start-frame
@@ -261,9 +264,8 @@ class GraspDiagram:
         Returns:
             The target's frame and the start pose.
         """
-        if self.grasp.extractor is not None:
-            self.diagram.GetInputPort("point_cloud").FixValue(root_context,
-                                                              to_point_cloud(self.points))
+        if self.cloud is not None:
+            self.diagram.GetInputPort("point_cloud").FixValue(root_context, self.cloud)
         selector = self.grasp.selector
         selector.set_target(selector.GetMyMutableContextFromRoot(root_context),
                             loop, segment, approach)
@@ -363,7 +365,8 @@ def build_grasp_diagram(
     diagram = b.Build()
     diagram.set_name("grasp")
     return GraspDiagram(diagram, scene, grasp, drawer, logs, object_distance(object_mesh),
-                        potential, meshcat, np.asarray(points, float), config)
+                        potential, meshcat, np.asarray(points, float), config,
+                        AbstractValue.Make(to_point_cloud(points)) if grasp.extractor else None)
 
 
 def _export_outputs(builder, outputs: dict, log_period: float | None) -> dict:

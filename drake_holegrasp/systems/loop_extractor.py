@@ -72,6 +72,7 @@ class LoopExtractor(LeafSystem):
         self._options = {"max_edge": max_edge, "max_segment": float(max_segment),
                          "fill_voids": bool(fill_voids), "min_persistence": min_persistence,
                          "holes": holes, "hole_ratio": float(hole_ratio)}
+        self._options_key = tuple(sorted(self._options.items()))
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort(
@@ -80,5 +81,5 @@ class LoopExtractor(LeafSystem):
 
     def _calc_loops(self, context, output) -> None:
         pts = cloud_points(self._cloud.Eval(context))
-        key = (array_digest(pts, length=40), tuple(sorted(self._options.items())))
+        key = (array_digest(pts, length=40), self._options_key)
         output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, **self._options)))

@@ -41,6 +41,12 @@ class LoopSet:
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
 
+    def loop_points(self, loop: int, refined: bool = False) -> np.ndarray:
+        """(k, 3) loop ``loop``'s vertices in order: the exact loop's, or its refined copy's."""
+        if not 0 <= loop < len(self.loops):
+            raise IndexError(f"loop {loop} requested but there are {len(self.loops)} loop(s)")
+        return self.refined[loop] if refined else self.loops[loop].points
+
     def options(self) -> dict:
         """The options these loops were computed with, as :func:`compute_loop_set` and the
         LoopExtractor take them (``max_edge`` the length the scale resolved to)."""
