@@ -1,8 +1,8 @@
 """The graded cage score against the reference cage test, from committed records.
 
 Reads the cage-tested grasps of a committed results folder (by default the controller
-ablation's, whose records carry the reference frictionless cage test of sim.cage_diagram),
-recomputes each grasp's escape load (grasping.cage.escape_load_protocol on the shared
+ablation's, whose records carry the reference frictionless cage test, ``GraspTester.cage_test``),
+recomputes each grasp's escape load (evaluation.protocols.escape_load_protocol on the shared
 validator) from its final state, and prints the AUROC of the escape load and of max GLI
 against the reference verdict, with the median wall and simulated time of the score.
 
@@ -18,11 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_holegrasp.experiments.statistics import auroc
-from drake_holegrasp.grasping.cage import escape_load_protocol
-from drake_holegrasp.hand.plant import final_grasp
+from drake_holegrasp.evaluation.protocols import escape_load_protocol
+from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
 from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
-from drake_holegrasp.sim.validation import GraspValidator
+from drake_holegrasp.reports.statistics import auroc
 
 
 def cage_tested(folder: Path):
@@ -41,18 +40,16 @@ def main() -> None:
     parser.add_argument("--limit", type=int, default=None, help="at most N grasps")
     args = parser.parse_args()
     protocol = escape_load_protocol()
-    validators: dict[str, GraspValidator] = {}
+    testers: dict[str, GraspTester] = {}
     rows = []
     for name, loops, r in cage_tested(Path(args.folder)):
         if args.limit is not None and len(rows) >= args.limit:
             break
-        if name not in validators:
+        if name not in testers:
             mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
-            validators[name] = GraspValidator(mesh)
-        start, p_final, distal = final_grasp(r)
+            testers[name] = GraspTester(mesh)
         t0 = time.perf_counter()
-        load, runs = validators[name].escape_load(protocol, start, p_final, distal,
-                                                  loops[r["loop"]])
+        load, runs = testers[name].escape_load(protocol, HeldGrasp.of(r, loops[r["loop"]]))
         rows.append((load, r["max_linking"], r["cage"]["caged_without_friction"],
                      time.perf_counter() - t0, runs.simulated_time))
         if len(rows) % 20 == 0:

@@ -14,11 +14,11 @@ import argparse
 import os
 import time
 
+from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+from drake_holegrasp.diagrams.grasp_run import run_grasp
 from drake_holegrasp.grasping.distance import delaunay_surface, object_distance
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import resolve_input
-from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
-from drake_holegrasp.sim.grasp_run import run_grasp
 from drake_holegrasp.topology import compute_loop_set
 
 
@@ -47,7 +47,7 @@ def main() -> None:
               "  max GLI")
         walls = []
         for p in free:
-            r = run_grasp(loop=0, segment=p.segment, diagram=diagram)
+            r = run_grasp(diagram, 0, p.segment)
             walls.append(r.wall_time)
             print(f"{p.segment:7d}  {r.controller_iterations:10d}  {r.sim_time:5.1f}  "
                   f"{r.wall_time:6.2f} ({r.timings['build']:.2f} + "

@@ -18,7 +18,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_holegrasp.sim.scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
+from drake_holegrasp.diagrams.scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
 
 
 def run(label: str, time_step: float, object_mesh=None, pose=None, duration=1.0) -> None:

@@ -40,7 +40,7 @@ from drake_holegrasp.objects import (
     make_object,
     sample_surface,
 )
-from drake_holegrasp.objects.benchmark_set import (
+from drake_holegrasp.objects.caging_set import (
     benchmark_object,
     benchmark_objects,
     load_benchmark_mesh,

@@ -76,7 +76,7 @@ def run(label: str, points: np.ndarray, repeats: int = 3) -> dict:
 
 def camera_views(sizes) -> list[tuple[str, np.ndarray]]:
     """The partial-view experiment's cup view (Fig. 10 set-up) at several resolutions."""
-    from drake_holegrasp.sim.depth_view import depth_cloud, view_pose
+    from drake_holegrasp.diagrams.depth_view import depth_cloud, view_pose
 
     mesh = make_object("cup")
     camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30.0, 35.0)

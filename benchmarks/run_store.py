@@ -16,8 +16,8 @@ import time
 
 import numpy as np
 
-from drake_holegrasp.experiments.run_folder import run_setup
-from drake_holegrasp.experiments.run_store import RunStore
+from drake_holegrasp.runs.folder import run_setup
+from drake_holegrasp.runs.store import RunStore
 
 
 def main() -> None:

@@ -16,9 +16,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_holegrasp.experiments.batch import run_batch
-from drake_holegrasp.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
-from drake_holegrasp.experiments.procedure1 import Procedure1Config
+from drake_holegrasp.procedure1.batch import run_batch
+from drake_holegrasp.procedure1.run import Procedure1Config
+from drake_holegrasp.runs.executors import DaskExecutor, ProcessExecutor, SerialExecutor
 
 
 def _run(label: str, executor, objects, config, root: Path) -> tuple[int, float]:

@@ -60,15 +60,15 @@ def _sample(name: str, per_object: int):
 def _run(task):
     variant, name, loop, segment = task
     logging.getLogger("drake").setLevel(logging.WARNING)
+    from drake_holegrasp.diagrams.grasp_run import grasp_object
     from drake_holegrasp.grasping.distance import object_distance
-    from drake_holegrasp.sim.grasp_run import run_grasp
     from drake_holegrasp.topology import compute_loop_set
 
     src = resolve_input(name, 2100, 0.003, 0)
     object_distance(src.mesh)  # built once per object and process, not timed per hypothesis
     loops = compute_loop_set(src.points)
     t0 = time.perf_counter()
-    r = run_grasp(src.points, src.mesh, loop, segment, loops=loops, config=VARIANTS[variant])
+    r = grasp_object(src.points, src.mesh, loop, segment, loops=loops, config=VARIANTS[variant])
     return variant, name, r.max_linking, time.perf_counter() - t0
 
 

@@ -1,11 +1,11 @@
-"""Cost and verdicts of the fast grasp validation (sim.validation) against the reference.
+"""Cost and verdicts of the early-verdict protocols (evaluation.tester) against the reference.
 
 For every hypothesis of the five objects (or --per-object N of each, evenly spaced): the
-grasp is simulated, then validated four ways:
+grasp is simulated, then validated four ways, all on the one grasp tester:
 
-- reference cage test: sim.cage_diagram (a new diagram per grasp, 4 ms, every
-  perturbation to its horizon, with and without friction), the test every earlier result
-  used; its frictionless verdict is the one the benchmark's cage protocol reproduces;
+- reference cage test: ``GraspTester.cage_test`` (4 ms, every perturbation to its horizon,
+  with and without friction), the test ``--cage`` runs; its frictionless verdict is the one
+  the benchmark's cage protocol reproduces;
 - fast cage protocol: the shared diagram, 4 ms, early verdicts, stop at the first failure
   (and, for the record, the same at 8 ms, which changed verdicts and is not used);
 - DexGraspBench in full: 4 ms, every direction for its whole 2 s;
@@ -32,8 +32,8 @@ _STATE: dict = {}
 
 
 def _plan(name: str, per_object: int | None):
-    from drake_holegrasp.experiments.procedure1 import Procedure1Config, plan_procedure1
     from drake_holegrasp.objects import resolve_input
+    from drake_holegrasp.procedure1.run import Procedure1Config, plan_procedure1
 
     src = resolve_input(name, 2100, 0.003, 0, 1.0)
     plan = plan_procedure1(src.points, Procedure1Config(max_hypotheses=per_object), name)
@@ -41,36 +41,38 @@ def _plan(name: str, per_object: int | None):
 
 
 def _one(job) -> dict:
-    from drake_holegrasp.grasping.cage import cage_protocol, dexgraspbench_protocol
-    from drake_holegrasp.sim.cage_diagram import CAGE_TIME_STEP, cage_test_of
-    from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
-    from drake_holegrasp.sim.grasp_run import run_grasp
-    from drake_holegrasp.sim.validation import GraspValidator, validate_grasp
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.diagrams.grasp_run import run_grasp
+    from drake_holegrasp.evaluation.protocols import (
+        TEST_TIME_STEP,
+        cage_protocol,
+        dexgraspbench_protocol,
+    )
+    from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
 
     logging.getLogger("drake").setLevel(logging.WARNING)
     name, index, per_object = job
     if _STATE.get("name") != name:
         src, plan = _plan(name, per_object)
-        fast = GraspValidator(src.mesh)
+        fast = GraspTester(src.mesh)
         _STATE.clear()
         _STATE.update(name=name, src=src, plan=plan,
                       diagram=build_grasp_diagram(src.points, src.mesh, loops=plan.loops),
-                      fast=fast, full=GraspValidator(src.mesh, time_step=CAGE_TIME_STEP),
-                      fast8=GraspValidator(src.mesh, time_step=0.008),
+                      fast=fast, full=GraspTester(src.mesh, time_step=TEST_TIME_STEP),
+                      fast8=GraspTester(src.mesh, time_step=0.008),
                       cage=cage_protocol(fast.mass), dex=dexgraspbench_protocol(),
                       cage_short=cage_protocol(fast.mass))
     s = _STATE
     loop, segment, approach = s["plan"].tasks[index]
-    grasp = run_grasp(loop=loop, segment=segment, diagram=s["diagram"], approach=approach)
-    points = s["plan"].loops.loops[loop].points
+    grasp = run_grasp(s["diagram"], loop, segment, approach=approach)
+    held = HeldGrasp.of(grasp, s["plan"].loops.loops[loop].points)
     t0 = time.perf_counter()
-    reference = cage_test_of(grasp, s["src"].mesh, points)
+    reference = s["full"].cage_test(held)
     t1 = time.perf_counter()
-    fast = validate_grasp(s["fast"], grasp, points, (s["cage"], s["dex"]))
+    fast = s["fast"].run_all((s["cage"], s["dex"]), held)
     t2 = time.perf_counter()
-    short = validate_grasp(s["fast8"], grasp, points, (s["cage_short"],))["cage"]
-    full_dex = validate_grasp(s["full"], grasp, points, (s["dex"],), early=False,
-                              stop_at_failure=False)["dexgraspbench"]
+    short = s["fast8"].run(s["cage_short"], held)
+    full_dex = s["full"].run(s["dex"], held, early=False, stop_at_failure=False)
     return {"object": name, "task": index, "gli": grasp.max_linking,
             "reference_cage": reference.caged_without_friction,
             "reference_friction": reference.caged_with_friction,

@@ -19,11 +19,12 @@ import time
 
 import numpy as np
 
-from drake_holegrasp.experiments import procedure1
-from drake_holegrasp.experiments.executors import ProcessExecutor
+from drake_holegrasp.procedure1 import run as procedure1
+from drake_holegrasp.procedure1 import worker
 from drake_holegrasp.grasping.distance import delaunay_surface
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.runs.executors import ProcessExecutor
 from drake_holegrasp.topology import compute_loop_set
 
 NAMES = ("torus", "cup", "double_torus", "scissors", "toy")
@@ -38,7 +39,7 @@ def rss_mb() -> float:
 
 def one_hypothesis(task) -> float:
     """In the worker: run the task, then report the worker's resident memory."""
-    procedure1._run_one(task)
+    worker.run_hypothesis(task)
     return rss_mb()
 
 
@@ -47,7 +48,8 @@ def object_job(k: int, config) -> tuple[tuple, tuple]:
     mesh = make_object(NAMES[k % len(NAMES)], 1.0 + 0.01 * k)
     points = sample_surface(mesh, 2100, 0.003, seed=k)
     loops = compute_loop_set(points)
-    plans = plan_loop_segments(points, loops, 0, *delaunay_surface(points))
+    vertices, triangles = delaunay_surface(points)
+    plans = plan_loop_segments(points, loops, 0, vertices, surface_triangles=triangles)
     segment = next((p.segment for p in plans if not p.obstructed), 0)
     initargs = (points, np.asarray(mesh.vertices), np.asarray(mesh.faces), loops, config)
     return initargs, (0, segment, 0.0)
@@ -61,11 +63,11 @@ def measure(mode: str, objects: int, config) -> dict[int, float]:
         for k in range(objects):
             initargs, task = object_job(k, config)
             if executor is None:
-                procedure1._init_worker(*initargs)
+                worker.init_worker(*initargs)
                 marks[k + 1] = one_hypothesis(task)
             else:
                 ((_, marks[k + 1]),) = executor.run(one_hypothesis, [task],
-                                                    procedure1._init_worker, initargs)
+                                                    worker.init_worker, initargs)
             if (k + 1) % 5 == 0:
                 print(f"{mode}: {k + 1:3d} objects, worker at {marks[k + 1]:7.1f} MB "
                       f"({time.perf_counter() - t0:.0f} s)", flush=True)

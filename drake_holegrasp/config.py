@@ -36,7 +36,7 @@ class ConfigFileError(InputFileError):
 DEFAULT_TIME_STEP = 0.010
 #: Period of the controller (s); the auto-grasp and the TorqueSwitch run at the plant step.
 DEFAULT_CONTROL_PERIOD = 0.005
-#: How Procedure 1 finishes a hypothesis (experiments.procedure1.Procedure1Config.finish).
+#: How Procedure 1 finishes a hypothesis (procedure1.run.Procedure1Config.finish).
 FINISHES = ("best-of", "controller")
 
 

@@ -11,10 +11,10 @@ import pytest
 from conftest import assert_plot
 
 from drake_holegrasp.cli import main
-from drake_holegrasp.experiments.batch import expand_inputs
-from drake_holegrasp.experiments.executors import DaskExecutor, ProcessExecutor
-from drake_holegrasp.experiments.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.procedure1.batch import expand_inputs
+from drake_holegrasp.procedure1.run import Procedure1Config, run_procedure1
+from drake_holegrasp.runs.executors import DaskExecutor, ProcessExecutor
 
 
 @pytest.fixture(scope="module")
@@ -91,7 +91,7 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
 
 
 def test_object_folder_names_do_not_depend_on_the_order_of_the_arguments():
-    from drake_holegrasp.experiments.batch import _names
+    from drake_holegrasp.procedure1.batch import _names
 
     specs = ["scans/a/mug.obj", "scans/b/mug.obj", "cup", "scans/ring.ply"]
     forward = dict(zip(specs, _names(specs)))

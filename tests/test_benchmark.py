@@ -7,15 +7,15 @@ import json
 
 import pytest
 
-from drake_holegrasp.experiments.benchmark import (
+from drake_holegrasp.experiments.caging import (
     benchmark_experiment,
     grasp_outcome,
     object_row,
     pooled,
 )
-from drake_holegrasp.experiments.executors import SerialExecutor
-from drake_holegrasp.experiments.procedure1 import Procedure1Result
-from drake_holegrasp.objects.benchmark_set import benchmark_object
+from drake_holegrasp.objects.caging_set import benchmark_object
+from drake_holegrasp.procedure1.run import Procedure1Result
+from drake_holegrasp.runs.executors import SerialExecutor
 
 
 def _record(key, gli, cage, dex, palm=0.01, load=0.25):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import InputFileError, UnknownObjectError
-from drake_holegrasp.objects.benchmark_set import (
+from drake_holegrasp.objects.caging_set import (
     BENCHMARK_DIR,
     benchmark_object,
     benchmark_objects,
@@ -41,7 +41,7 @@ def test_each_file_is_its_sources_with_a_hole_and_a_licence(obj):
 
 def test_a_changed_file_and_an_unknown_name_are_refused(tmp_path, monkeypatch):
     obj = OBJECTS[0]
-    import drake_holegrasp.objects.benchmark_set as bs
+    import drake_holegrasp.objects.caging_set as bs
 
     copy = tmp_path / obj.file
     copy.parent.mkdir(parents=True)

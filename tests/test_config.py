@@ -10,13 +10,13 @@ import pytest
 
 from drake_holegrasp.cli import build_parser
 from drake_holegrasp.config import GraspConfig
-from drake_holegrasp.experiments.procedure1 import Procedure1Config
 from drake_holegrasp.grasping.task_map import (
     CONTROLLERS,
     ControllerParams,
     controller_params,
     jacobian_transpose_step,
 )
+from drake_holegrasp.procedure1.run import Procedure1Config
 
 
 def test_cli_defaults_are_the_config_defaults():
@@ -43,7 +43,7 @@ def test_procedure1_config_is_a_grasp_config_plus_its_own():
 def test_a_config_file_round_trips_and_the_flags_given_override_it(tmp_path):
     from drake_holegrasp.cli.options import run_config
     from drake_holegrasp.config import load_config, save_config
-    from drake_holegrasp.grasping.cage import ValidationParams
+    from drake_holegrasp.evaluation.protocols import ValidationParams
 
     config = Procedure1Config(clearance=0.03, max_hypotheses=4, finish="controller",
                               controller=replace(ControllerParams(), gain=0.04),

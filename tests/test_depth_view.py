@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
+from drake_holegrasp.diagrams.depth_view import camera_pose_looking_at, partial_view, view_pose
 from drake_holegrasp.experiments.partial_view import handle_loop
 from drake_holegrasp.objects import make_object
-from drake_holegrasp.sim.depth_view import camera_pose_looking_at, partial_view, view_pose
 
 
 def test_look_at_points_the_optical_axis():
@@ -37,7 +37,7 @@ def test_side_view_at_handle_height_loses_the_hole():
 def test_full_resolution_cloud_keeps_every_finite_pixel():
     # The loops benchmark's sensor-scale input: every pixel on the cup, 4x the pixels
     # for twice the resolution, on the surface.
-    from drake_holegrasp.sim.depth_view import depth_cloud
+    from drake_holegrasp.diagrams.depth_view import depth_cloud
 
     mesh = make_object("cup")
     camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30, 35)

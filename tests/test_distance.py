@@ -99,7 +99,7 @@ def test_samples_cover_every_collision_geometry_of_the_hand():
     plant itself registers."""
     from pydrake.geometry import Box, Capsule
 
-    from drake_holegrasp.sim.scene import make_hand_scene
+    from drake_holegrasp.diagrams.scene import make_hand_scene
 
     assert SAMPLE_SPACING <= COLLISION_INFLUENCE
     scene = make_hand_scene()

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drake_holegrasp.experiments.escape_analysis import (
+from drake_holegrasp.diagrams.grasp_run import grasp_object
+from drake_holegrasp.evaluation.escape_analysis import (
     escape_lines,
     grasp_geometry,
     how_it_left,
@@ -15,7 +16,6 @@ from drake_holegrasp.experiments.escape_analysis import (
 from drake_holegrasp.hand.layout import STATE_NAMES
 from drake_holegrasp.hand.planning import hand_curves
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_run import run_grasp
 from drake_holegrasp.topology import compute_loop_set
 
 
@@ -24,7 +24,7 @@ def torus_record():
     mesh = make_object("torus")
     pts = sample_surface(mesh, 1500, 0.002, seed=0)
     loops = compute_loop_set(pts)
-    result = run_grasp(pts, mesh, 0, 0, loops=loops)
+    result = grasp_object(pts, mesh, 0, 0, loops=loops)
     return result.to_json(), loops.loops[0].points
 
 

@@ -7,7 +7,7 @@ import cloudpickle
 import faults
 import pytest
 
-from drake_holegrasp.experiments.executors import (
+from drake_holegrasp.runs.executors import (
     DaskExecutor,
     ProcessExecutor,
     SerialExecutor,
@@ -87,7 +87,7 @@ def test_a_listener_that_is_not_a_dask_scheduler_is_one_line_within_the_timeout(
     import socket
 
     from drake_holegrasp.errors import HolegraspError
-    from drake_holegrasp.experiments import executors
+    from drake_holegrasp.runs import executors
 
     server = socket.socket()
     server.bind(("127.0.0.1", 0))

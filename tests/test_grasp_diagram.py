@@ -12,12 +12,12 @@ import trimesh
 from conftest import fixture_cloud
 from pydrake.systems.analysis import Simulator
 
+from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+from drake_holegrasp.diagrams.grasp_run import grasp_object, run_grasp
 from drake_holegrasp.grasping.distance import delaunay_surface
 from drake_holegrasp.grasping.planning import best_segment
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
-from drake_holegrasp.sim.grasp_run import run_grasp
 from drake_holegrasp.systems import LoopSet
 from drake_holegrasp.topology import Loop, compute_loop_set, gauss_linking
 
@@ -74,7 +74,7 @@ def test_hand_systems_update_at_the_plant_step_unless_told():
 
 def test_wraps_a_straight_bar():
     bar, loops = _bar_setup()
-    result = run_grasp(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False, max_time=20)
+    result = grasp_object(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False, max_time=20)
     assert result.phase == "DONE"
     assert min(result.windings) > 0.5
     # Linking with the bar's (long) axis line.
@@ -93,7 +93,7 @@ def cup_grasp(tmp_path_factory):
     loops = compute_loop_set(pts)
     plans = plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
     html = tmp_path_factory.mktemp("rec") / "cup.html"
-    result = run_grasp(pts, mesh, 0, best_segment(plans).segment, loops=loops,
+    result = grasp_object(pts, mesh, 0, best_segment(plans).segment, loops=loops,
                        record_html=html)
     return result, html, plans
 
@@ -172,7 +172,7 @@ def test_cup_every_unobstructed_handle_segment():
     loops = compute_loop_set(pts)
     plans = [p for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
              if not p.obstructed]
-    results = [run_grasp(pts, mesh, 0, p.segment, loops=loops) for p in plans]
+    results = [grasp_object(pts, mesh, 0, p.segment, loops=loops) for p in plans]
     best = max(r.max_linking for r in results)
     assert best >= 1.0
     assert all(r.penetration_estimate_mm < 3.0 for r in results)
@@ -187,9 +187,9 @@ def test_one_diagram_serves_many_hypotheses_with_the_same_results():
     free = [p.segment for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
             if not p.obstructed][:2]
     g = build_grasp_diagram(pts, mesh, loops=loops)
-    reused = [run_grasp(loop=0, segment=s, diagram=g, max_time=6) for s in free]
+    reused = [run_grasp(g, 0, s, max_time=6) for s in free]
     for s, r in zip(free, reused):
-        fresh = run_grasp(pts, mesh, 0, s, loops=loops, max_time=6)
+        fresh = grasp_object(pts, mesh, 0, s, loops=loops, max_time=6)
         assert r.segment == s and r.controller_iterations == fresh.controller_iterations
         np.testing.assert_allclose(r.start_pose, fresh.start_pose, atol=1e-12)
         np.testing.assert_allclose(list(r.final_state.values()),
@@ -220,7 +220,7 @@ def test_logs_are_opt_in_and_change_nothing():
         plain.traces(plain.diagram.CreateDefaultContext())
     logged = build_grasp_diagram(bar.vertices, bar, 0, 0, loops=loops, extract_loops=False,
                                  log_period=0.05)
-    runs = [run_grasp(loop=0, segment=0, diagram=g, max_time=1.0)
+    runs = [run_grasp(g, 0, 0, max_time=1.0)
             for g in (plain, logged)]
     np.testing.assert_array_equal(list(runs[0].final_state.values()),
                                   list(runs[1].final_state.values()))
@@ -235,15 +235,16 @@ def test_logs_are_opt_in_and_change_nothing():
     assert traces["phase"][1][0, 0] == 0.0  # tracking at the start
 
 
-def test_run_grasp_refuses_an_object_given_with_a_diagram():
-    """A reused diagram holds its own cloud, mesh and loops: giving others is an error that
-    says so, not silently ignored."""
+def test_run_grasp_takes_a_built_diagram_and_grasp_object_an_object():
+    """The two ways to run a grasp are two functions: a wrong argument says which to use."""
     bar, loops = _bar_setup()
+    with pytest.raises(TypeError, match="grasp_object builds one"):
+        run_grasp(bar.vertices, 0, 0)
+    with pytest.raises(ValueError, match="needs the object's points and its mesh"):
+        grasp_object(bar.vertices, None, 0, 0, loops=loops)
     g = build_grasp_diagram(bar.vertices, bar, loops=loops, extract_loops=False)
-    with pytest.raises(ValueError, match="points, loops cannot be given with a diagram"):
-        run_grasp(bar.vertices, None, 0, 0, loops=loops, diagram=g)
-    with pytest.raises(ValueError, match="needs points and object_mesh"):
-        run_grasp(loop=0, segment=0)
+    with pytest.raises(ValueError, match="without a Meshcat"):
+        run_grasp(g, 0, 0, record_html="never.html")
 
 
 def test_the_documented_ports_are_the_diagrams():
@@ -251,7 +252,7 @@ def test_the_documented_ports_are_the_diagrams():
     exports, in order."""
     import yaml
 
-    from drake_holegrasp.sim.grasp_diagram import GraspDiagram
+    from drake_holegrasp.diagrams.grasp_diagram import GraspDiagram
 
     doc = GraspDiagram.__doc__
     block = doc[doc.index(".. pydrake_system::"):].split("\n\n")[1]

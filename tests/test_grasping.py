@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from drake_holegrasp.diagrams.scene import make_hand_scene
 from drake_holegrasp.grasping import (
     ControllerParams,
     jacobian_transpose_step,
@@ -20,7 +21,6 @@ from drake_holegrasp.grasping import (
 from drake_holegrasp.grasping.start_pose import segment_triangle_hits
 from drake_holegrasp.hand.layout import STATE_LOWER, STATE_UPPER, palm_height
 from drake_holegrasp.hand.planning import hand_curves
-from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.topology import winding_number
 
 SQUARE = np.array([[0, 0, 0], [0.2, 0, 0], [0.2, 0.2, 0], [0, 0.2, 0]], dtype=float)

@@ -24,12 +24,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
+from drake_holegrasp.diagrams.scene import drive_hand, make_hand_scene
 from drake_holegrasp.hand import HAND_JOINTS, MODEL_PATH, STATE_SIZE, HandState
 from drake_holegrasp.hand.barrett_sdf import barrett_sdf_text
 from drake_holegrasp.hand.layout import DISTAL_JOINTS
 from drake_holegrasp.objects import make_object
 from drake_holegrasp.objects.in_plant import add_mesh_object
-from drake_holegrasp.sim.scene import drive_hand, make_hand_scene
 
 
 def _craig(a: float, alpha: float, d: float, theta: float) -> np.ndarray:

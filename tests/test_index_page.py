@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 
-from drake_holegrasp.experiments.index_page import write_index  # noqa: E402
+from drake_holegrasp.reports.index_page import write_index  # noqa: E402
 
 
 @pytest.fixture

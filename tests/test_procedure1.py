@@ -11,10 +11,10 @@ from conftest import assert_plot, assert_recording
 
 from drake_holegrasp.config import GraspConfig
 from drake_holegrasp.experiments import paper
-from drake_holegrasp.experiments.executors import ProcessExecutor, SerialExecutor
-from drake_holegrasp.experiments.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.grasping.hypotheses import graspable_loops
 from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.procedure1.run import Procedure1Config, run_procedure1
+from drake_holegrasp.runs.executors import ProcessExecutor, SerialExecutor
 
 CONFIG = Procedure1Config(max_hypotheses=3, max_time=15.0)
 
@@ -152,9 +152,9 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # segment comes along the torus's axis instead, and the fingers go through the hole.
     from dataclasses import replace
 
-    from drake_holegrasp.experiments.procedure1 import plan_procedure1
     from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
     from drake_holegrasp.objects import resolve_input
+    from drake_holegrasp.procedure1.run import plan_procedure1
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
@@ -169,7 +169,7 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # Its recording replays it from the same turned approach, with a plot over time.
     import logging
 
-    from drake_holegrasp.experiments.procedure1 import record_best
+    from drake_holegrasp.procedure1.run import record_best
 
     with caplog.at_level(logging.WARNING):
         (html,) = record_best(src.points, src.mesh, result, tmp_path, 1, config)
@@ -179,7 +179,7 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
 
 
 def test_every_simulated_grasp_is_scored_and_best_of_keeps_the_higher_escape_load(serial_run):
-    from drake_holegrasp.grasping.cage import ESCAPE_LOAD_MAX
+    from drake_holegrasp.evaluation.protocols import ESCAPE_LOAD_MAX
 
     result, _ = serial_run
     for r in result.simulated:
@@ -196,7 +196,7 @@ def test_every_simulated_grasp_is_scored_and_best_of_keeps_the_higher_escape_loa
 
 
 def test_ranking_puts_the_highest_escape_load_first_then_the_highest_gli():
-    from drake_holegrasp.experiments.ranking import hold_rank, ranked
+    from drake_holegrasp.evaluation.ranking import hold_rank, ranked
 
     records = [{"key": "a", "max_linking": 1.9, "escape_load": {"g": 1.0}},
                {"key": "b", "max_linking": 0.4, "escape_load": {"g": 4.0}},

@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import RunFolderError
-from drake_holegrasp.experiments.run_folder import run_setup
-from drake_holegrasp.experiments.run_store import RUN_SETUP, RunStore
 from drake_holegrasp.provenance import (
     TRACKED_DISTRIBUTIONS,
     provenance,
     provenance_differences,
     provenance_line,
 )
+from drake_holegrasp.runs.folder import run_setup
+from drake_holegrasp.runs.store import RUN_SETUP, RunStore
 
 
 def test_provenance_names_the_installed_versions():

@@ -70,12 +70,12 @@ def test_a_report_is_rebuilt_from_the_committed_records_without_simulating(tmp_p
     import shutil
 
     from drake_holegrasp.cli import main
-    from drake_holegrasp.experiments import hypothesis_run, procedure1
+    from drake_holegrasp.procedure1 import run, worker
 
     def simulate(*args, **kwargs):
         raise AssertionError("a committed hypothesis was simulated again")
 
-    for module in (hypothesis_run, procedure1):
+    for module in (worker, run):
         monkeypatch.setattr(module, "run_hypothesis", simulate)
     folder = RESULTS / "chair_adult"
     for name in ("hypotheses.jsonl", "run_setup.json"):

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import RunFolderError
-from drake_holegrasp.experiments.run_folder import run_setup
-from drake_holegrasp.experiments.run_store import DATABASE, RUN_SETUP, RunStore
+from drake_holegrasp.runs.folder import run_setup
+from drake_holegrasp.runs.store import DATABASE, RUN_SETUP, RunStore
 
 
 def _setup(max_time=25.0):
@@ -32,8 +32,8 @@ def _rec(k: int, failed: bool = False) -> dict:
 HOLDER = """
 import sys, time
 import numpy as np
-from drake_holegrasp.experiments.run_folder import run_setup
-from drake_holegrasp.experiments.run_store import RunStore
+from drake_holegrasp.runs.folder import run_setup
+from drake_holegrasp.runs.store import RunStore
 setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), np.zeros((3, 3)),
                   np.zeros((1, 3), dtype=int))
 store = RunStore(sys.argv[1], setup)
@@ -176,8 +176,8 @@ def test_kill_9_at_random_instants_then_rerun_gives_every_record_once(tmp_path):
 def test_a_resumed_run_with_another_escape_radius_is_refused(tmp_path):
     """The physics tests' settings are part of a run's set-up: a folder run with one escape
     radius refuses a rerun with another instead of mixing the two."""
-    from drake_holegrasp.experiments.procedure1 import Procedure1Config
-    from drake_holegrasp.grasping.cage import ValidationParams
+    from drake_holegrasp.evaluation.protocols import ValidationParams
+    from drake_holegrasp.procedure1.run import Procedure1Config
 
     def setup(config):
         cloud = np.zeros((4, 3))

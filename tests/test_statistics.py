@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from drake_holegrasp.experiments.statistics import Z95, wilson_interval
+from drake_holegrasp.reports.statistics import Z95, wilson_interval
 
 
 @pytest.mark.parametrize("k,n", [(0, 10), (3, 10), (5, 10), (10, 10), (12, 44), (290, 300)])
@@ -33,7 +33,7 @@ def test_known_values():
 def test_auroc_is_the_pairwise_share_of_positives_above_negatives():
     from scipy.stats import mannwhitneyu
 
-    from drake_holegrasp.experiments.statistics import auroc, roc_curve
+    from drake_holegrasp.reports.statistics import auroc, roc_curve
 
     rng = np.random.default_rng(0)
     for _ in range(10):
@@ -50,7 +50,7 @@ def test_auroc_is_the_pairwise_share_of_positives_above_negatives():
 
 
 def test_lexicographic_scores_order_keys_as_tuples_do():
-    from drake_holegrasp.experiments.statistics import auroc, lexicographic_scores
+    from drake_holegrasp.reports.statistics import auroc, lexicographic_scores
 
     keys = [(4.0, 0.4), (4.0, 1.2), (1.0, 1.9), (4.0, 1.2), (0.25, 0.1)]
     s = lexicographic_scores(keys)

@@ -9,10 +9,10 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.analysis import Simulator
 
+from drake_holegrasp.diagrams.scene import make_hand_scene
 from drake_holegrasp.grasping import ControllerParams, jacobian_transpose_step, segment_frame
 from drake_holegrasp.grasping.task_map import task_map
 from drake_holegrasp.hand.layout import STATE_LOWER, STATE_SIZE, STATE_UPPER
-from drake_holegrasp.sim.scene import make_hand_scene
 from drake_holegrasp.systems import (
     AutoGrasp,
     JacobianTransposeController,

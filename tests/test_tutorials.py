@@ -60,7 +60,7 @@ def test_your_own_diagram_grasps_the_ring_as_the_library_does(tmp_path):
     GLI is the library's: build_grasp_diagram on the same cloud and segment, run as long."""
     from pydrake.systems.analysis import Simulator
 
-    from drake_holegrasp.sim.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
 
     out = tmp_path / "t04.html"
     result, printed = run_notebook(

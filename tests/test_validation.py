@@ -1,4 +1,4 @@
-"""The fast grasp validation (sim.validation): its LeafSystem in isolation, its verdicts
+"""The grasp tester's protocols (evaluation.tester): its LeafSystem in isolation, its verdicts
 against the full-horizon runs, and the DexGraspBench rule on objects nothing holds."""
 
 from __future__ import annotations
@@ -8,22 +8,24 @@ import pytest
 import trimesh
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_holegrasp.grasping.cage import (
+from drake_holegrasp.diagrams.grasp_run import grasp_object
+from drake_holegrasp.diagrams.scene import make_hand_scene
+from drake_holegrasp.evaluation.protocols import (
     DEXGRASPBENCH_ACCELERATION,
     ESCAPE_LOAD_MAX,
     GRAVITY,
-    CageOutcome,
-    ProtocolResult,
+    Fingers,
+    Protocol,
+    Rule,
     cage_protocol,
     dexgraspbench_protocol,
     escape_load_of,
     escape_load_protocol,
     is_settled,
 )
+from drake_holegrasp.evaluation.results import Outcome, ProtocolResult
+from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp, HoldSource
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.sim.grasp_run import run_grasp
-from drake_holegrasp.sim.scene import make_hand_scene
-from drake_holegrasp.sim.validation import GraspValidator, HoldSource, validate_grasp
 from drake_holegrasp.topology import compute_loop_set
 
 
@@ -32,7 +34,7 @@ def torus_grasp():
     mesh = make_object("torus")
     pts = sample_surface(mesh, 1500, 0.002, seed=0)
     loops = compute_loop_set(pts)
-    result = run_grasp(pts, mesh, 0, 0, loops=loops)
+    result = grasp_object(pts, mesh, 0, 0, loops=loops)
     assert result.max_linking >= 1.0
     return result, mesh, loops.loops[0].points
 
@@ -70,24 +72,23 @@ def test_an_object_no_finger_touches_fails_both_protocols_in_the_time_free_fall_
     # An open hand far from a free box: a 10 m/s^2 pull moves it 10 cm in sqrt(0.02) s.
     box = trimesh.creation.box(extents=(0.05, 0.05, 0.05))
     box.apply_translation([0.0, 0.0, 0.6])
-    validator = GraspValidator(box)
+    tester = GraspTester(box)
     loop = np.array([[0, 0, 0.6], [0.01, 0, 0.6], [0, 0.01, 0.6]])
-    dex = validator.validate(dexgraspbench_protocol(), RigidTransform(), np.zeros(10), None,
-                             loop)
+    held = HeldGrasp(RigidTransform(), np.zeros(10), None, loop)
+    dex = tester.run(dexgraspbench_protocol(), held)
     assert not dex.held and dex.first_failure == "pull +x"
     assert dex.outcomes[0].end_time <= 0.2 and len(dex.skipped) == 5
-    cage = validator.validate(cage_protocol(0.075), RigidTransform(), np.zeros(10), None,
-                              loop)
+    cage = tester.run(cage_protocol(0.075), held)
     assert not cage.held and cage.first_failure == "gravity +x"
 
 
 def test_early_verdicts_match_the_full_horizons_on_a_ring_grasp(torus_grasp):
     result, mesh, loop = torus_grasp
-    validator = GraspValidator(mesh)
+    tester = GraspTester(mesh)
     protocols = (cage_protocol(600 * mesh.volume), dexgraspbench_protocol())
-    fast = validate_grasp(validator, result, loop, protocols)
-    full = validate_grasp(validator, result, loop, protocols, early=False,
-                          stop_at_failure=False)
+    held = HeldGrasp.of(result, loop)
+    fast = tester.run_all(protocols, held)
+    full = tester.run_all(protocols, held, early=False, stop_at_failure=False)
     for name in ("cage", "dexgraspbench"):
         assert fast[name].held == full[name].held, name
         assert fast[name].simulated_time <= full[name].simulated_time
@@ -102,9 +103,9 @@ def test_early_verdicts_match_the_full_horizons_on_a_ring_grasp(torus_grasp):
 
 def test_dexgraspbench_weighs_every_object_100_g_and_the_cage_keeps_its_density():
     ring = make_object("torus")
-    validator = GraspValidator(ring, density=600.0)
-    dex = validator._setup(dexgraspbench_protocol())[0].object_body
-    cage = validator._setup(cage_protocol(1.0))[0].object_body
+    tester = GraspTester(ring, density=600.0)
+    dex = tester._setup(dexgraspbench_protocol()).scene.object_body
+    cage = tester._setup(cage_protocol(1.0)).scene.object_body
     assert dex.default_mass() == pytest.approx(0.1)
     assert cage.default_mass() == pytest.approx(600.0 * ring.volume)
     np.testing.assert_allclose(dex.default_com(), cage.default_com(), atol=1e-12)
@@ -135,23 +136,24 @@ def test_the_escape_load_ramps_rise_to_the_full_load_along_six_directions():
 
 def test_the_escape_load_is_the_load_at_the_earliest_escape():
     p = escape_load_protocol(4.0, 0.4)
-    held = [CageOutcome(q.name, False, True, None, 0.0, 0.0, 1.0, 0.4) for q in p.perturbations]
+    held = [Outcome(q.name, False, True, None, 0.0, 0.0, 1.0, 0.4) for q in p.perturbations]
     result = ProtocolResult("escape_load", held)
     assert escape_load_of(result, p) == pytest.approx(4.0)
-    result.outcomes[2] = CageOutcome("ramp +y", False, False, 0.2, 0.1, 0.2, 0.1, 0.2)
-    result.outcomes[4] = CageOutcome("ramp +z", False, False, 0.1, 0.1, 0.2, 0.1, 0.1)
+    result.outcomes[2] = Outcome("ramp +y", False, False, 0.2, 0.1, 0.2, 0.1, 0.2)
+    result.outcomes[4] = Outcome("ramp +z", False, False, 0.1, 0.1, 0.2, 0.1, 0.1)
     assert escape_load_of(result, p) == pytest.approx(1.0)  # 0.1 s of a 0.4 s ramp to 4 g
 
 
 def test_a_ring_in_a_closed_hand_holds_the_full_escape_load_and_an_open_hand_none(
         torus_grasp):
     result, mesh, loop = torus_grasp
-    validator = GraspValidator(mesh)
+    tester = GraspTester(mesh)
     protocol = escape_load_protocol()
     X = np.asarray(result.start_pose)
     start = RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
     p_final = np.array(list(result.final_state.values()))
-    load, runs = validator.escape_load(protocol, start, p_final, result.final_distal, loop)
+    load, runs = tester.escape_load(protocol, HeldGrasp(start, p_final, result.final_distal,
+                                                        loop))
     assert load == pytest.approx(ESCAPE_LOAD_MAX)
     assert len(runs.outcomes) == 6 and all(o.caged for o in runs.outcomes)
     assert runs.simulated_time == pytest.approx(6 * protocol.duration)
@@ -159,7 +161,26 @@ def test_a_ring_in_a_closed_hand_holds_the_full_escape_load_and_an_open_hand_non
     # direction runs no longer than that escape.
     open_hand = p_final.copy()
     open_hand[7:] = 0.0
-    load, runs = validator.escape_load(protocol, start, open_hand, None, loop)
+    load, runs = tester.escape_load(protocol, HeldGrasp(start, open_hand, None, loop))
     first = runs.outcomes[0].escape_time
     assert first is not None and load < 1.0
     assert all(o.end_time <= first + 1e-9 for o in runs.outcomes[1:])
+
+
+def test_a_protocol_takes_its_fingers_and_rule_as_enums_and_refuses_a_typo():
+    p = cage_protocol(1.0)
+    assert p.fingers is Fingers.LOCKED and p.rule is Rule.CAGE
+    given = Protocol("mine", 0.3, "motors", (), 1.0, "displacement")
+    assert given.fingers is Fingers.MOTORS and given.rule is Rule.DISPLACEMENT
+    with pytest.raises(ValueError, match="lockd"):
+        Protocol("mine", 0.3, "lockd", (), 1.0, "cage")
+
+
+def test_a_protocol_result_reads_back_from_its_json():
+    result = ProtocolResult("dexgraspbench",
+                            [Outcome("pull +x", True, True, None, 0.01, 0.0, None, 2.0, True),
+                             Outcome("pull -x", True, False, 0.3, 0.1, 0.0, None, 0.3)],
+                            ["pull +y"], 2.3, 0.8)
+    doc = result.to_json()
+    assert (doc["held"], doc["first_failure"]) == (False, "pull -x")
+    assert ProtocolResult.from_json(doc, "dexgraspbench") == result

@@ -16,14 +16,18 @@ API = ROOT / "docs" / "api"
 #: The layers, from the bottom up, and their titles.
 LAYERS = (
     ("topology", "Topology: complexes, exact loops, winding and linking (no Drake)"),
-    ("objects", "Objects: built-in stand-ins, third-party meshes, inputs, the benchmark set"),
-    ("grasping", "Grasping maths: frames, start poses, planning, the task map, distances, cage "
-                 "protocols (no Drake)"),
+    ("objects", "Objects: built-in stand-ins, third-party meshes, inputs, the caging set"),
+    ("grasping", "Grasping maths: frames, start poses, planning, the task map, distances "
+                 "(no Drake)"),
     ("hand", "The Barrett BH8-280: facts, layout, plant, planning"),
     ("systems", "Drake LeafSystems"),
-    ("sim", "Diagrams: the grasp chain, runs, validation, recordings"),
-    ("experiments", "Experiments: Procedure 1, batches, the paper's experiments, baselines, the "
-                    "benchmark"),
+    ("viz", "Meshcat drawing and HTML recordings"),
+    ("diagrams", "Diagrams: the plant scene, the grasp chain, one run, the depth camera"),
+    ("evaluation", "Evaluation: the physics protocols, the grasp tester, results, ranking"),
+    ("runs", "Runs: the store, run folders, executors"),
+    ("reports", "Reports: summaries, plots, statistics, index pages"),
+    ("procedure1", "Procedure 1: settings, plan, worker, the run of an object, batches"),
+    ("experiments", "Experiments: the paper's, the baselines, the caging benchmark"),
     ("cli", "The holegrasp command"),
 )
 #: Top-level modules, on their own page.

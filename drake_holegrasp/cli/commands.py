@@ -10,10 +10,10 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..config import GraspConfig
-from ..experiments.index_page import write_index
-from ..experiments.ranking import ranked
+from ..evaluation.ranking import ranked
 from ..objects.cache import write_atomically
 from ..provenance import provenance
+from ..reports.index_page import write_index
 from ..topology import (
     HolegraspError,
     compute_loops,
@@ -58,7 +58,7 @@ def cmd_loops(args: argparse.Namespace) -> int:
     if args.html:
         from pydrake.geometry import Meshcat
 
-        from ..sim.meshcat_draw import draw_loops_scene, write_html
+        from ..viz.meshcat_draw import draw_loops_scene, write_html
 
         meshcat = Meshcat()
         draw_loops_scene(meshcat, src.points, result.complex, result.loops)
@@ -108,7 +108,7 @@ def configured_source(args: argparse.Namespace, procedure1: bool = False):
 
 def cmd_grasp(args: argparse.Namespace) -> int:
     """``holegrasp grasp``: one grasp hypothesis simulated, with its JSON, recording and plot."""
-    from ..sim.grasp_run import run_grasp
+    from ..diagrams.grasp_run import grasp_object
     from ..topology import compute_loop_set
 
     config, src = configured_source(args)
@@ -125,11 +125,11 @@ def cmd_grasp(args: argparse.Namespace) -> int:
         raise HolegraspError(f"--segment {args.segment} out of range: loop {args.loop} has "
                              f"{n_seg} segments, numbered from 0")
     segment, approach = _grasp_target(args, src, loops, config, n_seg)
-    result = run_grasp(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
+    result = grasp_object(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
                        loops=loops, record_html=args.record, config=config,
                        approach=approach, log_period=0.05 if args.plot else None)
     if args.plot:
-        from ..experiments.reporting import trace_plot
+        from ..reports.report import trace_plot
 
         trace_plot(result.traces, Path(args.plot), f"{src.name}: loop {args.loop} segment "
                    f"{segment}, max GLI {result.max_linking:.2f}")
@@ -156,7 +156,7 @@ def cmd_grasp(args: argparse.Namespace) -> int:
 def cmd_hypotheses(args: argparse.Namespace) -> int:
     """``holegrasp hypotheses``: Procedure 1 on one input, ranked, with its recordings and index
     page."""
-    from ..experiments.procedure1 import record_best, run_procedure1
+    from ..procedure1.run import record_best, run_procedure1
 
     config, src = configured_source(args, procedure1=True)
     config = replace(config, object_mass=src.mass)
@@ -193,7 +193,7 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
 
 def cmd_batch(args: argparse.Namespace) -> int:
     """``holegrasp batch``: Procedure 1 on every object of a set, with a summary across them."""
-    from ..experiments.batch import run_batch
+    from ..procedure1.batch import run_batch
 
     config = run_config(args, procedure1=True)
     if args.max_edge == "auto":

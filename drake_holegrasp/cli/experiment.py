@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import argparse
 
-from ..experiments.index_page import write_index
 from ..experiments.methods import METHODS
 from ..grasping.task_map import controller_params
+from ..reports.index_page import write_index
 from ..topology import (
     HolegraspError,
 )
@@ -58,7 +58,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
               "cage": args.cage, "controller": controller_params(args.controller),
               "finish": args.finish}
     if args.name == "benchmark":
-        from ..experiments.benchmark import BENCHMARK_HYPOTHESES, benchmark_experiment
+        from ..experiments.caging import BENCHMARK_HYPOTHESES, benchmark_experiment
 
         with engine(args) as executor:
             report = benchmark_experiment(

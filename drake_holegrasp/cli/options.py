@@ -229,7 +229,7 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
     from ..config import load_config
 
     if procedure1:
-        from ..experiments.procedure1 import Procedure1Config as cls
+        from ..procedure1.run import Procedure1Config as cls
     else:
         cls = GraspConfig
     flags = {**GRASP_FLAGS, **(PROCEDURE1_FLAGS if procedure1 else {})}
@@ -261,7 +261,7 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
 @contextlib.contextmanager
 def engine(args: argparse.Namespace):
     """The engine the command line asks for, closed afterwards."""
-    from ..experiments.executors import make_executor
+    from ..runs.executors import make_executor
 
     if args.executor == "local" and args.scheduler:
         raise HolegraspError("--scheduler needs --executor dask")

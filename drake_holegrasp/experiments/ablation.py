@@ -17,9 +17,9 @@ from ..grasping.task_map import CONTROLLERS
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
+from ..procedure1.run import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
-from .procedure1 import Procedure1Config, run_procedure1
-from .reporting import fmt
+from ..reports.report import fmt
 
 #: The rows, in the table's order (names of grasping.task_map.CONTROLLERS).
 ABLATION_ROWS = ("paper", "paper-eq5", "ours", "ours-with-band", "ours-no-clamp")

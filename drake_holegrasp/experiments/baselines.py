@@ -28,19 +28,19 @@ from pathlib import Path
 import numpy as np
 
 from ..config import straight_finish
+from ..evaluation.escape_analysis import escape_lines, escaped_grasps
+from ..evaluation.ranking import hold_rank, ranked
 from ..grasping.task_map import CONTROLLERS
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
+from ..procedure1.run import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
+from ..reports.report import box_plot, fmt, roc_plot
+from ..reports.statistics import auroc, lexicographic_scores, wilson_interval
 from .ablation import read_ablation
-from .escape_analysis import escape_lines, escaped_grasps
 from .graspit import run_graspit
 from .methods import METHODS, PROCEDURE_METHODS
-from .procedure1 import Procedure1Config, run_procedure1
-from .ranking import hold_rank, ranked
-from .reporting import box_plot, fmt, roc_plot
-from .statistics import auroc, lexicographic_scores, wilson_interval
 
 BUILTIN_SET = ("chair", "scissors", "double_torus", "toy", "cup")
 
@@ -366,7 +366,7 @@ def failure_breakdown(sims: list[dict]) -> dict:
     """Why the simulated attempts of one method on one object did not cage: the palm
     stopped more than 10 cm short of the target (blocked on the way), it reached the target
     without a linking of 1, or it linked but the object escaped the cage test."""
-    from .reporting import BLOCKED_DISTANCE
+    from ..reports.report import BLOCKED_DISTANCE
 
     out = {"blocked": 0, "reached_unlinked": 0, "linked_escaped": 0}
     for h in sims:

@@ -95,8 +95,8 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
         JSON-ready: ``attempts`` (start, final state, epsilon, contacts, sim time,
         linking with each loop), ``best`` (index), ``simulated_time``, ``wall_time``.
     """
-    from ..sim.grasp_diagram import build_grasp_diagram
-    from ..sim.grasp_run import run_grasp
+    from ..diagrams.grasp_diagram import build_grasp_diagram
+    from ..diagrams.grasp_run import run_grasp
 
     t0 = time.perf_counter()
     config = config or GraspConfig()
@@ -118,7 +118,7 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
             attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which], "start": None,
                              "sim_time": 0.0, "epsilon": 0.0})
             continue
-        result = run_grasp(loop=0, segment=0, diagram=g, start=start)
+        result = run_grasp(g, 0, 0, start=start)
         eps = grasp_epsilon(mesh, result.contact_points, mu, object_frame)
         links = linking_with_loops(g, result, loop_points, scratch)
         attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which],
@@ -140,17 +140,19 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
 
 
 def judge_best(plan: dict, mesh: trimesh.Trimesh, loops) -> dict | None:
-    """The cage test (ours, sim.cage_diagram) of the plan's best-scored grasp, against the
-    loop its final hand links most; None if the planner has no grasp."""
-    from ..sim.cage_diagram import cage_test_of
-    from ..sim.grasp_run import GraspResult
+    """The reference cage test (ours, evaluation.tester.GraspTester.cage_test) of the plan's
+    best-scored grasp, against the loop its final hand links most; None if the planner has no
+    grasp."""
+    from ..diagrams.grasp_run import GraspResult
+    from ..evaluation.tester import GraspTester, HeldGrasp
 
     if plan["best"] is None:
         return None
     best = next(a for a in plan["attempts"] if a["attempt"] == plan["best"])
     loop = int(np.argmax(best["linking"]))
     result = GraspResult(**best["result"])
-    cage = cage_test_of(result, mesh, loops.loops[loop].points).to_json()
+    held = HeldGrasp.of(result, loops.loops[loop].points)
+    cage = GraspTester(mesh).cage_test(held).to_json()
     return {"attempt": best["attempt"], "loop": loop, "epsilon": best["epsilon"],
             "max_linking": best["linking"][loop], "cage": cage}
 

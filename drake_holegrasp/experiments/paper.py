@@ -27,9 +27,9 @@ from ..objects import (  # noqa: E402
 )
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
+from ..procedure1.run import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
-from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
-from .reporting import (  # noqa: E402
+from ..reports.report import (  # noqa: E402
     box_plot,
     cage_section,
     common_notes,

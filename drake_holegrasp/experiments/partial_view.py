@@ -21,9 +21,9 @@ from ..grasping.task_map import ControllerParams  # noqa: E402
 from ..objects import make_object  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.shapes import cup_hole_centre  # noqa: E402
+from ..procedure1.run import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
-from .procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
-from .reporting import cage_section, common_notes, fmt, summarise  # noqa: E402
+from ..reports.report import cage_section, common_notes, fmt, summarise  # noqa: E402
 
 #: The camera's distance from the cup's centre (m), for the view and the sweep.
 VIEW_DISTANCE = 0.7
@@ -67,7 +67,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
     mesh, and a sweep over view angles showing when the handle's hole is lost. The
     physics contact is always with the true cup; the obstruction test always uses the
     view's surface."""
-    from ..sim.depth_view import partial_view, view_pose
+    from ..diagrams.depth_view import partial_view, view_pose
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -100,7 +100,7 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
 
 
 def _camera_settings(partial_view) -> dict:
-    """The depth view's settings the run used (``sim.depth_view.partial_view``'s defaults)."""
+    """The depth view's settings the run used (``diagrams.depth_view.partial_view``'s defaults)."""
     defaults = {k: v.default for k, v in inspect.signature(partial_view).parameters.items()
                 if v.default is not inspect.Parameter.empty}
     return {"width": defaults["width"], "height": defaults["height"],

@@ -16,7 +16,7 @@ class HandStateReader:
     ``start_pose`` (AbstractValue[RigidTransform], X_WS) is where the hand's start frame
     is in this run. Left unconnected it is the pose the hand was added with, so a
     diagram built for one start pose needs nothing more; a diagram that serves many
-    start poses fixes it per run (see ``sim.grasp_diagram``).
+    start poses fixes it per run (see ``diagrams.grasp_diagram``).
 
     The posed plant context lives in the system's own context (a cache entry that is out
     of date whenever either input changes), so two contexts of one diagram never share it.

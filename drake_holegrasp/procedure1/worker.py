@@ -1,18 +1,17 @@
-"""Procedure 1's worker side: one object's diagrams and validator, kept per worker
+"""Procedure 1's worker side: one object's diagrams and grasp tester, kept per worker
 process, and the run of one hypothesis (its grasp or grasps, escape load, cage test and
 validations). The executors call :func:`init_worker` once per object and
-:func:`run_hypothesis` per task; :mod:`.procedure1` plans and orchestrates."""
+:func:`run_hypothesis` per task; :mod:`.run` plans and orchestrates."""
 
 from __future__ import annotations
 
 import logging
 
-import numpy as np
 import trimesh
 
 from ..config import straight_finish
+from ..evaluation.ranking import hold_rank
 from ..grasping.hypotheses import hypothesis_key
-from .ranking import hold_rank
 
 _WORKER: dict = {}
 
@@ -30,7 +29,7 @@ def init_worker(points, vertices, faces, loops, config) -> None:
 def _diagram(finish: str):
     """The worker's grasp diagram of this object for a finish ("controller": the run's
     config, "straight": its approach-and-close), built once and reused."""
-    from ..sim.grasp_diagram import build_grasp_diagram
+    from ..diagrams.grasp_diagram import build_grasp_diagram
 
     w = _WORKER
     key = f"diagram_{finish}"
@@ -45,15 +44,14 @@ def _diagram(finish: str):
 def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
     """(GraspResult, its record) of one finish; the record holds its escape load when the
     run scores grasps."""
-    from ..sim.grasp_run import run_grasp
+    from ..diagrams.grasp_run import run_grasp
 
     w = _WORKER
-    result = run_grasp(loop=loop, segment=segment, diagram=_diagram(finish),
-                       approach=approach)
+    result = run_grasp(_diagram(finish), loop, segment, approach=approach)
     doc = result.to_json()
     doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None, finish=finish)
     if w["config"].score:
-        doc["escape_load"] = _escape_load(result, w["loops"].loops[loop].points)
+        doc["escape_load"] = _escape_load(result, loop)
     return result, doc
 
 
@@ -75,51 +73,49 @@ def run_hypothesis(task: tuple[int, int, float]) -> dict:
         doc["grasp_sim_time"] = sum(d["sim_time"] for d in tried)
     else:
         doc["grasp_sim_time"] = doc["sim_time"]
+    if cfg.cage or cfg.validate:
+        held = _held(result, loop)
     if cfg.cage:
-        from ..sim.cage_diagram import cage_test_of
-
-        extra = {}
-        if cfg.object_mass is not None and w["mesh"].volume > 0:
-            extra["density"] = cfg.object_mass / w["mesh"].volume
-        doc["cage"] = cage_test_of(result, w["mesh"], w["loops"].loops[loop].points,
-                                   **extra).to_json()
+        doc["cage"] = _tester().cage_test(held, params=cfg.validation).to_json()
     if cfg.validate:
-        doc["validation"] = _validate(result, w["loops"].loops[loop].points)
+        doc["validation"] = _validate(held)
     return doc
 
 
-def _validator():
-    """The worker's validator of this object (shared by the score and the protocols)."""
-    from ..sim.validation import GraspValidator
+def _held(result, loop: int):
+    """A finished grasp as the tests hold it, around its loop."""
+    from ..evaluation.tester import HeldGrasp
+
+    return HeldGrasp.of(result, _WORKER["loops"].loops[loop].points)
+
+
+def _tester():
+    """The worker's grasp tester of this object (shared by the score, the cage test and the
+    protocols)."""
+    from ..evaluation.tester import GraspTester
 
     w, cfg = _WORKER, _WORKER["config"]
-    if "validator" not in w:
-        w["validator"] = GraspValidator(w["mesh"], cfg.density, cfg.object_mass)
-    return w["validator"]
+    if "tester" not in w:
+        w["tester"] = GraspTester(w["mesh"], density=cfg.density, mass=cfg.object_mass)
+    return w["tester"]
 
 
-def _escape_load(result, loop_points: np.ndarray) -> dict:
+def _escape_load(result, loop: int) -> dict:
     """The graded cage score of a finished grasp (JSON-ready): the escape load in g, and
     the ramps run."""
-    from ..hand.plant import final_grasp
-
-    start, p_final, distal = final_grasp(result)
     protocol = _WORKER["config"].validation.escape_load()
-    load, runs = _validator().escape_load(protocol, start, p_final, distal, loop_points)
+    load, runs = _tester().escape_load(protocol, _held(result, loop))
     doc = runs.to_json()
     return {"g": load, "outcomes": doc["outcomes"], "simulated_time": doc["simulated_time"],
             "wall_time": doc["wall_time"]}
 
 
-def _validate(result, loop_points: np.ndarray) -> dict:
-    """Both benchmark protocols on a finished grasp, on the worker's shared validator."""
-    from ..grasping.cage import cage_protocol, dexgraspbench_protocol
-    from ..sim.validation import validate_grasp
+def _validate(held) -> dict:
+    """Both benchmark protocols on a finished grasp, on the worker's shared tester."""
+    from ..evaluation.protocols import cage_protocol, dexgraspbench_protocol
 
     w = _WORKER
     if "protocols" not in w:
         rule = w["config"].validation.rule
-        w["protocols"] = (rule(cage_protocol(_validator().mass)),
-                          rule(dexgraspbench_protocol()))
-    found = validate_grasp(_validator(), result, loop_points, w["protocols"])
-    return {name: r.to_json() for name, r in found.items()}
+        w["protocols"] = (rule(cage_protocol(_tester().mass)), rule(dexgraspbench_protocol()))
+    return {name: r.to_json() for name, r in _tester().run_all(w["protocols"], held).items()}

@@ -24,7 +24,8 @@ import trimesh
 from tqdm import tqdm
 
 from ..config import FINISHES, GraspConfig, straight_finish
-from ..grasping.cage import ValidationParams
+from ..evaluation.protocols import ValidationParams
+from ..evaluation.ranking import ranked
 from ..grasping.distance import delaunay_surface
 from ..grasping.hypotheses import (
     HoleResolution,
@@ -34,14 +35,13 @@ from ..grasping.hypotheses import (
 )
 from ..objects.cache import write_atomically
 from ..provenance import provenance
+from ..runs.executors import Executor, TaskFailure, make_executor
+from ..runs.folder import run_setup
+from ..runs.store import RunStore
 from ..topology import compute_loop_set, port_points
 from ..topology.holes import mean_spacing
 from ..topology.scale import median_spacing
-from .executors import Executor, TaskFailure, make_executor
-from .hypothesis_run import init_worker, run_hypothesis
-from .ranking import ranked
-from .run_folder import run_setup
-from .run_store import RunStore
+from .worker import init_worker, run_hypothesis
 
 log = logging.getLogger(__name__)
 
@@ -76,18 +76,18 @@ class Procedure1Config(GraspConfig):
         retry_failed: run again the hypotheses a resumed folder holds as failed (a
             timeout, a dead worker, an error); without it they stay failed.
         validate: validate every final grasp with the benchmark's two protocols (our
-            frictionless cage test and DexGraspBench's, sim.validation), on one shared
+            frictionless cage test and DexGraspBench's, evaluation.tester), on one shared
             diagram per object and worker.
         density: the object's density (kg/m^3) for validation, when ``object_mass`` is None.
         score: give every simulated grasp its graded cage score, the escape load
-            (grasping.cage.escape_load_protocol); hypotheses are ranked by it.
+            (evaluation.protocols.escape_load_protocol); hypotheses are ranked by it.
         finish: ``"best-of"`` (the default): the configured grasp (controller, then
             auto-grasp) and, unless it already holds the escape test's full load, the
             straight approach-and-close from the same start pose; the grasp with the
             higher escape load is kept (needs ``score``). ``"controller"``: the
             configured grasp alone, as the paper runs it.
         validation: the escape-load and cage-rule settings of the physics tests
-            (``grasping.cage.ValidationParams``).
+            (``evaluation.protocols.ValidationParams``).
     """
 
     max_hypotheses: int | None = None
@@ -377,8 +377,8 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
     """Re-run the ``count`` best-ranked hypotheses (:func:`ranked`) with a Meshcat recording
     and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,
     approaches and finishes Procedure 1 ran them with. Returns the recordings' paths."""
-    from ..sim.grasp_run import run_grasp
-    from .reporting import trace_plot
+    from ..diagrams.grasp_run import grasp_object
+    from ..reports.report import trace_plot
 
     config = config or Procedure1Config()
     best = ranked(result.simulated)[:count]
@@ -386,7 +386,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 
     paths = []
     for r in best:
         path = out / f"best_{r['key']}.html"
-        rerun = run_grasp(points, mesh, r["loop"], r["segment"], loops=loops,
+        rerun = grasp_object(points, mesh, r["loop"], r["segment"], loops=loops,
                           record_html=path, log_period=0.05,
                           config=(straight_finish(config.grasp)
                                   if r.get("finish") == "straight" else config.grasp),

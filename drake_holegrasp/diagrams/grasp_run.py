@@ -1,6 +1,6 @@
 """One grasp hypothesis, run: start -> controller -> auto-grasp -> the record.
 
-:func:`run_grasp` simulates a :class:`~drake_holegrasp.sim.grasp_diagram.GraspDiagram`
+:func:`run_grasp` simulates a :class:`~drake_holegrasp.diagrams.grasp_diagram.GraspDiagram`
 (built for the call, or given to reuse) from a fresh context and scores where the hand
 ended as a :class:`GraspResult`.
 """
@@ -23,8 +23,8 @@ from ..grasping.start_pose import StartPose
 from ..hand.layout import STATE_NAMES
 from ..systems import Phase
 from ..topology import LoopSet
+from ..viz.meshcat_draw import write_html
 from .grasp_diagram import GraspDiagram, build_grasp_diagram
-from .meshcat_draw import write_html
 
 log = logging.getLogger(__name__)
 
@@ -61,39 +61,76 @@ class GraspResult:
         return asdict(self)
 
 
-def run_grasp(
-    points: np.ndarray | None = None,
-    object_mesh: trimesh.Trimesh | None = None,
+def grasp_object(
+    points: np.ndarray,
+    object_mesh: trimesh.Trimesh,
     loop: int = 0,
     segment: int = 0,
+    *,
     loops: LoopSet | None = None,
-    record_html: str | Path | None = None,
     config: GraspConfig | None = None,
+    record_html: str | Path | None = None,
     max_time: float | None = None,
-    diagram: GraspDiagram | None = None,
     approach: float = 0.0,
     start: StartPose | None = None,
-    **kwargs,
+    **diagram_options,
 ) -> GraspResult:
-    """Run one hypothesis: start -> controller -> auto-grasp -> score.
+    """Build the grasp diagram of an object and run one hypothesis on it (for many
+    hypotheses of one object, build the diagram once with :func:`build_grasp_diagram` and
+    call :func:`run_grasp`: the results are the same).
 
     Args:
-        points, object_mesh, loops: the object (see :func:`build_grasp_diagram`); not with
-            ``diagram``, which holds its own.
+        points: (N, 3) the object's cloud; object_mesh: its contact mesh (same frame).
         loop, segment: the target.
-        record_html: write a Meshcat recording here (offline HTML).
-        config: the run's settings (GraspConfig() if None); with ``diagram``, the
-            diagram's own.
-        max_time: simulated-time limit (s); None: ``config.max_time``.
-        diagram: a diagram of this object to reuse (see :func:`build_grasp_diagram`);
-            None builds one. Reusing one gives the same results.
+        loops: the cloud's loops, if computed already (see :func:`build_grasp_diagram`).
+        config: the run's settings (GraspConfig() if None).
+        record_html, max_time, approach, start: as :func:`run_grasp`'s.
+        diagram_options: passed to :func:`build_grasp_diagram` (``refined``,
+            ``extract_loops``, ``log_period``).
+    """
+    if points is None or object_mesh is None:
+        raise ValueError("grasp_object needs the object's points and its mesh")
+    t0 = time.perf_counter()
+    diagram = build_grasp_diagram(points, object_mesh, loop, segment, loops=loops,
+                                  config=config, meshcat=Meshcat() if record_html else None,
+                                  **diagram_options)
+    built = time.perf_counter() - t0
+    result = run_grasp(diagram, loop, segment, record_html=record_html, max_time=max_time,
+                       approach=approach, start=start)
+    result.timings["build"] += built
+    result.wall_time += built
+    return result
+
+
+def run_grasp(
+    diagram: GraspDiagram,
+    loop: int = 0,
+    segment: int = 0,
+    *,
+    record_html: str | Path | None = None,
+    max_time: float | None = None,
+    approach: float = 0.0,
+    start: StartPose | None = None,
+) -> GraspResult:
+    """Run one hypothesis on a built diagram: start -> controller -> auto-grasp -> score.
+
+    Args:
+        diagram: the object's grasp diagram (:func:`build_grasp_diagram`), reused for every
+            hypothesis of the object; reusing one gives the same results as a fresh one.
+        loop, segment: the target.
+        record_html: write a Meshcat recording here (offline HTML); the diagram must have
+            been built with a Meshcat.
+        max_time: simulated-time limit (s); None: the diagram's ``config.max_time``.
         approach: angle (rad) about the segment's tangent, 0 the paper's (SegmentPlan's).
         start: a start pose of one's own instead of the planned one (GraspDiagram.prepare).
-        kwargs: passed to :func:`build_grasp_diagram`.
     """
+    if not isinstance(diagram, GraspDiagram):
+        raise TypeError(f"run_grasp takes a GraspDiagram (build_grasp_diagram), got "
+                        f"{type(diagram).__name__}; grasp_object builds one and runs it")
+    if record_html and diagram.meshcat is None:
+        raise ValueError("this diagram was built without a Meshcat; it cannot record")
     t_wall = time.perf_counter()
-    g = _diagram_for(points, object_mesh, loop, segment, loops, record_html, config, diagram,
-                     kwargs)
+    g = diagram
     max_time = g.config.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
@@ -114,29 +151,6 @@ def run_grasp(
     result.recording, result.traces = (str(record_html) if record_html else None,
                                        _traces_json(g, root))
     return result
-
-
-def _diagram_for(points, object_mesh, loop, segment, loops, record_html, config,
-                 diagram: GraspDiagram | None, kwargs) -> GraspDiagram:
-    """The diagram a run uses: ``diagram`` (checked against the other arguments) or a new
-    one of ``points`` and ``object_mesh``."""
-    if diagram is None:
-        if points is None or object_mesh is None:
-            raise ValueError("run_grasp needs points and object_mesh, or a diagram to reuse")
-        meshcat = Meshcat() if record_html else None
-        return build_grasp_diagram(points, object_mesh, loop, segment, loops, config,
-                                   meshcat=meshcat, **kwargs)
-    given = [name for name, v in (("points", points), ("object_mesh", object_mesh),
-                                  ("loops", loops)) if v is not None] + sorted(kwargs)
-    if given:
-        raise ValueError(f"run_grasp: {', '.join(given)} cannot be given with a diagram, "
-                         "which holds its own; build another diagram for other ones")
-    if record_html and diagram.meshcat is None:
-        raise ValueError("this diagram was built without a Meshcat; it cannot record")
-    if config is not None and config != diagram.config:
-        raise ValueError("run_grasp: config differs from the diagram's own; build a "
-                         "diagram with this config or pass config=None")
-    return diagram
 
 
 def _write_recording(g: GraspDiagram, path) -> None:

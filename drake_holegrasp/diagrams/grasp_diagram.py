@@ -9,7 +9,7 @@ plant, hand and object), as the manipulation course's station helpers do;
 :func:`build_grasp_diagram` builds the whole diagram of one object with it, reusable for
 every hypothesis on the object (each run sets its target segment and the hand's start
 pose in a fresh context: :meth:`GraspDiagram.prepare`). Running one hypothesis is
-``sim.grasp_run.run_grasp``.
+``diagrams.grasp_run.run_grasp``.
 """
 
 from __future__ import annotations
@@ -43,8 +43,8 @@ from ..systems import (
     to_point_cloud,
 )
 from ..topology import LoopSet, compute_loop_set
-from .curve_drawing import ControlCurveDrawer, draw_target
-from .meshcat_draw import draw_points, look_at
+from ..viz.curve_drawing import ControlCurveDrawer, draw_target
+from ..viz.meshcat_draw import draw_points, look_at
 from .scene import make_hand_scene
 
 #: The outputs of :func:`add_topological_grasp`, by name.
@@ -211,7 +211,7 @@ class GraspDiagram:
     :meth:`traces`.
 
     Attributes:
-        diagram: the built Diagram. scene: the plant's handles (``sim.scene.HandScene``).
+        diagram: the built Diagram. scene: the plant's handles (``diagrams.scene.HandScene``).
         grasp: the chain's systems (:class:`TopologicalGrasp`).
         drawer: the control-curve drawer (None without a Meshcat).
         distance: the object's distance field (for the penetration estimate).

@@ -1,7 +1,7 @@
 """The caging benchmark: Procedure 1 at default settings on every third-party object of
-objects/benchmark (see objects.benchmark_set), every simulated grasp validated twice.
+objects/benchmark (see objects.caging_set), every simulated grasp validated twice.
 
-- ``cage``: our cage test without friction, fingers locked (grasping.cage.cage_protocol);
+- ``cage``: our cage test without friction, fingers locked (evaluation.protocols.cage_protocol);
 - ``dexgraspbench``: DexGraspBench's protocol in Drake (friction 0.6, the hand holding with
   its motors, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at >= 10 cm).
 
@@ -28,8 +28,10 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from ..errors import UnknownObjectError, one_line  # noqa: E402
-from ..objects.benchmark_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
+from ..evaluation.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
+from ..evaluation.ranking import ranked  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
+from ..objects.caging_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
 from ..objects.sampling import (  # noqa: E402
     DEFAULT_POINTS,
@@ -37,20 +39,18 @@ from ..objects.sampling import (  # noqa: E402
     SamplingParams,
     sample_surface,
 )
-from ..provenance import provenance, provenance_line  # noqa: E402
-from .escape_analysis import escape_lines, escaped_grasps  # noqa: E402
-from .executors import Executor  # noqa: E402
-from .index_page import write_index  # noqa: E402
-from .procedure1 import (  # noqa: E402
+from ..procedure1.run import (  # noqa: E402
     Procedure1Config,
     Procedure1Result,
     plan_procedure1,
     record_best,
     run_planned,
 )
-from .ranking import ranked  # noqa: E402
-from .reporting import BLOCKED_DISTANCE, roc_plot  # noqa: E402
-from .statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
+from ..provenance import provenance, provenance_line  # noqa: E402
+from ..reports.index_page import write_index  # noqa: E402
+from ..reports.report import BLOCKED_DISTANCE, roc_plot  # noqa: E402
+from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
+from ..runs.executors import Executor  # noqa: E402
 
 log = logging.getLogger(__name__)
 

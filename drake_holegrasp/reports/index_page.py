@@ -15,8 +15,8 @@ import json
 import re
 from pathlib import Path
 
+from ..evaluation.ranking import ranked
 from ..objects.cache import write_atomically
-from .ranking import ranked
 
 PAGE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>

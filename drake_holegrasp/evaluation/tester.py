@@ -1,23 +1,24 @@
-"""Validating final grasps on one object, fast: one diagram per protocol for every
-hypothesis (grasping.cage.Protocol), early verdicts.
+"""The one engine for every physics test of a finished grasp (cage, escape load,
+DexGraspBench, the reference cage test): a Drake diagram per object and protocol setting,
+reused for every grasp and perturbation.
 
-Against the reference test (:mod:`.cage_diagram`, which builds two diagrams per
-hypothesis and runs every perturbation to its horizon) this
+The hand is held at the grasp's final configuration (the base by its PD drives, the
+fingers locked or pushed by their motors as the protocol says), the object is a free body
+with its real mass, and each perturbation acts on it through the plant's applied-spatial-force
+port (the object's own gravity is off so the test decides its direction). The hand's start
+frame is a parameter of the context (``BarrettHand.set_start``), so one diagram serves every
+grasp of an object. A run stops a perturbation as soon as it is decided (the object escaped,
+or has come to rest held) when ``early``, and a protocol at its first failure when
+``stop_at_failure``; the reference cage test runs everything to its horizon.
 
-- shares its set-ups: the hand's start frame is a parameter of the context
-  (``BarrettHand.set_start``), so the diagrams are built once per object and protocol;
-- keeps the reference's 4 ms step (8 ms changed verdicts: see grasping.cage.Protocol);
-- stops a perturbation as soon as its outcome is decided: the object escaped, or it has
-  come to rest held (an equilibrium of the simulated system under a constant load);
-- stops a protocol at its first failing perturbation (the grasp has failed it).
-
-``benchmarks/validation_speed.py`` measures the cost and the verdicts against the
-reference on the five objects' hypotheses.
+``benchmarks/validation_speed.py`` measures the cost and the verdicts of the early runs
+against the full ones.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import trimesh
@@ -28,23 +29,49 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..grasping.cage import (
-    CageOutcome,
-    Perturbation,
-    Protocol,
-    ProtocolResult,
-    escape_load_of,
-    is_settled,
-)
+from ..diagrams.scene import make_hand_scene
 from ..hand.layout import MOTOR_INDEX
 from ..hand.plant import BarrettHand, final_grasp
 from ..objects.mass import mass_properties
 from ..topology.linking import gauss_linking
-from .scene import make_hand_scene
+from .protocols import (
+    Fingers,
+    Perturbation,
+    Protocol,
+    Rule,
+    ValidationParams,
+    escape_load_of,
+    is_settled,
+    reference_cage,
+)
+from .results import CageTest, Outcome, ProtocolResult
 
 CHECK_PERIOD = 0.05  # s between verdict checks
 SETTLE_SAMPLES = 3  # consecutive resting checks that decide "held"
 SETTLE_AFTER = 0.1  # s after the last impulse before rest can be declared
+
+
+@dataclass(frozen=True)
+class HeldGrasp:
+    """A finished grasp as the tests hold it.
+
+    Attributes:
+        start: X_WS, the hand's start frame.
+        p: (10,) the hand's final state p.
+        distal: (3,) its distal angles (None: a third of each proximal).
+        loop: (k, 3) the grasped loop in world coordinates (it moves with the object).
+    """
+
+    start: RigidTransform
+    p: np.ndarray
+    distal: np.ndarray | None
+    loop: np.ndarray
+
+    @classmethod
+    def of(cls, grasp, loop) -> HeldGrasp:
+        """The held grasp of a ``GraspResult`` or its record, around ``loop`` (k, 3)."""
+        start, p, distal = final_grasp(grasp)
+        return cls(start, p, distal, np.asarray(loop, float))
 
 
 class HoldSource(LeafSystem):
@@ -99,8 +126,17 @@ class HoldSource(LeafSystem):
         output.SetFromVector(self._hand.desired_state(p, distal=distal))
 
 
-class GraspValidator:
-    """Runs validation protocols on final grasps of one object.
+@dataclass
+class _Setup:
+    scene: object
+    source: HoldSource
+    diagram: object
+    simulator: Simulator
+    scratch: object  # a plant context for the hand's curves at the object's pose
+
+
+class GraspTester:
+    """Runs physics tests (:class:`~.protocols.Protocol`) on finished grasps of one object.
 
     Args:
         object_mesh: the object's contact mesh at its pose in the world.
@@ -111,10 +147,10 @@ class GraspValidator:
         time_step: the plant's step (s) for every protocol; None: each protocol's own.
     """
 
-    def __init__(self, object_mesh: trimesh.Trimesh, density: float = 600.0,
+    def __init__(self, object_mesh: trimesh.Trimesh, *, density: float = 600.0,
                  mass: float | None = None, time_step: float | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
-        self._setups: dict[tuple, tuple] = {}
+        self._setups: dict[tuple, _Setup] = {}
         self._solid_mass = mass_properties(object_mesh, density).mass
         self.mass = self._solid_mass if mass is None else float(mass)
 
@@ -123,7 +159,7 @@ class GraspValidator:
         mass = self.mass if protocol.mass is None else protocol.mass
         return self.density * mass / self._solid_mass
 
-    def _setup(self, protocol: Protocol):
+    def _setup(self, protocol: Protocol) -> _Setup:
         key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol))
         if key not in self._setups:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
@@ -137,29 +173,22 @@ class GraspValidator:
             scene.builder.Connect(source.GetOutputPort("desired_state"),
                                   scene.plant.get_desired_state_input_port(scene.hand.instance))
             diagram = scene.builder.Build()
-            simulator = Simulator(diagram)
-            scratch = scene.plant.CreateDefaultContext()
-            self._setups[key] = (scene, source, diagram, simulator, scratch)
+            self._setups[key] = _Setup(scene, source, diagram, Simulator(diagram),
+                                       scene.plant.CreateDefaultContext())
         return self._setups[key]
 
-    def validate(self, protocol: Protocol, start: RigidTransform, p_final, distal_final,
-                 loop: np.ndarray, stop_at_failure: bool = True,
-                 early: bool = True) -> ProtocolResult:
+    def run(self, protocol: Protocol, grasp: HeldGrasp, *, stop_at_failure: bool = True,
+            early: bool = True) -> ProtocolResult:
         """One protocol on one grasp.
 
         Args:
-            start: X_WS of the grasp.
-            p_final: (10,) the grasp's final hand state; distal_final: (3,) or None.
-            loop: (k, 3) the grasped loop in world coordinates (moves with the object).
             stop_at_failure: skip the perturbations after the first failing one.
             early: stop a perturbation once it is decided (False: run every horizon).
         """
         t0 = time.perf_counter()
         result = ProtocolResult(protocol.name)
         for k, pert in enumerate(protocol.perturbations):
-            outcome = self._run_one(protocol, pert, start, np.asarray(p_final, float),
-                                    None if distal_final is None else np.asarray(distal_final),
-                                    np.asarray(loop, float), early)
+            outcome = self._run_one(protocol, pert, grasp, early)
             result.outcomes.append(outcome)
             result.simulated_time += outcome.end_time
             if not outcome.caged and stop_at_failure:
@@ -168,10 +197,30 @@ class GraspValidator:
         result.wall_time = time.perf_counter() - t0
         return result
 
-    def escape_load(self, protocol: Protocol, start: RigidTransform, p_final, distal_final,
-                    loop: np.ndarray) -> tuple[float, ProtocolResult]:
+    def run_all(self, protocols, grasp: HeldGrasp, **options) -> dict[str, ProtocolResult]:
+        """Every protocol on one grasp, by name (``options`` as :meth:`run`'s)."""
+        return {p.name: self.run(p, grasp, **options) for p in protocols}
+
+    def cage_test(self, grasp: HeldGrasp, *, seed: int = 0, duration: float = 0.4,
+                  params: ValidationParams | None = None) -> CageTest:
+        """The reference cage test (:func:`~.protocols.reference_cage`): every perturbation to
+        its horizon, without friction (the verdict) and with it.
+
+        Args:
+            seed: the impulses' seed.
+            duration: seconds per perturbation.
+            params: the cage rule's escape radius, linking threshold and time step; None:
+                the defaults.
+        """
+        halves = reference_cage(self.mass, seed, duration)
+        if params is not None:
+            halves = tuple(params.rule(h) for h in halves)
+        dry, wet = (self.run(h, grasp, stop_at_failure=False, early=False) for h in halves)
+        return CageTest(dry, wet)
+
+    def escape_load(self, protocol: Protocol, grasp: HeldGrasp) -> tuple[float, ProtocolResult]:
         """The graded cage score: the load (g) at which the object first escapes under
-        ``protocol``'s ramps (grasping.cage.escape_load_protocol), and the runs.
+        ``protocol``'s ramps (protocols.escape_load_protocol), and the runs.
 
         Only the smallest escape load counts, so each direction runs only until the
         earliest escape so far: a grasp that lets go early costs little.
@@ -179,11 +228,8 @@ class GraspValidator:
         t0 = time.perf_counter()
         result = ProtocolResult(protocol.name)
         horizon = protocol.duration
-        p_final, loop = np.asarray(p_final, float), np.asarray(loop, float)
-        distal_final = None if distal_final is None else np.asarray(distal_final, float)
         for pert in protocol.perturbations:
-            outcome = self._run_one(protocol, pert, start, p_final, distal_final, loop,
-                                    early=False, duration=horizon)
+            outcome = self._run_one(protocol, pert, grasp, early=False, duration=horizon)
             result.outcomes.append(outcome)
             result.simulated_time += outcome.end_time
             if outcome.escape_time is not None:
@@ -191,14 +237,12 @@ class GraspValidator:
         result.wall_time = time.perf_counter() - t0
         return escape_load_of(result, protocol), result
 
-    def _run_one(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
-                 p_final: np.ndarray, distal_final, loop: np.ndarray,
-                 early: bool, duration: float | None = None) -> CageOutcome:
+    def _run_one(self, protocol: Protocol, pert: Perturbation, grasp: HeldGrasp,
+                 early: bool, duration: float | None = None) -> Outcome:
         """One perturbation for ``duration`` s at most (None: the protocol's)."""
         duration = protocol.duration if duration is None else duration
-        scene, simulator, scratch, pc = self._start(protocol, pert, start, p_final,
-                                                    distal_final)
-        plant, body = scene.plant, scene.object_body
+        setup, pc = self._start(protocol, pert, grasp)
+        plant, body = setup.scene.plant, setup.scene.object_body
         com0 = body.default_com()
         steady_from = (pert.impulse_time if any(pert.impulse) else 0.0) + SETTLE_AFTER
         shaking = bool(np.any(pert.shake_amplitude))
@@ -210,9 +254,9 @@ class GraspValidator:
         check = CHECK_PERIOD / 2 if pert.ramp else CHECK_PERIOD
         while t < duration - 1e-9:
             t = min(t + check, duration)
-            simulator.AdvanceTo(t)
-            failed, displacement, to_palm, link = self._check(protocol, scene, pc, scratch,
-                                                              loop, com0)
+            setup.simulator.AdvanceTo(t)
+            failed, displacement, to_palm, link = self._check(protocol, setup, pc, grasp.loop,
+                                                              com0)
             peak = max(peak, to_palm)
             min_link = min(min_link, link)
             if failed:
@@ -227,48 +271,48 @@ class GraspValidator:
                                                                 spins[-SETTLE_SAMPLES:]):
                     settled = True
                     break
-        return CageOutcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
-                           to_palm, float(min_link) if np.isfinite(min_link) else None,
-                           end_time=t, settled=settled,
-                           peak_loop_to_palm=peak if protocol.rule == "cage" else None)
+        return Outcome(pert.name, protocol.mu > 0, escape is None, escape, displacement,
+                       to_palm, float(min_link) if np.isfinite(min_link) else None,
+                       end_time=t, settled=settled,
+                       peak_loop_to_palm=peak if protocol.rule == Rule.CAGE else None)
 
-
-    def _start(self, protocol: Protocol, pert: Perturbation, start: RigidTransform,
-               p_final: np.ndarray, distal_final):
+    def _start(self, protocol: Protocol, pert: Perturbation, grasp: HeldGrasp):
         """Reset the protocol's simulator to the grasp, held as the protocol says, with
-        ``pert`` applied; returns (scene, simulator, scratch context, plant context)."""
-        scene, source, diagram, simulator, scratch = self._setup(protocol)
-        plant, hand = scene.plant, scene.hand
-        root = simulator.get_mutable_context()
+        ``pert`` applied; returns (its set-up, the plant's context)."""
+        setup = self._setup(protocol)
+        plant, hand = setup.scene.plant, setup.scene.hand
+        root = setup.simulator.get_mutable_context()
         root.SetTime(0.0)
-        diagram.SetDefaultContext(root)
+        setup.diagram.SetDefaultContext(root)
         pc = plant.GetMyMutableContextFromRoot(root)
-        hand.set_start(pc, start)
-        hand.set_start(scratch, start)
-        hand.set_positions(pc, p_final, distal_final)
-        p_hold, distal_hold = p_final, distal_final
-        if protocol.fingers == "locked":
+        hand.set_start(pc, grasp.start)
+        hand.set_start(setup.scratch, grasp.start)
+        hand.set_positions(pc, grasp.p, grasp.distal)
+        p_hold, distal_hold = grasp.p, grasp.distal
+        if protocol.fingers == Fingers.LOCKED:
             hand.lock_fingers(pc)
         else:  # the motors keep closing: drive each proximal (and its distal) past the grasp
-            p_hold = p_final.copy()
+            p_hold = grasp.p.copy()
             p_hold[MOTOR_INDEX] += protocol.squeeze
-            if distal_final is not None:
-                distal_hold = distal_final + protocol.squeeze / 3.0
-        source.set_hold(source.GetMyMutableContextFromRoot(root), pert, p_hold, distal_hold)
-        plant.SetFreeBodyPose(pc, scene.object_body, RigidTransform())
-        simulator.Initialize()
-        return scene, simulator, scratch, pc
+            if grasp.distal is not None:
+                distal_hold = grasp.distal + protocol.squeeze / 3.0
+        setup.source.set_hold(setup.source.GetMyMutableContextFromRoot(root), pert, p_hold,
+                              distal_hold)
+        plant.SetFreeBodyPose(pc, setup.scene.object_body, RigidTransform())
+        setup.simulator.Initialize()
+        return setup, pc
 
     @staticmethod
-    def _check(protocol: Protocol, scene, pc, scratch, loop: np.ndarray,
+    def _check(protocol: Protocol, setup: _Setup, pc, loop: np.ndarray,
                com0: np.ndarray) -> tuple[bool, float, float, float]:
         """(failed, centre-of-mass travel, loop-to-palm distance, linking) now."""
-        plant, hand, body = scene.plant, scene.hand, scene.object_body
+        plant, hand, body = setup.scene.plant, setup.scene.hand, setup.scene.object_body
         X = plant.EvalBodyPoseInWorld(pc, body)
         displacement = float(np.linalg.norm(X.multiply(com0) - com0))
-        if protocol.rule != "cage":
+        if protocol.rule == Rule.DISPLACEMENT:
             return displacement >= protocol.fail_distance, displacement, 0.0, np.inf
         moved = X.multiply(loop.T).T
+        scratch = setup.scratch
         plant.SetPositions(scratch, plant.GetPositions(pc))
         palm = hand.palm_centre_and_normal(scratch)[0]
         to_palm = float(np.linalg.norm(moved - palm, axis=1).min())
@@ -276,11 +320,3 @@ class GraspValidator:
                    for c in hand.control_curves(scratch))
         failed = to_palm > protocol.escape_radius or link < protocol.min_linking
         return failed, displacement, to_palm, link
-
-
-def validate_grasp(validator: GraspValidator, grasp_result, loop_points, protocols,
-                   **kwargs) -> dict[str, ProtocolResult]:
-    """Every protocol on a finished :class:`GraspResult` (its start pose and final state)."""
-    start, p_final, distal = final_grasp(grasp_result)
-    return {p.name: validator.validate(p, start, p_final, distal, loop_points, **kwargs)
-            for p in protocols}

@@ -31,9 +31,9 @@ from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line  # noqa: E402
-from .executors import Executor  # noqa: E402
-from .procedure1 import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
-from .reporting import fmt, summarise  # noqa: E402
+from ..reports.report import fmt, summarise  # noqa: E402
+from ..runs.executors import Executor  # noqa: E402
+from .run import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
 
 log = logging.getLogger(__name__)
 

@@ -1,5 +1,5 @@
-"""The physics cage test's perturbations and escape rule (maths only; the
-simulation is drake_holegrasp.sim.cage_diagram).
+"""The physics tests of a finished grasp, as data: perturbations, protocols and their
+rules (maths only; :mod:`.tester` runs them in Drake).
 
 A grasp cages the object if, with the hand frozen, the released object cannot
 get away under any of: gravity along six directions, short impulse wrenches,
@@ -13,7 +13,8 @@ the object far, but keeps its loop in the hand, so it does not count.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
+from enum import StrEnum
 
 import numpy as np
 
@@ -83,43 +84,6 @@ def standard_perturbations(mass: float, seed: int = 0, impulses: int = 3) -> lis
     return out
 
 
-@dataclass
-class CageOutcome:
-    """Result of one perturbation."""
-
-    name: str
-    friction: bool
-    caged: bool
-    escape_time: float | None
-    displacement: float  # of the centre of mass (m), for information
-    loop_to_palm: float  # nearest loop point to the palm centre at the end (m)
-    min_linking: float
-    end_time: float | None = None  # when the run stopped (s): escaped, settled or the horizon
-    settled: bool = False  # stopped early because the object had come to rest, held
-    peak_loop_to_palm: float | None = None  # the farthest the loop got from the palm (m)
-
-
-@dataclass
-class CageResult:
-    """All perturbations of one grasp."""
-
-    outcomes: list[CageOutcome] = field(default_factory=list)
-    wall_time: float = 0.0
-
-    @property
-    def caged_without_friction(self) -> bool:
-        return all(o.caged for o in self.outcomes if not o.friction)
-
-    @property
-    def caged_with_friction(self) -> bool:
-        return all(o.caged for o in self.outcomes if o.friction)
-
-    def to_json(self) -> dict:
-        return {"caged_without_friction": self.caged_without_friction,
-                "caged_with_friction": self.caged_with_friction,
-                "outcomes": [o.__dict__ for o in self.outcomes], "wall_time": self.wall_time}
-
-
 # -- validation protocols ----------------------------------------------------------
 DEXGRASPBENCH_ACCELERATION = 10.0  # m/s^2: the force is this times the object's mass
 DEXGRASPBENCH_DURATION = 2.0  # s per direction
@@ -129,20 +93,41 @@ DEXGRASPBENCH_FAIL_DISTANCE = 0.10  # m of centre-of-mass travel
 DEXGRASPBENCH_MASS = 0.1  # kg
 
 
+#: The test plant's discrete step (s) of every protocol. ``benchmarks/validation_speed.py``
+#: compares the verdicts at this step and at a coarser one.
+TEST_TIME_STEP = 0.004
+
+
+class Fingers(StrEnum):
+    """How the hand holds during a test."""
+
+    #: the worm drives hold the posture: every finger joint locked.
+    LOCKED = "locked"
+    #: the finger drives keep pushing towards closing, ``Protocol.squeeze`` past the grasp.
+    MOTORS = "motors"
+
+
+class Rule(StrEnum):
+    """When a test's perturbation has made the grasp fail."""
+
+    #: the loop leaves the ball of ``escape_radius`` around the palm, or unlinks from the
+    #: fingers (max abs GLI of the control curves with the moving loop < ``min_linking``).
+    CAGE = "cage"
+    #: the object's centre of mass travels ``fail_distance`` or more.
+    DISPLACEMENT = "displacement"
+
+
 @dataclass(frozen=True)
 class Protocol:
     """A way to validate a final grasp: its perturbations, contact and failure rule.
 
     Attributes:
-        name: "cage" or "dexgraspbench" (the JSON key of its result).
+        name: "cage", "escape_load" or "dexgraspbench" (the JSON key of its result).
         mu: Coulomb friction between hand and object.
-        fingers: "locked" (the worm drives hold the posture) or "motors" (the finger
-            drives keep pushing towards closing, ``squeeze`` rad past the grasp).
+        fingers: how the hand holds (:class:`Fingers`).
         perturbations: applied one at a time, each from the grasp's final state.
         duration: simulated seconds per perturbation at most.
-        rule: "cage" (fails when the loop leaves the ball of ``escape_radius`` around the
-            palm or unlinks from the fingers) or "displacement" (fails when the centre of
-            mass travels ``fail_distance`` or more).
+        rule: when a perturbation has made the grasp fail (:class:`Rule`).
         squeeze: finger drive offset past the final proximal angles (motors only): with
             the finger drives' 8 N m/rad that is 1.2 N m, under their 1.8 N m limit.
         mass: the object's mass for this protocol (kg), its inertia scaled to match;
@@ -154,23 +139,41 @@ class Protocol:
 
     name: str
     mu: float
-    fingers: str
+    fingers: Fingers
     perturbations: tuple
     duration: float
-    rule: str
+    rule: Rule
     fail_distance: float = DEXGRASPBENCH_FAIL_DISTANCE
     escape_radius: float = 0.15
     min_linking: float = 0.5
     squeeze: float = 0.15
     mass: float | None = None
-    time_step: float = 0.004
+    time_step: float = TEST_TIME_STEP
+
+    def __post_init__(self):
+        # Strings are accepted and stored as the enums (a typo fails here, not mid-run).
+        object.__setattr__(self, "fingers", Fingers(self.fingers))
+        object.__setattr__(self, "rule", Rule(self.rule))
 
 
 def cage_protocol(mass: float, seed: int = 0, duration: float = 0.4) -> Protocol:
     """Ours: fingers locked, no friction, :func:`standard_perturbations` (a cage in the
     paper's sense must hold without friction)."""
-    return Protocol("cage", 0.0, "locked", tuple(standard_perturbations(mass, seed)),
-                    duration, "cage")
+    return Protocol("cage", 0.0, Fingers.LOCKED, tuple(standard_perturbations(mass, seed)),
+                    duration, Rule.CAGE)
+
+
+#: The reference cage test's friction with it (the second half of :func:`reference_cage`).
+REFERENCE_FRICTION = 0.6
+
+
+def reference_cage(mass: float, seed: int = 0, duration: float = 0.4) -> tuple[Protocol,
+                                                                              Protocol]:
+    """The reference cage test (``--cage``): :func:`cage_protocol` without friction and again
+    with friction 0.6, every perturbation run to its horizon (no early verdicts). Its
+    frictionless half is the verdict; the with-friction half is reported beside it."""
+    cage = cage_protocol(mass, seed, duration)
+    return cage, replace(cage, name="cage_with_friction", mu=REFERENCE_FRICTION)
 
 
 def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
@@ -182,8 +185,8 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
     perturbations = tuple(
         Perturbation(f"pull {n}", force=tuple(DEXGRASPBENCH_ACCELERATION * np.asarray(d, float)))
         for n, d in SIX_DIRECTIONS)
-    return Protocol("dexgraspbench", 0.6, "motors", perturbations, duration, "displacement",
-                    mass=mass)
+    return Protocol("dexgraspbench", 0.6, Fingers.MOTORS, perturbations, duration,
+                    Rule.DISPLACEMENT, mass=mass)
 
 
 #: The escape-load test's largest load, in g, reached at the end of its ramp.
@@ -200,7 +203,7 @@ def escape_load_protocol(max_load: float = ESCAPE_LOAD_MAX,
     perturbations = tuple(
         Perturbation(f"ramp {n}", force=tuple(max_load * GRAVITY * np.asarray(d, float)),
                      ramp=duration) for n, d in SIX_DIRECTIONS)
-    return Protocol("escape_load", 0.0, "locked", perturbations, duration, "cage")
+    return Protocol("escape_load", 0.0, Fingers.LOCKED, perturbations, duration, Rule.CAGE)
 
 
 @dataclass(frozen=True)
@@ -232,9 +235,10 @@ class ValidationParams:
                        min_linking=self.min_linking, time_step=self.time_step)
 
 
-def escape_load_of(result: ProtocolResult, protocol: Protocol) -> float:
+def escape_load_of(result, protocol: Protocol) -> float:
     """The load (in g) at which the object first escaped under ``protocol``'s ramps; the
-    ramps' full load if it never did (a grasp that holds every direction to the end)."""
+    ramps' full load if it never did (a grasp that holds every direction to the end).
+    ``result``: its :class:`~.results.ProtocolResult`."""
     full = max(float(np.linalg.norm(p.force)) for p in protocol.perturbations) / GRAVITY
     times = [o.escape_time for o in result.outcomes if o.escape_time is not None]
     if not times:
@@ -253,34 +257,3 @@ def is_settled(speed: np.ndarray, angular_speed: np.ndarray, speed_limit: float 
     """
     return bool(len(speed) and np.all(np.asarray(speed) < speed_limit)
                 and np.all(np.asarray(angular_speed) < angular_limit))
-
-
-@dataclass
-class ProtocolResult:
-    """One protocol's outcomes on one grasp.
-
-    Attributes:
-        outcomes: those run, in order (a run stops at the first failure: the verdict is
-            decided then).
-        skipped: perturbations not run because an earlier one failed.
-        simulated_time: seconds simulated over all outcomes.
-    """
-
-    protocol: str
-    outcomes: list = field(default_factory=list)
-    skipped: list = field(default_factory=list)
-    simulated_time: float = 0.0
-    wall_time: float = 0.0
-
-    @property
-    def held(self) -> bool:
-        return bool(self.outcomes) and all(o.caged for o in self.outcomes)
-
-    @property
-    def first_failure(self) -> str | None:
-        return next((o.name for o in self.outcomes if not o.caged), None)
-
-    def to_json(self) -> dict:
-        return {"held": self.held, "first_failure": self.first_failure,
-                "outcomes": [o.__dict__ for o in self.outcomes], "skipped": self.skipped,
-                "simulated_time": self.simulated_time, "wall_time": self.wall_time}

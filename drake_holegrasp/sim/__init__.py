@@ -1,1 +1,0 @@
-"""Diagram wiring, Meshcat drawing and HTML recordings (imports Drake)."""
