@@ -28,7 +28,8 @@ def rejections(name: str, scale: float, points: int, noise: float, clearances) -
     for c in clearances:
         n = 0
         for i in ok:
-            n += sum(p.obstructed for p in plan_loop_segments(pts, loops, i, vertices, tris, c))
+            n += sum(p.obstructed for p in plan_loop_segments(pts, loops, i, (vertices, tris),
+                                                              clearance=c))
         out.append(n)
     total = sum(len(loops.loops[i].vertices) for i in ok)
     return [total, *out]

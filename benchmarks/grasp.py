@@ -37,7 +37,7 @@ def main() -> None:
     object_distance(mesh)
     print(f"{args.object}: {len(mesh.faces)} triangles; distance field (once per "
           f"object): {time.perf_counter() - t0:.2f} s")
-    free = [p for p in plan_loop_segments(points, loops, 0, *delaunay_surface(points))
+    free = [p for p in plan_loop_segments(points, loops, 0, delaunay_surface(points))
             if not p.obstructed][: args.segments]
     t0 = time.perf_counter()
     reused = build_grasp_diagram(points, mesh, loops=loops)

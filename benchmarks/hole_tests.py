@@ -141,7 +141,7 @@ def _run_case(args):
             else:
                 max_edge = min(rule[0] * spacing, rule[1])
             t0 = time.perf_counter()
-            result = compute_loops(pts, max_edge, holes="all")
+            result = compute_loops(pts, max_edge=max_edge, holes="all")
             seconds = time.perf_counter() - t0
             for test in tests:
                 keep = _labels(result, test)

@@ -80,7 +80,7 @@ def camera_views(sizes) -> list[tuple[str, np.ndarray]]:
 
     mesh = make_object("cup")
     camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30.0, 35.0)
-    return [(f"cup view {w}x{h}", depth_cloud(mesh, camera, w, h)) for w, h in sizes]
+    return [(f"cup view {w}x{h}", depth_cloud(mesh, camera, width=w, height=h)) for w, h in sizes]
 
 
 def main() -> None:

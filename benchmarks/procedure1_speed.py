@@ -14,7 +14,7 @@ import numpy as np
 
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.procedure1.run import run_procedure1
+from drake_holegrasp.procedure1 import run_procedure1
 
 
 def main() -> None:

@@ -33,8 +33,8 @@ def main() -> None:
               "cage": {"caged_without_friction": True, "trials": [{"escaped": False}] * 10}}
     print(f"record of {len(json.dumps(record))} bytes")
     folder = args.folder or tempfile.mkdtemp(prefix="run_store_")
-    setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), np.zeros((3, 3)),
-                      np.zeros((1, 3), dtype=int))
+    setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), vertices=np.zeros((3, 3)),
+                      faces=np.zeros((1, 3), dtype=int))
     times = []
     with RunStore(folder, setup) as store:
         for k in range(args.records):

@@ -16,8 +16,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from drake_holegrasp.procedure1 import Procedure1Config
 from drake_holegrasp.procedure1.batch import run_batch
-from drake_holegrasp.procedure1.run import Procedure1Config
 from drake_holegrasp.runs.executors import DaskExecutor, ProcessExecutor, SerialExecutor
 
 

@@ -52,7 +52,7 @@ def _sample(name: str, per_object: int):
     loops = compute_loop_set(src.points)
     surface = delaunay_surface(src.points)
     plans = [p for k in range(len(loops.loops))
-             for p in plan_loop_segments(src.points, loops, k, *surface) if not p.obstructed]
+             for p in plan_loop_segments(src.points, loops, k, surface) if not p.obstructed]
     idx = np.unique(np.linspace(0, len(plans) - 1, per_object).round().astype(int))
     return [(plans[i].loop, plans[i].segment) for i in idx]
 

@@ -19,11 +19,11 @@ import time
 
 import numpy as np
 
-from drake_holegrasp.procedure1 import run as procedure1
-from drake_holegrasp.procedure1 import worker
 from drake_holegrasp.grasping.distance import delaunay_surface
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.procedure1 import run as procedure1
+from drake_holegrasp.procedure1 import worker
 from drake_holegrasp.runs.executors import ProcessExecutor
 from drake_holegrasp.topology import compute_loop_set
 
@@ -48,10 +48,10 @@ def object_job(k: int, config) -> tuple[tuple, tuple]:
     mesh = make_object(NAMES[k % len(NAMES)], 1.0 + 0.01 * k)
     points = sample_surface(mesh, 2100, 0.003, seed=k)
     loops = compute_loop_set(points)
-    vertices, triangles = delaunay_surface(points)
-    plans = plan_loop_segments(points, loops, 0, vertices, surface_triangles=triangles)
+    plans = plan_loop_segments(points, loops, 0, delaunay_surface(points))
     segment = next((p.segment for p in plans if not p.obstructed), 0)
-    initargs = (points, np.asarray(mesh.vertices), np.asarray(mesh.faces), loops, config)
+    initargs = (worker.WorkerSetup(points, np.asarray(mesh.vertices), np.asarray(mesh.faces),
+                                   loops, config),)
     return initargs, (0, segment, 0.0)
 
 

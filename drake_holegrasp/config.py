@@ -36,7 +36,7 @@ class ConfigFileError(InputFileError):
 DEFAULT_TIME_STEP = 0.010
 #: Period of the controller (s); the auto-grasp and the TorqueSwitch run at the plant step.
 DEFAULT_CONTROL_PERIOD = 0.005
-#: How Procedure 1 finishes a hypothesis (procedure1.run.Procedure1Config.finish).
+#: How Procedure 1 finishes a hypothesis (procedure1.config.Procedure1Config.finish).
 FINISHES = ("best-of", "controller")
 
 
@@ -153,7 +153,8 @@ def straight_finish(config: GraspConfig) -> GraspConfig:
 
 
 
-def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the config"):
+def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the config", *,
+                     defaults=None):
     """A config dataclass (``cls``, e.g. GraspConfig or Procedure1Config) from nested
     mappings, as ``to_json`` writes them: settings left out keep their defaults, lists
     become tuples, and a setting ``cls`` does not have is refused with the ones it has.
@@ -163,6 +164,8 @@ def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the confi
             ``auto_grasp``, ...).
         cls: the dataclass to build.
         where: how to name the source in an error (e.g. the file).
+        defaults: a ``cls`` whose values the settings left out keep (None: ``cls()``), as
+            ``LoadScenario``'s ``defaults``.
     """
     if not isinstance(doc, dict):
         raise ValueError(f"{where}: expected a mapping of settings, got {type(doc).__name__}")
@@ -172,20 +175,34 @@ def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the confi
         raise ValueError(f"{where}: unknown setting(s) {', '.join(unknown)}; "
                          f"{cls.__name__} has: {', '.join(known)}")
     values = {}
-    defaults = cls()
+    defaults = cls() if defaults is None else defaults
     for name, value in doc.items():
         default = getattr(defaults, name)
         if is_dataclass(default) and value is not None:
-            value = config_from_dict(value, type(default), f"{where}: {name}")
+            value = config_from_dict(value, type(default), f"{where}: {name}",
+                                     defaults=default)
         elif isinstance(value, list):
             value = tuple(value)
         values[name] = value
-    return cls(**values)
+    return replace(defaults, **values)
 
 
-def load_config(path, cls: type = GraspConfig):
-    """A config read from a YAML (or JSON) file of settings (see :func:`config_from_dict`),
-    as Drake's ``LoadScenario`` reads a scenario; ``save_config`` writes one."""
+def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = None,
+                defaults=None):
+    """A config read from a YAML (or JSON) file (see :func:`config_from_dict`), as the
+    manipulation course's ``LoadScenario`` reads a scenario; :func:`save_config` writes one.
+
+    Args:
+        path: the file: a mapping of settings, or (with ``scenario_name``) a mapping of
+            scenario names to mappings of settings.
+        cls: the config class to build.
+        scenario_name: the scenario of the file to read; None: the file is one config.
+        defaults: the config the file's settings apply to (None: ``cls()``).
+
+    Raises:
+        ConfigFileError: the file cannot be read, is not YAML, has no scenario of that name
+            (the message lists the names there are), or names an unknown setting.
+    """
     import yaml
 
     path = Path(path)
@@ -196,8 +213,15 @@ def load_config(path, cls: type = GraspConfig):
     except yaml.YAMLError as exc:
         raise ConfigFileError(f"config file {path} is not valid YAML: "
                               f"{str(exc).splitlines()[0]}") from None
+    where = str(path)
+    if scenario_name is not None:
+        if not isinstance(doc, dict) or scenario_name not in doc:
+            names = ", ".join(map(str, doc)) if isinstance(doc, dict) and doc else "none"
+            raise ConfigFileError(f"config file {path} has no scenario {scenario_name!r}; "
+                                  f"its scenarios are: {names}")
+        doc, where = doc[scenario_name], f"{path}: scenario {scenario_name}"
     try:
-        return config_from_dict(doc or {}, cls, str(path))
+        return config_from_dict(doc or {}, cls, where, defaults=defaults)
     except (TypeError, ValueError) as exc:
         raise ConfigFileError(str(exc)) from None
 

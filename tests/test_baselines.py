@@ -26,7 +26,7 @@ from drake_holegrasp.grasping.task_map import CONTROLLERS
 def test_sampled_start_pose_faces_its_target_from_outside():
     target, outward = np.array([0.1, 0.2, 0.3]), np.array([0.0, 0.0, 1.0])
     for seed in range(20):
-        pose = sampled_start_pose(target, outward, 0.08, 0.5, np.random.default_rng(seed))
+        pose = sampled_start_pose(target, outward, 0.08, 0.5, rng=np.random.default_rng(seed))
         R = pose.rotation
         np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
         assert np.linalg.det(R) == pytest.approx(1.0)

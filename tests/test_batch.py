@@ -12,8 +12,8 @@ from conftest import assert_plot
 
 from drake_holegrasp.cli import main
 from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.procedure1.batch import expand_inputs
-from drake_holegrasp.procedure1.run import Procedure1Config, run_procedure1
 from drake_holegrasp.runs.executors import DaskExecutor, ProcessExecutor
 
 
@@ -60,21 +60,22 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
     config = Procedure1Config(max_hypotheses=2, max_time=12.0)
     executor = ProcessExecutor(2)
     try:
-        pool = run_procedure1(pts, mesh, tmp_path / "pool", config, executor=executor,
+        pool = run_procedure1(pts, mesh, tmp_path / "pool", config=config, executor=executor,
                               progress=False)
     finally:
         executor.close()
     dask = DaskExecutor(workers=2)
     try:
-        on_dask = run_procedure1(pts, mesh, tmp_path / "dask", config, executor=dask,
+        on_dask = run_procedure1(pts, mesh, tmp_path / "dask", config=config, executor=dask,
                                  progress=False)
         # A second object with the same config on the same cluster (its scattered data
         # must not collide with the first's).
         other = run_procedure1(sample_surface(mesh, 2100, 0.002, seed=5), mesh,
-                               tmp_path / "other", config, executor=dask, progress=False)
+                               tmp_path / "other", config=config, executor=dask, progress=False)
         assert len(other.simulated) == 2
         timed_out = run_procedure1(pts, mesh, tmp_path / "timeout",
-                                   Procedure1Config(max_hypotheses=2, hypothesis_timeout=0.2),
+                                   config=Procedure1Config(max_hypotheses=2,
+                                                           hypothesis_timeout=0.2),
                                    executor=dask, progress=False)
     finally:
         dask.close()

@@ -14,7 +14,7 @@ from drake_holegrasp.experiments.caging import (
     pooled,
 )
 from drake_holegrasp.objects.caging_set import benchmark_object
-from drake_holegrasp.procedure1.run import Procedure1Result
+from drake_holegrasp.procedure1 import Procedure1Result
 from drake_holegrasp.runs.executors import SerialExecutor
 
 

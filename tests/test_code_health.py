@@ -12,6 +12,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "drake_holegrasp"
 MAX_FUNCTION_LINES = 60
 MAX_MODULE_LINES = 400
+MAX_POSITIONAL = 4  # public functions take the rest of their arguments by keyword
 
 
 def _modules():
@@ -33,6 +34,21 @@ def test_no_function_longer_than_60_lines():
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
             and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES]
     assert not long, long
+
+
+def test_no_public_function_takes_more_than_4_positional_parameters():
+    wide = []
+    for path, tree in _modules():
+        for node in ast.walk(tree):
+            if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            if node.name.startswith("_") and node.name != "__init__":
+                continue
+            names = [a.arg for a in node.args.posonlyargs + node.args.args]
+            positional = [n for n in names if n not in ("self", "cls")]
+            if len(positional) > MAX_POSITIONAL:
+                wide.append(f"{path.relative_to(ROOT)}:{node.name} ({len(positional)})")
+    assert not wide, wide
 
 
 def test_no_private_names_imported_across_modules():

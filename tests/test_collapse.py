@@ -72,7 +72,7 @@ def test_annotations_are_a_cocycle_basis(name, cx):
     graph = edge_graph(nv, cx.edges, cx.edge_lengths)
     pred, dist = spanning_forest(graph, cx.points)
     collapsed, g = collapsed_annotations(nv, cx.edges, cx.triangles, cx.triangle_edges,
-                                         cx.tetrahedra)
+                                         tetrahedra=cx.tetrahedra)
     reference, g_ref = reference_annotations(cx.edges, cx.triangle_edges, pred, dist)
     assert g == g_ref == cx.betti[1] == gudhi_betti(cx)[1]
     rebased = rebase(collapsed, cx.edges, pred)

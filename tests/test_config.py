@@ -16,7 +16,7 @@ from drake_holegrasp.grasping.task_map import (
     controller_params,
     jacobian_transpose_step,
 )
-from drake_holegrasp.procedure1.run import Procedure1Config
+from drake_holegrasp.procedure1 import Procedure1Config
 
 
 def test_cli_defaults_are_the_config_defaults():
@@ -101,7 +101,7 @@ def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
 
 def _step(params, gamma, jac):
     lower, upper = np.full(10, -10.0), np.full(10, 10.0)
-    return jacobian_transpose_step(np.zeros(10), gamma, jac, params, lower, upper)
+    return jacobian_transpose_step(np.zeros(10), gamma, jac, params, lower=lower, upper=upper)
 
 
 def test_paper_controller_is_plain_jacobian_transpose():

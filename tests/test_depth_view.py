@@ -41,8 +41,8 @@ def test_full_resolution_cloud_keeps_every_finite_pixel():
 
     mesh = make_object("cup")
     camera = view_pose(mesh.bounds.mean(axis=0), 0.7, -30, 35)
-    small = depth_cloud(mesh, camera, 160, 120, sigma=0.0)
-    large = depth_cloud(mesh, camera, 320, 240, sigma=0.0)
+    small = depth_cloud(mesh, camera, width=160, height=120, sigma=0.0)
+    large = depth_cloud(mesh, camera, width=320, height=240, sigma=0.0)
     assert np.isfinite(large).all() and len(small) > 300
     assert 3.5 < len(large) / len(small) < 4.5
     assert len(large) == partial_view(mesh, camera, sigma=0.0).raw_points

@@ -50,3 +50,55 @@ def test_the_api_pages_list_every_module():
     for name, text in api_pages.pages().items():
         assert (root / "docs" / "api" / name).read_text() == text, (
             f"docs/api/{name} is stale: run python tools/api_pages.py")
+
+
+def _documented_ports(cls) -> dict:
+    """The ``.. pydrake_system::`` block of a class's docstring, as YAML."""
+    import textwrap
+
+    import yaml
+
+    doc = inspect.getdoc(cls)
+    block = doc.split(".. pydrake_system::", 1)[1]
+    lines = []
+    for line in block.splitlines()[1:]:
+        if line.strip() and not line.startswith(" "):
+            break
+        lines.append(line)
+    return yaml.safe_load(textwrap.dedent("\n".join(lines)))
+
+
+def test_every_pydrake_system_block_lists_the_ports_the_system_declares():
+    """Each LeafSystem of a full grasp diagram (recording, loop extraction), the tester's
+    HoldSource and the depth view's PointCloudNoise: its block's name and port lists equal the
+    system's, in order."""
+    import numpy as np
+    from pydrake.geometry import Meshcat
+    from pydrake.systems.framework import LeafSystem
+
+    from drake_holegrasp.diagrams.depth_view import PointCloudNoise
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.evaluation.protocols import cage_protocol
+    from drake_holegrasp.evaluation.tester import GraspTester
+    from drake_holegrasp.objects import make_object, sample_surface
+
+    ring = make_object("torus")
+    points = sample_surface(ring, 800, 0.0, seed=0)
+    g = build_grasp_diagram(points, ring, meshcat=Meshcat())
+    tester = GraspTester(ring)
+    systems = [*g.diagram.GetSystems(), tester._setup(cage_protocol(1.0)).source,
+               PointCloudNoise()]
+    ours = [s for s in systems if isinstance(s, LeafSystem)
+            and type(s).__module__.startswith("drake_holegrasp.")]
+    documented = {cls for _, cls in _public_objects()
+                  if inspect.isclass(cls) and issubclass(cls, LeafSystem)}
+    assert {type(s) for s in ours} == documented, "a system not in a diagram here"
+    for system in ours:
+        block = _documented_ports(type(system))
+        inputs = [system.get_input_port(i).get_name() for i in range(system.num_input_ports())]
+        outputs = [system.get_output_port(i).get_name()
+                   for i in range(system.num_output_ports())]
+        assert block["name"] == type(system).__name__
+        assert (block.get("input_ports") or []) == inputs, type(system).__name__
+        assert (block.get("output_ports") or []) == outputs, type(system).__name__
+    assert np.isfinite(points).all()

@@ -91,7 +91,7 @@ def cup_grasp(tmp_path_factory):
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = compute_loop_set(pts)
-    plans = plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
+    plans = plan_loop_segments(pts, loops, 0, delaunay_surface(pts))
     html = tmp_path_factory.mktemp("rec") / "cup.html"
     result = grasp_object(pts, mesh, 0, best_segment(plans).segment, loops=loops,
                        record_html=html)
@@ -170,7 +170,7 @@ def test_cup_every_unobstructed_handle_segment():
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = compute_loop_set(pts)
-    plans = [p for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
+    plans = [p for p in plan_loop_segments(pts, loops, 0, delaunay_surface(pts))
              if not p.obstructed]
     results = [grasp_object(pts, mesh, 0, p.segment, loops=loops) for p in plans]
     best = max(r.max_linking for r in results)
@@ -184,7 +184,7 @@ def test_one_diagram_serves_many_hypotheses_with_the_same_results():
     mesh = make_object("cup")
     pts = sample_surface(mesh, 2100, 0.003, seed=0)
     loops = compute_loop_set(pts)
-    free = [p.segment for p in plan_loop_segments(pts, loops, 0, *delaunay_surface(pts))
+    free = [p.segment for p in plan_loop_segments(pts, loops, 0, delaunay_surface(pts))
             if not p.obstructed][:2]
     g = build_grasp_diagram(pts, mesh, loops=loops)
     reused = [run_grasp(g, 0, s, max_time=6) for s in free]

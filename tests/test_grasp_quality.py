@@ -62,7 +62,7 @@ def test_grasps_that_cannot_resist_every_wrench_score_zero():
 
 
 def test_a_box_held_on_all_six_faces_is_in_force_closure_and_its_epsilon_is_the_lp_ball():
-    w = contact_wrenches(0.05 * FACES, -FACES, np.zeros(3), 0.6)
+    w = contact_wrenches(0.05 * FACES, -FACES, np.zeros(3), mu=0.6)
     eps = epsilon_from_wrenches(w)
     assert eps > 0.1
     # The LP reaches at least eps along every direction, and exactly eps along some.
@@ -78,7 +78,7 @@ def test_a_box_held_on_all_six_faces_is_in_force_closure_and_its_epsilon_is_the_
 @pytest.mark.parametrize("seed", range(6))
 def test_epsilon_is_the_radius_the_lp_reaches_in_the_weakest_direction(seed):
     p, n = _sphere_contacts(6, seed)
-    w = contact_wrenches(p, n, np.zeros(3), 0.8)
+    w = contact_wrenches(p, n, np.zeros(3), mu=0.8)
     eps = epsilon_from_wrenches(w)
     if eps == 0.0:
         return  # not force closure: nothing to compare
@@ -92,19 +92,19 @@ def test_epsilon_is_the_radius_the_lp_reaches_in_the_weakest_direction(seed):
 def test_epsilon_does_not_change_under_a_rigid_motion_or_a_common_scale():
     p, n = _sphere_contacts(7, 3)
     centre = np.array([0.01, -0.02, 0.0])
-    base = epsilon_quality(p, n, centre, 0.6, torque_radius=0.08)
+    base = epsilon_quality(p, n, centre, mu=0.6, torque_radius=0.08)
     assert base > 0
     for seed in range(5):
         shift = np.random.default_rng(seed).normal(size=3)
-        assert epsilon_quality(p + shift, n, centre + shift, 0.6,
+        assert epsilon_quality(p + shift, n, centre + shift, mu=0.6,
                                torque_radius=0.08) == pytest.approx(base, rel=1e-9)
         # A rotation turns each 8-edge cone about its normal: the same to within what the
         # octagon loses against the round cone (1 - cos(pi / 8) of the friction).
         R = Rotation.random(random_state=seed).as_matrix()
-        moved = epsilon_quality(p @ R.T + shift, n @ R.T, R @ centre + shift, 0.6,
+        moved = epsilon_quality(p @ R.T + shift, n @ R.T, R @ centre + shift, mu=0.6,
                                 torque_radius=0.08)
         assert abs(moved - base) <= (1 - np.cos(np.pi / 8)) * base
-    assert epsilon_quality(3 * p, n, 3 * centre, 0.6, torque_radius=0.24) == pytest.approx(
+    assert epsilon_quality(3 * p, n, 3 * centre, mu=0.6, torque_radius=0.24) == pytest.approx(
         base, rel=1e-9)
 
 
@@ -112,7 +112,7 @@ def test_more_friction_never_lowers_epsilon():
     worse = 0
     for seed in range(20):
         p, n = _sphere_contacts(5, seed)
-        values = [epsilon_quality(p, n, np.zeros(3), mu, torque_radius=0.05)
+        values = [epsilon_quality(p, n, np.zeros(3), mu=mu, torque_radius=0.05)
                   for mu in (0.2, 0.4, 0.6, 0.9)]
         worse += any(b < a - 1e-9 for a, b in zip(values, values[1:]))
     assert worse == 0
@@ -139,7 +139,7 @@ def test_a_grasp_on_a_mesh_is_scored_at_its_nearest_surface_points_about_the_cen
     assert radius == pytest.approx(0.05 * np.sqrt(3))
     # Patch centroids a little inside each face, as hydroelastic contact puts them.
     contacts = 0.049 * FACES
-    expected = epsilon_quality(0.05 * FACES, -FACES, centre, 0.6, torque_radius=radius)
+    expected = epsilon_quality(0.05 * FACES, -FACES, centre, mu=0.6, torque_radius=radius)
     assert expected > 0
     assert grasp_epsilon(box, contacts) == pytest.approx(expected)
     assert grasp_epsilon(box, contacts, centre_and_radius=(centre, radius)) == pytest.approx(

@@ -148,11 +148,12 @@ def test_controller_step_asks_for_more_winding_and_is_clamped():
     gamma = np.array([0.2, 0.2, 0.01, 0.0, 0.0])
     jac = np.zeros((5, 10))
     jac[0, 2] = jac[1, 2] = 5.0  # moving along z raises both windings
-    p = jacobian_transpose_step(np.zeros(10), gamma, jac, params, STATE_LOWER, STATE_UPPER)
+    p = jacobian_transpose_step(np.zeros(10), gamma, jac, params, lower=STATE_LOWER,
+                                upper=STATE_UPPER)
     assert p[2] == pytest.approx(params.max_translation)  # clamped
     assert np.count_nonzero(p) == 1
-    small = jacobian_transpose_step(np.zeros(10), gamma, jac * 1e-3, params, STATE_LOWER,
-                                    STATE_UPPER)
+    small = jacobian_transpose_step(np.zeros(10), gamma, jac * 1e-3, params, lower=STATE_LOWER,
+                                    upper=STATE_UPPER)
     assert small[2] == pytest.approx(params.gain * 2 * 5e-3 * params.delta)
 
 
@@ -162,8 +163,8 @@ def test_obstruction_footprint_sees_what_the_centre_line_misses():
     # A post 0.3 m out along the approach, 4 cm to the side of the centre line.
     post = trimesh.creation.box(extents=[0.02, 0.02, 0.02])
     post.apply_translation(f.midpoint - 0.3 * f.v1 + 0.04 * f.v2)
-    assert obstruction(f, hand, post.vertices, post.faces, 0.05) == (False, None)
-    blocked, where = obstruction(f, hand, post.vertices, post.faces, 0.05,
+    assert obstruction(f, hand, post.vertices, post.faces, clearance=0.05) == (False, None)
+    blocked, where = obstruction(f, hand, post.vertices, post.faces, clearance=0.05,
                                  footprint=(0.04, 0.045))
     assert blocked and where == pytest.approx(0.31, abs=1e-6)  # the far face of the post
 
@@ -191,14 +192,16 @@ def test_planning_is_plain_numpy_and_picks_the_free_segment():
     wall = trimesh.creation.box(extents=[0.05, 0.01, 0.05])
     wall.apply_translation(f0.midpoint - 0.3 * f0.v1)
     cloud = np.random.default_rng(0).uniform(-0.5, 0.5, (50, 3)) + [0.1, 0.1, 2.0]
-    plans = plan_segments(cloud, SQUARE, 3, wall.vertices, wall.faces, curves, 0.08)
+    plans = plan_segments(cloud, SQUARE, 3, wall.vertices, surface_triangles=wall.faces,
+                          curves_in_hand=curves, palm_height=0.08)
     assert [p.segment for p in plans] == [0, 1, 2, 3] and {p.loop for p in plans} == {3}
     assert [p.obstructed for p in plans] == [True, False, False, False]
     np.testing.assert_allclose(plans[1].start.palm_centre,
                                plans[1].frame.midpoint - 0.5 * plans[1].frame.v1)
     assert best_segment(plans).segment != 0
     # With the fallback, segment 0 is approached from another side of its plane instead.
-    fallback = plan_segments(cloud, SQUARE, 3, wall.vertices, wall.faces, curves, 0.08,
+    fallback = plan_segments(cloud, SQUARE, 3, wall.vertices, surface_triangles=wall.faces,
+                             curves_in_hand=curves, palm_height=0.08,
                              approach_fallback=True)
     assert not any(p.obstructed for p in fallback)
     assert fallback[0].approach in FALLBACK_APPROACHES
@@ -212,7 +215,7 @@ def test_planning_is_plain_numpy_and_picks_the_free_segment():
     for a in FALLBACK_APPROACHES:
         frame = segment_frame(SQUARE, 0, a)
         palm = start_pose(frame, curves, 0.08).palm_centre
-        if not obstruction(frame, palm, wall.vertices, wall.faces, 0.05)[0]:
+        if not obstruction(frame, palm, wall.vertices, wall.faces, clearance=0.05)[0]:
             free[a] = approach_clearance(frame, palm, cloud)
     assert fallback[0].approach == max(free, key=free.get)
     assert fallback[0].clearance == pytest.approx(max(free.values()))

@@ -48,8 +48,8 @@ def test_default_loops_are_the_holes_of_large_sparse_objects(name, scale):
     # can (benchmarks/hole_tests.py measures it over sizes and seeds).
     mesh, genus, outcomes = make_object(name, scale), EXPECTED_HOLES[name], []
     for seed in range(5):
-        result = compute_loops(sample_surface(mesh, 2100, 0.003, seed), 0.04)
-        raw = compute_loops(sample_surface(mesh, 2100, 0.003, seed), 0.04, holes="all")
+        result = compute_loops(sample_surface(mesh, 2100, 0.003, seed), max_edge=0.04)
+        raw = compute_loops(sample_surface(mesh, 2100, 0.003, seed), max_edge=0.04, holes="all")
         outcomes.append(len(result.loops) == genus)
         assert result.tears == len(raw.loops) - len(result.loops)
         if result.loops:
@@ -60,7 +60,7 @@ def test_default_loops_are_the_holes_of_large_sparse_objects(name, scale):
 
 
 def test_every_loop_reports_its_hole_in_json():
-    doc = compute_loops(sample_surface(make_object("cup"), 2100, 0.003, 0), 0.04).to_json()
+    doc = compute_loops(sample_surface(make_object("cup"), 2100, 0.003, 0), max_edge=0.04).to_json()
     (loop,) = doc["loops"]
     assert loop["hole"]["aperture"] > 0.04 and loop["hole"]["ratio"] > 3.5
     assert doc["holes"] == "holes" and doc["dropped_tears"] == 0

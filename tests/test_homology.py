@@ -101,7 +101,7 @@ def test_torus_loop_length_close_to_analytic():
     # inner equator 2 pi (R - r) shortcut by chords.
     big, small = 0.10, 0.01
     pts = torus_points(1500, big, small, seed=8)
-    result = compute_loops(pts, 0.03)
+    result = compute_loops(pts, max_edge=0.03)
     assert result.complex.betti == (1, 1, 0)
     (lp,) = result.loops
     assert 2 * np.pi * (big - small) * 0.97 < lp.length < 2 * np.pi * big
@@ -111,19 +111,19 @@ def test_hollow_torus_has_meridian_and_longitude():
     # The raw complex is the shell: both classes. Filled, only the longitude is left.
     big, small = 0.08, 0.03
     pts = torus_points(1500, big, small, seed=2)
-    result = compute_loops(pts, 0.03, fill_voids=False)
+    result = compute_loops(pts, max_edge=0.03, fill_voids=False)
     assert result.complex.betti == (1, 2, 1)
     meridian, longitude = result.loops
     assert meridian.length == pytest.approx(2 * np.pi * small, rel=0.08)
     assert longitude.length == pytest.approx(2 * np.pi * (big - small), rel=0.08)
-    (solid,) = compute_loops(pts, 0.03).loops
+    (solid,) = compute_loops(pts, max_edge=0.03).loops
     assert solid.length == pytest.approx(longitude.length, rel=1e-9)
 
 
 def test_no_loop_is_empty_not_error():
     rng = np.random.default_rng(0)
     pts = rng.uniform(0, 0.1, (300, 3))
-    result = compute_loops(pts, 0.04)
+    result = compute_loops(pts, max_edge=0.04)
     assert result.complex.betti[1] == 0
     assert result.loops == []
     assert "no loop" in result.message
@@ -137,7 +137,7 @@ def test_persistence_birth_and_death():
     pts = pts + np.random.default_rng(1).normal(0, 1e-4, pts.shape)
     # (The point at the centre stands inside the hole: the empty-disc test would call the
     # ring a tear, so the raw classes are asked for.)
-    result = compute_loops(pts, 0.02, holes="all")
+    result = compute_loops(pts, max_edge=0.02, holes="all")
     (lp,) = result.loops
     birth, death = lp.persistence
     assert birth == pytest.approx(2 * radius * np.sin(np.pi / 24), rel=0.05)
@@ -165,7 +165,7 @@ def test_resample_loop_keeps_vertices_and_bounds_segments():
 
 
 def test_json_shape():
-    doc = compute_loops(torus_points(600, 0.08, 0.012, seed=1), 0.03).to_json()
+    doc = compute_loops(torus_points(600, 0.08, 0.012, seed=1), max_edge=0.03).to_json()
     assert set(doc) >= {"num_points", "max_edge", "complex", "betti", "loops", "timings"}
     assert set(doc["complex"]) == {"vertices", "edges", "triangles", "tetrahedra"}
     (lp,) = doc["loops"]

@@ -40,7 +40,7 @@ def test_paper_loop_counts_at_2100_points_and_3mm_noise(name):
     mesh = make_object(name)
     outcomes = []
     for seed in LOOP_COUNT_SEEDS:
-        result = compute_loops(sample_surface(mesh, 2100, noise=0.003, seed=seed), 0.04)
+        result = compute_loops(sample_surface(mesh, 2100, noise=0.003, seed=seed), max_edge=0.04)
         assert result.complex.betti[0] == 1
         outcomes.append(len(result.loops) == PAPER_LOOPS[name])
     assert_share(outcomes, 0.7, f"{name}: clouds with the paper's {PAPER_LOOPS[name]} loop(s)")
@@ -117,7 +117,7 @@ def test_third_party_objects_load_at_their_stated_scale_with_their_holes(name):
     mesh = load_third_party(name)
     assert 0.05 < mesh.extents.max() < 0.6  # metres, at the stated scale
     pts = sample_surface(mesh, 2100, noise=0.003, seed=0)
-    result = compute_loops(pts, 0.04, 0.015)
+    result = compute_loops(pts, max_edge=0.04, max_segment=0.015)
     assert len(result.loops) == THIRD_PARTY_LOOPS[name], result.complex.betti
     # The longest bar of the barcode lives well past its birth: a real hole, not a tear.
     bars = [lp.persistence[1] / lp.persistence[0] for lp in result.loops]

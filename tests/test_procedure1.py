@@ -13,7 +13,7 @@ from drake_holegrasp.config import GraspConfig
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.grasping.hypotheses import graspable_loops
 from drake_holegrasp.objects import make_object, sample_surface
-from drake_holegrasp.procedure1.run import Procedure1Config, run_procedure1
+from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.runs.executors import ProcessExecutor, SerialExecutor
 
 CONFIG = Procedure1Config(max_hypotheses=3, max_time=15.0)
@@ -30,7 +30,7 @@ class CountingExecutor(SerialExecutor):
         self.count = 0
 
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
-        for r in super().run(fn, tasks, initializer, initargs, timeout):
+        for r in super().run(fn, tasks, initializer, initargs, timeout=timeout):
             self.count += 1
             yield r
 
@@ -45,7 +45,7 @@ def _comparable(records):
 def serial_run(torus, tmp_path_factory):
     pts, mesh = torus
     out = tmp_path_factory.mktemp("serial")
-    return run_procedure1(pts, mesh, out, CONFIG, workers=1, progress=False), out
+    return run_procedure1(pts, mesh, out, config=CONFIG, workers=1, progress=False), out
 
 
 def test_procedure1_on_a_torus(serial_run):
@@ -71,7 +71,7 @@ def test_same_results_with_two_workers(torus, serial_run, tmp_path, monkeypatch)
     # An empty mesh cache: both workers write the object's mesh at the same moment.
     monkeypatch.setenv("HOLEGRASP_CACHE", str(tmp_path / "cache"))
     pts, mesh = torus
-    parallel = run_procedure1(pts, mesh, tmp_path / "run", CONFIG,
+    parallel = run_procedure1(pts, mesh, tmp_path / "run", config=CONFIG,
                               executor=ProcessExecutor(2), progress=False)
     assert not [r for r in parallel.records if r.get("failed")]
     assert _comparable(parallel.records) == _comparable(serial_run[0].records)
@@ -84,7 +84,7 @@ def test_resume_skips_finished_hypotheses(torus, serial_run, tmp_path):
     # A run killed after two hypotheses, the third line half written.
     (tmp_path / "hypotheses.jsonl").write_text("\n".join(lines[:2]) + "\n" + lines[2][:40])
     counter = CountingExecutor()
-    resumed = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+    resumed = run_procedure1(pts, mesh, tmp_path, config=CONFIG, executor=counter, progress=False)
     assert counter.count == 1
     assert _comparable(resumed.records) == _comparable(serial_run[0].records)
 
@@ -136,12 +136,12 @@ def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_
         (tmp_path / name).write_text((out / name).read_text())
     counter = CountingExecutor()
     with pytest.raises(ValueError, match=r"grasp\.time_step: 0\.01 -> 0\.008.*another --out"):
-        run_procedure1(pts, mesh, tmp_path, replace(CONFIG, time_step=0.008),
+        run_procedure1(pts, mesh, tmp_path, config=replace(CONFIG, time_step=0.008),
                        executor=counter, progress=False)
     with pytest.raises(ValueError, match="object_sha1"):  # another cloud of the same mesh
-        run_procedure1(pts + 1e-4, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+        run_procedure1(pts + 1e-4, mesh, tmp_path, config=CONFIG, executor=counter, progress=False)
     assert counter.count == 0
-    resumed = run_procedure1(pts, mesh, tmp_path, CONFIG, executor=counter, progress=False)
+    resumed = run_procedure1(pts, mesh, tmp_path, config=CONFIG, executor=counter, progress=False)
     assert counter.count == 0  # the same set-up: everything was there
     assert _comparable(resumed.records) == _comparable(serial_run[0].records)
 
@@ -154,7 +154,7 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
 
     from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
     from drake_holegrasp.objects import resolve_input
-    from drake_holegrasp.procedure1.run import plan_procedure1
+    from drake_holegrasp.procedure1 import plan_procedure1
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
@@ -162,17 +162,18 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     assert paper_plan.tasks == [] and paper_plan.records
     assert all("obstructed" in r["reason"] for r in paper_plan.records)
     config = Procedure1Config(max_hypotheses=1, approach_fallback=True, max_edge=0.04)
-    result = run_procedure1(src.points, src.mesh, tmp_path, config, workers=1, progress=False)
+    result = run_procedure1(src.points, src.mesh, tmp_path, config=config, workers=1,
+                            progress=False)
     (grasp,) = result.simulated
     assert np.deg2rad(abs(grasp["approach_deg"])) == pytest.approx(FALLBACK_APPROACHES[0])
     assert grasp["max_linking"] >= 0.75 and grasp["phase"] == "DONE"
     # Its recording replays it from the same turned approach, with a plot over time.
     import logging
 
-    from drake_holegrasp.procedure1.run import record_best
+    from drake_holegrasp.procedure1 import record_best
 
     with caplog.at_level(logging.WARNING):
-        (html,) = record_best(src.points, src.mesh, result, tmp_path, 1, config)
+        (html,) = record_best(src.points, src.mesh, result, tmp_path, count=1, config=config)
     assert "does not replay" not in caplog.text
     assert_recording(html)
     assert_plot(html.with_suffix(".png"))
@@ -212,7 +213,7 @@ def test_the_controller_finish_runs_one_grasp_and_best_of_needs_the_score(torus,
 
     pts, mesh = torus
     config = replace(CONFIG, max_hypotheses=1, finish="controller", score=False)
-    result = run_procedure1(pts, mesh, tmp_path, config, workers=1, progress=False)
+    result = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False)
     (r,) = result.simulated
     assert r["finish"] == "controller" and "escape_load" not in r and "alternative" not in r
     with pytest.raises(ValueError, match="score=True"):

@@ -33,7 +33,7 @@ def test_provenance_names_the_installed_versions():
 
 def _setup(grasp=None, drake="1.51.1"):
     setup = run_setup(grasp or {"max_time": 25.0}, False, None, np.zeros((3, 3)),
-                      np.zeros((3, 3)), np.zeros((1, 3), dtype=int))
+                      vertices=np.zeros((3, 3)), faces=np.zeros((1, 3), dtype=int))
     setup["provenance"] = {**setup["provenance"],
                            "versions": {**setup["provenance"]["versions"], "drake": drake}}
     return setup

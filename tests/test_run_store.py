@@ -20,8 +20,8 @@ from drake_holegrasp.runs.store import DATABASE, RUN_SETUP, RunStore
 
 
 def _setup(max_time=25.0):
-    return run_setup({"max_time": max_time}, False, None, np.zeros((3, 3)), np.zeros((3, 3)),
-                     np.zeros((1, 3), dtype=int))
+    return run_setup({"max_time": max_time}, False, None, np.zeros((3, 3)),
+                     vertices=np.zeros((3, 3)), faces=np.zeros((1, 3), dtype=int))
 
 
 def _rec(k: int, failed: bool = False) -> dict:
@@ -34,8 +34,8 @@ import sys, time
 import numpy as np
 from drake_holegrasp.runs.folder import run_setup
 from drake_holegrasp.runs.store import RunStore
-setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), np.zeros((3, 3)),
-                  np.zeros((1, 3), dtype=int))
+setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), vertices=np.zeros((3, 3)),
+                  faces=np.zeros((1, 3), dtype=int))
 store = RunStore(sys.argv[1], setup)
 store.add({"key": "L00S000", "loop": 0, "segment": 0, "accepted": True, "max_linking": 1.0})
 print("holding", flush=True)
@@ -177,12 +177,12 @@ def test_a_resumed_run_with_another_escape_radius_is_refused(tmp_path):
     """The physics tests' settings are part of a run's set-up: a folder run with one escape
     radius refuses a rerun with another instead of mixing the two."""
     from drake_holegrasp.evaluation.protocols import ValidationParams
-    from drake_holegrasp.procedure1.run import Procedure1Config
+    from drake_holegrasp.procedure1 import Procedure1Config
 
     def setup(config):
         cloud = np.zeros((4, 3))
-        return run_setup(config.grasp.to_json(), config.cage, None, cloud, cloud,
-                         np.zeros((1, 3), int), procedure=config.procedure_settings())
+        return run_setup(config.grasp.to_json(), config.cage, None, cloud, vertices=cloud,
+                         faces=np.zeros((1, 3), int), procedure=config.procedure_settings())
 
     first = Procedure1Config()
     with RunStore(tmp_path, setup(first)) as store:

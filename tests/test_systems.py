@@ -50,7 +50,7 @@ def test_loop_extractor_filters_non_finite_points():
     out: LoopSet = system.get_output_port().Eval(ctx)
     assert out.num_points == 1500
     assert out.betti == (1, 1, 0) and len(out.loops) == 1 == len(out.refined)
-    ref = compute_loops(port_points(pts), 0.03)
+    ref = compute_loops(port_points(pts), max_edge=0.03)
     assert out.loops[0].length == pytest.approx(ref.loops[0].length)
     assert np.linalg.norm(np.diff(out.refined[0], axis=0), axis=1).max() <= 0.015 + 1e-9
 
@@ -111,8 +111,8 @@ def test_controller_one_update_and_convergence(scene):
     sim = Simulator(system, ctx)
     sim.AdvanceTo(0.005)  # the t = 0 update
     p = system.GetOutputPort("p_command").Eval(ctx)
-    expected = np.clip(jacobian_transpose_step(np.zeros(10), gamma, jac, params, STATE_LOWER,
-                                               STATE_UPPER), -np.r_[[0.02] * 3, [0.15] * 7],
+    expected = np.clip(jacobian_transpose_step(np.zeros(10), gamma, jac, params, lower=STATE_LOWER,
+                                               upper=STATE_UPPER), -np.r_[[0.02] * 3, [0.15] * 7],
                        np.r_[[0.02] * 3, [0.15] * 7])
     np.testing.assert_allclose(p, expected)
     assert system.iterations(ctx) == 1

@@ -209,7 +209,7 @@ def _procedural(root: Path, out_dir: Path, limit: int) -> list[dict]:
 def _finger_fits(path: Path, scale: float) -> bool:
     """Whether Procedure 1's planning at defaults accepts a loop of the shape's cloud."""
     from drake_holegrasp.objects.sampling import sample_surface
-    from drake_holegrasp.procedure1.run import Procedure1Config, plan_procedure1
+    from drake_holegrasp.procedure1 import Procedure1Config, plan_procedure1
 
     points = sample_surface(load_mesh_file(path, scale), 2100, 0.003, 0)
     return any(v.accepted for v in plan_procedure1(points, Procedure1Config()).verdicts)

@@ -33,7 +33,7 @@ def cmd_loops(args: argparse.Namespace) -> int:
     src = resolve_source(args)
     t1 = time.perf_counter()
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    result = compute_loops(src.points, args.max_edge, fill_voids=not args.keep_voids,
+    result = compute_loops(src.points, max_edge=args.max_edge, fill_voids=not args.keep_voids,
                            min_persistence=args.min_persistence, holes=args.holes)
     result.timings["input"] = t1 - t0
     doc = result.to_json()
@@ -84,8 +84,9 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
     if args.segment is not None and not config.approach_fallback:
         return args.segment, 0.0
     vertices, triangles = delaunay_surface(src.points, args.max_edge)
-    plans = plan_loop_segments(src.points, loops, args.loop, vertices, triangles, config.clearance,
-                          config.standoff, params=config.controller,
+    plans = plan_loop_segments(src.points, loops, args.loop, (vertices, triangles),
+                               clearance=config.clearance,
+                          standoff=config.standoff, params=config.controller,
                           approach_fallback=config.approach_fallback)
     plan = best_segment(plans) if args.segment is None else plans[args.segment]
     if args.segment is None:
@@ -156,14 +157,14 @@ def cmd_grasp(args: argparse.Namespace) -> int:
 def cmd_hypotheses(args: argparse.Namespace) -> int:
     """``holegrasp hypotheses``: Procedure 1 on one input, ranked, with its recordings and index
     page."""
-    from ..procedure1.run import record_best, run_procedure1
+    from ..procedure1 import record_best, run_procedure1
 
     config, src = configured_source(args, procedure1=True)
     config = replace(config, object_mass=src.mass)
     out = Path(args.out)
     with engine(args) as executor:
         mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings
-        result = run_procedure1(src.points, mesh, out, config,
+        result = run_procedure1(src.points, mesh, out, config=config,
                                 executor=executor, label=Path(args.input).stem)
     sims = result.simulated
     gli = [r["max_linking"] for r in sims]
@@ -181,7 +182,7 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
               + f"max GLI {top[0]['max_linking']:.2f}, finish {top[0].get('finish')})")
     if args.record_best:
         for path in record_best(src.points, mesh, result, out,
-                                args.record_best, config):
+                                count=args.record_best, config=config):
             print(f"wrote {path}")
     write_atomically(out / "input.json", json.dumps({**input_doc(src, args),
                                                 "provenance": provenance()}, indent=1))
@@ -200,8 +201,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
         raise HolegraspError("batch takes a fixed --max-edge (auto chooses per object; run "
                              "hypotheses on each for that)")
     with engine(args) as executor:
-        report = run_batch(args.inputs, args.out, config, executor, args.points, args.noise,
-                           args.seed, args.scale, units=args.units, voxel=args.voxel,
+        report = run_batch(args.inputs, args.out, config, executor, points=args.points,
+                           noise=args.noise,
+                           seed=args.seed, scale=args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path,
                            strict_paths=args.strict_paths)
     index = write_index(Path(args.out))

@@ -12,6 +12,7 @@ from ..topology import (
     HolegraspError,
 )
 from .options import (
+    add_config_args,
     add_controller_arg,
     add_engine_args,
     add_finish_args,
@@ -48,15 +49,29 @@ def _refuse_ignored_flags(args: argparse.Namespace) -> None:
                 f"read by {', '.join(readers)}); leave it out")
 
 
+def _base_config(args: argparse.Namespace):
+    """The settings every run of the experiment starts from: ``--config`` (and its
+    ``--scenario``), or None for the defaults; the experiment sets its own on top."""
+    if args.config is None:
+        if args.scenario is not None:
+            raise HolegraspError("--scenario needs --config FILE.yaml, the file that holds it")
+        return None
+    from ..config import load_config
+    from ..procedure1 import Procedure1Config
+
+    return load_config(args.config, Procedure1Config, scenario_name=args.scenario)
+
+
 def cmd_experiment(args: argparse.Namespace) -> int:
     """``holegrasp experiment NAME``: one of the paper's experiments, the baselines or the
     benchmark, with its report."""
     from ..experiments import paper
 
     _refuse_ignored_flags(args)
+    base = _base_config(args)
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
               "cage": args.cage, "controller": controller_params(args.controller),
-              "finish": args.finish}
+              "finish": args.finish, "base": base}
     if args.name == "benchmark":
         from ..experiments.caging import BENCHMARK_HYPOTHESES, benchmark_experiment
 
@@ -64,7 +79,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             report = benchmark_experiment(
                 args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
                 names=args.objects, retry_failed=args.retry_failed,
-                hypothesis_timeout=args.hypothesis_timeout)
+                hypothesis_timeout=args.hypothesis_timeout, base=base)
         print(f"wrote {report} and {report.parent / 'index.html'}")
         return 0
     if args.name == "cup-scale":
@@ -83,12 +98,13 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
         report = baselines_experiment(args.out, workers=args.workers, cage=args.cage,
                                       max_hypotheses=args.max_hypotheses or BASELINE_HYPOTHESES,
-                                      methods=args.methods or METHODS)
+                                      methods=args.methods or METHODS, base=base)
     elif args.name == "controller-ablation":
         from ..experiments.ablation import ABLATION_HYPOTHESES, controller_ablation
 
         report = controller_ablation(args.out, workers=args.workers, cage=True,
-                                     max_hypotheses=args.max_hypotheses or ABLATION_HYPOTHESES)
+                                     max_hypotheses=args.max_hypotheses or ABLATION_HYPOTHESES,
+                                     base=base)
     else:  # argparse restricts the choices
         raise HolegraspError(f"unknown experiment {args.name!r}")
     index = write_index(report.parent)
@@ -104,6 +120,7 @@ def add_experiment_parser(sub) -> None:
     p.add_argument("--out", required=True, type=writable_dir,
                    help="output folder (resumable)")
     add_engine_args(p)
+    add_config_args(p)
     p.add_argument("--objects", nargs="+", metavar="NAME", default=None,
                    help="benchmark: only these objects of the set (default: all)")
     p.add_argument("--max-hypotheses", type=positive_int, default=None,

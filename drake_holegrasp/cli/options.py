@@ -173,7 +173,7 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
 
 def resolve_source(args: argparse.Namespace):
     """The object the command's INPUT names, read and sampled as the options say."""
-    return resolve_input(args.input, args.points, args.noise, args.seed, args.scale,
+    return resolve_input(args.input, args.points, args.noise, args.seed, scale=args.scale,
                          units=args.units, voxel=args.voxel, max_points=args.max_points,
                          package_paths=args.package_path, strict_paths=args.strict_paths)
 
@@ -229,12 +229,15 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
     from ..config import load_config
 
     if procedure1:
-        from ..procedure1.run import Procedure1Config as cls
+        from ..procedure1 import Procedure1Config as cls
     else:
         cls = GraspConfig
     flags = {**GRASP_FLAGS, **(PROCEDURE1_FLAGS if procedure1 else {})}
     path, given = getattr(args, "config", None), getattr(args, "given", set())
-    base = cls() if path is None else load_config(path, cls)
+    if path is None and getattr(args, "scenario", None) is not None:
+        raise HolegraspError("--scenario needs --config FILE.yaml, the file that holds it")
+    base = cls() if path is None else load_config(path, cls,
+                                                  scenario_name=getattr(args, "scenario", None))
 
     def applies(dest: str) -> bool:  # without a file every option's value is the run's
         return path is None or dest in given
@@ -316,12 +319,20 @@ def add_controller_arg(p: argparse.ArgumentParser) -> None:
                    "ablation row (ours-with-band, ours-no-clamp)")
 
 
-def add_run_args(p: argparse.ArgumentParser) -> None:
-    """The settings of a simulated grasp run (defaults from GraspConfig)."""
+def add_config_args(p: argparse.ArgumentParser) -> None:
+    """``--config FILE.yaml`` and ``--scenario NAME``: the run's settings from a file."""
     p.add_argument("--config", metavar="FILE.yaml", type=Path, default=None,
                    help="the run's settings from a YAML file (as written by "
                    "drake_holegrasp.config.save_config; settings it leaves out keep their "
                    "defaults); the options given here override it")
+    p.add_argument("--scenario", metavar="NAME", default=None,
+                   help="with --config: the file holds named scenarios (a mapping of names "
+                   "to settings); run this one")
+
+
+def add_run_args(p: argparse.ArgumentParser) -> None:
+    """The settings of a simulated grasp run (defaults from GraspConfig)."""
+    add_config_args(p)
     p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.clearance,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
     p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.max_time,

@@ -135,7 +135,7 @@ def _view_diagram(mesh, camera, width, height, fov_y, sigma, max_points, seed,
     return builder, to_cloud, noise, extractor
 
 
-def depth_cloud(mesh: trimesh.Trimesh, camera: RigidTransform, width: int = 1280,
+def depth_cloud(mesh: trimesh.Trimesh, camera: RigidTransform, *, width: int = 1280,
                 height: int = 960, fov_y: float = np.deg2rad(45), sigma: float = 0.003,
                 max_points: int | None = None, seed: int = 0) -> np.ndarray:
     """The noisy world-frame cloud of one rendered depth view, every finite pixel.
@@ -159,6 +159,7 @@ def depth_cloud(mesh: trimesh.Trimesh, camera: RigidTransform, width: int = 1280
 def partial_view(
     mesh: trimesh.Trimesh,
     camera: RigidTransform,
+    *,
     width: int = 320,
     height: int = 240,
     fov_y: float = np.deg2rad(45),

@@ -93,7 +93,7 @@ class TopologicalGrasp:
 
 
 def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, object_body,
-                          potential: MeshDistanceField, config: GraspConfig | None = None,
+                          *, potential: MeshDistanceField, config: GraspConfig | None = None,
                           loops: LoopSet | None = None, target: tuple[int, int] = (0, 0),
                           refined: bool = False,
                           loop_options: dict | None = None) -> TopologicalGrasp:
@@ -252,7 +252,7 @@ class GraspDiagram:
         self.scene.hand.set_start(self.scene.plant.GetMyMutableContextFromRoot(root_context),
                                   X_WS)
 
-    def prepare(self, root_context, loop: int, segment: int, approach: float = 0.0,
+    def prepare(self, root_context, loop: int, segment: int, *, approach: float = 0.0,
                 start: StartPose | None = None) -> tuple[SegmentFrame, StartPose]:
         """Set hypothesis (loop, segment) in a root context of this diagram, approached at
         ``approach`` (rad about the segment's tangent; 0: the paper's approach).
@@ -305,7 +305,7 @@ class GraspDiagram:
         else:  # the midpoint is off the surface's band: approach it as the paper does
             surface, outward = frame.midpoint, -frame.v1
         rng = np.random.default_rng([config.start_seed, loop, segment])
-        return sampled_start_pose(surface, outward, palm_height(), config.standoff, rng)
+        return sampled_start_pose(surface, outward, palm_height(), config.standoff, rng=rng)
 
 
 def build_grasp_diagram(
@@ -313,6 +313,7 @@ def build_grasp_diagram(
     object_mesh: trimesh.Trimesh,
     loop: int = 0,
     segment: int = 0,
+    *,
     loops: LoopSet | None = None,
     config: GraspConfig | None = None,
     refined: bool = False,
@@ -340,7 +341,7 @@ def build_grasp_diagram(
     """
     config = config or GraspConfig()
     loops = loops if loops is not None else compute_loop_set(points, **config.loop_options())
-    start = plan_start(loop_segment_frame(loops, loop, segment, refined), config.standoff,
+    start = plan_start(loop_segment_frame(loops, loop, segment, refined=refined), config.standoff,
                        config.controller)
     scene = make_hand_scene(start=RigidTransform(start.matrix()), object_mesh=object_mesh,
                             time_step=config.time_step, meshcat=meshcat,
@@ -348,15 +349,11 @@ def build_grasp_diagram(
     b, plant = scene.builder, scene.plant
     potential = potential_field(points, object_mesh, config.potential_surface, config.max_edge)
     # the extractor finds the loops with the options they were computed with
-    grasp = add_topological_grasp(b, plant, scene.hand, scene.object_body, potential, config,
-                                  None if extract_loops else loops, (loop, segment), refined,
-                                  loops.options())
-    drawer = None
-    if meshcat is not None:
-        drawer = b.AddSystem(ControlCurveDrawer(meshcat, scene.hand, scene.visualizer))
-        drawer.set_name("curve_drawer")
-        b.Connect(plant.get_state_output_port(), drawer.GetInputPort("plant_state"))
-        draw_points(meshcat, "/holegrasp/points", points, 0.003)
+    grasp = add_topological_grasp(b, plant, scene.hand, scene.object_body, potential=potential,
+                                  config=config, loops=None if extract_loops else loops,
+                                  target=(loop, segment), refined=refined,
+                                  loop_options=loops.options())
+    drawer = None if meshcat is None else _add_drawer(scene, points)
     if grasp.point_cloud is not None:
         b.ExportInput(grasp.point_cloud, "point_cloud")
     grasp.export_start_pose(b, [drawer] if drawer else [])
@@ -367,6 +364,16 @@ def build_grasp_diagram(
     return GraspDiagram(diagram, scene, grasp, drawer, logs, object_distance(object_mesh),
                         potential, meshcat, np.asarray(points, float), config,
                         AbstractValue.Make(to_point_cloud(points)) if grasp.extractor else None)
+
+
+def _add_drawer(scene, points: np.ndarray) -> ControlCurveDrawer:
+    """Draw the cloud, and the control curves as they move, into the scene's Meshcat."""
+    b, plant = scene.builder, scene.plant
+    drawer = b.AddSystem(ControlCurveDrawer(scene.meshcat, scene.hand, scene.visualizer))
+    drawer.set_name("curve_drawer")
+    b.Connect(plant.get_state_output_port(), drawer.GetInputPort("plant_state"))
+    draw_points(scene.meshcat, "/holegrasp/points", points, point_size=0.003)
+    return drawer
 
 
 def _export_outputs(builder, outputs: dict, log_period: float | None) -> dict:

@@ -134,7 +134,7 @@ def run_grasp(
     max_time = g.config.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
-    frame, start = g.prepare(root, loop, segment, approach, start)
+    frame, start = g.prepare(root, loop, segment, approach=approach, start=start)
     simulator = Simulator(g.diagram, root)
     if record_html:
         g.scene.visualizer.DeleteRecording()

@@ -42,6 +42,7 @@ class HandScene:
 def make_hand_scene(
     start: RigidTransform | None = None,
     object_mesh: trimesh.Trimesh | None = None,
+    *,
     object_pose: RigidTransform | None = None,
     object_welded: bool = True,
     floor_height: float | None = None,

@@ -9,17 +9,19 @@ The table is read back from the result files.
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from ..grasping.task_map import CONTROLLERS
+from ..config import load_config
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
-from ..procedure1.run import Procedure1Config, run_procedure1
+from ..procedure1 import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
 from ..reports.report import fmt
+from .methods import SCENARIOS
 
 #: The rows, in the table's order (names of grasping.task_map.CONTROLLERS).
 ABLATION_ROWS = ("paper", "paper-eq5", "ours", "ours-with-band", "ours-no-clamp")
@@ -36,26 +38,37 @@ ROW_LABELS = {
 ABLATION_HYPOTHESES = 8
 
 
-def controller_ablation(out: str | Path, objects=("chair", "scissors", "double_torus", "toy",
+def row_config(row: str, defaults: Procedure1Config) -> Procedure1Config:
+    """A row's settings: its named scenario ``ablation-ROW`` of :data:`~.methods.SCENARIOS`
+    (the controller's grasp alone, so that the rows differ in the controller only) applied to
+    ``defaults``."""
+    if row not in ABLATION_ROWS:
+        raise ValueError(f"unknown ablation row {row!r}; the rows are {', '.join(ABLATION_ROWS)}")
+    return load_config(SCENARIOS, Procedure1Config, scenario_name=f"ablation-{row}",
+                       defaults=defaults)
+
+
+def controller_ablation(out: str | Path, *, objects=("chair", "scissors", "double_torus", "toy",
                                                   "cup"),
                         rows=ABLATION_ROWS, max_hypotheses: int | None = ABLATION_HYPOTHESES,
                         cage: bool = True, workers: int = 2, points: int = DEFAULT_POINTS,
-                        noise: float = PAPER_NOISE, seed: int = 0) -> Path:
+                        noise: float = PAPER_NOISE, seed: int = 0,
+                        base: Procedure1Config | None = None) -> Path:
     """Run the ablation; writes ``<row>/<object>/hypotheses.json``, ``ablation.json``
-    and ``report.md`` under ``out``. Returns the report's path."""
+    and ``report.md`` under ``out``. Returns the report's path. ``base``: the settings every
+    row starts from (None: the defaults)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     clouds = {}
     for name in objects:
         mesh = make_object(name)
         clouds[name] = (sample_surface(mesh, points, noise, seed), mesh)
+    defaults = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                       sampling=SamplingParams(points, noise, seed))
     for row in rows:
-        # The controller's grasp alone, so that the rows differ in the controller only.
-        config = Procedure1Config(controller=CONTROLLERS[row], max_hypotheses=max_hypotheses,
-                                  cage=cage, finish="controller",
-                                  sampling=SamplingParams(points, noise, seed))
+        config = row_config(row, defaults)
         for name, (pts, mesh) in clouds.items():
-            run_procedure1(pts, mesh, out / row / name, config, workers=workers,
+            run_procedure1(pts, mesh, out / row / name, config=config, workers=workers,
                            label=f"{row} {name}")
     table = read_ablation(out, rows, objects)
     write_atomically(out / "ablation.json", json.dumps({**table, "provenance": provenance()},

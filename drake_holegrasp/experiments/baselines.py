@@ -27,35 +27,36 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import straight_finish
+from ..config import load_config
 from ..evaluation.escape_analysis import escape_lines, escaped_grasps
 from ..evaluation.ranking import hold_rank, ranked
-from ..grasping.task_map import CONTROLLERS
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
-from ..procedure1.run import Procedure1Config, run_procedure1
+from ..procedure1 import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
 from ..reports.report import box_plot, fmt, roc_plot
 from ..reports.statistics import auroc, lexicographic_scores, wilson_interval
 from .ablation import read_ablation
 from .graspit import run_graspit
-from .methods import METHODS, PROCEDURE_METHODS
+from .methods import METHODS, PROCEDURE_METHODS, SCENARIOS
 
 BUILTIN_SET = ("chair", "scissors", "double_torus", "toy", "cup")
 
 
 def method_configs(max_hypotheses: int | None, cage: bool, seed: int = 0,
-                   sampling: SamplingParams | None = None) -> dict[str, Procedure1Config]:
-    """The Procedure 1 methods' settings (each scored, so all can be ranked) on the clouds."""
-    ours = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                            sampling=sampling or SamplingParams())
-    topological = replace(ours, finish="controller")
-    approach = straight_finish(topological)
-    return {"ours": ours, "topological": topological,
-            "paper": replace(topological, controller=CONTROLLERS["paper"]),
-            "approach-and-close": approach,
-            "sampled-power": replace(approach, start_mode="sampled", start_seed=seed)}
+                   sampling: SamplingParams | None = None, *,
+                   base: Procedure1Config | None = None) -> dict[str, Procedure1Config]:
+    """The Procedure 1 methods' settings (each scored, so all can be ranked) on the clouds:
+    the named scenarios of :data:`~.methods.SCENARIOS`, applied to ``base`` (None: the
+    defaults) with these hypotheses, cage test and sampling; the sampled starts use
+    ``seed``."""
+    defaults = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                       sampling=sampling or SamplingParams())
+    configs = {m: load_config(SCENARIOS, Procedure1Config, scenario_name=m, defaults=defaults)
+               for m in PROCEDURE_METHODS}
+    configs["sampled-power"] = replace(configs["sampled-power"], start_seed=seed)
+    return configs
 
 
 def spent_simulated_time(records: list[dict]) -> float:
@@ -69,7 +70,7 @@ def spent_simulated_time(records: list[dict]) -> float:
 BASELINE_HYPOTHESES = 10
 
 
-def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
+def baselines_experiment(out: str | Path, *, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
                          max_hypotheses: int | None = BASELINE_HYPOTHESES, cage: bool = True,
                          workers: int = 2,
                          points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
@@ -92,13 +93,13 @@ def baselines_experiment(out: str | Path, objects=BUILTIN_SET + tuple(THIRD_PART
     for name in objects:
         mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
         pts = sample_surface(mesh, points, noise, seed)
-        results = {m: run_procedure1(pts, mesh, out / m / name, configs[m], workers=workers,
+        results = {m: run_procedure1(pts, mesh, out / m / name, config=configs[m], workers=workers,
                                      label=f"{m} {name}") for m in procedure}
         if "graspit" in methods and results["ours"].loop_set is not None \
                 and results["ours"].loop_set.loops:
             run_graspit(pts, mesh, results["ours"].loop_set,
-                        spent_simulated_time(results["ours"].records), out / "graspit" / name,
-                        configs["ours"].grasp, seed, label=f"graspit {name}")
+                        spent_simulated_time(results["ours"].records), out=out / "graspit" / name,
+                        config=configs["ours"].grasp, seed=seed, label=f"graspit {name}")
     shown = [m for m in METHODS if m in methods or (m == "ours" and "graspit" in methods)]
     simulated = [m for m in shown if m != "graspit"]
     records = read_records(out, objects, simulated)  # every result file read once
@@ -397,4 +398,4 @@ def _plots(out: Path, objects, methods, records: dict) -> None:
                 data.append(gli)
     if data:
         box_plot(labels, data, out / "gli_by_method.png",
-                 "Max linking per method", "object / method")
+                 "Max linking per method", xlabel="object / method")

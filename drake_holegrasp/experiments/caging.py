@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import matplotlib
@@ -39,7 +39,7 @@ from ..objects.sampling import (  # noqa: E402
     SamplingParams,
     sample_surface,
 )
-from ..procedure1.run import (  # noqa: E402
+from ..procedure1 import (  # noqa: E402
     Procedure1Config,
     Procedure1Result,
     plan_procedure1,
@@ -81,7 +81,7 @@ def grasp_outcome(record: dict, protocol: str) -> str:
 
 
 def object_row(name: str, obj, result: Procedure1Result | None, error: str | None,
-               mass=None) -> dict:
+               *, mass=None) -> dict:
     """One object's figures (JSON-ready); ``result`` None when nothing could run;
     ``mass`` its objects.mass.MassProperties."""
     row = {"object": name, "package": obj.dist, "version": obj.version, "path": obj.path,
@@ -192,11 +192,12 @@ def _share(k: int, n: int) -> dict:
 
 
 def benchmark_experiment(out: str | Path, executor: Executor,
-                         max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
+                         *, max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
                          points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
                          names: list[str] | None = None, record: bool = True,
                          progress: bool = True, retry_failed: bool = False,
-                         hypothesis_timeout: float | None = None) -> Path:
+                         hypothesis_timeout: float | None = None,
+                         base: Procedure1Config | None = None) -> Path:
     """Run the benchmark into ``out`` (resumable); returns the path of ``report.md``.
 
     Args:
@@ -205,12 +206,13 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         names: a subset of the manifest's objects (default: all).
         record: write the best grasp's Meshcat recording and plot per object.
         retry_failed, hypothesis_timeout: as for a batch (Procedure1Config).
+        base: the settings to start from (None: the defaults).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    config = Procedure1Config(max_hypotheses=max_hypotheses, validate=True,
-                              retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
-                              sampling=SamplingParams(points, noise, seed))
+    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, validate=True,
+                     retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
+                     sampling=SamplingParams(points, noise, seed))
     objects = [o for o in benchmark_objects() if names is None or o.name in names]
     unknown = sorted(set(names or ()) - {o.name for o in objects})
     if unknown:
@@ -234,19 +236,19 @@ def benchmark_experiment(out: str | Path, executor: Executor,
               disable=not progress) as bar:
         for p in planned:
             try:
-                result = run_planned(p.plan, p.points, p.mesh, out / p.name, config,
-                                     executor, bar, p.name)
+                result = run_planned(p.plan, p.points, p.mesh, out / p.name, config=config,
+                                     executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001
                 log.warning("%s: not run: %s", p.name, one_line(exc))
                 rows[p.name] = object_row(p.name, p.obj, None, one_line(exc))
                 continue
-            rows[p.name] = object_row(p.name, p.obj, result, None, p.mass)
+            rows[p.name] = object_row(p.name, p.obj, result, None, mass=p.mass)
             if record and result.simulated:
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in
-                    record_best(p.points, p.mesh, result, out / p.name, 1, config)]
+                    record_best(p.points, p.mesh, result, out / p.name, count=1, config=config)]
     ordered = [rows[o.name] for o in objects if o.name in rows]
-    return write_benchmark_report(out, ordered, config, points, noise, seed)
+    return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed)
 
 
 def _thumbnail(name: str, mesh, out: Path) -> None:
@@ -276,7 +278,7 @@ def _pct(share: dict) -> str:
 
 
 def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
-                           points: int, noise: float, seed: int) -> Path:
+                           points: int, *, noise: float, seed: int) -> Path:
     """summary.json, report.md, plots and index.html of a benchmark folder."""
     summary = pooled(rows)
     write_atomically(out / "summary.json", json.dumps(

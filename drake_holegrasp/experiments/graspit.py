@@ -67,7 +67,7 @@ def _draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, p0: np.ndarr
     for _ in range(MAX_REDRAWS):
         point, face = trimesh.sample.sample_surface(mesh, 1, seed=rng)
         start = sampled_start_pose(point[0], mesh.face_normals[face[0]], palm_height(),
-                                   STANDOFF, rng)
+                                   STANDOFF, rng=rng)
         X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
         if _clear_start(g, X_WS, p0, scratch):
             return start
@@ -82,7 +82,7 @@ def linking_with_loops(g, result, loops: list[np.ndarray], scratch) -> list[floa
 
 
 def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float,
-                 config: GraspConfig | None = None, seed: int = 0, mu: float = DEFAULT_FRICTION,
+                 *, config: GraspConfig | None = None, seed: int = 0, mu: float = DEFAULT_FRICTION,
                  label: str = "graspit") -> dict:
     """Sampled attempts on one object until ``budget`` simulated seconds are spent.
 
@@ -157,7 +157,7 @@ def judge_best(plan: dict, mesh: trimesh.Trimesh, loops) -> dict | None:
             "max_linking": best["linking"][loop], "cage": cage}
 
 
-def run_graspit(points, mesh, loops, budget: float, out: Path, config=None,
+def run_graspit(points, mesh, loops, budget: float, *, out: Path, config=None,
                 seed: int = 0, label: str = "graspit") -> dict:
     """Plan, judge the best grasp and write ``out/graspit.json`` (resumable: an existing
     file with the same budget and seed is read back)."""
@@ -166,7 +166,7 @@ def run_graspit(points, mesh, loops, budget: float, out: Path, config=None,
         doc = json.loads(path.read_text())
         if doc.get("budget") == budget and doc.get("seed") == seed:
             return doc
-    plan = plan_graspit(points, mesh, loops, budget, config, seed, label=label)
+    plan = plan_graspit(points, mesh, loops, budget, config=config, seed=seed, label=label)
     plan.update(seed=seed, judged=judge_best(plan, mesh, loops))
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomically(path, json.dumps(plan, indent=1, allow_nan=False))

@@ -27,7 +27,7 @@ from ..objects import (  # noqa: E402
 )
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
-from ..procedure1.run import Procedure1Config, record_best, run_procedure1  # noqa: E402
+from ..procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.report import (  # noqa: E402
     box_plot,
@@ -91,9 +91,9 @@ def _run_specs(specs: list[ExperimentSpec], out: Path, workers: int, config: Pro
         pts = sample_surface(mesh, spec.points, spec.noise, seed)
         t0 = time.perf_counter()
         run = replace(config, sampling=SamplingParams(spec.points, spec.noise, seed))
-        result = run_procedure1(pts, mesh, sub, run, workers=workers, label=spec.label)
+        result = run_procedure1(pts, mesh, sub, config=run, workers=workers, label=spec.label)
         if recordings:
-            record_best(pts, mesh, result, sub, recordings, run)
+            record_best(pts, mesh, result, sub, count=recordings, config=run)
         summaries[spec.label] = summarise(sub)
         log.info("%s done in %.1f s", spec.label, time.perf_counter() - t0)
     return summaries
@@ -125,7 +125,7 @@ class ObjectSet:
 
 
 def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config,
-                   workers: int, seed: int, recordings: int) -> Path:
+                   workers: int, *, seed: int, recordings: int) -> Path:
     """Procedure 1 on every object of the set: results, box plots and report.md."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -136,11 +136,11 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
     cf = f" ({objects.figure})" if objects.figure else ""
     box_plot(names, [summaries[n]["gli"] for n in names],
              out / f"gli_by_{objects.plot_name}.png",
-             f"{objects.short}: max linking of the final grasps{cf}", objects.axis)
+             f"{objects.short}: max linking of the final grasps{cf}", xlabel=objects.axis)
     pose_bars(names, [summaries[n]["initial_poses"] for n in names],
               [summaries[n]["rejected"] for n in names],
               out / f"poses_by_{objects.plot_name}.png",
-              f"{objects.short}: initial poses and rejections{cf}")
+              title=f"{objects.short}: initial poses and rejections{cf}")
     report = [
         f"# {objects.title}", "", *objects.intro, objects.settings,
         _controller_line(config.controller), "", provenance_line(), "",
@@ -187,13 +187,15 @@ def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
                if max_hypotheses else "") + ".")
 
 
-def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int = 0,
+def cup_scale(out: str | Path, *, workers: int = 2, points: int = 1000, seed: int = 0,
               max_hypotheses: int | None = None, recordings: int = 1,
               scales=CUP_SCALES, cage: bool = False,
-              controller: ControllerParams | None = None, finish: str = "best-of") -> Path:
-    """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise."""
-    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams(), finish=finish)
+              controller: ControllerParams | None = None, finish: str = "best-of",
+              base: Procedure1Config | None = None) -> Path:
+    """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise. ``base``: the settings to
+    start from (None: the defaults), as every experiment takes them."""
+    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                     controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     paper = {spec.label: {"loops": PAPER_CUP_SCALE["loops"][s],
                           "initial_poses": PAPER_CUP_SCALE["initial_poses"].get(s, "11-15"),
@@ -204,30 +206,31 @@ def cup_scale(out: str | Path, workers: int = 2, points: int = 1000, seed: int =
                         paper, _settings(points, 0.0, seed, config, max_hypotheses, "size"),
                         [f"The cup at {', '.join(f'{100 * s:.0f} %' for s in scales)}."],
                         "cf. paper Fig. 7")
-    return run_object_set(out, objects, config, workers, seed, recordings)
+    return run_object_set(out, objects, config, workers, seed=seed, recordings=recordings)
 
 
-def five_objects(out: str | Path, workers: int = 2, points: int = DEFAULT_POINTS,
+def five_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POINTS,
                  noise: float = PAPER_NOISE,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=FIVE_OBJECTS, cage: bool = False,
                  controller: ControllerParams | None = None, finish: str = "best-of",
-                 ablation: str | Path | None = None) -> Path:
+                 ablation: str | Path | None = None,
+                 base: Procedure1Config | None = None) -> Path:
     """Figs. 5, 8, 9: chair, scissors, double torus, toy, cup; 2100 points, 0.3 cm noise.
 
     Args:
         ablation: a controller-ablation folder (experiments.ablation) whose table, read
             back from its result files, goes into the report.
     """
-    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams(), finish=finish)
+    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                     controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     paper = {n: {"loops": PAPER_FIVE["loops"][n], "initial_poses": PAPER_FIVE["initial_poses"][n],
                  "notes": f"GLI > 1.0: {PAPER_FIVE['gli_above_1'][n]}"} for n in objects}
     return run_object_set(out, ObjectSet(
         "Five objects (paper Figs. 5, 8, 9)", "Five objects", "object", "object", specs, paper,
         _settings(points, noise, seed, config, max_hypotheses), figure="cf. paper Fig. 9",
-        sections=_ablation_section(ablation)), config, workers, seed, recordings)
+        sections=_ablation_section(ablation)), config, workers, seed=seed, recordings=recordings)
 
 
 def _ablation_section(folder: str | Path | None) -> list[str]:
@@ -250,19 +253,20 @@ def _ablation_section(folder: str | Path | None) -> list[str]:
             *ablation_table(table), ""]
 
 
-def real_objects(out: str | Path, workers: int = 2, points: int = DEFAULT_POINTS,
+def real_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POINTS,
                  noise: float = PAPER_NOISE,
                  seed: int = 0, max_hypotheses: int | None = None, recordings: int = 2,
                  objects=REAL_OBJECTS, cage: bool = False,
                  controller: ControllerParams | None = None, finish: str = "best-of",
-                 approach_fallback: bool = False) -> Path:
+                 approach_fallback: bool = False,
+                 base: Procedure1Config | None = None) -> Path:
     """Procedure 1 on the third-party meshes (objects.third_party), as they come, at the
     five-objects settings: 2100 points, 0.3 cm noise, the default complex scale; with
     ``approach_fallback``, obstructed approaches turned in the segment's plane (see
     GraspConfig)."""
-    config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                              controller=controller or ControllerParams(), finish=finish,
-                              approach_fallback=approach_fallback)
+    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                     controller=controller or ControllerParams(), finish=finish,
+                     approach_fallback=approach_fallback)
     specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)
              for n in objects]
     intro = ["Meshes made by no one here, read from the packages that ship them, each at one "
@@ -273,5 +277,5 @@ def real_objects(out: str | Path, workers: int = 2, points: int = DEFAULT_POINTS
                for n in objects], ""]
     return run_object_set(out, ObjectSet(
         "Third-party objects", "Third-party objects", "object", "object", specs, {},
-        _settings(points, noise, seed, config, max_hypotheses), intro), config, workers, seed,
-        recordings)
+        _settings(points, noise, seed, config, max_hypotheses), intro), config, workers, seed=seed,
+        recordings=recordings)

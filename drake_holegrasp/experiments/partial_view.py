@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import inspect
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import matplotlib
@@ -21,7 +22,7 @@ from ..grasping.task_map import ControllerParams  # noqa: E402
 from ..objects import make_object  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.shapes import cup_hole_centre  # noqa: E402
-from ..procedure1.run import Procedure1Config, record_best, run_procedure1  # noqa: E402
+from ..procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.report import cage_section, common_notes, fmt, summarise  # noqa: E402
 
@@ -57,11 +58,12 @@ PARTIAL_VIEW_SURFACES = {
 }
 
 
-def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
+def partial_view_experiment(out: str | Path, *, workers: int = 2, seed: int = 0,
                             max_hypotheses: int | None = None, cage: bool = False,
                             azimuth: float = -30.0, elevation: float = 35.0,
                             controller: ControllerParams | None = None,
-                            finish: str = "best-of") -> Path:
+                            finish: str = "best-of",
+                            base: Procedure1Config | None = None) -> Path:
     """Fig. 10 with a simulated sensor: one depth view of the cup, its loops and grasps
     with the collision potential on the view's own surface (the paper) and on the true
     mesh, and a sweep over view angles showing when the handle's hole is lost. The
@@ -81,14 +83,14 @@ def partial_view_experiment(out: str | Path, workers: int = 2, seed: int = 0,
                "betti": list(view.loops.betti), "loops": len(view.loops.loops),
                "handle_loop": handle, "variants": {}}
     for surface in PARTIAL_VIEW_SURFACES:
-        config = Procedure1Config(max_hypotheses=max_hypotheses, cage=cage,
-                                  potential_surface=surface, sampling=None,  # a camera's cloud
-                                  controller=controller or ControllerParams(), finish=finish)
+        config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+                         potential_surface=surface, sampling=None,  # a camera's cloud
+                         controller=controller or ControllerParams(), finish=finish)
         sub = out / f"hypotheses_{surface}"
         if view.loops.loops:
-            result = run_procedure1(view.points, mesh, sub, config, workers=workers,
+            result = run_procedure1(view.points, mesh, sub, config=config, workers=workers,
                                     label=f"partial view, potential on {surface}")
-            record_best(view.points, mesh, result, sub, 1, config)
+            record_best(view.points, mesh, result, sub, count=1, config=config)
             summary["variants"][surface] = summarise(sub)
     summary["sweep"] = _view_sweep(mesh, target, seed, partial_view, view_pose)
     summary["provenance"] = provenance()

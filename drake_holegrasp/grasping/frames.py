@@ -107,7 +107,7 @@ def segment_frames(points: np.ndarray) -> list[SegmentFrame]:
     return [segment_frame(points, i) for i in range(len(points))]
 
 
-def loop_segment_frame(loops: LoopSet, loop: int, segment: int, refined: bool = False,
+def loop_segment_frame(loops: LoopSet, loop: int, segment: int, *, refined: bool = False,
                        approach: float = 0.0) -> SegmentFrame:
     """The frame of segment ``segment`` of loop ``loop`` of a LoopSet (its exact loop, or
     its refined copy), approached at ``approach`` (rad; see :func:`segment_frame`)."""

@@ -41,7 +41,7 @@ def tangent_basis(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def contact_wrenches(points: np.ndarray, normals: np.ndarray, centre: np.ndarray,
-                     mu: float = DEFAULT_FRICTION, edges: int = DEFAULT_CONE_EDGES,
+                     *, mu: float = DEFAULT_FRICTION, edges: int = DEFAULT_CONE_EDGES,
                      torque_radius: float | None = None) -> np.ndarray:
     """The friction cones' generator wrenches.
 
@@ -85,7 +85,7 @@ def epsilon_from_wrenches(wrenches: np.ndarray) -> float:
 
 
 def epsilon_quality(points: np.ndarray, normals: np.ndarray, centre: np.ndarray,
-                    mu: float = DEFAULT_FRICTION, edges: int = DEFAULT_CONE_EDGES,
+                    *, mu: float = DEFAULT_FRICTION, edges: int = DEFAULT_CONE_EDGES,
                     torque_radius: float | None = None) -> float:
     """Ferrari-Canny epsilon of point contacts with friction (see the module docstring).
 
@@ -93,8 +93,8 @@ def epsilon_quality(points: np.ndarray, normals: np.ndarray, centre: np.ndarray,
     """
     if len(np.asarray(points).reshape(-1, 3)) == 0:
         return 0.0
-    return epsilon_from_wrenches(contact_wrenches(points, normals, centre, mu, edges,
-                                                  torque_radius))
+    return epsilon_from_wrenches(contact_wrenches(points, normals, centre, mu=mu, edges=edges,
+                                                  torque_radius=torque_radius))
 
 
 def contact_normals_from_mesh(mesh, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -134,5 +134,5 @@ def grasp_epsilon(mesh, contact_points, mu: float = DEFAULT_FRICTION,
     """
     centre, radius = centre_and_radius or object_centre_and_radius(mesh)
     surface, normals = contact_normals_from_mesh(mesh, np.reshape(contact_points, (-1, 3)))
-    return epsilon_quality(surface, normals, centre, mu, torque_radius=radius)
+    return epsilon_quality(surface, normals, centre, mu=mu, torque_radius=radius)
 

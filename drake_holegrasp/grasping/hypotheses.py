@@ -41,8 +41,8 @@ class LoopVerdict:
     aperture: float | None = None
 
 
-def graspable_loops(lengths, min_length: float, apertures=None,
-                    spacing: float | None = None, num_points: int | None = None, *,
+def graspable_loops(lengths, min_length: float, *, apertures=None,
+                    spacing: float | None = None, num_points: int | None = None,
                     finger_thickness: float) -> list[LoopVerdict]:
     """Apply the hand-size rule to loops.
 

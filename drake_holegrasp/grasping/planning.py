@@ -47,7 +47,7 @@ FALLBACK_APPROACHES = (np.pi / 2, -np.pi / 2, np.pi)
 
 
 def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
-                  surface_vertices: np.ndarray, surface_triangles: np.ndarray,
+                  surface_vertices: np.ndarray, *, surface_triangles: np.ndarray,
                   curves_in_hand: np.ndarray, palm_height: float,
                   clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
                   footprint: tuple[float, float] | None = None,
@@ -74,7 +74,7 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         frame = segment_frame(loop_points, i, approach)
         start = start_pose(frame, curves_in_hand, palm_height, standoff)
         blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
-                                     surface_triangles, clearance, footprint)
+                                     surface_triangles, clearance=clearance, footprint=footprint)
         free = approach_clearance(frame, start.palm_centre, points)
         return SegmentPlan(loop, i, frame, start, blocked, where, free)
 

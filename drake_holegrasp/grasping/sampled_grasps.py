@@ -28,7 +28,7 @@ def sampled_direction(outward: np.ndarray, rng: np.random.Generator) -> np.ndarr
 
 
 def sampled_start_pose(surface_point: np.ndarray, outward: np.ndarray, palm_height: float,
-                       standoff: float, rng: np.random.Generator) -> StartPose:
+                       standoff: float, *, rng: np.random.Generator) -> StartPose:
     """A power-grasp start: the palm centre ``standoff`` out along a sampled direction
     from ``surface_point``, facing it, rolled at random about its normal.
 

@@ -86,7 +86,7 @@ def start_pose(
 
 
 def segment_triangle_hits(origin: np.ndarray, target: np.ndarray, vertices: np.ndarray,
-                          triangles: np.ndarray, eps: float = 1e-12) -> np.ndarray:
+                          triangles: np.ndarray, *, eps: float = 1e-12) -> np.ndarray:
     """Distances from ``origin`` along the segment to ``target`` where it crosses triangles.
 
     Moller-Trumbore, vectorised over triangles (F, 3) on vertices (N, 3). Sorted; a
@@ -119,6 +119,7 @@ def obstruction(
     hand_position: np.ndarray,
     vertices: np.ndarray,
     triangles: np.ndarray,
+    *,
     clearance: float,
     footprint: tuple[float, float] | None = None,
 ) -> tuple[bool, float | None]:

@@ -204,6 +204,7 @@ def jacobian_transpose_step(
     gamma: np.ndarray,
     jac: np.ndarray,
     params: ControllerParams,
+    *,
     lower: np.ndarray,
     upper: np.ndarray,
 ) -> np.ndarray:

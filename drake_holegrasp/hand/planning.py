@@ -49,15 +49,19 @@ def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
 
 
 def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
-                       surface_vertices: np.ndarray, surface_triangles: np.ndarray,
+                       surface: tuple[np.ndarray, np.ndarray], *,
                        clearance: float = DEFAULT_CLEARANCE,
                        standoff: float = DEFAULT_STANDOFF, refined: bool = False,
                        footprint: tuple[float, float] | None = None,
                        params: ControllerParams | None = None,
                        approach_fallback: bool = False) -> list[SegmentPlan]:
     """:func:`grasping.planning.plan_segments` for loop ``loop`` of a LoopSet, with our hand
-    pre-shaped as ``params`` has it (see that function for the other arguments)."""
-    return planning.plan_segments(points, loops.loop_points(loop, refined), loop,
-                                  surface_vertices, surface_triangles, start_curves(params),
-                                  palm_height(), clearance, standoff, footprint,
-                                  approach_fallback)
+    pre-shaped as ``params`` has it; ``surface`` is the obstruction test's (vertices,
+    triangles), as ``grasping.distance.delaunay_surface`` gives them (see that function for
+    the other arguments)."""
+    vertices, triangles = surface
+    return planning.plan_segments(points, loops.loop_points(loop, refined), loop, vertices,
+                                  surface_triangles=triangles,
+                                  curves_in_hand=start_curves(params), palm_height=palm_height(),
+                                  clearance=clearance, standoff=standoff, footprint=footprint,
+                                  approach_fallback=approach_fallback)

@@ -94,7 +94,7 @@ class BarrettHand:
     """
 
     def __init__(self, plant: MultibodyPlant, instance: ModelInstanceIndex,
-                 start: RigidTransform, start_frame: FixedOffsetFrame, joints: list):
+                 start: RigidTransform, start_frame: FixedOffsetFrame, *, joints: list):
         self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
         self.start_frame = start_frame
         self._frames: dict[str, object] = {}
@@ -320,6 +320,7 @@ class BarrettHand:
 def add_barrett_hand(
     plant: MultibodyPlant,
     start: RigidTransform | None = None,
+    *,
     name: str = "barrett",
     finger_gains: tuple[float, float] = FINGER_GAINS,
     base_gains: tuple[tuple[float, float], tuple[float, float]] = (
@@ -354,7 +355,7 @@ def add_barrett_hand(
     joints += [plant.GetJointByName(jname, instance) for jname in HAND_JOINTS]
     _set_default_posture(plant, instance, joints, p_initial)
     plant.set_gravity_enabled(instance, False)
-    return BarrettHand(plant, instance, start, start_frame, joints)
+    return BarrettHand(plant, instance, start, start_frame, joints=joints)
 
 
 def _add_base_joints(plant: MultibodyPlant, instance, start_frame, base_gains) -> list:

@@ -100,7 +100,7 @@ def motor_angles(q_proximal: np.ndarray, q_distal: np.ndarray, engaged: np.ndarr
 
 
 def switch_update(motor: np.ndarray, q_proximal: np.ndarray, v_proximal: np.ndarray,
-                  engaged: np.ndarray, breakaway_angle: np.ndarray,
+                  engaged: np.ndarray, *, breakaway_angle: np.ndarray,
                   params: TorqueSwitchParams) -> tuple[np.ndarray, np.ndarray]:
     """The clutch states after one step.
 

@@ -72,6 +72,7 @@ def rigid_proximity(mu: float = 0.6) -> ProximityProperties:
 def add_mesh_object(
     plant: MultibodyPlant,
     mesh: trimesh.Trimesh,
+    *,
     name: str = "object",
     pose: RigidTransform | None = None,
     welded: bool = True,
@@ -109,7 +110,7 @@ def add_mesh_object(
     return body
 
 
-def add_floor(plant: MultibodyPlant, height: float = 0.0, size: float = 2.0,
+def add_floor(plant: MultibodyPlant, height: float = 0.0, *, size: float = 2.0,
               modulus: float = 1e7, mu: float = 0.6):
     """A compliant-hydroelastic floor slab whose top surface is at ``height``."""
     props = ProximityProperties()

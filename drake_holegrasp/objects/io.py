@@ -150,9 +150,9 @@ class ResolvedInput:
 
 def resolve_input(
     spec: str, num_points: int = DEFAULT_POINTS, noise: float = 0.0, seed: int = 0,
-    scale: float = 1.0,
-    *, units: str | None = None, voxel: float | None = None, max_points: int | None = None,
-    package_paths: tuple | list = (), strict_paths: bool = False,
+    *,
+    scale: float = 1.0, units: str | None = None, voxel: float | None = None,
+    max_points: int | None = None, package_paths: tuple | list = (), strict_paths: bool = False,
 ) -> ResolvedInput:
     """Turn a command-line INPUT into a point cloud in metres.
 

@@ -33,7 +33,9 @@ from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
 from ..runs.executors import Executor  # noqa: E402
-from .run import Procedure1Config, plan_procedure1, run_planned  # noqa: E402
+from .config import Procedure1Config  # noqa: E402
+from .plan import plan_procedure1  # noqa: E402
+from .run import run_planned  # noqa: E402
 
 log = logging.getLogger(__name__)
 
@@ -92,7 +94,7 @@ class _Planned:
 
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
-              points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
+              *, points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
               scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
@@ -110,7 +112,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     planned: list[_Planned] = []
     for name, spec in zip(_names(specs), specs):
         try:
-            src = resolve_input(spec, points, noise, seed, scale, units=units, voxel=voxel,
+            src = resolve_input(spec, points, noise, seed, scale=scale, units=units, voxel=voxel,
                                 max_points=max_points, package_paths=package_paths,
                                 strict_paths=strict_paths)
             mesh = (src.mesh if src.mesh is not None
@@ -126,7 +128,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
         for p in planned:
             try:
                 run_planned(p.plan, p.src.points, p.mesh, out / p.name,
-                            replace(config, object_mass=p.src.mass), executor, bar, p.name)
+                            config=replace(config, object_mass=p.src.mass),
+                            executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
                 log.warning("%s: not run: %s", p.spec, one_line(exc))
                 rows[p.name] = {"object": p.name, "status": "failed", "error": one_line(exc)}

@@ -1,11 +1,11 @@
 """Procedure 1: every grasp hypothesis of an object, in parallel and resumable.
 
 For each loop that passes the hand-size rule and each of its segments: the
-starting pose, the obstruction test, then (if accepted) the full diagram run
-(controller + auto-grasp) and its score. Each finished hypothesis is stored in
-the folder's database at once (:mod:`.run_store`), so an interrupted run loses at
+starting pose, the obstruction test (:mod:`.plan`), then (if accepted) the full diagram run
+(controller + auto-grasp) and its score (:mod:`.worker`). Each finished hypothesis is stored
+in the folder's database at once (:mod:`..runs.store`), so an interrupted run loses at
 most the hypotheses in flight; a rerun skips what is there (if it asks for the
-set-up the folder was run with, see ``run_folder``). Results are sorted by
+set-up the folder was run with, see :mod:`..runs.folder`). Results are sorted by
 (loop, segment), so they do not depend on the number of workers.
 """
 
@@ -16,110 +16,38 @@ import io
 import json
 import logging
 import time
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import trimesh
 from tqdm import tqdm
 
-from ..config import FINISHES, GraspConfig, straight_finish
-from ..evaluation.protocols import ValidationParams
+from ..config import straight_finish
 from ..evaluation.ranking import ranked
-from ..grasping.distance import delaunay_surface
-from ..grasping.hypotheses import (
-    HoleResolution,
-    graspable_loops,
-    hole_resolution,
-    hypothesis_key,
-)
+from ..grasping.hypotheses import hypothesis_key
 from ..objects.cache import write_atomically
 from ..provenance import provenance
 from ..runs.executors import Executor, TaskFailure, make_executor
 from ..runs.folder import run_setup
 from ..runs.store import RunStore
-from ..topology import compute_loop_set, port_points
-from ..topology.holes import mean_spacing
-from ..topology.scale import median_spacing
-from .worker import init_worker, run_hypothesis
+from .config import Procedure1Config
+from .plan import Procedure1Plan, Task, plan_procedure1
+from .worker import WorkerSetup, init_worker, run_hypothesis
 
 log = logging.getLogger(__name__)
-
-#: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's).
-Task = tuple[int, int, float]
 
 
 def _task_key(task: Task) -> str:
     """The record key of a task: its (loop, segment); the approach is planned from them."""
     return hypothesis_key(task[0], task[1])
 
+
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish",
               "escape_load_g", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
               "caged_without_friction", "caged_with_friction")
-
-
-@dataclass(frozen=True)
-class Procedure1Config(GraspConfig):
-    """Parameters of Procedure 1: a GraspConfig (every setting of a grasp run) and
-    two of the procedure's own; all recorded in the outputs.
-
-    Attributes:
-        max_hypotheses: run an evenly spaced subset of this many accepted hypotheses
-            (quick runs); None runs them all.
-        cage: also run the physics cage test on every final grasp.
-        hypothesis_timeout: wall-time limit per hypothesis (s); one that runs longer is
-            recorded as failed (needs a process or Dask engine).
-        object_mass: the object's mass for the cage test (kg), e.g. from its model file;
-            None: 600 kg/m^3 times its volume.
-        retry_failed: run again the hypotheses a resumed folder holds as failed (a
-            timeout, a dead worker, an error); without it they stay failed.
-        validate: validate every final grasp with the benchmark's two protocols (our
-            frictionless cage test and DexGraspBench's, evaluation.tester), on one shared
-            diagram per object and worker.
-        density: the object's density (kg/m^3) for validation, when ``object_mass`` is None.
-        score: give every simulated grasp its graded cage score, the escape load
-            (evaluation.protocols.escape_load_protocol); hypotheses are ranked by it.
-        finish: ``"best-of"`` (the default): the configured grasp (controller, then
-            auto-grasp) and, unless it already holds the escape test's full load, the
-            straight approach-and-close from the same start pose; the grasp with the
-            higher escape load is kept (needs ``score``). ``"controller"``: the
-            configured grasp alone, as the paper runs it.
-        validation: the escape-load and cage-rule settings of the physics tests
-            (``evaluation.protocols.ValidationParams``).
-    """
-
-    max_hypotheses: int | None = None
-    cage: bool = False
-    hypothesis_timeout: float | None = None
-    object_mass: float | None = None
-    retry_failed: bool = False
-    validate: bool = False
-    density: float = 600.0
-    score: bool = True
-    finish: str = "best-of"
-    validation: ValidationParams = field(default_factory=ValidationParams)
-
-    def __post_init__(self):
-        super().__post_init__()
-        if self.finish not in FINISHES:
-            raise ValueError(f"Procedure1Config.finish must be one of {', '.join(FINISHES)}, "
-                             f"got {self.finish!r}")
-        if self.finish == "best-of" and not self.score:
-            raise ValueError("Procedure1Config: finish='best-of' chooses by the escape load; "
-                             "set score=True or finish='controller'")
-
-    def procedure_settings(self) -> dict:
-        """Procedure 1's own settings that its records depend on (its finish, scoring and
-        physics tests), for the run set-up a resumed run is compared against."""
-        return {"finish": self.finish, "score": self.score,
-                "validation": asdict(self.validation)}
-
-    @property
-    def grasp(self) -> GraspConfig:
-        """The grasp-run part alone (what a diagram is built with)."""
-        return GraspConfig(**{f.name: getattr(self, f.name) for f in fields(GraspConfig)})
 
 
 def failure_record(loop: int, segment: int, failure: TaskFailure) -> dict:
@@ -160,17 +88,11 @@ class Procedure1Result:
 
 
 # -- orchestration -----------------------------------------------------------------
-def _evenly(items: list, n: int | None) -> list:
-    if n is None or n >= len(items):
-        return items
-    idx = np.unique(np.linspace(0, len(items) - 1, n).round().astype(int))
-    return [items[i] for i in idx]
-
-
 def run_procedure1(
     points: np.ndarray,
     mesh: trimesh.Trimesh,
     out_dir: str | Path,
+    *,
     config: Procedure1Config | None = None,
     workers: int = 2,
     executor: Executor | None = None,
@@ -190,51 +112,18 @@ def run_procedure1(
     config = config or Procedure1Config()
     plan = plan_procedure1(points, config, label)
     if executor is not None:
-        return run_planned(plan, points, mesh, out_dir, config, executor, progress, label)
+        return run_planned(plan, points, mesh, out_dir, config=config, executor=executor,
+                           progress=progress, label=label)
     own = make_executor(workers)
     try:
-        return run_planned(plan, points, mesh, out_dir, config, own, progress, label)
+        return run_planned(plan, points, mesh, out_dir, config=config, executor=own,
+                           progress=progress, label=label)
     finally:
         own.close()
 
 
-@dataclass
-class Procedure1Plan:
-    """Procedure 1 up to the simulations: the loops, their verdicts, the rejected
-    records and the accepted (loop, segment, approach) tasks."""
-
-    loops: object
-    verdicts: list
-    records: list[dict]
-    tasks: list[Task]
-    plan_time: float
-    resolution: HoleResolution | None = None
-
-
-def plan_procedure1(points: np.ndarray, config: Procedure1Config,
-                    label: str = "hypotheses") -> Procedure1Plan:
-    """The loops of the cloud, the hand-size rule, and every segment's start pose and
-    obstruction test (cheap: a batch plans all its objects first)."""
-    t0 = time.perf_counter()
-    loops = compute_loop_set(points, **config.loop_options())
-    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length,
-                               [lp.hole.aperture if lp.hole is not None else np.inf
-                                for lp in loops.loops], mean_spacing(points), len(points),
-                               finger_thickness=config.finger_thickness)
-    records, tasks = _plan_hypotheses(points, loops, verdicts, config)
-    tasks = _evenly(tasks, config.max_hypotheses)
-    resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
-                                 len(points), finger_thickness=config.finger_thickness)
-    log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
-             len(tasks), len(records))
-    if resolution.note:
-        log.info("%s: %s", label, resolution.note)
-    return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
-                          resolution)
-
-
 def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
-                out_dir: str | Path, config: Procedure1Config, executor: Executor,
+                out_dir: str | Path, *, config: Procedure1Config, executor: Executor,
                 progress: bool | tqdm = True, label: str = "hypotheses") -> Procedure1Result:
     """Simulate a plan's tasks (resuming from ``hypotheses.jsonl``) and write the results.
 
@@ -247,11 +136,12 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
     setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
-                      mesh.vertices, mesh.faces, [lp.vertices for lp in loops.loops],
+                      vertices=mesh.vertices, faces=mesh.faces,
+                      loops=[lp.vertices for lp in loops.loops],
                       validation=config.density if config.validate else None,
                       procedure=config.procedure_settings())
-    initargs = (np.asarray(points), np.asarray(mesh.vertices), np.asarray(mesh.faces), loops,
-                config)
+    initargs = (WorkerSetup(np.asarray(points), np.asarray(mesh.vertices),
+                            np.asarray(mesh.faces), loops, config),)
     with RunStore(out, setup, retry_failed=config.retry_failed) as store:
         try:
             done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
@@ -271,36 +161,6 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                               plan.resolution.to_json() if plan.resolution else None)
     write_results(out, result, config)
     return result
-
-
-def _plan_hypotheses(points: np.ndarray, loops, verdicts,
-                     config: Procedure1Config) -> tuple[list[dict], list[Task]]:
-    """(records of the rejected loops and segments, the accepted (loop, segment, approach)
-    tasks): the hand-size rule, then the start pose and obstruction test of every segment
-    (with the fallback approaches if the config asks for them)."""
-    from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
-
-    vertices, surface = delaunay_surface(points, loops.max_edge)
-    records: list[dict] = []
-    tasks: list[Task] = []
-    for v in verdicts:
-        if not v.accepted:
-            records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
-                            "segment": None, "accepted": False, "reason": v.reason})
-            continue
-        for plan in plan_loop_segments(points, loops, v.loop, vertices, surface, config.clearance,
-                                  config.standoff, footprint=config.footprint,
-                                  params=config.controller,
-                                  approach_fallback=config.approach_fallback):
-            if plan.obstructed:
-                records.append({"key": hypothesis_key(v.loop, plan.segment), "loop": v.loop,
-                                "segment": plan.segment, "accepted": False,
-                                "reason": f"approach obstructed {plan.blocking_distance:.3f} m "
-                                          f"from the target",
-                                "start_pose": plan.start.matrix().tolist()})
-            else:
-                tasks.append((v.loop, plan.segment, plan.approach))
-    return records, tasks
 
 
 def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, initargs,
@@ -323,7 +183,8 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
     if not own_bar:
         bar.update(len(tasks) - len(todo))
     try:
-        for task, outcome in executor.run(run_hypothesis, todo, init_worker, initargs, timeout):
+        for task, outcome in executor.run(run_hypothesis, todo, init_worker, initargs,
+                                          timeout=timeout):
             if isinstance(outcome, TaskFailure):
                 log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
                             outcome.reason)
@@ -372,7 +233,7 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
     write_atomically(out / "hypotheses.csv", table.getvalue())
 
 
-def record_best(points, mesh, result: Procedure1Result, out: Path, count: int = 3,
+def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
     """Re-run the ``count`` best-ranked hypotheses (:func:`ranked`) with a Meshcat recording
     and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,

@@ -6,7 +6,9 @@ validations). The executors call :func:`init_worker` once per object and
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 
+import numpy as np
 import trimesh
 
 from ..config import straight_finish
@@ -16,14 +18,33 @@ from ..grasping.hypotheses import hypothesis_key
 _WORKER: dict = {}
 
 
-def init_worker(points, vertices, faces, loops, config) -> None:
+@dataclass(frozen=True)
+class WorkerSetup:
+    """What a worker process needs of one object (plain arrays: it is pickled to each).
+
+    Attributes:
+        points: (N, 3) the object's cloud.
+        vertices, faces: (V, 3) and (F, 3) its contact mesh.
+        loops: its LoopSet.
+        config: the run's Procedure1Config.
+    """
+
+    points: np.ndarray
+    vertices: np.ndarray
+    faces: np.ndarray
+    loops: object
+    config: object
+
+
+def init_worker(setup: WorkerSetup) -> None:
     """Set up a worker process for one object's hypotheses (its cloud, mesh, loops and config)."""
     logging.getLogger("drake").setLevel(logging.WARNING)
     for key in [k for k in _WORKER if k.startswith("diagram_")]:
         _WORKER[key].release()  # a new object: free the last one's diagram data
     _WORKER.clear()
-    _WORKER.update(points=points, mesh=trimesh.Trimesh(vertices, faces, process=False),
-                   loops=loops, config=config)
+    _WORKER.update(points=setup.points,
+                   mesh=trimesh.Trimesh(setup.vertices, setup.faces, process=False),
+                   loops=setup.loops, config=setup.config)
 
 
 def _diagram(finish: str):

@@ -56,7 +56,7 @@ def summarise(out: Path) -> dict:
 
 
 
-def box_plot(labels, data, path: Path, title: str, xlabel: str) -> None:
+def box_plot(labels, data, path: Path, title: str, *, xlabel: str) -> None:
     """A box plot of max GLI per group, styled like the paper's figures, saved as PNG."""
     fig, ax = plt.subplots(figsize=(max(7.0, 0.45 * len(labels)), 3.6))
     present = [d if len(d) else [np.nan] for d in data]
@@ -132,7 +132,7 @@ def trace_plot(traces: dict, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def pose_bars(labels, generated, rejected, path: Path, title: str) -> None:
+def pose_bars(labels, generated, rejected, path: Path, *, title: str) -> None:
     """Bars of initial, rejected and simulated poses per group, saved as PNG."""
     fig, ax = plt.subplots(figsize=(7, 3.2))
     x = np.arange(len(labels))

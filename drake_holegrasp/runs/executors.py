@@ -54,6 +54,7 @@ class TaskFailure:
 class Executor(Protocol):
     def run(self, fn: Callable[[Any], Any], tasks: Iterable[Any],
             initializer: Callable[..., None] | None = None, initargs: tuple = (),
+            *,
             timeout: float | None = None) -> Iterator[tuple[Any, Any]]:
         """Apply ``fn`` to each task (after ``initializer(*initargs)`` in each worker);
         yield (task, result or TaskFailure) as each finishes. ``timeout``: wall-time
@@ -71,7 +72,7 @@ class SerialExecutor:
     def close(self) -> None:
         pass
 
-    def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
+    def run(self, fn, tasks, initializer=None, initargs=(), *, timeout=None):
         if timeout is not None:
             raise ValueError("the serial engine cannot enforce a timeout; use 2 or more "
                              "workers or the dask engine")
@@ -114,7 +115,7 @@ class ProcessExecutor:
             self._pool.join()
             self._pool = None
 
-    def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
+    def run(self, fn, tasks, initializer=None, initargs=(), *, timeout=None):
         from pebble import ProcessExpired, ProcessPool
 
         key = _object_key(initargs)
@@ -200,7 +201,7 @@ class DaskExecutor:
         info = self.client.scheduler_info()["workers"]
         return max(1, sum(w.get("nthreads", 1) for w in info.values()))
 
-    def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
+    def run(self, fn, tasks, initializer=None, initargs=(), *, timeout=None):
         key = _object_key(initargs)
         shared = self._scatter(initargs)
         queue = list(tasks)

@@ -17,7 +17,7 @@ from ..provenance import provenance
 
 
 def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
-              points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
+              points: np.ndarray, *, vertices: np.ndarray, faces: np.ndarray,
               loops: list[np.ndarray] | None = None,
               validation: float | None = None, procedure: dict | None = None) -> dict:
     """What a folder's hypothesis records depend on (JSON-ready).

@@ -27,8 +27,8 @@ class JacobianTransposeController(LeafSystem):
         - jacobian
         - hand_state
         output_ports:
-        - p_command
         - converged
+        - p_command
 
     Input ports:
         gamma: (5,); jacobian: AbstractValue[(5, 10)]; hand_state: (10,) measured p.
@@ -82,7 +82,8 @@ class JacobianTransposeController(LeafSystem):
         jac = self._jacobian.Eval(context)
         measured = self._hand_state.Eval(context)
         p = xd[:STATE_SIZE]
-        p_new = jacobian_transpose_step(p, gamma, jac, self.params, STATE_LOWER, STATE_UPPER)
+        p_new = jacobian_transpose_step(p, gamma, jac, self.params, lower=STATE_LOWER,
+                                        upper=STATE_UPPER)
         if self._band is not None:
             p_new = np.clip(p_new, measured - self._band, measured + self._band)
         k = int(xd[STATE_SIZE]) + 1

@@ -62,7 +62,7 @@ class LoopExtractor(LeafSystem):
     """
 
     def __init__(self, max_edge: float | str = DEFAULT_MAX_EDGE,
-                 max_segment: float = DEFAULT_MAX_SEGMENT,
+                 *, max_segment: float = DEFAULT_MAX_SEGMENT,
                  fill_voids: bool = True, min_persistence: float | None = None,
                  holes: str = "holes", hole_ratio: float = DEFAULT_HOLE_RATIO):
         super().__init__()

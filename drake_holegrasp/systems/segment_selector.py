@@ -68,5 +68,5 @@ class SegmentSelector(LeafSystem):
     def _calc(self, context, output) -> None:
         loops: LoopSet = self._loops.Eval(context)
         loop, segment = self.target(context)
-        output.set_value(loop_segment_frame(loops, loop, segment, self._refined,
-                                            self.approach(context)))
+        output.set_value(loop_segment_frame(loops, loop, segment, refined=self._refined,
+                                            approach=self.approach(context)))

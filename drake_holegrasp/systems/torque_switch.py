@@ -95,7 +95,8 @@ class TorqueSwitch(LeafSystem):
         motor = motor_step(motor, self._command.Eval(context)[MOTOR_INDEX], self._period,
                            self.params)
         q_prox, v_prox, _ = self._joints(context)
-        engaged, m_b = switch_update(motor, q_prox, v_prox, engaged, m_b, self.params)
+        engaged, m_b = switch_update(motor, q_prox, v_prox, engaged, breakaway_angle=m_b,
+                                     params=self.params)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([engaged.astype(float), m_b, motor]))
 

@@ -124,6 +124,7 @@ def rebase(ann: np.ndarray, edges: np.ndarray, predecessor: np.ndarray) -> np.nd
 
 def collapsed_annotations(num_vertices: int, edges: np.ndarray, triangles: np.ndarray,
                           triangle_edges: np.ndarray,
+                          *,
                           tetrahedra: np.ndarray) -> tuple[np.ndarray, int]:
     """An annotation from the core of the collapsed complex (exact).
 

@@ -283,6 +283,7 @@ def betti_numbers_in_r3(
     edges: np.ndarray,
     num_triangles: int,
     num_tetrahedra: int,
+    *,
     delaunay: DelaunayData,
     kept_triangles: np.ndarray,
     kept_tets: np.ndarray,
@@ -321,7 +322,7 @@ def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float,
         if voids:
             betti_raw = betti_numbers_in_r3(
                 len(points), dt.edges[kept_edge], int(kept_tri.sum()), int(kept_tet.sum()),
-                dt, kept_tri, kept_tet)
+                delaunay=dt, kept_triangles=kept_tri, kept_tets=kept_tet)
             kept_tet = kept_tet | in_void
             kept_tri[dt.tet_triangles[in_void].reshape(-1)] = True
             kept_edge[dt.triangle_edges[kept_tri].reshape(-1)] = True
@@ -331,8 +332,8 @@ def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float,
     tri_edges = edge_new_index[dt.triangle_edges[kept_tri]]
     tets = dt.tetrahedra[kept_tet]
     betti = betti_numbers_in_r3(
-        len(points), edges, len(triangles), len(tets), dt, kept_tri, kept_tet
-    )
+        len(points), edges, len(triangles), len(tets), delaunay=dt, kept_triangles=kept_tri,
+        kept_tets=kept_tet)
     return SimplicialComplex(
         points=points,
         edges=edges,

@@ -72,7 +72,7 @@ class SearchStats:
 
 
 def shortest_cycle_per_class(search: CycleSearch, roots: np.ndarray, g: int,
-                             max_entries: int = 2_000_000, reach: float = 0.05,
+                             *, max_entries: int = 2_000_000, reach: float = 0.05,
                              skip_roots: bool = True,
                              ) -> tuple[dict[bytes, tuple[float, int, int]], SearchStats]:
     """Per H1 class (its annotation bytes): the shortest (length, root, edge) candidate.

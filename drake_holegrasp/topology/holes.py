@@ -73,7 +73,7 @@ def spanning_fan_samples(loop_points: np.ndarray, num: int,
     return sample_triangles(np.vstack([centre, a]), fan, num, rng)[0]
 
 
-def hole_evidence(points: np.ndarray, loops: list[np.ndarray], samples: int = 400,
+def hole_evidence(points: np.ndarray, loops: list[np.ndarray], *, samples: int = 400,
                   neighbours: int = 32, seed: int = 0) -> list[HoleEvidence]:
     """The empty-disc test of each loop of a cloud.
 

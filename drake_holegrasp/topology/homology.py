@@ -110,6 +110,7 @@ class HomologyBasis:
 
 def shortest_homology_basis(
     complex_: SimplicialComplex,
+    *,
     compute_persistence: bool = True,
     seed: int = 0,
     collapse: bool = True,
@@ -151,7 +152,7 @@ def shortest_homology_basis(
     t1 = time.perf_counter()
     roots = annotation_vertex_cover(complex_.edges[search.cut_edges])
     roots = roots[np.random.default_rng(seed).permutation(len(roots))]
-    best, stats = shortest_cycle_per_class(search, roots, g, max_entries,
+    best, stats = shortest_cycle_per_class(search, roots, g, max_entries=max_entries,
                                            skip_roots=skip_roots)
     timings["candidates"] = time.perf_counter() - t1
 
@@ -180,7 +181,7 @@ def annotated_search(complex_: SimplicialComplex, seed: int = 0,
     pred0, dist0 = spanning_forest(graph, points)
     if collapse:
         ann, g = collapsed_annotations(nv, edges, complex_.triangles, complex_.triangle_edges,
-                                       complex_.tetrahedra)
+                                       tetrahedra=complex_.tetrahedra)
         ann = rebase(ann, edges, pred0)
     else:
         ann, g = reference_annotations(edges, complex_.triangle_edges, pred0, dist0)

@@ -58,7 +58,7 @@ def port_points(points: np.ndarray) -> np.ndarray:
     return np.asarray(points, dtype=np.float32).astype(np.float64)
 
 
-def compute_loop_set(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDGE,
+def compute_loop_set(points: np.ndarray, *, max_edge: float | str = DEFAULT_MAX_EDGE,
                      max_segment: float = DEFAULT_MAX_SEGMENT, fill_voids: bool = True,
                      min_persistence: float | None = None, holes: str = "holes",
                      hole_ratio: float = DEFAULT_HOLE_RATIO) -> LoopSet:
@@ -69,7 +69,7 @@ def compute_loop_set(points: np.ndarray, max_edge: float | str = DEFAULT_MAX_EDG
     ``GraspConfig.loop_options()`` gives a run's.
     """
     pts = port_points(points)
-    r = compute_loops(pts, max_edge, max_segment, fill_voids=fill_voids,
+    r = compute_loops(pts, max_edge=max_edge, max_segment=max_segment, fill_voids=fill_voids,
                       min_persistence=min_persistence, holes=holes, hole_ratio=hole_ratio)
     # the length the scale resolved to, so every later complex of this cloud matches
     return LoopSet(r.loops, r.refined, r.complex.betti, r.complex.max_edge, max_segment, len(pts),

@@ -144,7 +144,7 @@ def _persistent(loops: list[Loop], min_persistence: float | None) -> list[Loop]:
 
 def compute_loops(
     points,
-    max_edge: float | str = DEFAULT_MAX_EDGE,
+    *, max_edge: float | str = DEFAULT_MAX_EDGE,
     max_segment: float = DEFAULT_MAX_SEGMENT,
     compute_persistence: bool = True,
     fill_voids: bool = True,

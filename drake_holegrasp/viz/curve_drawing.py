@@ -51,7 +51,7 @@ class ControlCurveDrawer(LeafSystem):
         curves = self._hand.control_curves(self._reader.hand_context(context))
         path = f"/holegrasp/curves/{len(self._slices):05d}"
         for j, c in enumerate(curves):
-            draw_tube(self._meshcat, f"{path}/alpha_{j + 1}", c, 0.002, CURVE_COLOURS[j],
+            draw_tube(self._meshcat, f"{path}/alpha_{j + 1}", c, 0.002, rgba=CURVE_COLOURS[j],
                       closed=False)
         t = context.get_time()
         if self._slices:
@@ -77,7 +77,7 @@ def draw_target(meshcat: Meshcat, frame, scale: float = 0.04) -> None:
     """Draw the target loop and the segment frame (T red, V1 green, V2 blue)."""
     from .meshcat_draw import draw_polyline
 
-    draw_tube(meshcat, "/holegrasp/loop", frame.loop, 0.003, Rgba(1.0, 0.6, 0.0, 1.0))
+    draw_tube(meshcat, "/holegrasp/loop", frame.loop, 0.003, rgba=Rgba(1.0, 0.6, 0.0, 1.0))
     m = frame.midpoint
     for name, axis, rgba in (("T", frame.tangent, Rgba(1, 0, 0, 1)),
                              ("V1", frame.v1, Rgba(0, 0.8, 0, 1)),

@@ -27,7 +27,7 @@ def loop_colour(i: int, alpha: float = 1.0) -> Rgba:
     return Rgba(float(r), float(g), float(b), alpha)
 
 
-def draw_points(meshcat: Meshcat, path: str, points: np.ndarray, point_size: float = 0.004,
+def draw_points(meshcat: Meshcat, path: str, points: np.ndarray, *, point_size: float = 0.004,
                 rgba: Rgba | None = None) -> None:
     """Draw an (N, 3) point cloud."""
     meshcat.SetObject(path, to_point_cloud(points), point_size=point_size,
@@ -35,7 +35,7 @@ def draw_points(meshcat: Meshcat, path: str, points: np.ndarray, point_size: flo
 
 
 def draw_triangles(meshcat: Meshcat, path: str, points: np.ndarray, triangles: np.ndarray,
-                   rgba: Rgba, wireframe: bool = False) -> None:
+                   *, rgba: Rgba, wireframe: bool = False) -> None:
     """Draw triangles (F, 3) on vertices (N, 3)."""
     if len(triangles) == 0:
         return
@@ -50,7 +50,7 @@ def draw_triangles(meshcat: Meshcat, path: str, points: np.ndarray, triangles: n
 
 
 def draw_polyline(meshcat: Meshcat, path: str, points: np.ndarray, rgba: Rgba,
-                  closed: bool = False, line_width: float = 4.0) -> None:
+                  *, closed: bool = False, line_width: float = 4.0) -> None:
     """Draw a polyline (k, 3), optionally closed."""
     pts = np.asarray(points, dtype=np.float64)
     if closed:
@@ -58,7 +58,7 @@ def draw_polyline(meshcat: Meshcat, path: str, points: np.ndarray, rgba: Rgba,
     meshcat.SetLine(path, np.asfortranarray(pts.T), line_width=line_width, rgba=rgba)
 
 
-def draw_tube(meshcat: Meshcat, path: str, points: np.ndarray, radius: float, rgba: Rgba,
+def draw_tube(meshcat: Meshcat, path: str, points: np.ndarray, radius: float, *, rgba: Rgba,
               closed: bool = True) -> None:
     """Draw a polyline as a tube mesh (WebGL ignores line widths, tubes stay visible)."""
     pts = np.asarray(points, dtype=float)
@@ -87,10 +87,10 @@ def draw_loops_scene(meshcat: Meshcat, points: np.ndarray, complex_, loops) -> N
     """The scene of ``holegrasp loops --html``: points, the complex faintly, each loop."""
     draw_points(meshcat, "/holegrasp/points", points)
     draw_triangles(meshcat, "/holegrasp/complex", complex_.points,
-                   complex_.boundary_triangles(), Rgba(0.55, 0.65, 0.8, 0.25))
+                   complex_.boundary_triangles(), rgba=Rgba(0.55, 0.65, 0.8, 0.25))
     size = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
     for i, lp in enumerate(loops):
-        draw_tube(meshcat, f"/holegrasp/loops/{i}", lp.points, 0.006 * size, loop_colour(i))
+        draw_tube(meshcat, f"/holegrasp/loops/{i}", lp.points, 0.006 * size, rgba=loop_colour(i))
     look_at(meshcat, points)
 
 

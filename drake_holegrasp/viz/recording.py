@@ -14,6 +14,7 @@ from .meshcat_draw import write_html
 def simulate_and_record(
     simulator: Simulator,
     duration: float,
+    *,
     visualizer: MeshcatVisualizer | None = None,
     meshcat: Meshcat | None = None,
     html_path: str | Path | None = None,

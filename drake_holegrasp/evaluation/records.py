@@ -1,0 +1,232 @@
+"""Procedure 1's records as typed values (maths only): one :class:`HypothesisRecord` per
+hypothesis, rejected, failed or simulated, with its grasp, escape load, alternative finish,
+cage test and validations typed too.
+
+``from_json`` / ``to_json`` are used at the run store (:mod:`drake_holegrasp.runs.store`), the
+one JSON boundary: a record's JSON keeps the layout every earlier run wrote, so records read
+back and written again are the same, and old records (fields missing, or fields of a newer
+version) are read as they are.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+from .results import CageTest, Outcome, ProtocolResult
+
+#: The fields of a simulated grasp, in the order its record has always listed them
+#: (diagrams.grasp_run.GraspResult's).
+GRASP_FIELDS = ("loop", "segment", "start_pose", "final_state", "final_distal", "windings",
+                "gamma", "linking", "max_linking", "fingers_in_contact", "contact_patches",
+                "penetration_estimate_mm", "palm_to_target_m", "controller_iterations",
+                "converged_time", "sim_time", "wall_time", "phase", "approach_deg", "timings",
+                "recording", "traces", "contact_points")
+
+
+@dataclass
+class EscapeLoad:
+    """A grasp's graded cage score.
+
+    Attributes:
+        g: the load (in multiples of gravity) at which the object first escaped; the ramps'
+            full load if it never did.
+        outcomes: the ramps run.
+        simulated_time, wall_time: seconds.
+    """
+
+    g: float
+    outcomes: list[Outcome] = field(default_factory=list)
+    simulated_time: float = 0.0
+    wall_time: float = 0.0
+
+    def to_json(self) -> dict:
+        return {"g": self.g, "outcomes": [o.to_json() for o in self.outcomes],
+                "simulated_time": self.simulated_time, "wall_time": self.wall_time}
+
+    @classmethod
+    def from_json(cls, doc: dict | None) -> EscapeLoad | None:
+        if doc is None:
+            return None
+        return cls(float(doc["g"]), [Outcome.from_json(o) for o in doc.get("outcomes", [])],
+                   float(doc.get("simulated_time", 0.0)), float(doc.get("wall_time", 0.0)))
+
+
+@dataclass
+class AlternativeFinish:
+    """The finish a best-of hypothesis tried and did not keep.
+
+    Attributes:
+        finish: "controller" or "straight".
+        max_linking: its max abs GLI.
+        escape_load: its score.
+        sim_time, wall_time: seconds of its grasp.
+        phase: the auto-grasp phase it ended in.
+    """
+
+    finish: str
+    max_linking: float
+    escape_load: EscapeLoad | None
+    sim_time: float
+    wall_time: float
+    phase: str
+
+    def to_json(self) -> dict:
+        return {"finish": self.finish, "max_linking": self.max_linking,
+                "escape_load": None if self.escape_load is None else self.escape_load.to_json(),
+                "sim_time": self.sim_time, "wall_time": self.wall_time, "phase": self.phase}
+
+    @classmethod
+    def from_json(cls, doc: dict | None) -> AlternativeFinish | None:
+        if doc is None:
+            return None
+        return cls(doc["finish"], doc["max_linking"], EscapeLoad.from_json(doc.get("escape_load")),
+                   doc["sim_time"], doc["wall_time"], doc["phase"])
+
+
+@dataclass
+class HypothesisRecord:
+    """One hypothesis of Procedure 1: rejected (``accepted`` False, with its ``reason``),
+    failed (``failed``: it raised, timed out or its worker died) or simulated (its grasp's
+    fields set, ``max_linking`` not None).
+
+    Attributes:
+        key: "LxxSyyy" (loop, segment), or "LxxS---" for a loop the hand-size rule rejected.
+        loop, segment: the target (segment None for a rejected loop).
+        accepted: it passed the hand-size rule and the obstruction test.
+        reason: why it was rejected or failed (None otherwise).
+        failed: it produced no result.
+        start_pose: (4, 4) X_WS as nested lists (a simulated grasp's, or an obstructed
+            segment's planned start).
+        final_state: the final hand state p by name; final_distal: (3,) distal angles.
+        windings, gamma, linking, max_linking: the task map and GLI at the end.
+        fingers_in_contact, contact_patches, contact_points: contact at the end.
+        penetration_estimate_mm, palm_to_target_m, controller_iterations, converged_time,
+        sim_time, wall_time, phase, approach_deg, timings, recording, traces: as
+            diagrams.grasp_run.GraspResult has them.
+        finish: which finish this grasp is ("controller" or "straight").
+        escape_load: its graded cage score (None if not scored).
+        alternative: the other finish a best-of run tried (None if it tried none).
+        grasp_sim_time: simulated seconds of every finish tried.
+        cage: the reference cage test (``--cage``), None if not run.
+        validation: the benchmark's protocols by name, None if not run.
+        extra: fields this version does not know (kept, written back after the known ones).
+    """
+
+    key: str
+    loop: int
+    segment: int | None
+    accepted: bool
+    reason: str | None = None
+    failed: bool = False
+    start_pose: list | None = None
+    final_state: dict | None = None
+    final_distal: list | None = None
+    windings: list | None = None
+    gamma: list | None = None
+    linking: list | None = None
+    max_linking: float | None = None
+    fingers_in_contact: list | None = None
+    contact_patches: int | None = None
+    penetration_estimate_mm: float | None = None
+    palm_to_target_m: float | None = None
+    controller_iterations: int | None = None
+    converged_time: float | None = None
+    sim_time: float | None = None
+    wall_time: float | None = None
+    phase: str | None = None
+    approach_deg: float | None = None
+    timings: dict | None = None
+    recording: str | None = None
+    traces: dict | None = None
+    contact_points: list | None = None
+    finish: str | None = None
+    escape_load: EscapeLoad | None = None
+    alternative: AlternativeFinish | None = None
+    grasp_sim_time: float | None = None
+    cage: CageTest | None = None
+    validation: dict[str, ProtocolResult] | None = None
+    extra: dict = field(default_factory=dict)
+
+    # -- what the record says ----------------------------------------------------------
+    @property
+    def simulated(self) -> bool:
+        """A grasp was simulated (and scored by its linking)."""
+        return self.max_linking is not None
+
+    @property
+    def load_g(self) -> float | None:
+        """The escape load in g, None if not scored."""
+        return None if self.escape_load is None else self.escape_load.g
+
+    @property
+    def caged_without_friction(self) -> bool | None:
+        """The reference cage test's verdict (None if it was not run)."""
+        return None if self.cage is None else self.cage.caged_without_friction
+
+    @property
+    def caged_with_friction(self) -> bool | None:
+        return None if self.cage is None else self.cage.caged_with_friction
+
+    def held(self, protocol: str) -> bool:
+        """Whether the grasp held under a validation protocol ("cage", "dexgraspbench")."""
+        return bool(self.validation and self.validation[protocol].held)
+
+    @property
+    def spent_sim_time(self) -> float:
+        """Simulated seconds of every finish tried (older records: the kept one's)."""
+        return self.sim_time if self.grasp_sim_time is None else self.grasp_sim_time
+
+    # -- JSON ---------------------------------------------------------------------------
+    @classmethod
+    def from_json(cls, doc: dict) -> HypothesisRecord:
+        known = {f.name for f in fields(cls)} - {"extra"}
+        values = {k: v for k, v in doc.items() if k in known}
+        values["escape_load"] = EscapeLoad.from_json(doc.get("escape_load"))
+        values["alternative"] = AlternativeFinish.from_json(doc.get("alternative"))
+        values["cage"] = None if doc.get("cage") is None else CageTest.from_json(doc["cage"])
+        if doc.get("validation") is not None:
+            values["validation"] = {name: ProtocolResult.from_json(v, name)
+                                    for name, v in doc["validation"].items()}
+        values.setdefault("segment", None)
+        values["failed"] = bool(doc.get("failed", False))
+        record = cls(**values)
+        record.extra = {k: v for k, v in doc.items() if k not in known}
+        record._layout = tuple(doc)  # which fields its JSON had, in their order
+        return record
+
+    def to_json(self) -> dict:
+        """The record's JSON, in the layout records have (a record read back keeps its own)."""
+        layout = getattr(self, "_layout", None) or self._default_layout()
+        out = {}
+        for name in layout:
+            if name in self.extra:
+                out[name] = self.extra[name]
+            else:
+                out[name] = self._json_value(name)
+        for name, value in self.extra.items():
+            out.setdefault(name, value)
+        return out
+
+    def _default_layout(self) -> tuple[str, ...]:
+        if self.failed:
+            return ("key", "loop", "segment", "accepted", "failed", "reason", "max_linking")
+        if not self.simulated:
+            head = ("key", "loop", "segment", "accepted", "reason")
+            return head + (("start_pose",) if self.start_pose is not None else ())
+        tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
+                                  "cage", "validation") if getattr(self, name) is not None]
+        return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
+
+    def _json_value(self, name: str):
+        value = getattr(self, name)
+        if name == "validation" and value is not None:
+            return {k: v.to_json() for k, v in value.items()}
+        if hasattr(value, "to_json"):
+            return value.to_json()
+        return value
+
+    @classmethod
+    def of_grasp(cls, grasp, *, key: str, finish: str) -> HypothesisRecord:
+        """The record of a finished grasp (a ``GraspResult``: its fields by name)."""
+        values = {name: getattr(grasp, name) for name in GRASP_FIELDS}
+        return cls(key=key, accepted=True, finish=finish, **values)

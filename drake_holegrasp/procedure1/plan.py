@@ -1,0 +1,104 @@
+"""Procedure 1 up to the simulations: the loops of the cloud, the hand-size rule, and every
+segment's start pose and obstruction test (cheap: a batch plans all its objects first)."""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..grasping.distance import delaunay_surface
+from ..grasping.hypotheses import (
+    HoleResolution,
+    graspable_loops,
+    hole_resolution,
+    hypothesis_key,
+)
+from ..topology import compute_loop_set, port_points
+from ..topology.holes import mean_spacing
+from ..topology.scale import median_spacing
+from .config import Procedure1Config
+
+log = logging.getLogger(__name__)
+
+#: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's).
+Task = tuple[int, int, float]
+
+
+def _evenly(items: list, n: int | None) -> list:
+    if n is None or n >= len(items):
+        return items
+    idx = np.unique(np.linspace(0, len(items) - 1, n).round().astype(int))
+    return [items[i] for i in idx]
+
+
+
+@dataclass
+class Procedure1Plan:
+    """Procedure 1 up to the simulations: the loops, their verdicts, the rejected
+    records and the accepted (loop, segment, approach) tasks."""
+
+    loops: object
+    verdicts: list
+    records: list[dict]
+    tasks: list[Task]
+    plan_time: float
+    resolution: HoleResolution | None = None
+
+
+
+def plan_procedure1(points: np.ndarray, config: Procedure1Config,
+                    label: str = "hypotheses") -> Procedure1Plan:
+    """The loops of the cloud, the hand-size rule, and every segment's start pose and
+    obstruction test (cheap: a batch plans all its objects first)."""
+    t0 = time.perf_counter()
+    loops = compute_loop_set(points, **config.loop_options())
+    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length,
+                               apertures=[lp.hole.aperture if lp.hole is not None else np.inf
+                                          for lp in loops.loops],
+                               spacing=mean_spacing(points), num_points=len(points),
+                               finger_thickness=config.finger_thickness)
+    records, tasks = _plan_hypotheses(points, loops, verdicts, config)
+    tasks = _evenly(tasks, config.max_hypotheses)
+    resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
+                                 len(points), finger_thickness=config.finger_thickness)
+    log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
+             len(tasks), len(records))
+    if resolution.note:
+        log.info("%s: %s", label, resolution.note)
+    return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
+                          resolution)
+
+
+
+def _plan_hypotheses(points: np.ndarray, loops, verdicts,
+                     config: Procedure1Config) -> tuple[list[dict], list[Task]]:
+    """(records of the rejected loops and segments, the accepted (loop, segment, approach)
+    tasks): the hand-size rule, then the start pose and obstruction test of every segment
+    (with the fallback approaches if the config asks for them)."""
+    from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
+
+    vertices, surface = delaunay_surface(points, loops.max_edge)
+    records: list[dict] = []
+    tasks: list[Task] = []
+    for v in verdicts:
+        if not v.accepted:
+            records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
+                            "segment": None, "accepted": False, "reason": v.reason})
+            continue
+        for plan in plan_loop_segments(points, loops, v.loop, (vertices, surface),
+                                       clearance=config.clearance,
+                                  standoff=config.standoff, footprint=config.footprint,
+                                  params=config.controller,
+                                  approach_fallback=config.approach_fallback):
+            if plan.obstructed:
+                records.append({"key": hypothesis_key(v.loop, plan.segment), "loop": v.loop,
+                                "segment": plan.segment, "accepted": False,
+                                "reason": f"approach obstructed {plan.blocking_distance:.3f} m "
+                                          f"from the target",
+                                "start_pose": plan.start.matrix().tolist()})
+            else:
+                tasks.append((v.loop, plan.segment, plan.approach))
+    return records, tasks
