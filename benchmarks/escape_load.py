@@ -22,6 +22,7 @@ from drake_holegrasp.evaluation.protocols import escape_load_protocol
 from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
 from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
 from drake_holegrasp.reports.statistics import auroc
+from drake_holegrasp.runs.store import read_records
 
 
 def cage_tested(folder: Path):
@@ -29,8 +30,8 @@ def cage_tested(folder: Path):
     for path in sorted(folder.glob("**/hypotheses.json")):
         doc = json.loads(path.read_text())
         loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"] if lp.get("points")}
-        for r in doc["hypotheses"]:
-            if r.get("cage") and r.get("final_state"):
+        for r in read_records(path):
+            if r.cage is not None and r.final_state:
                 yield path.parent.name, loops, r
 
 
@@ -49,8 +50,8 @@ def main() -> None:
             mesh = load_third_party(name) if name in THIRD_PARTY_OBJECTS else make_object(name)
             testers[name] = GraspTester(mesh)
         t0 = time.perf_counter()
-        load, runs = testers[name].escape_load(protocol, HeldGrasp.of(r, loops[r["loop"]]))
-        rows.append((load, r["max_linking"], r["cage"]["caged_without_friction"],
+        load, runs = testers[name].escape_load(protocol, HeldGrasp.of(r, loops[r.loop]))
+        rows.append((load, r.max_linking, r.caged_without_friction,
                      time.perf_counter() - t0, runs.simulated_time))
         if len(rows) % 20 == 0:
             print(f"{len(rows)} grasps scored", flush=True)

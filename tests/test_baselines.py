@@ -21,6 +21,7 @@ from drake_holegrasp.experiments.baselines import (
 from drake_holegrasp.experiments.methods import METHODS, PROCEDURE_METHODS
 from drake_holegrasp.grasping.sampled_grasps import sampled_direction, sampled_start_pose
 from drake_holegrasp.grasping.task_map import CONTROLLERS
+from drake_holegrasp.runs.store import read_records
 
 
 def test_sampled_start_pose_faces_its_target_from_outside():
@@ -68,13 +69,13 @@ def test_small_baselines_run_reads_its_results(tmp_path):
     assert table == json.loads(json.dumps(read_baselines(tmp_path, ("torus",), methods)))
     assert table["ours"]["torus"]["share_075"] == read_ablation(
         tmp_path, ["ours"], ("torus",))["ours"]["torus"]["share_075"]
-    sims = {m: [h for h in json.loads((tmp_path / m / "torus" / "hypotheses.json").read_text())
-                ["hypotheses"] if h.get("max_linking") is not None] for m in methods[:3]}
+    sims = {m: [h for h in read_records(tmp_path / m / "torus" / "hypotheses.json")
+                if h.simulated] for m in methods[:3]}
     assert all(len(s) == 1 for s in sims.values())
-    assert sims["approach-and-close"][0]["controller_iterations"] == 0
+    assert sims["approach-and-close"][0].controller_iterations == 0
     # The paper's start pose for ours and approach-and-close; a sampled one for the third.
-    assert sims["ours"][0]["start_pose"] == sims["approach-and-close"][0]["start_pose"]
-    assert sims["sampled-power"][0]["start_pose"] != sims["ours"][0]["start_pose"]
+    assert sims["ours"][0].start_pose == sims["approach-and-close"][0].start_pose
+    assert sims["sampled-power"][0].start_pose != sims["ours"][0].start_pose
     # GraspIt!-style: ours' simulated time is its budget, spent to within one attempt.
     plan = json.loads((tmp_path / "graspit" / "torus" / "graspit.json").read_text())
     assert plan["budget"] == pytest.approx(spent_simulated_time(sims["ours"]))

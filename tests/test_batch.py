@@ -79,16 +79,16 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
                                    executor=dask, progress=False)
     finally:
         dask.close()
-    a = {r["key"]: r for r in pool.records}
-    b = {r["key"]: r for r in on_dask.records}
+    a = {r.key: r for r in pool.records}
+    b = {r.key: r for r in on_dask.records}
     assert a.keys() == b.keys() and len(pool.simulated) == 2
     for key in a:
         for field in ("accepted", "controller_iterations", "fingers_in_contact"):
-            assert a[key].get(field) == b[key].get(field), (key, field)
-        if a[key].get("max_linking") is not None:
-            assert a[key]["max_linking"] == pytest.approx(b[key]["max_linking"], abs=1e-9)
-    failed = [r for r in timed_out.records if r.get("failed")]
-    assert len(failed) == 2 and all(r["reason"].startswith("timeout") for r in failed)
+            assert getattr(a[key], field) == getattr(b[key], field), (key, field)
+        if a[key].simulated:
+            assert a[key].max_linking == pytest.approx(b[key].max_linking, abs=1e-9)
+    failed = [r for r in timed_out.records if r.failed]
+    assert len(failed) == 2 and all(r.reason.startswith("timeout") for r in failed)
 
 
 def test_object_folder_names_do_not_depend_on_the_order_of_the_arguments():

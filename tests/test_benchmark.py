@@ -7,6 +7,8 @@ import json
 
 import pytest
 
+from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord
+from drake_holegrasp.evaluation.results import Outcome, ProtocolResult
 from drake_holegrasp.experiments.caging import (
     benchmark_experiment,
     grasp_outcome,
@@ -19,11 +21,15 @@ from drake_holegrasp.runs.executors import SerialExecutor
 
 
 def _record(key, gli, cage, dex, palm=0.01, load=0.25):
-    return {"key": key, "loop": 0, "segment": int(key[-1]), "accepted": True,
-            "max_linking": gli, "palm_to_target_m": palm, "wall_time": 1.0, "sim_time": 3.0,
-            "escape_load": {"g": load, "simulated_time": 0.5},
-            "validation": {"cage": {"held": cage, "wall_time": 0.5},
-                           "dexgraspbench": {"held": dex, "wall_time": 0.5}}}
+    def verdict(name, held):
+        return ProtocolResult(name, [Outcome("pull +x", True, held, None, 0.0, 0.0, None)],
+                              wall_time=0.5)
+
+    return HypothesisRecord(key, 0, int(key[-1]), True, max_linking=gli,
+                            palm_to_target_m=palm, wall_time=1.0, sim_time=3.0,
+                            escape_load=EscapeLoad(load, simulated_time=0.5),
+                            validation={"cage": verdict("cage", cage),
+                                        "dexgraspbench": verdict("dexgraspbench", dex)})
 
 
 def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():

@@ -3,19 +3,23 @@ an independent computation) and how a failed cage test says it left."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from drake_holegrasp.diagrams.grasp_run import grasp_object
-from drake_holegrasp.evaluation.escape_analysis import (
+from drake_holegrasp.evaluation.records import HypothesisRecord
+from drake_holegrasp.evaluation.results import CageTest, Outcome, ProtocolResult
+from drake_holegrasp.hand.layout import STATE_NAMES
+from drake_holegrasp.hand.planning import hand_curves
+from drake_holegrasp.objects import make_object, sample_surface
+from drake_holegrasp.reports.escape_analysis import (
     escape_lines,
     grasp_geometry,
     how_it_left,
     linked_grasps,
 )
-from drake_holegrasp.hand.layout import STATE_NAMES
-from drake_holegrasp.hand.planning import hand_curves
-from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.topology import compute_loop_set
 
 
@@ -25,7 +29,8 @@ def torus_record():
     pts = sample_surface(mesh, 1500, 0.002, seed=0)
     loops = compute_loop_set(pts)
     result = grasp_object(pts, mesh, 0, 0, loops=loops)
-    return result.to_json(), loops.loops[0].points
+    record = HypothesisRecord.of_grasp(result, key="L00S000", finish="controller")
+    return record, loops.loops[0].points
 
 
 def test_the_loop_sits_where_the_hand_kinematics_put_it(torus_record):
@@ -33,8 +38,8 @@ def test_the_loop_sits_where_the_hand_kinematics_put_it(torus_record):
     geometry = grasp_geometry(record, loop)
     # Independently: the palm centre is the 5th control point of both curves, computed in
     # the start frame and moved to the world by the start pose.
-    X = np.asarray(record["start_pose"])
-    p = np.array([record["final_state"][n] for n in STATE_NAMES])
+    X = np.asarray(record.start_pose)
+    p = np.array([record.final_state[n] for n in STATE_NAMES])
     palm = X[:3, :3] @ hand_curves(p)[0, 4] + X[:3, 3]
     assert geometry["palm_to_loop"] == pytest.approx(
         np.linalg.norm(loop - palm, axis=1).min(), abs=2e-3)  # distal angles differ a little
@@ -42,25 +47,24 @@ def test_the_loop_sits_where_the_hand_kinematics_put_it(torus_record):
     assert geometry["loosest_gap"] == max(geometry["finger_gaps"])
     # A gap is a finger's clearance from the loop: within its radius of one is zero.
     assert geometry["loosest_gap"] < 0.1
-    linked = [abs(v) >= 0.5 for v in record["linking"]]
+    linked = [abs(v) >= 0.5 for v in record.linking]
     assert geometry["enclosing"] == (" and ".join(
         f"F{j + 1}-F3" for j in range(2) if linked[j]) or "none")
 
 
 def test_linked_grasps_keep_only_the_linked_cage_tested_ones(torus_record):
     record, loop = torus_record
-    held = {**record, "key": "L00S000", "cage": {"caged_without_friction": True,
-                                                "outcomes": []}}
-    unscored = {**record, "key": "L00S001"}
-    weak = {**held, "key": "L00S002", "max_linking": 0.6}
+    held = replace(record, key="L00S000", cage=CageTest(ProtocolResult("cage")))
+    unscored = replace(record, key="L00S001")
+    weak = replace(held, key="L00S002", max_linking=0.6)
     rows = linked_grasps([held, unscored, weak], {0: loop})
     assert [r["key"] for r in rows] == ["L00S000"] and rows[0]["held"]
 
 
 def test_how_it_left_reads_the_first_failing_perturbation():
-    outcomes = [{"name": "gravity +x", "caged": True, "min_linking": 1.4, "escape_time": None},
-                {"name": "gravity -x", "caged": False, "min_linking": 0.2, "escape_time": 0.15},
-                {"name": "gravity +y", "caged": False, "min_linking": 1.2, "escape_time": 0.3}]
+    outcomes = [Outcome("gravity +x", False, True, None, 0.0, 0.05, 1.4),
+                Outcome("gravity -x", False, False, 0.15, 0.1, 0.2, 0.2),
+                Outcome("gravity +y", False, False, 0.3, 0.1, 0.2, 1.2)]
     assert how_it_left(outcomes) == {"perturbation": "gravity -x", "mode": "unlinked",
                                      "time": 0.15}
     assert how_it_left(outcomes[2:])["mode"] == "left the hand"

@@ -28,10 +28,12 @@ def run_folder(tmp_path):
     ring = tmp_path / "ring"
     ring.mkdir()
     hyps = [
-        {"key": "L00S000", "accepted": True, "max_linking": 1.62,
+        {"key": "L00S000", "loop": 0, "segment": 0, "accepted": True, "max_linking": 1.62,
          "cage": {"caged_without_friction": True}},
-        {"key": "L00S001", "accepted": False, "reason": "approach obstructed 0.2 m"},
-        {"key": "L00S002", "accepted": True, "failed": True, "reason": "timeout: ran longer"},
+        {"key": "L00S001", "loop": 0, "segment": 1, "accepted": False,
+         "reason": "approach obstructed 0.2 m"},
+        {"key": "L00S002", "loop": 0, "segment": 2, "accepted": True, "failed": True,
+         "reason": "timeout: ran longer"},
     ]
     (ring / "hypotheses.json").write_text(json.dumps({"hypotheses": hyps}))
     (ring / "best_L00S000.html").write_text("<html></html>")

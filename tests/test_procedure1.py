@@ -38,7 +38,7 @@ class CountingExecutor(SerialExecutor):
 def _comparable(records):
     keep = ("key", "accepted", "reason", "linking", "windings", "final_state",
             "controller_iterations", "fingers_in_contact")
-    return [{k: r.get(k) for k in keep} for r in records]
+    return [{k: getattr(r, k) for k in keep} for r in records]
 
 
 @pytest.fixture(scope="module")
@@ -53,9 +53,9 @@ def test_procedure1_on_a_torus(serial_run):
     assert result.betti == (1, 1, 0)
     assert len(result.simulated) == 3
     for r in result.simulated:
-        assert r["phase"] == "DONE" and len(r["linking"]) == 2
-        assert r["start_pose"] and r["final_state"] and r["wall_time"] > 0
-    assert max(r["max_linking"] for r in result.simulated) >= 1.0
+        assert r.phase == "DONE" and len(r.linking) == 2
+        assert r.start_pose and r.final_state and r.wall_time > 0
+    assert max(r.max_linking for r in result.simulated) >= 1.0
     doc = json.loads((out / "hypotheses.json").read_text())
     assert len(doc["hypotheses"]) == len(result.records)
     # the scale the loops were found at, and what it cannot show, against the finger
@@ -73,7 +73,7 @@ def test_same_results_with_two_workers(torus, serial_run, tmp_path, monkeypatch)
     pts, mesh = torus
     parallel = run_procedure1(pts, mesh, tmp_path / "run", config=CONFIG,
                               executor=ProcessExecutor(2), progress=False)
-    assert not [r for r in parallel.records if r.get("failed")]
+    assert not [r for r in parallel.records if r.failed]
     assert _comparable(parallel.records) == _comparable(serial_run[0].records)
 
 
@@ -160,13 +160,13 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
     paper_plan = plan_procedure1(src.points, replace(CONFIG, max_edge=0.04))
     assert paper_plan.tasks == [] and paper_plan.records
-    assert all("obstructed" in r["reason"] for r in paper_plan.records)
+    assert all("obstructed" in r.reason for r in paper_plan.records)
     config = Procedure1Config(max_hypotheses=1, approach_fallback=True, max_edge=0.04)
     result = run_procedure1(src.points, src.mesh, tmp_path, config=config, workers=1,
                             progress=False)
     (grasp,) = result.simulated
-    assert np.deg2rad(abs(grasp["approach_deg"])) == pytest.approx(FALLBACK_APPROACHES[0])
-    assert grasp["max_linking"] >= 0.75 and grasp["phase"] == "DONE"
+    assert np.deg2rad(abs(grasp.approach_deg)) == pytest.approx(FALLBACK_APPROACHES[0])
+    assert grasp.max_linking >= 0.75 and grasp.phase == "DONE"
     # Its recording replays it from the same turned approach, with a plot over time.
     import logging
 
@@ -184,27 +184,30 @@ def test_every_simulated_grasp_is_scored_and_best_of_keeps_the_higher_escape_loa
 
     result, _ = serial_run
     for r in result.simulated:
-        load = r["escape_load"]["g"]
-        assert 0.0 < load <= ESCAPE_LOAD_MAX and r["finish"] in ("controller", "straight")
-        if "alternative" in r:  # the controller's grasp did not hold the full load
-            other = r["alternative"]
-            assert {r["finish"], other["finish"]} == {"controller", "straight"}
-            assert (load, r["max_linking"]) >= (other["escape_load"]["g"], other["max_linking"])
-            assert r["grasp_sim_time"] == pytest.approx(r["sim_time"] + other["sim_time"])
+        load = r.load_g
+        assert 0.0 < load <= ESCAPE_LOAD_MAX and r.finish in ("controller", "straight")
+        if r.alternative is not None:  # the controller's grasp did not hold the full load
+            other = r.alternative
+            assert {r.finish, other.finish} == {"controller", "straight"}
+            assert (load, r.max_linking) >= (other.escape_load.g, other.max_linking)
+            assert r.grasp_sim_time == pytest.approx(r.sim_time + other.sim_time)
         else:
-            assert r["finish"] == "controller" and load == ESCAPE_LOAD_MAX
-            assert r["grasp_sim_time"] == r["sim_time"]
+            assert r.finish == "controller" and load == ESCAPE_LOAD_MAX
+            assert r.grasp_sim_time == r.sim_time
 
 
 def test_ranking_puts_the_highest_escape_load_first_then_the_highest_gli():
     from drake_holegrasp.evaluation.ranking import hold_rank, ranked
+    from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord
 
-    records = [{"key": "a", "max_linking": 1.9, "escape_load": {"g": 1.0}},
-               {"key": "b", "max_linking": 0.4, "escape_load": {"g": 4.0}},
-               {"key": "c", "max_linking": 1.2, "escape_load": {"g": 4.0}},
-               {"key": "d", "max_linking": 2.0},  # not scored: after every scored one
-               {"key": "e", "max_linking": None}]  # not simulated: left out
-    assert [r["key"] for r in ranked(records)] == ["c", "b", "a", "d"]
+    def record(key, gli, load=None):
+        return HypothesisRecord(key, 0, 0, True, max_linking=gli,
+                                escape_load=None if load is None else EscapeLoad(load))
+
+    records = [record("a", 1.9, 1.0), record("b", 0.4, 4.0), record("c", 1.2, 4.0),
+               record("d", 2.0),  # not scored: after every scored one
+               record("e", None)]  # not simulated: left out
+    assert [r.key for r in ranked(records)] == ["c", "b", "a", "d"]
     assert hold_rank(records[3]) == (-1.0, 2.0)
 
 
@@ -215,7 +218,8 @@ def test_the_controller_finish_runs_one_grasp_and_best_of_needs_the_score(torus,
     config = replace(CONFIG, max_hypotheses=1, finish="controller", score=False)
     result = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False)
     (r,) = result.simulated
-    assert r["finish"] == "controller" and "escape_load" not in r and "alternative" not in r
+    assert r.finish == "controller" and r.escape_load is None and r.alternative is None
+    assert "escape_load" not in r.to_json() and "alternative" not in r.to_json()
     with pytest.raises(ValueError, match="score=True"):
         replace(CONFIG, score=False)
     with pytest.raises(ValueError, match="best-of, controller"):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import RunFolderError
+from drake_holegrasp.evaluation.records import HypothesisRecord
 from drake_holegrasp.provenance import (
     TRACKED_DISTRIBUTIONS,
     provenance,
@@ -41,7 +42,7 @@ def _setup(grasp=None, drake="1.51.1"):
 
 def _store_one(folder, setup):
     with RunStore(folder, setup) as store:
-        store.add({"key": "L00S000", "max_linking": 1.0})
+        store.add(HypothesisRecord("L00S000", 0, 0, True, max_linking=1.0))
         store.export()
 
 

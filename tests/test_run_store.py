@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.errors import RunFolderError
+from drake_holegrasp.evaluation.records import HypothesisRecord
 from drake_holegrasp.runs.folder import run_setup
 from drake_holegrasp.runs.store import DATABASE, RUN_SETUP, RunStore
 
@@ -24,9 +25,9 @@ def _setup(max_time=25.0):
                      vertices=np.zeros((3, 3)), faces=np.zeros((1, 3), dtype=int))
 
 
-def _rec(k: int, failed: bool = False) -> dict:
-    return {"key": f"L00S{k:03d}", "loop": 0, "segment": k, "accepted": True,
-            "failed": failed, "max_linking": None if failed else 0.1 * k}
+def _rec(k: int, failed: bool = False) -> HypothesisRecord:
+    return HypothesisRecord(f"L00S{k:03d}", 0, k, True, failed=failed,
+                            max_linking=None if failed else 0.1 * k)
 
 
 HOLDER = """
@@ -34,10 +35,11 @@ import sys, time
 import numpy as np
 from drake_holegrasp.runs.folder import run_setup
 from drake_holegrasp.runs.store import RunStore
+from drake_holegrasp.evaluation.records import HypothesisRecord
 setup = run_setup({"max_time": 25.0}, False, None, np.zeros((3, 3)), vertices=np.zeros((3, 3)),
                   faces=np.zeros((1, 3), dtype=int))
 store = RunStore(sys.argv[1], setup)
-store.add({"key": "L00S000", "loop": 0, "segment": 0, "accepted": True, "max_linking": 1.0})
+store.add(HypothesisRecord("L00S000", 0, 0, True, max_linking=1.0))
 print("holding", flush=True)
 time.sleep(60)
 """
@@ -84,12 +86,12 @@ def test_failed_records_are_kept_until_retried(tmp_path):
         store.add(_rec(0))
         store.add(_rec(1, failed=True))
     with RunStore(tmp_path, _setup()) as store:
-        assert store.records()["L00S001"]["failed"]
+        assert store.records()["L00S001"].failed
     with RunStore(tmp_path, _setup(), retry_failed=True) as store:
         assert list(store.records()) == ["L00S000"]
         store.add(_rec(1))
     with RunStore(tmp_path, _setup()) as store:
-        assert not store.records()["L00S001"]["failed"]
+        assert not store.records()["L00S001"].failed
 
 
 def test_a_full_disk_is_one_line_and_keeps_the_earlier_records(tmp_path, monkeypatch):
@@ -126,14 +128,14 @@ def test_corrupt_files_are_one_line(tmp_path):
     assert "\n" not in str(err.value)
     legacy = tmp_path / "legacy"
     legacy.mkdir()
-    (legacy / "hypotheses.jsonl").write_text(json.dumps(_rec(0)) + "\n")
+    (legacy / "hypotheses.jsonl").write_text(json.dumps(_rec(0).to_json()) + "\n")
     (legacy / RUN_SETUP).write_text("{ not json")
     with pytest.raises(RunFolderError, match="is not readable"):
         RunStore(legacy, _setup())
 
 
 def test_a_legacy_log_with_a_cut_line_imports_the_complete_records(tmp_path, caplog):
-    lines = [json.dumps(_rec(k)) for k in range(3)]
+    lines = [json.dumps(_rec(k).to_json()) for k in range(3)]
     (tmp_path / "hypotheses.jsonl").write_text("\n".join(lines[:2]) + "\n" + lines[2][:25])
     (tmp_path / RUN_SETUP).write_text(json.dumps(_setup()))
     with caplog.at_level(logging.WARNING), RunStore(tmp_path, _setup()) as store:
@@ -186,7 +188,7 @@ def test_a_resumed_run_with_another_escape_radius_is_refused(tmp_path):
 
     first = Procedure1Config()
     with RunStore(tmp_path, setup(first)) as store:
-        store.add({"key": "L00S000", "accepted": False, "reason": "test"})
+        store.add(HypothesisRecord("L00S000", 0, 0, False, reason="test"))
     other = Procedure1Config(validation=ValidationParams(escape_radius=0.2))
     with pytest.raises(RunFolderError, match="escape_radius: 0.15 -> 0.2"):
         RunStore(tmp_path, setup(other))

@@ -45,7 +45,7 @@ def test_procedure1_lists_the_hypotheses_most_likely_to_hold_first(tmp_path):
     out = tmp_path / "t03"
     result, printed = run_notebook(
         "03_procedure1", tmp_path, {"out": str(out), "max_hypotheses": 3, "workers": 2},
-        "{'loads': [r['escape_load']['g'] for r in ranked(result.records)], "
+        "{'loads': [r.load_g for r in ranked(result.records)], "
         "'betti': list(result.betti), 'recordings': [str(p) for p in recordings]}")
     assert result["betti"][1] == 2  # the double torus: two loops
     assert len(result["loads"]) == 3

@@ -167,19 +167,19 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
         result = run_procedure1(src.points, mesh, out, config=config,
                                 executor=executor, label=Path(args.input).stem)
     sims = result.simulated
-    gli = [r["max_linking"] for r in sims]
-    failed = sum(1 for r in result.records if r.get("failed"))
-    rejected = sum(1 for r in result.records if not r["accepted"])
+    gli = [r.max_linking for r in sims]
+    failed = sum(1 for r in result.records if r.failed)
+    rejected = sum(1 for r in result.records if not r.accepted)
     print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
           f"{rejected} rejected, {failed} failed"
           f"{' (--retry-failed runs them again)' if failed else ''}; max GLI >= 1.0 in "
           f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
     top = ranked(sims)[:1]
     if top:
-        load = (top[0].get("escape_load") or {}).get("g")
-        print(f"best-ranked: {top[0]['key']} ("
-              + (f"escape load {load:.2f} g, " if load is not None else "")
-              + f"max GLI {top[0]['max_linking']:.2f}, finish {top[0].get('finish')})")
+        best = top[0]
+        print(f"best-ranked: {best.key} ("
+              + (f"escape load {best.load_g:.2f} g, " if best.load_g is not None else "")
+              + f"max GLI {best.max_linking:.2f}, finish {best.finish})")
     if args.record_best:
         for path in record_best(src.points, mesh, result, out,
                                 count=args.record_best, config=config):

@@ -1,3 +1,4 @@
 """Judging a finished grasp: the physics protocols (cage, escape load, DexGraspBench) and
 their rules (``protocols``, Drake-free), the one engine that runs them all (``tester``),
-their typed results, how linked grasps escape, and how Procedure 1 ranks grasps."""
+their typed results (``results``), Procedure 1's typed records (``records``) and how it
+ranks grasps (``ranking``)."""

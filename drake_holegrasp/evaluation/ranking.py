@@ -1,17 +1,22 @@
-"""How Procedure 1 ranks simulated hypotheses: most likely to hold first (plain records,
-no heavy imports, so the index page and the command line can use it)."""
+"""How Procedure 1 ranks simulated hypotheses: most likely to hold first (typed records, no
+heavy imports, so the index page and the command line can use it)."""
 
 from __future__ import annotations
 
-
-def hold_rank(record: dict) -> tuple[float, float]:
-    """A simulated record's sort key, best first when sorted descending: its escape load
-    in g (the graded cage score; -1 if it was not scored), then its max GLI."""
-    load = (record.get("escape_load") or {}).get("g")
-    return (-1.0 if load is None else float(load), float(record["max_linking"]))
+from .records import HypothesisRecord
 
 
-def ranked(records: list[dict]) -> list[dict]:
+def hold_key(load_g: float | None, max_linking: float) -> tuple[float, float]:
+    """The sort key of a grasp, best first when sorted descending: its escape load in g (the
+    graded cage score; -1 if it was not scored), then its max GLI."""
+    return (-1.0 if load_g is None else float(load_g), float(max_linking))
+
+
+def hold_rank(record: HypothesisRecord) -> tuple[float, float]:
+    """A simulated record's :func:`hold_key`."""
+    return hold_key(record.load_g, record.max_linking)
+
+
+def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
     """The simulated records, most likely to hold first (:func:`hold_rank`)."""
-    return sorted((r for r in records if r.get("max_linking") is not None), key=hold_rank,
-                  reverse=True)
+    return sorted((r for r in records if r.simulated), key=hold_rank, reverse=True)

@@ -47,8 +47,8 @@ class EscapeLoad:
     def from_json(cls, doc: dict | None) -> EscapeLoad | None:
         if doc is None:
             return None
-        return cls(float(doc["g"]), [Outcome.from_json(o) for o in doc.get("outcomes", [])],
-                   float(doc.get("simulated_time", 0.0)), float(doc.get("wall_time", 0.0)))
+        return cls(doc["g"], [Outcome.from_json(o) for o in doc.get("outcomes", [])],
+                   doc.get("simulated_time", 0.0), doc.get("wall_time", 0.0))
 
 
 @dataclass
@@ -196,12 +196,13 @@ class HypothesisRecord:
 
     def to_json(self) -> dict:
         """The record's JSON, in the layout records have (a record read back keeps its own)."""
-        layout = getattr(self, "_layout", None) or self._default_layout()
+        default = self._default_layout()
+        layout = getattr(self, "_layout", None) or default
         out = {}
         for name in layout:
-            if name in self.extra:
-                out[name] = self.extra[name]
-            else:
+            out[name] = self.extra[name] if name in self.extra else self._json_value(name)
+        for name in default:  # set since it was read back
+            if name not in out and getattr(self, name) is not None:
                 out[name] = self._json_value(name)
         for name, value in self.extra.items():
             out.setdefault(name, value)

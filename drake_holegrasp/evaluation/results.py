@@ -86,8 +86,8 @@ class ProtocolResult:
     def from_json(cls, doc: dict, protocol: str) -> ProtocolResult:
         """A result read back (``held`` and ``first_failure`` follow from the outcomes)."""
         return cls(protocol, [Outcome.from_json(o) for o in doc.get("outcomes", [])],
-                   list(doc.get("skipped", [])), float(doc.get("simulated_time", 0.0)),
-                   float(doc.get("wall_time", 0.0)))
+                   list(doc.get("skipped", [])), doc.get("simulated_time", 0.0),
+                   doc.get("wall_time", 0.0))
 
 
 @dataclass
@@ -132,6 +132,6 @@ class CageTest:
         """Read a record's ``cage`` entry (the wall time is kept whole on the first half)."""
         outcomes = [Outcome.from_json(o) for o in doc.get("outcomes", [])]
         dry = ProtocolResult("cage", [o for o in outcomes if not o.friction],
-                             wall_time=float(doc.get("wall_time", 0.0)))
+                             wall_time=doc.get("wall_time", 0.0))
         wet = [o for o in outcomes if o.friction]
         return cls(dry, ProtocolResult("cage_with_friction", wet) if wet else None)

@@ -15,12 +15,14 @@ from pathlib import Path
 import numpy as np
 
 from ..config import load_config
+from ..evaluation.records import HypothesisRecord
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..procedure1 import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
 from ..reports.report import fmt
+from ..runs.store import read_records
 from .methods import SCENARIOS
 
 #: The rows, in the table's order (names of grasping.task_map.CONTROLLERS).
@@ -90,31 +92,30 @@ def read_ablation(out: Path, rows, objects) -> dict:
     table: dict = {}
     for row in rows:
         table[row] = {}
-        pooled: list[dict] = []
+        pooled: list[HypothesisRecord] = []
         for name in objects:
             path = Path(out) / row / name / "hypotheses.json"
             if not path.exists():
                 continue
-            sims = [h for h in json.loads(path.read_text())["hypotheses"]
-                    if h.get("max_linking") is not None]
+            sims = [h for h in read_records(path) if h.simulated]
             table[row][name] = row_figures(sims)
             pooled += sims
         table[row]["all"] = row_figures(pooled)
     return table
 
 
-def row_figures(sims: list[dict]) -> dict:
+def row_figures(sims: list[HypothesisRecord]) -> dict:
     """The figures of simulated hypotheses: GLI shares, cage rate, time, penetration."""
-    gli = np.array([h["max_linking"] for h in sims])
-    caged = [h["cage"]["caged_without_friction"] for h in sims if h.get("cage")]
+    gli = np.array([h.max_linking for h in sims])
+    caged = [h.caged_without_friction for h in sims if h.cage is not None]
     return {
         "simulated": len(sims),
         "share_075": float((gli >= 0.75).mean()) if len(gli) else None,
         "share_100": float((gli >= 1.0).mean()) if len(gli) else None,
         "cage_rate": float(np.mean(caged)) if caged else None,
-        "wall_per_hypothesis": float(np.mean([h["wall_time"] for h in sims])) if sims else None,
-        "median_wall": float(np.median([h["wall_time"] for h in sims])) if sims else None,
-        "penetration_mm": float(np.median([h["penetration_estimate_mm"] for h in sims]))
+        "wall_per_hypothesis": float(np.mean([h.wall_time for h in sims])) if sims else None,
+        "median_wall": float(np.median([h.wall_time for h in sims])) if sims else None,
+        "penetration_mm": float(np.median([h.penetration_estimate_mm for h in sims]))
         if sims else None,
     }
 

@@ -28,15 +28,17 @@ from pathlib import Path
 import numpy as np
 
 from ..config import load_config
-from ..evaluation.escape_analysis import escape_lines, escaped_grasps
 from ..evaluation.ranking import hold_rank, ranked
+from ..evaluation.records import HypothesisRecord
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..procedure1 import Procedure1Config, run_procedure1
 from ..provenance import provenance, provenance_line
+from ..reports.escape_analysis import escape_lines, escaped_grasps
 from ..reports.report import box_plot, fmt, roc_plot
 from ..reports.statistics import auroc, lexicographic_scores, wilson_interval
+from ..runs.store import read_records as read_run_records
 from .ablation import read_ablation
 from .graspit import run_graspit
 from .methods import METHODS, PROCEDURE_METHODS, SCENARIOS
@@ -61,9 +63,9 @@ def method_configs(max_hypotheses: int | None, cage: bool, seed: int = 0,
 
 def spent_simulated_time(records: list[dict]) -> float:
     """Simulated seconds a Procedure 1 run spent on its grasps and their escape loads."""
-    return float(sum(r.get("grasp_sim_time", r["sim_time"])
-                     + (r.get("escape_load") or {}).get("simulated_time", 0.0)
-                     for r in records if r.get("max_linking") is not None))
+    return float(sum(r.spent_sim_time
+                     + (r.escape_load.simulated_time if r.escape_load is not None else 0.0)
+                     for r in records if r.simulated))
 
 
 #: Hypotheses per object and method (evenly spaced), as the committed run has them.
@@ -125,21 +127,17 @@ def baselines_experiment(out: str | Path, *, objects=BUILTIN_SET + tuple(THIRD_P
     return out / "report.md"
 
 
-def _records(out: Path, method: str, name: str) -> list[dict]:
+def _records(out: Path, method: str, name: str) -> list[HypothesisRecord]:
     path = Path(out) / method / name / "hypotheses.json"
     if not path.exists():
         return []
-    return [h for h in json.loads(path.read_text())["hypotheses"]
-            if h.get("max_linking") is not None]
+    return [h for h in read_run_records(path) if h.simulated]
 
 
-def read_records(out: Path, objects, methods) -> dict[tuple[str, str], list[dict]]:
+def read_records(out: Path, objects,
+                 methods) -> dict[tuple[str, str], list[HypothesisRecord]]:
     """{(method, object): its simulated hypotheses' records}, each result file read once."""
     return {(m, n): _records(out, m, n) for m in methods for n in objects}
-
-
-def _caged(record: dict) -> bool:
-    return bool((record.get("cage") or {}).get("caged_without_friction"))
 
 
 def read_baselines(out: Path, objects, methods=METHODS, records: dict | None = None) -> dict:
@@ -156,15 +154,15 @@ def read_baselines(out: Path, objects, methods=METHODS, records: dict | None = N
             f = table[method].get(name)
             if f is None:
                 continue
-            caged = [_caged(h) for h in sims if h.get("cage")]
+            caged = [bool(h.caged_without_friction) for h in sims if h.cage is not None]
             f["caged"], f["cage_tested"] = int(sum(caged)), len(caged)
             f["cage_interval"] = wilson_interval(int(sum(caged)), len(caged))
             f["simulated_time"] = spent_simulated_time(sims)
             if name != "all":
                 f.update(failure_breakdown(sims))
                 top = ranked(sims)[:1]
-                f["top"] = top[0]["key"] if top else None
-                f["top_holds"] = bool(top and _caged(top[0]))
+                f["top"] = top[0].key if top else None
+                f["top_holds"] = bool(top and top[0].caged_without_friction)
         tops = [table[method][n]["top_holds"] for n in objects if n in table[method]]
         if "all" in table[method]:
             table[method]["all"]["top_holds"] = int(sum(tops))
@@ -301,12 +299,12 @@ def graspit_lines(table: dict, objects) -> list[str]:
     return lines
 
 
-def graded_scores(records: list[dict]) -> dict[str, np.ndarray]:
+def graded_scores(records: list[HypothesisRecord]) -> dict[str, np.ndarray]:
     """The scores compared against the cage test, each (n,) over ``records``: the ranking
     Procedure 1 uses (escape load, ties broken by GLI), the escape load alone, and GLI."""
     return {"escape load, then GLI": lexicographic_scores([hold_rank(r) for r in records]),
-            "escape load": np.array([r["escape_load"]["g"] for r in records]),
-            "max GLI": np.array([r["max_linking"] for r in records])}
+            "escape load": np.array([r.load_g for r in records]),
+            "max GLI": np.array([r.max_linking for r in records])}
 
 
 def score_comparison(out: Path, objects, methods, records: dict | None = None) -> dict:
@@ -321,17 +319,17 @@ def score_comparison(out: Path, objects, methods, records: dict | None = None) -
         mesh = None
         for method in methods:
             for h in by_method[(method, name)]:
-                if not h.get("cage") or not h.get("escape_load"):
+                if h.cage is None or h.escape_load is None:
                     continue
                 if mesh is None:
                     mesh = (load_third_party(name) if name in THIRD_PARTY_OBJECTS
                             else make_object(name))
                     object_frame = object_centre_and_radius(mesh)
-                eps.append(grasp_epsilon(mesh, h.get("contact_points", []),
+                eps.append(grasp_epsilon(mesh, h.contact_points or [],
                                          centre_and_radius=object_frame))
                 records.append(h)
-    caged = np.array([_caged(h) for h in records], bool)
-    linked = np.array([h["max_linking"] >= 1.0 for h in records], bool)
+    caged = np.array([bool(h.caged_without_friction) for h in records], bool)
+    linked = np.array([h.max_linking >= 1.0 for h in records], bool)
     scores = {**graded_scores(records), "epsilon (mu 0.6)": np.array(eps)} if records else {}
     doc = {"grasps": len(records), "caged": int(caged.sum()), "linked": int(linked.sum()),
            "linked_caged": int((caged & linked).sum()),
@@ -363,7 +361,7 @@ def _auroc(x) -> str:
     return "-" if x is None else f"{x:.3f}"
 
 
-def failure_breakdown(sims: list[dict]) -> dict:
+def failure_breakdown(sims: list[HypothesisRecord]) -> dict:
     """Why the simulated attempts of one method on one object did not cage: the palm
     stopped more than 10 cm short of the target (blocked on the way), it reached the target
     without a linking of 1, or it linked but the object escaped the cage test."""
@@ -371,11 +369,11 @@ def failure_breakdown(sims: list[dict]) -> dict:
 
     out = {"blocked": 0, "reached_unlinked": 0, "linked_escaped": 0}
     for h in sims:
-        if _caged(h):
+        if h.caged_without_friction:
             continue
-        if h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE:
+        if (h.palm_to_target_m or 0.0) > BLOCKED_DISTANCE:
             out["blocked"] += 1
-        elif h["max_linking"] < 1.0:
+        elif h.max_linking < 1.0:
             out["reached_unlinked"] += 1
         else:
             out["linked_escaped"] += 1
@@ -392,7 +390,7 @@ def _plots(out: Path, objects, methods, records: dict) -> None:
     labels, data = [], []
     for name in objects:
         for method in methods:
-            gli = [h["max_linking"] for h in records[(method, name)]]
+            gli = [h.max_linking for h in records[(method, name)]]
             if gli:
                 labels.append(f"{name[:8]}\n{method[:6]}")
                 data.append(gli)

@@ -28,8 +28,8 @@ import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from ..errors import UnknownObjectError, one_line  # noqa: E402
-from ..evaluation.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from ..evaluation.ranking import ranked  # noqa: E402
+from ..evaluation.records import HypothesisRecord  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.caging_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
 from ..objects.mass import mass_properties  # noqa: E402
@@ -47,6 +47,7 @@ from ..procedure1 import (  # noqa: E402
     run_planned,
 )
 from ..provenance import provenance, provenance_line  # noqa: E402
+from ..reports.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import BLOCKED_DISTANCE, roc_plot  # noqa: E402
 from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
@@ -68,14 +69,14 @@ class _Planned:
     mass: object
 
 
-def grasp_outcome(record: dict, protocol: str) -> str:
+def grasp_outcome(record: HypothesisRecord, protocol: str) -> str:
     """Why a simulated grasp passed or failed ``protocol``: "held", "blocked" (the hand
     stopped short of its target), "unlinked" (it reached it, max GLI < 0.75) or "escaped"
     (linked, yet the object got away)."""
-    if record["validation"][protocol]["held"]:
+    if record.held(protocol):
         return "held"
-    if record["max_linking"] < 0.75:
-        return "blocked" if record.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE \
+    if record.max_linking < 0.75:
+        return "blocked" if (record.palm_to_target_m or 0.0) > BLOCKED_DISTANCE \
             else "unlinked"
     return "escaped"
 
@@ -92,32 +93,31 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
            "mass_rule": None if mass is None else mass.rule}
     if result is None:
         return {**row, "status": "not run", "simulated": 0, "why_nothing": error}
-    hyps = [r for r in result.records if r.get("segment") is not None]
-    sim = [r for r in result.simulated if r.get("validation")]
+    hyps = [r for r in result.records if r.segment is not None]
+    sim = [r for r in result.simulated if r.validation]
     row.update(status="done", loops=len(result.loops), resolution=result.resolution,
                graspable_loops=sum(1 for lp in result.loops if lp["accepted"]),
-               initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r["accepted"]),
-               simulated=len(sim), failed=sum(1 for r in hyps if r.get("failed")),
-               gli=[r["max_linking"] for r in sim])
+               initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r.accepted),
+               simulated=len(sim), failed=sum(1 for r in hyps if r.failed),
+               gli=[r.max_linking for r in sim])
     if not sim:
         row["why_nothing"] = _why_nothing(result)
     best = ranked(sim)[0] if sim else None
-    by_gli = max(sim, key=lambda r: r["max_linking"]) if sim else None
-    row["best"] = best["key"] if best else None
+    by_gli = max(sim, key=lambda r: r.max_linking) if sim else None
+    row["best"] = best.key if best else None
     for p in PROTOCOLS:
         outcomes = [grasp_outcome(r, p) for r in sim]
-        row[p] = {"solved": bool(best and best["validation"][p]["held"]),
-                  "solved_by_gli": bool(by_gli and by_gli["validation"][p]["held"]),
+        row[p] = {"solved": bool(best and best.held(p)),
+                  "solved_by_gli": bool(by_gli and by_gli.held(p)),
                   "any": "held" in outcomes, "held": outcomes.count("held"),
                   "modes": {m: outcomes.count(m)
                             for m in ("held", "blocked", "unlinked", "escaped")},
-                  "wall_s": float(sum(r["validation"][p]["wall_time"] for r in sim))}
-    row["grasp_wall_s"] = float(sum(r["wall_time"] for r in sim))
-    row["gli_caged"] = [[r["max_linking"], r["validation"]["cage"]["held"]] for r in sim]
-    row["load_caged"] = [[(r.get("escape_load") or {}).get("g"), r["validation"]["cage"]["held"]]
-                         for r in sim]
-    row["grasp_sim_s"] = float(sum(r.get("grasp_sim_time", r["sim_time"]) for r in sim))
-    row["score_sim_s"] = float(sum((r.get("escape_load") or {}).get("simulated_time", 0.0)
+                  "wall_s": float(sum(r.validation[p].wall_time for r in sim))}
+    row["grasp_wall_s"] = float(sum(r.wall_time for r in sim))
+    row["gli_caged"] = [[r.max_linking, r.held("cage")] for r in sim]
+    row["load_caged"] = [[r.load_g, r.held("cage")] for r in sim]
+    row["grasp_sim_s"] = float(sum(r.spent_sim_time for r in sim))
+    row["score_sim_s"] = float(sum(r.escape_load.simulated_time if r.escape_load else 0.0
                                    for r in sim))
     return row
 
@@ -129,8 +129,8 @@ def _why_nothing(result: Procedure1Result) -> str:
     if not any(lp["accepted"] for lp in result.loops):
         reasons = sorted({lp["reason"] for lp in result.loops if lp.get("reason")})
         return "no loop a hand can use: " + "; ".join(reasons)
-    hyps = [r for r in result.records if r.get("segment") is not None]
-    if hyps and all(not r["accepted"] for r in hyps):
+    hyps = [r for r in result.records if r.segment is not None]
+    if hyps and all(not r.accepted for r in hyps):
         return f"every approach obstructed ({len(hyps)} of {len(hyps)})"
     return "every simulated hypothesis failed (error or timeout)"
 

@@ -59,14 +59,11 @@ from .transmission import FINGER_GAINS
 HandState = namedview("HandState", STATE_NAMES)
 
 def final_grasp(grasp) -> tuple[RigidTransform, np.ndarray, np.ndarray | None]:
-    """Where a finished grasp left the hand: X_WS, p (10,) and the distal angles (3,) (None
-    if not recorded), from a GraspResult or its JSON record (``start_pose`` 4 x 4,
+    """Where a finished grasp left the hand: X_WS, p (10,) and the distal angles (3,) (None if
+    not recorded), from a GraspResult or a HypothesisRecord (``start_pose`` 4 x 4,
     ``final_state`` by STATE_NAMES, ``final_distal``)."""
-    def read(name):
-        return grasp.get(name) if isinstance(grasp, dict) else getattr(grasp, name)
-
-    X = np.asarray(read("start_pose"), float)
-    state, distal = read("final_state"), read("final_distal")
+    X = np.asarray(grasp.start_pose, float)
+    state, distal = grasp.final_state, grasp.final_distal
     return (RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]),
             np.array([state[n] for n in STATE_NAMES], float),
             None if distal is None else np.asarray(distal, float))

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..evaluation.records import HypothesisRecord
 from ..grasping.distance import delaunay_surface
 from ..grasping.hypotheses import (
     HoleResolution,
@@ -42,7 +43,7 @@ class Procedure1Plan:
 
     loops: object
     verdicts: list
-    records: list[dict]
+    records: list[HypothesisRecord]
     tasks: list[Task]
     plan_time: float
     resolution: HoleResolution | None = None
@@ -81,24 +82,22 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
 
     vertices, surface = delaunay_surface(points, loops.max_edge)
-    records: list[dict] = []
+    records: list[HypothesisRecord] = []
     tasks: list[Task] = []
     for v in verdicts:
         if not v.accepted:
-            records.append({"key": f"L{v.loop:02d}S---", "loop": v.loop,
-                            "segment": None, "accepted": False, "reason": v.reason})
+            records.append(HypothesisRecord(f"L{v.loop:02d}S---", v.loop, None, False,
+                                            reason=v.reason))
             continue
         for plan in plan_loop_segments(points, loops, v.loop, (vertices, surface),
-                                       clearance=config.clearance,
-                                  standoff=config.standoff, footprint=config.footprint,
-                                  params=config.controller,
-                                  approach_fallback=config.approach_fallback):
+                                       clearance=config.clearance, standoff=config.standoff,
+                                       footprint=config.footprint, params=config.controller,
+                                       approach_fallback=config.approach_fallback):
             if plan.obstructed:
-                records.append({"key": hypothesis_key(v.loop, plan.segment), "loop": v.loop,
-                                "segment": plan.segment, "accepted": False,
-                                "reason": f"approach obstructed {plan.blocking_distance:.3f} m "
-                                          f"from the target",
-                                "start_pose": plan.start.matrix().tolist()})
+                records.append(HypothesisRecord(
+                    hypothesis_key(v.loop, plan.segment), v.loop, plan.segment, False,
+                    reason=f"approach obstructed {plan.blocking_distance:.3f} m from the target",
+                    start_pose=plan.start.matrix().tolist()))
             else:
                 tasks.append((v.loop, plan.segment, plan.approach))
     return records, tasks

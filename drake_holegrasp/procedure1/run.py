@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from ..config import straight_finish
 from ..evaluation.ranking import ranked
+from ..evaluation.records import HypothesisRecord
 from ..grasping.hypotheses import hypothesis_key
 from ..objects.cache import write_atomically
 from ..provenance import provenance
@@ -50,11 +51,11 @@ CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish"
               "caged_without_friction", "caged_with_friction")
 
 
-def failure_record(loop: int, segment: int, failure: TaskFailure) -> dict:
+def failure_record(loop: int, segment: int, failure: TaskFailure) -> HypothesisRecord:
     """The record of a hypothesis that produced no result (it raised, timed out, or its
     worker died): accepted, not simulated, with the reason."""
-    return {"key": hypothesis_key(loop, segment), "loop": loop, "segment": segment,
-            "accepted": True, "failed": True, "reason": failure.reason, "max_linking": None}
+    return HypothesisRecord(hypothesis_key(loop, segment), loop, segment, True,
+                            reason=failure.reason, failed=True)
 
 
 @dataclass
@@ -62,7 +63,7 @@ class Procedure1Result:
     """Procedure 1's records, and the loops they were planned on.
 
     Attributes:
-        records: one per hypothesis (JSON-ready).
+        records: one per hypothesis.
         loops: per loop, its verdict and points (JSON-ready).
         betti: the complex's Betti numbers.
         timings: seconds.
@@ -71,7 +72,7 @@ class Procedure1Result:
             HoleResolution, JSON-ready).
     """
 
-    records: list[dict]
+    records: list[HypothesisRecord]
     loops: list[dict]
     betti: tuple
     timings: dict = field(default_factory=dict)
@@ -80,11 +81,11 @@ class Procedure1Result:
 
     @property
     def accepted(self) -> list[dict]:
-        return [r for r in self.records if r["accepted"]]
+        return [r for r in self.records if r.accepted]
 
     @property
     def simulated(self) -> list[dict]:
-        return [r for r in self.records if r.get("max_linking") is not None]
+        return [r for r in self.records if r.simulated]
 
 
 # -- orchestration -----------------------------------------------------------------
@@ -149,7 +150,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
         finally:
             store.export()
     records = plan.records + [done[_task_key(t)] for t in tasks]
-    records.sort(key=lambda r: (r["loop"], -1 if r["segment"] is None else r["segment"]))
+    records.sort(key=lambda r: (r.loop, -1 if r.segment is None else r.segment))
     loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
                   "graspable": v.graspable,
                   "hole": (loops.loops[v.loop].hole.to_json()
@@ -191,9 +192,9 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
                 rec = failure_record(task[0], task[1], outcome)
             else:
                 rec = outcome
-                bar.set_postfix(max_gli=f"{rec['max_linking']:.2f}")
+                bar.set_postfix(max_gli=f"{rec.max_linking:.2f}")
             store.add(rec)
-            done[rec["key"]] = rec
+            done[rec.key] = rec
             bar.update(1)
     finally:
         if own_bar:
@@ -201,20 +202,20 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
     return done
 
 
-def _csv_row(r: dict) -> dict:
-    lk = r.get("linking") or [None, None]
-    wd = r.get("windings") or [None, None]
-    return {"key": r["key"], "loop": r["loop"], "segment": r["segment"],
-            "accepted": r["accepted"], "failed": bool(r.get("failed")), "reason": r.get("reason"),
-            "finish": r.get("finish"), "escape_load_g": (r.get("escape_load") or {}).get("g"),
-            "max_linking": r.get("max_linking"), "linking_1": lk[0], "linking_2": lk[1],
+def _csv_row(r: HypothesisRecord) -> dict:
+    lk = r.linking or [None, None]
+    wd = r.windings or [None, None]
+    return {"key": r.key, "loop": r.loop, "segment": r.segment,
+            "accepted": r.accepted, "failed": r.failed, "reason": r.reason,
+            "finish": r.finish, "escape_load_g": r.load_g,
+            "max_linking": r.max_linking, "linking_1": lk[0], "linking_2": lk[1],
             "winding_1": wd[0], "winding_2": wd[1],
-            "fingers_in_contact": r.get("fingers_in_contact"),
-            "penetration_estimate_mm": r.get("penetration_estimate_mm"),
-            "controller_iterations": r.get("controller_iterations"),
-            "sim_time": r.get("sim_time"), "wall_time": r.get("wall_time"),
-            "caged_without_friction": (r.get("cage") or {}).get("caged_without_friction"),
-            "caged_with_friction": (r.get("cage") or {}).get("caged_with_friction")}
+            "fingers_in_contact": r.fingers_in_contact,
+            "penetration_estimate_mm": r.penetration_estimate_mm,
+            "controller_iterations": r.controller_iterations,
+            "sim_time": r.sim_time, "wall_time": r.wall_time,
+            "caged_without_friction": r.caged_without_friction,
+            "caged_with_friction": r.caged_with_friction}
 
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
@@ -222,7 +223,7 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
     doc = {"config": config.to_json(), "provenance": provenance(),
            "betti": list(result.betti), "resolution": result.resolution,
            "loops": result.loops,
-           "hypotheses": result.records, "timings": result.timings}
+           "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
     # Replaced atomically: a crash or a full disk leaves the last complete files.
     write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))
     table = io.StringIO(newline="")
@@ -246,16 +247,16 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
     loops = result.loop_set
     paths = []
     for r in best:
-        path = out / f"best_{r['key']}.html"
-        rerun = grasp_object(points, mesh, r["loop"], r["segment"], loops=loops,
+        path = out / f"best_{r.key}.html"
+        rerun = grasp_object(points, mesh, r.loop, r.segment, loops=loops,
                           record_html=path, log_period=0.05,
                           config=(straight_finish(config.grasp)
-                                  if r.get("finish") == "straight" else config.grasp),
-                          approach=float(np.deg2rad(r.get("approach_deg", 0.0))))
+                                  if r.finish == "straight" else config.grasp),
+                          approach=float(np.deg2rad(r.approach_deg or 0.0)))
         trace_plot(rerun.traces, path.with_suffix(".png"),
-                   f"{r['key']}: max GLI {rerun.max_linking:.2f}")
-        if abs(rerun.max_linking - r["max_linking"]) > 1e-6:
+                   f"{r.key}: max GLI {rerun.max_linking:.2f}")
+        if abs(rerun.max_linking - r.max_linking) > 1e-6:
             log.warning("the recording of %s does not replay its record: max GLI %.4f, "
-                        "recorded %.4f", r["key"], rerun.max_linking, r["max_linking"])
+                        "recorded %.4f", r.key, rerun.max_linking, r.max_linking)
         paths.append(path)
     return paths

@@ -13,6 +13,8 @@ import trimesh
 
 from ..config import straight_finish
 from ..evaluation.ranking import hold_rank
+from ..evaluation.records import AlternativeFinish, EscapeLoad, HypothesisRecord
+from ..evaluation.results import ProtocolResult
 from ..grasping.hypotheses import hypothesis_key
 
 _WORKER: dict = {}
@@ -69,38 +71,37 @@ def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
 
     w = _WORKER
     result = run_grasp(_diagram(finish), loop, segment, approach=approach)
-    doc = result.to_json()
-    doc.update(key=hypothesis_key(loop, segment), accepted=True, reason=None, finish=finish)
+    record = HypothesisRecord.of_grasp(result, key=hypothesis_key(loop, segment), finish=finish)
     if w["config"].score:
-        doc["escape_load"] = _escape_load(result, loop)
-    return result, doc
+        record.escape_load = _escape_load(result, loop)
+    return result, record
 
 
-def run_hypothesis(task: tuple[int, int, float]) -> dict:
-    """Run one (loop, segment, approach) hypothesis on this worker's object; returns its JSON
+def run_hypothesis(task: tuple[int, int, float]) -> HypothesisRecord:
+    """Run one (loop, segment, approach) hypothesis on this worker's object; returns its
     record."""
     loop, segment, approach = task
     w = _WORKER
     cfg = w["config"]
-    result, doc = _grasp(loop, segment, approach, "controller")
-    if cfg.finish == "best-of" and doc["escape_load"]["g"] < cfg.validation.escape_max_load:
-        other, other_doc = _grasp(loop, segment, approach, "straight")
-        tried = [doc, other_doc]
-        if hold_rank(other_doc) > hold_rank(doc):
-            result, doc, other_doc = other, other_doc, doc
-        doc["alternative"] = {k: other_doc[k] for k in
-                              ("finish", "max_linking", "escape_load", "sim_time",
-                               "wall_time", "phase")}
-        doc["grasp_sim_time"] = sum(d["sim_time"] for d in tried)
+    result, record = _grasp(loop, segment, approach, "controller")
+    if cfg.finish == "best-of" and record.load_g < cfg.validation.escape_max_load:
+        other, other_record = _grasp(loop, segment, approach, "straight")
+        tried = [record, other_record]
+        if hold_rank(other_record) > hold_rank(record):
+            result, record, other_record = other, other_record, record
+        record.alternative = AlternativeFinish(
+            other_record.finish, other_record.max_linking, other_record.escape_load,
+            other_record.sim_time, other_record.wall_time, other_record.phase)
+        record.grasp_sim_time = sum(r.sim_time for r in tried)
     else:
-        doc["grasp_sim_time"] = doc["sim_time"]
+        record.grasp_sim_time = record.sim_time
     if cfg.cage or cfg.validate:
         held = _held(result, loop)
     if cfg.cage:
-        doc["cage"] = _tester().cage_test(held, params=cfg.validation).to_json()
+        record.cage = _tester().cage_test(held, params=cfg.validation)
     if cfg.validate:
-        doc["validation"] = _validate(held)
-    return doc
+        record.validation = _validate(held)
+    return record
 
 
 def _held(result, loop: int):
@@ -121,17 +122,14 @@ def _tester():
     return w["tester"]
 
 
-def _escape_load(result, loop: int) -> dict:
-    """The graded cage score of a finished grasp (JSON-ready): the escape load in g, and
-    the ramps run."""
+def _escape_load(result, loop: int) -> EscapeLoad:
+    """The graded cage score of a finished grasp: the escape load in g, and the ramps run."""
     protocol = _WORKER["config"].validation.escape_load()
     load, runs = _tester().escape_load(protocol, _held(result, loop))
-    doc = runs.to_json()
-    return {"g": load, "outcomes": doc["outcomes"], "simulated_time": doc["simulated_time"],
-            "wall_time": doc["wall_time"]}
+    return EscapeLoad(load, runs.outcomes, runs.simulated_time, runs.wall_time)
 
 
-def _validate(held) -> dict:
+def _validate(held) -> dict[str, ProtocolResult]:
     """Both benchmark protocols on a finished grasp, on the worker's shared tester."""
     from ..evaluation.protocols import cage_protocol, dexgraspbench_protocol
 
@@ -139,4 +137,4 @@ def _validate(held) -> dict:
     if "protocols" not in w:
         rule = w["config"].validation.rule
         w["protocols"] = (rule(cage_protocol(_tester().mass)), rule(dexgraspbench_protocol()))
-    return {name: r.to_json() for name, r in _tester().run_all(w["protocols"], held).items()}
+    return _tester().run_all(w["protocols"], held)

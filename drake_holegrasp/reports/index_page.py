@@ -13,10 +13,12 @@ import csv
 import html
 import json
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
-from ..evaluation.ranking import ranked
+from ..evaluation.ranking import hold_key
 from ..objects.cache import write_atomically
+from ..runs.store import read_records
 
 PAGE = """<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{title}</title>
@@ -81,20 +83,36 @@ def _hypothesis_files(folder: Path) -> list[Path]:
     return found
 
 
-def _read_hypotheses(path: Path) -> list[dict]:
+@dataclass(frozen=True)
+class _Row:
+    """What the index shows of a hypothesis (from its record, or a committed CSV row)."""
+
+    key: str
+    accepted: bool
+    failed: bool
+    reason: str | None
+    finish: str | None
+    load_g: float | None
+    max_linking: float | None
+    caged: bool | None
+
+    @classmethod
+    def of(cls, r) -> _Row:
+        return cls(r.key, r.accepted, r.failed, r.reason, r.finish, r.load_g, r.max_linking,
+                   r.caged_without_friction)
+
+
+def _read_hypotheses(path: Path) -> list[_Row]:
     if path.suffix == ".json":
-        return json.loads(path.read_text())["hypotheses"]
+        return [_Row.of(r) for r in read_records(path)]
     rows = []
     for r in csv.DictReader(path.open()):
-        caged = r.get("caged_without_friction")
-        load = r.get("escape_load_g")
-        rows.append({"key": r["key"], "accepted": r["accepted"] == "True",
-                     "failed": r.get("failed") == "True", "reason": r.get("reason"),
-                     "finish": r.get("finish") or None,
-                     "escape_load": {"g": float(load)} if load else None,
-                     "max_linking": float(r["max_linking"]) if r["max_linking"] else None,
-                     "cage": {"caged_without_friction": {"True": True, "False": False}.get(
-                         caged)} if caged else None})
+        caged, load = r.get("caged_without_friction"), r.get("escape_load_g")
+        rows.append(_Row(r["key"], r["accepted"] == "True", r.get("failed") == "True",
+                         r.get("reason"), r.get("finish") or None,
+                         float(load) if load else None,
+                         float(r["max_linking"]) if r["max_linking"] else None,
+                         {"True": True, "False": False}.get(caged) if caged else None))
     return rows
 
 
@@ -112,11 +130,11 @@ def _embed_images(text: str, folder: Path) -> str:
     return re.sub(r'src="([^"]+)"', embed, text)
 
 
-def _outcome(h: dict) -> tuple[str, str]:
-    if h.get("failed"):
-        return "failed: " + h.get("reason", ""), "bad"
-    if not h.get("accepted"):
-        return "rejected: " + (h.get("reason") or ""), "bad"
+def _outcome(h: _Row) -> tuple[str, str]:
+    if h.failed:
+        return "failed: " + (h.reason or ""), "bad"
+    if not h.accepted:
+        return "rejected: " + (h.reason or ""), "bad"
     return "simulated", "ok"
 
 
@@ -126,20 +144,20 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
     rows = []
     hypotheses = _read_hypotheses(doc_path)
     # Most likely to hold first (Procedure 1's ranking), then the rest in their order.
-    order = ranked(hypotheses) + [h for h in hypotheses if h.get("max_linking") is None]
+    simulated = [h for h in hypotheses if h.max_linking is not None]
+    order = sorted(simulated, key=lambda h: hold_key(h.load_g, h.max_linking), reverse=True)
+    order += [h for h in hypotheses if h.max_linking is None]
     for h in order:
         outcome, cls = _outcome(h)
-        gli = "" if h.get("max_linking") is None else f"{h['max_linking']:.2f}"
-        load = (h.get("escape_load") or {}).get("g")
-        load = "" if load is None else f"{load:.2f}"
-        finish = html.escape(h.get("finish") or "")
-        cage = h.get("cage") or {}
-        caged = {True: "held", False: "escaped"}.get(cage.get("caged_without_friction"), "")
+        gli = "" if h.max_linking is None else f"{h.max_linking:.2f}"
+        load = "" if h.load_g is None else f"{h.load_g:.2f}"
+        finish = html.escape(h.finish or "")
+        caged = {True: "held", False: "escaped"}.get(h.caged, "")
         link = " ".join(
             f'<a href="{html.escape(f.relative_to(root).as_posix())}">{label}</a>'
-            for f, label in ((where / f"best_{h['key']}.html", "recording"),
-                             (where / f"best_{h['key']}.png", "over time")) if f.exists())
-        rows.append(f"<tr><td>{html.escape(h['key'])}</td><td class=\"{cls}\">"
+            for f, label in ((where / f"best_{h.key}.html", "recording"),
+                             (where / f"best_{h.key}.png", "over time")) if f.exists())
+        rows.append(f"<tr><td>{html.escape(h.key)}</td><td class=\"{cls}\">"
                     f"{html.escape(outcome)}</td><td>{finish}</td><td>{load}</td><td>{gli}</td>"
                     f"<td>{caged}</td><td>{link}</td></tr>")
     return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<p>Most likely to hold first: by "

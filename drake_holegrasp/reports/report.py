@@ -13,6 +13,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..runs.store import read_records  # noqa: E402
+
 # A final palm farther than this from the target means the approach was blocked
 # (the open fingertips reach 10 cm beyond the palm).
 BLOCKED_DISTANCE = 0.10
@@ -21,17 +23,17 @@ BLOCKED_DISTANCE = 0.10
 def summarise(out: Path) -> dict:
     """Numbers of one object's run, read back from its hypotheses.json."""
     doc = json.loads((out / "hypotheses.json").read_text())
-    hyps = [h for h in doc["hypotheses"] if h.get("segment") is not None]
-    simulated = [h for h in hyps if h.get("max_linking") is not None]
-    gli = np.array([h["max_linking"] for h in simulated])
-    rejected = [h for h in hyps if not h["accepted"]]
+    hyps = [h for h in read_records(out / "hypotheses.json") if h.segment is not None]
+    simulated = [h for h in hyps if h.simulated]
+    gli = np.array([h.max_linking for h in simulated])
+    rejected = [h for h in hyps if not h.accepted]
     return {
         "loops": len(doc["loops"]),
         "graspable_loops": sum(1 for lp in doc["loops"] if lp["accepted"]),
         "betti": doc["betti"],
         "initial_poses": len(hyps),
         "rejected": len(rejected),
-        "failed": sum(1 for h in hyps if h.get("failed")),
+        "failed": sum(1 for h in hyps if h.failed),
         "simulated": len(simulated),
         "gli": gli.tolist(),
         "median_gli": float(np.median(gli)) if len(gli) else None,
@@ -40,18 +42,18 @@ def summarise(out: Path) -> dict:
         "count_100": int((gli >= 1.0).sum()),
         # Read from the hypotheses, so a resumed run still reports the work it took:
         # the planning plus each simulated hypothesis's wall time, summed over workers.
-        "wall_s": doc["timings"]["plan"] + sum(h["wall_time"] for h in simulated),
+        "wall_s": doc["timings"]["plan"] + sum(h.wall_time for h in simulated),
         # Why grasps fail: the hand stopped short of the target (blocked by other
         # parts on the way), or reached it but did not wrap around.
-        "caged": [(h.get("cage") or {}).get("caged_without_friction") for h in simulated],
+        "caged": [h.caged_without_friction for h in simulated],
         "failures": int((gli < 0.75).sum()),
-        "failures_blocked": int(sum(1 for h in simulated if h["max_linking"] < 0.75
-                                    and h.get("palm_to_target_m", 0.0) > BLOCKED_DISTANCE)),
+        "failures_blocked": int(sum(1 for h in simulated if h.max_linking < 0.75
+                                    and (h.palm_to_target_m or 0.0) > BLOCKED_DISTANCE)),
         # Reached the target and wound round it (projected windings >= 0.9), yet the
         # linking of the open control curves with the whole loop stayed low.
-        "failures_wound": int(sum(1 for h in simulated if h["max_linking"] < 0.75
-                                  and h.get("palm_to_target_m", 0.0) <= BLOCKED_DISTANCE
-                                  and min(h["windings"]) >= 0.9)),
+        "failures_wound": int(sum(1 for h in simulated if h.max_linking < 0.75
+                                  and (h.palm_to_target_m or 0.0) <= BLOCKED_DISTANCE
+                                  and min(h.windings) >= 0.9)),
     }
 
 

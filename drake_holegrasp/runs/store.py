@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 from ..errors import RunFolderError
+from ..evaluation.records import HypothesisRecord
 from ..objects.cache import write_atomically
 from ..provenance import provenance_differences
 
@@ -216,32 +217,35 @@ class RunStore:
                         self.folder, bad, RECORDS)
 
     # -- records ---------------------------------------------------------------------
-    def records(self) -> dict[str, dict]:
-        """Every stored record, by key."""
+    def _documents(self) -> dict[str, dict]:
         rows = self._db.execute("SELECT key, json FROM records ORDER BY key").fetchall()
         return {key: json.loads(text) for key, text in rows}
 
-    def add(self, record: dict) -> None:
+    def records(self) -> dict[str, HypothesisRecord]:
+        """Every stored record, by key."""
+        return {key: HypothesisRecord.from_json(doc) for key, doc in self._documents().items()}
+
+    def add(self, record: HypothesisRecord) -> None:
         """Store one record durably (its own transaction), replacing one of the same key.
 
         Raises:
             RunFolderError: the record could not be written (a full disk, say); the ones
                 before it are safe and a rerun resumes after them.
         """
-        text = json.dumps(record, allow_nan=False)
+        text = json.dumps(record.to_json(), allow_nan=False)
         try:
             with self._db:
                 self._db.execute("INSERT OR REPLACE INTO records (key, json, failed) "
-                                 "VALUES (?, ?, ?)",
-                                 (record["key"], text, int(bool(record.get("failed")))))
+                                 "VALUES (?, ?, ?)", (record.key, text, int(record.failed)))
         except sqlite3.OperationalError as exc:
-            raise RunFolderError(f"{self.folder}: could not save hypothesis {record['key']} "
+            raise RunFolderError(f"{self.folder}: could not save hypothesis {record.key} "
                                  f"({exc}); the records before it are kept, rerun to resume")\
                 from None
 
     def export(self) -> None:
         """Replace ``hypotheses.jsonl`` and ``run_setup.json`` with the database's contents."""
-        lines = "".join(json.dumps(r, allow_nan=False) + "\n" for r in self.records().values())
+        lines = "".join(json.dumps(r, allow_nan=False) + "\n"
+                        for r in self._documents().values())
         write_atomically(self.folder / RECORDS, lines)
         write_atomically(self.folder / RUN_SETUP, json.dumps(self.setup, indent=1))
 
@@ -256,3 +260,15 @@ class RunStore:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def read_records(path: str | Path) -> list[HypothesisRecord]:
+    """The records of a run's exported file: ``hypotheses.json`` (its ``hypotheses``) or
+    ``hypotheses.jsonl`` (a record a line), typed."""
+    path = Path(path)
+    text = path.read_text()
+    if path.suffix == ".jsonl":
+        docs = [json.loads(line) for line in text.splitlines() if line.strip()]
+    else:
+        docs = json.loads(text)["hypotheses"]
+    return [HypothesisRecord.from_json(d) for d in docs]

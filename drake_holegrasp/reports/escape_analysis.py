@@ -22,6 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..evaluation.records import HypothesisRecord
+from ..evaluation.results import Outcome
+from ..runs.store import read_records
+
 #: A grasp is "linked" from this max GLI on (the paper's caging threshold).
 LINKED = 1.0
 _AXIS_SAMPLES = 8
@@ -52,7 +56,7 @@ def _finger_axes(hand, context) -> np.ndarray:
     return np.array(out)
 
 
-def grasp_geometry(record: dict, loop: np.ndarray, kinematics=None) -> dict:
+def grasp_geometry(record: HypothesisRecord, loop: np.ndarray, kinematics=None) -> dict:
     """Where the loop sits in the final hand of one record (see the module docstring)."""
     from ..hand.barrett_sdf import FINGER_RADIUS
 
@@ -62,46 +66,46 @@ def grasp_geometry(record: dict, loop: np.ndarray, kinematics=None) -> dict:
     axes = _finger_axes(hand, context)
     dist = np.linalg.norm(axes[:, :, None] - loop[None, None], axis=-1).min(axis=(1, 2))
     gaps = np.maximum(dist - FINGER_RADIUS, 0.0)
-    enclosing = [f"F{j + 1}-F3" for j, v in enumerate(record.get("linking") or [])
-                 if abs(v) >= 0.5]
+    enclosing = [f"F{j + 1}-F3" for j, v in enumerate(record.linking or []) if abs(v) >= 0.5]
     return {"palm_to_loop": float(np.linalg.norm(loop - palm, axis=1).min()),
             "enclosing": " and ".join(enclosing) if enclosing else "none",
             "finger_gaps": gaps.tolist(), "loosest_gap": float(gaps.max())}
 
 
-def _cage_of(record: dict) -> dict | None:
-    """The frictionless cage verdict of a record: Procedure 1's cage test or the
-    benchmark's validation."""
-    if record.get("cage"):
-        c = record["cage"]
-        outcomes = [o for o in c["outcomes"] if not o["friction"]]
-        return {"held": c["caged_without_friction"], "outcomes": outcomes}
-    v = (record.get("validation") or {}).get("cage")
-    return None if v is None else {"held": v["held"], "outcomes": v["outcomes"]}
+def frictionless_cage(record: HypothesisRecord) -> tuple[bool, list[Outcome]] | None:
+    """The frictionless cage verdict of a record and its outcomes: Procedure 1's reference
+    cage test or the benchmark's validation (None if neither ran)."""
+    if record.cage is not None:
+        return record.cage.caged_without_friction, record.cage.without_friction.outcomes
+    found = (record.validation or {}).get("cage")
+    return None if found is None else (found.held, found.outcomes)
 
 
-def how_it_left(outcomes: list[dict], min_linking: float = 0.5) -> dict:
+def how_it_left(outcomes: list[Outcome], min_linking: float = 0.5) -> dict:
     """The first failing perturbation: its name, "unlinked" or "left the hand", when."""
-    first = next((o for o in outcomes if not o["caged"]), None)
+    first = next((o for o in outcomes if not o.caged), None)
     if first is None:
         return {"perturbation": None, "mode": None, "time": None}
-    unlinked = first.get("min_linking") is not None and first["min_linking"] < min_linking
-    return {"perturbation": first["name"], "mode": "unlinked" if unlinked else "left the hand",
-            "time": first.get("escape_time")}
+    unlinked = first.min_linking is not None and first.min_linking < min_linking
+    return {"perturbation": first.name, "mode": "unlinked" if unlinked else "left the hand",
+            "time": first.escape_time}
 
 
-def linked_grasps(records: list[dict], loops: dict, kinematics=None) -> list[dict]:
-    """The linked, cage-tested records of one object with their geometry and verdict."""
+def linked_grasps(records: list[HypothesisRecord], loops: dict,
+                  kinematics=None) -> list[dict]:
+    """The linked, cage-tested records of one object, each as a row (JSON-ready) of its
+    geometry and verdict."""
     out = []
     for r in records:
-        cage = _cage_of(r)
-        if cage is None or r.get("max_linking") is None or r["max_linking"] < LINKED:
+        cage = frictionless_cage(r)
+        if cage is None or r.max_linking is None or r.max_linking < LINKED:
             continue
-        row = {"key": r["key"], "max_linking": r["max_linking"], "held": bool(cage["held"]),
-               "fingers_in_contact": int(sum(r.get("fingers_in_contact") or []))}
-        row.update(grasp_geometry(r, loops[r["loop"]], kinematics))
-        if not cage["held"]:
-            row.update(how_it_left(cage["outcomes"]))
+        held, outcomes = cage
+        row = {"key": r.key, "max_linking": r.max_linking, "held": bool(held),
+               "fingers_in_contact": int(sum(r.fingers_in_contact or []))}
+        row.update(grasp_geometry(r, loops[r.loop], kinematics))
+        if not held:
+            row.update(how_it_left(outcomes))
         out.append(row)
     return out
 
@@ -119,7 +123,7 @@ def escaped_grasps(out: Path, objects, methods) -> dict:
             doc = json.loads(path.read_text())
             loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"]
                      if lp.get("points")}
-            for row in linked_grasps(doc["hypotheses"], loops, kinematics):
+            for row in linked_grasps(read_records(path), loops, kinematics):
                 rows[method].append({"object": name, **row})
     return rows
 
