@@ -148,3 +148,57 @@ def test_bad_controller_settings_are_named():
         ControllerParams(weights=(1.0, 2.0))
     with pytest.raises(ValueError, match="start_mode must be 'paper' or 'sampled'"):
         GraspConfig(start_mode="random")
+
+
+def test_every_experiment_starts_from_a_base_config():
+    """``holegrasp experiment NAME --config FILE`` hands the file's settings to the
+    experiment as ``base``: every experiment takes one."""
+    import inspect
+
+    from drake_holegrasp.experiments import ablation, baselines, caging, paper, partial_view
+
+    for run in (paper.cup_scale, paper.five_objects, paper.real_objects,
+                partial_view.partial_view_experiment, baselines.baselines_experiment,
+                ablation.controller_ablation, caging.benchmark_experiment):
+        parameter = inspect.signature(run).parameters.get("base")
+        assert parameter is not None and parameter.kind is inspect.Parameter.KEYWORD_ONLY, run
+        assert parameter.default is None, run
+
+
+def test_a_scenario_file_names_its_scenarios_and_refuses_an_unknown_one(tmp_path):
+    from drake_holegrasp.config import ConfigFileError, load_config
+
+    path = tmp_path / "scenarios.yaml"
+    path.write_text("quick:\n  max_time: 5\n  controller: {gain: 0.1}\nslow: {max_time: 50}\n")
+    quick = load_config(path, scenario_name="quick")
+    assert quick.max_time == 5 and quick.controller.gain == 0.1
+    assert quick.controller.delta == GraspConfig().controller.delta  # left out: the default
+    base = GraspConfig(clearance=0.07)
+    assert load_config(path, scenario_name="slow", defaults=base).clearance == 0.07
+    with pytest.raises(ConfigFileError, match="no scenario 'fast'; its scenarios are: quick, slow"):
+        load_config(path, scenario_name="fast")
+
+
+def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
+    """The baselines' methods and the ablation's rows, read from the scenarios file, are the
+    configs the code built before there was a file."""
+    from dataclasses import replace
+
+    from drake_holegrasp.config import straight_finish
+    from drake_holegrasp.experiments.ablation import ABLATION_ROWS, row_config
+    from drake_holegrasp.experiments.baselines import method_configs
+    from drake_holegrasp.grasping.task_map import CONTROLLERS
+    from drake_holegrasp.objects.sampling import SamplingParams
+
+    sampling = SamplingParams(1000, 0.0, 2)
+    ours = Procedure1Config(max_hypotheses=3, cage=True, sampling=sampling)
+    topological = replace(ours, finish="controller")
+    approach = straight_finish(topological)
+    assert method_configs(3, True, 5, sampling) == {
+        "ours": ours, "topological": topological,
+        "paper": replace(topological, controller=CONTROLLERS["paper"]),
+        "approach-and-close": approach,
+        "sampled-power": replace(approach, start_mode="sampled", start_seed=5)}
+    for row in ABLATION_ROWS:
+        assert row_config(row, ours) == replace(ours, controller=CONTROLLERS[row],
+                                                finish="controller"), row

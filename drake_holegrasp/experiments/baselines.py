@@ -74,22 +74,22 @@ BASELINE_HYPOTHESES = 10
 
 def baselines_experiment(out: str | Path, *, objects=BUILTIN_SET + tuple(THIRD_PARTY_OBJECTS),
                          max_hypotheses: int | None = BASELINE_HYPOTHESES, cage: bool = True,
-                         workers: int = 2,
-                         points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
-                         methods=METHODS) -> Path:
+                         workers: int = 2, points: int = DEFAULT_POINTS,
+                         noise: float = PAPER_NOISE, seed: int = 0, methods=METHODS,
+                         base: Procedure1Config | None = None) -> Path:
     """Run ``methods`` on ``objects``; writes ``<method>/<object>/``, plots,
     ``baselines.json`` and ``report.md``. Returns the report's path.
 
     ``graspit`` gets ours' simulated time on each object as its budget, so ``ours`` runs
-    whenever ``graspit`` is asked for.
-    """
+    whenever ``graspit`` is asked for. ``base``: the settings every method starts from."""
     unknown = sorted(set(methods) - set(METHODS))
     if unknown:
         raise ValueError(f"unknown method(s) {', '.join(unknown)}; the methods are "
                          f"{', '.join(METHODS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    configs = method_configs(max_hypotheses, cage, seed, SamplingParams(points, noise, seed))
+    configs = method_configs(max_hypotheses, cage, seed, SamplingParams(points, noise, seed),
+                             base=base)
     procedure = [m for m in PROCEDURE_METHODS
                  if m in methods or (m == "ours" and "graspit" in methods)]
     for name in objects:
