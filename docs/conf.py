@@ -34,3 +34,16 @@ autodoc_default_options = {"members": True, "show-inheritance": False}
 # pydrake's own types are not documented here; their names are enough.
 autodoc_type_aliases: dict[str, str] = {}
 myst_heading_anchors = 3
+# Every cross-reference must resolve (a stale name fails the build); types of the libraries
+# underneath, which these pages do not document, are named, not linked.
+nitpicky = True
+nitpick_ignore_regex = [
+    (r"py:(class|obj|data)", r"(numpy|np|trimesh|pydrake|scipy|matplotlib|tqdm|dask|distributed"
+                             r"|yaml|sqlite3|argparse|pathlib|collections|enum|concurrent"
+                             r"|multiprocessing)(\..*)?"),
+    # pydrake's and the standard library's types as the signatures name them
+    (r"py:class", r"(RigidTransform|MultibodyPlant|ModelInstanceIndex|Meshcat|MeshcatVisualizer"
+                  r"|LeafSystem|FixedOffsetFrame|DiagramBuilder|SceneGraph|Path)"),
+    # napoleon reads "name (unit): text" in a ``#:`` comment as a type: units and phrases
+    (r"py:class", r".*\s.*|[a-z]+|\d+|V\d"),
+]

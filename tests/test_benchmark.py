@@ -70,9 +70,34 @@ def test_an_object_without_a_usable_loop_is_recorded_with_its_reason():
 
 @pytest.mark.slow
 def test_benchmark_on_every_object_one_hypothesis(tmp_path):
+    """Every object of the set runs (or says why not), every simulated grasp is judged by
+    both protocols, and the pooled figures count the rows."""
+    from drake_holegrasp.objects.caging_set import benchmark_objects
+
     report = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1,
                                   record=False, progress=False)
-    assert report.exists()
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    rows = summary["objects"]
+    assert [r["object"] for r in rows] == [o.name for o in benchmark_objects()]
+    text = report.read_text()
+    for row in rows:
+        assert f"| {row['object']} |" in text
+        assert row["simulated"] <= 1
+        if not row["simulated"]:
+            assert row["why_nothing"], row["object"]
+            continue
+        for protocol in ("cage", "dexgraspbench"):
+            figures = row[protocol]
+            assert sum(figures["modes"].values()) == row["simulated"]
+            assert figures["held"] == figures["modes"]["held"]
+            assert figures["solved"] <= figures["any"]
+    pooled = summary["pooled"]
+    assert pooled["objects"] == len(rows)
+    assert pooled["simulated"] == sum(r["simulated"] for r in rows)
+    for protocol in ("cage", "dexgraspbench"):
+        p = pooled[protocol]
+        assert p["solved"] <= p["any"] <= pooled["objects_with_grasps"] <= pooled["objects"]
+        assert p["held"] == sum(r[protocol]["held"] for r in rows if r["simulated"])
 
 
 def test_benchmark_end_to_end_on_two_objects(tmp_path):

@@ -61,7 +61,7 @@ PALM_PAD = (0.076, 0.046, 0.012)  # x, y, z extents of the pad; its top is the p
 BASE_BOX = (0.090, 0.090, PALM_SURFACE_Z - 0.012)  # the motor housing below it
 #: A finger link's thickness (m): the hand-size rule's hole must be wider.
 FINGER_THICKNESS = 2 * FINGER_RADIUS
-#: Half-widths of the hand seen along its approach (m): along the finger spread (the
+#: The hand's half-widths seen along its approach (m): along the finger spread (the
 #: knuckles' proximal joints, A1 out) and across it (the motor housing), for the
 #: obstruction test's footprint lines (GraspConfig.footprint).
 HAND_FOOTPRINT = (PROXIMAL_RADIAL, BASE_BOX[0] / 2)

@@ -3,9 +3,9 @@
 For each loop that passes the hand-size rule and each of its segments: the
 starting pose, the obstruction test (:mod:`.plan`), then (if accepted) the full diagram run
 (controller + auto-grasp) and its score (:mod:`.worker`). Each finished hypothesis is stored
-in the folder's database at once (:mod:`..runs.store`), so an interrupted run loses at
+in the folder's database at once (:mod:`drake_holegrasp.runs.store`), so an interrupted run loses at
 most the hypotheses in flight; a rerun skips what is there (if it asks for the
-set-up the folder was run with, see :mod:`..runs.folder`). Results are sorted by
+set-up the folder was run with, see :mod:`drake_holegrasp.runs.folder`). Results are sorted by
 (loop, segment), so they do not depend on the number of workers.
 """
 
@@ -236,7 +236,7 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
-    """Re-run the ``count`` best-ranked hypotheses (:func:`ranked`) with a Meshcat recording
+    """Re-run the ``count`` best-ranked hypotheses (:func:`~drake_holegrasp.evaluation.ranking.ranked`) with a Meshcat recording
     and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,
     approaches and finishes Procedure 1 ran them with. Returns the recordings' paths."""
     from ..diagrams.grasp_run import grasp_object

@@ -90,7 +90,7 @@ class SerialExecutor:
 class ProcessExecutor:
     """Runs tasks on a pool of spawned worker processes (Drake is not fork-safe).
 
-    The pool lives until :meth:`close`, across runs (a batch's objects): each worker
+    The pool lives until ``close()``, across runs (a batch's objects): each worker
     sets an object up once, in a cache keyed by the object's hash, so a new object
     costs no new processes. Every ``objects_per_pool`` objects the pool is started anew:
     pydrake does not free a dropped diagram entirely (about 11 MB an object stays,

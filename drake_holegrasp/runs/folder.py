@@ -2,7 +2,7 @@
 
 A run stores finished hypotheses as they come and a rerun skips them. That is only right if
 the rerun asks for what the folder holds: the same object and the same settings. The set-up
-below is stored with the records (:mod:`.run_store`); a rerun with another one is refused
+below is stored with the records (:mod:`.store`); a rerun with another one is refused
 with the settings that differ, instead of silently merging two experiments.
 """
 

@@ -125,7 +125,7 @@ def shortest_homology_basis(
     the basis greedily by length and extract its cycles.
 
     Args:
-        complex_: the complex (see :func:`filtered_delaunay`).
+        complex_: the complex (see :func:`~drake_holegrasp.topology.scale.filtered_delaunay`).
         compute_persistence: also compute each loop's death in the Delaunay
             edge-length filtration (needs ``complex_.delaunay``).
         seed: seed of the tie-breaking weight perturbation and root order.

@@ -65,7 +65,7 @@ def compute_loop_set(points: np.ndarray, *, max_edge: float | str = DEFAULT_MAX_
     """The loops of (N, 3) points as a LoopSet, computed from the points as a cloud port
     holds them (float32), so the LoopExtractor of a diagram finds the same loops.
 
-    See :func:`~drake_holegrasp.topology.compute_loops` for the options;
+    See :func:`~drake_holegrasp.topology.loops.compute_loops` for the options;
     ``GraspConfig.loop_options()`` gives a run's.
     """
     pts = port_points(points)

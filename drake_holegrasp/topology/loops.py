@@ -156,9 +156,9 @@ def compute_loops(
 
     Args:
         points: (N, 3) point cloud (m).
-        max_edge: the complex's edge threshold (m), or "spacing" (the default: 3 x the
-            median distance to the 6th nearest neighbour) or "auto" (from persistence);
-            see topology.complex.resolve_max_edge.
+        max_edge: the complex's edge threshold (m), or "spacing" (the default:
+            ``topology.scale.SPACING_FACTOR`` times the median distance to the 6th nearest
+            neighbour) or "auto" (from persistence); see topology.scale.resolve_max_edge.
         max_segment: segment length of the refined loops (m).
         compute_persistence: also compute each loop's death in the filtration.
         fill_voids: fill the voids the complex encloses first, so the loops are those
