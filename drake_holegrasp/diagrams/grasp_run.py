@@ -76,13 +76,15 @@ def grasp_object(
     **diagram_options,
 ) -> GraspResult:
     """Build the grasp diagram of an object and run one hypothesis on it (for many
-    hypotheses of one object, build the diagram once with :func:`~.grasp_diagram.build_grasp_diagram` and
-    call :func:`run_grasp`: the results are the same).
+    hypotheses of one object, build the diagram once with
+    :func:`~.grasp_diagram.build_grasp_diagram` and call :func:`run_grasp`: the results are
+    the same).
 
     Args:
         points: (N, 3) the object's cloud; object_mesh: its contact mesh (same frame).
         loop, segment: the target.
-        loops: the cloud's loops, if computed already (see :func:`~.grasp_diagram.build_grasp_diagram`).
+        loops: the cloud's loops, if computed already (see
+            :func:`~.grasp_diagram.build_grasp_diagram`).
         config: the run's settings (GraspConfig() if None).
         record_html, max_time, approach, start: as :func:`run_grasp`'s.
         diagram_options: passed to :func:`~.grasp_diagram.build_grasp_diagram` (``refined``,
@@ -115,8 +117,9 @@ def run_grasp(
     """Run one hypothesis on a built diagram: start -> controller -> auto-grasp -> score.
 
     Args:
-        diagram: the object's grasp diagram (:func:`~.grasp_diagram.build_grasp_diagram`), reused for every
-            hypothesis of the object; reusing one gives the same results as a fresh one.
+        diagram: the object's grasp diagram (:func:`~.grasp_diagram.build_grasp_diagram`),
+            reused for every hypothesis of the object; reusing one gives the same results as a
+            fresh one.
         loop, segment: the target.
         record_html: write a Meshcat recording here (offline HTML); the diagram must have
             been built with a Meshcat.

@@ -55,8 +55,8 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                        footprint: tuple[float, float] | None = None,
                        params: ControllerParams | None = None,
                        approach_fallback: bool = False) -> list[SegmentPlan]:
-    """:func:`drake_holegrasp.grasping.planning.plan_segments` for loop ``loop`` of a LoopSet, with our hand
-    pre-shaped as ``params`` has it; ``surface`` is the obstruction test's (vertices,
+    """:func:`~drake_holegrasp.grasping.planning.plan_segments` for loop ``loop`` of a LoopSet,
+    with our hand pre-shaped as ``params`` has it; ``surface`` is the obstruction test's (vertices,
     triangles), as ``grasping.distance.delaunay_surface`` gives them (see that function for
     the other arguments)."""
     vertices, triangles = surface

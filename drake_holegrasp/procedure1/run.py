@@ -236,9 +236,10 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 
 def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
-    """Re-run the ``count`` best-ranked hypotheses (:func:`~drake_holegrasp.evaluation.ranking.ranked`) with a Meshcat recording
-    and a plot of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops,
-    approaches and finishes Procedure 1 ran them with. Returns the recordings' paths."""
+    """Re-run the ``count`` best-ranked hypotheses
+    (:func:`~drake_holegrasp.evaluation.ranking.ranked`) with a Meshcat recording and a plot
+    of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops, approaches and
+    finishes Procedure 1 ran them with. Returns the recordings' paths."""
     from ..diagrams.grasp_run import grasp_object
     from ..reports.report import trace_plot
 
