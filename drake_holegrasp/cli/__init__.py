@@ -26,6 +26,7 @@ from ..topology import HolegraspError
 from . import commands
 from .experiment import add_experiment_parser
 from .options import (
+    add_config_args,
     add_input_args,
     add_procedure1_args,
     add_run_args,
@@ -57,6 +58,7 @@ def _add_single_object_parsers(sub) -> None:
     """loops, grasp and hypotheses: one INPUT each."""
     p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
     add_input_args(p)
+    add_config_args(p)
     p.add_argument("--json", metavar="OUT", type=writable_file, help="write the results as JSON")
     p.add_argument("--html", metavar="OUT", type=writable_file,
                    help="write a self-contained Meshcat HTML scene")

@@ -30,11 +30,9 @@ from .options import (
 def cmd_loops(args: argparse.Namespace) -> int:
     """``holegrasp loops``: the loops of an input, printed, and as JSON and an HTML scene."""
     t0 = time.perf_counter()
-    src = resolve_source(args)
+    config, src = configured_source(args, loops_only=True)
     t1 = time.perf_counter()
-    args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    result = compute_loops(src.points, max_edge=args.max_edge, fill_voids=not args.keep_voids,
-                           min_persistence=args.min_persistence, holes=args.holes)
+    result = compute_loops(src.points, **config.loop_options())
     result.timings["input"] = t1 - t0
     doc = result.to_json()
     doc["input"] = input_doc(src, args)
@@ -97,10 +95,12 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
     return plan.segment, plan.approach
 
 
-def configured_source(args: argparse.Namespace, procedure1: bool = False):
+def configured_source(args: argparse.Namespace, procedure1: bool = False, *,
+                      loops_only: bool = False):
     """(the run's config, the input read as it says): the config's sampling (None for a cloud
-    that was not sampled) and its scale resolved against the cloud."""
-    config = run_config(args, procedure1)
+    that was not sampled) and its scale resolved against the cloud (``loops_only``: the
+    command sets the loop settings alone)."""
+    config = run_config(args, procedure1, loops_only=loops_only)
     src = resolve_source(args)
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
     return replace(config, max_edge=args.max_edge,

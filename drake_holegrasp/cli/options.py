@@ -215,11 +215,19 @@ def given_options(parser: argparse.ArgumentParser, argv: list[str]) -> set[str]:
             if any(tok == option or tok.startswith(option + "=") for tok in argv)}
 
 
-def run_config(args: argparse.Namespace, procedure1: bool = False):
+#: The loop settings the command line sets (every command: ``loops`` has only these).
+LOOP_FLAGS = ("max_edge", "fill_voids", "min_persistence", "holes")
+
+
+def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only: bool = False):
     """The run's settings: ``--config FILE`` if given (every setting it leaves out at its
     default), with the flags written on the command line on top; without a file, the flags
     and their defaults. Also sets ``args.max_edge`` (the commands resolve it against the
     cloud) and the sampling options to the config's, so the input is read as it says.
+
+    Args:
+        procedure1: a Procedure1Config, with Procedure 1's own flags.
+        loops_only: only the loop flags are on the command line (``holegrasp loops``).
 
     Returns:
         A GraspConfig, or a Procedure1Config with ``procedure1``.
@@ -233,6 +241,8 @@ def run_config(args: argparse.Namespace, procedure1: bool = False):
     else:
         cls = GraspConfig
     flags = {**GRASP_FLAGS, **(PROCEDURE1_FLAGS if procedure1 else {})}
+    if loops_only:
+        flags = {k: v for k, v in flags.items() if k in LOOP_FLAGS}
     path, given = getattr(args, "config", None), getattr(args, "given", set())
     if path is None and getattr(args, "scenario", None) is not None:
         raise HolegraspError("--scenario needs --config FILE.yaml, the file that holds it")
