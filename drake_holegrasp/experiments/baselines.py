@@ -30,6 +30,7 @@ import numpy as np
 from ..config import load_config
 from ..evaluation.ranking import hold_rank, ranked
 from ..evaluation.records import HypothesisRecord
+from ..evaluation.results import CageTest
 from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
@@ -187,7 +188,7 @@ def read_graspit(out: Path, objects) -> dict:
             "budget": doc["budget"], "simulated_time": doc["simulated_time"],
             "force_closure": sum(a["epsilon"] > 0 for a in scored),
             "best_epsilon": judged.get("epsilon"), "best_linking": judged.get("max_linking"),
-            "top_holds": bool((judged.get("cage") or {}).get("caged_without_friction")),
+            "top_holds": bool(judged and CageTest.from_json(judged["cage"]).caged_without_friction),
             "wall_time": doc["wall_time"]}
     tops = [r["top_holds"] for r in rows.values()]
     rows["all"] = {"top_holds": int(sum(tops)), "objects": len(tops),
