@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..runs.store import read_records  # noqa: E402
+from ..runs.store import records_of  # noqa: E402
 
 # A final palm farther than this from the target means the approach was blocked
 # (the open fingertips reach 10 cm beyond the palm).
@@ -23,7 +23,7 @@ BLOCKED_DISTANCE = 0.10
 def summarise(out: Path) -> dict:
     """Numbers of one object's run, read back from its hypotheses.json."""
     doc = json.loads((out / "hypotheses.json").read_text())
-    hyps = [h for h in read_records(out / "hypotheses.json") if h.segment is not None]
+    hyps = [h for h in records_of(doc) if h.segment is not None]
     simulated = [h for h in hyps if h.simulated]
     gli = np.array([h.max_linking for h in simulated])
     rejected = [h for h in hyps if not h.accepted]

@@ -268,7 +268,12 @@ def read_records(path: str | Path) -> list[HypothesisRecord]:
     path = Path(path)
     text = path.read_text()
     if path.suffix == ".jsonl":
-        docs = [json.loads(line) for line in text.splitlines() if line.strip()]
-    else:
-        docs = json.loads(text)["hypotheses"]
-    return [HypothesisRecord.from_json(d) for d in docs]
+        return [HypothesisRecord.from_json(json.loads(line)) for line in text.splitlines()
+                if line.strip()]
+    return records_of(json.loads(text))
+
+
+def records_of(run: dict) -> list[HypothesisRecord]:
+    """The typed records of a run's ``hypotheses.json`` document, already read (for a reader
+    that wants its loops and timings too)."""
+    return [HypothesisRecord.from_json(d) for d in run["hypotheses"]]
