@@ -39,10 +39,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--folder", default="results/controller_ablation")
     parser.add_argument("--limit", type=int, default=None, help="at most N grasps")
+    parser.add_argument("--compare-step", type=float, default=None, metavar="DT",
+                        help="also score every grasp at this plant step (s) and compare the "
+                             "verdicts (the full load held or not) and the AUROC")
     args = parser.parse_args()
     protocol = escape_load_protocol()
     testers: dict[str, GraspTester] = {}
-    rows = []
+    coarse: dict[str, GraspTester] = {}
+    rows, other = [], []
     for name, loops, r in cage_tested(Path(args.folder)):
         if args.limit is not None and len(rows) >= args.limit:
             break
@@ -53,6 +57,12 @@ def main() -> None:
         load, runs = testers[name].escape_load(protocol, HeldGrasp.of(r, loops[r.loop]))
         rows.append((load, r.max_linking, r.caged_without_friction,
                      time.perf_counter() - t0, runs.simulated_time))
+        if args.compare_step:
+            if name not in coarse:
+                coarse[name] = GraspTester(testers[name].mesh, time_step=args.compare_step)
+            t0 = time.perf_counter()
+            other.append((coarse[name].escape_load(protocol, HeldGrasp.of(r, loops[r.loop]))[0],
+                          time.perf_counter() - t0))
         if len(rows) % 20 == 0:
             print(f"{len(rows)} grasps scored", flush=True)
     load, gli, caged, wall, sim = (np.array(c) for c in zip(*rows))
@@ -65,6 +75,15 @@ def main() -> None:
         held = load >= level - 1e-9
         print(f"  escape load >= {level:g} g: {int(held.sum())} grasps, "
               f"{int((held & caged).sum())} caged")
+    if other:
+        load2, wall2 = (np.array(c) for c in zip(*other))
+        full = protocol.perturbations[0].force
+        full = float(np.linalg.norm(full)) / 9.81
+        same = np.mean((load >= full - 1e-9) == (load2 >= full - 1e-9))
+        print(f"at a {args.compare_step * 1e3:g} ms step: the full-load verdict agrees on "
+              f"{100 * same:.1f} % of {len(load)}, AUROC {auroc(load2, caged):.3f}, median "
+              f"wall {np.median(wall2):.2f} s ({np.median(wall2) / np.median(wall):.2f} x), "
+              f"largest load change {np.abs(load2 - load).max():.2f} g")
 
 
 if __name__ == "__main__":
