@@ -1,12 +1,15 @@
 """The graded cage score against the reference cage test, from committed records.
 
 Reads the cage-tested grasps of a committed results folder (by default the controller
-ablation's, whose records carry the reference frictionless cage test, ``GraspTester.cage_test``),
-recomputes each grasp's escape load (evaluation.protocols.escape_load_protocol on the shared
-validator) from its final state, and prints the AUROC of the escape load and of max GLI
-against the reference verdict, with the median wall and simulated time of the score.
+ablation's, whose records carry the reference frictionless cage test,
+``GraspTester.cage_test``), recomputes each grasp's escape load
+(evaluation.protocols.escape_load_protocol on one grasp tester per object) from its final
+state, and prints the AUROC of the escape load and of max GLI against the reference verdict,
+with the median wall and simulated time of the score. ``--compare-step`` scores every grasp at
+a second plant step too and compares the verdicts.
 
     python benchmarks/escape_load.py [--folder results/controller_ablation] [--limit N]
+                                     [--compare-step 0.008]
 """
 
 from __future__ import annotations
