@@ -50,7 +50,7 @@ def test_a_new_record_has_the_layout_of_the_committed_ones():
     assert {k for k, _ in kinds} >= {"simulated", "obstructed"}
     for d in kinds.values():
         fresh = HypothesisRecord.from_json(d)
-        del fresh._layout  # as if built by the worker
+        fresh.layout = None  # as if built by the worker
         assert json.dumps(fresh.to_json()) == json.dumps(d), list(d)
 
 

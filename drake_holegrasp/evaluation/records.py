@@ -110,6 +110,8 @@ class HypothesisRecord:
         cage: the reference cage test (``--cage``), None if not run.
         validation: the benchmark's protocols by name, None if not run.
         extra: fields this version does not know (kept, written back after the known ones).
+        layout: the fields of the JSON it was read from, in their order (None: built here),
+            so that a record read back writes the same JSON.
     """
 
     key: str
@@ -146,6 +148,7 @@ class HypothesisRecord:
     cage: CageTest | None = None
     validation: dict[str, ProtocolResult] | None = None
     extra: dict = field(default_factory=dict)
+    layout: tuple[str, ...] | None = field(default=None, repr=False, compare=False)
 
     # -- what the record says ----------------------------------------------------------
     @property
@@ -179,7 +182,7 @@ class HypothesisRecord:
     # -- JSON ---------------------------------------------------------------------------
     @classmethod
     def from_json(cls, doc: dict) -> HypothesisRecord:
-        known = {f.name for f in fields(cls)} - {"extra"}
+        known = {f.name for f in fields(cls)} - {"extra", "layout"}
         values = {k: v for k, v in doc.items() if k in known}
         values["escape_load"] = EscapeLoad.from_json(doc.get("escape_load"))
         values["alternative"] = AlternativeFinish.from_json(doc.get("alternative"))
@@ -189,15 +192,13 @@ class HypothesisRecord:
                                     for name, v in doc["validation"].items()}
         values.setdefault("segment", None)
         values["failed"] = bool(doc.get("failed", False))
-        record = cls(**values)
-        record.extra = {k: v for k, v in doc.items() if k not in known}
-        record._layout = tuple(doc)  # which fields its JSON had, in their order
-        return record
+        return cls(**values, extra={k: v for k, v in doc.items() if k not in known},
+                   layout=tuple(doc))
 
     def to_json(self) -> dict:
         """The record's JSON, in the layout records have (a record read back keeps its own)."""
         default = self._default_layout()
-        layout = getattr(self, "_layout", None) or default
+        layout = self.layout or default
         out = {}
         for name in layout:
             out[name] = self.extra[name] if name in self.extra else self._json_value(name)
