@@ -25,15 +25,15 @@ from drake_holegrasp.evaluation.protocols import escape_load_protocol
 from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
 from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
 from drake_holegrasp.reports.statistics import auroc
-from drake_holegrasp.runs.store import read_records
+from drake_holegrasp.runs.store import loops_of, records_of
 
 
 def cage_tested(folder: Path):
     """(object name, loops by index, record) of every cage-tested simulated record."""
     for path in sorted(folder.glob("**/hypotheses.json")):
         doc = json.loads(path.read_text())
-        loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"] if lp.get("points")}
-        for r in read_records(path):
+        loops = {lp.loop: np.asarray(lp.points) for lp in loops_of(doc) if lp.points}
+        for r in records_of(doc):
             if r.cage is not None and r.final_state:
                 yield path.parent.name, loops, r
 

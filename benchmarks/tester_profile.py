@@ -36,7 +36,7 @@ from drake_holegrasp.evaluation.protocols import (
 )
 from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
 from drake_holegrasp.objects import THIRD_PARTY_OBJECTS, load_third_party, make_object
-from drake_holegrasp.runs.store import records_of
+from drake_holegrasp.runs.store import loops_of, records_of
 
 
 def cage_tested(folder: Path, limit: int):
@@ -44,7 +44,7 @@ def cage_tested(folder: Path, limit: int):
     found = []
     for path in sorted(folder.glob("**/hypotheses.json")):
         doc = json.loads(path.read_text())
-        loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"] if lp.get("points")}
+        loops = {lp.loop: np.asarray(lp.points) for lp in loops_of(doc) if lp.points}
         found.append([(path.parent.name, HeldGrasp.of(r, loops[r.loop]))
                       for r in records_of(doc) if r.cage is not None and r.final_state])
     out = []

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord
+from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord, LoopRecord
 from drake_holegrasp.evaluation.results import Outcome, ProtocolResult
 from drake_holegrasp.experiments.caging import (
     benchmark_experiment,
@@ -39,7 +39,7 @@ def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
                _record("L00S3", 0.5, False, False)]
     assert [grasp_outcome(r, "cage") for r in records] == [
         "escaped", "held", "blocked", "unlinked"]
-    loops = [{"accepted": True, "reason": None}]
+    loops = [LoopRecord(0, 0.3, True)]
     row = object_row("x", benchmark_object("hoop_mw"),
                      Procedure1Result(records, loops, (1, 1)), None)
     assert row["best"] == "L00S1"
@@ -61,7 +61,7 @@ def test_outcomes_solved_and_any_follow_the_best_ranked_grasp():
 
 
 def test_an_object_without_a_usable_loop_is_recorded_with_its_reason():
-    loops = [{"accepted": False, "reason": "hole narrower than a finger"}]
+    loops = [LoopRecord(0, 0.3, False, reason="hole narrower than a finger")]
     row = object_row("x", benchmark_object("hoop_mw"), Procedure1Result([], loops, (1, 1)),
                      None)
     assert row["simulated"] == 0 and "narrower than a finger" in row["why_nothing"]

@@ -116,3 +116,14 @@ def test_records_from_before_a_field_existed_read_as_none(missing):
     old = {k: v for k, v in doc.items() if k != missing}
     record = HypothesisRecord.from_json(old)
     assert getattr(record, missing) is None and record.to_json() == old
+
+
+def test_every_committed_loop_document_reads_back_as_a_loop_record():
+    from drake_holegrasp.evaluation.records import LoopRecord
+    from drake_holegrasp.runs.store import loops_of
+
+    runs = [json.loads(p.read_text()) for p in sorted(RESULTS.glob("**/hypotheses.json"))]
+    loops = [(doc, lp) for run in runs for doc, lp in zip(run["loops"], loops_of(run))]
+    assert len(loops) > 100
+    assert all(lp.to_json() == doc for doc, lp in loops)
+    assert all(isinstance(lp, LoopRecord) and len(lp.points) >= 3 for _, lp in loops)

@@ -1,6 +1,6 @@
 """Procedure 1's records as typed values (maths only): one :class:`HypothesisRecord` per
 hypothesis, rejected, failed or simulated, with its grasp, escape load, alternative finish,
-cage test and validations typed too.
+cage test and validations typed too; one :class:`LoopRecord` per loop of the run.
 
 ``from_json`` / ``to_json`` are used at the run store (:mod:`drake_holegrasp.runs.store`), the
 one JSON boundary: a record's JSON keeps the layout every earlier run wrote, so records read
@@ -10,7 +10,7 @@ version) are read as they are.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 
 from .results import CageTest, Outcome, ProtocolResult
 
@@ -21,6 +21,38 @@ GRASP_FIELDS = ("loop", "segment", "start_pose", "final_state", "final_distal", 
                 "penetration_estimate_mm", "palm_to_target_m", "controller_iterations",
                 "converged_time", "sim_time", "wall_time", "phase", "approach_deg", "timings",
                 "recording", "traces", "contact_points")
+
+
+@dataclass
+class LoopRecord:
+    """One loop of a run, as Procedure 1 planned on it.
+
+    Attributes:
+        loop: its index in the run's loop set.
+        length: its length (m).
+        accepted: it passed the hand-size rule (its hypotheses were planned).
+        graspable: True, False or "unknown" (a cloud too sparse to tell).
+        hole: its hole evidence (topology.holes, JSON), None if not computed.
+        reason: why it was rejected (None if accepted).
+        persistence: [birth, death] in the edge-length filtration (m).
+        points: (k, 3) its points, as nested lists.
+    """
+
+    loop: int
+    length: float
+    accepted: bool
+    graspable: bool | str | None = None
+    hole: dict | None = None
+    reason: str | None = None
+    persistence: list | None = None
+    points: list | None = None
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_json(cls, doc: dict) -> LoopRecord:
+        return cls(**{f.name: doc.get(f.name) for f in fields(cls)})
 
 
 @dataclass

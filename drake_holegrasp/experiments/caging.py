@@ -96,7 +96,7 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
     hyps = [r for r in result.records if r.segment is not None]
     sim = [r for r in result.simulated if r.validation]
     row.update(status="done", loops=len(result.loops), resolution=result.resolution,
-               graspable_loops=sum(1 for lp in result.loops if lp["accepted"]),
+               graspable_loops=sum(1 for lp in result.loops if lp.accepted),
                initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r.accepted),
                simulated=len(sim), failed=sum(1 for r in hyps if r.failed),
                gli=[r.max_linking for r in sim])
@@ -126,8 +126,8 @@ def _why_nothing(result: Procedure1Result) -> str:
     if not result.loops:
         note = (result.resolution or {}).get("note")
         return "no loop" + (f" ({note})" if note else "")
-    if not any(lp["accepted"] for lp in result.loops):
-        reasons = sorted({lp["reason"] for lp in result.loops if lp.get("reason")})
+    if not any(lp.accepted for lp in result.loops):
+        reasons = sorted({lp.reason for lp in result.loops if lp.reason})
         return "no loop a hand can use: " + "; ".join(reasons)
     hyps = [r for r in result.records if r.segment is not None]
     if hyps and all(not r.accepted for r in hyps):

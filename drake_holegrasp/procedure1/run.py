@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from ..config import straight_finish
 from ..evaluation.ranking import ranked
-from ..evaluation.records import HypothesisRecord
+from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..grasping.hypotheses import hypothesis_key
 from ..objects.cache import write_atomically
 from ..provenance import provenance
@@ -64,7 +64,7 @@ class Procedure1Result:
 
     Attributes:
         records: one per hypothesis.
-        loops: per loop, its verdict and points (JSON-ready).
+        loops: per loop, its verdict and points.
         betti: the complex's Betti numbers.
         timings: seconds.
         loop_set: the LoopSet itself, computed once and passed on (recordings reuse it).
@@ -73,7 +73,7 @@ class Procedure1Result:
     """
 
     records: list[HypothesisRecord]
-    loops: list[dict]
+    loops: list[LoopRecord]
     betti: tuple
     timings: dict = field(default_factory=dict)
     loop_set: object = None
@@ -151,12 +151,11 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
             store.export()
     records = plan.records + [done[_task_key(t)] for t in tasks]
     records.sort(key=lambda r: (r.loop, -1 if r.segment is None else r.segment))
-    loop_docs = [{"loop": v.loop, "length": v.length, "accepted": v.accepted,
-                  "graspable": v.graspable,
-                  "hole": (loops.loops[v.loop].hole.to_json()
-                           if loops.loops[v.loop].hole is not None else None),
-                  "reason": v.reason, "persistence": list(loops.loops[v.loop].persistence),
-                  "points": loops.loops[v.loop].points.tolist()} for v in plan.verdicts]
+    loop_docs = [LoopRecord(v.loop, v.length, v.accepted, v.graspable,
+                            (loops.loops[v.loop].hole.to_json()
+                             if loops.loops[v.loop].hole is not None else None),
+                            v.reason, list(loops.loops[v.loop].persistence),
+                            loops.loops[v.loop].points.tolist()) for v in plan.verdicts]
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None)
@@ -222,7 +221,7 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
     """Write a run's ``hypotheses.json`` and ``hypotheses.csv`` (atomically)."""
     doc = {"config": config.to_json(), "provenance": provenance(),
            "betti": list(result.betti), "resolution": result.resolution,
-           "loops": result.loops,
+           "loops": [lp.to_json() for lp in result.loops],
            "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
     # Replaced atomically: a crash or a full disk leaves the last complete files.
     write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))

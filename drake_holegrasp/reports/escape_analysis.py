@@ -24,7 +24,7 @@ import numpy as np
 
 from ..evaluation.records import HypothesisRecord
 from ..evaluation.results import Outcome
-from ..runs.store import records_of
+from ..runs.store import loops_of, records_of
 
 #: A grasp is "linked" from this max GLI on (the paper's caging threshold).
 LINKED = 1.0
@@ -121,8 +121,7 @@ def escaped_grasps(out: Path, objects, methods) -> dict:
             if not path.exists():
                 continue
             doc = json.loads(path.read_text())
-            loops = {lp["loop"]: np.asarray(lp["points"]) for lp in doc["loops"]
-                     if lp.get("points")}
+            loops = {lp.loop: np.asarray(lp.points) for lp in loops_of(doc) if lp.points}
             for row in linked_grasps(records_of(doc), loops, kinematics):
                 rows[method].append({"object": name, **row})
     return rows

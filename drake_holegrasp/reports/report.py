@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..runs.store import records_of  # noqa: E402
+from ..runs.store import loops_of, records_of  # noqa: E402
 
 # A final palm farther than this from the target means the approach was blocked
 # (the open fingertips reach 10 cm beyond the palm).
@@ -29,7 +29,7 @@ def summarise(out: Path) -> dict:
     rejected = [h for h in hyps if not h.accepted]
     return {
         "loops": len(doc["loops"]),
-        "graspable_loops": sum(1 for lp in doc["loops"] if lp["accepted"]),
+        "graspable_loops": sum(1 for lp in loops_of(doc) if lp.accepted),
         "betti": doc["betti"],
         "initial_poses": len(hyps),
         "rejected": len(rejected),

@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 from ..errors import RunFolderError
-from ..evaluation.records import HypothesisRecord
+from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..objects.cache import write_atomically
 from ..provenance import provenance_differences
 
@@ -277,3 +277,8 @@ def records_of(run: dict) -> list[HypothesisRecord]:
     """The typed records of a run's ``hypotheses.json`` document, already read (for a reader
     that wants its loops and timings too)."""
     return [HypothesisRecord.from_json(d) for d in run["hypotheses"]]
+
+
+def loops_of(run: dict) -> list[LoopRecord]:
+    """The typed loops of a run's ``hypotheses.json`` document."""
+    return [LoopRecord.from_json(d) for d in run["loops"]]
