@@ -134,6 +134,22 @@ def test_corrupt_files_are_one_line(tmp_path):
         RunStore(legacy, _setup())
 
 
+def test_a_clean_finish_leaves_no_pid_to_take_over_from(tmp_path, caplog):
+    """A run that closed its store cleanly is not a dead run: the next one on the folder
+    starts without a takeover warning, and a concurrent one is still refused."""
+    from drake_holegrasp.runs.store import LOCK
+
+    with RunStore(tmp_path, _setup()) as store:
+        store.add(_rec(0))
+        assert (tmp_path / LOCK).read_text().split()[0] == str(os.getpid())
+    assert (tmp_path / LOCK).read_text() == ""
+    with caplog.at_level(logging.WARNING), RunStore(tmp_path, _setup()) as store:
+        assert list(store.records()) == ["L00S000"]
+        with pytest.raises(RunFolderError, match="in use by PID"):
+            RunStore(tmp_path, _setup())
+    assert "taking the folder over" not in caplog.text
+
+
 def test_a_legacy_log_with_a_cut_line_imports_the_complete_records(tmp_path, caplog):
     lines = [json.dumps(_rec(k).to_json()) for k in range(3)]
     (tmp_path / "hypotheses.jsonl").write_text("\n".join(lines[:2]) + "\n" + lines[2][:25])

@@ -182,6 +182,7 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
                 disable=not progress, unit="grasp") if own_bar else progress)
     if not own_bar:
         bar.update(len(tasks) - len(todo))
+    best = max((r.max_linking for r in done.values() if r.simulated), default=None)
     try:
         for task, outcome in executor.run(run_hypothesis, todo, init_worker, initargs,
                                           timeout=timeout):
@@ -191,7 +192,8 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
                 rec = failure_record(task[0], task[1], outcome)
             else:
                 rec = outcome
-                bar.set_postfix(max_gli=f"{rec.max_linking:.2f}")
+                best = rec.max_linking if best is None else max(best, rec.max_linking)
+                bar.set_postfix(best_gli=f"{best:.2f}")  # the best so far, not the last
             store.add(rec)
             done[rec.key] = rec
             bar.update(1)

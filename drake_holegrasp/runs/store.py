@@ -125,6 +125,10 @@ class RunStore:
 
     def _release_lock(self) -> None:
         if self._lock_fd is not None:
+            # A run that closes the store cleanly leaves no PID behind, so the next run does
+            # not take the folder over from it with a warning. The file stays: removing it
+            # would let two runs lock two different files.
+            os.ftruncate(self._lock_fd, 0)
             os.close(self._lock_fd)  # closing drops the flock
             self._lock_fd = None
 
