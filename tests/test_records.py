@@ -127,3 +127,13 @@ def test_every_committed_loop_document_reads_back_as_a_loop_record():
     assert len(loops) > 100
     assert all(lp.to_json() == doc for doc, lp in loops)
     assert all(isinstance(lp, LoopRecord) and len(lp.points) >= 3 for _, lp in loops)
+
+
+def test_the_grasp_fields_are_the_grasp_results():
+    """records.py names a GraspResult's fields itself (it imports no Drake): they must stay
+    the dataclass's, in its order."""
+    from dataclasses import fields
+
+    from drake_holegrasp.diagrams.grasp_run import GraspResult
+
+    assert GRASP_FIELDS == tuple(f.name for f in fields(GraspResult))

@@ -13,10 +13,13 @@ def hold_key(load_g: float | None, max_linking: float) -> tuple[float, float]:
 
 
 def hold_rank(record: HypothesisRecord) -> tuple[float, float]:
-    """A simulated record's :func:`hold_key`."""
+    """A simulated record's :func:`hold_key` (anything with ``load_g`` and ``max_linking``:
+    a record, or a row of a table of them)."""
     return hold_key(record.load_g, record.max_linking)
 
 
 def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
-    """The simulated records, most likely to hold first (:func:`hold_rank`)."""
-    return sorted((r for r in records if r.simulated), key=hold_rank, reverse=True)
+    """The simulated records (``max_linking`` set), most likely to hold first
+    (:func:`hold_rank`)."""
+    return sorted((r for r in records if r.max_linking is not None), key=hold_rank,
+                  reverse=True)

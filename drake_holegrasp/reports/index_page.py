@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..evaluation.ranking import hold_key
+from ..evaluation.ranking import ranked
 from ..objects.cache import write_atomically
 from ..runs.store import read_records
 
@@ -144,9 +144,7 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
     rows = []
     hypotheses = _read_hypotheses(doc_path)
     # Most likely to hold first (Procedure 1's ranking), then the rest in their order.
-    simulated = [h for h in hypotheses if h.max_linking is not None]
-    order = sorted(simulated, key=lambda h: hold_key(h.load_g, h.max_linking), reverse=True)
-    order += [h for h in hypotheses if h.max_linking is None]
+    order = ranked(hypotheses) + [h for h in hypotheses if h.max_linking is None]
     for h in order:
         outcome, cls = _outcome(h)
         gli = "" if h.max_linking is None else f"{h.max_linking:.2f}"
