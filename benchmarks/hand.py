@@ -18,11 +18,13 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_holegrasp.diagrams.scene import DEFAULT_TIME_STEP, drive_hand, make_hand_scene
+from drake_holegrasp.config import DEFAULT_TIME_STEP, PlantSettings
+from drake_holegrasp.diagrams.scene import drive_hand, make_hand_scene
 
 
 def run(label: str, time_step: float, object_mesh=None, pose=None, duration=1.0) -> None:
-    scene = make_hand_scene(object_mesh=object_mesh, object_pose=pose, time_step=time_step)
+    scene = make_hand_scene(object_mesh=object_mesh, object_pose=pose,
+                            plant=PlantSettings(time_step=time_step))
     target = np.r_[np.zeros(6), 0.0, 2.0, 2.0, 2.0]
     src = scene.builder.AddSystem(ConstantVectorSource(target))
     switch = drive_hand(scene, src.get_output_port())

@@ -16,6 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from drake_holegrasp.config import override
 from drake_holegrasp.procedure1 import Procedure1Config
 from drake_holegrasp.procedure1.batch import run_batch
 from drake_holegrasp.runs.executors import DaskExecutor, ProcessExecutor, SerialExecutor
@@ -36,7 +37,7 @@ def main() -> None:
     parser.add_argument("--per-object", type=int, default=4)
     args = parser.parse_args()
     logging.getLogger("distributed").setLevel(logging.WARNING)
-    config = Procedure1Config(max_hypotheses=args.per_object)
+    config = override(Procedure1Config(), max_hypotheses=args.per_object)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         rows = [("1 process", 1, *_run("serial", SerialExecutor(), args.objects, config, root))]

@@ -18,7 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from drake_holegrasp.config import AutoGraspParams, GraspConfig
+from drake_holegrasp.config import AutoGraspParams, GraspConfig, override
 from drake_holegrasp.grasping.task_map import ControllerParams
 from drake_holegrasp.objects import resolve_input
 
@@ -28,16 +28,16 @@ _FAST_STEPS = replace(ControllerParams(), max_translation=0.008, max_rotation=0.
                       max_joint=0.06)
 VARIANTS = {
     "chosen (pre-shape 45 deg, 10 ms / 5 ms, fast auto-grasp)": CHOSEN,
-    "8 ms plant (the default until 2026-12-15)": replace(CHOSEN, time_step=0.008),
+    "8 ms plant (the default until 2026-12-15)": override(CHOSEN, time_step=0.008),
     "auto-grasp 5 ms, motors 4 ms (until 2026-12-14)": replace(
         CHOSEN, motor_period=0.004, auto_grasp=replace(AutoGraspParams(), period=0.005)),
-    "4 ms plant (the default until 2026-12)": replace(CHOSEN, time_step=0.004),
+    "4 ms plant (the default until 2026-12)": override(CHOSEN, time_step=0.004),
     "pre-shape 30 deg": replace(CHOSEN, controller=replace(
         ControllerParams(), preshape_fingers=float(np.deg2rad(30)))),
     "2 ms plant / 10 ms control, slow auto-grasp": replace(
         CHOSEN, time_step=0.002, control_period=0.01,
         auto_grasp=AutoGraspParams(approach_speed=0.05, close_speed=1.2)),
-    "10 ms control, clamps x2": replace(CHOSEN, control_period=0.01, controller=_FAST_STEPS),
+    "10 ms control, clamps x2": override(CHOSEN, control_period=0.01, controller=_FAST_STEPS),
     "stop window 100 iterations": replace(CHOSEN, controller=replace(ControllerParams(),
                                                                      window=100)),
 }

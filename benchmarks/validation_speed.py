@@ -32,11 +32,13 @@ _STATE: dict = {}
 
 
 def _plan(name: str, per_object: int | None):
+    from drake_holegrasp.config import override
     from drake_holegrasp.objects import resolve_input
     from drake_holegrasp.procedure1 import Procedure1Config, plan_procedure1
 
     src = resolve_input(name, 2100, 0.003, 0, scale=1.0)
-    plan = plan_procedure1(src.points, Procedure1Config(max_hypotheses=per_object), name)
+    config = override(Procedure1Config(), max_hypotheses=per_object)
+    plan = plan_procedure1(src.points, config, name)
     return src, plan
 
 

@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 
+from drake_holegrasp.config import override
 from drake_holegrasp.grasping.distance import delaunay_surface
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
@@ -85,7 +86,7 @@ def main() -> None:
     parser.add_argument("--modes", nargs="+", default=["pool", "inline"],
                         choices=["pool", "inline"])
     args = parser.parse_args()
-    config = procedure1.Procedure1Config(max_time=args.max_time)
+    config = override(procedure1.Procedure1Config(), max_time=args.max_time)
     for mode in args.modes:
         marks = measure(mode, args.objects, config)
         first, last = marks[min(5, args.objects)], marks[args.objects]

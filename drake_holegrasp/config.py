@@ -9,6 +9,8 @@ No Drake import.
 
 from __future__ import annotations
 
+import copy
+import functools
 import json
 from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
 from pathlib import Path
@@ -21,10 +23,7 @@ from .grasping.start_pose import DEFAULT_STANDOFF
 from .grasping.task_map import ControllerParams
 from .hand.barrett_sdf import FINGER_THICKNESS
 from .objects.sampling import SamplingParams
-from .topology import DEFAULT_MAX_EDGE
-from .topology.holes import DEFAULT_HOLE_RATIO
-from .topology.loop_set import LOOP_OPTIONS
-from .topology.loops import DEFAULT_MAX_SEGMENT
+from .topology.loop_set import LoopSettings
 
 
 class ConfigFileError(InputFileError):
@@ -40,20 +39,17 @@ DEFAULT_CONTROL_PERIOD = 0.005
 FINISHES = ("best-of", "controller")
 
 
+def _group(cls):
+    """A field holding a group of settings: its settings may also be named flat (see
+    :func:`flat_settings`)."""
+    return field(default_factory=cls, metadata={"group": True})
+
+
 @dataclass(frozen=True)
-class GraspConfig:
-    """The settings of a grasp run, with their defaults.
+class PlanningSettings:
+    """Which loops and segments are tried, and from where (Procedure 1's planning).
 
     Attributes:
-        max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
-            scale resolved per cloud: "spacing" (the default, 2.5 x the median 6th-neighbour
-            distance) or "auto" (from persistence).
-        max_segment: segment length of the refined loops (m).
-        fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
-        min_persistence: drop loops whose death / birth ratio is below this (None: keep).
-        holes: ``"holes"`` drops the tears of a sparse surface by the empty-disc test
-            (topology.holes); ``"all"`` keeps every class of H1.
-        hole_ratio: the empty-disc test's threshold (aperture / local point spacing).
         finger_thickness: the hand's finger thickness (m): a hole must be wider.
         min_loop_length: loops shorter than this cannot be grasped (m): pi times two
             finger thicknesses.
@@ -66,81 +62,115 @@ class GraspConfig:
             the freest unobstructed one turned a quarter turn either way, or reversed, in
             the segment's plane (``grasping.planning.FALLBACK_APPROACHES``); False: the
             paper's alone (the segment is rejected).
-        potential_surface: what the controller's collision potential keeps the hand
-            from: ``"object"``, the true mesh; ``"view"``, the cloud's filtered Delaunay
-            surface (unsigned distance), all a robot has of a single view (the paper's
-            Fig. 10). The obstruction test always uses the cloud's surface, and the
-            physics always the true object.
         start_mode: ``"paper"``, the paper's start pose per segment; ``"sampled"``, the
             sampled power-grasp baseline's (grasping.sampled_grasps), seeded by ``start_seed``
             and the hypothesis.
-        time_step: the plant's discrete step (s).
-        control_period: the controller's period (s).
-        motor_period: the finger motors' and clutches' (TorqueSwitch) update period (s);
-            None: the plant's step.
-        max_time: simulated-time limit per hypothesis (s).
-        settle_time: simulated time after the last finger closed (s).
-        controller: the Jacobian-transpose controller's parameters (gains, weights).
-        auto_grasp: the approach and closing settings.
-        sampling: how a mesh input was sampled into the cloud (points, noise, seed); None
-            for a cloud that was not sampled (a file's, a camera's).
     """
 
-    max_edge: float | str = DEFAULT_MAX_EDGE
-    max_segment: float = DEFAULT_MAX_SEGMENT
-    fill_voids: bool = True
-    min_persistence: float | None = None
-    holes: str = "holes"
-    hole_ratio: float = DEFAULT_HOLE_RATIO
     finger_thickness: float = FINGER_THICKNESS
     min_loop_length: float = min_loop_length(FINGER_THICKNESS)
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
     approach_fallback: bool = False
-    potential_surface: str = "object"
     start_mode: str = "paper"
     start_seed: int = 0
+
+    def __post_init__(self):
+        if self.start_mode not in ("paper", "sampled"):
+            raise ValueError(f"start_mode must be 'paper' or 'sampled', got {self.start_mode!r}")
+
+
+@dataclass(frozen=True)
+class PlantSettings:
+    """The MultibodyPlant's settings, named as Drake's ``MultibodyPlantConfig`` names them
+    (``diagrams.scene`` applies them through one); its other settings keep Drake's defaults.
+
+    Attributes:
+        time_step: the plant's discrete step (s).
+        contact_model: ``"hydroelastic"`` (every hand geometry compliant, the object
+            rigid-hydroelastic with its real shape), or another of Drake's names.
+        discrete_contact_approximation: ``"sap"`` (couplers and PD actuators need it).
+    """
+
     time_step: float = DEFAULT_TIME_STEP
+    contact_model: str = "hydroelastic"
+    discrete_contact_approximation: str = "sap"
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """How long and how often the grasp diagram runs, and what its controller avoids.
+
+    Attributes:
+        control_period: the controller's period (s).
+        motor_period: the finger motors' and clutches' (TorqueSwitch) update period (s);
+            None: the plant's step.
+        max_time: simulated-time limit per hypothesis (s).
+        settle_time: simulated time after the last finger closed (s).
+        potential_surface: what the controller's collision potential keeps the hand
+            from: ``"object"``, the true mesh; ``"view"``, the cloud's filtered Delaunay
+            surface (unsigned distance), all a robot has of a single view (the paper's
+            Fig. 10). The obstruction test always uses the cloud's surface, and the
+            physics always the true object.
+    """
+
     control_period: float = DEFAULT_CONTROL_PERIOD
     motor_period: float | None = None
     max_time: float = 25.0
     settle_time: float = 0.3
+    potential_surface: str = "object"
+
+    def __post_init__(self):
+        if self.potential_surface not in ("object", "view"):
+            raise ValueError(f"potential_surface must be 'object' or 'view', "
+                             f"got {self.potential_surface!r}")
+
+
+@dataclass(frozen=True)
+class GraspConfig:
+    """The settings of a grasp run, with their defaults, in groups.
+
+    Any setting of a group may also be named alone, where it is unique (``max_edge`` for
+    ``loops.max_edge``): :func:`override` and config files accept both forms.
+
+    Attributes:
+        loops: how the loops are computed (``topology.LoopSettings``).
+        planning: which loops and segments are tried, and from where.
+        plant: the MultibodyPlant's settings (``MultibodyPlantConfig`` names).
+        simulation: the grasp diagram's periods, time limits and collision surface.
+        controller: the Jacobian-transpose controller's parameters (gains, weights).
+        auto_grasp: the approach and closing settings.
+        sampling: how a mesh input was sampled into the cloud (points, noise, seed); None
+            for a cloud that was not sampled (a file's, a camera's).
+    """
+
+    loops: LoopSettings = _group(LoopSettings)
+    planning: PlanningSettings = _group(PlanningSettings)
+    plant: PlantSettings = _group(PlantSettings)
+    simulation: SimulationSettings = _group(SimulationSettings)
     controller: ControllerParams = field(default_factory=ControllerParams)
     auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
     sampling: SamplingParams | None = field(default_factory=SamplingParams)
-
-    def __post_init__(self):
-        if self.start_mode not in ("paper", "sampled"):
-            raise ValueError(f"GraspConfig.start_mode must be 'paper' or 'sampled', "
-                             f"got {self.start_mode!r}")
-        if self.potential_surface not in ("object", "view"):
-            raise ValueError(f"GraspConfig.potential_surface must be 'object' or 'view', "
-                             f"got {self.potential_surface!r}")
 
     def to_json(self) -> dict:
         """The settings as JSON-ready nested dicts (recorded beside the results)."""
         return asdict(self)
 
-    def loop_options(self) -> dict:
-        """The loop settings, as ``topology.compute_loop_set`` and ``LoopExtractor`` take
-        them (keyword arguments)."""
-        return {name: getattr(self, name) for name in LOOP_OPTIONS}
-
     def periods(self, plant_step: float | None = None) -> dict[str, float]:
         """The update periods (s) of the discrete systems, resolved once.
 
         Args:
-            plant_step: the plant's discrete step (None: ``time_step``). The auto-grasp
-                and the motors default to it: they act on contacts and motor angles, which
-                change only at the plant's step.
+            plant_step: the plant's discrete step (None: ``plant.time_step``). The
+                auto-grasp and the motors default to it: they act on contacts and motor
+                angles, which change only at the plant's step.
         Returns:
             {"controller", "auto_grasp", "motors"}.
         """
-        step = self.time_step if plant_step is None else float(plant_step)
-        return {"controller": self.control_period,
+        step = self.plant.time_step if plant_step is None else float(plant_step)
+        return {"controller": self.simulation.control_period,
                 "auto_grasp": self.auto_grasp.period or step,
-                "motors": self.motor_period or step}
+                "motors": self.simulation.motor_period or step}
 
 
 def straight_finish(config: GraspConfig) -> GraspConfig:
@@ -148,9 +178,109 @@ def straight_finish(config: GraspConfig) -> GraspConfig:
     once), the open flat hand, and an approach long enough to reach the target from the
     start pose; everything else as ``config``."""
     controller = replace(config.controller, max_iterations=0, preshape_fingers=0.0)
-    auto = replace(config.auto_grasp, max_travel=config.standoff + 0.1)
+    auto = replace(config.auto_grasp, max_travel=config.planning.standoff + 0.1)
     return replace(config, controller=controller, auto_grasp=auto)
 
+
+
+@functools.cache
+def flat_settings(cls: type) -> dict[str, tuple[str, ...]]:
+    """Every setting of a config class that may be named alone, with its path: the fields
+    of its groups (recursively), e.g. ``{"max_edge": ("loops", "max_edge"), ...}`` for
+    GraspConfig. A name two groups share would be ambiguous, so the classes have none."""
+    paths: dict[str, tuple[str, ...]] = {}
+    own = {f.name for f in fields(cls)}
+    for f in fields(cls):
+        if not f.metadata.get("group"):
+            continue
+        group = f.default_factory
+        inner = {g.name: (g.name,) for g in fields(group)} | flat_settings(group)
+        for name, path in inner.items():
+            if name in paths or name in own:
+                raise TypeError(f"{cls.__name__}: the setting name {name} is in two groups")
+            paths[name] = (f.name, *path)
+    return paths
+
+
+def nested_form(doc: dict, cls: type, where: str = "the config") -> dict:
+    """``doc`` with each setting named alone (``max_edge``) moved to its group
+    (``{"loops": {"max_edge": ...}}``), for ``cls``; only what ``doc`` sets, no defaults.
+    Configs and run set-ups written before the groups (flat) read this way.
+
+    Raises:
+        ValueError: a setting is set twice, alone and in its group.
+    """
+    if not isinstance(doc, dict):
+        return doc
+    own = {f.name: f for f in fields(cls)}
+    paths = flat_settings(cls)
+    alone = {name: value for name, value in doc.items() if name not in own and name in paths}
+    out = copy.deepcopy({name: value for name, value in doc.items() if name not in alone})
+    for name, value in alone.items():
+        path, node = paths[name], out
+        for key in path[:-1]:
+            node = node.setdefault(key, {})
+            if not isinstance(node, dict):  # a group given as something else: refused later
+                break
+        else:
+            if path[-1] in node:
+                raise ValueError(f"{where}: {name} is set twice, as {name} and as "
+                                 f"{'.'.join(path)}; keep one")
+            node[path[-1]] = value
+    for name, f in own.items():
+        if f.metadata.get("group") and isinstance(out.get(name), dict):
+            out[name] = nested_form(out[name], f.default_factory, f"{where}: {name}")
+    return out
+
+
+def override(config, **settings):
+    """A copy of ``config`` with ``settings`` changed, each named alone where unique
+    (``override(Procedure1Config(), max_hypotheses=3, max_time=9.0)``) or as a whole group
+    or nested dataclass (``controller=ControllerParams(...)``).
+
+    Raises:
+        TypeError: a name that is not a setting of ``config`` (the message lists them).
+    """
+    cls = type(config)
+    own = {f.name for f in fields(cls)}
+    paths = flat_settings(cls)
+    unknown = sorted(set(settings) - own - set(paths))
+    if unknown:
+        raise TypeError(f"{cls.__name__} has no setting {', '.join(unknown)}; its settings "
+                        f"are: {', '.join(sorted(own | set(paths)))}")
+    changes = _Changes()
+    for name, value in settings.items():
+        path, node = (name,) if name in own else paths[name], changes
+        for key in path[:-1]:
+            node = node.setdefault(key, _Changes())
+            if not isinstance(node, _Changes):
+                raise TypeError(f"{name} is set twice: alone and in {key}; keep one")
+        if path[-1] in node:
+            raise TypeError(f"{name} is set twice: as a whole and through its settings; "
+                            "keep one")
+        node[path[-1]] = value
+    return _apply(config, changes)
+
+
+def setting(config, name: str):
+    """The value of one setting of ``config``, named alone where unique (``max_edge``) or
+    by its own field."""
+    path = ((name,) if name in {f.name for f in fields(type(config))}
+            else flat_settings(type(config))[name])
+    for key in path:
+        config = getattr(config, key)
+    return config
+
+
+class _Changes(dict):
+    """The changes to one (nested) config, by field; a _Changes value changes a group."""
+
+
+def _apply(config, changes: _Changes):
+    # each level is rebuilt once, so checks across settings see every change together
+    return replace(config, **{name: _apply(getattr(config, name), change)
+                              if isinstance(change, _Changes) else change
+                              for name, change in changes.items()})
 
 
 def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the config", *,
@@ -169,11 +299,14 @@ def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the confi
     """
     if not isinstance(doc, dict):
         raise ValueError(f"{where}: expected a mapping of settings, got {type(doc).__name__}")
+    doc = nested_form(doc, cls, where)
     known = {f.name: f for f in fields(cls)}
     unknown = sorted(set(doc) - set(known))
     if unknown:
         raise ValueError(f"{where}: unknown setting(s) {', '.join(unknown)}; "
-                         f"{cls.__name__} has: {', '.join(known)}")
+                         f"{cls.__name__} has: {', '.join(known)}"
+                         + (f" (and, alone, {', '.join(flat_settings(cls))})"
+                            if flat_settings(cls) else ""))
     values = {}
     defaults = cls() if defaults is None else defaults
     for name, value in doc.items():

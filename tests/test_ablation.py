@@ -29,13 +29,19 @@ def _check_against_files(out: Path, table: dict) -> None:
             assert figures["simulated"] == len(sims)
             assert figures["share_075"] == pytest.approx((gli >= 0.75).mean())
             assert figures["share_100"] == pytest.approx((gli >= 1.0).mean())
-            # The row's configuration is the one recorded with its results.
+            # The row's configuration is the one recorded with its results (flat in the
+            # folders from before the settings had groups: read either way).
             from drake_holegrasp.grasping.task_map import CONTROLLERS
 
-            assert tuple(doc["config"]["controller"]["weights"]) == CONTROLLERS[row].weights
-            assert doc["config"]["controller"]["clamp"] == CONTROLLERS[row].clamp
-            band = doc["config"]["controller"]["tracking_band"]
-            assert (None if band is None else tuple(band)) == CONTROLLERS[row].tracking_band
+            assert _recorded_controller(doc) == CONTROLLERS[row]
+
+
+def _recorded_controller(doc):
+    """The controller a hypotheses.json was run with, as its config records it."""
+    from drake_holegrasp.config import config_from_dict
+    from drake_holegrasp.procedure1 import Procedure1Config
+
+    return config_from_dict(doc["config"], Procedure1Config).grasp.controller
 
 
 def test_small_ablation_reads_its_results(tmp_path):
@@ -49,8 +55,8 @@ def test_small_ablation_reads_its_results(tmp_path):
         assert line in text
     paper = json.loads((tmp_path / "paper" / "cup" / "hypotheses.json").read_text())
     ours = json.loads((tmp_path / "ours-with-band" / "cup" / "hypotheses.json").read_text())
-    assert paper["config"]["controller"]["tracking_band"] is None
-    assert ours["config"]["controller"]["tracking_band"] is not None
+    assert paper["config"]["grasp"]["controller"]["tracking_band"] is None
+    assert _recorded_controller(ours).tracking_band is not None
     # Same hypotheses in both rows: the plans do not depend on the controller.
     keys = [[h["key"] for h in d["hypotheses"]] for d in (paper, ours)]
     assert keys[0] == keys[1]

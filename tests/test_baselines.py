@@ -44,15 +44,16 @@ def test_sampled_start_pose_faces_its_target_from_outside():
 def test_the_methods_differ_in_their_finish_and_start_only():
     configs = method_configs(4, False)
     assert list(configs) == list(PROCEDURE_METHODS)
-    assert configs["ours"].finish == "best-of" and configs["ours"].score
+    assert configs["ours"].finish == "best-of" and configs["ours"].test.score
     assert configs["topological"].finish == "controller"
-    assert configs["paper"].controller == CONTROLLERS["paper"]
+    assert configs["paper"].grasp.controller == CONTROLLERS["paper"]
     direct = configs["approach-and-close"]
     assert direct.finish == "controller"
-    assert direct.controller.max_iterations == 0 and direct.controller.preshape_fingers == 0
-    assert direct.auto_grasp.max_travel > direct.standoff
-    assert configs["sampled-power"].start_mode == "sampled"
-    assert all(c.score for c in configs.values())  # every method ranked the same way
+    straight = direct.grasp
+    assert straight.controller.max_iterations == 0 and straight.controller.preshape_fingers == 0
+    assert straight.auto_grasp.max_travel > straight.planning.standoff
+    assert configs["sampled-power"].grasp.planning.start_mode == "sampled"
+    assert all(c.test.score for c in configs.values())  # every method ranked the same way
 
 
 def test_an_unknown_method_is_refused_with_the_list(tmp_path):

@@ -11,6 +11,7 @@ import pytest
 from conftest import assert_plot
 
 from drake_holegrasp.cli import main
+from drake_holegrasp.config import override
 from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.procedure1.batch import expand_inputs
@@ -57,7 +58,7 @@ def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp
 def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
     mesh = make_object("torus")
     pts = sample_surface(mesh, 2100, 0.002, seed=0)
-    config = Procedure1Config(max_hypotheses=2, max_time=12.0)
+    config = override(Procedure1Config(), max_hypotheses=2, max_time=12.0)
     executor = ProcessExecutor(2)
     try:
         pool = run_procedure1(pts, mesh, tmp_path / "pool", config=config, executor=executor,
@@ -74,7 +75,7 @@ def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
                                tmp_path / "other", config=config, executor=dask, progress=False)
         assert len(other.simulated) == 2
         timed_out = run_procedure1(pts, mesh, tmp_path / "timeout",
-                                   config=Procedure1Config(max_hypotheses=2,
+                                   config=override(Procedure1Config(), max_hypotheses=2,
                                                            hypothesis_timeout=0.2),
                                    executor=dask, progress=False)
     finally:

@@ -114,7 +114,7 @@ def test_grasp_with_approach_fallback_and_a_trace_plot(tmp_path, capsys):
                  "--plot", str(png)]) == 0
     assert "approached at" in capsys.readouterr().out
     doc = json.loads(out.read_text())
-    assert doc["config"]["approach_fallback"] is True
+    assert doc["config"]["planning"]["approach_fallback"] is True
     assert abs(doc["approach_deg"]) == 90.0 and doc["max_linking"] >= 0.75
     # The traces: 20 Hz from 0 to the end, the last sample the final state's.
     traces = doc["traces"]
@@ -136,5 +136,5 @@ def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsy
     assert main(argv + ["--clearance", "0.06"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("holegrasp: error:") and len(err.splitlines()) == 1
-    assert "grasp.clearance: 0.05 -> 0.06" in err and "another --out" in err
+    assert "grasp.planning.clearance: 0.05 -> 0.06" in err and "another --out" in err
     assert main(argv) == 0  # the same set-up resumes

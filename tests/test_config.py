@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from drake_holegrasp.cli import build_parser
-from drake_holegrasp.config import GraspConfig
+from drake_holegrasp.config import GraspConfig, override
 from drake_holegrasp.grasping.task_map import (
     CONTROLLERS,
     ControllerParams,
@@ -23,21 +23,71 @@ def test_cli_defaults_are_the_config_defaults():
     config = GraspConfig()
     for command in ("grasp", "hypotheses"):
         args = build_parser().parse_args([command, "cup", *(["--out", "x"] * (command != "grasp"))])
-        assert args.clearance == config.clearance
-        assert args.max_time == config.max_time
+        assert args.clearance == config.planning.clearance
+        assert args.max_time == config.simulation.max_time
         assert controller_params(args.controller) == config.controller
 
 
-def test_procedure1_config_is_a_grasp_config_plus_its_own():
-    cfg = Procedure1Config(clearance=0.02, max_hypotheses=3, cage=True)
+def test_procedure1_config_is_a_grasp_config_and_the_procedures_own_groups():
+    cfg = override(Procedure1Config(), clearance=0.02, max_hypotheses=3, cage=True)
     grasp = cfg.grasp
-    assert type(grasp) is GraspConfig and grasp.clearance == 0.02
-    assert {f.name for f in fields(Procedure1Config)} - {f.name for f in fields(GraspConfig)} \
-        == {"max_hypotheses", "cage", "hypothesis_timeout", "object_mass", "retry_failed",
-            "validate", "density", "score", "finish", "validation"}
+    assert type(grasp) is GraspConfig and grasp.planning.clearance == 0.02
+    assert cfg.run.max_hypotheses == 3 and cfg.test.cage is True
+    assert [f.name for f in fields(Procedure1Config)] == ["grasp", "finish", "test", "run"]
+    assert [f.name for f in fields(GraspConfig)] == ["loops", "planning", "plant", "simulation",
+                                                     "controller", "auto_grasp", "sampling"]
     doc = cfg.to_json()
-    assert tuple(doc["controller"]["weights"]) == ControllerParams().weights
-    assert doc["cage"] is True
+    assert tuple(doc["grasp"]["controller"]["weights"]) == ControllerParams().weights
+    assert doc["test"]["cage"] is True and doc["grasp"]["planning"]["clearance"] == 0.02
+
+
+def test_every_setting_has_one_name_alone_and_one_path():
+    """Each setting of a group may be named alone (the flat form of configs from before the
+    groups); the names are unique, and each leads to the field it names."""
+    from drake_holegrasp.config import flat_settings, setting
+
+    paths = flat_settings(Procedure1Config)
+    assert len(paths) == len(set(paths))
+    assert paths["max_edge"] == ("grasp", "loops", "max_edge")
+    assert paths["time_step"] == ("grasp", "plant", "time_step")
+    assert paths["max_hypotheses"] == ("run", "max_hypotheses")
+    config = Procedure1Config()
+    for name, path in paths.items():
+        value = config
+        for key in path:
+            value = getattr(value, key)
+        assert setting(config, name) == value, name
+        # and override sets exactly that field
+        if isinstance(value, float):
+            changed = override(config, **{name: value + 1.0})
+            assert setting(changed, name) == value + 1.0, name
+    with pytest.raises(TypeError, match="no setting max_edg; its settings are: "):
+        override(config, max_edg=0.1)
+    with pytest.raises(TypeError, match="set twice"):
+        override(config, run=config.run, max_hypotheses=3)
+
+
+def test_a_setting_reads_the_same_alone_or_in_its_group_and_is_refused_twice(tmp_path):
+    from drake_holegrasp.config import ConfigFileError, config_from_dict, load_config
+
+    nested = {"grasp": {"loops": {"max_edge": 0.03}, "plant": {"time_step": 0.004},
+                        "controller": {"gain": 0.1}}, "run": {"max_hypotheses": 2}}
+    flat = {"max_edge": 0.03, "time_step": 0.004, "controller": {"gain": 0.1},
+            "max_hypotheses": 2}
+    mixed = {"grasp": {"max_edge": 0.03, "plant": {"time_step": 0.004}},
+             "controller": {"gain": 0.1}, "max_hypotheses": 2}
+    built = [config_from_dict(doc, Procedure1Config) for doc in (nested, flat, mixed)]
+    assert built[0] == built[1] == built[2]
+    assert built[0] == override(Procedure1Config(), max_edge=0.03, time_step=0.004,
+                                controller=replace(ControllerParams(), gain=0.1),
+                                max_hypotheses=2)
+    path = tmp_path / "twice.yaml"
+    path.write_text("max_edge: 0.03\ngrasp:\n  loops:\n    max_edge: 0.04\n")
+    with pytest.raises(ConfigFileError) as err:
+        load_config(path, Procedure1Config)
+    message = str(err.value)
+    assert "\n" not in message and "max_edge is set twice" in message
+    assert "grasp.loops.max_edge" in message and "keep one" in message
 
 
 def test_a_config_file_round_trips_and_the_flags_given_override_it(tmp_path):
@@ -45,9 +95,9 @@ def test_a_config_file_round_trips_and_the_flags_given_override_it(tmp_path):
     from drake_holegrasp.config import load_config, save_config
     from drake_holegrasp.evaluation.protocols import ValidationParams
 
-    config = Procedure1Config(clearance=0.03, max_hypotheses=4, finish="controller",
-                              controller=replace(ControllerParams(), gain=0.04),
-                              validation=ValidationParams(escape_radius=0.2))
+    config = override(Procedure1Config(), clearance=0.03, max_hypotheses=4, finish="controller",
+                      controller=replace(ControllerParams(), gain=0.04),
+                      validation=ValidationParams(escape_radius=0.2))
     path = save_config(config, tmp_path / "run.yaml")
     assert load_config(path, Procedure1Config) == config
     # the file, then the options written on the command line on top of it
@@ -56,7 +106,7 @@ def test_a_config_file_round_trips_and_the_flags_given_override_it(tmp_path):
     args = build_parser().parse_args(argv)
     args.given = {"max_time", "out", "config"}
     got = run_config(args, procedure1=True)
-    assert got == replace(config, max_time=9.0)
+    assert got == override(config, max_time=9.0)
     # without a file every flag's value (and default) is the run's
     args = build_parser().parse_args(["hypotheses", "cup", "--out", str(tmp_path / "o")])
     assert run_config(args, procedure1=True) == Procedure1Config()
@@ -84,7 +134,8 @@ def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
     from drake_holegrasp.config import save_config
     from drake_holegrasp.objects import SamplingParams
 
-    config = GraspConfig(max_time=0.5, clearance=0.07, sampling=SamplingParams(900, 0.002, 3))
+    config = override(GraspConfig(), max_time=0.5, clearance=0.07,
+                      sampling=SamplingParams(900, 0.002, 3))
     path = save_config(config, tmp_path / "run.yaml")
     out = tmp_path / "grasp.json"
     assert main(["grasp", "cup", "--segment", "0", "--config", str(path), "--json",
@@ -93,7 +144,8 @@ def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
 
     doc = json.loads(out.read_text())
     recorded = doc["config"]
-    assert recorded["max_time"] == 0.5 and recorded["clearance"] == 0.07
+    assert recorded["simulation"]["max_time"] == 0.5
+    assert recorded["planning"]["clearance"] == 0.07
     # the file's sampling, with the seed written on the command line on top
     assert recorded["sampling"] == {"points": 900, "noise": 0.002, "seed": 4}
     assert doc["input"]["points"] == 900 and doc["input"]["seed"] == 4
@@ -147,7 +199,7 @@ def test_bad_controller_settings_are_named():
     with pytest.raises(ValueError, match="5 entries"):
         ControllerParams(weights=(1.0, 2.0))
     with pytest.raises(ValueError, match="start_mode must be 'paper' or 'sampled'"):
-        GraspConfig(start_mode="random")
+        override(GraspConfig(), start_mode="random")
 
 
 def test_every_experiment_starts_from_a_base_config():
@@ -171,10 +223,10 @@ def test_a_scenario_file_names_its_scenarios_and_refuses_an_unknown_one(tmp_path
     path = tmp_path / "scenarios.yaml"
     path.write_text("quick:\n  max_time: 5\n  controller: {gain: 0.1}\nslow: {max_time: 50}\n")
     quick = load_config(path, scenario_name="quick")
-    assert quick.max_time == 5 and quick.controller.gain == 0.1
+    assert quick.simulation.max_time == 5 and quick.controller.gain == 0.1
     assert quick.controller.delta == GraspConfig().controller.delta  # left out: the default
-    base = GraspConfig(clearance=0.07)
-    assert load_config(path, scenario_name="slow", defaults=base).clearance == 0.07
+    base = override(GraspConfig(), clearance=0.07)
+    assert load_config(path, scenario_name="slow", defaults=base).planning.clearance == 0.07
     with pytest.raises(ConfigFileError, match="no scenario 'fast'; its scenarios are: quick, slow"):
         load_config(path, scenario_name="fast")
 
@@ -191,14 +243,14 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     from drake_holegrasp.objects.sampling import SamplingParams
 
     sampling = SamplingParams(1000, 0.0, 2)
-    ours = Procedure1Config(max_hypotheses=3, cage=True, sampling=sampling)
+    ours = override(Procedure1Config(), max_hypotheses=3, cage=True, sampling=sampling)
     topological = replace(ours, finish="controller")
-    approach = straight_finish(topological)
+    approach = replace(topological, grasp=straight_finish(topological.grasp))
     assert method_configs(3, True, 5, sampling) == {
         "ours": ours, "topological": topological,
-        "paper": replace(topological, controller=CONTROLLERS["paper"]),
+        "paper": override(topological, controller=CONTROLLERS["paper"]),
         "approach-and-close": approach,
-        "sampled-power": replace(approach, start_mode="sampled", start_seed=5)}
+        "sampled-power": override(approach, start_mode="sampled", start_seed=5)}
     for row in ABLATION_ROWS:
-        assert row_config(row, ours) == replace(ours, controller=CONTROLLERS[row],
-                                                finish="controller"), row
+        assert row_config(row, ours) == override(ours, controller=CONTROLLERS[row],
+                                                 finish="controller"), row

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from drake_holegrasp.config import override
 from drake_holegrasp.grasping.distance import closest_points_on_triangles, mesh_distance_field
 from drake_holegrasp.grasping.task_map import COLLISION_INFLUENCE, collision_potential
 from drake_holegrasp.hand.layout import COLLISION_SAMPLES, SAMPLE_SPACING
@@ -168,6 +169,6 @@ def test_view_potential_is_the_clouds_own_unsigned_surface():
     assert np.median(in_d) == pytest.approx(-0.002, abs=5e-4)
     assert np.median(view.evaluate(surface - 0.002 * normal)[0]) == pytest.approx(0.002, abs=1e-3)
     with pytest.raises(ValueError, match="potential_surface"):
-        GraspConfig(potential_surface="camera")
+        override(GraspConfig(), potential_surface="camera")
     with pytest.raises(ValueError, match="potential surface"):
         potential_field(cloud, mesh, "camera")

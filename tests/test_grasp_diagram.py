@@ -12,6 +12,7 @@ import trimesh
 from conftest import fixture_cloud
 from pydrake.systems.analysis import Simulator
 
+from drake_holegrasp.config import override
 from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
 from drake_holegrasp.diagrams.grasp_run import grasp_object, run_grasp
 from drake_holegrasp.grasping.distance import delaunay_surface
@@ -19,7 +20,7 @@ from drake_holegrasp.grasping.planning import best_segment
 from drake_holegrasp.hand.planning import plan_loop_segments
 from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.systems import LoopSet
-from drake_holegrasp.topology import Loop, compute_loop_set, gauss_linking
+from drake_holegrasp.topology import Loop, LoopSettings, compute_loop_set, gauss_linking
 
 
 def _bar_setup():
@@ -63,12 +64,13 @@ def test_hand_systems_update_at_the_plant_step_unless_told():
                 for name in ("jt_controller", "auto_grasp", "torque_switch")}
 
     default = GraspConfig()
-    assert periods(default) == {"jt_controller": default.control_period,
-                                "auto_grasp": default.time_step,
-                                "torque_switch": default.time_step}
-    old = replace(default, motor_period=0.004,
-                  auto_grasp=replace(AutoGraspParams(), period=0.005))
-    assert periods(old) == {"jt_controller": default.control_period, "auto_grasp": 0.005,
+    assert periods(default) == {"jt_controller": default.simulation.control_period,
+                                "auto_grasp": default.plant.time_step,
+                                "torque_switch": default.plant.time_step}
+    old = override(default, motor_period=0.004,
+                   auto_grasp=replace(AutoGraspParams(), period=0.005))
+    assert periods(old) == {"jt_controller": default.simulation.control_period,
+                            "auto_grasp": 0.005,
                             "torque_switch": 0.004}
 
 
@@ -201,7 +203,7 @@ def test_the_diagrams_loop_extractor_finds_the_loops_it_was_given():
     # computed with (here the tear filter of a large, sparse cup).
     mesh = make_object("cup", 1.4)
     pts = fixture_cloud("cup_140_1000.npy")
-    loops = compute_loop_set(pts, min_persistence=1.6)
+    loops = compute_loop_set(pts, LoopSettings(min_persistence=1.6))
     g = build_grasp_diagram(pts, mesh, 0, 0, loops=loops)
     ctx = g.diagram.CreateDefaultContext()
     g.prepare(ctx, 0, 0)  # fixes the point cloud input, among others

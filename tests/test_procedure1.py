@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 from conftest import assert_plot, assert_recording
 
-from drake_holegrasp.config import GraspConfig
+from drake_holegrasp.config import GraspConfig, override
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.grasping.hypotheses import graspable_loops
 from drake_holegrasp.objects import make_object, sample_surface
 from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
 from drake_holegrasp.runs.executors import ProcessExecutor, SerialExecutor
 
-CONFIG = Procedure1Config(max_hypotheses=3, max_time=15.0)
+CONFIG = override(Procedure1Config(), max_hypotheses=3, max_time=15.0)
 
 
 @pytest.fixture(scope="module")
@@ -91,12 +91,13 @@ def test_resume_skips_finished_hypotheses(torus, serial_run, tmp_path):
 
 def test_hand_size_rule():
     config = GraspConfig()
-    v = graspable_loops([0.05, 0.2], config.min_loop_length,
-                        finger_thickness=config.finger_thickness)
+    planning = config.planning
+    v = graspable_loops([0.05, 0.2], planning.min_loop_length,
+                        finger_thickness=planning.finger_thickness)
     assert not v[0].accepted and "too short" in v[0].reason and v[1].accepted
     # the BH8-280's fingers are 18 mm thick (its public data): loops under pi x 36 mm go
-    assert config.finger_thickness == pytest.approx(0.018)
-    assert config.min_loop_length == pytest.approx(np.pi * 0.036)
+    assert planning.finger_thickness == pytest.approx(0.018)
+    assert planning.min_loop_length == pytest.approx(np.pi * 0.036)
 
 
 def test_report_numbers_come_from_the_results(tmp_path):
@@ -128,15 +129,15 @@ def test_linking_vs_caging_precision_recall():
 
 
 def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_path):
-    from dataclasses import replace
 
     pts, mesh = torus
     _, out = serial_run
     for name in ("hypotheses.jsonl", "run_setup.json"):
         (tmp_path / name).write_text((out / name).read_text())
     counter = CountingExecutor()
-    with pytest.raises(ValueError, match=r"grasp\.time_step: 0\.01 -> 0\.008.*another --out"):
-        run_procedure1(pts, mesh, tmp_path, config=replace(CONFIG, time_step=0.008),
+    with pytest.raises(ValueError,
+                       match=r"grasp\.plant\.time_step: 0\.01 -> 0\.008.*another --out"):
+        run_procedure1(pts, mesh, tmp_path, config=override(CONFIG, time_step=0.008),
                        executor=counter, progress=False)
     with pytest.raises(ValueError, match="object_sha1"):  # another cloud of the same mesh
         run_procedure1(pts + 1e-4, mesh, tmp_path, config=CONFIG, executor=counter, progress=False)
@@ -150,7 +151,6 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
     # pybullet's torus (a 7.4 cm tube round a 7.7 cm hole): every approach of the paper,
     # from outside in the segment's plane, crosses the tube. A quarter turn about the
     # segment comes along the torus's axis instead, and the fingers go through the hole.
-    from dataclasses import replace
 
     from drake_holegrasp.grasping.planning import FALLBACK_APPROACHES
     from drake_holegrasp.objects import resolve_input
@@ -158,10 +158,11 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
-    paper_plan = plan_procedure1(src.points, replace(CONFIG, max_edge=0.04))
+    paper_plan = plan_procedure1(src.points, override(CONFIG, max_edge=0.04))
     assert paper_plan.tasks == [] and paper_plan.records
     assert all("obstructed" in r.reason for r in paper_plan.records)
-    config = Procedure1Config(max_hypotheses=1, approach_fallback=True, max_edge=0.04)
+    config = override(Procedure1Config(), max_hypotheses=1, approach_fallback=True,
+                      max_edge=0.04)
     result = run_procedure1(src.points, src.mesh, tmp_path, config=config, workers=1,
                             progress=False)
     (grasp,) = result.simulated
@@ -212,15 +213,14 @@ def test_ranking_puts_the_highest_escape_load_first_then_the_highest_gli():
 
 
 def test_the_controller_finish_runs_one_grasp_and_best_of_needs_the_score(torus, tmp_path):
-    from dataclasses import replace
 
     pts, mesh = torus
-    config = replace(CONFIG, max_hypotheses=1, finish="controller", score=False)
+    config = override(CONFIG, max_hypotheses=1, finish="controller", score=False)
     result = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False)
     (r,) = result.simulated
     assert r.finish == "controller" and r.escape_load is None and r.alternative is None
     assert "escape_load" not in r.to_json() and "alternative" not in r.to_json()
     with pytest.raises(ValueError, match="score=True"):
-        replace(CONFIG, score=False)
+        override(CONFIG, score=False)
     with pytest.raises(ValueError, match="best-of, controller"):
-        replace(CONFIG, finish="squeeze")
+        override(CONFIG, finish="squeeze")

@@ -14,6 +14,7 @@ import time
 import numpy as np
 import pytest
 
+from drake_holegrasp.config import override
 from drake_holegrasp.errors import RunFolderError
 from drake_holegrasp.evaluation.records import HypothesisRecord
 from drake_holegrasp.runs.folder import run_setup
@@ -199,12 +200,41 @@ def test_a_resumed_run_with_another_escape_radius_is_refused(tmp_path):
 
     def setup(config):
         cloud = np.zeros((4, 3))
-        return run_setup(config.grasp.to_json(), config.cage, None, cloud, vertices=cloud,
+        return run_setup(config.grasp.to_json(), config.test.cage, None, cloud, vertices=cloud,
                          faces=np.zeros((1, 3), int), procedure=config.procedure_settings())
 
     first = Procedure1Config()
     with RunStore(tmp_path, setup(first)) as store:
         store.add(HypothesisRecord("L00S000", 0, 0, False, reason="test"))
-    other = Procedure1Config(validation=ValidationParams(escape_radius=0.2))
+    other = override(Procedure1Config(), validation=ValidationParams(escape_radius=0.2))
     with pytest.raises(RunFolderError, match="escape_radius: 0.15 -> 0.2"):
         RunStore(tmp_path, setup(other))
+
+
+def test_a_folder_recorded_before_the_settings_had_groups_resumes_and_compares(tmp_path):
+    """A run set-up stored flat (``max_edge`` beside ``controller``, as folders from before
+    the groups hold it) is read in today's form: the same settings resume, another value of
+    a setting that moved into a group is still refused, by its path."""
+    from dataclasses import asdict, fields
+
+    from drake_holegrasp.config import GraspConfig
+
+    def flat(config: GraspConfig) -> dict:
+        doc = {}
+        for f in fields(config):
+            value = getattr(config, f.name)
+            doc.update(asdict(value) if f.metadata.get("group") else {f.name: value})
+        return json.loads(json.dumps(doc, default=asdict))
+
+    def setup(grasp: dict) -> dict:
+        return run_setup(grasp, False, None, np.zeros((3, 3)), vertices=np.zeros((3, 3)),
+                         faces=np.zeros((1, 3), dtype=int))
+
+    config = GraspConfig()
+    assert "max_edge" in flat(config) and "loops" not in flat(config)
+    with RunStore(tmp_path, setup(flat(config))) as store:
+        store.add(_rec(0))
+    with RunStore(tmp_path, setup(config.to_json())) as store:  # today's form: resumes
+        assert list(store.records()) == ["L00S000"]
+    with pytest.raises(RunFolderError, match=r"grasp\.loops\.max_edge: spacing -> 0\.03"):
+        RunStore(tmp_path, setup(override(config, max_edge=0.03).to_json()))

@@ -24,7 +24,7 @@ from drake_holegrasp.systems import (
     TopologyCoordinates,
     to_point_cloud,
 )
-from drake_holegrasp.topology import compute_loops, gauss_linking, port_points
+from drake_holegrasp.topology import LoopSettings, compute_loops, gauss_linking, port_points
 
 LOOP = np.array([[0.0, -0.1, 0.3], [0.0, 0.1, 0.3], [0.0, 0.1, 0.6], [0.0, -0.1, 0.6]])
 
@@ -44,7 +44,7 @@ def test_loop_extractor_filters_non_finite_points():
     pts = torus_points(1500, 0.08, 0.012, seed=1)
     with_inf = np.vstack([pts, np.full((50, 3), np.inf)])
     cloud = to_point_cloud(with_inf)
-    system = LoopExtractor(max_edge=0.03)
+    system = LoopExtractor(LoopSettings(max_edge=0.03))
     ctx = system.CreateDefaultContext()
     system.get_input_port().FixValue(ctx, AbstractValue.Make(cloud))
     out: LoopSet = system.get_output_port().Eval(ctx)

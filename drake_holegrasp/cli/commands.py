@@ -6,10 +6,9 @@ import argparse
 import json
 import math
 import time
-from dataclasses import replace
 from pathlib import Path
 
-from ..config import GraspConfig
+from ..config import GraspConfig, override, setting
 from ..evaluation.ranking import ranked
 from ..objects.cache import write_atomically
 from ..provenance import provenance
@@ -32,7 +31,7 @@ def cmd_loops(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     config, src = configured_source(args, loops_only=True)
     t1 = time.perf_counter()
-    result = compute_loops(src.points, **config.loop_options())
+    result = compute_loops(src.points, **config.loops.options())
     result.timings["input"] = t1 - t0
     doc = result.to_json()
     doc["input"] = input_doc(src, args)
@@ -79,13 +78,14 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
     from ..grasping.planning import best_segment
     from ..hand.planning import plan_loop_segments
 
-    if args.segment is not None and not config.approach_fallback:
+    planning = config.planning
+    if args.segment is not None and not planning.approach_fallback:
         return args.segment, 0.0
     vertices, triangles = delaunay_surface(src.points, args.max_edge)
     plans = plan_loop_segments(src.points, loops, args.loop, (vertices, triangles),
-                               clearance=config.clearance,
-                          standoff=config.standoff, params=config.controller,
-                          approach_fallback=config.approach_fallback)
+                               clearance=planning.clearance, standoff=planning.standoff,
+                               params=config.controller,
+                               approach_fallback=planning.approach_fallback)
     plan = best_segment(plans) if args.segment is None else plans[args.segment]
     if args.segment is None:
         print(f"segment {plan.segment} of {n_seg} chosen (approach clearance "
@@ -103,8 +103,8 @@ def configured_source(args: argparse.Namespace, procedure1: bool = False, *,
     config = run_config(args, procedure1, loops_only=loops_only)
     src = resolve_source(args)
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    return replace(config, max_edge=args.max_edge,
-                   sampling=None if src.kind == "points" else config.sampling), src
+    return override(config, max_edge=args.max_edge,
+                    sampling=None if src.kind == "points" else setting(config, "sampling")), src
 
 
 def cmd_grasp(args: argparse.Namespace) -> int:
@@ -113,7 +113,7 @@ def cmd_grasp(args: argparse.Namespace) -> int:
     from ..topology import compute_loop_set
 
     config, src = configured_source(args)
-    loops = compute_loop_set(src.points, **config.loop_options())
+    loops = compute_loop_set(src.points, config.loops)
     if not loops.loops:
         raise HolegraspError(
             f"no loop to grasp: the complex has Betti numbers {list(loops.betti)}; "
@@ -160,7 +160,7 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     from ..procedure1 import record_best, run_procedure1
 
     config, src = configured_source(args, procedure1=True)
-    config = replace(config, object_mass=src.mass)
+    config = override(config, object_mass=src.mass)
     out = Path(args.out)
     with engine(args) as executor:
         mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings

@@ -12,13 +12,7 @@ from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
-from ..topology import (
-    DEFAULT_MAX_EDGE,
-    MAX_EDGE_MODES,
-    HolegraspError,
-    resolve_max_edge,
-    validate_points,
-)
+from ..topology import MAX_EDGE_MODES, HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
 
 DEFAULTS = GraspConfig()
@@ -131,7 +125,7 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 def add_sampling_args(p: argparse.ArgumentParser) -> None:
     """The options of how an input is read, sampled and turned into loops."""
-    p.add_argument("--max-edge", type=_max_edge, default=DEFAULT_MAX_EDGE,
+    p.add_argument("--max-edge", type=_max_edge, default=DEFAULTS.loops.max_edge,
                    help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
                    "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
                    "nearest neighbour, "
@@ -160,10 +154,11 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--strict-paths", action="store_true",
                    help="refuse a .sdf / .urdf model whose meshes lie outside its folder and "
                    "its packages (by default they are read, with a warning)")
-    p.add_argument("--min-persistence", type=_number, default=None, metavar="RATIO",
+    p.add_argument("--min-persistence", type=_number, default=DEFAULTS.loops.min_persistence,
+                   metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO (an expert "
                    "override; default: none)")
-    p.add_argument("--holes", choices=HOLE_MODES, default="holes",
+    p.add_argument("--holes", choices=HOLE_MODES, default=DEFAULTS.loops.holes,
                    help="holes (default): keep the loops round a hole, dropping the tears of "
                    "a sparse surface by the empty-disc test; all: every class of H1")
     p.add_argument("--keep-voids", action="store_true",
@@ -234,7 +229,7 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
     """
     from dataclasses import replace
 
-    from ..config import load_config
+    from ..config import load_config, override, setting
 
     if procedure1:
         from ..procedure1 import Procedure1Config as cls
@@ -254,20 +249,22 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
 
     settings = {k: get(args) for k, (dest, get) in flags.items() if applies(dest)}
     sampled = {k: getattr(args, k) for k in ("points", "noise", "seed") if applies(k)}
-    settings["sampling"] = replace(base.sampling or SamplingParams(), **sampled)
-    merged = {**{k: getattr(base, k) for k in flags}, **settings}
+    settings["sampling"] = replace(setting(base, "sampling") or SamplingParams(), **sampled)
+    merged = {**{k: setting(base, k) for k in flags}, **settings}
     if procedure1 and merged["finish"] == "best-of" and not merged["score"]:
         raise HolegraspError("--no-score needs --finish controller: the best-of finish "
                              "chooses between two grasps by their escape load")
-    config = replace(base, **settings)
-    shortest = config.settle_time + config.control_period
-    if config.max_time < shortest:
-        raise HolegraspError(f"--max-time {config.max_time:g} s is shorter than the hand's "
-                             f"settling ({config.settle_time:g} s) and one control step: "
-                             f"give at least {shortest:g} s (default {DEFAULTS.max_time:g})")
-    args.max_edge = config.max_edge
-    args.points, args.noise, args.seed = (config.sampling.points, config.sampling.noise,
-                                          config.sampling.seed)
+    config = override(base, **settings)
+    sim = setting(config, "simulation")
+    shortest = sim.settle_time + sim.control_period
+    if sim.max_time < shortest:
+        raise HolegraspError(f"--max-time {sim.max_time:g} s is shorter than the hand's "
+                             f"settling ({sim.settle_time:g} s) and one control step: "
+                             f"give at least {shortest:g} s "
+                             f"(default {DEFAULTS.simulation.max_time:g})")
+    args.max_edge = setting(config, "max_edge")
+    sampling = setting(config, "sampling")
+    args.points, args.noise, args.seed = sampling.points, sampling.noise, sampling.seed
     return config
 
 
@@ -343,10 +340,11 @@ def add_config_args(p: argparse.ArgumentParser) -> None:
 def add_run_args(p: argparse.ArgumentParser) -> None:
     """The settings of a simulated grasp run (defaults from GraspConfig)."""
     add_config_args(p)
-    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.clearance,
+    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.planning.clearance,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
-    p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.max_time,
-                   help=f"simulated-time limit per grasp (s, default {DEFAULTS.max_time:g})")
+    p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.simulation.max_time,
+                   help=f"simulated-time limit per grasp (s, default "
+                        f"{DEFAULTS.simulation.max_time:g})")
     p.add_argument("--approach-fallback", action="store_true",
                    help="where the paper's approach to a segment is obstructed, approach it "
                    "from the freest of three other directions in the segment's plane")

@@ -31,7 +31,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from ..objects.in_plant import add_mesh_object
 from ..systems import LoopExtractor, LoopSet, cloud_points, to_point_cloud
-from ..topology import DEFAULT_MAX_EDGE
+from ..topology import DEFAULT_MAX_EDGE, LoopSettings
 
 RENDERER = "holegrasp_vtk"
 
@@ -130,7 +130,7 @@ def _view_diagram(mesh, camera, width, height, fov_y, sigma, max_points, seed,
     builder.Connect(to_cloud.point_cloud_output_port(), noise.get_input_port())
     extractor = None
     if max_edge is not None:
-        extractor = builder.AddSystem(LoopExtractor(max_edge))
+        extractor = builder.AddSystem(LoopExtractor(LoopSettings(max_edge=max_edge)))
         builder.Connect(noise.get_output_port(), extractor.get_input_port())
     return builder, to_cloud, noise, extractor
 

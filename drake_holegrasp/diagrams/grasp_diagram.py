@@ -42,7 +42,7 @@ from ..systems import (
     TorqueSwitch,
     to_point_cloud,
 )
-from ..topology import LoopSet, compute_loop_set
+from ..topology import LoopSet, LoopSettings, compute_loop_set
 from ..viz.curve_drawing import ControlCurveDrawer, draw_target
 from ..viz.meshcat_draw import draw_points, look_at
 from .scene import make_hand_scene
@@ -96,7 +96,7 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, obj
                           *, potential: MeshDistanceField, config: GraspConfig | None = None,
                           loops: LoopSet | None = None, target: tuple[int, int] = (0, 0),
                           refined: bool = False,
-                          loop_options: dict | None = None) -> TopologicalGrasp:
+                          loop_settings: LoopSettings | None = None) -> TopologicalGrasp:
     """Add the paper's grasp chain for ``hand`` and ``object_body`` to a builder, wired.
 
     The plant must be finalised, with the hand added by ``hand.add_barrett_hand``. The
@@ -112,12 +112,12 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, obj
             ``grasping.object_distance(mesh)``).
         config: the run's settings (GraspConfig() if None).
         loops: the loops to grasp, fed to the SegmentSelector directly (e.g. a given bar);
-            None: a LoopExtractor with ``config.loop_options()`` finds them from the cloud
+            None: a LoopExtractor with ``config.loops`` finds them from the cloud
             on :attr:`TopologicalGrasp.point_cloud`.
         target: the (loop, segment) the SegmentSelector selects by default.
         refined: target segments of the refined loop instead of the exact one.
-        loop_options: the LoopExtractor's options (None: ``config.loop_options()``), e.g.
-            ``LoopSet.options()`` of loops computed before, so it finds the same ones.
+        loop_settings: the LoopExtractor's settings (None: ``config.loops``), e.g. the
+            ``LoopSet.settings`` of loops computed before, so it finds the same ones.
     Returns:
         The systems and their ports.
     """
@@ -125,7 +125,7 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, obj
     periods = config.periods(plant.time_step())
     p0 = config.controller.initial_state()
     extractor, loop_port = _add_loop_source(builder, loops,
-                                            loop_options or config.loop_options())
+                                            loop_settings or config.loops)
 
     def add(system, name):
         builder.AddSystem(system).set_name(name)
@@ -173,10 +173,10 @@ def _connect_chain(builder, plant, hand: BarrettHand, grasp: TopologicalGrasp) -
             plant.get_desired_state_input_port(hand.instance))
 
 
-def _add_loop_source(builder, loops: LoopSet | None, options: dict):
+def _add_loop_source(builder, loops: LoopSet | None, settings: LoopSettings):
     """(LoopExtractor or None, the port the loops come from)."""
     if loops is None:
-        extractor = builder.AddSystem(LoopExtractor(**options))
+        extractor = builder.AddSystem(LoopExtractor(settings))
         extractor.set_name("loop_extractor")
         return extractor, extractor.GetOutputPort("loops")
     given = builder.AddSystem(ConstantValueSource(AbstractValue.Make(loops)))
@@ -296,16 +296,17 @@ class GraspDiagram:
     def _start_pose(self, frame: SegmentFrame, loop: int, segment: int) -> StartPose:
         """The paper's start pose, or the sampled power-grasp baseline's (seeded per
         hypothesis) toward the surface point nearest the segment's midpoint."""
-        config = self.config
-        if config.start_mode == "paper":
-            return plan_start(frame, config.standoff, config.controller)
+        config, planning = self.config, self.config.planning
+        if planning.start_mode == "paper":
+            return plan_start(frame, planning.standoff, config.controller)
         d, grad = self.potential.evaluate(frame.midpoint[None])
         if np.linalg.norm(grad[0]) > 0:
             surface, outward = frame.midpoint - d[0] * grad[0], grad[0]
         else:  # the midpoint is off the surface's band: approach it as the paper does
             surface, outward = frame.midpoint, -frame.v1
-        rng = np.random.default_rng([config.start_seed, loop, segment])
-        return sampled_start_pose(surface, outward, palm_height(), config.standoff, rng=rng)
+        rng = np.random.default_rng([planning.start_seed, loop, segment])
+        return sampled_start_pose(surface, outward, palm_height(), planning.standoff,
+                                  rng=rng)
 
 
 def build_grasp_diagram(
@@ -340,19 +341,20 @@ def build_grasp_diagram(
             None (default): no logs, which evaluate the task map and GLI at each sample.
     """
     config = config or GraspConfig()
-    loops = loops if loops is not None else compute_loop_set(points, **config.loop_options())
-    start = plan_start(loop_segment_frame(loops, loop, segment, refined=refined), config.standoff,
-                       config.controller)
+    loops = loops if loops is not None else compute_loop_set(points, config.loops)
+    start = plan_start(loop_segment_frame(loops, loop, segment, refined=refined),
+                       config.planning.standoff, config.controller)
     scene = make_hand_scene(start=RigidTransform(start.matrix()), object_mesh=object_mesh,
-                            time_step=config.time_step, meshcat=meshcat,
+                            plant=config.plant, meshcat=meshcat,
                             p_initial=config.controller.initial_state())
     b, plant = scene.builder, scene.plant
-    potential = potential_field(points, object_mesh, config.potential_surface, config.max_edge)
+    potential = potential_field(points, object_mesh, config.simulation.potential_surface,
+                                config.loops.max_edge)
     # the extractor finds the loops with the options they were computed with
     grasp = add_topological_grasp(b, plant, scene.hand, scene.object_body, potential=potential,
                                   config=config, loops=None if extract_loops else loops,
                                   target=(loop, segment), refined=refined,
-                                  loop_options=loops.options())
+                                  loop_settings=loops.settings)
     drawer = None if meshcat is None else _add_drawer(scene, points)
     if grasp.point_cloud is not None:
         b.ExportInput(grasp.point_cloud, "point_cloud")

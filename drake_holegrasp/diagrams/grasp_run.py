@@ -123,7 +123,7 @@ def run_grasp(
         loop, segment: the target.
         record_html: write a Meshcat recording here (offline HTML); the diagram must have
             been built with a Meshcat.
-        max_time: simulated-time limit (s); None: the diagram's ``config.max_time``.
+        max_time: simulated-time limit (s); None: the diagram's ``config.simulation.max_time``.
         approach: angle (rad) about the segment's tangent, 0 the paper's (SegmentPlan's).
         start: a start pose of one's own instead of the planned one (GraspDiagram.prepare).
     """
@@ -134,7 +134,7 @@ def run_grasp(
         raise ValueError("this diagram was built without a Meshcat; it cannot record")
     t_wall = time.perf_counter()
     g = diagram
-    max_time = g.config.max_time if max_time is None else max_time
+    max_time = g.config.simulation.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
     frame, start = g.prepare(root, loop, segment, approach=approach, start=start)
@@ -143,7 +143,7 @@ def run_grasp(
         g.scene.visualizer.DeleteRecording()
         g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
     simulator.Initialize()
-    converged_at, t = _advance(g, simulator, max_time, g.config.settle_time)
+    converged_at, t = _advance(g, simulator, max_time, g.config.simulation.settle_time)
     t_sim = time.perf_counter()
     if record_html:
         _write_recording(g, record_html)

@@ -1,28 +1,25 @@
 """A MultibodyPlant scene: the Barrett hand, an object, optional floor, Meshcat.
 
-One function builds the plant the way every simulation here needs it:
-discrete SAP (couplers and PD actuators), hydroelastic-only contact (every
-hand geometry compliant, the object rigid-hydroelastic with its real shape).
+One function builds the plant the way every simulation here needs it, from a
+``config.PlantSettings`` applied as Drake's ``MultibodyPlantConfig``: by default discrete SAP
+(couplers and PD actuators), hydroelastic-only contact (every hand geometry compliant, the
+object rigid-hydroelastic with its real shape).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import trimesh
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role, SceneGraph
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import (
-    AddMultibodyPlantSceneGraph,
-    ContactModel,
-    DiscreteContactApproximation,
-    MultibodyPlant,
-)
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 
-from ..config import DEFAULT_TIME_STEP
+from ..config import PlantSettings
 from ..hand.plant import BarrettHand, add_barrett_hand
 from ..objects.in_plant import add_floor, add_mesh_object
+from ..objects.mass import DEFAULT_DENSITY
 from ..systems.torque_switch import TorqueSwitch
 
 
@@ -46,11 +43,11 @@ def make_hand_scene(
     object_pose: RigidTransform | None = None,
     object_welded: bool = True,
     floor_height: float | None = None,
-    time_step: float = DEFAULT_TIME_STEP,
+    plant: PlantSettings | None = None,
     meshcat: Meshcat | None = None,
     builder: DiagramBuilder | None = None,
     object_mu: float = 0.6,
-    object_density: float = 600.0,
+    object_density: float = DEFAULT_DENSITY,
     object_gravity: bool = True,
     p_initial=None,
 ) -> HandScene:
@@ -62,7 +59,7 @@ def make_hand_scene(
         object_pose: X_WO.
         object_welded: weld the object (the paper's setting) or leave it free.
         floor_height: add a compliant floor with its top at this height.
-        time_step: the plant's discrete step (s).
+        plant: the plant's settings (None: ``PlantSettings()``).
         meshcat: if given, a MeshcatVisualizer (illustration role) is added.
         builder: an existing builder to add to.
         object_mu: the object's friction coefficient; contact friction combines as
@@ -73,9 +70,8 @@ def make_hand_scene(
         p_initial: (10,) the hand's default p (zeros: a flat, open hand at the start).
     """
     builder = builder or DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step)
-    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
-    plant.set_contact_model(ContactModel.kHydroelastic)
+    settings = plant or PlantSettings()
+    plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(**asdict(settings)), builder)
     hand = add_barrett_hand(plant, start, p_initial=p_initial)
     body = None
     if object_mesh is not None:

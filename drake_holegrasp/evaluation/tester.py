@@ -29,10 +29,11 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..config import PlantSettings
 from ..diagrams.scene import make_hand_scene
 from ..hand.layout import MOTOR_INDEX
 from ..hand.plant import BarrettHand, final_grasp
-from ..objects.mass import mass_properties
+from ..objects.mass import DEFAULT_DENSITY, mass_properties
 from ..topology.linking import gauss_linking
 from .protocols import (
     Fingers,
@@ -147,7 +148,7 @@ class GraspTester:
         time_step: the plant's step (s) for every protocol; None: each protocol's own.
     """
 
-    def __init__(self, object_mesh: trimesh.Trimesh, *, density: float = 600.0,
+    def __init__(self, object_mesh: trimesh.Trimesh, *, density: float = DEFAULT_DENSITY,
                  mass: float | None = None, time_step: float | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
         self._setups: dict[tuple, _Setup] = {}
@@ -165,7 +166,7 @@ class GraspTester:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
                                     object_welded=False, object_density=key[2],
                                     object_mu=protocol.mu, object_gravity=False,
-                                    time_step=key[1])
+                                    plant=PlantSettings(time_step=key[1]))
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
             scene.builder.Connect(source.GetOutputPort("spatial_forces"),

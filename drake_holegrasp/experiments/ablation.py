@@ -9,12 +9,11 @@ The table is read back from the result files.
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from ..config import load_config
+from ..config import load_config, override
 from ..evaluation.records import HypothesisRecord
 from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
@@ -65,7 +64,7 @@ def controller_ablation(out: str | Path, *, objects=("chair", "scissors", "doubl
     for name in objects:
         mesh = make_object(name)
         clouds[name] = (sample_surface(mesh, points, noise, seed), mesh)
-    defaults = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+    defaults = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                        sampling=SamplingParams(points, noise, seed))
     for row in rows:
         config = row_config(row, defaults)

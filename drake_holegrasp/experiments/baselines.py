@@ -22,12 +22,11 @@ Every figure in the report is read back from the result files.
 from __future__ import annotations
 
 import json
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from ..config import load_config
+from ..config import load_config, override
 from ..evaluation.ranking import hold_rank, ranked
 from ..evaluation.records import HypothesisRecord
 from ..evaluation.results import CageTest
@@ -54,11 +53,11 @@ def method_configs(max_hypotheses: int | None, cage: bool, seed: int = 0,
     the named scenarios of :data:`~.methods.SCENARIOS`, applied to ``base`` (None: the
     defaults) with these hypotheses, cage test and sampling; the sampled starts use
     ``seed``."""
-    defaults = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+    defaults = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                        sampling=sampling or SamplingParams())
     configs = {m: load_config(SCENARIOS, Procedure1Config, scenario_name=m, defaults=defaults)
                for m in PROCEDURE_METHODS}
-    configs["sampled-power"] = replace(configs["sampled-power"], start_seed=seed)
+    configs["sampled-power"] = override(configs["sampled-power"], start_seed=seed)
     return configs
 
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -27,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from ..config import override  # noqa: E402
 from ..errors import UnknownObjectError, one_line  # noqa: E402
 from ..evaluation.ranking import ranked  # noqa: E402
 from ..evaluation.records import HypothesisRecord  # noqa: E402
@@ -210,7 +211,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, validate=True,
+    config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, validate=True,
                      retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
                      sampling=SamplingParams(points, noise, seed))
     objects = [o for o in benchmark_objects() if names is None or o.name in names]
@@ -226,7 +227,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
             cloud = sample_surface(mesh, points, noise, seed)
             planned.append(_Planned(obj.name, obj, mesh, cloud,
                                     plan_procedure1(cloud, config, obj.name),
-                                    mass_properties(mesh, config.density)))
+                                    mass_properties(mesh, config.test.density)))
         except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
             log.warning("%s: not run: %s", obj.name, one_line(exc))
             rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
@@ -294,7 +295,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"{len(summary['packages'])} packages", "",
              provenance_line(), "",
              f"Procedure 1 at default settings, {points} points with {noise * 100:.1f} cm "
-             f"noise (seed {seed}), at most {config.max_hypotheses} hypotheses per object; "
+             f"noise (seed {seed}), at most {config.run.max_hypotheses} hypotheses per object; "
              f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
              "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
              "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "

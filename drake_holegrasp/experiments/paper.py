@@ -11,13 +11,14 @@ from __future__ import annotations
 import json
 import logging
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+from ..config import override  # noqa: E402
 from ..grasping.task_map import CONTROLLERS, ControllerParams  # noqa: E402
 from ..objects import (  # noqa: E402
     THIRD_PARTY_OBJECTS,
@@ -90,7 +91,7 @@ def _run_specs(specs: list[ExperimentSpec], out: Path, workers: int, config: Pro
         mesh = spec.mesh()
         pts = sample_surface(mesh, spec.points, spec.noise, seed)
         t0 = time.perf_counter()
-        run = replace(config, sampling=SamplingParams(spec.points, spec.noise, seed))
+        run = override(config, sampling=SamplingParams(spec.points, spec.noise, seed))
         result = run_procedure1(pts, mesh, sub, config=run, workers=workers, label=spec.label)
         if recordings:
             record_best(pts, mesh, result, sub, count=recordings, config=run)
@@ -143,7 +144,7 @@ def run_object_set(out: str | Path, objects: ObjectSet, config: Procedure1Config
               title=f"{objects.short}: initial poses and rejections{cf}")
     report = [
         f"# {objects.title}", "", *objects.intro, objects.settings,
-        _controller_line(config.controller), "", provenance_line(), "",
+        _controller_line(config.grasp.controller), "", provenance_line(), "",
         *results_table(objects.axis, names, summaries, objects.paper), "",
         f"![max linking by {objects.axis}](gli_by_{objects.plot_name}.png)", "",
         f"![initial poses by {objects.axis}](poses_by_{objects.plot_name}.png)", "",
@@ -171,18 +172,19 @@ def _controller_line(params: ControllerParams) -> str:
 
 def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
               max_hypotheses: int | None, what: str = "object") -> str:
-    voids = ("enclosed voids filled" if config.fill_voids else "enclosed voids kept (raw complex)")
-    persistence = ("" if config.min_persistence is None else
-                   f", loops with death / birth below {config.min_persistence} dropped (tears; "
+    loops, planning = config.grasp.loops, config.grasp.planning
+    voids = ("enclosed voids filled" if loops.fill_voids else "enclosed voids kept (raw complex)")
+    persistence = ("" if loops.min_persistence is None else
+                   f", loops with death / birth below {loops.min_persistence} dropped (tears; "
                    "the most persistent is kept)")
-    scale = (f"{config.max_edge} m" if not isinstance(config.max_edge, str) else
+    scale = (f"{loops.max_edge} m" if not isinstance(loops.max_edge, str) else
              "2.5 x the median distance to the 6th nearest neighbour"
-             if config.max_edge == "spacing"
+             if loops.max_edge == "spacing"
              else "chosen from H1 persistence")
     return (f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "
             f"{scale}, {voids}{persistence}; obstruction clearance "
-            f"{config.clearance} m; hand-size rule: loops shorter than "
-            f"{config.min_loop_length:.3f} m rejected"
+            f"{planning.clearance} m; hand-size rule: loops shorter than "
+            f"{planning.min_loop_length:.3f} m rejected"
             + (f"; at most {max_hypotheses} hypotheses per {what} (evenly spaced)"
                if max_hypotheses else "") + ".")
 
@@ -194,7 +196,7 @@ def cup_scale(out: str | Path, *, workers: int = 2, points: int = 1000, seed: in
               base: Procedure1Config | None = None) -> Path:
     """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise. ``base``: the settings to
     start from (None: the defaults), as every experiment takes them."""
-    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+    config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                      controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     paper = {spec.label: {"loops": PAPER_CUP_SCALE["loops"][s],
@@ -222,7 +224,7 @@ def five_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POI
         ablation: a controller-ablation folder (experiments.ablation) whose table, read
             back from its result files, goes into the report.
     """
-    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+    config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                      controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     paper = {n: {"loops": PAPER_FIVE["loops"][n], "initial_poses": PAPER_FIVE["initial_poses"][n],
@@ -264,7 +266,7 @@ def real_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POI
     five-objects settings: 2100 points, 0.3 cm noise, the default complex scale; with
     ``approach_fallback``, obstructed approaches turned in the segment's plane (see
     GraspConfig)."""
-    config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+    config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                      controller=controller or ControllerParams(), finish=finish,
                      approach_fallback=approach_fallback)
     specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import inspect
 import json
-from dataclasses import replace
 from pathlib import Path
 
 import matplotlib
@@ -18,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..config import override  # noqa: E402
 from ..grasping.task_map import ControllerParams  # noqa: E402
 from ..objects import make_object  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
@@ -83,7 +83,7 @@ def partial_view_experiment(out: str | Path, *, workers: int = 2, seed: int = 0,
                "betti": list(view.loops.betti), "loops": len(view.loops.loops),
                "handle_loop": handle, "variants": {}}
     for surface in PARTIAL_VIEW_SURFACES:
-        config = replace(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
+        config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
                          potential_surface=surface, sampling=None,  # a camera's cloud
                          controller=controller or ControllerParams(), finish=finish)
         sub = out / f"hypotheses_{surface}"

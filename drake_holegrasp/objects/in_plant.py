@@ -25,7 +25,7 @@ from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
 from .cache import array_digest, cache_dir, write_atomically
-from .mass import mass_properties
+from .mass import DEFAULT_DENSITY, mass_properties
 
 
 def obj_text(mesh: trimesh.Trimesh) -> str:
@@ -76,7 +76,7 @@ def add_mesh_object(
     name: str = "object",
     pose: RigidTransform | None = None,
     welded: bool = True,
-    density: float = 600.0,
+    density: float = DEFAULT_DENSITY,
     mu: float = 0.6,
     rgba=(0.85, 0.55, 0.25, 1.0),
 ):

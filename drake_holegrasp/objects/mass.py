@@ -18,6 +18,8 @@ import trimesh
 
 VOXELS_ACROSS = 64
 MIN_PITCH = 0.002  # m
+#: An object's density (kg/m^3) where nothing gives its mass: a light plastic.
+DEFAULT_DENSITY = 600.0
 
 
 @dataclass(frozen=True)

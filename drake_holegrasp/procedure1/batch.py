@@ -14,7 +14,7 @@ import glob
 import hashlib
 import json
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from ..config import override  # noqa: E402
 from ..errors import InputFileError, one_line  # noqa: E402
 from ..grasping.distance import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
@@ -116,7 +117,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                                 max_points=max_points, package_paths=package_paths,
                                 strict_paths=strict_paths)
             mesh = (src.mesh if src.mesh is not None
-                    else cloud_surface_mesh(src.points, config.max_edge))
+                    else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
             planned.append(_Planned(name, spec, src, mesh,
                                     plan_procedure1(src.points, config, name)))
         except Exception as exc:  # noqa: BLE001  (any object's failure is recorded, not fatal)
@@ -128,7 +129,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
         for p in planned:
             try:
                 run_planned(p.plan, p.src.points, p.mesh, out / p.name,
-                            config=replace(config, object_mass=p.src.mass),
+                            config=override(config, object_mass=p.src.mass),
                             executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
                 log.warning("%s: not run: %s", p.spec, one_line(exc))
@@ -163,7 +164,7 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
         writer.writeheader()
         writer.writerows(rows)
     done = [r for r in rows if r["status"] == "done"]
-    plots = _batch_plots(out, done, config.cage)
+    plots = _batch_plots(out, done, config.test.cage)
     failed = [r for r in rows if r["status"] == "failed"]
     lines = [f"# Batch: {len(rows)} objects", "",
              f"{len(done)} run, {len(failed)} failed to read or plan; "

@@ -55,16 +55,17 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     """The loops of the cloud, the hand-size rule, and every segment's start pose and
     obstruction test (cheap: a batch plans all its objects first)."""
     t0 = time.perf_counter()
-    loops = compute_loop_set(points, **config.loop_options())
-    verdicts = graspable_loops([lp.length for lp in loops.loops], config.min_loop_length,
+    planning = config.grasp.planning
+    loops = compute_loop_set(points, config.grasp.loops)
+    verdicts = graspable_loops([lp.length for lp in loops.loops], planning.min_loop_length,
                                apertures=[lp.hole.aperture if lp.hole is not None else np.inf
                                           for lp in loops.loops],
                                spacing=mean_spacing(points), num_points=len(points),
-                               finger_thickness=config.finger_thickness)
+                               finger_thickness=planning.finger_thickness)
     records, tasks = _plan_hypotheses(points, loops, verdicts, config)
-    tasks = _evenly(tasks, config.max_hypotheses)
+    tasks = _evenly(tasks, config.run.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
-                                 len(points), finger_thickness=config.finger_thickness)
+                                 len(points), finger_thickness=planning.finger_thickness)
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
              len(tasks), len(records))
     if resolution.note:
@@ -81,6 +82,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     (with the fallback approaches if the config asks for them)."""
     from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
 
+    planning = config.grasp.planning
     vertices, surface = delaunay_surface(points, loops.max_edge)
     records: list[HypothesisRecord] = []
     tasks: list[Task] = []
@@ -90,9 +92,11 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
                                             reason=v.reason))
             continue
         for plan in plan_loop_segments(points, loops, v.loop, (vertices, surface),
-                                       clearance=config.clearance, standoff=config.standoff,
-                                       footprint=config.footprint, params=config.controller,
-                                       approach_fallback=config.approach_fallback):
+                                       clearance=planning.clearance,
+                                       standoff=planning.standoff,
+                                       footprint=planning.footprint,
+                                       params=config.grasp.controller,
+                                       approach_fallback=planning.approach_fallback):
             if plan.obstructed:
                 records.append(HypothesisRecord(
                     hypothesis_key(v.loop, plan.segment), v.loop, plan.segment, False,

@@ -136,17 +136,18 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
-    setup = run_setup(config.grasp.to_json(), config.cage, config.object_mass, points,
+    tests = config.test
+    setup = run_setup(config.grasp.to_json(), tests.cage, tests.object_mass, points,
                       vertices=mesh.vertices, faces=mesh.faces,
                       loops=[lp.vertices for lp in loops.loops],
-                      validation=config.density if config.validate else None,
+                      validation=tests.density if tests.validate else None,
                       procedure=config.procedure_settings())
     initargs = (WorkerSetup(np.asarray(points), np.asarray(mesh.vertices),
                             np.asarray(mesh.faces), loops, config),)
-    with RunStore(out, setup, retry_failed=config.retry_failed) as store:
+    with RunStore(out, setup, retry_failed=config.run.retry_failed) as store:
         try:
             done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
-                                   config.hypothesis_timeout)
+                                   config.run.hypothesis_timeout)
         finally:
             store.export()
     records = plan.records + [done[_task_key(t)] for t in tasks]

@@ -72,7 +72,7 @@ def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
     w = _WORKER
     result = run_grasp(_diagram(finish), loop, segment, approach=approach)
     record = HypothesisRecord.of_grasp(result, key=hypothesis_key(loop, segment), finish=finish)
-    if w["config"].score:
+    if w["config"].test.score:
         record.escape_load = _escape_load(result, loop)
     return result, record
 
@@ -84,7 +84,8 @@ def run_hypothesis(task: tuple[int, int, float]) -> HypothesisRecord:
     w = _WORKER
     cfg = w["config"]
     result, record = _grasp(loop, segment, approach, "controller")
-    if cfg.finish == "best-of" and record.load_g < cfg.validation.escape_max_load:
+    tests = cfg.test
+    if cfg.finish == "best-of" and record.load_g < tests.validation.escape_max_load:
         other, other_record = _grasp(loop, segment, approach, "straight")
         tried = [record, other_record]
         if hold_rank(other_record) > hold_rank(record):
@@ -95,11 +96,11 @@ def run_hypothesis(task: tuple[int, int, float]) -> HypothesisRecord:
         record.grasp_sim_time = sum(r.sim_time for r in tried)
     else:
         record.grasp_sim_time = record.sim_time
-    if cfg.cage or cfg.validate:
+    if tests.cage or tests.validate:
         held = _held(result, loop)
-    if cfg.cage:
-        record.cage = _tester().cage_test(held, params=cfg.validation)
-    if cfg.validate:
+    if tests.cage:
+        record.cage = _tester().cage_test(held, params=tests.validation)
+    if tests.validate:
         record.validation = _validate(held)
     return record
 
@@ -116,15 +117,15 @@ def _tester():
     protocols)."""
     from ..evaluation.tester import GraspTester
 
-    w, cfg = _WORKER, _WORKER["config"]
+    w, tests = _WORKER, _WORKER["config"].test
     if "tester" not in w:
-        w["tester"] = GraspTester(w["mesh"], density=cfg.density, mass=cfg.object_mass)
+        w["tester"] = GraspTester(w["mesh"], density=tests.density, mass=tests.object_mass)
     return w["tester"]
 
 
 def _escape_load(result, loop: int) -> EscapeLoad:
     """The graded cage score of a finished grasp: the escape load in g, and the ramps run."""
-    protocol = _WORKER["config"].validation.escape_load()
+    protocol = _WORKER["config"].test.validation.escape_load()
     load, runs = _tester().escape_load(protocol, _held(result, loop))
     return EscapeLoad(load, runs.outcomes, runs.simulated_time, runs.wall_time)
 
@@ -135,6 +136,6 @@ def _validate(held) -> dict[str, ProtocolResult]:
 
     w = _WORKER
     if "protocols" not in w:
-        rule = w["config"].validation.rule
+        rule = w["config"].test.validation.rule
         w["protocols"] = (rule(cage_protocol(_tester().mass)), rule(dexgraspbench_protocol()))
     return _tester().run_all(w["protocols"], held)

@@ -13,6 +13,7 @@ import json
 
 import numpy as np
 
+from ..config import GraspConfig, nested_form
 from ..provenance import provenance
 
 
@@ -50,3 +51,12 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
             loop_digest.update(b"|")
         setup["loops_sha1"] = loop_digest.hexdigest()
     return json.loads(json.dumps(setup))  # tuples as lists, as read back
+
+
+def upgrade_setup(setup: dict) -> dict:
+    """A stored run set-up in today's form: grasp settings recorded flat (before the
+    settings had groups, e.g. ``max_edge`` for ``loops.max_edge``) moved to their groups,
+    so that a folder from then is compared setting by setting, and still resumes."""
+    if not isinstance(setup.get("grasp"), dict):
+        return setup
+    return {**setup, "grasp": nested_form(setup["grasp"], GraspConfig, "the stored run set-up")}

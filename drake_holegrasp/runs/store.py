@@ -30,6 +30,7 @@ from ..errors import RunFolderError
 from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..objects.cache import write_atomically
 from ..provenance import provenance_differences
+from .folder import upgrade_setup
 
 log = logging.getLogger(__name__)
 
@@ -168,7 +169,7 @@ class RunStore:
         return setup
 
     def _compare(self, old: dict, setup: dict, legacy: bool) -> dict:
-        diff = setup_differences(old, setup)
+        diff = setup_differences(upgrade_setup(old), upgrade_setup(setup))
         has_records = bool(self._db.execute("SELECT 1 FROM records LIMIT 1").fetchone()) or \
             legacy
         if diff and has_records:

@@ -2,21 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.perception import BaseField, Fields, PointCloud
 from pydrake.systems.framework import LeafSystem
 
 from ..objects.cache import BoundedCache, array_digest
-from ..topology import (
-    DEFAULT_MAX_EDGE,
-    MAX_EDGE_MODES,
-    LoopSet,
-    compute_loop_set,
-    resolve_max_edge,
-)
-from ..topology.holes import DEFAULT_HOLE_RATIO
-from ..topology.loops import DEFAULT_MAX_SEGMENT
+from ..topology import MAX_EDGE_MODES, LoopSet, LoopSettings, compute_loop_set, resolve_max_edge
 
 #: The loops of the last few clouds, by the cloud's bytes and the options: a pure
 #: function's results, shared by every context (a reused diagram's runs each get a fresh
@@ -55,24 +49,17 @@ class LoopExtractor(LeafSystem):
         loops: AbstractValue[LoopSet].
 
     Args:
-        max_edge: edge threshold of the filtered Delaunay complex (m), or a named scale
-            resolved against each cloud ("spacing", the default; see compute_loops).
-        max_segment: segment length of the refined loops (m).
-        fill_voids, min_persistence, holes, hole_ratio: see topology.compute_loops.
+        settings: how the loops are computed (None: ``LoopSettings()``); a named scale
+            (``max_edge="spacing"``, the default) is resolved against each cloud.
     """
 
-    def __init__(self, max_edge: float | str = DEFAULT_MAX_EDGE,
-                 *, max_segment: float = DEFAULT_MAX_SEGMENT,
-                 fill_voids: bool = True, min_persistence: float | None = None,
-                 holes: str = "holes", hole_ratio: float = DEFAULT_HOLE_RATIO):
+    def __init__(self, settings: LoopSettings | None = None):
         super().__init__()
+        settings = settings or LoopSettings()
         # a named scale is resolved against each cloud; a length is checked now
-        max_edge = (max_edge if isinstance(max_edge, str) and max_edge in MAX_EDGE_MODES
-                    else resolve_max_edge(None, max_edge))
-        self._options = {"max_edge": max_edge, "max_segment": float(max_segment),
-                         "fill_voids": bool(fill_voids), "min_persistence": min_persistence,
-                         "holes": holes, "hole_ratio": float(hole_ratio)}
-        self._options_key = tuple(sorted(self._options.items()))
+        if not (isinstance(settings.max_edge, str) and settings.max_edge in MAX_EDGE_MODES):
+            settings = replace(settings, max_edge=resolve_max_edge(None, settings.max_edge))
+        self._settings = settings
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
         self.DeclareAbstractOutputPort(
@@ -81,5 +68,5 @@ class LoopExtractor(LeafSystem):
 
     def _calc_loops(self, context, output) -> None:
         pts = cloud_points(self._cloud.Eval(context))
-        key = (array_digest(pts, length=40), self._options_key)
-        output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, **self._options)))
+        key = (array_digest(pts, length=40), self._settings)
+        output.set_value(_LOOP_CACHE.get(key, lambda: compute_loop_set(pts, self._settings)))

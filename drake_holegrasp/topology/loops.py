@@ -6,7 +6,7 @@ The one call behind ``holegrasp loops`` and the ``LoopExtractor`` system.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -142,15 +142,47 @@ def _persistent(loops: list[Loop], min_persistence: float | None) -> list[Loop]:
     return [lp for lp, k in zip(loops, keep) if k]
 
 
+@dataclass(frozen=True)
+class LoopSettings:
+    """How the loops of a cloud are computed: the one place their defaults are defined
+    (``GraspConfig.loops``, the LoopExtractor and
+    :func:`~drake_holegrasp.topology.loop_set.compute_loop_set` take one, and
+    :func:`compute_loops`'s keyword defaults are these).
+
+    Attributes:
+        max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
+            scale resolved per cloud: "spacing" (the default, 2.5 x the median 6th-neighbour
+            distance) or "auto" (from persistence).
+        max_segment: segment length of the refined loops (m).
+        fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
+        min_persistence: drop loops whose death / birth ratio is below this (None: keep).
+        holes: ``"holes"`` drops the tears of a sparse surface by the empty-disc test
+            (topology.holes); ``"all"`` keeps every class of H1.
+        hole_ratio: the empty-disc test's threshold (aperture / local point spacing).
+    """
+
+    max_edge: float | str = DEFAULT_MAX_EDGE
+    max_segment: float = DEFAULT_MAX_SEGMENT
+    fill_voids: bool = True
+    min_persistence: float | None = None
+    holes: str = "holes"
+    hole_ratio: float = DEFAULT_HOLE_RATIO
+
+    def options(self) -> dict:
+        """The settings as :func:`compute_loops` takes them (keyword arguments)."""
+        return asdict(self)
+
+
+
 def compute_loops(
     points,
-    *, max_edge: float | str = DEFAULT_MAX_EDGE,
-    max_segment: float = DEFAULT_MAX_SEGMENT,
+    *, max_edge: float | str = LoopSettings.max_edge,
+    max_segment: float = LoopSettings.max_segment,
     compute_persistence: bool = True,
-    fill_voids: bool = True,
-    min_persistence: float | None = None,
-    holes: str = "holes",
-    hole_ratio: float = DEFAULT_HOLE_RATIO,
+    fill_voids: bool = LoopSettings.fill_voids,
+    min_persistence: float | None = LoopSettings.min_persistence,
+    holes: str = LoopSettings.holes,
+    hole_ratio: float = LoopSettings.hole_ratio,
 ) -> LoopResult:
     """Loops of a point cloud: an exact shortest basis of H1 of its filtered complex.
 
