@@ -18,7 +18,7 @@ import trimesh
 
 VOXELS_ACROSS = 64
 MIN_PITCH = 0.002  # m
-#: An object's density (kg/m^3) where nothing gives its mass: a light plastic.
+#: The density of an object whose mass nothing gives, in kg per cubic metre (a light plastic).
 DEFAULT_DENSITY = 600.0
 
 
