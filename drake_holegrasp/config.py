@@ -62,6 +62,10 @@ class PlanningSettings:
             the freest unobstructed one turned a quarter turn either way, or reversed, in
             the segment's plane (``grasping.planning.FALLBACK_APPROACHES``); False: the
             paper's alone (the segment is rejected).
+        approach_search: the same turned approaches, but only for a loop whose every
+            paper approach is obstructed (the default: no loop with a finger-sized hole is
+            left untried for want of the paper's one direction, and a loop with a free
+            approach keeps the paper's plan exactly); the loop's record says so.
         start_mode: ``"paper"``, the paper's start pose per segment; ``"sampled"``, the
             sampled power-grasp baseline's (grasping.sampled_grasps), seeded by ``start_seed``
             and the hypothesis.
@@ -73,6 +77,7 @@ class PlanningSettings:
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
     approach_fallback: bool = False
+    approach_search: bool = True
     start_mode: str = "paper"
     start_seed: int = 0
 

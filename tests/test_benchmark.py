@@ -9,12 +9,8 @@ import pytest
 
 from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord, LoopRecord
 from drake_holegrasp.evaluation.results import Outcome, ProtocolResult
-from drake_holegrasp.experiments.caging import (
-    benchmark_experiment,
-    grasp_outcome,
-    object_row,
-    pooled,
-)
+from drake_holegrasp.experiments.caging import benchmark_experiment, grasp_outcome, object_row
+from drake_holegrasp.experiments.caging_report import pooled
 from drake_holegrasp.objects.caging_set import benchmark_object
 from drake_holegrasp.procedure1 import Procedure1Result
 from drake_holegrasp.runs.executors import SerialExecutor

@@ -219,3 +219,36 @@ def test_planning_is_plain_numpy_and_picks_the_free_segment():
             free[a] = approach_clearance(frame, palm, cloud)
     assert fallback[0].approach == max(free, key=free.get)
     assert fallback[0].clearance == pytest.approx(max(free.values()))
+    # The search (the default's) leaves a loop with a free paper approach as the paper has it.
+    searched = plan_segments(cloud, SQUARE, 3, wall.vertices, surface_triangles=wall.faces,
+                             curves_in_hand=curves, palm_height=0.08, approach_search=True)
+    assert [(p.obstructed, p.approach) for p in searched] == [(p.obstructed, p.approach)
+                                                             for p in plans]
+
+
+def test_the_approach_search_turns_every_segment_of_a_loop_the_paper_cannot_approach():
+    # Four walls, one in front of each segment of the square: every paper approach is
+    # obstructed, so without the search the loop is left untried.
+    from drake_holegrasp.grasping import plan_segments
+
+    arc = np.linspace(-1, 1, 8)
+    curves = np.stack([np.c_[-0.1 * np.cos(arc), 0.1 * np.sin(arc), 0.1 + 0 * arc],
+                       np.c_[0.1 * np.cos(arc), 0.1 * np.sin(arc), 0.1 + 0 * arc]])
+    walls = []
+    for i in range(4):
+        f = segment_frame(SQUARE, i)
+        wall = trimesh.creation.box(extents=[0.05, 0.05, 0.05])
+        wall.apply_translation(f.midpoint - 0.3 * f.v1)
+        walls.append(wall)
+    walls = trimesh.util.concatenate(walls)
+    cloud = np.random.default_rng(0).uniform(-0.5, 0.5, (50, 3)) + [0.1, 0.1, 2.0]
+    options = dict(surface_triangles=walls.faces, curves_in_hand=curves, palm_height=0.08)
+    paper = plan_segments(cloud, SQUARE, 0, walls.vertices, **options)
+    assert all(p.obstructed for p in paper)
+    searched = plan_segments(cloud, SQUARE, 0, walls.vertices, approach_search=True, **options)
+    fallback = plan_segments(cloud, SQUARE, 0, walls.vertices, approach_fallback=True, **options)
+    assert not any(p.obstructed for p in searched)
+    assert all(p.approach != 0.0 for p in searched)
+    # where every approach is blocked, the search plans what the per-segment fallback does
+    assert [p.approach for p in searched] == [p.approach for p in fallback]
+    assert [p.clearance for p in searched] == [p.clearance for p in fallback]

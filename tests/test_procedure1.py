@@ -147,7 +147,7 @@ def test_resume_refuses_a_folder_run_with_other_settings(torus, serial_run, tmp_
     assert _comparable(resumed.records) == _comparable(serial_run[0].records)
 
 
-def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
+def test_the_approach_search_grasps_pybullets_thick_torus(tmp_path, caplog):
     # pybullet's torus (a 7.4 cm tube round a 7.7 cm hole): every approach of the paper,
     # from outside in the segment's plane, crosses the tube. A quarter turn about the
     # segment comes along the torus's axis instead, and the fingers go through the hole.
@@ -158,15 +158,26 @@ def test_approach_fallback_grasps_pybullets_thick_torus(tmp_path, caplog):
 
     src = resolve_input("torus_pybullet", 2100, 0.003, 0)
     # at the paper's 4 cm complex, whose loop hugs the tube where every approach crosses it
-    paper_plan = plan_procedure1(src.points, override(CONFIG, max_edge=0.04))
+    paper_plan = plan_procedure1(src.points, override(CONFIG, max_edge=0.04,
+                                                      approach_search=False))
     assert paper_plan.tasks == [] and paper_plan.records
     assert all("obstructed" in r.reason for r in paper_plan.records)
-    config = override(Procedure1Config(), max_hypotheses=1, approach_fallback=True,
-                      max_edge=0.04)
+    # By default the search turns the approaches of a loop the paper leaves untried, and the
+    # loop says so; the per-segment fallback plans the same tasks here.
+    config = override(Procedure1Config(), max_hypotheses=1, max_edge=0.04)
+    searched = plan_procedure1(src.points, override(config, max_hypotheses=None))
+    fallback = plan_procedure1(src.points, override(config, max_hypotheses=None,
+                                                    approach_fallback=True))
+    assert searched.tasks and searched.tasks == fallback.tasks
+    assert all(abs(approach) in FALLBACK_APPROACHES for _, _, approach in searched.tasks)
+    (note,) = searched.approach_notes.values()
+    n = len(paper_plan.records)
+    assert note.startswith(f"{n} of {n} paper approaches obstructed: ")
     result = run_procedure1(src.points, src.mesh, tmp_path, config=config, workers=1,
                             progress=False)
     (grasp,) = result.simulated
     assert np.deg2rad(abs(grasp.approach_deg)) == pytest.approx(FALLBACK_APPROACHES[0])
+    assert [lp.approach for lp in result.loops if lp.accepted] == [note]
     assert grasp.max_linking >= 0.75 and grasp.phase == "DONE"
     # Its recording replays it from the same turned approach, with a plot over time.
     import logging

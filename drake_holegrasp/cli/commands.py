@@ -79,13 +79,15 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
     from ..hand.planning import plan_loop_segments
 
     planning = config.planning
-    if args.segment is not None and not planning.approach_fallback:
+    if args.segment is not None and not (planning.approach_fallback
+                                         or planning.approach_search):
         return args.segment, 0.0
     vertices, triangles = delaunay_surface(src.points, args.max_edge)
     plans = plan_loop_segments(src.points, loops, args.loop, (vertices, triangles),
                                clearance=planning.clearance, standoff=planning.standoff,
                                params=config.controller,
-                               approach_fallback=planning.approach_fallback)
+                               approach_fallback=planning.approach_fallback,
+                               approach_search=planning.approach_search)
     plan = best_segment(plans) if args.segment is None else plans[args.segment]
     if args.segment is None:
         print(f"segment {plan.segment} of {n_seg} chosen (approach clearance "

@@ -192,6 +192,8 @@ GRASP_FLAGS = {
                   lambda a: HAND_FOOTPRINT if getattr(a, "footprint", False) else None),
     "approach_fallback": ("approach_fallback",
                           lambda a: bool(getattr(a, "approach_fallback", False))),
+    "approach_search": ("no_approach_search",
+                        lambda a: not getattr(a, "no_approach_search", False)),
 }
 #: Procedure 1's own settings the command line sets (hypotheses, batch).
 PROCEDURE1_FLAGS = {
@@ -348,6 +350,10 @@ def add_run_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--approach-fallback", action="store_true",
                    help="where the paper's approach to a segment is obstructed, approach it "
                    "from the freest of three other directions in the segment's plane")
+    p.add_argument("--no-approach-search", action="store_true",
+                   help="leave a loop whose every paper approach is obstructed untried (by "
+                   "default its segments are approached from the freest of those three "
+                   "directions, and its loop record says so)")
     add_controller_arg(p)
 
 

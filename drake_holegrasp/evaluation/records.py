@@ -36,6 +36,8 @@ class LoopRecord:
         reason: why it was rejected (None if accepted).
         persistence: [birth, death] in the edge-length filtration (m).
         points: (k, 3) its points, as nested lists.
+        approach: how its segments were approached where not as the paper does (the
+            approach search, ``PlanningSettings.approach_search``); None: the paper's.
     """
 
     loop: int
@@ -46,9 +48,13 @@ class LoopRecord:
     reason: str | None = None
     persistence: list | None = None
     points: list | None = None
+    approach: str | None = None
 
     def to_json(self) -> dict:
-        return asdict(self)
+        doc = asdict(self)
+        if doc["approach"] is None:  # as loops were recorded before the approach search
+            del doc["approach"]
+        return doc
 
     @classmethod
     def from_json(cls, doc: dict) -> LoopRecord:

@@ -15,48 +15,38 @@ object's results are resumable, like a batch's.
 
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from tqdm import tqdm
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
-
-from ..config import override  # noqa: E402
-from ..errors import UnknownObjectError, one_line  # noqa: E402
-from ..evaluation.ranking import ranked  # noqa: E402
-from ..evaluation.records import HypothesisRecord  # noqa: E402
-from ..objects.cache import write_atomically  # noqa: E402
-from ..objects.caging_set import benchmark_objects, load_benchmark_mesh  # noqa: E402
-from ..objects.mass import mass_properties  # noqa: E402
-from ..objects.sampling import (  # noqa: E402
+from ..config import override
+from ..errors import UnknownObjectError, one_line
+from ..evaluation.ranking import ranked
+from ..evaluation.records import HypothesisRecord
+from ..objects.caging_set import benchmark_objects, load_benchmark_mesh
+from ..objects.mass import mass_properties
+from ..objects.sampling import (
     DEFAULT_POINTS,
     PAPER_NOISE,
     SamplingParams,
     sample_surface,
 )
-from ..procedure1 import (  # noqa: E402
+from ..procedure1 import (
     Procedure1Config,
     Procedure1Result,
     plan_procedure1,
     record_best,
     run_planned,
 )
-from ..provenance import provenance, provenance_line  # noqa: E402
-from ..reports.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
-from ..reports.index_page import write_index  # noqa: E402
-from ..reports.report import BLOCKED_DISTANCE, roc_plot  # noqa: E402
-from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
-from ..runs.executors import Executor  # noqa: E402
+from ..reports.report import BLOCKED_DISTANCE
+from ..runs.executors import Executor
+from .caging_report import PROTOCOLS, thumbnail, write_benchmark_report
 
 log = logging.getLogger(__name__)
 
-PROTOCOLS = ("cage", "dexgraspbench")
 BENCHMARK_HYPOTHESES = 30  # per object, evenly spaced over its accepted hypotheses
 
 
@@ -100,7 +90,9 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
                graspable_loops=sum(1 for lp in result.loops if lp.accepted),
                initial_poses=len(hyps), rejected=sum(1 for r in hyps if not r.accepted),
                simulated=len(sim), failed=sum(1 for r in hyps if r.failed),
-               gli=[r.max_linking for r in sim])
+               gli=[r.max_linking for r in sim],
+               loop_notes=[f"loop {lp.loop}: {lp.reason if not lp.accepted else lp.approach}"
+                           for lp in result.loops if not lp.accepted or lp.approach])
     if not sim:
         row["why_nothing"] = _why_nothing(result)
     best = ranked(sim)[0] if sim else None
@@ -134,62 +126,6 @@ def _why_nothing(result: Procedure1Result) -> str:
     if hyps and all(not r.accepted for r in hyps):
         return f"every approach obstructed ({len(hyps)} of {len(hyps)})"
     return "every simulated hypothesis failed (error or timeout)"
-
-
-def pooled(rows: list[dict]) -> dict:
-    """Pooled figures over objects and grasps, each share with its Wilson 95 % interval."""
-    done = [r for r in rows if r["status"] == "done"]
-    n_obj = len(rows)
-    sims = sum(r["simulated"] for r in done)
-    out = {"objects": n_obj, "packages": sorted({r["package"] for r in rows}),
-           "simulated": sims, "objects_with_grasps": sum(1 for r in done if r["simulated"])}
-    for p in PROTOCOLS:
-        solved = sum(1 for r in done if r[p]["solved"])
-        any_ = sum(1 for r in done if r[p]["any"])
-        held = sum(r[p]["held"] for r in done)
-        modes = {m: sum(r[p]["modes"][m] for r in done)
-                 for m in ("held", "blocked", "unlinked", "escaped")}
-        by_gli = sum(1 for r in done if r[p]["solved_by_gli"])
-        out[p] = {"solved": solved, "any": any_, "held": held,
-                  "solved_share": _share(solved, n_obj), "any_share": _share(any_, n_obj),
-                  "solved_by_gli_share": _share(by_gli, n_obj),
-                  "held_share": _share(held, sims), "modes": modes}
-    pairs = [tuple(x) for r in done for x in r["gli_caged"]]
-    linked = [caged for gli, caged in pairs if gli >= 1.0]
-    out["gli_precision"] = {"predicted": len(linked), "caged": sum(linked),
-                            "share": _share(sum(linked), len(linked))}
-    out["auroc"] = score_aurocs(done)
-    out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
-    return out
-
-
-def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
-    """The scores of every simulated grasp of ``rows`` and whether each was caged: Procedure
-    1's ranking (escape load, then GLI) and the escape load alone where every grasp was
-    scored, and GLI. Returns ({name: (n,)}, caged (n,))."""
-    load = [x[0] for r in rows for x in r["load_caged"]]
-    gli = np.array([g for r in rows for g, _ in r["gli_caged"]], float)
-    caged = np.array([c for r in rows for _, c in r["gli_caged"]], bool)
-    scores = {"max GLI": gli}
-    if load and None not in load:
-        scores = {"escape load, then GLI": lexicographic_scores(list(zip(load, gli))),
-                  "escape load": np.array(load, float), **scores}
-    return scores, caged
-
-
-def score_aurocs(rows: list[dict]) -> dict:
-    """AUROC against the frictionless cage test, over every simulated grasp of ``rows``
-    and over the linked ones (GLI >= 1), of each of :func:`cage_scores`."""
-    scores, caged = cage_scores(rows)
-    linked = scores["max GLI"] >= 1.0
-    return {"grasps": len(caged), "linked": int(linked.sum()),
-            "all": {k: auroc(v, caged) for k, v in scores.items()},
-            "linked_only": {k: auroc(v[linked], caged[linked]) for k, v in scores.items()}}
-
-
-def _share(k: int, n: int) -> dict:
-    lo, hi = wilson_interval(k, n)
-    return {"k": k, "n": n, "share": k / n if n else None, "low": lo, "high": hi}
 
 
 def benchmark_experiment(out: str | Path, executor: Executor,
@@ -231,7 +167,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
             log.warning("%s: not run: %s", obj.name, one_line(exc))
             rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
-        _thumbnail(obj.name, mesh, out)
+        thumbnail(obj.name, mesh, out)
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"benchmark, {len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
@@ -251,141 +187,3 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     ordered = [rows[o.name] for o in objects if o.name in rows]
     return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed)
 
-
-def _thumbnail(name: str, mesh, out: Path) -> None:
-    if mesh is None:
-        return
-    path = out / "thumbnails" / f"{name}.png"
-    path.parent.mkdir(exist_ok=True)
-    fig = plt.figure(figsize=(1.6, 1.6))
-    ax = fig.add_subplot(projection="3d")
-    faces = mesh.faces if len(mesh.faces) <= 6000 else mesh.faces[
-        np.random.default_rng(0).choice(len(mesh.faces), 6000, replace=False)]
-    v = mesh.vertices
-    ax.plot_trisurf(v[:, 0], v[:, 1], v[:, 2], triangles=faces, color="#d98c40",
-                    linewidth=0, shade=True)
-    ax.set_box_aspect(np.maximum(mesh.extents, 1e-3 * mesh.extents.max()))
-    ax.set_axis_off()
-    fig.subplots_adjust(0, 0, 1, 1)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-
-
-def _pct(share: dict) -> str:
-    if not share["n"]:
-        return "n/a"
-    return (f"{share['k']}/{share['n']} = {100 * share['share']:.0f} % "
-            f"[{100 * share['low']:.0f}, {100 * share['high']:.0f}]")
-
-
-def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
-                           points: int, *, noise: float, seed: int) -> Path:
-    """summary.json, report.md, plots and index.html of a benchmark folder."""
-    summary = pooled(rows)
-    write_atomically(out / "summary.json", json.dumps(
-        {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
-         "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
-    plot = _solved_plot(out, rows)
-    scores, caged = cage_scores([r for r in rows if r["status"] == "done"])
-    if len(caged):
-        roc_plot({k: scores[k] for k in ("escape load", "max GLI") if k in scores}, caged,
-                 out / "roc.png", "Benchmark: ROC against the frictionless cage test")
-    c, d = summary["cage"], summary["dexgraspbench"]
-    lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
-             f"{len(summary['packages'])} packages", "",
-             provenance_line(), "",
-             f"Procedure 1 at default settings, {points} points with {noise * 100:.1f} cm "
-             f"noise (seed {seed}), at most {config.run.max_hypotheses} hypotheses per object; "
-             f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
-             "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
-             "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "
-             ">= 10 cm, every object 100 g as DexGraspBench sets it); the cage test's mass: "
-             "600 kg/m^3 of the solid (voxel solid for open meshes). "
-             "Shares with Wilson 95 % intervals.", "",
-             "| | frictionless cage | DexGraspBench |", "|---|---|---|",
-             f"| solved (best-ranked grasp holds) | {_pct(c['solved_share'])} "
-             f"| {_pct(d['solved_share'])} |",
-             f"| any grasp holds | {_pct(c['any_share'])} | {_pct(d['any_share'])} |",
-             f"| simulated grasps that hold | {_pct(c['held_share'])} "
-             f"| {_pct(d['held_share'])} |", "",
-             f"| solved, ranked by max GLI alone | {_pct(c['solved_by_gli_share'])} "
-             f"| {_pct(d['solved_by_gli_share'])} |", "",
-             f"GLI >= 1.0 predicts the frictionless cage with precision "
-             f"{_pct(summary['gli_precision']['share'])}.", "",
-             *_auroc_lines(summary["auroc"]), "",
-             "Failures by mode (simulated grasps): "
-             + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
-                         for p in PROTOCOLS) + ".", "",
-             f"![solved by object]({plot.name})", "",
-             *_object_lines(out, rows)]
-    lines += ["", *escape_lines(escaped_grasps(out, [r["object"] for r in rows
-                                                    if r.get("simulated")], [""]))]
-    lines += ["", "## Objects with nothing simulated", ""]
-    lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
-    lines += ["", "## Sources", "",
-              "| object | package | version | path | licence | scale | cage test's mass (rule) |",
-              "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['object']} | {r['package']} | {r['version']} | {r['path']} "
-              f"| {r['licence']} | {r['scale']} | "
-              + (f"{r['mass_kg']:.3g} kg ({r['mass_rule']})" if r["mass_kg"] else "-") + " |"
-              for r in rows]
-    write_atomically(out / "report.md", "\n".join(lines) + "\n")
-    write_index(out, "Caging benchmark")
-    return out / "report.md"
-
-
-def _auroc_lines(a: dict) -> list[str]:
-    """The report's AUROC table (Procedure 1's ranking, escape load, GLI)."""
-    def cell(x):
-        return "-" if x is None else f"{x:.3f}"
-
-    return ["AUROC against the frictionless cage test ([ROC](roc.png)); Procedure 1 ranks by "
-            "the first row:", "",
-            f"| score | all {a['grasps']} grasps | the {a['linked']} linked ones (GLI >= 1) |",
-            "|---|---|---|"] + [f"| {k} | {cell(v)} | {cell(a['linked_only'][k])} |"
-                                for k, v in a["all"].items()]
-
-
-def _object_lines(out: Path, rows: list[dict]) -> list[str]:
-    """The report's per-object table."""
-    lines = ["| | object | package | kind | genus | loops | poses | rejected | simulated "
-             "| cage solved / any / held | DGB solved / any / held | best grasp |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        thumb = f"![](thumbnails/{r['object']}.png)" if (
-            out / "thumbnails" / f"{r['object']}.png").exists() else ""
-        if r["status"] != "done" or not r["simulated"]:
-            lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
-                         f"| {r['genus_voxel']} | {r.get('loops', '-')} "
-                         f"| {r.get('initial_poses', '-')} | {r.get('rejected', '-')} | 0 "
-                         f"| nothing simulated: {r.get('why_nothing')} | | |")
-            continue
-        cells = [f"{'yes' if r[p]['solved'] else 'no'} / {'yes' if r[p]['any'] else 'no'} / "
-                 f"{r[p]['held']}" for p in PROTOCOLS]
-        rec = r.get("recording") or []
-        best = f"[{r['best']}]({rec[0]})" if rec else (r["best"] or "")
-        lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
-                     f"| {r['genus_voxel']} | {r['loops']} | {r['initial_poses']} "
-                     f"| {r['rejected']} | {r['simulated']} | {cells[0]} | {cells[1]} | {best} |")
-    return lines
-
-
-def _solved_plot(out: Path, rows: list[dict]) -> Path:
-    names = [r["object"] for r in rows]
-    fig, ax = plt.subplots(figsize=(max(7.0, 0.3 * len(names) + 2), 3.4))
-    x = np.arange(len(names))
-    for k, (p, colour) in enumerate(zip(PROTOCOLS, ("#2a6fb0", "#d98c40"))):
-        held = [r[p]["held"] / r["simulated"] if r.get("simulated") else 0.0 for r in rows]
-        ax.bar(x + (k - 0.5) * 0.4, held, 0.4, color=colour, label=f"{p}: share held")
-        solved = [i for i, r in enumerate(rows) if r.get("simulated") and r[p]["solved"]]
-        ax.plot(x[solved] + (k - 0.5) * 0.4, np.full(len(solved), 1.04), "v", color=colour,
-                markersize=4)
-    ax.set_xticks(x, names, rotation=60, ha="right", fontsize=7)
-    ax.set_ylim(0, 1.1)
-    ax.set_ylabel("share of simulated grasps held\n(triangle: best-ranked holds)")
-    ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    path = out / "held_by_object.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

@@ -41,8 +41,8 @@ class SegmentPlan:
         return self.frame.approach
 
 
-#: The approaches tried, with ``approach_fallback``, when the paper's is obstructed: V1
-#: turned about T by a quarter turn either way, then reversed (rad).
+#: The approaches tried, with ``approach_fallback`` or ``approach_search``, when the paper's is
+#: obstructed: V1 turned about T by a quarter turn either way, then reversed (rad).
 FALLBACK_APPROACHES = (np.pi / 2, -np.pi / 2, np.pi)
 
 
@@ -51,7 +51,8 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
                   curves_in_hand: np.ndarray, palm_height: float,
                   clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
                   footprint: tuple[float, float] | None = None,
-                  approach_fallback: bool = False) -> list[SegmentPlan]:
+                  approach_fallback: bool = False,
+                  approach_search: bool = False) -> list[SegmentPlan]:
     """Start pose, obstruction test and approach clearance of every segment of a loop.
 
     Args:
@@ -68,6 +69,9 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         approach_fallback: where the paper's approach is obstructed, plan the unobstructed
             one of FALLBACK_APPROACHES (in the same plane Pi_i) with the freest approach
             instead; the paper's plan stays if all are obstructed.
+        approach_search: the same, but only where the paper's approach to every segment of
+            the loop is obstructed (so that a loop with a free approach keeps the paper's
+            plan exactly, and a loop it would leave untried gets the turned approaches).
     """
 
     def plan(i: int, approach: float) -> SegmentPlan:
@@ -78,13 +82,15 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         free = approach_clearance(frame, start.palm_centre, points)
         return SegmentPlan(loop, i, frame, start, blocked, where, free)
 
-    plans = []
-    for i in range(len(loop_points)):
-        chosen = plan(i, 0.0)
-        if chosen.obstructed and approach_fallback:
-            free = [p for p in (plan(i, a) for a in FALLBACK_APPROACHES) if not p.obstructed]
-            chosen = max(free, key=lambda p: p.clearance) if free else chosen
-        plans.append(chosen)
+    def freest(paper: SegmentPlan) -> SegmentPlan:
+        free = [p for p in (plan(paper.segment, a) for a in FALLBACK_APPROACHES)
+                if not p.obstructed]
+        return max(free, key=lambda p: p.clearance) if free else paper
+
+    plans = [plan(i, 0.0) for i in range(len(loop_points))]
+    every_blocked = all(p.obstructed for p in plans)
+    if approach_fallback or (approach_search and every_blocked):
+        plans = [freest(p) if p.obstructed else p for p in plans]
     return plans
 
 

@@ -54,7 +54,8 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                        standoff: float = DEFAULT_STANDOFF, refined: bool = False,
                        footprint: tuple[float, float] | None = None,
                        params: ControllerParams | None = None,
-                       approach_fallback: bool = False) -> list[SegmentPlan]:
+                       approach_fallback: bool = False,
+                       approach_search: bool = False) -> list[SegmentPlan]:
     """:func:`~drake_holegrasp.grasping.planning.plan_segments` for loop ``loop`` of a LoopSet,
     with our hand pre-shaped as ``params`` has it; ``surface`` is the obstruction test's (vertices,
     triangles), as ``grasping.distance.delaunay_surface`` gives them (see that function for
@@ -64,4 +65,5 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                                   surface_triangles=triangles,
                                   curves_in_hand=start_curves(params), palm_height=palm_height(),
                                   clearance=clearance, standoff=standoff, footprint=footprint,
-                                  approach_fallback=approach_fallback)
+                                  approach_fallback=approach_fallback,
+                                  approach_search=approach_search)

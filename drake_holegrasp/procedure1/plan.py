@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,7 +39,8 @@ def _evenly(items: list, n: int | None) -> list:
 @dataclass
 class Procedure1Plan:
     """Procedure 1 up to the simulations: the loops, their verdicts, the rejected
-    records and the accepted (loop, segment, approach) tasks."""
+    records, the accepted (loop, segment, approach) tasks, and a note for each loop
+    approached otherwise than the paper does."""
 
     loops: object
     verdicts: list
@@ -47,6 +48,7 @@ class Procedure1Plan:
     tasks: list[Task]
     plan_time: float
     resolution: HoleResolution | None = None
+    approach_notes: dict[int, str] = field(default_factory=dict)
 
 
 
@@ -62,7 +64,7 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
                                           for lp in loops.loops],
                                spacing=mean_spacing(points), num_points=len(points),
                                finger_thickness=planning.finger_thickness)
-    records, tasks = _plan_hypotheses(points, loops, verdicts, config)
+    records, tasks, notes = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.run.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
                                  len(points), finger_thickness=planning.finger_thickness)
@@ -70,33 +72,42 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
              len(tasks), len(records))
     if resolution.note:
         log.info("%s: %s", label, resolution.note)
+    for loop, note in notes.items():
+        log.info("%s: loop %d: %s", label, loop, note)
     return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
-                          resolution)
+                          resolution, notes)
 
 
 
 def _plan_hypotheses(points: np.ndarray, loops, verdicts,
-                     config: Procedure1Config) -> tuple[list[dict], list[Task]]:
+                     config: Procedure1Config) -> tuple[list[dict], list[Task], dict[int, str]]:
     """(records of the rejected loops and segments, the accepted (loop, segment, approach)
-    tasks): the hand-size rule, then the start pose and obstruction test of every segment
-    (with the fallback approaches if the config asks for them)."""
+    tasks, a note per loop approached otherwise than the paper does): the hand-size rule,
+    then the start pose and obstruction test of every segment (with the turned approaches
+    where the config asks for them)."""
     from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
 
     planning = config.grasp.planning
     vertices, surface = delaunay_surface(points, loops.max_edge)
     records: list[HypothesisRecord] = []
     tasks: list[Task] = []
+    notes: dict[int, str] = {}
     for v in verdicts:
         if not v.accepted:
             records.append(HypothesisRecord(f"L{v.loop:02d}S---", v.loop, None, False,
                                             reason=v.reason))
             continue
-        for plan in plan_loop_segments(points, loops, v.loop, (vertices, surface),
-                                       clearance=planning.clearance,
-                                       standoff=planning.standoff,
-                                       footprint=planning.footprint,
-                                       params=config.grasp.controller,
-                                       approach_fallback=planning.approach_fallback):
+        plans = plan_loop_segments(points, loops, v.loop, (vertices, surface),
+                                   clearance=planning.clearance, standoff=planning.standoff,
+                                   footprint=planning.footprint, params=config.grasp.controller,
+                                   approach_fallback=planning.approach_fallback,
+                                   approach_search=planning.approach_search)
+        turned = sum(1 for p in plans if p.approach != 0.0)
+        if turned:
+            blocked = turned + sum(1 for p in plans if p.obstructed)
+            notes[v.loop] = (f"{blocked} of {len(plans)} paper approaches obstructed: "
+                             f"{turned} segment(s) approached turned in their plane")
+        for plan in plans:
             if plan.obstructed:
                 records.append(HypothesisRecord(
                     hypothesis_key(v.loop, plan.segment), v.loop, plan.segment, False,
@@ -104,4 +115,4 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
                     start_pose=plan.start.matrix().tolist()))
             else:
                 tasks.append((v.loop, plan.segment, plan.approach))
-    return records, tasks
+    return records, tasks, notes

@@ -156,7 +156,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                             (loops.loops[v.loop].hole.to_json()
                              if loops.loops[v.loop].hole is not None else None),
                             v.reason, list(loops.loops[v.loop].persistence),
-                            loops.loops[v.loop].points.tolist()) for v in plan.verdicts]
+                            loops.loops[v.loop].points.tolist(),
+                            plan.approach_notes.get(v.loop)) for v in plan.verdicts]
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None)
