@@ -65,7 +65,9 @@ class PlanningSettings:
         approach_search: the same turned approaches, but only for a loop whose every
             paper approach is obstructed (the default: no loop with a finger-sized hole is
             left untried for want of the paper's one direction, and a loop with a free
-            approach keeps the paper's plan exactly); the loop's record says so.
+            approach keeps the paper's plan exactly); the loop's record says so. A folder
+            run before the search existed resumes with it and gets exactly a fresh run's
+            records: the search only adds tasks to loops that had none.
         start_mode: ``"paper"``, the paper's start pose per segment; ``"sampled"``, the
             sampled power-grasp baseline's (grasping.sampled_grasps), seeded by ``start_seed``
             and the hypothesis.

@@ -238,9 +238,10 @@ def test_a_folder_recorded_before_the_settings_had_groups_resumes_and_compares(t
         assert list(store.records()) == ["L00S000"]
     with pytest.raises(RunFolderError, match=r"grasp\.loops\.max_edge: spacing -> 0\.03"):
         RunStore(tmp_path, setup(override(config, max_edge=0.03).to_json()))
-    # A setting added since reads as what the package did before it: no approach search.
+    # A setting added since is not compared (the approach search only plans loops that had
+    # no task, so the folder's records are a fresh run's): a folder from before it resumes.
     older = {k: v for k, v in flat(config).items() if k != "approach_search"}
     with RunStore(tmp_path / "older", setup(older)) as store:
         store.add(_rec(0))
-    with pytest.raises(RunFolderError, match=r"planning\.approach_search: False -> True"):
-        RunStore(tmp_path / "older", setup(config.to_json()))
+    with RunStore(tmp_path / "older", setup(config.to_json())) as store:
+        assert list(store.records()) == ["L00S000"]

@@ -56,14 +56,7 @@ def run_setup(grasp_settings: dict, cage: bool, object_mass: float | None,
 def upgrade_setup(setup: dict) -> dict:
     """A stored run set-up in today's form: grasp settings recorded flat (before the
     settings had groups, e.g. ``max_edge`` for ``loops.max_edge``) moved to their groups,
-    so that a folder from then is compared setting by setting, and still resumes; and a
-    setting added since given the value that stands for what the package did before it
-    (``planning.approach_search``: False)."""
+    so that a folder from then is compared setting by setting, and still resumes."""
     if not isinstance(setup.get("grasp"), dict):
         return setup
-    grasp = nested_form(setup["grasp"], GraspConfig, "the stored run set-up")
-    planning = grasp.get("planning")
-    if isinstance(planning, dict) and "approach_search" not in planning:
-        # runs from before the approach search existed planned without it
-        grasp = {**grasp, "planning": {**planning, "approach_search": False}}
-    return {**setup, "grasp": grasp}
+    return {**setup, "grasp": nested_form(setup["grasp"], GraspConfig, "the stored run set-up")}
