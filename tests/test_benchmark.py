@@ -118,3 +118,22 @@ def test_benchmark_end_to_end_on_two_objects(tmp_path):
                                  progress=False, record=False)
     summary2 = json.loads((again.parent / "summary.json").read_text())
     assert summary2["pooled"]["cage"] == summary["pooled"]["cage"]
+
+
+def test_the_time_to_the_first_holding_grasp_sums_the_run_costs_in_order():
+    """Each hypothesis costs its grasp (every finish) and escape load; the walk stops at the
+    first grasp the frictionless cage holds, and adds the plan to the wall time."""
+    from drake_holegrasp.evaluation.records import AlternativeFinish
+    from drake_holegrasp.experiments.caging import first_hold
+
+    records = [_record("L00S0", 1.6, False, True), _record("L00S1", 1.2, False, True),
+               _record("L00S2", 1.4, True, True), _record("L00S3", 1.5, True, True)]
+    records[1].alternative = AlternativeFinish("straight", 0.4, EscapeLoad(0.1, [], 0.25, 0.2),
+                                               2.0, 0.75, "DONE")
+    records[1].grasp_sim_time = 5.0
+    assert records[0].run_cost() == (3.5, 1.0)  # 3 s grasp + 0.5 s score; 1 s wall
+    assert records[1].run_cost() == (5.75, 1.95)  # both finishes, both scores
+    first = first_hold(records, plan_time=0.4)
+    assert first == {"sim_s": pytest.approx(3.5 + 5.75 + 3.5),
+                     "wall_s": pytest.approx(0.4 + 1.0 + 1.95 + 1.0), "hypotheses": 3}
+    assert first_hold(records[:2], plan_time=0.4) is None

@@ -217,6 +217,17 @@ class HypothesisRecord:
         """Simulated seconds of every finish tried (older records: the kept one's)."""
         return self.sim_time if self.grasp_sim_time is None else self.grasp_sim_time
 
+    def run_cost(self) -> tuple[float, float]:
+        """(simulated s, wall s) a Procedure 1 run spent on this hypothesis: every finish
+        tried and its escape load (not the benchmark's validations or the cage test)."""
+        scores = [self.escape_load] + ([self.alternative.escape_load]
+                                       if self.alternative is not None else [])
+        sim = self.spent_sim_time + sum(s.simulated_time for s in scores if s is not None)
+        wall = (self.wall_time or 0.0) + sum(s.wall_time for s in scores if s is not None)
+        if self.alternative is not None:
+            wall += self.alternative.wall_time
+        return sim, wall
+
     # -- JSON ---------------------------------------------------------------------------
     @classmethod
     def from_json(cls, doc: dict) -> HypothesisRecord:

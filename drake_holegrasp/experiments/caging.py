@@ -112,7 +112,22 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
     row["grasp_sim_s"] = float(sum(r.spent_sim_time for r in sim))
     row["score_sim_s"] = float(sum(r.escape_load.simulated_time if r.escape_load else 0.0
                                    for r in sim))
+    row["first_hold"] = first_hold(sim, result.timings.get("plan", 0.0))
     return row
+
+
+def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None:
+    """The time to the first grasp that holds (frictionless cage), walking the hypotheses in
+    the run's order (loop by loop, segment by segment) and summing what Procedure 1 spent on
+    each (:meth:`HypothesisRecord.run_cost`), serially on one core, the plan included;
+    None if none holds. Returns {"sim_s", "wall_s", "hypotheses"} (how many it took)."""
+    sim, wall = 0.0, plan_time
+    for k, r in enumerate(records, 1):
+        cost = r.run_cost()
+        sim, wall = sim + cost[0], wall + cost[1]
+        if r.held("cage"):
+            return {"sim_s": sim, "wall_s": wall, "hypotheses": k}
+    return None
 
 
 def _why_nothing(result: Procedure1Result) -> str:

@@ -48,6 +48,12 @@ def pooled(rows: list[dict]) -> dict:
                             "share": _share(sum(linked), len(linked))}
     out["auroc"] = score_aurocs(done)
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
+    firsts = [r["first_hold"] for r in done if r.get("first_hold")]
+    out["first_hold"] = {"objects": len(firsts),
+                         "median_wall_s": float(np.median([f["wall_s"] for f in firsts]))
+                         if firsts else None,
+                         "median_sim_s": float(np.median([f["sim_s"] for f in firsts]))
+                         if firsts else None}
     return out
 
 
@@ -142,6 +148,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"GLI >= 1.0 predicts the frictionless cage with precision "
              f"{_pct(summary['gli_precision']['share'])}.", "",
              *_auroc_lines(summary["auroc"]), "",
+             *_first_hold_lines(summary["first_hold"]),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in PROTOCOLS) + ".", "",
@@ -164,6 +171,17 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _first_hold_lines(first: dict) -> list[str]:
+    """The report's line on the time to the first grasp that holds."""
+    if not first["objects"]:
+        return []
+    return [f"Time to the first grasp that holds (frictionless cage), in the run's order, "
+            f"one core, the plan included: median {first['median_wall_s']:.1f} s wall "
+            f"({first['median_sim_s']:.1f} s simulated) over the {first['objects']} objects "
+            "with one (`first_hold` per object in summary.json; other orders: "
+            "`benchmarks/first_hold.py`).", ""]
 
 
 def _auroc_lines(a: dict) -> list[str]:
