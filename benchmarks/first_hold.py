@@ -13,10 +13,18 @@ figure includes the plan.
 Orders (free before any simulation, except the last):
 - ``plan``: the order a run takes today (loop by loop, segment by segment);
 - ``clearance``: the freest approach first (the clearance the obstruction test measures);
+- ``longest``: the longest loop first (the widest, most persistent holes first);
 - ``random``: the mean over 20 shuffles (seeded), the baseline an order must beat;
 - ``oracle``: the first grasp that holds first, the floor no order goes under.
 
 Both simulated seconds (deterministic) and the recorded wall seconds are printed.
+
+Measured (2026-12-19, the committed benchmark): medians over the 16 objects with a holding
+grasp, simulated / wall s: plan 15.9 / 4.4, clearance 15.8 / 4.2, longest 10.2 / 3.5, random
+15.3 / 4.1, oracle 6.2 / 2.2. The longest-loop order is not made the default. On the five
+objects' committed records (cage test) it takes the adult chair from 41.7 to 113.5 s and the
+scissors from 6.0 to 14.1 s to their first caged grasp; on the third-party set it halves only
+pybullet's torus (157.5 to 73.8 s). So it helps on one set and hurts on another.
 
     python benchmarks/first_hold.py [--folder results/benchmark] [--objects NAME ...]
 """
@@ -85,6 +93,8 @@ def object_figures(obj, folder: Path, config: Procedure1Config) -> dict | None:
     orders = {"plan": list(range(len(runs))),
               "clearance": sorted(range(len(runs)),
                                   key=lambda i: -free[plan.tasks[i][:2]]),
+              "longest": sorted(range(len(runs)),
+                                key=lambda i: (-plan.loops.loops[plan.tasks[i][0]].length, i)),
               "oracle": (sorted(range(len(runs)), key=lambda i: (not holds[i], sim[i]))
                          if holds.any() else list(range(len(runs))))}
     rng = np.random.default_rng(0)
@@ -119,13 +129,13 @@ def main() -> None:
             continue
         rows[obj.name] = fig
         cells = "  ".join(f"{o} {_s(fig[f'{o}_sim'])}/{_s(fig[f'{o}_wall'])}"
-                          for o in ("plan", "clearance", "random", "oracle"))
+                          for o in ("plan", "clearance", "longest", "random", "oracle"))
         print(f"{obj.name:<22} {fig['holding']:>2}/{fig['hypotheses']:<2} hold  "
               f"(simulated s / wall s)  {cells}", flush=True)
     held = [r for r in rows.values() if r["holding"]]
     print(f"\n{len(held)} of {len(rows)} objects have a grasp that holds; median over them "
           "(simulated s / wall s, one core, the wall including the plan):")
-    for order in ("plan", "clearance", "random", "oracle"):
+    for order in ("plan", "clearance", "longest", "random", "oracle"):
         sim = float(np.median([r[f"{order}_sim"] for r in held]))
         wall = float(np.median([r[f"{order}_wall"] for r in held]))
         print(f"  {order:<10} {sim:7.1f} / {wall:7.1f}")
