@@ -22,7 +22,7 @@ Both simulated seconds (deterministic) and the recorded wall seconds are printed
 Measured (2026-12-19, the committed benchmark): medians over the 16 objects with a holding
 grasp, simulated / wall s: plan 15.9 / 4.4, clearance 15.8 / 4.2, longest 10.2 / 3.5, random
 15.3 / 4.1, oracle 6.2 / 2.2. The longest-loop order is not made the default. On the five
-objects' committed records (cage test) it takes the adult chair from 41.7 to 113.5 s and the
+objects' committed records (cage test) it takes the chair from 41.7 to 113.5 s and the
 scissors from 6.0 to 14.1 s to their first caged grasp; on the third-party set it halves only
 pybullet's torus (157.5 to 73.8 s). So it helps on one set and hurts on another.
 
