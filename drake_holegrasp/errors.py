@@ -22,6 +22,11 @@ class InputFileError(HolegraspError):
     """An input file is missing, unreadable, or of an unknown type."""
 
 
+class OutputFileError(HolegraspError):
+    """An output path that must not be written: a folder, FIFO, device or socket, the
+    input itself, or the path of another output of the same command."""
+
+
 class ObjectError(HolegraspError):
     """An object or its sampling was asked for with a bad parameter (scale, points, noise)."""
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import stat
+
 import numpy as np
 import pytest
 
@@ -52,6 +55,15 @@ CASES = [
     ["experiment", "five-objects", "--finish", "squeeze", "--out", "{tmp}/e"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--no-score"],  # best-of needs the score
     ["hypotheses", "torus", "--out", "{tmp}/h", "--finish", "squeeze"],
+    # outputs: never a folder, FIFO or device, never one path for two outputs, never ''
+    ["loops", "torus", "--json", "{tmp}"],
+    ["loops", "torus", "--json", "{fifo}"],
+    ["loops", "torus", "--json", "/dev/null"],
+    ["loops", "torus", "--json", "{tmp}/same", "--html", "{tmp}/same"],
+    ["grasp", "torus", "--json", "{tmp}/g.json", "--plot", "{tmp}/g.json"],
+    ["loops", "torus", "--json", ""],
+    ["hypotheses", "torus", "--out", ""],
+    ["hypotheses", "torus", "--out", "{cloud}"],
 ]
 
 
@@ -68,7 +80,9 @@ def test_bad_value_exits_2_with_one_line(case, tmp_path, capsys):
     np.save(cloud, np.random.default_rng(0).normal(size=(200, 3)))
     strings = tmp_path / "strings.npy"
     np.save(strings, np.array(["a", "b", "c"]))
-    argv = [a.format(tmp=tmp_path, cloud=cloud, strings=strings) for a in case]
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    argv = [a.format(tmp=tmp_path, cloud=cloud, strings=strings, fifo=fifo) for a in case]
     assert _run(argv) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err
@@ -99,3 +113,19 @@ def test_an_unknown_method_lists_the_methods(tmp_path, capsys):
                  str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert all(name in err for name in METHODS)
+
+
+def test_an_output_never_replaces_a_fifo_or_a_device(tmp_path):
+    """The atomic replace would swap a FIFO or device node for a regular file (as root,
+    /dev/null itself): the library refuses the path and leaves what is there."""
+    from drake_holegrasp.errors import OutputFileError
+    from drake_holegrasp.objects.cache import write_atomically
+
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for path in (fifo, tmp_path, "/dev/null"):
+        with pytest.raises(OutputFileError, match="not a file"):
+            write_atomically(path, "x")
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert write_atomically(tmp_path / "plain.json", "{}").read_text() == "{}"

@@ -21,7 +21,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..errors import one_line
+from ..errors import OutputFileError, one_line
 from ..topology import HolegraspError
 from . import commands
 from .experiment import add_experiment_parser
@@ -104,15 +104,23 @@ OUTPUT_OPTIONS = ("json", "html", "record", "plot")
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """An output file must not be the input file (it would overwrite the mesh or cloud)."""
+    """An output file must not be the input file (it would overwrite the mesh or cloud), nor
+    the path of another output (one would overwrite the other)."""
     source = getattr(args, "input", None)
-    if not source or not Path(source).exists():
-        return
+    targets: dict[Path, str] = {}
     for option in OUTPUT_OPTIONS:
         target = getattr(args, option, None)
-        if target and Path(target).resolve() == Path(source).resolve():
-            raise HolegraspError(f"--{option} {target} is the input file: writing it would "
-                                 "overwrite the input; choose another path")
+        if not target:
+            continue
+        resolved = Path(target).resolve()
+        if source and Path(source).exists() and resolved == Path(source).resolve():
+            raise OutputFileError(f"--{option} {target} is the input file: writing it would "
+                                  "overwrite the input; choose another path")
+        if resolved in targets:
+            raise OutputFileError(f"--{option} and --{targets[resolved]} are the same file "
+                                  f"({target}): one would overwrite the other; give each its "
+                                  "own path")
+        targets[resolved] = option
 
 
 def main(argv: list[str] | None = None) -> int:

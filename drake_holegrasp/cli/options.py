@@ -12,6 +12,7 @@ from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
+from ..objects.cache import not_a_file
 from ..topology import MAX_EDGE_MODES, HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
 
@@ -63,8 +64,14 @@ def non_negative_int(text: str) -> int:
 
 
 def writable_file(text: str) -> Path:
-    """An output file that can be written: checked (and its folder made) before any work."""
+    """An output file that can be written: checked (and its folder made) before any work,
+    without opening what is not a regular file (a FIFO would block, a device be replaced)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; give the file to write")
     path = Path(text)
+    what = not_a_file(path)
+    if what is not None:
+        raise argparse.ArgumentTypeError(f"{text} is {what}, not a file; give a file path")
     existed = path.exists()
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -80,7 +87,12 @@ def writable_file(text: str) -> Path:
 
 def writable_dir(text: str) -> Path:
     """An output folder that can be written: checked (and made) before any work."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path; give the folder to write into "
+                                         "(. for this one)")
     path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} exists and is not a folder; give a folder")
     try:
         path.mkdir(parents=True, exist_ok=True)
         probe = path / ".holegrasp-write-test"

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import stat
 import tempfile
 import threading
 from collections import OrderedDict
@@ -19,6 +20,8 @@ from collections.abc import Callable, Hashable
 from pathlib import Path
 
 import numpy as np
+
+from ..errors import OutputFileError
 
 
 def cache_dir(kind: str) -> Path:
@@ -50,6 +53,22 @@ def _file_mode() -> int:
 _FILE_MODE = _file_mode()
 
 
+def not_a_file(path: Path) -> str | None:
+    """What ``path`` is if it exists and is not a regular file ("a folder", "a FIFO", "a
+    device", "a socket"); None for a regular file or nothing there. An output is never
+    written over one: replacing a device node or a FIFO by a file destroys it."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return None
+    for test, name in ((stat.S_ISREG, None), (stat.S_ISDIR, "a folder"),
+                       (stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"),
+                       (stat.S_ISCHR, "a device"), (stat.S_ISBLK, "a device")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
 def write_atomically(path: Path, data: str | bytes) -> Path:
     """Write ``data`` to ``path`` so that no reader, and no concurrent writer, sees a part.
 
@@ -57,8 +76,16 @@ def write_atomically(path: Path, data: str | bytes) -> Path:
 
     Returns:
         ``path``.
+
+    Raises:
+        OutputFileError: ``path`` is a folder, a FIFO, a device or a socket (it is left as
+            it is).
     """
     path = Path(path)
+    what = not_a_file(path)
+    if what is not None:
+        raise OutputFileError(f"{path} is {what}, not a file: an output is written only to a "
+                              "file path")
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode() if isinstance(data, str) else data
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
