@@ -12,10 +12,11 @@ from __future__ import annotations
 import copy
 import functools
 import json
+import reprlib
 from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
 from pathlib import Path
 
-from .errors import InputFileError
+from .errors import InputFileError, SettingError, check_setting
 from .grasping.closing import AutoGraspParams
 from .grasping.hypotheses import min_loop_length
 from .grasping.planning import DEFAULT_CLEARANCE
@@ -37,6 +38,14 @@ DEFAULT_TIME_STEP = 0.010
 DEFAULT_CONTROL_PERIOD = 0.005
 #: How Procedure 1 finishes a hypothesis (procedure1.config.Procedure1Config.finish).
 FINISHES = ("best-of", "controller")
+#: Drake's names (MultibodyPlantConfig) of the contact models and discrete approximations.
+CONTACT_MODELS = ("hydroelastic", "point", "hydroelastic_with_fallback")
+CONTACT_APPROXIMATIONS = ("sap", "tamsi", "similar", "lagged")
+
+
+def _short(value) -> str:
+    """A value for a message, cut to one short line (without expanding a huge one)."""
+    return reprlib.repr(value)
 
 
 def _group(cls):
@@ -84,6 +93,19 @@ class PlanningSettings:
     start_seed: int = 0
 
     def __post_init__(self):
+        for name in ("finger_thickness", "standoff"):
+            check_setting(name, getattr(self, name), minimum=0, above=True)
+        for name in ("min_loop_length", "clearance"):
+            check_setting(name, getattr(self, name), minimum=0)
+        if self.footprint is not None:
+            if not isinstance(self.footprint, (tuple, list)) or len(self.footprint) != 2:
+                raise SettingError(f"footprint must be two half-widths (m) or null, got "
+                                   f"{_short(self.footprint)}")
+            for value in self.footprint:
+                check_setting("footprint", value, minimum=0, above=True)
+        for name in ("approach_fallback", "approach_search"):
+            check_setting(name, getattr(self, name), flag=True)
+        check_setting("start_seed", self.start_seed, minimum=0, integer=True)
         if self.start_mode not in ("paper", "sampled"):
             raise ValueError(f"start_mode must be 'paper' or 'sampled', got {self.start_mode!r}")
 
@@ -103,6 +125,17 @@ class PlantSettings:
     time_step: float = DEFAULT_TIME_STEP
     contact_model: str = "hydroelastic"
     discrete_contact_approximation: str = "sap"
+
+    def __post_init__(self):
+        # checked here: Drake would stop on them with an assertion deep in the plant
+        check_setting("time_step", self.time_step, minimum=0, above=True)
+        if self.contact_model not in CONTACT_MODELS:
+            raise SettingError(f"contact_model must be one of {', '.join(CONTACT_MODELS)}, "
+                               f"got {self.contact_model!r}")
+        if self.discrete_contact_approximation not in CONTACT_APPROXIMATIONS:
+            raise SettingError("discrete_contact_approximation must be one of "
+                               f"{', '.join(CONTACT_APPROXIMATIONS)}, "
+                               f"got {self.discrete_contact_approximation!r}")
 
 
 @dataclass(frozen=True)
@@ -129,6 +162,10 @@ class SimulationSettings:
     potential_surface: str = "object"
 
     def __post_init__(self):
+        check_setting("control_period", self.control_period, minimum=0, above=True)
+        check_setting("motor_period", self.motor_period, minimum=0, above=True, optional=True)
+        check_setting("max_time", self.max_time, minimum=0, above=True)
+        check_setting("settle_time", self.settle_time, minimum=0)
         if self.potential_surface not in ("object", "view"):
             raise ValueError(f"potential_surface must be 'object' or 'view', "
                              f"got {self.potential_surface!r}")
@@ -318,13 +355,46 @@ def config_from_dict(doc: dict, cls: type = GraspConfig, where: str = "the confi
     defaults = cls() if defaults is None else defaults
     for name, value in doc.items():
         default = getattr(defaults, name)
+        if value is None and is_dataclass(default) and "None" not in str(known[name].type):
+            raise SettingError(f"{where}: {name} must be a mapping of settings, got null")
         if is_dataclass(default) and value is not None:
             value = config_from_dict(value, type(default), f"{where}: {name}",
                                      defaults=default)
         elif isinstance(value, list):
             value = tuple(value)
         values[name] = value
-    return replace(defaults, **values)
+    try:
+        return replace(defaults, **values)
+    except ValueError as exc:  # a setting's own check: say where it was set
+        raise SettingError(f"{where}: {exc}") from None
+
+
+#: A config file is a few lines; anything much larger is not one.
+MAX_CONFIG_BYTES = 1_000_000
+
+
+def _strict_loader():
+    """A safe YAML loader that refuses duplicate keys and aliases (``*name``): a config
+    needs neither, and an alias bomb would expand without end."""
+    import yaml
+
+    class StrictLoader(yaml.SafeLoader):
+        def compose_node(self, parent, index):
+            if self.check_event(yaml.AliasEvent):
+                mark = self.peek_event().start_mark
+                raise ConfigFileError(f"an alias (*name) at line {mark.line + 1}: write the "
+                                      "value out, config files do not use aliases")
+            return super().compose_node(parent, index)
+
+        def construct_mapping(self, node, deep=False):
+            keys = [self.construct_object(k, deep=deep) for k, _ in node.value]
+            twice = sorted({str(k) for k in keys if keys.count(k) > 1})
+            if twice:
+                raise ConfigFileError(f"{', '.join(twice)} set twice in one mapping (line "
+                                      f"{node.start_mark.line + 1}); keep one")
+            return super().construct_mapping(node, deep=deep)
+
+    return StrictLoader
 
 
 def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = None,
@@ -346,8 +416,15 @@ def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = No
     import yaml
 
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise ConfigFileError(f"config file {path} is not a regular file")
     try:
-        doc = yaml.safe_load(path.read_text())
+        if path.stat().st_size > MAX_CONFIG_BYTES:
+            raise ConfigFileError(f"config file {path} is over {MAX_CONFIG_BYTES // 1000} kB; "
+                                  "a config is a few lines of settings")
+        doc = yaml.load(path.read_text(), Loader=_strict_loader())
+    except ConfigFileError as exc:
+        raise ConfigFileError(f"config file {path}: {exc}") from None
     except OSError as exc:
         raise ConfigFileError(f"cannot read config file {path}: {exc.strerror or exc}") from None
     except yaml.YAMLError as exc:

@@ -52,3 +52,51 @@ def one_line(exc: BaseException) -> str:
     """An exception as one line: the package's own message, or ``Type: first line``."""
     return str(exc) if isinstance(exc, HolegraspError) else \
         f"{type(exc).__name__}: {first_line(exc)}"
+
+
+class SettingError(HolegraspError):
+    """A setting of the wrong type or out of its range (from a file, the command line or
+    Python alike)."""
+
+
+def check_setting(name: str, value, *, minimum: float | None = None, above: bool = False,
+                  integer: bool = False, optional: bool = False, flag: bool = False):
+    """Refuse a setting that is not what its field says, before any work uses it.
+
+    Args:
+        name: the setting's name, for the message.
+        value: its value.
+        minimum: the smallest value allowed (None: any); with ``above``, it must be larger.
+        integer: a whole number (not a bool); else a finite real number (not a bool, not
+            text, not complex).
+        optional: None is allowed.
+        flag: a bool (True or False, not a string such as "no").
+
+    Raises:
+        SettingError: one line naming the setting, what it must be and what it got.
+    """
+    if value is None and optional:
+        return
+    if flag:
+        if not isinstance(value, bool):
+            raise SettingError(f"{name} must be true or false, got {value!r}")
+        return
+    kind = "a whole number" if integer else "a finite number"
+    bound = "" if minimum is None else f" {'>' if above else '>='} {minimum:g}"
+    ok_type = (isinstance(value, int) if integer else isinstance(value, (int, float)))
+    if isinstance(value, bool) or not ok_type or (not integer and value != value) or \
+            (not integer and abs(value) == float("inf")):
+        hint = (" (YAML 1.1 reads 5e-2 as text: write 5.0e-2 or 0.05)"
+                if isinstance(value, str) and _looks_numeric(value) else "")
+        raise SettingError(f"{name} must be {kind}{bound}{' or null' if optional else ''}, "
+                           f"got {value!r}{hint}")
+    if minimum is not None and (value <= minimum if above else value < minimum):
+        raise SettingError(f"{name} must be {kind}{bound}, got {value!r}")
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True

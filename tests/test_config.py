@@ -254,3 +254,57 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     for row in ABLATION_ROWS:
         assert row_config(row, ours) == override(ours, controller=CONTROLLERS[row],
                                                  finish="controller"), row
+
+
+@pytest.mark.parametrize("text, message", [
+    ('clearance: "x"\n', "clearance must be a finite number >= 0, got 'x'"),
+    ("clearance: 5e-2\n", "write 5.0e-2 or 0.05"),
+    ("max_time: [1, 2]\n", "max_time must be a finite number > 0"),
+    ("clearance: .nan\n", "clearance must be a finite number"),
+    ("max_time: .inf\n", "max_time must be a finite number"),
+    ("max_segment: 0\n", "max_segment must be a finite number > 0"),
+    ("controller: null\n", "controller must be a mapping of settings, got null"),
+    ("max_hypotheses: -5\n", "max_hypotheses must be a whole number >= 1"),
+    ("max_hypotheses: true\n", "max_hypotheses must be a whole number"),
+    ("time_step: 0\n", "time_step must be a finite number > 0"),
+    ("density: -3\n", "density must be a finite number > 0"),
+    ("control_period: 0\n", "control_period must be a finite number > 0"),
+    ("hypothesis_timeout: 0\n", "hypothesis_timeout must be a finite number > 0"),
+    ("validation: {escape_radius: -1}\n", "escape_radius must be a finite number > 0"),
+    ('cage: "no"\n', "cage must be true or false, got 'no'"),
+    ("footprint: [0.1, 0.1, 0.1]\n", "footprint must be two half-widths"),
+    ("max_edge: wide\n", "max_edge must be a length (m) or one of spacing, auto"),
+    ("contact_model: soft\n", "contact_model must be one of"),
+    ("sampling: {seed: 1.5}\n", "seed must be a whole number >= 0"),
+    ("max_time: 5\nmax_time: 6\n", "max_time set twice in one mapping"),
+    ("a: &x [1, 2]\nfootprint: *x\n", "an alias (*name) at line 2"),
+])
+def test_every_setting_is_checked_wherever_it_comes_from(tmp_path, text, message):
+    """A file's values pass the same checks as Python's: refused in one line that names the
+    file, the group and the setting, before any work."""
+    from drake_holegrasp.config import ConfigFileError, load_config
+
+    path = tmp_path / "run.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigFileError) as err:
+        load_config(path, Procedure1Config)
+    assert message in str(err.value) and "\n" not in str(err.value)
+    assert str(path) in str(err.value)
+
+
+def test_python_settings_pass_the_same_checks_and_a_coarse_test_step_is_warned(caplog):
+    import logging
+
+    from drake_holegrasp.errors import SettingError
+    from drake_holegrasp.evaluation.protocols import TEST_TIME_STEP, ValidationParams
+
+    for bad in ({"time_step": 0.0}, {"max_hypotheses": 0}, {"clearance": -0.01},
+                {"approach_search": "yes"}, {"density": float("nan")}):
+        with pytest.raises(SettingError, match=next(iter(bad))):
+            override(Procedure1Config(), **bad)
+    with caplog.at_level(logging.WARNING):
+        ValidationParams(time_step=TEST_TIME_STEP)
+        assert not caplog.records
+        ValidationParams(time_step=2 * TEST_TIME_STEP)
+    (warning,) = caplog.records
+    assert "coarser than" in warning.getMessage() and "escape_load.py" in warning.getMessage()

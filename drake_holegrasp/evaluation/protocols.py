@@ -13,10 +13,15 @@ the object far, but keeps its loop in the hand, so it does not count.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, replace
 from enum import StrEnum
 
 import numpy as np
+
+from ..errors import check_setting
+
+log = logging.getLogger(__name__)
 
 GRAVITY = 9.81
 SIX_DIRECTIONS = (("+x", (1, 0, 0)), ("-x", (-1, 0, 0)), ("+y", (0, 1, 0)),
@@ -224,6 +229,16 @@ class ValidationParams:
     escape_radius: float = Protocol.escape_radius
     min_linking: float = Protocol.min_linking
     time_step: float = Protocol.time_step
+
+    def __post_init__(self):
+        for name in ("escape_max_load", "escape_duration", "escape_radius", "time_step"):
+            check_setting(name, getattr(self, name), minimum=0, above=True)
+        check_setting("min_linking", self.min_linking, minimum=0)
+        if self.time_step > TEST_TIME_STEP + 1e-12:
+            log.warning("validation time_step %g s is coarser than the %g s the physics "
+                        "tests' verdicts were checked at (benchmarks/escape_load.py "
+                        "--compare-step, benchmarks/validation_speed.py): verdicts may differ",
+                        self.time_step, TEST_TIME_STEP)
 
     def escape_load(self) -> Protocol:
         """The escape-load protocol with these settings."""

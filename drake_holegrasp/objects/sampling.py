@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from ..errors import ObjectError
+from ..errors import ObjectError, check_setting
 from ..topology.triangles import sample_triangles
 from .solid import Solid
 
@@ -36,6 +36,11 @@ class SamplingParams:
     points: int = DEFAULT_POINTS
     noise: float = 0.0
     seed: int = 0
+
+    def __post_init__(self):
+        check_setting("points", self.points, minimum=1, integer=True)
+        check_setting("noise", self.noise, minimum=0)
+        check_setting("seed", self.seed, minimum=0, integer=True)
 
 
 #: A noise above this fraction of the object's size leaves nothing of its shape to sample.

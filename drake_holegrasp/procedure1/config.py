@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 from ..config import FINISHES, GraspConfig
+from ..errors import check_setting
 from ..evaluation.protocols import ValidationParams
 from ..objects.mass import DEFAULT_DENSITY
 
@@ -35,6 +36,12 @@ class PhysicsTests:
     density: float = DEFAULT_DENSITY
     validation: ValidationParams = field(default_factory=ValidationParams)
 
+    def __post_init__(self):
+        for name in ("score", "cage", "validate"):
+            check_setting(name, getattr(self, name), flag=True)
+        check_setting("object_mass", self.object_mass, minimum=0, above=True, optional=True)
+        check_setting("density", self.density, minimum=0, above=True)
+
 
 @dataclass(frozen=True)
 class RunSettings:
@@ -52,6 +59,13 @@ class RunSettings:
     max_hypotheses: int | None = None
     hypothesis_timeout: float | None = None
     retry_failed: bool = False
+
+    def __post_init__(self):
+        check_setting("max_hypotheses", self.max_hypotheses, minimum=1, integer=True,
+                      optional=True)
+        check_setting("hypothesis_timeout", self.hypothesis_timeout, minimum=0, above=True,
+                      optional=True)
+        check_setting("retry_failed", self.retry_failed, flag=True)
 
 
 @dataclass(frozen=True)

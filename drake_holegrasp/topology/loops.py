@@ -11,12 +11,13 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from .complex import SimplicialComplex
-from .errors import ComplexParameterError
+from .errors import ComplexParameterError, SettingError, check_setting
 from .holes import DEFAULT_HOLE_RATIO, hole_evidence
 from .homology import Loop, resample_loop, shortest_homology_basis
 from .persistence import persistence_ratio
 from .scale import (
     DEFAULT_MAX_EDGE,
+    MAX_EDGE_MODES,
     SPACING_NEIGHBOUR,
     filtered_delaunay,
     neighbour_distances,
@@ -167,6 +168,21 @@ class LoopSettings:
     min_persistence: float | None = None
     holes: str = "holes"
     hole_ratio: float = DEFAULT_HOLE_RATIO
+
+    def __post_init__(self):
+        if not (isinstance(self.max_edge, str) and self.max_edge in MAX_EDGE_MODES):
+            if isinstance(self.max_edge, str):
+                raise SettingError(f"max_edge must be a length (m) or one of "
+                                   f"{', '.join(MAX_EDGE_MODES)}, got {self.max_edge!r}")
+            check_setting("max_edge", self.max_edge, minimum=0, above=True)
+        check_setting("max_segment", self.max_segment, minimum=0, above=True)
+        check_setting("fill_voids", self.fill_voids, flag=True)
+        check_setting("min_persistence", self.min_persistence, minimum=0, above=True,
+                      optional=True)
+        if self.holes not in HOLE_MODES:
+            raise SettingError(f"holes must be one of {', '.join(HOLE_MODES)}, "
+                               f"got {self.holes!r}")
+        check_setting("hole_ratio", self.hole_ratio, minimum=0, above=True)
 
     def options(self) -> dict:
         """The settings as :func:`compute_loops` takes them (keyword arguments)."""
