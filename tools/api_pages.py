@@ -20,6 +20,7 @@ LAYERS = (
     ("grasping", "Grasping maths: frames, start poses, planning, the task map, distances "
                  "(no Drake)"),
     ("hand", "The Barrett BH8-280: facts, layout, plant, planning"),
+    ("config", "Settings: the grasp run's groups, naming and overriding them, config files"),
     ("systems", "Drake LeafSystems"),
     ("viz", "Meshcat drawing and HTML recordings"),
     ("diagrams", "Diagrams: the plant scene, the grasp chain, one run, the depth camera"),
@@ -31,7 +32,7 @@ LAYERS = (
     ("cli", "The holegrasp command"),
 )
 #: Top-level modules, on their own page.
-TOP = ("config", "errors", "provenance")
+TOP = ("errors", "provenance")
 #: Modules that only re-export another's names (documented there).
 RE_EXPORTS = {"drake_holegrasp.topology.errors": "drake_holegrasp.errors"}
 
@@ -58,7 +59,7 @@ def pages() -> dict[str, str]:
         for full in layer_modules(layer):
             lines += _section(full)
         out[f"{layer}.rst"] = "\n".join(lines)
-    title = "Settings, errors, provenance"
+    title = "Errors and provenance"
     lines = [title, "=" * len(title), ""]
     for name in TOP:
         lines += _section(f"drake_holegrasp.{name}")

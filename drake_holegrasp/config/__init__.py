@@ -1,0 +1,26 @@
+"""Every default of a grasp run, in one dataclass that the CLI, Procedure 1 and the
+grasp diagram all read (:mod:`.grasp`); settings named alone or in their groups, and
+overridden (:mod:`.nesting`); config files and scenarios (:mod:`.files`). No Drake import.
+"""
+
+from .files import MAX_CONFIG_BYTES, ConfigFileError, load_config, save_config
+from .grasp import (
+    CONTACT_APPROXIMATIONS,
+    CONTACT_MODELS,
+    DEFAULT_CONTROL_PERIOD,
+    DEFAULT_TIME_STEP,
+    FINISHES,
+    GraspConfig,
+    PlanningSettings,
+    PlantSettings,
+    SimulationSettings,
+    straight_finish,
+)
+from .nesting import config_from_dict, flat_settings, nested_form, override, setting
+
+__all__ = [
+    "CONTACT_APPROXIMATIONS", "CONTACT_MODELS", "DEFAULT_CONTROL_PERIOD", "DEFAULT_TIME_STEP",
+    "FINISHES", "MAX_CONFIG_BYTES", "ConfigFileError", "GraspConfig", "PlanningSettings",
+    "PlantSettings", "SimulationSettings", "config_from_dict", "flat_settings", "load_config",
+    "nested_form", "override", "save_config", "setting", "straight_finish",
+]
