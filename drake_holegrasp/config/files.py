@@ -46,8 +46,9 @@ def _strict_loader():
 
 def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = None,
                 defaults=None):
-    """A config read from a YAML (or JSON) file (see :func:`config_from_dict`), as the
-    manipulation course's ``LoadScenario`` reads a scenario; :func:`save_config` writes one.
+    """A config read from a YAML (or JSON) file (see
+    :func:`~drake_holegrasp.config.nesting.config_from_dict`), as the manipulation course's
+    ``LoadScenario`` reads a scenario; :func:`save_config` writes one.
 
     Args:
         path: the file: a mapping of settings, or (with ``scenario_name``) a mapping of

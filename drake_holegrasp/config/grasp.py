@@ -41,7 +41,7 @@ def _short(value) -> str:
 
 def _group(cls):
     """A field holding a group of settings: its settings may also be named flat (see
-    :func:`flat_settings`)."""
+    :func:`~drake_holegrasp.config.nesting.flat_settings`)."""
     return field(default_factory=cls, metadata={"group": True})
 
 
@@ -167,7 +167,8 @@ class GraspConfig:
     """The settings of a grasp run, with their defaults, in groups.
 
     Any setting of a group may also be named alone, where it is unique (``max_edge`` for
-    ``loops.max_edge``): :func:`override` and config files accept both forms.
+    ``loops.max_edge``): :func:`~drake_holegrasp.config.nesting.override` and config files
+    accept both forms.
 
     Attributes:
         loops: how the loops are computed (``topology.LoopSettings``).
