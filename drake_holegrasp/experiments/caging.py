@@ -120,7 +120,8 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
     """The time to the first grasp that holds (frictionless cage), walking the hypotheses in
     the run's order (loop by loop, segment by segment) and summing what Procedure 1 spent on
     each (:meth:`~drake_holegrasp.evaluation.records.HypothesisRecord.run_cost`), serially
-    on one core, the plan included; None if none holds. Returns {"sim_s", "wall_s", "hypotheses"} (how many it took)."""
+    on one core, the plan included; None if none holds. Returns {"sim_s", "wall_s",
+    "hypotheses"} (how many it took)."""
     sim, wall = 0.0, plan_time
     for k, r in enumerate(records, 1):
         cost = r.run_cost()
