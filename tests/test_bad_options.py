@@ -60,10 +60,22 @@ CASES = [
     ["loops", "torus", "--json", "{fifo}"],
     ["loops", "torus", "--json", "/dev/null"],
     ["loops", "torus", "--json", "{tmp}/same", "--html", "{tmp}/same"],
-    ["grasp", "torus", "--json", "{tmp}/g.json", "--plot", "{tmp}/g.json"],
+    ["grasp", "torus", "--json", "{tmp}/g.png", "--plot", "{tmp}/g.png"],
+    ["grasp", "torus", "--plot", "{tmp}/out.txt"],  # refused before simulating
     ["loops", "torus", "--json", ""],
     ["hypotheses", "torus", "--out", ""],
     ["hypotheses", "torus", "--out", "{cloud}"],
+    # inputs with limits (issue 41)
+    ["loops", "{complex}"],  # complex numbers are not coordinates
+    ["loops", "{cycle}"],  # an .sdf that includes itself (Drake would crash)
+    ["loops", "{cycle}", "--package-path", "/"],  # not a crawl of the whole disk
+    ["loops", "torus", "--scale", "1e308"],
+    ["loops", "{cloud}", "--scale", "1e308"],
+    ["loops", "torus", "--scale", "1e-6"],
+    ["loops", "torus", "--points", "60000"],
+    ["loops", "{big}", "--units", "m"],  # over the cloud limit: names --max-points
+    ["batch", "{tmp}/missing.obj", "--out", "{tmp}/b"],
+    ["batch", "{complex}", "--out", "{tmp}/b"],  # nothing could be run
 ]
 
 
@@ -82,7 +94,15 @@ def test_bad_value_exits_2_with_one_line(case, tmp_path, capsys):
     np.save(strings, np.array(["a", "b", "c"]))
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
-    argv = [a.format(tmp=tmp_path, cloud=cloud, strings=strings, fifo=fifo) for a in case]
+    complex_cloud = tmp_path / "complex.npy"
+    np.save(complex_cloud, np.random.default_rng(0).normal(size=(200, 3)) * (1 + 1j))
+    big = tmp_path / "big.npy"
+    np.save(big, np.random.default_rng(0).uniform(0, 0.2, size=(60_000, 3)))
+    cycle = tmp_path / "cycle.sdf"
+    cycle.write_text(f"<sdf version='1.9'><model name='m'><include><uri>file://{cycle}</uri>"
+                     "</include></model></sdf>")
+    argv = [a.format(tmp=tmp_path, cloud=cloud, strings=strings, fifo=fifo,
+                     complex=complex_cloud, big=big, cycle=cycle) for a in case]
     assert _run(argv) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err

@@ -70,7 +70,7 @@ def test_no_module_longer_than_400_lines():
 #: (docs/design/layout.md). Lazy imports inside functions count too.
 RANK = {"errors": 0, "provenance": 0, "topology": 1, "objects": 2, "grasping": 3, "hand": 4,
         "config": 5, "systems": 6, "viz": 7, "diagrams": 8, "evaluation": 9, "runs": 10,
-        "reports": 10, "procedure1": 11, "experiments": 12, "cli": 13}
+        "reports": 10, "procedure1": 11, "experiments": 12, "cli": 13, "launch": 14}
 
 
 def _layer(module: str) -> str | None:

@@ -124,7 +124,7 @@ def test_a_full_disk_is_one_line_and_keeps_the_earlier_records(tmp_path, monkeyp
 
 def test_corrupt_files_are_one_line(tmp_path):
     (tmp_path / DATABASE).write_bytes(b"this is not a database" * 100)
-    with pytest.raises(RunFolderError, match="not a readable run database") as err:
+    with pytest.raises(RunFolderError, match="is damaged") as err:
         RunStore(tmp_path, _setup())
     assert "\n" not in str(err.value)
     legacy = tmp_path / "legacy"
@@ -157,7 +157,7 @@ def test_a_legacy_log_with_a_cut_line_imports_the_complete_records(tmp_path, cap
     (tmp_path / RUN_SETUP).write_text(json.dumps(_setup()))
     with caplog.at_level(logging.WARNING), RunStore(tmp_path, _setup()) as store:
         assert list(store.records()) == ["L00S000", "L00S001"]
-    assert "1 unreadable line" in caplog.text
+    assert "1 unreadable (line" in caplog.text
 
 
 def _keys_and_results(folder):

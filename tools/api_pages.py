@@ -32,7 +32,7 @@ LAYERS = (
     ("cli", "The holegrasp command"),
 )
 #: Top-level modules, on their own page.
-TOP = ("errors", "provenance")
+TOP = ("errors", "provenance", "launch")
 #: Modules that only re-export another's names (documented there).
 RE_EXPORTS = {"drake_holegrasp.topology.errors": "drake_holegrasp.errors"}
 
@@ -59,7 +59,7 @@ def pages() -> dict[str, str]:
         for full in layer_modules(layer):
             lines += _section(full)
         out[f"{layer}.rst"] = "\n".join(lines)
-    title = "Errors and provenance"
+    title = "Errors, provenance, the console script"
     lines = [title, "=" * len(title), ""]
     for name in TOP:
         lines += _section(f"drake_holegrasp.{name}")

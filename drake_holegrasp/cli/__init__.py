@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from ..errors import OutputFileError, one_line
@@ -34,6 +36,7 @@ from .options import (
     given_options,
     non_negative_int,
     writable_file,
+    writable_plot,
 )
 
 
@@ -74,7 +77,7 @@ def _add_single_object_parsers(sub) -> None:
     p.add_argument("--record", metavar="OUT", type=writable_file,
                    help="write a Meshcat HTML recording")
     p.add_argument("--json", metavar="OUT", type=writable_file, help="write the result as JSON")
-    p.add_argument("--plot", metavar="OUT", type=writable_file,
+    p.add_argument("--plot", metavar="OUT.png", type=writable_plot,
                    help="log the run at 20 Hz and plot windings, linking, d, c, r and the "
                    "phase over time (PNG); the JSON then holds the traces too")
     p.set_defaults(func=commands.cmd_grasp)
@@ -123,23 +126,35 @@ def _check_outputs(args: argparse.Namespace) -> None:
         targets[resolved] = option
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the command is, so it stops as Ctrl-C does."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``holegrasp`` command on ``argv`` (default: the process's); returns the exit code: 0,
-    2 for bad input (one line), 1 for a bug, 130 on Ctrl-C."""
+    2 for bad input (one line), 1 for a bug, 130 on Ctrl-C, 143 on SIGTERM (the workers are
+    stopped and the finished hypotheses kept, either way)."""
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.given = given_options(args.parser, argv)  # what --config FILE does not override
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:
         _check_outputs(args)
         return args.func(args)
     except HolegraspError as exc:
         print(f"holegrasp: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("holegrasp: interrupted (finished hypotheses are kept; rerun to resume)",
+    except KeyboardInterrupt as exc:
+        what = "terminated" if isinstance(exc, Terminated) else "interrupted"
+        print(f"holegrasp: {what} (finished hypotheses are kept; rerun to resume)",
               file=sys.stderr)
-        return 130
+        return 143 if isinstance(exc, Terminated) else 130
     except OSError as exc:  # a full disk, a permission: the system's word, in one line
         print(f"holegrasp: error: {exc.strerror or exc}"
               + (f": {exc.filename}" if exc.filename else ""), file=sys.stderr)
@@ -151,4 +166,7 @@ def main(argv: list[str] | None = None) -> int:
               "the input: please report it; HOLEGRASP_DEBUG=1 shows the traceback)",
               file=sys.stderr)
         return 1
+    finally:
+        if in_main_thread:  # (None: a handler not set from Python, the default here)
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 

@@ -85,6 +85,19 @@ def writable_file(text: str) -> Path:
     return path
 
 
+def writable_plot(text: str) -> Path:
+    """A plot file that can be written, in a format matplotlib writes (by its extension)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = FigureCanvasBase.get_supported_filetypes()
+    suffix = Path(text).suffix.lower().lstrip(".")
+    if suffix not in formats:
+        raise argparse.ArgumentTypeError(
+            f"{text}: {'.' + suffix if suffix else 'no extension'} is not an image format; "
+            f"end the name in one of {', '.join('.' + f for f in sorted(formats))}")
+    return writable_file(text)
+
+
 def writable_dir(text: str) -> Path:
     """An output folder that can be written: checked (and made) before any work."""
     if not text.strip():
@@ -168,7 +181,8 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "its packages (by default they are read, with a warning)")
     p.add_argument("--min-persistence", type=_number, default=DEFAULTS.loops.min_persistence,
                    metavar="RATIO",
-                   help="drop loops whose H1 bar has death / birth below RATIO (an expert "
+                   help="drop loops whose H1 bar has death / birth below RATIO; the most "
+                   "persistent loop is always kept, with a warning if it is below (an expert "
                    "override; default: none)")
     p.add_argument("--holes", choices=HOLE_MODES, default=DEFAULTS.loops.holes,
                    help="holes (default): keep the loops round a hole, dropping the tears of "
@@ -298,10 +312,10 @@ def engine(args: argparse.Namespace):
         raise HolegraspError(str(exc)) from None
     try:
         yield executor
-    finally:
-        close = getattr(executor, "close", None)
-        if close is not None:
-            close()
+    except BaseException:  # Ctrl-C, SIGTERM, a failure: the workers stop at once
+        executor.close(cancel=True)
+        raise
+    executor.close()
 
 
 def add_engine_args(p: argparse.ArgumentParser) -> None:

@@ -10,9 +10,20 @@ version) are read as they are.
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import asdict, dataclass, field, fields
 
 from .results import CageTest, Outcome, ProtocolResult
+
+#: A record's key: loop and segment ("---" for a loop the hand-size rule rejected).
+KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)")
+#: No grasp links its loop more: a control curve has 7 straight segments, and a straight
+#: segment's Gauss integral with a closed loop is below 1 in magnitude.
+MAX_LINKING = 7.0
+#: The record's numbers that are durations or lengths, so never negative.
+NON_NEGATIVE = ("sim_time", "wall_time", "grasp_sim_time", "converged_time",
+                "palm_to_target_m", "penetration_estimate_mm", "max_linking")
 
 #: The fields of a simulated grasp, in the order its record has always listed them
 #: (diagrams.grasp_run.GraspResult's).
@@ -228,6 +239,32 @@ class HypothesisRecord:
             wall += self.alternative.wall_time
         return sim, wall
 
+    def problems(self) -> list[str]:
+        """What makes the record impossible, for records read from a file people can edit
+        (an import): a key that is not its loop and segment, numbers that are not finite,
+        negative durations, linking beyond :data:`MAX_LINKING`, an escape load below 0.
+        Empty for every record Procedure 1 writes."""
+        out = []
+        match = KEY_PATTERN.fullmatch(self.key) if isinstance(self.key, str) else None
+        if match is None:
+            out.append(f"key {self.key!r} is not LxxSyyy")
+        elif (int(match["loop"]) != self.loop
+              or (None if match["segment"] == "---" else int(match["segment"])) != self.segment):
+            out.append(f"key {self.key} is not loop {self.loop}, segment {self.segment}")
+        for name in NON_NEGATIVE:
+            value = getattr(self, name)
+            if value is not None and not _finite(value, minimum=0.0):
+                out.append(f"{name} {value!r} is not a finite number >= 0")
+        linking = [self.max_linking] if self.max_linking is not None else []
+        if isinstance(self.linking, list):
+            linking += self.linking
+        if any(_finite(v) and abs(v) > MAX_LINKING for v in linking):
+            out.append(f"linking {max(abs(v) for v in linking if _finite(v)):g} is beyond "
+                       f"{MAX_LINKING:g}, more than a hand links a loop")
+        if self.escape_load is not None and not _finite(self.escape_load.g, minimum=0.0):
+            out.append(f"escape load {self.escape_load.g!r} is not a finite number >= 0")
+        return out
+
     # -- JSON ---------------------------------------------------------------------------
     @classmethod
     def from_json(cls, doc: dict) -> HypothesisRecord:
@@ -281,3 +318,9 @@ class HypothesisRecord:
         """The record of a finished grasp (a ``GraspResult``: its fields by name)."""
         values = {name: getattr(grasp, name) for name in GRASP_FIELDS}
         return cls(key=key, accepted=True, finish=finish, **values)
+
+
+def _finite(value, minimum: float = -math.inf) -> bool:
+    """A real number (not a bool), finite and at least ``minimum``."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value) and value >= minimum)

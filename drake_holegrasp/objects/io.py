@@ -65,6 +65,9 @@ def load_point_cloud(path) -> np.ndarray:
         raise
     except Exception as exc:  # noqa: BLE001 - any reader failure is a bad file
         raise InputFileError(f"{path}: could not read as a point cloud ({exc})") from None
+    if arr.dtype.kind not in "fiu":
+        raise InputFileError(f"{path}: expected real numbers (x y z), got an array of "
+                             f"{arr.dtype} values")
     if arr.ndim != 2 or arr.shape[1] < 3:
         raise InputFileError(f"{path}: expected N rows of x y z, got an array of shape {arr.shape}")
     return np.ascontiguousarray(arr[:, :3], dtype=np.float64)
@@ -115,10 +118,17 @@ def _ply_has_faces(path: Path) -> bool:
 
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
-#: A file object larger than this (m) with no --units is taken for millimetres.
+#: A file object larger than this (m) with no --units is taken for millimetres (with
+#: --units, a warning) ...
 MAX_PLAUSIBLE_SIZE = 3.0
 #: ... and one smaller than this (m) draws a warning.
 MIN_PLAUSIBLE_SIZE = 0.01
+#: Objects outside these sizes (m) are refused whatever the units: no hand grasps them and
+#: the complex's arithmetic loses its precision.
+MIN_OBJECT_SIZE, MAX_OBJECT_SIZE = 1e-4, 1e3
+#: A cloud larger than this is refused (its Delaunay complex takes over 30 s and grows
+#: past memory); --max-points or --voxel reduce it first.
+MAX_CLOUD_POINTS = 50_000
 
 
 @dataclass
@@ -171,8 +181,19 @@ def resolve_input(
         raise ObjectError(f"scale must be positive, got {scale}")
     if units is not None and units not in UNITS:
         raise InputFileError(f"unknown units {units!r}; use one of {', '.join(UNITS)}")
+    if not np.isfinite(scale):
+        raise ObjectError(f"scale must be a finite number, got {scale}")
+    if num_points > MAX_CLOUD_POINTS:
+        raise ObjectError(f"{num_points:,} points to sample, over the {MAX_CLOUD_POINTS:,} "
+                          "the loops are computed on: pass --points N (num_points= in Python) "
+                          f"up to {MAX_CLOUD_POINTS:,}")
     src = _resolve(spec, num_points, noise, seed, scale, units, package_paths, strict_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
+    if len(src.points) > MAX_CLOUD_POINTS:
+        raise InputFileError(f"{spec}: {len(src.points):,} points, over the "
+                             f"{MAX_CLOUD_POINTS:,} the loops are computed on; reduce the "
+                             "cloud with --max-points N or --voxel SIZE (max_points= or "
+                             "voxel= in Python)")
     return src
 
 
@@ -183,9 +204,12 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
                                  "--units applies to files")
         if spec in BUILTIN_OBJECTS:
-            mesh, kind = make_object(spec, scale), "builtin"
+            mesh, kind = make_object(spec), "builtin"
+            _check_size(spec, float(mesh.extents.max()) * scale, "m", warn=False)
+            mesh = make_object(spec, scale)  # (the shapes' tessellation depends on scale)
         else:
             mesh, kind = load_third_party(spec), "third-party"
+            _check_size(spec, float(mesh.extents.max()) * scale, "m", warn=False)
             mesh.apply_scale(scale)
         return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, kind, spec,
                              scale)
@@ -201,21 +225,22 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
     if suffix in (".npy", ".xyz", ".txt", ".pcd") or (suffix == ".ply"
                                                       and not _ply_has_faces(path)):
         raw = load_pcd(path) if suffix == ".pcd" else load_point_cloud(path)
-        points = finite_points(raw, path.name) * factor
+        points = finite_points(raw, path.name)
         if len(points) == 0:
             raise InputFileError(f"{spec}: the cloud has no finite points")
-        _check_size(spec, np.ptp(points, axis=0).max(), units)
+        _check_size(spec, float(np.ptp(points, axis=0).max()) * factor, units)
+        points = points * factor
         return ResolvedInput(points, None, "points", spec, factor, units or "m")
     if suffix in MODEL_SUFFIXES:
         model = load_object_model(path, package_paths, strict_paths)
+        _check_size(spec, float(model.mesh.extents.max()) * factor, units)
         model.mesh.apply_scale(factor)
-        _check_size(spec, model.mesh.extents.max(), units)
         return ResolvedInput(sample_surface(model.mesh, num_points, noise, seed), model.mesh,
                              "model", spec, factor, units or "m", model.mass)
     if suffix in MESH_SUFFIXES:
         mesh = load_mesh(path)
+        _check_size(spec, float(mesh.extents.max()) * factor, units)
         mesh.apply_scale(factor)
-        _check_size(spec, mesh.extents.max(), units)
         return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "mesh", spec,
                              factor, units or "m")
     raise InputFileError(
@@ -224,16 +249,20 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
     )
 
 
-def _check_size(spec: str, size: float, units: str | None) -> None:
-    """Unit-less files: refuse a size that is surely not metres, warn on a tiny one."""
-    if units is not None:
-        return
-    if size > MAX_PLAUSIBLE_SIZE:
+def _check_size(spec: str, size: float, units: str | None, *, warn: bool = True) -> None:
+    """Refuse a size no hand grasps (or not finite); without units, refuse one that is
+    surely not metres; warn on an implausible one (what the user said is kept)."""
+    if not (np.isfinite(size) and MIN_OBJECT_SIZE <= size <= MAX_OBJECT_SIZE):
+        raise ObjectError(f"{spec}: the object would be {size:.3g} m across; objects from "
+                          f"{MIN_OBJECT_SIZE:g} to {MAX_OBJECT_SIZE:g} m are supported: "
+                          "check --scale and --units")
+    if units is None and size > MAX_PLAUSIBLE_SIZE:
         raise ObjectError(f"{spec}: the object is {size:.3g} m across, which looks like "
                           "millimetres: pass --units mm (or --units m if it really is metres)")
-    if size < MIN_PLAUSIBLE_SIZE:
-        log.warning("%s: the object is only %.3g m across; if its file is not in metres, "
-                    "pass --units or --scale", spec, size)
+    if warn and not MIN_PLAUSIBLE_SIZE <= size <= MAX_PLAUSIBLE_SIZE:
+        log.warning("%s: the object is %.3g m across, outside the %g-%g m of graspable "
+                    "objects; if that is not its size, check --units and --scale", spec, size,
+                    MIN_PLAUSIBLE_SIZE, MAX_PLAUSIBLE_SIZE)
 
 
 def _reduce(points: np.ndarray, voxel: float | None, max_points: int | None,

@@ -6,6 +6,8 @@ the model's mass when it gives one."""
 from __future__ import annotations
 
 import logging
+import os
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +19,12 @@ from ..errors import InputFileError, first_line
 log = logging.getLogger(__name__)
 
 MODEL_SUFFIXES = (".sdf", ".urdf")
+#: Deeper ``<include>`` chains than this are refused (Drake has no limit of its own and a
+#: file that includes itself crashes the parser).
+MAX_INCLUDE_DEPTH = 16
+#: ``--package-path`` folders are searched for ``package.xml`` files up to this many
+#: folders; a larger tree (``/``, a home folder) is refused instead of crawled.
+MAX_PACKAGE_FOLDERS = 10_000
 
 
 @dataclass
@@ -59,6 +67,7 @@ def load_object_model(path: str | Path, package_paths: list[str] | tuple = (),
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
     parser = Parser(plant)
     roots = [_add_packages(parser, path, package_paths), *map(Path, package_paths)]
+    check_includes(path, parser.package_map())
     try:
         instances = parser.AddModels(str(path))
     except Exception as exc:  # noqa: BLE001  (Drake's parse errors are bad input here)
@@ -103,8 +112,85 @@ def _add_packages(parser, path: Path, package_paths) -> Path:
     for folder in package_paths:
         if not Path(folder).is_dir():
             raise InputFileError(f"--package-path {folder}: no such folder")
-        package_map.PopulateFromFolder(str(folder))
+        for xml in _package_files(Path(folder)):
+            try:
+                package_map.AddPackageXml(str(xml))
+            except Exception as exc:  # noqa: BLE001  (a bad or repeated package.xml)
+                log.warning("--package-path %s: %s not used: %s", folder, xml,
+                            first_line(exc))
     return root
+
+
+def _package_files(folder: Path) -> list[Path]:
+    """The ``package.xml`` files under ``folder``, as Drake's ``PopulateFromFolder`` finds
+    them but without following links or hidden folders, refusing a tree too large to be a
+    folder of packages."""
+    found, seen = [], 0
+    for here, subfolders, files in os.walk(folder, followlinks=False):
+        seen += 1
+        if seen > MAX_PACKAGE_FOLDERS:
+            raise InputFileError(f"--package-path {folder}: over {MAX_PACKAGE_FOLDERS} "
+                                 "folders to search for package.xml; pass the folder that "
+                                 "holds the model's packages, not a whole disk or home")
+        if "package.xml" in files:
+            found.append(Path(here) / "package.xml")
+        subfolders[:] = sorted(d for d in subfolders if not d.startswith("."))
+    return found
+
+
+def check_includes(path: Path, package_map, chain: tuple[Path, ...] = ()) -> None:
+    """Follow an SDFormat model's ``<include>`` URIs before Drake parses it, and refuse a
+    file that includes itself (directly or through others) or a chain deeper than
+    ``MAX_INCLUDE_DEPTH``; Drake would recurse until it crashes. URIs that do not resolve
+    are left to Drake's parser to report.
+
+    Raises:
+        InputFileError: naming the chain of files.
+    """
+    real = Path(os.path.realpath(path))
+    names = " -> ".join(p.name for p in (*chain, real))
+    if real in chain:
+        raise InputFileError(f"{chain[0]}: the model includes itself ({names}); remove the "
+                             "<include> that closes the circle")
+    if len(chain) >= MAX_INCLUDE_DEPTH:
+        raise InputFileError(f"{chain[0]}: <include> nested over {MAX_INCLUDE_DEPTH} deep "
+                             f"({names})")
+    if real.suffix.lower() != ".sdf" or not real.is_file():
+        return
+    try:
+        root = ET.parse(real).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise InputFileError(f"{real}: not a readable SDFormat (XML) file: {exc}") from None
+    for include in root.iter("include"):
+        uri = (include.findtext("uri") or "").strip()
+        target = _include_target(uri, package_map)
+        if target is not None:
+            check_includes(target, package_map, (*chain, real))
+
+
+def _include_target(uri: str, package_map) -> Path | None:
+    """The model file an ``<include><uri>`` names, as SDFormat finds it (a folder means its
+    model.config's ``<sdf>`` file, else model.sdf); None if it cannot be resolved here."""
+    if "://" in uri:
+        try:
+            target = Path(package_map.ResolveUrl(uri))
+        except Exception:  # noqa: BLE001  (unresolved: Drake's parser says so)
+            return None
+    elif uri.startswith("/"):
+        target = Path(uri)
+    else:  # Drake does not resolve a relative URI; its parser says so
+        return None
+    if target.is_dir():
+        config = target / "model.config"
+        if config.is_file():
+            try:
+                sdf = ET.parse(config).getroot().findtext("sdf")
+            except (ET.ParseError, OSError):
+                sdf = None
+            if sdf:
+                return target / sdf.strip()
+        return target / "model.sdf"
+    return target if target.exists() else None
 
 
 def _shape_mesh(shape, model_path: Path, roots=(), strict_paths: bool = False

@@ -61,8 +61,12 @@ def expand_inputs(inputs: list[str]) -> list[str]:
             matches = sorted(str(p) for p in path.rglob("*") if p.suffix.lower() in suffixes)
         elif any(c in spec for c in "*?["):
             matches = sorted(glob.glob(spec, recursive=True))
+        elif path.is_file():
+            matches = [spec]  # an unreadable one is reported as a failed object
         else:
-            matches = [spec]  # a file, or a missing one: reported as a failed object
+            raise InputFileError(f"{spec}: no such file or folder, and not a built-in object "
+                                 f"({', '.join(sorted(BUILTIN_OBJECTS))}) or a third-party "
+                                 f"one ({', '.join(sorted(THIRD_PARTY_OBJECTS))})")
         if not matches:
             raise InputFileError(f"{spec}: matches no mesh or point cloud file "
                                  f"({', '.join(sorted(suffixes))})")
@@ -105,6 +109,10 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
 
     Returns:
         The path of ``report.md``.
+
+    Raises:
+        InputFileError: an input that names nothing, or no object could be run (the report
+            is written first).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -139,6 +147,9 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             rows[p.name].update(scale=p.src.scale, units=p.src.units)
     ordered = [rows[n] for n in _names(specs) if n in rows]
     write_batch_summary(out, ordered, config)
+    if not any(r["status"] == "done" for r in ordered):
+        raise InputFileError(f"no object of the batch could be run ({len(ordered)} failed to "
+                             f"read, plan or run; why: {out / 'report.md'})")
     return out / "report.md"
 
 

@@ -117,10 +117,13 @@ def run_procedure1(
                            progress=progress, label=label)
     own = make_executor(workers)
     try:
-        return run_planned(plan, points, mesh, out_dir, config=config, executor=own,
-                           progress=progress, label=label)
-    finally:
-        own.close()
+        result = run_planned(plan, points, mesh, out_dir, config=config, executor=own,
+                             progress=progress, label=label)
+    except BaseException:  # Ctrl-C, SIGTERM, a failure: the workers stop at once
+        own.close(cancel=True)
+        raise
+    own.close()
+    return result
 
 
 def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
@@ -144,7 +147,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                       procedure=config.procedure_settings())
     initargs = (WorkerSetup(np.asarray(points), np.asarray(mesh.vertices),
                             np.asarray(mesh.faces), loops, config),)
-    with RunStore(out, setup, retry_failed=config.run.retry_failed) as store:
+    with RunStore(out, setup, retry_failed=config.run.retry_failed,
+                  keys=[_task_key(t) for t in tasks]) as store:
         try:
             done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
                                    config.run.hypothesis_timeout)

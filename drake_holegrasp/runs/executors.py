@@ -32,6 +32,10 @@ from ..errors import HolegraspError, one_line
 
 log = logging.getLogger(__name__)
 
+#: How long a cancelled close waits for the workers to end (s): Ctrl-C and SIGTERM stop a
+#: run within about this.
+STOP_TIMEOUT = 1.5
+
 
 @dataclass(frozen=True)
 class TaskFailure:
@@ -60,6 +64,10 @@ class Executor(Protocol):
         yield (task, result or TaskFailure) as each finishes. ``timeout``: wall-time
         limit per task (s)."""
 
+    def close(self, *, cancel: bool = False) -> None:
+        """Release the workers: after the tasks in flight finish, or (``cancel``, on Ctrl-C
+        or SIGTERM) at once, the tasks in flight dropped (a resumed run does them again)."""
+
 
 def _error(exc: BaseException) -> TaskFailure:
     return TaskFailure("error", f"{type(exc).__name__}: {exc}")
@@ -69,7 +77,7 @@ class SerialExecutor:
     """Runs tasks one after another in this process. Exceptions fail their task alone;
     a hang or a crash is not isolated, so ``timeout`` is refused."""
 
-    def close(self) -> None:
+    def close(self, *, cancel: bool = False) -> None:
         pass
 
     def run(self, fn, tasks, initializer=None, initargs=(), *, timeout=None):
@@ -109,10 +117,15 @@ class ProcessExecutor:
         self._pool = None
         self._objects: list[str] = []  # the objects the current pool has served
 
-    def close(self) -> None:
+    def close(self, *, cancel: bool = False) -> None:
         if self._pool is not None:
-            self._pool.close()
-            self._pool.join()
+            if cancel:
+                self._pool.stop()  # terminates the workers and their simulations
+                self._pool.join(timeout=STOP_TIMEOUT)
+                _stop_resource_tracker()
+            else:
+                self._pool.close()
+                self._pool.join()
             self._pool = None
 
     def run(self, fn, tasks, initializer=None, initargs=(), *, timeout=None):
@@ -139,6 +152,20 @@ class ProcessExecutor:
                 yield task, TaskFailure("worker died", f"exit code {exc.exitcode}")
             except Exception as exc:  # noqa: BLE001
                 yield task, _error(exc)
+
+
+def _stop_resource_tracker() -> None:
+    """End (and reap) multiprocessing's resource tracker, which would otherwise outlive a
+    stopped run as a zombie until init reaps it. Private in Python 3.11-3.13, so only if
+    it is there; the next pool starts a new one."""
+    from multiprocessing import resource_tracker
+
+    stop = getattr(resource_tracker._resource_tracker, "_stop", None)
+    if stop is not None:
+        try:
+            stop()
+        except Exception as exc:  # noqa: BLE001  (stopping is a courtesy, never a failure)
+            log.debug("resource tracker not stopped: %s", exc)
 
 
 def _object_key(initargs) -> str:
@@ -192,10 +219,15 @@ class DaskExecutor:
         else:
             self.client = _connect(address, CONNECT_TIMEOUT)
 
-    def close(self) -> None:
-        self.client.close()
+    def close(self, *, cancel: bool = False) -> None:
+        if cancel:  # a shared scheduler keeps its workers; only this client's tasks go
+            self.client.cancel(list(self.client.futures.values()), force=True)
+        if cancel:
+            self.client.close(timeout=STOP_TIMEOUT)
+        else:
+            self.client.close()
         if self._cluster is not None:
-            self._cluster.close()
+            self._cluster.close(timeout=STOP_TIMEOUT if cancel else None)
 
     def _slots(self) -> int:
         info = self.client.scheduler_info()["workers"]

@@ -24,6 +24,7 @@ import os
 import socket
 import sqlite3
 import time
+from collections.abc import Collection
 from pathlib import Path
 
 from ..errors import RunFolderError
@@ -83,8 +84,10 @@ class RunStore:
             holds an unreadable database or set-up file.
     """
 
-    def __init__(self, folder: str | Path, setup: dict, retry_failed: bool = False):
+    def __init__(self, folder: str | Path, setup: dict, retry_failed: bool = False, *,
+                 keys: Collection[str] | None = None):
         self.folder = Path(folder)
+        self._keys = None if keys is None else set(keys)
         self.folder.mkdir(parents=True, exist_ok=True)
         self._lock_fd = self._take_lock()
         try:
@@ -136,6 +139,7 @@ class RunStore:
     # -- the database ----------------------------------------------------------------
     def _open_database(self) -> sqlite3.Connection:
         path = self.folder / DATABASE
+        db = None
         try:
             db = sqlite3.connect(path, isolation_level=None, timeout=30)
             db.execute("PRAGMA journal_mode=WAL")
@@ -144,9 +148,17 @@ class RunStore:
                        " json TEXT NOT NULL)")
             db.execute("CREATE TABLE IF NOT EXISTS records (key TEXT PRIMARY KEY, "
                        "json TEXT NOT NULL, failed INTEGER NOT NULL)")
+            damage = [row[0] for row in db.execute("PRAGMA integrity_check(5)")]
         except sqlite3.DatabaseError as exc:
-            raise RunFolderError(f"{path} is not a readable run database ({exc}); move it "
-                                 "away to start this folder again") from None
+            damage = [str(exc)]
+        if damage != ["ok"]:
+            if db is not None:
+                db.close()
+            raise RunFolderError(
+                f"{path} is damaged ({'; '.join(_lines(damage)[:2])}): move it out of the "
+                "folder and "
+                f"rerun; the records are then read again from {RECORDS}, as the last run "
+                "that ended wrote them") from None
         return db
 
     def _claim(self, setup: dict) -> dict:
@@ -176,8 +188,8 @@ class RunStore:
             shown = "; ".join(diff[:4]) + ("; ..." if len(diff) > 4 else "")
             raise RunFolderError(
                 f"{self.folder} holds hypotheses run with another set-up ({shown}); resuming "
-                f"would mix the two. Use another --out, or delete {self.folder / DATABASE} "
-                "to start this folder again.")
+                f"would mix the two. Use another --out, or move {DATABASE}, {RECORDS} and "
+                f"{RUN_SETUP} out of it to start this folder again.")
         versions = provenance_differences(old.get("provenance"), setup["provenance"])
         if has_records and versions:
             log.warning("%s: resuming records made with other versions (%s)", self.folder,
@@ -202,24 +214,44 @@ class RunStore:
                                  f"{self.folder / RECORDS} to start this folder again") from None
 
     def _import_legacy_records(self) -> None:
+        """Read ``hypotheses.jsonl`` into a new database (a folder from before it, or one
+        whose database was moved away), verifying each line: a record it can read, with
+        possible values, of a key of this run's plan (``keys``), once. What is refused is
+        counted in one warning and run again."""
         path = self.folder / RECORDS
         if not path.exists():
             return
-        bad = 0
-        for line in path.read_text(errors="replace").splitlines():
+        refused: dict[str, list[str]] = {}
+        seen: set[str] = set()
+        for number, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
             if not line.strip():
                 continue
+            kind, detail = None, ""
             try:
-                rec = json.loads(line)
-                key = rec["key"]
-            except (ValueError, KeyError, TypeError):
-                bad += 1  # a line cut short by a crash: that hypothesis is run again
+                doc = json.loads(line)
+                rec = HypothesisRecord.from_json(doc)
+            except (ValueError, KeyError, TypeError, AttributeError):
+                kind = "unreadable"  # a line cut short by a crash, say
+            else:
+                problems = rec.problems()
+                if problems:
+                    kind, detail = "impossible", f": {problems[0]}"
+                elif self._keys is not None and rec.key not in self._keys:
+                    kind, detail = "not of this run's plan", f": {rec.key}"
+                elif rec.key in seen:
+                    kind, detail = "a second record of one key", f": {rec.key}"
+            if kind is not None:
+                refused.setdefault(kind, []).append(f"line {number}{detail}")
                 continue
-            self._db.execute("INSERT OR REPLACE INTO records (key, json, failed) VALUES (?, ?, ?)",
-                             (key, json.dumps(rec), int(bool(rec.get("failed")))))
-        if bad:
-            log.warning("%s: %d unreadable line(s) in %s; those hypotheses run again",
-                        self.folder, bad, RECORDS)
+            seen.add(rec.key)
+            self._db.execute("INSERT INTO records (key, json, failed) VALUES (?, ?, ?)",
+                             (rec.key, json.dumps(doc), int(rec.failed)))
+        if refused:
+            total = sum(map(len, refused.values()))
+            what = "; ".join(f"{len(v)} {k} ({', '.join(v[:3])}{', ...' if len(v) > 3 else ''})"
+                             for k, v in refused.items())
+            log.warning("%s: %d of %d line(s) of %s refused, those hypotheses run again: %s",
+                        self.folder, total, total + len(seen), RECORDS, what)
 
     # -- records ---------------------------------------------------------------------
     def _documents(self) -> dict[str, dict]:
@@ -265,6 +297,11 @@ class RunStore:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _lines(rows: list[str]) -> list[str]:
+    """SQLite's integrity report as lines (one row may hold several)."""
+    return [line.strip() for row in rows for line in str(row).splitlines() if line.strip()]
 
 
 def read_records(path: str | Path) -> list[HypothesisRecord]:

@@ -5,6 +5,7 @@ The one call behind ``holegrasp loops`` and the ``LoopExtractor`` system.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import asdict, dataclass, field, replace
 
@@ -28,6 +29,8 @@ from .scale import (
 HOLE_MODES = ("holes", "all")
 
 DEFAULT_MAX_SEGMENT = 0.015  # m, refined loops: the Barrett finger is 18 mm thick
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -139,6 +142,9 @@ def _persistent(loops: list[Loop], min_persistence: float | None) -> list[Loop]:
         return loops
     ratio = persistence_ratio([lp.birth for lp in loops], [lp.death for lp in loops])
     keep = ratio >= min_persistence
+    if not keep.any():
+        log.warning("no loop reaches min_persistence %g (the largest death / birth ratio is "
+                    "%.3g); the most persistent loop is kept", min_persistence, ratio.max())
     keep[np.argmax(ratio)] = True
     return [lp for lp, k in zip(loops, keep) if k]
 
@@ -156,7 +162,8 @@ class LoopSettings:
             distance) or "auto" (from persistence).
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
-        min_persistence: drop loops whose death / birth ratio is below this (None: keep).
+        min_persistence: drop loops whose death / birth ratio is below this (None: keep);
+            the most persistent loop is always kept (with a warning if it is below).
         holes: ``"holes"`` drops the tears of a sparse surface by the empty-disc test
             (topology.holes); ``"all"`` keeps every class of H1.
         hole_ratio: the empty-disc test's threshold (aperture / local point spacing).
