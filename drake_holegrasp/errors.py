@@ -86,7 +86,7 @@ def check_setting(name: str, value, *, minimum: float | None = None, above: bool
     ok_type = (isinstance(value, int) if integer else isinstance(value, (int, float)))
     if isinstance(value, bool) or not ok_type or (not integer and value != value) or \
             (not integer and abs(value) == float("inf")):
-        hint = (" (YAML 1.1 reads 5e-2 as text: write 5.0e-2 or 0.05)"
+        hint = (" (a number in quotes is text: write it without them)"
                 if isinstance(value, str) and _looks_numeric(value) else "")
         raise SettingError(f"{name} must be {kind}{bound}{' or null' if optional else ''}, "
                            f"got {value!r}{hint}")

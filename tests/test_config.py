@@ -258,7 +258,7 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
 
 @pytest.mark.parametrize("text, message", [
     ('clearance: "x"\n', "clearance must be a finite number >= 0, got 'x'"),
-    ("clearance: 5e-2\n", "write 5.0e-2 or 0.05"),
+    ('clearance: "5e-2"\n', "a number in quotes is text"),
     ("max_time: [1, 2]\n", "max_time must be a finite number > 0"),
     ("clearance: .nan\n", "clearance must be a finite number"),
     ("max_time: .inf\n", "max_time must be a finite number"),
@@ -290,6 +290,18 @@ def test_every_setting_is_checked_wherever_it_comes_from(tmp_path, text, message
         load_config(path, Procedure1Config)
     assert message in str(err.value) and "\n" not in str(err.value)
     assert str(path) in str(err.value)
+
+
+def test_config_files_read_numbers_as_yaml_1_2_does(tmp_path):
+    """5e-2 and 1e1 are numbers (PyYAML's YAML 1.1 reads them as text); 5 stays whole."""
+    from drake_holegrasp.config import load_config
+
+    path = tmp_path / "run.yaml"
+    path.write_text("clearance: 5e-2\nmax_time: 1e1\nmax_hypotheses: 5\n")
+    config = load_config(path, Procedure1Config)
+    assert config.grasp.planning.clearance == 0.05
+    assert config.grasp.simulation.max_time == 10.0
+    assert config.run.max_hypotheses == 5 and isinstance(config.run.max_hypotheses, int)
 
 
 def test_python_settings_pass_the_same_checks_and_a_coarse_test_step_is_warned(caplog):

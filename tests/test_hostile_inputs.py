@@ -218,3 +218,12 @@ def test_a_persistence_threshold_no_loop_reaches_keeps_one_and_says_so(caplog):
         result = compute_loops(points, min_persistence=1e308)
     assert len(result.loops) == 1
     assert any("no loop reaches min_persistence" in r.getMessage() for r in caplog.records)
+
+
+def test_grasping_a_loop_procedure1_would_not_try_is_done_as_asked_with_a_warning(caplog):
+    from drake_holegrasp.cli import main
+
+    with caplog.at_level(logging.WARNING):
+        assert main(["grasp", "cup", "--scale", "0.2", "--max-time", "0.4"]) == 0
+    warned = [r.getMessage() for r in caplog.records if "does not try" in r.getMessage()]
+    assert len(warned) == 1 and "too short for the hand" in warned[0]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import time
 from pathlib import Path
@@ -24,6 +25,8 @@ from .options import (
     resolve_source,
     run_config,
 )
+
+log = logging.getLogger(__name__)
 
 
 def cmd_loops(args: argparse.Namespace) -> int:
@@ -127,6 +130,12 @@ def cmd_grasp(args: argparse.Namespace) -> int:
     if args.segment is not None and not 0 <= args.segment < n_seg:
         raise HolegraspError(f"--segment {args.segment} out of range: loop {args.loop} has "
                              f"{n_seg} segments, numbered from 0")
+    from ..procedure1.plan import loop_verdicts
+
+    verdict = loop_verdicts(src.points, loops, config.planning)[args.loop]
+    if not verdict.accepted:  # as asked, but not a grasp Procedure 1 would try
+        log.warning("loop %d is one Procedure 1 does not try (%s); simulating it as asked",
+                    args.loop, verdict.reason)
     segment, approach = _grasp_target(args, src, loops, config, n_seg)
     result = grasp_object(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
                        loops=loops, record_html=args.record, config=config,

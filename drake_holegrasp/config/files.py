@@ -4,6 +4,7 @@ course's ``LoadScenario`` reads them; and written back."""
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import asdict
 from pathlib import Path
 
@@ -22,7 +23,8 @@ MAX_CONFIG_BYTES = 1_000_000
 
 def _strict_loader():
     """A safe YAML loader that refuses duplicate keys and aliases (``*name``): a config
-    needs neither, and an alias bomb would expand without end."""
+    needs neither, and an alias bomb would expand without end. Numbers as YAML 1.2 reads
+    them (``5e-2`` is a number)."""
     import yaml
 
     class StrictLoader(yaml.SafeLoader):
@@ -41,6 +43,9 @@ def _strict_loader():
                                       f"{node.start_mark.line + 1}); keep one")
             return super().construct_mapping(node, deep=deep)
 
+    # YAML 1.2's numbers: 1.1 (PyYAML's) reads 5e-2 and 1e3, without a dot, as text.
+    StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(
+        r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"), list("-+0123456789."))
     return StrictLoader
 
 

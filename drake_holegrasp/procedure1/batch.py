@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import glob
 import hashlib
+import io
 import json
 import logging
 from dataclasses import dataclass
@@ -170,10 +171,11 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
     """summary.csv, summary.json, plots and report.md of a batch."""
     write_atomically(out / "summary.json", json.dumps(
         {"config": config.to_json(), "provenance": provenance(), "objects": rows}, indent=1))
-    with (out / "summary.csv").open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, SUMMARY_FIELDS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
+    table = io.StringIO(newline="")
+    writer = csv.DictWriter(table, SUMMARY_FIELDS, extrasaction="ignore")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_atomically(out / "summary.csv", table.getvalue())
     done = [r for r in rows if r["status"] == "done"]
     plots = _batch_plots(out, done, config.test.cage)
     failed = [r for r in rows if r["status"] == "failed"]

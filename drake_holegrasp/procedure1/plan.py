@@ -52,6 +52,16 @@ class Procedure1Plan:
 
 
 
+def loop_verdicts(points: np.ndarray, loops, planning) -> list:
+    """The hand-size rule on each loop of ``loops`` (a LoopSet of ``points``), with the
+    planning settings' finger: a LoopVerdict each, in order."""
+    return graspable_loops([lp.length for lp in loops.loops], planning.min_loop_length,
+                           apertures=[lp.hole.aperture if lp.hole is not None else np.inf
+                                      for lp in loops.loops],
+                           spacing=mean_spacing(points), num_points=len(points),
+                           finger_thickness=planning.finger_thickness)
+
+
 def plan_procedure1(points: np.ndarray, config: Procedure1Config,
                     label: str = "hypotheses") -> Procedure1Plan:
     """The loops of the cloud, the hand-size rule, and every segment's start pose and
@@ -59,11 +69,7 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     t0 = time.perf_counter()
     planning = config.grasp.planning
     loops = compute_loop_set(points, config.grasp.loops)
-    verdicts = graspable_loops([lp.length for lp in loops.loops], planning.min_loop_length,
-                               apertures=[lp.hole.aperture if lp.hole is not None else np.inf
-                                          for lp in loops.loops],
-                               spacing=mean_spacing(points), num_points=len(points),
-                               finger_thickness=planning.finger_thickness)
+    verdicts = loop_verdicts(points, loops, planning)
     records, tasks, notes = _plan_hypotheses(points, loops, verdicts, config)
     tasks = _evenly(tasks, config.run.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.geometry import Meshcat, Rgba
 
+from ..objects.cache import write_atomically
 from ..objects.shapes import tube_mesh
 from ..systems.loop_extractor import to_point_cloud
 
@@ -95,8 +96,6 @@ def draw_loops_scene(meshcat: Meshcat, points: np.ndarray, complex_, loops) -> N
 
 
 def write_html(meshcat: Meshcat, path) -> Path:
-    """Save the current scene (and any published recording) as a self-contained HTML file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(meshcat.StaticHtml())
-    return path
+    """Save the current scene (and any published recording) as a self-contained HTML file,
+    replaced atomically (a full disk leaves the old file, never half of the new)."""
+    return write_atomically(path, meshcat.StaticHtml())
