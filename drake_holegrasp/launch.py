@@ -1,7 +1,7 @@
 """The ``holegrasp`` console script. The command line's imports take most of a second, and
 libraries' optional imports swallow exceptions raised in them; so a Ctrl-C or SIGTERM during
 the imports ends the process at once, in one line (exit 130 or 143). Once the command runs,
-:func:`drake_holegrasp.cli.main` stops its workers and keeps what finished."""
+``drake_holegrasp.cli.main`` stops its workers and keeps what finished."""
 
 from __future__ import annotations
 
