@@ -72,7 +72,7 @@ CASES = [
     ["loops", "torus", "--scale", "1e308"],
     ["loops", "{cloud}", "--scale", "1e308"],
     ["loops", "torus", "--scale", "1e-6"],
-    ["loops", "torus", "--points", "60000"],
+    ["loops", "torus", "--points", "160000"],
     ["loops", "{big}", "--units", "m"],  # over the cloud limit: names --max-points
     ["batch", "{tmp}/missing.obj", "--out", "{tmp}/b"],
     ["batch", "{complex}", "--out", "{tmp}/b"],  # nothing could be run
@@ -97,7 +97,7 @@ def test_bad_value_exits_2_with_one_line(case, tmp_path, capsys):
     complex_cloud = tmp_path / "complex.npy"
     np.save(complex_cloud, np.random.default_rng(0).normal(size=(200, 3)) * (1 + 1j))
     big = tmp_path / "big.npy"
-    np.save(big, np.random.default_rng(0).uniform(0, 0.2, size=(60_000, 3)))
+    np.save(big, np.random.default_rng(0).uniform(0, 0.2, size=(160_000, 3)))
     cycle = tmp_path / "cycle.sdf"
     cycle.write_text(f"<sdf version='1.9'><model name='m'><include><uri>file://{cycle}</uri>"
                      "</include></model></sdf>")

@@ -18,6 +18,7 @@ from ..topology import (
     HolegraspError,
     compute_loops,
 )
+from ..topology.linking import LINKED_GLI
 from .options import (
     engine,
     input_doc,
@@ -137,7 +138,8 @@ def cmd_grasp(args: argparse.Namespace) -> int:
         log.warning("loop %d is one Procedure 1 does not try (%s); simulating it as asked",
                     args.loop, verdict.reason)
     segment, approach = _grasp_target(args, src, loops, config, n_seg)
-    result = grasp_object(src.points, _object_mesh(src, args.max_edge), args.loop, segment,
+    mesh = _object_mesh(src, args.max_edge)
+    result = grasp_object(src.points, mesh, args.loop, segment,
                        loops=loops, record_html=args.record, config=config,
                        approach=approach, log_period=0.05 if args.plot else None)
     if args.plot:
@@ -151,18 +153,56 @@ def cmd_grasp(args: argparse.Namespace) -> int:
           f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
           f"{result.fingers_in_contact}, {result.controller_iterations} controller iterations, "
           f"{result.sim_time:.1f} s simulated in {result.wall_time:.1f} s")
+    load = _escape_load(result, src, mesh, loops.loops[args.loop].points)
+    print(_verdict(result.max_linking, load))
     if args.json:
-        out = Path(args.json)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        doc = result.to_json()
-        doc["input"] = input_doc(src, args)
-        doc["config"] = config.to_json()
-        doc["provenance"] = provenance()
-        write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
-        print(f"wrote {out}")
+        doc = {**result.to_json(), "escape_load": None if load is None else load.to_json(),
+               "export": _export(result, src, mesh, config), "input": input_doc(src, args),
+               "config": config.to_json(), "provenance": provenance()}
+        write_atomically(Path(args.json), json.dumps(doc, indent=1, allow_nan=False))
+        print(f"wrote {args.json}")
     if args.record:
         print(f"wrote {args.record}")
     return 0
+
+
+def _export(result, src, mesh, config: GraspConfig) -> dict:
+    """The grasp as a robot reads it (as in a run's grasps.json, hand and object included)."""
+    from ..hand.grasp_export import export_grasp
+    from ..procedure1.export import OBJECT_FRAME, mesh_digest
+
+    exported = export_grasp(result, p_start=config.controller.initial_state())
+    return {"hand": exported.pop("hand"),
+            "object": {"name": src.name, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)},
+            **exported}
+
+
+def _escape_load(result, src, mesh, loop_points):
+    """The escape load of a linked grasp (the graded frictionless cage score, as Procedure
+    1 ranks by); None for a grasp that does not link its loop (it cages nothing)."""
+    from ..evaluation.protocols import ValidationParams
+    from ..evaluation.records import EscapeLoad
+    from ..evaluation.tester import GraspTester, HeldGrasp
+
+    if result.max_linking < LINKED_GLI:
+        return None
+    tester = GraspTester(mesh, mass=src.mass)
+    load, runs = tester.escape_load(ValidationParams().escape_load(),
+                                    HeldGrasp.of(result, loop_points))
+    return EscapeLoad(load, runs.outcomes, runs.simulated_time, runs.wall_time)
+
+
+def _verdict(max_linking: float, load) -> str:
+    """One line: linked or not, and the load the grasp holds."""
+    from ..evaluation.protocols import ESCAPE_LOAD_MAX
+
+    if load is None:
+        return (f"verdict: not linked (max GLI {max_linking:.2f} < {LINKED_GLI:g}): the hand "
+                "does not go round the loop")
+    held = (f"holds the escape load's full {ESCAPE_LOAD_MAX:g} g" if load.g >= ESCAPE_LOAD_MAX
+            else f"escapes at {load.g:.2f} g of the escape load's {ESCAPE_LOAD_MAX:g} g")
+    return (f"verdict: linked (max GLI {max_linking:.2f}); {held} (frictionless, the "
+            "fingers held)")
 
 
 def cmd_hypotheses(args: argparse.Namespace) -> int:

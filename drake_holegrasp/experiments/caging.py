@@ -43,6 +43,7 @@ from ..procedure1 import (
 )
 from ..reports.report import BLOCKED_DISTANCE
 from ..runs.executors import Executor
+from ..topology.linking import LINKED_GLI
 from .caging_report import PROTOCOLS, thumbnail, write_benchmark_report
 
 log = logging.getLogger(__name__)
@@ -66,7 +67,7 @@ def grasp_outcome(record: HypothesisRecord, protocol: str) -> str:
     (linked, yet the object got away)."""
     if record.held(protocol):
         return "held"
-    if record.max_linking < 0.75:
+    if record.max_linking < LINKED_GLI:
         return "blocked" if (record.palm_to_target_m or 0.0) > BLOCKED_DISTANCE \
             else "unlinked"
     return "escaped"

@@ -126,9 +126,11 @@ MIN_PLAUSIBLE_SIZE = 0.01
 #: Objects outside these sizes (m) are refused whatever the units: no hand grasps them and
 #: the complex's arithmetic loses its precision.
 MIN_OBJECT_SIZE, MAX_OBJECT_SIZE = 1e-4, 1e3
-#: A cloud larger than this is refused (its Delaunay complex takes over 30 s and grows
-#: past memory); --max-points or --voxel reduce it first.
-MAX_CLOUD_POINTS = 50_000
+#: A cloud larger than this is refused: its exact loops take minutes (a full 1280 x 960
+#: depth view, 117k points, takes about 12 s; 50k points sampled round a cup 32 s, most of
+#: it on the tears of so dense a sampling) and 2 million points grow past 3 GB;
+#: --max-points or --voxel reduce it first.
+MAX_CLOUD_POINTS = 150_000
 
 
 @dataclass

@@ -33,6 +33,7 @@ from ..runs.executors import Executor, TaskFailure, make_executor
 from ..runs.folder import run_setup
 from ..runs.store import RunStore
 from .config import Procedure1Config
+from .export import write_grasps
 from .plan import Procedure1Plan, Task, plan_procedure1
 from .worker import WorkerSetup, init_worker, run_hypothesis
 
@@ -166,6 +167,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None)
     write_results(out, result, config)
+    write_grasps(out, result.records, config, mesh, label=label)
     return result
 
 

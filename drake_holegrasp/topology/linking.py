@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+#: A grasp is linked when its max abs GLI reaches this (the paper's Table 1 threshold).
+LINKED_GLI = 0.75
+
 
 def _segments(curve, closed: bool) -> tuple[np.ndarray, np.ndarray]:
     pts = np.asarray(curve, dtype=float)

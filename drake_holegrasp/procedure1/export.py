@@ -1,0 +1,106 @@
+"""A run's grasps for a robot: ``grasps.json`` and ``grasps.yaml``, every simulated grasp in
+rank order with its palm poses in the object's frame, joint angles by name, pre-grasp and
+approach (:mod:`drake_holegrasp.hand.grasp_export`), and what the tests found; read back with
+:func:`read_grasps`, which refuses a file for another hand or another object."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from ..config import straight_finish
+from ..errors import InputFileError
+from ..evaluation.ranking import ranked
+from ..evaluation.records import HypothesisRecord
+from ..objects.cache import array_digest, write_atomically
+from ..provenance import provenance
+from .config import Procedure1Config
+
+GRASPS_JSON, GRASPS_YAML = "grasps.json", "grasps.yaml"
+OBJECT_FRAME = ("the input file's frame after --units and --scale (m); the object rests at "
+                "the world origin in every simulation here (X_WO the identity)")
+
+
+def mesh_digest(mesh: trimesh.Trimesh) -> str:
+    """The digest of the contact mesh a grasp was simulated on (vertices and faces)."""
+    return array_digest(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64),
+                        length=40)
+
+
+def grasp_quality(record: HypothesisRecord) -> dict:
+    """What the record says of how well the grasp holds."""
+    out = {"max_linking": record.max_linking, "escape_load_g": record.load_g,
+           "finish": record.finish}
+    if record.cage is not None:
+        out["caged_without_friction"] = record.caged_without_friction
+        out["caged_with_friction"] = record.caged_with_friction
+    if record.validation:
+        out["held"] = {name: result.held for name, result in record.validation.items()}
+    return out
+
+
+def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
+                    mesh: trimesh.Trimesh, *, label: str = "") -> dict:
+    """The ranked simulated grasps of a run, exported (see the module)."""
+    from ..hand.grasp_export import GRASP_FORMAT, export_grasp, hand_model
+
+    grasps = []
+    for rank, r in enumerate(ranked([r for r in records if r.simulated]), 1):
+        grasp_config = straight_finish(config.grasp) if r.finish == "straight" \
+            else config.grasp
+        exported = export_grasp(r, p_start=grasp_config.controller.initial_state())
+        del exported["hand"]  # one hand for every grasp: said once, at the top
+        grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,
+                       "quality": grasp_quality(r), **exported})
+    return {"format": GRASP_FORMAT, "hand": hand_model(),
+            "object": {"name": label, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)},
+            "X_WO": np.eye(4).tolist(), "grasps": grasps, "provenance": provenance()}
+
+
+def write_grasps(out: Path, records: list[HypothesisRecord], config: Procedure1Config,
+                 mesh: trimesh.Trimesh, *, label: str = "") -> Path:
+    """Write ``grasps.json`` and ``grasps.yaml`` in ``out`` (atomically); returns the JSON's
+    path."""
+    import yaml
+
+    doc = grasps_document(records, config, mesh, label=label)
+    write_atomically(out / GRASPS_YAML,
+                     yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
+    return write_atomically(out / GRASPS_JSON, json.dumps(doc, indent=1, allow_nan=False))
+
+
+def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[dict]:
+    """The grasps of a ``grasps.json`` (or ``.yaml``), each with the file's ``hand`` (for
+    :func:`~drake_holegrasp.hand.grasp_export.held_state`).
+
+    Args:
+        mesh: the object as loaded now; its digest must be the file's.
+
+    Raises:
+        InputFileError: unreadable, another format or hand, or (``mesh``) another object.
+    """
+    import yaml
+
+    from ..hand.grasp_export import GRASP_FORMAT, hand_model
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+        doc = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+    except (OSError, ValueError, yaml.YAMLError) as exc:
+        raise InputFileError(f"{path}: not a readable grasp file ({exc})") from None
+    if not isinstance(doc, dict) or doc.get("format") != GRASP_FORMAT:
+        raise InputFileError(f"{path}: not a {GRASP_FORMAT} grasp file")
+    if (doc.get("hand") or {}).get("sha256") != hand_model()["sha256"]:
+        raise InputFileError(f"{path}: its grasps are for another hand model "
+                             f"({(doc.get('hand') or {}).get('model', 'unknown')}); this is "
+                             f"{hand_model()['model']}")
+    if mesh is not None and (doc.get("object") or {}).get("mesh_digest") != mesh_digest(mesh):
+        raise InputFileError(f"{path}: its grasps are for another object (mesh digest "
+                             f"{(doc.get('object') or {}).get('mesh_digest')}, this one's "
+                             f"{mesh_digest(mesh)}): load the object with the same file, "
+                             "--units, --scale and sampling")
+    return [{**g, "hand": doc["hand"]} for g in doc.get("grasps") or []]
