@@ -76,6 +76,9 @@ CASES = [
     ["loops", "{big}", "--units", "m"],  # over the cloud limit: names --max-points
     ["batch", "{tmp}/missing.obj", "--out", "{tmp}/b"],
     ["batch", "{complex}", "--out", "{tmp}/b"],  # nothing could be run
+    ["grasp", "cup", "--table", "0.05"],  # above the cup's base: it would cut the cup
+    ["grasp", "cup", "--table", "nan"],
+    ["hypotheses", "cup", "--out", "{tmp}/h", "--table", "0.05"],
 ]
 
 

@@ -35,7 +35,8 @@ def test_procedure1_config_is_a_grasp_config_and_the_procedures_own_groups():
     assert cfg.run.max_hypotheses == 3 and cfg.test.cage is True
     assert [f.name for f in fields(Procedure1Config)] == ["grasp", "finish", "test", "run"]
     assert [f.name for f in fields(GraspConfig)] == ["loops", "planning", "plant", "simulation",
-                                                     "controller", "auto_grasp", "sampling"]
+                                                     "scene", "controller", "auto_grasp",
+                                                     "sampling"]
     doc = cfg.to_json()
     assert tuple(doc["grasp"]["controller"]["weights"]) == ControllerParams().weights
     assert doc["test"]["cage"] is True and doc["grasp"]["planning"]["clearance"] == 0.02
@@ -277,6 +278,7 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     ("contact_model: soft\n", "contact_model must be one of"),
     ("sampling: {seed: 1.5}\n", "seed must be a whole number >= 0"),
     ("max_time: 5\nmax_time: 6\n", "max_time set twice in one mapping"),
+    ("scene: {table: .nan}\n", "table must be a finite number"),
     ("a: &x [1, 2]\nfootprint: *x\n", "an alias (*name) at line 2"),
 ])
 def test_every_setting_is_checked_wherever_it_comes_from(tmp_path, text, message):

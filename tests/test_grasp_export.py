@@ -111,3 +111,57 @@ def test_a_grasp_file_for_another_object_or_hand_is_refused(torus_run, tmp_path)
     grasp["grasp"]["base"]["quaternion_wxyz"] = [1.0, 0.0, 0.0, 0.0]
     with pytest.raises(InputFileError, match="f3_distal"):
         held_state(grasp)
+
+
+def test_a_table_rejects_exactly_the_start_poses_that_reach_below_it():
+    """On the cup resting on a table at its base, the segments whose starting hand reaches
+    below the table top are rejected with that reason, the others are planned as without a
+    table (the same start poses), and the outline is the hand's: its lowest point is the
+    lowest of the plant's collision geometry corners and control points."""
+    from drake_holegrasp.config import GraspConfig, table_under
+    from drake_holegrasp.grasping.distance import delaunay_surface
+    from drake_holegrasp.hand.planning import hand_outline, plan_loop_segments
+    from drake_holegrasp.objects import resolve_input
+    from drake_holegrasp.topology import compute_loop_set
+
+    src = resolve_input("cup")
+    config = GraspConfig()
+    loops = compute_loop_set(src.points, config.loops)
+    surface = delaunay_surface(src.points, loops.max_edge)
+    table = table_under(src.mesh.vertices)
+    free = plan_loop_segments(src.points, loops, 0, surface, approach_search=False)
+    tabled = plan_loop_segments(src.points, loops, 0, surface, approach_search=False,
+                                table=table)
+    outline = hand_outline()
+    below = 0
+    for a, b in zip(free, tabled):
+        X = b.start.matrix()
+        lowest = (X[:3, :3] @ outline.T)[2].min() + X[2, 3]
+        assert np.allclose(a.start.matrix(), X)
+        if lowest < table:
+            below += 1
+            assert b.obstructed and "below the table" in b.reason
+            assert np.isclose(b.below_table, table - lowest)
+        else:
+            assert b.obstructed == a.obstructed and b.below_table is None
+    assert 0 < below < len(tabled), below
+
+
+def test_the_grasp_simulation_has_the_table_and_a_table_inside_the_object_is_refused():
+    from drake_holegrasp.config import GraspConfig, override
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.errors import SettingError
+    from drake_holegrasp.objects import resolve_input
+    from drake_holegrasp.topology import compute_loop_set
+
+    src = resolve_input("cup")
+    loops = compute_loop_set(src.points, GraspConfig().loops)
+    lowest = float(src.mesh.vertices[:, 2].min())
+    diagram = build_grasp_diagram(src.points, src.mesh, loops=loops,
+                                  config=override(GraspConfig(), table=lowest - 0.01))
+    inspector = diagram.scene.scene_graph.model_inspector()
+    names = [inspector.GetName(g) for g in inspector.GetAllGeometryIds()]
+    assert any(name.endswith("floor") for name in names), names
+    with pytest.raises(SettingError, match="above the object's lowest point"):
+        build_grasp_diagram(src.points, src.mesh, loops=loops,
+                            config=override(GraspConfig(), table=lowest + 0.01))

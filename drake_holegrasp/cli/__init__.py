@@ -34,10 +34,8 @@ from .options import (
     add_run_args,
     add_sampling_args,
     given_options,
-    non_negative_int,
-    writable_file,
-    writable_plot,
 )
+from .values import non_negative_int, writable_file, writable_plot
 
 
 def build_parser() -> argparse.ArgumentParser:

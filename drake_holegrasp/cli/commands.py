@@ -9,7 +9,7 @@ import math
 import time
 from pathlib import Path
 
-from ..config import GraspConfig, override, setting
+from ..config import GraspConfig, check_table, override, setting, table_under
 from ..evaluation.ranking import ranked
 from ..objects.cache import write_atomically
 from ..provenance import provenance
@@ -26,6 +26,7 @@ from .options import (
     resolve_source,
     run_config,
 )
+from .values import TABLE_UNDER
 
 log = logging.getLogger(__name__)
 
@@ -84,15 +85,20 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
 
     planning = config.planning
     if args.segment is not None and not (planning.approach_fallback
-                                         or planning.approach_search):
+                                         or planning.approach_search
+                                         or config.scene.table is not None):
         return args.segment, 0.0
     vertices, triangles = delaunay_surface(src.points, args.max_edge)
     plans = plan_loop_segments(src.points, loops, args.loop, (vertices, triangles),
                                clearance=planning.clearance, standoff=planning.standoff,
                                params=config.controller,
                                approach_fallback=planning.approach_fallback,
-                               approach_search=planning.approach_search)
+                               approach_search=planning.approach_search,
+                               table=config.scene.table)
     plan = best_segment(plans) if args.segment is None else plans[args.segment]
+    if plan.below_table is not None:
+        log.warning("loop %d segment %d: %s; simulating it as asked", args.loop,
+                    plan.segment, plan.reason)
     if args.segment is None:
         print(f"segment {plan.segment} of {n_seg} chosen (approach clearance "
               f"{plan.clearance:.3f} m, obstructed: {plan.obstructed})")
@@ -109,8 +115,15 @@ def configured_source(args: argparse.Namespace, procedure1: bool = False, *,
     config = run_config(args, procedure1, loops_only=loops_only)
     src = resolve_source(args)
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
-    return override(config, max_edge=args.max_edge,
-                    sampling=None if src.kind == "points" else setting(config, "sampling")), src
+    config = override(config, max_edge=args.max_edge,
+                      sampling=None if src.kind == "points" else setting(config, "sampling"))
+    if getattr(args, "table", None) == TABLE_UNDER:
+        config = override(config, table=table_under(
+            src.mesh.vertices if src.mesh is not None else src.points))
+    if not loops_only:
+        check_table(setting(config, "table"),
+                    src.mesh.vertices if src.mesh is not None else src.points)
+    return config, src
 
 
 def cmd_grasp(args: argparse.Namespace) -> int:
@@ -256,7 +269,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
                            noise=args.noise,
                            seed=args.seed, scale=args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path,
-                           strict_paths=args.strict_paths)
+                           strict_paths=args.strict_paths,
+                           table_under_each=args.table == TABLE_UNDER)
     index = write_index(Path(args.out))
     print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
     return 0

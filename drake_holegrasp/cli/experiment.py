@@ -17,9 +17,8 @@ from .options import (
     add_engine_args,
     add_finish_args,
     engine,
-    positive_int,
-    writable_dir,
 )
+from .values import positive_int, writable_dir
 
 PAPER_EXPERIMENTS = ("cup-scale", "five-objects", "real-objects", "partial-view")
 

@@ -12,115 +12,22 @@ from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
-from ..objects.cache import not_a_file
-from ..topology import MAX_EDGE_MODES, HolegraspError, resolve_max_edge, validate_points
+from ..topology import HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
+from .values import (
+    TABLE_UNDER,
+    max_edge_value,
+    non_negative_int,
+    non_negative_number,
+    number,
+    positive_int,
+    positive_number,
+    table_height,
+    writable_dir,
+)
 
 DEFAULTS = GraspConfig()
 SAMPLING = SamplingParams()
-
-
-def positive_int(text: str) -> int:
-    """An argparse type: a whole number above zero."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {v}")
-    return v
-
-
-def _number(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-
-
-def _positive_number(text: str) -> float:
-    v = _number(text)
-    if not v > 0 or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
-    return v
-
-
-def _non_negative_number(text: str) -> float:
-    v = _number(text)
-    if not 0 <= v < float("inf"):
-        raise argparse.ArgumentTypeError(f"must be zero or more, got {text}")
-    return v
-
-
-def non_negative_int(text: str) -> int:
-    """An argparse type: a whole number, zero or more."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"must be zero or more, got {v}")
-    return v
-
-
-def writable_file(text: str) -> Path:
-    """An output file that can be written: checked (and its folder made) before any work,
-    without opening what is not a regular file (a FIFO would block, a device be replaced)."""
-    if not text.strip():
-        raise argparse.ArgumentTypeError("an empty path; give the file to write")
-    path = Path(text)
-    what = not_a_file(path)
-    if what is not None:
-        raise argparse.ArgumentTypeError(f"{text} is {what}, not a file; give a file path")
-    existed = path.exists()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("a"):
-            pass
-        if not existed:
-            path.unlink()
-    except OSError as exc:
-        raise argparse.ArgumentTypeError(
-            f"cannot write {text} ({exc.strerror}); choose a writable path") from None
-    return path
-
-
-def writable_plot(text: str) -> Path:
-    """A plot file that can be written, in a format matplotlib writes (by its extension)."""
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    formats = FigureCanvasBase.get_supported_filetypes()
-    suffix = Path(text).suffix.lower().lstrip(".")
-    if suffix not in formats:
-        raise argparse.ArgumentTypeError(
-            f"{text}: {'.' + suffix if suffix else 'no extension'} is not an image format; "
-            f"end the name in one of {', '.join('.' + f for f in sorted(formats))}")
-    return writable_file(text)
-
-
-def writable_dir(text: str) -> Path:
-    """An output folder that can be written: checked (and made) before any work."""
-    if not text.strip():
-        raise argparse.ArgumentTypeError("an empty path; give the folder to write into "
-                                         "(. for this one)")
-    path = Path(text)
-    if path.exists() and not path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} exists and is not a folder; give a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        probe = path / ".holegrasp-write-test"
-        probe.touch()
-        probe.unlink()
-    except OSError as exc:
-        raise argparse.ArgumentTypeError(
-            f"cannot write to the folder {text} ({exc.strerror}); choose a writable one") from None
-    return path
-
-
-def _max_edge(text: str):
-    if text in MAX_EDGE_MODES:
-        return text
-    return _number(text)
 
 
 def resolve_max_edge_arg(points, max_edge) -> float:
@@ -150,7 +57,7 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 def add_sampling_args(p: argparse.ArgumentParser) -> None:
     """The options of how an input is read, sampled and turned into loops."""
-    p.add_argument("--max-edge", type=_max_edge, default=DEFAULTS.loops.max_edge,
+    p.add_argument("--max-edge", type=max_edge_value, default=DEFAULTS.loops.max_edge,
                    help="edge threshold of the filtered Delaunay complex in metres (0.04 is "
                    "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
                    "nearest neighbour, "
@@ -159,17 +66,17 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--points", type=positive_int, default=SAMPLING.points,
                    help="points sampled from a mesh or built-in object "
                    f"(default {SAMPLING.points})")
-    p.add_argument("--noise", type=_non_negative_number, default=SAMPLING.noise,
+    p.add_argument("--noise", type=non_negative_number, default=SAMPLING.noise,
                    help="std. dev. of Gaussian noise added to sampled points, metres "
                    f"(default {SAMPLING.noise:g})")
     p.add_argument("--seed", type=non_negative_int, default=SAMPLING.seed,
                    help=f"sampling seed (default {SAMPLING.seed})")
-    p.add_argument("--scale", type=_positive_number, default=1.0,
+    p.add_argument("--scale", type=positive_number, default=1.0,
                    help="scale factor for any input, after --units (e.g. 2.5, the paper's mug)")
     p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
                    help="units of a mesh or cloud file (default m; a file object over 3 m "
                    "across is refused as likely millimetres)")
-    p.add_argument("--voxel", type=_positive_number, default=None, metavar="SIZE",
+    p.add_argument("--voxel", type=positive_number, default=None, metavar="SIZE",
                    help="downsample the cloud on a voxel grid of SIZE metres")
     p.add_argument("--max-points", type=positive_int, default=None, metavar="N",
                    help="keep at most N points of the cloud (a seeded subsample)")
@@ -179,7 +86,7 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--strict-paths", action="store_true",
                    help="refuse a .sdf / .urdf model whose meshes lie outside its folder and "
                    "its packages (by default they are read, with a warning)")
-    p.add_argument("--min-persistence", type=_number, default=DEFAULTS.loops.min_persistence,
+    p.add_argument("--min-persistence", type=number, default=DEFAULTS.loops.min_persistence,
                    metavar="RATIO",
                    help="drop loops whose H1 bar has death / birth below RATIO; the most "
                    "persistent loop is always kept, with a warning if it is below (an expert "
@@ -220,6 +127,9 @@ GRASP_FLAGS = {
                           lambda a: bool(getattr(a, "approach_fallback", False))),
     "approach_search": ("no_approach_search",
                         lambda a: not getattr(a, "no_approach_search", False)),
+    # "under" (--table alone) is the object's lowest point, resolved once the object is read
+    "table": ("table", lambda a: None if getattr(a, "table", None) in (None, TABLE_UNDER)
+              else a.table),
 }
 #: Procedure 1's own settings the command line sets (hypotheses, batch).
 PROCEDURE1_FLAGS = {
@@ -326,7 +236,7 @@ def add_engine_args(p: argparse.ArgumentParser) -> None:
                    "LocalCluster of --workers processes, or the one at --scheduler)")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--hypothesis-timeout", type=_positive_number, default=None, metavar="S",
+    p.add_argument("--hypothesis-timeout", type=positive_number, default=None, metavar="S",
                    help="record a hypothesis that runs longer than S wall seconds as failed")
     p.add_argument("--retry-failed", action="store_true",
                    help="on a resumed run, run again the hypotheses recorded as failed "
@@ -368,9 +278,9 @@ def add_config_args(p: argparse.ArgumentParser) -> None:
 def add_run_args(p: argparse.ArgumentParser) -> None:
     """The settings of a simulated grasp run (defaults from GraspConfig)."""
     add_config_args(p)
-    p.add_argument("--clearance", type=_non_negative_number, default=DEFAULTS.planning.clearance,
+    p.add_argument("--clearance", type=non_negative_number, default=DEFAULTS.planning.clearance,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
-    p.add_argument("--max-time", type=_positive_number, default=DEFAULTS.simulation.max_time,
+    p.add_argument("--max-time", type=positive_number, default=DEFAULTS.simulation.max_time,
                    help=f"simulated-time limit per grasp (s, default "
                         f"{DEFAULTS.simulation.max_time:g})")
     p.add_argument("--approach-fallback", action="store_true",
@@ -380,6 +290,11 @@ def add_run_args(p: argparse.ArgumentParser) -> None:
                    help="leave a loop whose every paper approach is obstructed untried (by "
                    "default its segments are approached from the freest of those three "
                    "directions, and its loop record says so)")
+    p.add_argument("--table", nargs="?", const=TABLE_UNDER, default=None,
+                   type=table_height, metavar="HEIGHT",
+                   help="the object rests on a horizontal table: its top at HEIGHT (m, along "
+                   "the object's z), or, without HEIGHT, under the object's lowest point; "
+                   "start poses below it are rejected and the grasp simulation has it")
     add_controller_arg(p)
 
 

@@ -17,8 +17,11 @@ from .grasp import (
     GraspConfig,
     PlanningSettings,
     PlantSettings,
+    SceneSettings,
     SimulationSettings,
+    check_table,
     straight_finish,
+    table_under,
 )
 from .nesting import config_from_dict, flat_settings, nested_form, override, setting
 
@@ -27,6 +30,7 @@ __all__ = [
     "AutoGraspParams", "ControllerParams", "LoopSettings", "SamplingParams",
     "CONTACT_APPROXIMATIONS", "CONTACT_MODELS", "DEFAULT_CONTROL_PERIOD", "DEFAULT_TIME_STEP",
     "FINISHES", "MAX_CONFIG_BYTES", "ConfigFileError", "GraspConfig", "PlanningSettings",
-    "PlantSettings", "SimulationSettings", "config_from_dict", "flat_settings", "load_config",
-    "nested_form", "override", "save_config", "setting", "straight_finish",
+    "PlantSettings", "SceneSettings", "SimulationSettings", "check_table", "table_under",
+    "config_from_dict", "flat_settings", "load_config", "nested_form", "override",
+    "save_config", "setting", "straight_finish",
 ]

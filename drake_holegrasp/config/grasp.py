@@ -163,6 +163,44 @@ class SimulationSettings:
 
 
 @dataclass(frozen=True)
+class SceneSettings:
+    """The world the object is grasped in.
+
+    Attributes:
+        table: the height (m, along the object frame's z) of a horizontal table top the
+            object rests on, or None: the object floats, as the paper's does. Start poses
+            with the hand below it are rejected and the grasp simulation has it (the physics
+            tests do not yet). ``--table`` alone puts it under the object's lowest point
+            (:func:`table_under`); a table above that point would cut the object and is
+            refused where the object is known.
+    """
+
+    table: float | None = None
+
+    def __post_init__(self):
+        check_setting("table", self.table, optional=True)
+
+
+def table_under(vertices) -> float:
+    """The height of a table top under an object's lowest point: (V, 3) its mesh's vertices."""
+    import numpy as np
+
+    return float(np.asarray(vertices, float)[:, 2].min())
+
+
+def check_table(table: float | None, vertices) -> None:
+    """Refuse a table above the lowest point of the object (``vertices`` (V, 3), its contact
+    mesh's): it would cut the object."""
+    if table is None:
+        return
+    lowest = table_under(vertices)
+    if table > lowest + 1e-6:
+        raise SettingError(f"table at {table:.4g} m is above the object's lowest point "
+                           f"({lowest:.4g} m): it would cut the object; put it at or below "
+                           "that (--table alone puts it there)")
+
+
+@dataclass(frozen=True)
 class GraspConfig:
     """The settings of a grasp run, with their defaults, in groups.
 
@@ -175,6 +213,7 @@ class GraspConfig:
         planning: which loops and segments are tried, and from where.
         plant: the MultibodyPlant's settings (``MultibodyPlantConfig`` names).
         simulation: the grasp diagram's periods, time limits and collision surface.
+        scene: the world the object is in (its table).
         controller: the Jacobian-transpose controller's parameters (gains, weights).
         auto_grasp: the approach and closing settings.
         sampling: how a mesh input was sampled into the cloud (points, noise, seed); None
@@ -185,6 +224,7 @@ class GraspConfig:
     planning: PlanningSettings = _group(PlanningSettings)
     plant: PlantSettings = _group(PlantSettings)
     simulation: SimulationSettings = _group(SimulationSettings)
+    scene: SceneSettings = _group(SceneSettings)
     controller: ControllerParams = field(default_factory=ControllerParams)
     auto_grasp: AutoGraspParams = field(default_factory=AutoGraspParams)
     sampling: SamplingParams | None = field(default_factory=SamplingParams)

@@ -24,7 +24,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
-from ..config import GraspConfig
+from ..config import GraspConfig, check_table
 from ..grasping.distance import MeshDistanceField, object_distance, potential_field
 from ..grasping.frames import SegmentFrame, loop_segment_frame
 from ..grasping.sampled_grasps import sampled_start_pose
@@ -344,8 +344,10 @@ def build_grasp_diagram(
     loops = loops if loops is not None else compute_loop_set(points, config.loops)
     start = plan_start(loop_segment_frame(loops, loop, segment, refined=refined),
                        config.planning.standoff, config.controller)
+    check_table(config.scene.table, object_mesh.vertices)
     scene = make_hand_scene(start=RigidTransform(start.matrix()), object_mesh=object_mesh,
                             plant=config.plant, meshcat=meshcat,
+                            floor_height=config.scene.table,
                             p_initial=config.controller.initial_state())
     b, plant = scene.builder, scene.plant
     potential = potential_field(points, object_mesh, config.simulation.potential_surface,

@@ -34,6 +34,17 @@ class SegmentPlan:
     obstructed: bool
     blocking_distance: float | None
     clearance: float
+    below_table: float | None = None
+
+    @property
+    def reason(self) -> str | None:
+        """Why the segment is not tried (None if it is)."""
+        if self.below_table is not None:
+            return (f"the hand would start {self.below_table:.3f} m below the table top (its "
+                    "approach crosses the table)")
+        if self.obstructed:
+            return f"approach obstructed {self.blocking_distance:.3f} m from the target"
+        return None
 
     @property
     def approach(self) -> float:
@@ -52,7 +63,8 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
                   clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
                   footprint: tuple[float, float] | None = None,
                   approach_fallback: bool = False,
-                  approach_search: bool = False) -> list[SegmentPlan]:
+                  approach_search: bool = False, table: float | None = None,
+                  hand_outline: np.ndarray | None = None) -> list[SegmentPlan]:
     """Start pose, obstruction test and approach clearance of every segment of a loop.
 
     Args:
@@ -72,6 +84,10 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         approach_search: the same, but only where the paper's approach to every segment of
             the loop is obstructed (so that a loop with a free approach keeps the paper's
             plan exactly, and a loop it would leave untried gets the turned approaches).
+        table: the height (m, along z) of a table the object rests on, or None: a start
+            pose with any point of ``hand_outline`` below it is obstructed (the hand would
+            come through the table), so the turned approaches consider it too.
+        hand_outline: (M, 3) points bounding the hand as it starts, in its base frame.
     """
 
     def plan(i: int, approach: float) -> SegmentPlan:
@@ -80,7 +96,13 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
         blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
                                      surface_triangles, clearance=clearance, footprint=footprint)
         free = approach_clearance(frame, start.palm_centre, points)
-        return SegmentPlan(loop, i, frame, start, blocked, where, free)
+        below = None
+        if table is not None:
+            lowest = float((start.matrix()[:3, :3] @ np.asarray(hand_outline).T)[2].min()
+                           + start.matrix()[2, 3])
+            below = table - lowest if lowest < table else None
+        return SegmentPlan(loop, i, frame, start, blocked or below is not None, where, free,
+                           below)
 
     def freest(paper: SegmentPlan) -> SegmentPlan:
         free = [p for p in (plan(paper.segment, a) for a in FALLBACK_APPROACHES)

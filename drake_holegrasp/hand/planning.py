@@ -17,6 +17,7 @@ from ..grasping.planning import DEFAULT_CLEARANCE, SegmentPlan
 from ..grasping.start_pose import DEFAULT_STANDOFF, StartPose, start_pose
 from ..grasping.task_map import ControllerParams
 from ..topology.loop_set import LoopSet
+from .barrett_sdf import BASE_BOX
 from .layout import palm_height
 from .plant import add_barrett_hand
 
@@ -37,6 +38,15 @@ def hand_curves(p) -> np.ndarray:
     return hand.control_curves(ctx)
 
 
+def hand_outline(params: ControllerParams | None = None) -> np.ndarray:
+    """(24, 3) points bounding the hand as it starts, in its base frame: the control curves'
+    points (fingertips, joints, palm centre) and the corners of the base housing."""
+    bx, by, bz = BASE_BOX
+    corners = np.array([[sx * bx / 2, sy * by / 2, z] for sx in (-1, 1) for sy in (-1, 1)
+                        for z in (0.0, bz)])
+    return np.vstack([start_curves(params).reshape(-1, 3), corners])
+
+
 def start_curves(params: ControllerParams | None = None) -> np.ndarray:
     """(2, 8, 3) our hand's control curves as it starts (pre-shaped), in its base frame."""
     return hand_curves((params or ControllerParams()).initial_state())
@@ -55,7 +65,8 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                        footprint: tuple[float, float] | None = None,
                        params: ControllerParams | None = None,
                        approach_fallback: bool = False,
-                       approach_search: bool = False) -> list[SegmentPlan]:
+                       approach_search: bool = False,
+                       table: float | None = None) -> list[SegmentPlan]:
     """:func:`~drake_holegrasp.grasping.planning.plan_segments` for loop ``loop`` of a LoopSet,
     with our hand pre-shaped as ``params`` has it; ``surface`` is the obstruction test's (vertices,
     triangles), as ``grasping.distance.delaunay_surface`` gives them (see that function for
@@ -66,4 +77,5 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                                   curves_in_hand=start_curves(params), palm_height=palm_height(),
                                   clearance=clearance, standoff=standoff, footprint=footprint,
                                   approach_fallback=approach_fallback,
-                                  approach_search=approach_search)
+                                  approach_search=approach_search, table=table,
+                                  hand_outline=None if table is None else hand_outline(params))

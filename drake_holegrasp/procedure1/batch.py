@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
-from ..config import override  # noqa: E402
+from ..config import override, table_under  # noqa: E402
 from ..errors import InputFileError, one_line  # noqa: E402
 from ..grasping.distance import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
@@ -97,6 +97,7 @@ class _Planned:
     src: object
     mesh: object
     plan: object
+    config: Procedure1Config
 
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
@@ -104,9 +105,10 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
-              strict_paths: bool = False) -> Path:
+              strict_paths: bool = False, table_under_each: bool = False) -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`); the input
-    options are those of objects.resolve_input, for every object.
+    options are those of objects.resolve_input, for every object; ``table_under_each``:
+    each object on a table under its own lowest point.
 
     Returns:
         The path of ``report.md``.
@@ -127,8 +129,10 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                                 strict_paths=strict_paths)
             mesh = (src.mesh if src.mesh is not None
                     else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
-            planned.append(_Planned(name, spec, src, mesh,
-                                    plan_procedure1(src.points, config, name)))
+            own = (override(config, table=table_under(mesh.vertices)) if table_under_each
+                   else config)
+            planned.append(_Planned(name, spec, src, mesh, plan_procedure1(src.points, own, name),
+                                    own))
         except Exception as exc:  # noqa: BLE001  (any object's failure is recorded, not fatal)
             log.warning("%s: not run: %s", spec, one_line(exc))
             rows[name] = {"object": name, "status": "failed", "error": one_line(exc)}
@@ -138,7 +142,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
         for p in planned:
             try:
                 run_planned(p.plan, p.src.points, p.mesh, out / p.name,
-                            config=override(config, object_mass=p.src.mass),
+                            config=override(p.config, object_mass=p.src.mass),
                             executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
                 log.warning("%s: not run: %s", p.spec, one_line(exc))

@@ -57,7 +57,11 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
                        "quality": grasp_quality(r), **exported})
     return {"format": GRASP_FORMAT, "hand": hand_model(),
             "object": {"name": label, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)},
-            "X_WO": np.eye(4).tolist(), "grasps": grasps, "provenance": provenance()}
+            "X_WO": np.eye(4).tolist(),
+            "table": (None if config.grasp.scene.table is None else
+                      {"height": config.grasp.scene.table, "normal": [0.0, 0.0, 1.0],
+                       "frame": "object"}),
+            "grasps": grasps, "provenance": provenance()}
 
 
 def write_grasps(out: Path, records: list[HypothesisRecord], config: Procedure1Config,

@@ -107,7 +107,8 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
                                    clearance=planning.clearance, standoff=planning.standoff,
                                    footprint=planning.footprint, params=config.grasp.controller,
                                    approach_fallback=planning.approach_fallback,
-                                   approach_search=planning.approach_search)
+                                   approach_search=planning.approach_search,
+                                   table=config.grasp.scene.table)
         turned = sum(1 for p in plans if p.approach != 0.0)
         if turned:
             blocked = turned + sum(1 for p in plans if p.obstructed)
@@ -117,7 +118,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
             if plan.obstructed:
                 records.append(HypothesisRecord(
                     hypothesis_key(v.loop, plan.segment), v.loop, plan.segment, False,
-                    reason=f"approach obstructed {plan.blocking_distance:.3f} m from the target",
+                    reason=plan.reason,
                     start_pose=plan.start.matrix().tolist()))
             else:
                 tasks.append((v.loop, plan.segment, plan.approach))

@@ -23,7 +23,7 @@ import numpy as np
 import trimesh
 from tqdm import tqdm
 
-from ..config import straight_finish
+from ..config import check_table, straight_finish
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..grasping.hypotheses import hypothesis_key
@@ -137,6 +137,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
             its objects).
     """
     t0 = time.perf_counter()
+    check_table(config.grasp.scene.table, mesh.vertices)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
