@@ -135,6 +135,7 @@ GRASP_FLAGS = {
 PROCEDURE1_FLAGS = {
     "max_hypotheses": ("max_hypotheses", lambda a: a.max_hypotheses),
     "cage": ("cage", lambda a: a.cage),
+    "pick": ("pick", lambda a: a.pick),
     "hypothesis_timeout": ("hypothesis_timeout", lambda a: a.hypothesis_timeout),
     "retry_failed": ("retry_failed", lambda a: a.retry_failed),
     "finish": ("finish", lambda a: a.finish),
@@ -189,6 +190,10 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
     sampled = {k: getattr(args, k) for k in ("points", "noise", "seed") if applies(k)}
     settings["sampling"] = replace(setting(base, "sampling") or SamplingParams(), **sampled)
     merged = {**{k: setting(base, k) for k in flags}, **settings}
+    if procedure1 and merged["pick"] and merged["table"] is None \
+            and getattr(args, "table", None) is None:
+        raise HolegraspError("--pick lifts the object from its table: add --table (under "
+                             "the object) or --table HEIGHT")
     if procedure1 and merged["finish"] == "best-of" and not merged["score"]:
         raise HolegraspError("--no-score needs --finish controller: the best-of finish "
                              "chooses between two grasps by their escape load")
@@ -308,5 +313,9 @@ def add_procedure1_args(p: argparse.ArgumentParser) -> None:
                    help="per object: run only this many accepted hypotheses (evenly spaced)")
     p.add_argument("--cage", action="store_true",
                    help="also run the physics cage test on every final grasp")
+    p.add_argument("--pick", action="store_true",
+                   help="also run the pick test on every final grasp (needs --table): lift "
+                   "20 cm from the table, hold 2 s, shake; fails if the object moves 2 cm "
+                   "in the hand")
     add_finish_args(p)
     add_engine_args(p)

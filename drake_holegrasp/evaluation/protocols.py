@@ -40,6 +40,9 @@ class Perturbation:
         shake_frequency: Hz.
         ramp: if > 0, ``force`` grows from zero at t = 0 to its full value at t = ramp
             (s), then stays (the escape-load test's slowly rising load).
+        lift: the hand's base rises this far (m, along the world's z) over ``lift_time``
+            (s), smoothly, then stays there (the pick test's lift).
+        shake_after: the wrist shake starts at this time (s).
     """
 
     name: str
@@ -49,6 +52,14 @@ class Perturbation:
     shake_amplitude: tuple = (0.0, 0.0, 0.0)
     shake_frequency: float = 3.0
     ramp: float = 0.0
+    lift: float = 0.0
+    lift_time: float = 1.0
+    shake_after: float = 0.0
+
+    @property
+    def moves_hand(self) -> bool:
+        """The hand's base moves (a shake or a lift): the object never comes to rest."""
+        return bool(np.any(self.shake_amplitude)) or self.lift > 0
 
     def load_scale(self, t: float) -> float:
         """The share of ``force`` acting at time t (1 without a ramp)."""
@@ -63,9 +74,18 @@ class Perturbation:
         return w
 
     def shake(self, t: float) -> np.ndarray:
-        """(3,) base offset in the start frame at time t."""
-        phase = np.sin(2 * np.pi * self.shake_frequency * t)
+        """(3,) base offset in the start frame at time t (zero before ``shake_after``)."""
+        if t < self.shake_after:
+            return np.zeros(3)
+        phase = np.sin(2 * np.pi * self.shake_frequency * (t - self.shake_after))
         return np.asarray(self.shake_amplitude, float) * phase
+
+    def lift_height(self, t: float) -> float:
+        """The base's rise (m, world z) at time t: a smoothstep to ``lift``."""
+        if self.lift <= 0:
+            return 0.0
+        s = min(max(t / self.lift_time, 0.0), 1.0)
+        return self.lift * s * s * (3 - 2 * s)
 
 
 def standard_perturbations(mass: float, seed: int = 0, impulses: int = 3) -> list[Perturbation]:
@@ -120,6 +140,9 @@ class Rule(StrEnum):
     CAGE = "cage"
     #: the object's centre of mass travels ``fail_distance`` or more.
     DISPLACEMENT = "displacement"
+    #: the object's centre of mass moves ``fail_distance`` or more in the hand's base frame
+    #: (it slips in, or out of, the hand; the pick test's rule).
+    IN_HAND = "in_hand"
 
 
 @dataclass(frozen=True)
@@ -140,6 +163,7 @@ class Protocol:
         time_step: the plant's step (s), the same for both protocols;
             ``benchmarks/validation_speed.py`` compares the verdicts at this step and at a
             coarser one with full-horizon runs.
+        table: the height (m) of a table top under the object, or None: no table.
     """
 
     name: str
@@ -154,6 +178,7 @@ class Protocol:
     squeeze: float = 0.15
     mass: float | None = None
     time_step: float = TEST_TIME_STEP
+    table: float | None = None
 
     def __post_init__(self):
         # Strings are accepted and stored as the enums (a typo fails here, not mid-run).
@@ -192,6 +217,29 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
         for n, d in SIX_DIRECTIONS)
     return Protocol("dexgraspbench", 0.6, Fingers.MOTORS, perturbations, duration,
                     Rule.DISPLACEMENT, mass=mass)
+
+
+#: The pick test (issue 37): lift the closed hand this far (m) over PICK_LIFT_TIME, hold it
+#: PICK_HOLD s, then shake the wrist for PICK_SHAKE s; the object may move at most
+#: PICK_FAIL_DISTANCE in the hand.
+PICK_LIFT, PICK_LIFT_TIME, PICK_HOLD, PICK_SHAKE = 0.20, 1.0, 2.0, 1.0
+PICK_FAIL_DISTANCE = 0.02
+PICK_SHAKE_AMPLITUDE = (0.01, 0.01, 0.01)  # m, at 3 Hz: the cage test's wrist shake
+
+
+def pick_protocol(table: float, *, mu: float = REFERENCE_FRICTION,
+                  mass: float | None = None) -> Protocol:
+    """The pick test, from a table: the hand closed as planned and its motors holding, the
+    object resting on the table under gravity with friction ``mu``; the hand lifts
+    PICK_LIFT m in PICK_LIFT_TIME s, holds PICK_HOLD s, then shakes PICK_SHAKE s. The grasp
+    fails if the object's centre of mass moves PICK_FAIL_DISTANCE or more in the hand's
+    frame (``mass`` None: the object's own)."""
+    pick = Perturbation("lift, hold, shake", force=(0.0, 0.0, -GRAVITY), lift=PICK_LIFT,
+                        lift_time=PICK_LIFT_TIME, shake_after=PICK_LIFT_TIME + PICK_HOLD,
+                        shake_amplitude=PICK_SHAKE_AMPLITUDE)
+    return Protocol("pick", mu, Fingers.MOTORS, (pick,),
+                    PICK_LIFT_TIME + PICK_HOLD + PICK_SHAKE, Rule.IN_HAND,
+                    fail_distance=PICK_FAIL_DISTANCE, mass=mass, table=float(table))
 
 
 #: The escape-load test's largest load, in g, reached at the end of its ramp.

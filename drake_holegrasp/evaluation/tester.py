@@ -97,7 +97,7 @@ class HoldSource(LeafSystem):
         super().__init__()
         self._hand, self._body, self._mass = hand, body, mass
         self._hold = self.DeclareAbstractParameter(
-            AbstractValue.Make((Perturbation("none"), np.zeros(10), None)))
+            AbstractValue.Make((Perturbation("none"), np.zeros(10), None, np.zeros(3))))
         self.DeclareAbstractOutputPort(
             "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_forces)
@@ -105,11 +105,12 @@ class HoldSource(LeafSystem):
                                      self._calc_desired)
 
     def set_hold(self, context, perturbation: Perturbation, p_hold: np.ndarray,
-                 distal_hold: np.ndarray | None) -> None:
+                 distal_hold: np.ndarray | None, up: np.ndarray | None = None) -> None:
         """Apply ``perturbation`` with the hand driven to ``p_hold`` (in this system's
-        context)."""
+        context); ``up``: the world's z in the hand's start frame (a lift's direction)."""
+        up = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, float)
         context.get_mutable_abstract_parameter(self._hold).set_value(
-            (perturbation, np.asarray(p_hold, float), distal_hold))
+            (perturbation, np.asarray(p_hold, float), distal_hold, up))
 
     def _calc_forces(self, context, output) -> None:
         perturbation = context.get_abstract_parameter(self._hold).get_value()[0]
@@ -121,9 +122,11 @@ class HoldSource(LeafSystem):
         output.set_value([f])
 
     def _calc_desired(self, context, output: BasicVector) -> None:
-        perturbation, p_hold, distal = context.get_abstract_parameter(self._hold).get_value()
+        perturbation, p_hold, distal, up = \
+            context.get_abstract_parameter(self._hold).get_value()
         p = p_hold.copy()
-        p[:3] += perturbation.shake(context.get_time())
+        t = context.get_time()
+        p[:3] += perturbation.shake(t) + perturbation.lift_height(t) * up
         output.SetFromVector(self._hand.desired_state(p, distal=distal))
 
 
@@ -161,11 +164,13 @@ class GraspTester:
         return self.density * mass / self._solid_mass
 
     def _setup(self, protocol: Protocol) -> _Setup:
-        key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol))
+        key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol),
+               protocol.table)
         if key not in self._setups:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
                                     object_welded=False, object_density=key[2],
                                     object_mu=protocol.mu, object_gravity=False,
+                                    floor_height=protocol.table,
                                     plant=PlantSettings(time_step=key[1]))
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
@@ -246,7 +251,8 @@ class GraspTester:
         plant, body = setup.scene.plant, setup.scene.object_body
         com0 = body.default_com()
         steady_from = (pert.impulse_time if any(pert.impulse) else 0.0) + SETTLE_AFTER
-        shaking = bool(np.any(pert.shake_amplitude))
+        shaking = pert.moves_hand
+        in_hand0 = self._in_hand(setup, pc, com0)
         speeds, spins = [], []
         min_link, escape, settled = np.inf, None, False
         displacement = to_palm = peak = 0.0
@@ -257,7 +263,7 @@ class GraspTester:
             t = min(t + check, duration)
             setup.simulator.AdvanceTo(t)
             failed, displacement, to_palm, link = self._check(protocol, setup, pc, grasp.loop,
-                                                              com0)
+                                                              com0, in_hand0)
             peak = max(peak, to_palm)
             min_link = min(min_link, link)
             if failed:
@@ -298,18 +304,29 @@ class GraspTester:
             if grasp.distal is not None:
                 distal_hold = grasp.distal + protocol.squeeze / 3.0
         setup.source.set_hold(setup.source.GetMyMutableContextFromRoot(root), pert, p_hold,
-                              distal_hold)
+                              distal_hold, grasp.start.rotation().inverse() @ [0.0, 0.0, 1.0])
         plant.SetFreeBodyPose(pc, setup.scene.object_body, RigidTransform())
         setup.simulator.Initialize()
         return setup, pc
 
     @staticmethod
-    def _check(protocol: Protocol, setup: _Setup, pc, loop: np.ndarray,
-               com0: np.ndarray) -> tuple[bool, float, float, float]:
-        """(failed, centre-of-mass travel, loop-to-palm distance, linking) now."""
+    def _in_hand(setup: _Setup, pc, com0: np.ndarray) -> np.ndarray:
+        """(3,) the object's centre of mass in the hand's base frame now."""
+        plant, hand, body = setup.scene.plant, setup.scene.hand, setup.scene.object_body
+        X_WB = plant.GetBodyByName("bh_palm", hand.instance).EvalPoseInWorld(pc)
+        return X_WB.inverse().multiply(plant.EvalBodyPoseInWorld(pc, body).multiply(com0))
+
+    @classmethod
+    def _check(cls, protocol: Protocol, setup: _Setup, pc, loop: np.ndarray,
+               com0: np.ndarray, in_hand0: np.ndarray) -> tuple[bool, float, float, float]:
+        """(failed, centre-of-mass travel (in the hand, under the in-hand rule),
+        loop-to-palm distance, linking) now."""
         plant, hand, body = setup.scene.plant, setup.scene.hand, setup.scene.object_body
         X = plant.EvalBodyPoseInWorld(pc, body)
         displacement = float(np.linalg.norm(X.multiply(com0) - com0))
+        if protocol.rule == Rule.IN_HAND:
+            slip = float(np.linalg.norm(cls._in_hand(setup, pc, com0) - in_hand0))
+            return slip >= protocol.fail_distance, slip, 0.0, np.inf
         if protocol.rule == Rule.DISPLACEMENT:
             return displacement >= protocol.fail_distance, displacement, 0.0, np.inf
         moved = X.multiply(loop.T).T

@@ -22,6 +22,9 @@ class PhysicsTests:
         validate: validate every final grasp with the benchmark's two protocols (our
             frictionless cage test and DexGraspBench's, evaluation.tester), on one shared
             diagram per object and worker.
+        pick: run the pick test (evaluation.protocols.pick_protocol: lift 20 cm from the
+            table, hold, shake) on every final grasp, as ``validation["pick"]``; needs the
+            config's table (``scene.table``).
         object_mass: the object's mass for the tests (kg), e.g. from its model file;
             None: ``density`` times its volume.
         density: the object's density (kg/m^3), when ``object_mass`` is None.
@@ -32,12 +35,13 @@ class PhysicsTests:
     score: bool = True
     cage: bool = False
     validate: bool = False
+    pick: bool = False
     object_mass: float | None = None
     density: float = DEFAULT_DENSITY
     validation: ValidationParams = field(default_factory=ValidationParams)
 
     def __post_init__(self):
-        for name in ("score", "cage", "validate"):
+        for name in ("score", "cage", "validate", "pick"):
             check_setting(name, getattr(self, name), flag=True)
         check_setting("object_mass", self.object_mass, minimum=0, above=True, optional=True)
         check_setting("density", self.density, minimum=0, above=True)
@@ -107,4 +111,4 @@ class Procedure1Config:
         """Procedure 1's own settings that its records depend on (its finish, scoring and
         physics tests), for the run set-up a resumed run is compared against."""
         return {"finish": self.finish, "score": self.test.score,
-                "validation": asdict(self.test.validation)}
+                "validation": asdict(self.test.validation), "pick": self.test.pick}

@@ -24,6 +24,7 @@ import trimesh
 from tqdm import tqdm
 
 from ..config import check_table, straight_finish
+from ..errors import SettingError
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..grasping.hypotheses import hypothesis_key
@@ -138,6 +139,9 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     """
     t0 = time.perf_counter()
     check_table(config.grasp.scene.table, mesh.vertices)
+    if config.test.pick and config.grasp.scene.table is None:
+        raise SettingError("the pick test lifts the object from its table: set the table "
+                           "(--table, or scene.table) or leave pick off")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks

@@ -96,13 +96,24 @@ def run_hypothesis(task: tuple[int, int, float]) -> HypothesisRecord:
         record.grasp_sim_time = sum(r.sim_time for r in tried)
     else:
         record.grasp_sim_time = record.sim_time
-    if tests.cage or tests.validate:
+    if tests.cage or tests.validate or tests.pick:
         held = _held(result, loop)
     if tests.cage:
         record.cage = _tester().cage_test(held, params=tests.validation)
     if tests.validate:
         record.validation = _validate(held)
+    if tests.pick:
+        record.validation = {**(record.validation or {}), "pick": _pick(held)}
     return record
+
+
+def _pick(held) -> ProtocolResult:
+    """The pick test of a finished grasp, from the run's table."""
+    from ..evaluation.protocols import pick_protocol
+
+    cfg = _WORKER["config"]
+    protocol = cfg.test.validation.rule(pick_protocol(cfg.grasp.scene.table))
+    return _tester().run(protocol, held)
 
 
 def _held(result, loop: int):
