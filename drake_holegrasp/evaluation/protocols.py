@@ -140,8 +140,9 @@ class Rule(StrEnum):
     CAGE = "cage"
     #: the object's centre of mass travels ``fail_distance`` or more.
     DISPLACEMENT = "displacement"
-    #: the object's centre of mass moves ``fail_distance`` or more in the hand's base frame
-    #: (it slips in, or out of, the hand; the pick test's rule).
+    #: the pick test's: while the hand lifts, the object lags its rise by more than
+    #: ``max_lag`` (left on the table, or falling); after the lift, its centre of mass moves
+    #: ``fail_distance`` or more in the hand's base frame (it slips in, or out of, the hand).
     IN_HAND = "in_hand"
 
 
@@ -164,6 +165,7 @@ class Protocol:
             ``benchmarks/validation_speed.py`` compares the verdicts at this step and at a
             coarser one with full-horizon runs.
         table: the height (m) of a table top under the object, or None: no table.
+        max_lag: the in-hand rule's largest lag of the object behind the hand's lift (m).
     """
 
     name: str
@@ -179,6 +181,7 @@ class Protocol:
     mass: float | None = None
     time_step: float = TEST_TIME_STEP
     table: float | None = None
+    max_lag: float = 0.05
 
     def __post_init__(self):
         # Strings are accepted and stored as the enums (a typo fails here, not mid-run).
@@ -220,10 +223,12 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
 
 
 #: The pick test (issue 37): lift the closed hand this far (m) over PICK_LIFT_TIME, hold it
-#: PICK_HOLD s, then shake the wrist for PICK_SHAKE s; the object may move at most
-#: PICK_FAIL_DISTANCE in the hand.
+#: PICK_HOLD s, then shake the wrist for PICK_SHAKE s; the object must come along (lag the
+#: lift by at most PICK_MAX_LAG: a caging grasp holds loosely, and the object sags about 2 cm
+#: into the cage as it leaves the table), then move at most PICK_FAIL_DISTANCE in the hand.
 PICK_LIFT, PICK_LIFT_TIME, PICK_HOLD, PICK_SHAKE = 0.20, 1.0, 2.0, 1.0
 PICK_FAIL_DISTANCE = 0.02
+PICK_MAX_LAG = 0.05
 PICK_SHAKE_AMPLITUDE = (0.01, 0.01, 0.01)  # m, at 3 Hz: the cage test's wrist shake
 
 
@@ -232,14 +237,16 @@ def pick_protocol(table: float, *, mu: float = REFERENCE_FRICTION,
     """The pick test, from a table: the hand closed as planned and its motors holding, the
     object resting on the table under gravity with friction ``mu``; the hand lifts
     PICK_LIFT m in PICK_LIFT_TIME s, holds PICK_HOLD s, then shakes PICK_SHAKE s. The grasp
-    fails if the object's centre of mass moves PICK_FAIL_DISTANCE or more in the hand's
-    frame (``mass`` None: the object's own)."""
+    fails if the object lags the lift by more than PICK_MAX_LAG, or, once lifted, its
+    centre of mass moves PICK_FAIL_DISTANCE or more in the hand's frame (``mass`` None:
+    the object's own)."""
     pick = Perturbation("lift, hold, shake", force=(0.0, 0.0, -GRAVITY), lift=PICK_LIFT,
                         lift_time=PICK_LIFT_TIME, shake_after=PICK_LIFT_TIME + PICK_HOLD,
                         shake_amplitude=PICK_SHAKE_AMPLITUDE)
     return Protocol("pick", mu, Fingers.MOTORS, (pick,),
                     PICK_LIFT_TIME + PICK_HOLD + PICK_SHAKE, Rule.IN_HAND,
-                    fail_distance=PICK_FAIL_DISTANCE, mass=mass, table=float(table))
+                    fail_distance=PICK_FAIL_DISTANCE, mass=mass, table=float(table),
+                    max_lag=PICK_MAX_LAG)
 
 
 #: The escape-load test's largest load, in g, reached at the end of its ramp.

@@ -252,7 +252,7 @@ class GraspTester:
         com0 = body.default_com()
         steady_from = (pert.impulse_time if any(pert.impulse) else 0.0) + SETTLE_AFTER
         shaking = pert.moves_hand
-        in_hand0 = self._in_hand(setup, pc, com0)
+        watch: dict = {}  # the in-hand rule's reference, once the lift is over
         speeds, spins = [], []
         min_link, escape, settled = np.inf, None, False
         displacement = to_palm = peak = 0.0
@@ -262,8 +262,13 @@ class GraspTester:
         while t < duration - 1e-9:
             t = min(t + check, duration)
             setup.simulator.AdvanceTo(t)
-            failed, displacement, to_palm, link = self._check(protocol, setup, pc, grasp.loop,
-                                                              com0, in_hand0)
+            if protocol.rule == Rule.IN_HAND:
+                failed, displacement = self._in_hand_check(protocol, pert, setup, pc, com0, t,
+                                                           watch)
+                to_palm, link = 0.0, np.inf
+            else:
+                failed, displacement, to_palm, link = self._check(protocol, setup, pc,
+                                                                  grasp.loop, com0)
             peak = max(peak, to_palm)
             min_link = min(min_link, link)
             if failed:
@@ -317,16 +322,28 @@ class GraspTester:
         return X_WB.inverse().multiply(plant.EvalBodyPoseInWorld(pc, body).multiply(com0))
 
     @classmethod
-    def _check(cls, protocol: Protocol, setup: _Setup, pc, loop: np.ndarray,
-               com0: np.ndarray, in_hand0: np.ndarray) -> tuple[bool, float, float, float]:
-        """(failed, centre-of-mass travel (in the hand, under the in-hand rule),
-        loop-to-palm distance, linking) now."""
+    def _in_hand_check(cls, protocol: Protocol, pert: Perturbation, setup: _Setup, pc,
+                       com0: np.ndarray, t: float, watch: dict) -> tuple[bool, float]:
+        """The pick test's rule at time t: (failed, how far it is from failing's measure).
+        While the hand lifts, the object must come along: it may lag the hand's rise by at
+        most ``max_lag`` (a cage lets the object sag until it rests on the fingers). From
+        the lift's end, it may move at most ``fail_distance`` in the hand's frame."""
+        if t < pert.lift_time:
+            X = setup.scene.plant.EvalBodyPoseInWorld(pc, setup.scene.object_body)
+            lag = pert.lift_height(t) - float(X.multiply(com0)[2] - com0[2])
+            return lag > protocol.max_lag, 0.0
+        here = cls._in_hand(setup, pc, com0)
+        reference = watch.setdefault("reference", here)
+        slip = float(np.linalg.norm(here - reference))
+        return slip >= protocol.fail_distance, slip
+
+    @staticmethod
+    def _check(protocol: Protocol, setup: _Setup, pc, loop: np.ndarray,
+               com0: np.ndarray) -> tuple[bool, float, float, float]:
+        """(failed, centre-of-mass travel, loop-to-palm distance, linking) now."""
         plant, hand, body = setup.scene.plant, setup.scene.hand, setup.scene.object_body
         X = plant.EvalBodyPoseInWorld(pc, body)
         displacement = float(np.linalg.norm(X.multiply(com0) - com0))
-        if protocol.rule == Rule.IN_HAND:
-            slip = float(np.linalg.norm(cls._in_hand(setup, pc, com0) - in_hand0))
-            return slip >= protocol.fail_distance, slip, 0.0, np.inf
         if protocol.rule == Rule.DISPLACEMENT:
             return displacement >= protocol.fail_distance, displacement, 0.0, np.inf
         moved = X.multiply(loop.T).T
