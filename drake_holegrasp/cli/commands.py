@@ -243,7 +243,11 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
         best = top[0]
         print(f"best-ranked: {best.key} ("
               + (f"escape load {best.load_g:.2f} g, " if best.load_g is not None else "")
-              + f"max GLI {best.max_linking:.2f}, finish {best.finish})")
+              + f"max GLI {best.max_linking:.2f}, finish {best.finish}"
+              + (f", {'picked' if best.held('pick') else 'not picked'} from the table"
+                 if best.validation and "pick" in best.validation else "") + ")")
+        print(f"wrote {out / 'grasps.json'} and grasps.yaml: the grasps for a robot, in rank "
+              "order")
     if args.record_best:
         for path in record_best(src.points, mesh, result, out,
                                 count=args.record_best, config=config):

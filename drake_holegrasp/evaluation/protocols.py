@@ -181,7 +181,7 @@ class Protocol:
     mass: float | None = None
     time_step: float = TEST_TIME_STEP
     table: float | None = None
-    max_lag: float = 0.05
+    max_lag: float = 0.10
 
     def __post_init__(self):
         # Strings are accepted and stored as the enums (a typo fails here, not mid-run).
@@ -223,12 +223,14 @@ def dexgraspbench_protocol(duration: float = DEXGRASPBENCH_DURATION,
 
 
 #: The pick test (issue 37): lift the closed hand this far (m) over PICK_LIFT_TIME, hold it
-#: PICK_HOLD s, then shake the wrist for PICK_SHAKE s; the object must come along (lag the
-#: lift by at most PICK_MAX_LAG: a caging grasp holds loosely, and the object sags about 2 cm
-#: into the cage as it leaves the table), then move at most PICK_FAIL_DISTANCE in the hand.
+#: PICK_HOLD s, then shake the wrist for PICK_SHAKE s. The object must come along: lag the
+#: lift by at most PICK_MAX_LAG, half of it (a caging grasp holds loosely: the object sags
+#: into the cage as it leaves the table, 2-8 cm on the mugs), and, PICK_SETTLE s after the
+#: lift, move at most PICK_FAIL_DISTANCE in the hand.
 PICK_LIFT, PICK_LIFT_TIME, PICK_HOLD, PICK_SHAKE = 0.20, 1.0, 2.0, 1.0
 PICK_FAIL_DISTANCE = 0.02
-PICK_MAX_LAG = 0.05
+PICK_MAX_LAG = 0.10
+PICK_SETTLE = 0.5
 PICK_SHAKE_AMPLITUDE = (0.01, 0.01, 0.01)  # m, at 3 Hz: the cage test's wrist shake
 
 
@@ -237,9 +239,9 @@ def pick_protocol(table: float, *, mu: float = REFERENCE_FRICTION,
     """The pick test, from a table: the hand closed as planned and its motors holding, the
     object resting on the table under gravity with friction ``mu``; the hand lifts
     PICK_LIFT m in PICK_LIFT_TIME s, holds PICK_HOLD s, then shakes PICK_SHAKE s. The grasp
-    fails if the object lags the lift by more than PICK_MAX_LAG, or, once lifted, its
-    centre of mass moves PICK_FAIL_DISTANCE or more in the hand's frame (``mass`` None:
-    the object's own)."""
+    fails if the object lags the lift by more than PICK_MAX_LAG (it is left on the table,
+    or falls), or, once lifted and settled, its centre of mass moves PICK_FAIL_DISTANCE or
+    more in the hand's frame (``mass`` None: the object's own)."""
     pick = Perturbation("lift, hold, shake", force=(0.0, 0.0, -GRAVITY), lift=PICK_LIFT,
                         lift_time=PICK_LIFT_TIME, shake_after=PICK_LIFT_TIME + PICK_HOLD,
                         shake_amplitude=PICK_SHAKE_AMPLITUDE)

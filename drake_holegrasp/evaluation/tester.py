@@ -36,6 +36,7 @@ from ..hand.plant import BarrettHand, final_grasp
 from ..objects.mass import DEFAULT_DENSITY, mass_properties
 from ..topology.linking import gauss_linking
 from .protocols import (
+    PICK_SETTLE,
     Fingers,
     Perturbation,
     Protocol,
@@ -105,7 +106,7 @@ class HoldSource(LeafSystem):
                                      self._calc_desired)
 
     def set_hold(self, context, perturbation: Perturbation, p_hold: np.ndarray,
-                 distal_hold: np.ndarray | None, up: np.ndarray | None = None) -> None:
+                 distal_hold: np.ndarray | None, *, up: np.ndarray | None = None) -> None:
         """Apply ``perturbation`` with the hand driven to ``p_hold`` (in this system's
         context); ``up``: the world's z in the hand's start frame (a lift's direction)."""
         up = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, float)
@@ -309,7 +310,8 @@ class GraspTester:
             if grasp.distal is not None:
                 distal_hold = grasp.distal + protocol.squeeze / 3.0
         setup.source.set_hold(setup.source.GetMyMutableContextFromRoot(root), pert, p_hold,
-                              distal_hold, grasp.start.rotation().inverse() @ [0.0, 0.0, 1.0])
+                              distal_hold,
+                              up=grasp.start.rotation().inverse() @ [0.0, 0.0, 1.0])
         plant.SetFreeBodyPose(pc, setup.scene.object_body, RigidTransform())
         setup.simulator.Initialize()
         return setup, pc
@@ -324,11 +326,12 @@ class GraspTester:
     @classmethod
     def _in_hand_check(cls, protocol: Protocol, pert: Perturbation, setup: _Setup, pc,
                        com0: np.ndarray, t: float, watch: dict) -> tuple[bool, float]:
-        """The pick test's rule at time t: (failed, how far it is from failing's measure).
-        While the hand lifts, the object must come along: it may lag the hand's rise by at
-        most ``max_lag`` (a cage lets the object sag until it rests on the fingers). From
-        the lift's end, it may move at most ``fail_distance`` in the hand's frame."""
-        if t < pert.lift_time:
+        """The pick test's rule at time t: (failed, the in-hand motion so far). While the
+        hand lifts and the object settles in it (``PICK_SETTLE`` s more), the object must
+        come along: it may lag the hand's rise by at most ``max_lag`` (a cage lets it sag
+        until it rests on the fingers). From then on it may move at most
+        ``fail_distance`` in the hand's frame."""
+        if t < pert.lift_time + PICK_SETTLE:
             X = setup.scene.plant.EvalBodyPoseInWorld(pc, setup.scene.object_body)
             lag = pert.lift_height(t) - float(X.multiply(com0)[2] - com0[2])
             return lag > protocol.max_lag, 0.0
