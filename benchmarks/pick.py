@@ -8,7 +8,7 @@ best-ranked grasp is picked and whether any is, and the shares over each set.
 Sets: the paper's five stand-ins, the six third-party objects, the caging benchmark's 31.
 
     python benchmarks/pick.py [--max-hypotheses 8] [--workers 2] [--sets five third-party
-        benchmark] [--out DIR] [--json OUT]
+        benchmark] [--out DIR] [--json OUT] [--report DIR]
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ import logging
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 
 def _objects(sets: list[str]):
@@ -70,6 +72,71 @@ def run_object(name, mesh, cloud, mass, out: Path, executor, max_hypotheses: int
             "best_key": sims[0].key if sims else None, "wall_s": time.perf_counter() - t0}
 
 
+def failure_mode(row: dict, folder: Path) -> str:
+    """Why an object's best-ranked grasp was not picked, from its run folder: nothing was
+    simulated, no grasp links its loop, or a linked grasp did not carry the object; and
+    whether the best grasp's loop lies flat on the table (its plane's normal within 37 deg
+    of vertical: fingers would have to pass under it)."""
+    if row.get("error"):
+        return "not run"
+    if row["best_picked"]:
+        return "picked"
+    doc = json.loads((folder / "hypotheses.json").read_text())
+    sims = [h for h in doc["hypotheses"] if h.get("max_linking") is not None]
+    if not sims:
+        return "nothing simulated"
+    best = next(h for h in sims if h["key"] == row["best_key"])
+    points = np.asarray(next(lp["points"] for lp in doc["loops"] if lp["loop"] == best["loop"]))
+    normal = np.linalg.svd(points - points.mean(axis=0))[2][-1]
+    flat = " (loop flat on the table)" if abs(normal[2]) > 0.8 else ""
+    if not any(h["max_linking"] >= 0.75 for h in sims):
+        return "no grasp links its loop" + flat
+    return "linked, not carried" + flat
+
+
+def write_report(rows: list[dict], out: Path, path: Path) -> None:
+    """report.md: the table per object, the shares per set and the failure modes, with the
+    versions the runs were made with (the first run folder's)."""
+    from drake_holegrasp.provenance import provenance_line
+
+    first = next((out / r["set"] / r["object"] / "hypotheses.json" for r in rows
+                  if not r.get("error")), None)
+    prov = json.loads(first.read_text())["provenance"] if first else None
+    lines = ["# Grasps from a table, picked", "",
+             "Each object on a table under its lowest point (z up, as its file has it); "
+             "Procedure 1 with the table (8 hypotheses per object, evenly spaced, ranked by "
+             "escape load then GLI) and the pick test on every final grasp "
+             "(`python benchmarks/pick.py`).", "", provenance_line(prov), "",
+             "| set | object | to try, floating | on the table | rejected below it | "
+             "simulated | best-ranked picked | picked | why not |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        mode = failure_mode(r, out / r["set"] / r["object"])
+        r["mode"] = mode
+        if r.get("error"):
+            lines.append(f"| {r['set']} | {r['object']} | | | | | | | {r['error']} |")
+            continue
+        lines.append(f"| {r['set']} | {r['object']} | {r['tasks_floating']} | "
+                     f"{r['tasks_on_table']} | {r['rejected_below_table']} | {r['simulated']} | "
+                     f"{'yes' if r['best_picked'] else 'no'} | {r['picked']} | "
+                     f"{'' if mode == 'picked' else mode} |")
+    lines += ["", "| set | best-ranked grasp picked | hypotheses to try, floating -> on the "
+              "table | start poses rejected below the table (paper's and turned) |",
+              "|---|---|---|---|"]
+    for group in dict.fromkeys(r["set"] for r in rows):
+        done = [r for r in rows if r["set"] == group and not r.get("error")]
+        lines.append(f"| {group} | {sum(r['best_picked'] for r in done)} of {len(done)} | "
+                     f"{sum(r['tasks_floating'] for r in done)} -> "
+                     f"{sum(r['tasks_on_table'] for r in done)} | "
+                     f"{sum(r['rejected_below_table'] for r in done)} |")
+    modes: dict[str, int] = {}
+    for r in rows:
+        modes[r["mode"]] = modes.get(r["mode"], 0) + 1
+    lines += ["", "Outcomes over every object: " + "; ".join(
+        f"{k} {v}" for k, v in sorted(modes.items(), key=lambda kv: -kv[1])) + ".", ""]
+    path.write_text("\n".join(lines))
+
+
 def main() -> None:
     from drake_holegrasp.runs.executors import make_executor
 
@@ -79,7 +146,16 @@ def main() -> None:
     parser.add_argument("--sets", nargs="+", default=["five", "third-party", "benchmark"])
     parser.add_argument("--out", type=Path, help="run folders (default: a temporary one)")
     parser.add_argument("--json", type=Path)
+    parser.add_argument("--report", type=Path, help="write report.md and rows.json here")
+    parser.add_argument("--from-json", type=Path,
+                        help="only write the report, from an earlier run's --json and --out")
     args = parser.parse_args()
+    if args.from_json:
+        rows = json.loads(args.from_json.read_text())
+        args.report.mkdir(parents=True, exist_ok=True)
+        write_report(rows, args.out, args.report / "report.md")
+        (args.report / "rows.json").write_text(json.dumps(rows, indent=1))
+        return
     logging.getLogger("drake").setLevel(logging.WARNING)
     out = args.out or Path(tempfile.mkdtemp(prefix="pick_"))
     rows = []
@@ -109,11 +185,15 @@ def main() -> None:
         if not done:
             continue
         print(f"{group}: best-ranked grasp picked on {sum(r['best_picked'] for r in done)} of "
-              f"{len(done)} objects, any grasp on {sum(r['any_picked'] for r in done)}; the "
-              f"table removes {sum(r['rejected_below_table'] for r in done)} of "
-              f"{sum(r['tasks_floating'] for r in done)} hypotheses")
+              f"{len(done)} objects, any grasp on {sum(r['any_picked'] for r in done)}; "
+              f"hypotheses to try {sum(r['tasks_floating'] for r in done)} floating, "
+              f"{sum(r['tasks_on_table'] for r in done)} on the table")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
+    if args.report:
+        args.report.mkdir(parents=True, exist_ok=True)
+        write_report(rows, out, args.report / "report.md")
+        (args.report / "rows.json").write_text(json.dumps(rows, indent=1))
 
 
 if __name__ == "__main__":
