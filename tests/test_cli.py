@@ -132,7 +132,9 @@ def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsy
             "--record-best", "0", "--workers", "1"]
     assert main(argv) == 0
     out = capsys.readouterr().out
-    assert re.search(r"best-ranked: L\d\dS\d{3} \(escape load \d\.\d\d g, max GLI", out)
+    assert re.search(r"best-ranked( is|:) L\d\dS\d{3} \(escape load \d\.\d\d x g, max GLI",
+                     out)
+    assert "42 accepted not run (--max-hypotheses 1)" in out  # counted, not left out
     assert main(argv + ["--clearance", "0.06"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("holegrasp: error:") and len(err.splitlines()) == 1

@@ -17,6 +17,7 @@ a built-in object name. Bad input exits with code 2 and a one-line message.
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import signal
 import sys
@@ -132,6 +133,12 @@ def _terminate(signum, frame):
     raise Terminated
 
 
+def _quiet_drake(record: logging.LogRecord) -> bool:
+    """Drake's own messages below a warning (a recording's Meshcat server announcing its
+    port, say) are not the command's output."""
+    return record.levelno >= logging.WARNING
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``holegrasp`` command on ``argv`` (default: the process's); returns the exit code: 0,
     2 for bad input (one line), 1 for a bug, 130 on Ctrl-C, 143 on SIGTERM (the workers are
@@ -140,6 +147,10 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.given = given_options(args.parser, argv)  # what --config FILE does not override
+    if os.environ.get("HOLEGRASP_DEBUG") != "1":  # Drake's "Meshcat listening ..." lines
+        drake_log = logging.getLogger("drake")  # (a filter: pydrake sets the level on import)
+        if _quiet_drake not in drake_log.filters:
+            drake_log.addFilter(_quiet_drake)
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:

@@ -49,8 +49,8 @@ def cmd_loops(args: argparse.Namespace) -> int:
     for i, lp in enumerate(result.loops):
         b, d = lp.persistence
         print(f"  loop {i}: {len(lp.vertices)} vertices, length {lp.length:.4f} m, "
-              f"persistence [{b:.4f}, {d:.4f}] m, hole aperture {lp.hole.aperture:.3f} m "
-              f"({lp.hole.ratio:.1f} x the point spacing)")
+              f"persistence [{b:.4f}, {d:.4f}] m, hole aperture radius "
+              f"{lp.hole.aperture:.3f} m ({lp.hole.ratio:.1f} x the point spacing)")
     print(f"  complex {result.timings['complex']:.3f} s, loops {result.timings['loops']:.3f} s")
     if args.json:
         out = Path(args.json)
@@ -212,10 +212,26 @@ def _verdict(max_linking: float, load) -> str:
     if load is None:
         return (f"verdict: not linked (max GLI {max_linking:.2f} < {LINKED_GLI:g}): the hand "
                 "does not go round the loop")
-    held = (f"holds the escape load's full {ESCAPE_LOAD_MAX:g} g" if load.g >= ESCAPE_LOAD_MAX
-            else f"escapes at {load.g:.2f} g of the escape load's {ESCAPE_LOAD_MAX:g} g")
+    held = (f"holds the escape load's full {ESCAPE_LOAD_MAX:g} x g" if load.g >= ESCAPE_LOAD_MAX
+            else f"escapes at {load.g:.2f} x g of the escape load's {ESCAPE_LOAD_MAX:g} x g")
     return (f"verdict: linked (max GLI {max_linking:.2f}); {held} (frictionless, the "
             "fingers held)")
+
+
+def _best_line(best, full_load: float) -> str:
+    """The run's answer in one line: the best-ranked grasp and whether it holds."""
+    facts = ([f"escape load {best.load_g:.2f} x g"] if best.load_g is not None else []) + \
+        [f"max GLI {best.max_linking:.2f}", f"finish {best.finish}"]
+    if best.validation and "pick" in best.validation:
+        facts.append(f"{'picked' if best.held('pick') else 'not picked'} from the table")
+    holds = (best.load_g is not None and best.load_g >= full_load) or \
+        bool(best.validation and any(r.held for r in best.validation.values()))
+    if best.load_g is None and not best.validation:
+        return f"best-ranked: {best.key} ({', '.join(facts)}; no physics test was run)"
+    if holds:
+        return f"best-ranked: {best.key} ({', '.join(facts)})"
+    return (f"no grasp holds (the full {full_load:g} x g escape load, or a test passed); the "
+            f"best-ranked is {best.key} ({', '.join(facts)})")
 
 
 def cmd_hypotheses(args: argparse.Namespace) -> int:
@@ -234,18 +250,15 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     gli = [r.max_linking for r in sims]
     failed = sum(1 for r in result.records if r.failed)
     rejected = sum(1 for r in result.records if not r.accepted)
+    not_run = (f", {result.not_run} accepted not run (--max-hypotheses "
+               f"{config.run.max_hypotheses})" if result.not_run else "")
     print(f"{len(result.loops)} loop(s); {len(result.records)} records: {len(sims)} simulated, "
           f"{rejected} rejected, {failed} failed"
-          f"{' (--retry-failed runs them again)' if failed else ''}; max GLI >= 1.0 in "
-          f"{sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
+          f"{' (--retry-failed runs them again)' if failed else ''}{not_run}; max GLI >= 1.0 "
+          f"in {sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
     top = ranked(sims)[:1]
     if top:
-        best = top[0]
-        print(f"best-ranked: {best.key} ("
-              + (f"escape load {best.load_g:.2f} g, " if best.load_g is not None else "")
-              + f"max GLI {best.max_linking:.2f}, finish {best.finish}"
-              + (f", {'picked' if best.held('pick') else 'not picked'} from the table"
-                 if best.validation and "pick" in best.validation else "") + ")")
+        print(_best_line(top[0], config.test.validation.escape_max_load))
         print(f"wrote {out / 'grasps.json'} and grasps.yaml: the grasps for a robot, in rank "
               "order")
     if args.record_best:

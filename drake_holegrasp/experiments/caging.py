@@ -170,7 +170,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     objects = [o for o in benchmark_objects() if names is None or o.name in names]
     unknown = sorted(set(names or ()) - {o.name for o in objects})
     if unknown:
-        raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}")
+        raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}; its objects "
+                                 f"are: {', '.join(o.name for o in benchmark_objects())}")
     rows: dict[str, dict] = {}
     planned: list[_Planned] = []
     for obj in objects:

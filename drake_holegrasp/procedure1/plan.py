@@ -49,6 +49,7 @@ class Procedure1Plan:
     plan_time: float
     resolution: HoleResolution | None = None
     approach_notes: dict[int, str] = field(default_factory=dict)
+    not_run: int = 0  # accepted hypotheses left out by max_hypotheses
 
 
 
@@ -70,8 +71,8 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     planning = config.grasp.planning
     loops = compute_loop_set(points, config.grasp.loops)
     verdicts = loop_verdicts(points, loops, planning)
-    records, tasks, notes = _plan_hypotheses(points, loops, verdicts, config)
-    tasks = _evenly(tasks, config.run.max_hypotheses)
+    records, every_task, notes = _plan_hypotheses(points, loops, verdicts, config)
+    tasks = _evenly(every_task, config.run.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
                                  len(points), finger_thickness=planning.finger_thickness)
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
@@ -81,7 +82,7 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     for loop, note in notes.items():
         log.info("%s: loop %d: %s", label, loop, note)
     return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
-                          resolution, notes)
+                          resolution, notes, not_run=len(every_task) - len(tasks))
 
 
 

@@ -72,6 +72,7 @@ class Procedure1Result:
         loop_set: the LoopSet itself, computed once and passed on (recordings reuse it).
         resolution: the complex's scale against the finger (grasping.hypotheses.
             HoleResolution, JSON-ready).
+        not_run: accepted hypotheses the run left out (``max_hypotheses``).
     """
 
     records: list[HypothesisRecord]
@@ -80,6 +81,7 @@ class Procedure1Result:
     timings: dict = field(default_factory=dict)
     loop_set: object = None
     resolution: dict | None = None
+    not_run: int = 0
 
     @property
     def accepted(self) -> list[dict]:
@@ -170,7 +172,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                             plan.approach_notes.get(v.loop)) for v in plan.verdicts]
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
-                              plan.resolution.to_json() if plan.resolution else None)
+                              plan.resolution.to_json() if plan.resolution else None,
+                              not_run=plan.not_run)
     write_results(out, result, config)
     write_grasps(out, result.records, config, mesh, label=label)
     return result
