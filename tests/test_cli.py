@@ -140,3 +140,17 @@ def test_a_folder_run_with_other_settings_is_refused_in_one_line(tmp_path, capsy
     assert err.startswith("holegrasp: error:") and len(err.splitlines()) == 1
     assert "grasp.planning.clearance: 0.05 -> 0.06" in err and "another --out" in err
     assert main(argv) == 0  # the same set-up resumes
+
+
+def test_each_experiment_has_its_own_help(capsys):
+    """``experiment NAME --help`` says what NAME runs and lists only the options it reads."""
+    with pytest.raises(SystemExit) as done:
+        main(["experiment", "five-objects", "--help"])
+    assert done.value.code == 0
+    out = capsys.readouterr().out
+    assert "Figs. 5, 8 and 9" in out and "--cage" in out and "--ablation" in out
+    assert "--objects" not in out and "--scheduler" not in out
+    with pytest.raises(SystemExit):
+        main(["experiment", "benchmark", "--help"])
+    out = capsys.readouterr().out
+    assert "--objects" in out and "--scheduler" in out and "--ablation" not in out

@@ -111,11 +111,59 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+#: What each experiment runs, for ``experiment NAME --help``.
+EXPERIMENTS = {
+    "cup-scale": "the paper's Figs. 6-7: Procedure 1 on the cup at 40 % to 140 % of its size",
+    "five-objects": "the paper's Figs. 5, 8 and 9: Procedure 1 on the five stand-in objects",
+    "real-objects": "Procedure 1 on the six third-party objects (pybullet, Meta-World)",
+    "partial-view": "the paper's Fig. 10: one simulated depth view of the cup, and a sweep "
+                    "of view angles",
+    "controller-ablation": "the paper's controller, ours, and ours with one change each, on "
+                           "the same cage-tested hypotheses",
+    "baselines": "ours beside the controller alone, the paper's controller, approach-and-close, "
+                 "sampled power grasps and a GraspIt!-style search, at the same simulated time",
+    "benchmark": "the caging benchmark: 31 third-party objects, every grasp validated by the "
+                 "frictionless cage protocol and DexGraspBench's",
+}
+#: The options every experiment reads.
+COMMON_OPTIONS = ("out", "workers", "config", "scenario", "max_hypotheses", "help")
+
+
+class _ExperimentHelp(argparse.Action):
+    """``-h``: the experiment's own help once its name is given (only the options it reads),
+    else every experiment's."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help=None):  # noqa: A002  (argparse's keyword)
+        super().__init__(option_strings, dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        name = getattr(namespace, "name", None)
+        if name not in EXPERIMENTS:
+            parser.print_help()
+            parser.exit()
+        reads = {dest for dest, (_, readers) in EXPERIMENT_FLAGS.items() if name in readers}
+        lines = [f"usage: holegrasp experiment {name} --out OUT [options]", "",
+                 f"{name}: {EXPERIMENTS[name]}.", "", "options:"]
+        for action in parser._actions:
+            if action.option_strings and (action.dest in COMMON_OPTIONS
+                                          or action.dest in reads):
+                lines.append(f"  {', '.join(action.option_strings):28s} "
+                             f"{(action.help or '').split('(default')[0].strip()}")
+        print("\n".join(lines))
+        parser.exit()
+
+
 def add_experiment_parser(sub) -> None:
     """Add the ``experiment`` sub-command and its options."""
-    p = sub.add_parser("experiment", help="the paper's experiments, with a report")
-    p.add_argument("name", choices=["cup-scale", "five-objects", "real-objects", "partial-view",
-                                    "controller-ablation", "baselines", "benchmark"])
+    p = sub.add_parser("experiment", help="the paper's experiments, with a report",
+                       add_help=False,
+                       description="The paper's experiments, the baselines and the caging "
+                       "benchmark, each with a report: " + "; ".join(
+                           f"{k}: {v}" for k, v in EXPERIMENTS.items()) + ".")
+    p.add_argument("-h", "--help", action=_ExperimentHelp,
+                   help="this help; after an experiment's name, that experiment's options")
+    p.add_argument("name", choices=list(EXPERIMENTS))
     p.add_argument("--out", required=True, type=writable_dir,
                    help="output folder (resumable)")
     add_engine_args(p)
