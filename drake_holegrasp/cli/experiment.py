@@ -37,6 +37,7 @@ EXPERIMENT_FLAGS = {
     "scheduler": (None, ("benchmark",)),
     "hypothesis_timeout": (None, ("benchmark",)),
     "retry_failed": (False, ("benchmark",)),
+    "table": (False, ("benchmark",)),
 }
 
 
@@ -78,7 +79,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             report = benchmark_experiment(
                 args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
                 names=args.objects, retry_failed=args.retry_failed,
-                hypothesis_timeout=args.hypothesis_timeout, base=base)
+                hypothesis_timeout=args.hypothesis_timeout, base=base, table=args.table)
         print(f"wrote {report} and {report.parent / 'index.html'}")
         return 0
     if args.name == "cup-scale":
@@ -181,6 +182,9 @@ def add_experiment_parser(sub) -> None:
                    f"(default all: {', '.join(METHODS)})")
     p.add_argument("--ablation", metavar="DIR", default=None,
                    help="five-objects: put the controller ablation in DIR into the report")
+    p.add_argument("--table", action="store_true",
+                   help="benchmark: every object on a table under its lowest point, and the "
+                   "pick test (lift 20 cm, hold, shake) beside the two protocols")
     p.add_argument("--approach-fallback", action="store_true",
                    help="real-objects: where the paper's approach is obstructed, approach "
                    "from the freest of three other directions in the segment's plane")

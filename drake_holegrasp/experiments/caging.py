@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from ..config import override
+from ..config import override, table_under
 from ..errors import UnknownObjectError, one_line
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord
@@ -44,7 +44,7 @@ from ..procedure1 import (
 from ..reports.report import BLOCKED_DISTANCE
 from ..runs.executors import Executor
 from ..topology.linking import LINKED_GLI
-from .caging_report import PROTOCOLS, thumbnail, write_benchmark_report
+from .caging_report import PICK, PROTOCOLS, thumbnail, write_benchmark_report
 
 log = logging.getLogger(__name__)
 
@@ -59,6 +59,7 @@ class _Planned:
     points: np.ndarray
     plan: object
     mass: object
+    config: Procedure1Config
 
 
 def grasp_outcome(record: HypothesisRecord, protocol: str) -> str:
@@ -99,7 +100,8 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
     best = ranked(sim)[0] if sim else None
     by_gli = max(sim, key=lambda r: r.max_linking) if sim else None
     row["best"] = best.key if best else None
-    for p in PROTOCOLS:
+    ran_pick = bool(sim) and all(PICK in r.validation for r in sim)
+    for p in PROTOCOLS + ((PICK,) if ran_pick else ()):
         outcomes = [grasp_outcome(r, p) for r in sim]
         row[p] = {"solved": bool(best and best.held(p)),
                   "solved_by_gli": bool(by_gli and by_gli.held(p)),
@@ -151,7 +153,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                          names: list[str] | None = None, record: bool = True,
                          progress: bool = True, retry_failed: bool = False,
                          hypothesis_timeout: float | None = None,
-                         base: Procedure1Config | None = None) -> Path:
+                         base: Procedure1Config | None = None, table: bool = False) -> Path:
     """Run the benchmark into ``out`` (resumable); returns the path of ``report.md``.
 
     Args:
@@ -161,6 +163,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         record: write the best grasp's Meshcat recording and plot per object.
         retry_failed, hypothesis_timeout: as for a batch (Procedure1Config).
         base: the settings to start from (None: the defaults).
+        table: every object on a table under its lowest point, and the pick test
+            (``pick_protocol``) beside the two protocols.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -179,9 +183,11 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         try:
             mesh = load_benchmark_mesh(obj)
             cloud = sample_surface(mesh, points, noise, seed)
+            own = (override(config, table=table_under(mesh.vertices), pick=True) if table
+                   else config)
             planned.append(_Planned(obj.name, obj, mesh, cloud,
-                                    plan_procedure1(cloud, config, obj.name),
-                                    mass_properties(mesh, config.test.density)))
+                                    plan_procedure1(cloud, own, obj.name),
+                                    mass_properties(mesh, config.test.density), own))
         except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
             log.warning("%s: not run: %s", obj.name, one_line(exc))
             rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
@@ -191,7 +197,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
               disable=not progress) as bar:
         for p in planned:
             try:
-                result = run_planned(p.plan, p.points, p.mesh, out / p.name, config=config,
+                result = run_planned(p.plan, p.points, p.mesh, out / p.name, config=p.config,
                                      executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001
                 log.warning("%s: not run: %s", p.name, one_line(exc))
@@ -201,7 +207,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
             if record and result.simulated:
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in
-                    record_best(p.points, p.mesh, result, out / p.name, count=1, config=config)]
+                    record_best(p.points, p.mesh, result, out / p.name, count=1,
+                                config=p.config)]
     ordered = [rows[o.name] for o in objects if o.name in rows]
     return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed)
 

@@ -23,6 +23,15 @@ from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  #
 
 #: The benchmark's two validations, by the name their results have in a record.
 PROTOCOLS = ("cage", "dexgraspbench")
+#: The pick test, in a benchmark run with the table (``--table``).
+PICK = "pick"
+HEADERS = {"cage": "frictionless cage", "dexgraspbench": "DexGraspBench",
+           "pick": "picked from the table"}
+
+
+def protocols_of(rows: list[dict]) -> tuple[str, ...]:
+    """The protocols a benchmark's rows hold: the two, and the pick test where it ran."""
+    return PROTOCOLS + ((PICK,) if any(PICK in r for r in rows) else ())
 
 def pooled(rows: list[dict]) -> dict:
     """Pooled figures over objects and grasps, each share with its Wilson 95 % interval."""
@@ -31,13 +40,14 @@ def pooled(rows: list[dict]) -> dict:
     sims = sum(r["simulated"] for r in done)
     out = {"objects": n_obj, "packages": sorted({r["package"] for r in rows}),
            "simulated": sims, "objects_with_grasps": sum(1 for r in done if r["simulated"])}
-    for p in PROTOCOLS:
-        solved = sum(1 for r in done if r[p]["solved"])
-        any_ = sum(1 for r in done if r[p]["any"])
-        held = sum(r[p]["held"] for r in done)
-        modes = {m: sum(r[p]["modes"][m] for r in done)
+    for p in protocols_of(done):
+        runs = [r for r in done if p in r]
+        solved = sum(1 for r in runs if r[p]["solved"])
+        any_ = sum(1 for r in runs if r[p]["any"])
+        held = sum(r[p]["held"] for r in runs)
+        modes = {m: sum(r[p]["modes"][m] for r in runs)
                  for m in ("held", "blocked", "unlinked", "escaped")}
-        by_gli = sum(1 for r in done if r[p]["solved_by_gli"])
+        by_gli = sum(1 for r in runs if r[p]["solved_by_gli"])
         out[p] = {"solved": solved, "any": any_, "held": held,
                   "solved_share": _share(solved, n_obj), "any_share": _share(any_, n_obj),
                   "solved_by_gli_share": _share(by_gli, n_obj),
@@ -126,6 +136,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
         roc_plot({k: scores[k] for k in ("escape load", "max GLI") if k in scores}, caged,
                  out / "roc.png", "Benchmark: ROC against the frictionless cage test")
     c, d = summary["cage"], summary["dexgraspbench"]
+    k = summary.get(PICK)  # with --table only
     lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
              f"{len(summary['packages'])} packages", "",
              provenance_line(), "",
@@ -137,21 +148,14 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              ">= 10 cm, every object 100 g as DexGraspBench sets it); the cage test's mass: "
              "600 kg/m^3 of the solid (voxel solid for open meshes). "
              "Shares with Wilson 95 % intervals.", "",
-             "| | frictionless cage | DexGraspBench |", "|---|---|---|",
-             f"| solved (best-ranked grasp holds) | {_pct(c['solved_share'])} "
-             f"| {_pct(d['solved_share'])} |",
-             f"| any grasp holds | {_pct(c['any_share'])} | {_pct(d['any_share'])} |",
-             f"| simulated grasps that hold | {_pct(c['held_share'])} "
-             f"| {_pct(d['held_share'])} |", "",
-             f"| solved, ranked by max GLI alone | {_pct(c['solved_by_gli_share'])} "
-             f"| {_pct(d['solved_by_gli_share'])} |", "",
+             *_table_lines(c, d, k, out),
              f"GLI >= 1.0 predicts the frictionless cage with precision "
              f"{_pct(summary['gli_precision']['share'])}.", "",
              *_auroc_lines(summary["auroc"]), "",
              *_first_hold_lines(summary["first_hold"]),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
-                         for p in PROTOCOLS) + ".", "",
+                         for p in protocols_of(rows)) + ".", "",
              f"![solved by object]({plot.name})", "",
              *_object_lines(out, rows)]
     lines += ["", *escape_lines(escaped_grasps(out, [r["object"] for r in rows
@@ -196,11 +200,33 @@ def _auroc_lines(a: dict) -> list[str]:
                                 for k, v in a["all"].items()]
 
 
+def _table_lines(c: dict, d: dict, k: dict | None, out: Path) -> list[str]:
+    """The pooled table: the two protocols, and the pick test in a run with the table."""
+    cols = [c, d] + ([k] if k else [])
+
+    def row(label: str, key: str) -> str:
+        return f"| {label} | " + " | ".join(_pct(x[key]) for x in cols) + " |"
+
+    head = "| | frictionless cage | DexGraspBench |" + (" picked from the table |" if k else "")
+    lines = [head, "|---|---|---|" + ("---|" if k else ""),
+             row("solved (best-ranked grasp holds)", "solved_share"),
+             row("any grasp holds", "any_share"), row("simulated grasps that hold", "held_share"),
+             "", row("solved, ranked by max GLI alone", "solved_by_gli_share"), ""]
+    if k:
+        lines += ["The object rests on a table under its lowest point; start poses whose hand "
+                  "reaches below it are rejected, the grasp simulation has it, and the pick "
+                  "test lifts the hand 20 cm, holds 2 s and shakes (the cage and DexGraspBench "
+                  "protocols still hold the object in the air).", ""]
+    return lines
+
+
 def _object_lines(out: Path, rows: list[dict]) -> list[str]:
     """The report's per-object table."""
+    pick = PICK in protocols_of(rows)
     lines = ["| | object | package | kind | genus | loops | poses | rejected | simulated "
-             "| cage solved / any / held | DGB solved / any / held | best grasp |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| cage solved / any / held | DGB solved / any / held | "
+             + ("picked solved / any / held | " if pick else "") + "best grasp |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
     for r in rows:
         thumb = f"![](thumbnails/{r['object']}.png)" if (
             out / "thumbnails" / f"{r['object']}.png").exists() else ""
@@ -208,15 +234,16 @@ def _object_lines(out: Path, rows: list[dict]) -> list[str]:
             lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
                          f"| {r['genus_voxel']} | {r.get('loops', '-')} "
                          f"| {r.get('initial_poses', '-')} | {r.get('rejected', '-')} | 0 "
-                         f"| nothing simulated: {r.get('why_nothing')} | | |")
+                         f"| nothing simulated: {r.get('why_nothing')} | | |"
+                         + (" |" if pick else ""))
             continue
         cells = [f"{'yes' if r[p]['solved'] else 'no'} / {'yes' if r[p]['any'] else 'no'} / "
-                 f"{r[p]['held']}" for p in PROTOCOLS]
+                 f"{r[p]['held']}" for p in protocols_of(rows)]
         rec = r.get("recording") or []
         best = f"[{r['best']}]({rec[0]})" if rec else (r["best"] or "")
         lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
                      f"| {r['genus_voxel']} | {r['loops']} | {r['initial_poses']} "
-                     f"| {r['rejected']} | {r['simulated']} | {cells[0]} | {cells[1]} | {best} |")
+                     f"| {r['rejected']} | {r['simulated']} | {' | '.join(cells)} | {best} |")
     return lines
 
 
@@ -224,11 +251,14 @@ def _solved_plot(out: Path, rows: list[dict]) -> Path:
     names = [r["object"] for r in rows]
     fig, ax = plt.subplots(figsize=(max(7.0, 0.3 * len(names) + 2), 3.4))
     x = np.arange(len(names))
-    for k, (p, colour) in enumerate(zip(PROTOCOLS, ("#2a6fb0", "#d98c40"))):
+    protocols = protocols_of(rows)
+    width = 0.8 / len(protocols)
+    for k, (p, colour) in enumerate(zip(protocols, ("#2a6fb0", "#d98c40", "#4a9a4a"))):
+        shift = (k - (len(protocols) - 1) / 2) * width
         held = [r[p]["held"] / r["simulated"] if r.get("simulated") else 0.0 for r in rows]
-        ax.bar(x + (k - 0.5) * 0.4, held, 0.4, color=colour, label=f"{p}: share held")
+        ax.bar(x + shift, held, width, color=colour, label=f"{p}: share held")
         solved = [i for i, r in enumerate(rows) if r.get("simulated") and r[p]["solved"]]
-        ax.plot(x[solved] + (k - 0.5) * 0.4, np.full(len(solved), 1.04), "v", color=colour,
+        ax.plot(x[solved] + shift, np.full(len(solved), 1.04), "v", color=colour,
                 markersize=4)
     ax.set_xticks(x, names, rotation=60, ha="right", fontsize=7)
     ax.set_ylim(0, 1.1)
