@@ -94,14 +94,13 @@ def rows() -> list[tuple[str, str]]:
         text += (f"; GraspIt!-style best-scored grasp holds on {g['top_holds']} of "
                  f"{g['objects']} ({g['attempts']} attempts)")
     out.append(("baselines", text))
+    def share(x: dict) -> str:
+        return f"{x['k']} of {x['n']} ({_pct(x['share'])}, 95 % CI {_pct(x['low'])}-" \
+               f"{_pct(x['high'])})"
+
     bench = RESULTS / "benchmark" / "summary.json"
     if bench.exists():
         b = _load("benchmark/summary.json")["pooled"]
-
-        def share(x: dict) -> str:
-            return f"{x['k']} of {x['n']} ({_pct(x['share'])}, 95 % CI {_pct(x['low'])}-" \
-                   f"{_pct(x['high'])})"
-
         out.append(("caging benchmark", f"{b['objects']} third-party objects, "
                     f"{b['simulated']} grasps; solved (best-ranked grasp holds): cage "
                     f"{share(b['cage']['solved_share'])}, DexGraspBench "
@@ -114,6 +113,13 @@ def rows() -> list[tuple[str, str]]:
                         f"{b['auroc']['all']['max GLI']:.3f}"
                         if "escape load, then GLI" in b.get("auroc", {}).get("all", {})
                         else "")))
+    if (RESULTS / "benchmark_table" / "summary.json").exists():
+        b = _load("benchmark_table/summary.json")["pooled"]
+        out.append(("caging benchmark on a table", f"{b['objects']} objects, "
+                    f"{b['simulated']} grasps; solved (best-ranked grasp holds): cage "
+                    f"{share(b['cage']['solved_share'])}, DexGraspBench "
+                    f"{share(b['dexgraspbench']['solved_share'])}, picked from the table "
+                    f"{share(b['pick']['solved_share'])}"))
     return out
 
 
@@ -145,6 +151,11 @@ def short_rows() -> list[tuple[str, str]]:
         out.append((f"caging benchmark ({b['objects']} third-party objects)",
                     f"solved (best-ranked grasp holds): cage {cage['k']} "
                     f"({_pct(cage['share'])}), DexGraspBench {dex['k']} ({_pct(dex['share'])})"))
+    if (RESULTS / "benchmark_table" / "summary.json").exists():
+        b = _load("benchmark_table/summary.json")["pooled"]
+        pick = b["pick"]["solved_share"]
+        out.append(("the same on a table", f"best-ranked grasp picked from the table: "
+                    f"{pick['k']} ({_pct(pick['share'])})"))
     return out
 
 
