@@ -116,3 +116,21 @@ def test_an_object_that_raises_anything_is_recorded_and_the_batch_goes_on(tmp_pa
     assert rows["strings"]["status"] == rows["sparse_grid"]["status"] == "failed"
     assert "\n" not in rows["sparse_grid"]["error"] and rows["sparse_grid"]["error"]
     assert rows["torus"]["status"] == "done"
+
+
+def test_an_object_with_nothing_simulated_says_why_in_the_summary_and_report(tmp_path):
+    """A cup at a fifth of its size has a loop too short for the hand: its row and the report
+    say so, with the numbers, beside an object that ran."""
+    from drake_holegrasp.objects import make_object
+
+    make_object("cup", 0.2).export(tmp_path / "small_cup.stl")
+    argv = ["batch", str(tmp_path / "small_cup.stl"), "torus", "--out", str(tmp_path / "out"),
+            "--max-hypotheses", "1", "--workers", "1", "--max-time", "2"]
+    assert main(argv) == 0
+    rows = {r["object"]: r for r in csv.DictReader((tmp_path / "out" / "summary.csv").open())}
+    assert rows["small_cup"]["simulated"] == "0"
+    assert rows["small_cup"]["why_nothing"].startswith("no loop a hand can use: loop too short")
+    assert rows["torus"]["why_nothing"] == ""
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "## Objects with nothing simulated" in report
+    assert "- small_cup: no loop a hand can use: loop too short for the hand" in report

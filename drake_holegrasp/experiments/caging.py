@@ -96,7 +96,7 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
                loop_notes=[f"loop {lp.loop}: {lp.reason if not lp.accepted else lp.approach}"
                            for lp in result.loops if not lp.accepted or lp.approach])
     if not sim:
-        row["why_nothing"] = _why_nothing(result)
+        row["why_nothing"] = result.why_nothing()
     best = ranked(sim)[0] if sim else None
     by_gli = max(sim, key=lambda r: r.max_linking) if sim else None
     row["best"] = best.key if best else None
@@ -132,19 +132,6 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
         if r.held("cage"):
             return {"sim_s": sim, "wall_s": wall, "hypotheses": k}
     return None
-
-
-def _why_nothing(result: Procedure1Result) -> str:
-    if not result.loops:
-        note = (result.resolution or {}).get("note")
-        return "no loop" + (f" ({note})" if note else "")
-    if not any(lp.accepted for lp in result.loops):
-        reasons = sorted({lp.reason for lp in result.loops if lp.reason})
-        return "no loop a hand can use: " + "; ".join(reasons)
-    hyps = [r for r in result.records if r.segment is not None]
-    if hyps and all(not r.accepted for r in hyps):
-        return f"every approach obstructed ({len(hyps)} of {len(hyps)})"
-    return "every simulated hypothesis failed (error or timeout)"
 
 
 def benchmark_experiment(out: str | Path, executor: Executor,

@@ -45,7 +45,7 @@ CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
 MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
 SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
-                  "wall_s")
+                  "wall_s", "why_nothing")
 
 
 def expand_inputs(inputs: list[str]) -> list[str]:
@@ -141,15 +141,16 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               disable=not progress) as bar:
         for p in planned:
             try:
-                run_planned(p.plan, p.src.points, p.mesh, out / p.name,
-                            config=override(p.config, object_mass=p.src.mass),
-                            executor=executor, progress=bar, label=p.name)
+                result = run_planned(p.plan, p.src.points, p.mesh, out / p.name,
+                                     config=override(p.config, object_mass=p.src.mass),
+                                     executor=executor, progress=bar, label=p.name)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
                 log.warning("%s: not run: %s", p.spec, one_line(exc))
                 rows[p.name] = {"object": p.name, "status": "failed", "error": one_line(exc)}
                 continue
             rows[p.name] = _object_row(p.name, out / p.name)
-            rows[p.name].update(scale=p.src.scale, units=p.src.units)
+            rows[p.name].update(scale=p.src.scale, units=p.src.units,
+                                why_nothing=result.why_nothing() or "")
     ordered = [rows[n] for n in _names(specs) if n in rows]
     write_batch_summary(out, ordered, config)
     if not any(r["status"] == "done" for r in ordered):
@@ -195,6 +196,11 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
                      f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
                      f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
                      f"| {r['wall_s']:.0f} s |")
+    idle = [r for r in done if not r["simulated"]]
+    if idle:
+        lines += ["", "## Objects with nothing simulated", "",
+                  *[f"- {r['object']}: {r.get('why_nothing') or 'see its hypotheses.csv'}"
+                    for r in idle]]
     lines += ["", *[f"![{p.stem}]({p.name})" for p in plots], ""]
     if failed:
         lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],

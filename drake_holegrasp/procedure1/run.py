@@ -83,6 +83,23 @@ class Procedure1Result:
     resolution: dict | None = None
     not_run: int = 0
 
+    def why_nothing(self) -> str | None:
+        """Why no grasp was simulated, in words (None if one was): no loop, no loop a hand
+        can use (the hand-size rule's reasons, with the numbers), every approach obstructed,
+        or every simulation failed."""
+        if self.simulated:
+            return None
+        if not self.loops:
+            note = (self.resolution or {}).get("note")
+            return "no loop" + (f" ({note})" if note else "")
+        if not any(lp.accepted for lp in self.loops):
+            reasons = sorted({lp.reason for lp in self.loops if lp.reason})
+            return "no loop a hand can use: " + "; ".join(reasons)
+        hyps = [r for r in self.records if r.segment is not None]
+        if hyps and all(not r.accepted for r in hyps):
+            return f"every approach obstructed ({len(hyps)} of {len(hyps)})"
+        return "every simulated hypothesis failed (error or timeout)"
+
     @property
     def accepted(self) -> list[dict]:
         return [r for r in self.records if r.accepted]
