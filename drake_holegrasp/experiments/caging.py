@@ -134,6 +134,28 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
     return None
 
 
+def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
+                  cloud: tuple[int, float, int], table: bool) -> list[_Planned]:
+    """Read, sample and plan every object (each on its table with ``table``), with its
+    thumbnail; an object that cannot be read or planned gets its row in ``rows``."""
+    planned = []
+    for obj in objects:
+        mesh = None
+        try:
+            mesh = load_benchmark_mesh(obj)
+            points = sample_surface(mesh, *cloud)
+            own = (override(config, table=table_under(mesh.vertices), pick=True) if table
+                   else config)
+            planned.append(_Planned(obj.name, obj, mesh, points,
+                                    plan_procedure1(points, own, obj.name),
+                                    mass_properties(mesh, config.test.density), own))
+        except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
+            log.warning("%s: not run: %s", obj.name, one_line(exc))
+            rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
+        thumbnail(obj.name, mesh, out)
+    return planned
+
+
 def benchmark_experiment(out: str | Path, executor: Executor,
                          *, max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
                          points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
@@ -164,21 +186,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}; its objects "
                                  f"are: {', '.join(o.name for o in benchmark_objects())}")
     rows: dict[str, dict] = {}
-    planned: list[_Planned] = []
-    for obj in objects:
-        mesh = None
-        try:
-            mesh = load_benchmark_mesh(obj)
-            cloud = sample_surface(mesh, points, noise, seed)
-            own = (override(config, table=table_under(mesh.vertices), pick=True) if table
-                   else config)
-            planned.append(_Planned(obj.name, obj, mesh, cloud,
-                                    plan_procedure1(cloud, own, obj.name),
-                                    mass_properties(mesh, config.test.density), own))
-        except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
-            log.warning("%s: not run: %s", obj.name, one_line(exc))
-            rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
-        thumbnail(obj.name, mesh, out)
+    planned = _plan_objects(objects, config, out, rows, cloud=(points, noise, seed),
+                            table=table)
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"benchmark, {len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
