@@ -46,7 +46,7 @@ def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp
         doc = json.loads((out / name / "hypotheses.json").read_text())
         assert by_name[name]["loops"] == str(len(doc["loops"]))
     report = (out / "report.md").read_text()
-    assert "| ring |" in report and "broken" in report
+    assert "| [ring](ring/index.html) |" in report and "broken" in report
     assert_plot(out / "share_075_by_object.png")
     index = (out / "index.html").read_text()
     assert "Hypotheses: ring" in index and "Hypotheses: sub_cloud" in index
@@ -134,3 +134,5 @@ def test_an_object_with_nothing_simulated_says_why_in_the_summary_and_report(tmp
     report = (tmp_path / "out" / "report.md").read_text()
     assert "## Objects with nothing simulated" in report
     assert "- small_cup: no loop a hand can use: loop too short for the hand" in report
+    assert "[torus](torus/index.html)" in report  # each object's own page, linked
+    assert (tmp_path / "out" / "torus" / "index.html").exists()

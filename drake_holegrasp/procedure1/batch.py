@@ -33,6 +33,7 @@ from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
 from ..provenance import provenance, provenance_line  # noqa: E402
+from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
 from ..runs.executors import Executor  # noqa: E402
 from .config import Procedure1Config  # noqa: E402
@@ -148,6 +149,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
                 log.warning("%s: not run: %s", p.spec, one_line(exc))
                 rows[p.name] = {"object": p.name, "status": "failed", "error": one_line(exc)}
                 continue
+            write_index(out / p.name, p.name)  # the object's own page, linked from the report
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units,
                                 why_nothing=result.why_nothing() or "")
@@ -192,7 +194,9 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
              "| object | loops | initial poses | rejected | simulated | failed | GLI >= 0.75 | "
              "GLI >= 1.0 | caged | wall |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in done:
-        lines.append(f"| {r['object']} | {r['loops']} | {r['initial_poses']} | {r['rejected']} "
+        page = out / r["object"] / "index.html"
+        name = f"[{r['object']}]({r['object']}/index.html)" if page.exists() else r["object"]
+        lines.append(f"| {name} | {r['loops']} | {r['initial_poses']} | {r['rejected']} "
                      f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
                      f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
                      f"| {r['wall_s']:.0f} s |")
