@@ -99,3 +99,16 @@ def test_a_linked_grasp_carries_the_cup_up_and_one_round_nothing_leaves_it(cup_o
     assert not left.held and left.outcomes[0].escape_time < PICK_LIFT_TIME
     pc = plant.GetMyContextFromRoot(setup.simulator.get_context())
     assert plant.EvalBodyPoseInWorld(pc, body).translation()[2] < protocol.max_lag
+
+
+def test_grasp_on_a_table_says_whether_it_was_picked(tmp_path, capsys):
+    import json
+
+    from drake_holegrasp.cli import main
+
+    assert main(["grasp", "cup", "--table", "--json", str(tmp_path / "g.json")]) == 0
+    verdict = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("verdict:")]
+    assert len(verdict) == 1 and "from the table" in verdict[0]
+    doc = json.loads((tmp_path / "g.json").read_text())
+    assert doc["pick"]["held"] == ("; picked from" in verdict[0])
+    assert doc["config"]["scene"]["table"] == pytest.approx(0.0, abs=1e-9)  # the cup's base

@@ -167,9 +167,13 @@ def cmd_grasp(args: argparse.Namespace) -> int:
           f"{result.fingers_in_contact}, {result.controller_iterations} controller iterations, "
           f"{result.sim_time:.1f} s simulated in {result.wall_time:.1f} s")
     load = _escape_load(result, src, mesh, loops.loops[args.loop].points)
-    print(_verdict(result.max_linking, load))
+    picked = _pick(result, src, mesh, loops.loops[args.loop].points, config.scene.table)
+    print(_verdict(result.max_linking, load)
+          + ("" if picked is None else
+             f"; {'picked' if picked.held else 'not picked'} from the table"))
     if args.json:
         doc = {**result.to_json(), "escape_load": None if load is None else load.to_json(),
+               "pick": None if picked is None else picked.to_json(),
                "export": _export(result, src, mesh, config), "input": input_doc(src, args),
                "config": config.to_json(), "provenance": provenance()}
         write_atomically(Path(args.json), json.dumps(doc, indent=1, allow_nan=False))
@@ -203,6 +207,17 @@ def _escape_load(result, src, mesh, loop_points):
     load, runs = tester.escape_load(ValidationParams().escape_load(),
                                     HeldGrasp.of(result, loop_points))
     return EscapeLoad(load, runs.outcomes, runs.simulated_time, runs.wall_time)
+
+
+def _pick(result, src, mesh, loop_points, table: float | None):
+    """The pick test of the grasp from its table (None without a table)."""
+    from ..evaluation.protocols import pick_protocol
+    from ..evaluation.tester import GraspTester, HeldGrasp
+
+    if table is None:
+        return None
+    return GraspTester(mesh, mass=src.mass).run(pick_protocol(table),
+                                                HeldGrasp.of(result, loop_points))
 
 
 def _verdict(max_linking: float, load) -> str:
