@@ -95,8 +95,11 @@ def _add_single_object_parsers(sub) -> None:
 def _add_batch_parser(sub) -> None:
     p = sub.add_parser("batch", help="Procedure 1 on every object of a set of files, folders "
                        "or globs, with a summary across objects")
-    p.add_argument("inputs", nargs="+", metavar="INPUT",
+    p.add_argument("inputs", nargs="*", metavar="INPUT",
                    help="mesh or point cloud files, folders of them, globs, or object names")
+    p.add_argument("--manifest", metavar="FILE.yaml", default=None,
+                   help="objects of your own, each with its file, name, units, scale and mass "
+                   "or density (drake_holegrasp.procedure1.manifest); with or without INPUTs")
     add_sampling_args(p)
     add_procedure1_args(p)
     p.set_defaults(func=commands.cmd_batch, footprint=False)
@@ -156,8 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         _check_outputs(args)
         return args.func(args)
-    except HolegraspError as exc:
-        print(f"holegrasp: error: {exc}", file=sys.stderr)
+    except HolegraspError as exc:  # (a manifest's problems: one line each)
+        for line in str(exc).splitlines() or [""]:
+            print(f"holegrasp: error: {line}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         what = "terminated" if isinstance(exc, Terminated) else "interrupted"

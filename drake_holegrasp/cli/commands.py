@@ -291,7 +291,11 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
 def cmd_batch(args: argparse.Namespace) -> int:
     """``holegrasp batch``: Procedure 1 on every object of a set, with a summary across them."""
     from ..procedure1.batch import run_batch
+    from ..procedure1.manifest import load_manifest
 
+    if not args.inputs and not args.manifest:
+        raise HolegraspError("batch needs INPUTs or --manifest FILE.yaml (or both)")
+    entries = load_manifest(args.manifest) if args.manifest else None
     config = run_config(args, procedure1=True)
     if args.max_edge == "auto":
         raise HolegraspError("batch takes a fixed --max-edge (auto chooses per object; run "
@@ -302,7 +306,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
                            seed=args.seed, scale=args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path,
                            strict_paths=args.strict_paths,
-                           table_under_each=args.table == TABLE_UNDER)
+                           table_under_each=args.table == TABLE_UNDER, entries=entries)
     index = write_index(Path(args.out))
     print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
     return 0

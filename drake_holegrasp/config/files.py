@@ -21,7 +21,7 @@ class ConfigFileError(InputFileError):
 MAX_CONFIG_BYTES = 1_000_000
 
 
-def _strict_loader():
+def strict_yaml_loader():
     """A safe YAML loader that refuses duplicate keys and aliases (``*name``): a config
     needs neither, and an alias bomb would expand without end. Numbers as YAML 1.2 reads
     them (``5e-2`` is a number)."""
@@ -75,7 +75,7 @@ def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = No
         if path.stat().st_size > MAX_CONFIG_BYTES:
             raise ConfigFileError(f"config file {path} is over {MAX_CONFIG_BYTES // 1000} kB; "
                                   "a config is a few lines of settings")
-        doc = yaml.load(path.read_text(), Loader=_strict_loader())
+        doc = yaml.load(path.read_text(), Loader=strict_yaml_loader())
     except ConfigFileError as exc:
         raise ConfigFileError(f"config file {path}: {exc}") from None
     except OSError as exc:

@@ -37,6 +37,7 @@ from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
 from ..runs.executors import Executor  # noqa: E402
 from .config import Procedure1Config  # noqa: E402
+from .manifest import ObjectEntry  # noqa: E402
 from .plan import plan_procedure1  # noqa: E402
 from .run import run_planned  # noqa: E402
 
@@ -106,10 +107,13 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               scale: float = 1.0,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
-              strict_paths: bool = False, table_under_each: bool = False) -> Path:
-    """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`); the input
-    options are those of objects.resolve_input, for every object; ``table_under_each``:
-    each object on a table under its own lowest point.
+              strict_paths: bool = False, table_under_each: bool = False,
+              entries: list[ObjectEntry] | None = None) -> Path:
+    """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`) and of
+    ``entries`` (a manifest's, :func:`~.manifest.load_manifest`: each with its own name,
+    units, scale and mass or density); the input options are those of
+    objects.resolve_input, for every input; ``table_under_each``: each object on a table
+    under its own lowest point.
 
     Returns:
         The path of ``report.md``.
@@ -120,23 +124,19 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    specs = expand_inputs(inputs)
+    objects = _batch_objects(inputs, entries, units=units, scale=scale)
+    read = {"num_points": points, "noise": noise, "seed": seed, "voxel": voxel,
+            "max_points": max_points, "package_paths": package_paths,
+            "strict_paths": strict_paths}
     rows: dict[str, dict] = {}
     planned: list[_Planned] = []
-    for name, spec in zip(_names(specs), specs):
+    for entry in objects:
         try:
-            src = resolve_input(spec, points, noise, seed, scale=scale, units=units, voxel=voxel,
-                                max_points=max_points, package_paths=package_paths,
-                                strict_paths=strict_paths)
-            mesh = (src.mesh if src.mesh is not None
-                    else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
-            own = (override(config, table=table_under(mesh.vertices)) if table_under_each
-                   else config)
-            planned.append(_Planned(name, spec, src, mesh, plan_procedure1(src.points, own, name),
-                                    own))
+            planned.append(_plan_one(entry, config, read, table_under_each))
         except Exception as exc:  # noqa: BLE001  (any object's failure is recorded, not fatal)
-            log.warning("%s: not run: %s", spec, one_line(exc))
-            rows[name] = {"object": name, "status": "failed", "error": one_line(exc)}
+            log.warning("%s: not run: %s", entry.file, one_line(exc))
+            rows[entry.name] = {"object": entry.name, "status": "failed",
+                                "error": one_line(exc)}
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"{len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
@@ -153,12 +153,46 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units,
                                 why_nothing=result.why_nothing() or "")
-    ordered = [rows[n] for n in _names(specs) if n in rows]
+    ordered = [rows[e.name] for e in objects if e.name in rows]
     write_batch_summary(out, ordered, config)
     if not any(r["status"] == "done" for r in ordered):
         raise InputFileError(f"no object of the batch could be run ({len(ordered)} failed to "
                              f"read, plan or run; why: {out / 'report.md'})")
     return out / "report.md"
+
+
+def _batch_objects(inputs: list[str], entries, *, units: str | None,
+                   scale: float) -> list[ObjectEntry]:
+    """The inputs (with the command's units and scale) and the manifest's entries, as one
+    list of entries with distinct names."""
+    specs = expand_inputs(inputs) if inputs else []
+    objects = [ObjectEntry(spec, name, units, scale) for name, spec in
+               zip(_names(specs), specs)] + list(entries or [])
+    names = [o.name for o in objects]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise InputFileError(f"two objects of the batch are named {', '.join(twice)}: give "
+                             "each its own name (a manifest's name:)")
+    return objects
+
+
+def _plan_one(entry: ObjectEntry, config: Procedure1Config, read: dict,
+              table_under_each: bool) -> _Planned:
+    """Read one object as its entry says (its mass and density into the tests), make its
+    contact mesh and plan it."""
+    src = resolve_input(entry.file, read["num_points"], read["noise"], read["seed"],
+                        scale=entry.scale, units=entry.units, voxel=read["voxel"],
+                        max_points=read["max_points"], package_paths=read["package_paths"],
+                        strict_paths=read["strict_paths"])
+    if entry.mass is not None:
+        src.mass = entry.mass
+    mesh = (src.mesh if src.mesh is not None
+            else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
+    own = override(config, table=table_under(mesh.vertices)) if table_under_each else config
+    if entry.density is not None:
+        own = override(own, density=entry.density)
+    return _Planned(entry.name, entry.file, src, mesh,
+                    plan_procedure1(src.points, own, entry.name), own)
 
 
 def _object_row(name: str, folder: Path) -> dict:
