@@ -112,3 +112,16 @@ def test_grasp_on_a_table_says_whether_it_was_picked(tmp_path, capsys):
     doc = json.loads((tmp_path / "g.json").read_text())
     assert doc["pick"]["held"] == ("; picked from" in verdict[0])
     assert doc["config"]["scene"]["table"] == pytest.approx(0.0, abs=1e-9)  # the cup's base
+
+
+def test_a_batch_with_the_pick_test_reports_what_it_picked(tmp_path):
+    import csv
+
+    from drake_holegrasp.cli import main
+
+    out = tmp_path / "out"
+    assert main(["batch", "cup", "--table", "--pick", "--max-hypotheses", "2", "--workers", "1",
+                 "--out", str(out)]) == 0
+    row = next(csv.DictReader((out / "summary.csv").open()))
+    assert row["best_picked"] in ("True", "False") and 0 <= int(row["picked"]) <= 2
+    assert "best-ranked picked (picked)" in (out / "report.md").read_text()

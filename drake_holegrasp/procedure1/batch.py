@@ -27,11 +27,13 @@ from tqdm import tqdm  # noqa: E402
 
 from ..config import override, table_under  # noqa: E402
 from ..errors import InputFileError, one_line  # noqa: E402
+from ..evaluation.ranking import ranked  # noqa: E402
+from ..evaluation.records import HypothesisRecord  # noqa: E402
 from ..grasping.distance import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
-from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE
+from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
@@ -47,7 +49,7 @@ CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
 MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
 SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
-                  "wall_s", "why_nothing")
+                  "wall_s", "why_nothing", "picked", "best_picked")
 
 
 def expand_inputs(inputs: list[str]) -> list[str]:
@@ -201,11 +203,16 @@ def _object_row(name: str, folder: Path) -> dict:
     m = summarise(folder)
     doc = json.loads((folder / "hypotheses.json").read_text())
     caged = [c for c in m["caged"] if c is not None]
+    sims = ranked([r for r in map(HypothesisRecord.from_json, doc["hypotheses"])
+                   if r.simulated])
+    picks = [r.held("pick") for r in sims if r.validation and "pick" in r.validation]
     return {"object": name, "status": "done", "error": "", "loops": m["loops"],
             "initial_poses": m["initial_poses"], "rejected": m["rejected"],
             "simulated": m["simulated"], "failed": m["failed"], "share_075": m["share_075"],
             "share_100": m["share_100"], "cage_rate": float(np.mean(caged)) if caged else None,
-            "wall_s": m["wall_s"], "betti": doc["betti"]}
+            "wall_s": m["wall_s"], "betti": doc["betti"],
+            "picked": sum(picks) if picks else None,
+            "best_picked": picks[0] if picks and len(picks) == len(sims) else None}
 
 
 def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:
@@ -220,20 +227,24 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
     done = [r for r in rows if r["status"] == "done"]
     plots = _batch_plots(out, done, config.test.cage)
     failed = [r for r in rows if r["status"] == "failed"]
+    pick = any(r.get("picked") is not None for r in done)  # a run with --pick
     lines = [f"# Batch: {len(rows)} objects", "",
              f"{len(done)} run, {len(failed)} failed to read or plan; "
              f"{sum(r['simulated'] for r in done)} hypotheses simulated, "
              f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker).", "",
              provenance_line(), "",
              "| object | loops | initial poses | rejected | simulated | failed | GLI >= 0.75 | "
-             "GLI >= 1.0 | caged | wall |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "GLI >= 1.0 | caged | " + ("best-ranked picked (picked) | " if pick else "")
+             + "wall |", "|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
     for r in done:
         page = out / r["object"] / "index.html"
         name = f"[{r['object']}]({r['object']}/index.html)" if page.exists() else r["object"]
+        picked = ("" if not pick else "| - " if r.get("picked") is None else
+                  f"| {'yes' if r['best_picked'] else 'no'} ({r['picked']}) ")
         lines.append(f"| {name} | {r['loops']} | {r['initial_poses']} | {r['rejected']} "
                      f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
                      f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
-                     f"| {r['wall_s']:.0f} s |")
+                     f"{picked}| {r['wall_s']:.0f} s |")
     idle = [r for r in done if not r["simulated"]]
     if idle:
         lines += ["", "## Objects with nothing simulated", "",
