@@ -26,10 +26,10 @@ TOLERANCE = 0.01
 
 
 def _linking(X, p, distal, loop_points) -> np.ndarray:
-    from drake_holegrasp.hand.grasp_export import _kinematics
+    from drake_holegrasp.hand.planning import hand_alone
     from drake_holegrasp.topology.linking import gauss_linking
 
-    hand, context = _kinematics()
+    hand, context = hand_alone()
     hand.set_start(context, X)
     hand.set_positions(context, p, distal)
     return np.array([gauss_linking(c, loop_points, False, True)

@@ -27,9 +27,9 @@ def torus_run(tmp_path_factory):
 
 
 def _hand_curves(X_WS, p, distal):
-    from drake_holegrasp.hand.grasp_export import _kinematics
+    from drake_holegrasp.hand.planning import hand_alone
 
-    hand, context = _kinematics()
+    hand, context = hand_alone()
     hand.set_start(context, X_WS)
     hand.set_positions(context, p, distal)
     return hand.control_curves(context)

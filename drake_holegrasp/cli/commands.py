@@ -166,8 +166,7 @@ def cmd_grasp(args: argparse.Namespace) -> int:
           f"{result.linking[0]:.2f} {result.linking[1]:.2f}, fingers in contact "
           f"{result.fingers_in_contact}, {result.controller_iterations} controller iterations, "
           f"{result.sim_time:.1f} s simulated in {result.wall_time:.1f} s")
-    load = _escape_load(result, src, mesh, loops.loops[args.loop].points)
-    picked = _pick(result, src, mesh, loops.loops[args.loop].points, config.scene.table)
+    load, picked = _judge(result, src, mesh, loops.loops[args.loop].points, config.scene.table)
     print(_verdict(result.max_linking, load)
           + ("" if picked is None else
              f"; {'picked' if picked.held else 'not picked'} from the table"))
@@ -186,38 +185,30 @@ def cmd_grasp(args: argparse.Namespace) -> int:
 def _export(result, src, mesh, config: GraspConfig) -> dict:
     """The grasp as a robot reads it (as in a run's grasps.json, hand and object included)."""
     from ..hand.grasp_export import export_grasp
-    from ..procedure1.export import OBJECT_FRAME, mesh_digest
+    from ..procedure1.export import object_doc
 
     exported = export_grasp(result, p_start=config.controller.initial_state())
-    return {"hand": exported.pop("hand"),
-            "object": {"name": src.name, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)},
-            **exported}
+    return {"hand": exported.pop("hand"), "object": object_doc(src.name, mesh), **exported}
 
 
-def _escape_load(result, src, mesh, loop_points):
-    """The escape load of a linked grasp (the graded frictionless cage score, as Procedure
-    1 ranks by); None for a grasp that does not link its loop (it cages nothing)."""
-    from ..evaluation.protocols import ValidationParams
+def _judge(result, src, mesh, loop_points, table: float | None) -> tuple:
+    """(the escape load, the pick test) of a finished grasp, on one tester: the escape load
+    (the graded frictionless cage score Procedure 1 ranks by) only for a grasp that links its
+    loop (an unlinked one cages nothing), the pick test only from a table; None for either
+    not run."""
+    from ..evaluation.protocols import ValidationParams, pick_protocol
     from ..evaluation.records import EscapeLoad
     from ..evaluation.tester import GraspTester, HeldGrasp
 
-    if result.max_linking < LINKED_GLI:
-        return None
-    tester = GraspTester(mesh, mass=src.mass)
-    load, runs = tester.escape_load(ValidationParams().escape_load(),
-                                    HeldGrasp.of(result, loop_points))
-    return EscapeLoad(load, runs.outcomes, runs.simulated_time, runs.wall_time)
-
-
-def _pick(result, src, mesh, loop_points, table: float | None):
-    """The pick test of the grasp from its table (None without a table)."""
-    from ..evaluation.protocols import pick_protocol
-    from ..evaluation.tester import GraspTester, HeldGrasp
-
-    if table is None:
-        return None
-    return GraspTester(mesh, mass=src.mass).run(pick_protocol(table),
-                                                HeldGrasp.of(result, loop_points))
+    linked = result.max_linking >= LINKED_GLI
+    if not linked and table is None:
+        return None, None
+    tester, held = GraspTester(mesh, mass=src.mass), HeldGrasp.of(result, loop_points)
+    load = None
+    if linked:
+        g, runs = tester.escape_load(ValidationParams().escape_load(), held)
+        load = EscapeLoad(g, runs.outcomes, runs.simulated_time, runs.wall_time)
+    return load, None if table is None else tester.run(pick_protocol(table), held)
 
 
 def _verdict(max_linking: float, load) -> str:

@@ -214,7 +214,7 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
 @contextlib.contextmanager
 def engine(args: argparse.Namespace):
     """The engine the command line asks for, closed afterwards."""
-    from ..runs.executors import make_executor
+    from ..runs.executors import closed_after, make_executor
 
     if args.executor == "local" and args.scheduler:
         raise HolegraspError("--scheduler needs --executor dask")
@@ -225,12 +225,8 @@ def engine(args: argparse.Namespace):
         executor = make_executor(args.workers, args.executor, args.scheduler)
     except ConnectionError as exc:
         raise HolegraspError(str(exc)) from None
-    try:
+    with closed_after(executor):
         yield executor
-    except BaseException:  # Ctrl-C, SIGTERM, a failure: the workers stop at once
-        executor.close(cancel=True)
-        raise
-    executor.close()
 
 
 def add_engine_args(p: argparse.ArgumentParser) -> None:

@@ -20,12 +20,12 @@ from functools import cache
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.plant import MultibodyPlant
 
 from ..errors import InputFileError
 from .barrett_sdf import MODEL_PATH, PALM_SURFACE_Z
 from .layout import BASE_JOINTS, DISTAL_JOINTS, STATE_NAMES
-from .plant import add_barrett_hand, final_grasp
+from .planning import hand_alone
+from .plant import final_grasp
 
 #: The version of the exported grasp's layout.
 GRASP_FORMAT = "drake_holegrasp.grasp/1"
@@ -78,18 +78,9 @@ def pose_from_doc(doc: dict, where: str = "the grasp") -> RigidTransform:
     return RigidTransform(RotationMatrix(Quaternion(q / norm)), t)
 
 
-@cache
-def _kinematics():
-    """One plant of the hand alone, for poses and joint angles of a hand state."""
-    plant = MultibodyPlant(0.001)
-    hand = add_barrett_hand(plant)
-    plant.Finalize()
-    return hand, plant.CreateDefaultContext()
-
-
 def _hand_at(X_WS: RigidTransform, p, distal) -> dict:
     """The hand's base and palm poses (world) and joint angles at a state."""
-    hand, context = _kinematics()
+    hand, context = hand_alone()
     hand.set_start(context, X_WS)
     hand.set_positions(context, np.asarray(p, float), distal)
     plant = hand.plant

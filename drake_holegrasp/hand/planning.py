@@ -8,7 +8,10 @@ nothing here builds a diagram.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 
 from ..grasping import planning
@@ -21,19 +24,21 @@ from .barrett_sdf import BASE_BOX
 from .layout import palm_height
 from .plant import add_barrett_hand
 
-#: One plant of the hand alone, made on first use, for its forward kinematics.
-_KINEMATICS: tuple | None = None
+
+@functools.cache
+def hand_alone():
+    """(BarrettHand, a context of its plant): one plant of the hand alone, made on first use,
+    for its forward kinematics. Each caller sets the start frame and state it needs."""
+    plant = MultibodyPlant(0.001)
+    hand = add_barrett_hand(plant)
+    plant.Finalize()
+    return hand, plant.CreateDefaultContext()
 
 
 def hand_curves(p) -> np.ndarray:
     """(2, 8, 3) control curves at p (10,) in the start frame (p's base part is usually 0)."""
-    global _KINEMATICS
-    if _KINEMATICS is None:
-        plant = MultibodyPlant(0.001)
-        hand = add_barrett_hand(plant)
-        plant.Finalize()
-        _KINEMATICS = (hand, plant.CreateDefaultContext())
-    hand, ctx = _KINEMATICS
+    hand, ctx = hand_alone()
+    hand.set_start(ctx, RigidTransform())
     hand.set_positions(ctx, p)
     return hand.control_curves(ctx)
 

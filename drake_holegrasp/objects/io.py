@@ -8,6 +8,7 @@ file input can be given in m, cm or mm and scaled; the result is in metres.
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass
 from pathlib import Path
@@ -206,9 +207,8 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
                                  "--units applies to files")
         if spec in BUILTIN_OBJECTS:
-            mesh, kind = make_object(spec), "builtin"
-            _check_size(spec, float(mesh.extents.max()) * scale, "m", warn=False)
-            mesh = make_object(spec, scale)  # (the shapes' tessellation depends on scale)
+            _check_size(spec, _builtin_size(spec) * scale, "m", warn=False)
+            mesh, kind = make_object(spec, scale), "builtin"
         else:
             mesh, kind = load_third_party(spec), "third-party"
             _check_size(spec, float(mesh.extents.max()) * scale, "m", warn=False)
@@ -249,6 +249,13 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
         f"{spec}: unknown file type {suffix!r}; point clouds: .npy .xyz .txt .ply .pcd, "
         "meshes: .obj .stl .ply .off .glb, models: .sdf .urdf"
     )
+
+
+@functools.cache
+def _builtin_size(name: str) -> float:
+    """A built-in object's size (m) at scale 1, so an absurd scale is refused before the
+    shape is built at it (its tessellation depends on the scale)."""
+    return float(make_object(name).extents.max())
 
 
 def _check_size(spec: str, size: float, units: str | None, *, warn: bool = True) -> None:

@@ -30,6 +30,12 @@ def mesh_digest(mesh: trimesh.Trimesh) -> str:
                         length=40)
 
 
+def object_doc(name: str, mesh: trimesh.Trimesh) -> dict:
+    """What an exported grasp says of its object: its name, frame and mesh digest (which
+    :func:`read_grasps` checks)."""
+    return {"name": name, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)}
+
+
 def grasp_quality(record: HypothesisRecord) -> dict:
     """What the record says of how well the grasp holds."""
     out = {"max_linking": record.max_linking, "escape_load_g": record.load_g,
@@ -56,7 +62,7 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
         grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,
                        "quality": grasp_quality(r), **exported})
     return {"format": GRASP_FORMAT, "hand": hand_model(),
-            "object": {"name": label, "frame": OBJECT_FRAME, "mesh_digest": mesh_digest(mesh)},
+            "object": object_doc(label, mesh),
             "X_WO": np.eye(4).tolist(),
             "table": (None if config.grasp.scene.table is None else
                       {"height": config.grasp.scene.table, "normal": [0.0, 0.0, 1.0],

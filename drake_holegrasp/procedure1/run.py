@@ -30,7 +30,7 @@ from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..grasping.hypotheses import hypothesis_key
 from ..objects.cache import write_atomically
 from ..provenance import provenance
-from ..runs.executors import Executor, TaskFailure, make_executor
+from ..runs.executors import Executor, TaskFailure, closed_after, make_executor
 from ..runs.folder import run_setup
 from ..runs.store import RunStore
 from .config import Procedure1Config
@@ -136,15 +136,9 @@ def run_procedure1(
     if executor is not None:
         return run_planned(plan, points, mesh, out_dir, config=config, executor=executor,
                            progress=progress, label=label)
-    own = make_executor(workers)
-    try:
-        result = run_planned(plan, points, mesh, out_dir, config=config, executor=own,
-                             progress=progress, label=label)
-    except BaseException:  # Ctrl-C, SIGTERM, a failure: the workers stop at once
-        own.close(cancel=True)
-        raise
-    own.close()
-    return result
+    with closed_after(make_executor(workers)) as own:
+        return run_planned(plan, points, mesh, out_dir, config=config, executor=own,
+                           progress=progress, label=label)
 
 
 def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,

@@ -15,6 +15,7 @@ key); an outcome is the task's result or a :class:`TaskFailure`.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import hashlib
 import logging
 import multiprocessing
@@ -67,6 +68,18 @@ class Executor(Protocol):
     def close(self, *, cancel: bool = False) -> None:
         """Release the workers: after the tasks in flight finish, or (``cancel``, on Ctrl-C
         or SIGTERM) at once, the tasks in flight dropped (a resumed run does them again)."""
+
+
+@contextlib.contextmanager
+def closed_after(executor: Executor):
+    """Use ``executor`` and close it afterwards: normally once the tasks in flight finish,
+    at once (``close(cancel=True)``) when the body raises (Ctrl-C, SIGTERM, a failure)."""
+    try:
+        yield executor
+    except BaseException:
+        executor.close(cancel=True)
+        raise
+    executor.close()
 
 
 def _error(exc: BaseException) -> TaskFailure:
