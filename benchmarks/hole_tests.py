@@ -11,7 +11,8 @@ Each cloud (``--points``, ``--noise``, ``--seeds`` seeds) gets its exact H1 at e
 scale (the paper's 4 cm; ``c`` x the median nearest-neighbour spacing, capped at 4 cm or not;
 ``c`` x the median distance to the k-th neighbour: ``knn6x2.5`` is the default), and each candidate
 test labels its classes: ``raw`` (every class), ``persistence>=R`` (death / birth), and
-``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing). A loop is
+``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing, with its
+capped-disc test; ``open-disc>=K`` without it). A loop is
 counted as a finger-sized hole when the test keeps it and its empty disc is at least the
 finger's radius (``graspable``, as Procedure 1 decides). A case is right when that count
 equals the oracle's finger-sized holes, and "lost" when it is smaller.
@@ -19,6 +20,7 @@ equals the oracle's finger-sized holes, and "lost" when it is smaller.
     python benchmarks/hole_tests.py                      # every candidate, 2100 points, 0.3 cm
     python benchmarks/hole_tests.py --points 1000 --scales spacing6 --tests disc>=3.5
     python benchmarks/hole_tests.py --noise 0 --seeds 3 --scales spacing6,paper4cm
+    python benchmarks/hole_tests.py --points rule --scales knn6x2.5 --tests disc>=3.5
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_holegrasp.hand.barrett_sdf import FINGER_RADIUS
+from drake_holegrasp.hand.barrett_sdf import FINGER_RADIUS, FINGER_THICKNESS
 from drake_holegrasp.objects import (
     EXPECTED_HOLES,
     THIRD_PARTY_OBJECTS,
@@ -45,6 +47,7 @@ from drake_holegrasp.objects.caging_set import (
     benchmark_objects,
     load_benchmark_mesh,
 )
+from drake_holegrasp.objects.sampling import sample_to_show_holes
 from drake_holegrasp.objects.voxel_topology import voxel_holes
 from drake_holegrasp.topology import PAPER_MAX_EDGE, compute_loops
 from drake_holegrasp.topology.scale import median_spacing, neighbour_distance
@@ -59,7 +62,8 @@ SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0,
           "knn6x2.5": ("knn", 6, 2.5), "knn6x3": ("knn", 6, 3.0), "knn6x4": ("knn", 6, 4.0),
           "knn10x2.5": ("knn", 10, 2.5),
           "knn10x3": ("knn", 10, 3.0)}
-TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4")
+TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4",
+         "open-disc>=3.5")
 
 
 def cases() -> list[tuple[str, str, object]]:
@@ -122,7 +126,9 @@ def _labels(result, test: str) -> list[bool]:
     kind, value = test.split(">=")
     if kind == "persistence":
         return [lp.death / lp.birth >= float(value) for lp in result.loops]
-    return [lp.hole.ratio >= float(value) for lp in result.loops]
+    if kind == "open-disc":  # the empty-disc test alone, without the capped-disc test
+        return [lp.hole.ratio >= float(value) for lp in result.loops]
+    return [lp.hole.is_hole(float(value)) for lp in result.loops]
 
 
 def _run_case(args):
@@ -130,7 +136,10 @@ def _run_case(args):
     mesh = build(spec)
     rows = []
     for seed in range(seeds):
-        pts = sample_surface(mesh, points, noise, seed)
+        if points == "rule":
+            pts = sample_to_show_holes(mesh, FINGER_THICKNESS, noise, seed).points
+        else:
+            pts = sample_surface(mesh, int(points), noise, seed)
         spacing = median_spacing(pts)
         for scale in scales:
             rule = SCALES[scale]
@@ -149,6 +158,7 @@ def _run_case(args):
                 finger = sum(k and lp.hole.aperture >= FINGER_RADIUS
                              for k, lp in zip(keep, result.loops))
                 rows.append({"case": label, "seed": seed, "scale": scale, "test": test,
+                             "points": len(pts),
                              "holes": holes, "finger": finger, "classes": len(result.loops),
                              "seconds": seconds, "hole_seconds": result.timings["loops.holes"]})
     return rows
@@ -157,7 +167,10 @@ def _run_case(args):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--points", type=int, default=2100)
+    parser.add_argument("--points", default="2100",
+                        help="points per cloud, or 'rule': as many as the resolution rule "
+                        "asks (objects.sampling.sample_to_show_holes, Procedure 1's default "
+                        "for a mesh)")
     parser.add_argument("--noise", type=float, default=0.003)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scales", default=",".join(SCALES),
@@ -216,6 +229,9 @@ def main() -> None:
     for r in wrong:
         print(f"  {r['case']} seed {r['seed']}: {r['finger']} finger-sized loops, oracle "
               f"{oracle[r['case']]['finger_holes']} (classes {r['classes']})")
+    counts = np.array([r["points"] for r in sel])
+    print(f"points per cloud: median {np.median(counts):.0f} (min {counts.min()}, max "
+          f"{counts.max()})")
     secs = np.array([r["seconds"] for r in sel])
     hole = np.array([r["hole_seconds"] for r in sel])
     print(f"time of {best[1]}: loops median {np.median(secs):.3f} s (max {secs.max():.2f}), of "

@@ -80,3 +80,79 @@ def test_a_cloud_too_sparse_to_tell_is_unknown_with_the_points_needed():
                            finger_thickness=FINGER_THICKNESS)
     assert v.accepted and v.graspable == "unknown"
     assert "about 2000 points would be needed" in v.reason
+
+
+def _capsule(radius: float, length: float, n: int, seed: int = 0) -> np.ndarray:
+    """Area-uniform points on a closed tube along x (a cylinder with hemispherical caps)."""
+    rng = np.random.default_rng(seed)
+    side, cap = 2 * np.pi * radius * length, 4 * np.pi * radius**2
+    k = int(round(n * side / (side + cap)))
+    x = rng.uniform(-length / 2, length / 2, k)
+    t = rng.uniform(0, 2 * np.pi, k)
+    tube = np.stack([x, radius * np.cos(t), radius * np.sin(t)], axis=1)
+    ends = rng.normal(size=(n - k, 3))
+    ends = radius * ends / np.linalg.norm(ends, axis=1, keepdims=True)
+    ends[:, 0] += np.where(ends[:, 0] > 0, length / 2, -length / 2)
+    return np.vstack([tube, ends])
+
+
+def _circle(radius: float, normal_tilt: float = 0.0, k: int = 40) -> np.ndarray:
+    """A circle of ``radius`` about the x axis, its plane tilted by ``normal_tilt`` (rad)."""
+    t = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    c = np.stack([0 * t, radius * np.cos(t), radius * np.sin(t)], axis=1)
+    rot = np.array([[np.cos(normal_tilt), -np.sin(normal_tilt), 0],
+                    [np.sin(normal_tilt), np.cos(normal_tilt), 0], [0, 0, 1]])
+    return c @ rot.T
+
+
+def test_a_closed_tubes_meridian_is_inside_the_solid():
+    # The meridian's disc is empty (the tube's inside) and as wide as the tube: only the
+    # capped-disc test tells it from a hole, over seeds and tilts of the loop.
+    for seed in range(3):
+        pts = _capsule(0.03, 0.3, 6000, seed)
+        for tilt in (0.0, 0.3):
+            (ev,) = hole_evidence(pts, [_circle(0.03, tilt)])
+            assert ev.aperture > 0.02 and ev.ratio > 3.5
+            assert ev.enclosed and not ev.is_hole()
+
+
+def _bored_slab(bore: float, half_width: float, depth: float, n: int,
+                seed: int = 0) -> np.ndarray:
+    """Points on a square slab's two faces (z = +-depth / 2) and on the wall of a round
+    bore of radius ``bore`` through it along z."""
+    rng = np.random.default_rng(seed)
+    faces = rng.uniform(-half_width, half_width, (2 * n, 2))
+    faces = faces[np.linalg.norm(faces, axis=1) > bore][:n]
+    z = np.where(np.arange(len(faces)) % 2 == 0, depth / 2, -depth / 2)
+    t, h = rng.uniform(0, 2 * np.pi, n // 2), rng.uniform(-depth / 2, depth / 2, n // 2)
+    wall = np.stack([bore * np.cos(t), bore * np.sin(t), h], axis=1)
+    return np.vstack([np.column_stack([faces, z]), wall])
+
+
+def test_a_bores_loop_is_a_hole_even_tilted():
+    # A line through the bore leaves the slab on both sides; the test follows the bore's
+    # axis even when the loop's disc is tilted from it.
+    for seed in range(3):
+        pts = _bored_slab(0.025, 0.1, 0.08, 8000, seed)
+        t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+        for tilt in (0.0, 0.25):
+            loop = np.stack([0.025 * np.cos(t), 0.025 * np.sin(t),
+                             np.tan(tilt) * 0.025 * np.cos(t)], axis=1)
+            (ev,) = hole_evidence(pts, [loop])
+            assert not ev.enclosed and ev.is_hole(), (seed, tilt, ev)
+    (flat,) = hole_evidence(_annulus(0.04, 0.07, 3000), [_circle(0.045)[:, [1, 2, 0]]])
+    assert not flat.enclosed
+
+
+def test_a_thick_torus_keeps_its_hole_and_drops_its_meridian():
+    # The noise-free torus stand-in tears its thick tube's shell at 2100 points: the
+    # meridian survives as a class, with an empty disc; the capped-disc test drops it.
+    mesh, kept, dropped = make_object("torus"), [], []
+    for seed in range(5):
+        result = compute_loops(sample_surface(mesh, 2100, 0.0, seed), holes="all")
+        big = [lp for lp in result.loops if lp.hole.aperture >= FINGER_THICKNESS / 2]
+        kept.append(sum(lp.hole.is_hole() for lp in big) == 1)
+        dropped += [lp.hole.enclosed for lp in big if lp.length < 0.2]
+        assert not any(lp.hole.enclosed for lp in big if lp.length > 0.3)  # the hole itself
+    print(f"  meridians dropped: {sum(dropped)} of {len(dropped)}")
+    assert_share(kept, 0.8, "torus clouds whose one kept finger-sized loop is its hole")

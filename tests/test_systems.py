@@ -24,7 +24,13 @@ from drake_holegrasp.systems import (
     TopologyCoordinates,
     to_point_cloud,
 )
-from drake_holegrasp.topology import LoopSettings, compute_loops, gauss_linking, port_points
+from drake_holegrasp.topology import (
+    LoopSettings,
+    compute_loop_set,
+    compute_loops,
+    gauss_linking,
+    port_points,
+)
 
 LOOP = np.array([[0.0, -0.1, 0.3], [0.0, 0.1, 0.3], [0.0, 0.1, 0.6], [0.0, -0.1, 0.6]])
 
@@ -194,3 +200,23 @@ def test_two_contexts_of_one_system_keep_their_own_hand_pose(scene):
     for _ in range(2):  # interleaved, twice
         for ctx, want in zip(contexts, expected):
             np.testing.assert_allclose(system.get_output_port().Eval(ctx), want, atol=1e-12)
+
+
+def test_loop_extractor_uses_loops_a_worker_was_handed(monkeypatch):
+    # A worker gets its object's loops from the plan; its diagrams' extractors must give
+    # exactly those (the same hypothesis indices) without computing them again.
+    import drake_holegrasp.systems.loop_extractor as module
+
+    pts = torus_points(1500, 0.08, 0.012, seed=2)
+    loops = compute_loop_set(pts)  # the default named scale, resolved against the cloud
+    module.remember_loops(pts, loops)
+
+    def no_recompute(*args, **kwargs):
+        raise AssertionError("the loops were computed again")
+
+    monkeypatch.setattr(module, "compute_loop_set", no_recompute)
+    system = LoopExtractor(loops.settings)
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, AbstractValue.Make(to_point_cloud(pts)))
+    out = system.get_output_port().Eval(ctx)
+    assert [lp.length for lp in out.loops] == [lp.length for lp in loops.loops] != []

@@ -113,7 +113,7 @@ def configured_source(args: argparse.Namespace, procedure1: bool = False, *,
     that was not sampled) and its scale resolved against the cloud (``loops_only``: the
     command sets the loop settings alone)."""
     config = run_config(args, procedure1, loops_only=loops_only)
-    src = resolve_source(args)
+    src = resolve_source(args, setting(config, "finger_thickness"))
     args.max_edge = resolve_max_edge_arg(src.points, args.max_edge)
     config = override(config, max_edge=args.max_edge,
                       sampling=None if src.kind == "points" else setting(config, "sampling"))
@@ -296,7 +296,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
                            noise=args.noise,
                            seed=args.seed, scale=args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path,
-                           strict_paths=args.strict_paths,
+                           strict_paths=args.strict_paths, points_cap=args.points_cap,
                            table_under_each=args.table == TABLE_UNDER, entries=entries)
     index = write_index(Path(args.out))
     print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")

@@ -11,6 +11,7 @@ from pathlib import Path
 from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
+from ..hand.barrett_sdf import FINGER_THICKNESS
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
 from ..topology import HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
@@ -63,9 +64,13 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "nearest neighbour, "
                    "so the scale follows the sampling and holes a finger passes stay open; "
                    "'auto': chosen from the persistence of H1")
-    p.add_argument("--points", type=positive_int, default=SAMPLING.points,
-                   help="points sampled from a mesh or built-in object "
-                   f"(default {SAMPLING.points})")
+    p.add_argument("--points", type=positive_int, default=SAMPLING.points, metavar="N",
+                   help="points sampled from a mesh or built-in object (default: as many as "
+                   "show every hole a finger passes at the cloud's own scale, from 2100 up to "
+                   "--points-cap; the paper's clouds have 2100)")
+    p.add_argument("--points-cap", type=positive_int, default=SAMPLING.points_cap,
+                   metavar="N", help="the most points the default sampling uses "
+                   f"(default {SAMPLING.points_cap:,})")
     p.add_argument("--noise", type=non_negative_number, default=SAMPLING.noise,
                    help="std. dev. of Gaussian noise added to sampled points, metres "
                    f"(default {SAMPLING.noise:g})")
@@ -99,11 +104,17 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "default they are filled, so a hollow shell's extra loops go)")
 
 
-def resolve_source(args: argparse.Namespace):
-    """The object the command's INPUT names, read and sampled as the options say."""
-    return resolve_input(args.input, args.points, args.noise, args.seed, scale=args.scale,
-                         units=args.units, voxel=args.voxel, max_points=args.max_points,
-                         package_paths=args.package_path, strict_paths=args.strict_paths)
+def resolve_source(args: argparse.Namespace, finger_thickness: float = FINGER_THICKNESS):
+    """The object the command's INPUT names, read and sampled as the options say (a mesh
+    by default with enough points to show every hole a finger of ``finger_thickness``
+    passes)."""
+    src = resolve_input(args.input, args.points, args.noise, args.seed, scale=args.scale,
+                        units=args.units, voxel=args.voxel, max_points=args.max_points,
+                        package_paths=args.package_path, strict_paths=args.strict_paths,
+                        points_cap=args.points_cap, finger_thickness=finger_thickness)
+    if src.shows_finger_holes:  # (a sampling that may miss a hole was warned of)
+        print(f"sampled {src.sampling}")
+    return src
 
 
 def input_doc(src, args: argparse.Namespace) -> dict:
@@ -187,7 +198,8 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
         return path is None or dest in given
 
     settings = {k: get(args) for k, (dest, get) in flags.items() if applies(dest)}
-    sampled = {k: getattr(args, k) for k in ("points", "noise", "seed") if applies(k)}
+    sampled = {k: getattr(args, k) for k in ("points", "noise", "seed", "points_cap")
+               if applies(k)}
     settings["sampling"] = replace(setting(base, "sampling") or SamplingParams(), **sampled)
     merged = {**{k: setting(base, k) for k in flags}, **settings}
     if procedure1 and merged["pick"] and merged["table"] is None \

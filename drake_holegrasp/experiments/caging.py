@@ -29,10 +29,10 @@ from ..evaluation.records import HypothesisRecord
 from ..objects.caging_set import benchmark_objects, load_benchmark_mesh
 from ..objects.mass import mass_properties
 from ..objects.sampling import (
-    DEFAULT_POINTS,
     PAPER_NOISE,
     SamplingParams,
     sample_surface,
+    sample_to_show_holes,
 )
 from ..procedure1 import (
     Procedure1Config,
@@ -134,8 +134,18 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
     return None
 
 
+def _cloud(mesh, config: Procedure1Config, cloud: tuple[int | None, float, int]) -> np.ndarray:
+    """The benchmark's cloud of ``mesh``: (points, noise, seed); points None: the resolution
+    rule's count for the run's finger (objects.sampling.sample_to_show_holes)."""
+    points, noise, seed = cloud
+    if points is not None:
+        return sample_surface(mesh, points, noise, seed)
+    return sample_to_show_holes(mesh, config.grasp.planning.finger_thickness, noise, seed,
+                                cap=config.grasp.sampling.points_cap).points
+
+
 def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
-                  cloud: tuple[int, float, int], table: bool) -> list[_Planned]:
+                  cloud: tuple[int | None, float, int], table: bool) -> list[_Planned]:
     """Read, sample and plan every object (each on its table with ``table``), with its
     thumbnail; an object that cannot be read or planned gets its row in ``rows``."""
     planned = []
@@ -143,7 +153,7 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
         mesh = None
         try:
             mesh = load_benchmark_mesh(obj)
-            points = sample_surface(mesh, *cloud)
+            points = _cloud(mesh, config, cloud)
             own = (override(config, table=table_under(mesh.vertices), pick=True) if table
                    else config)
             planned.append(_Planned(obj.name, obj, mesh, points,
@@ -158,7 +168,7 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
 
 def benchmark_experiment(out: str | Path, executor: Executor,
                          *, max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
-                         points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
+                         points: int | None = None, noise: float = PAPER_NOISE, seed: int = 0,
                          names: list[str] | None = None, record: bool = True,
                          progress: bool = True, retry_failed: bool = False,
                          hypothesis_timeout: float | None = None,
@@ -168,6 +178,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
     Args:
         executor: the engine (process pool or Dask) that simulates the hypotheses.
         max_hypotheses: per object (None: all of them).
+        points: points per cloud; None (the default, as for any mesh input): as many as
+            show every finger-sized hole (objects.sampling.sample_to_show_holes).
         names: a subset of the manifest's objects (default: all).
         record: write the best grasp's Meshcat recording and plot per object.
         retry_failed, hypothesis_timeout: as for a batch (Procedure1Config).
@@ -200,6 +212,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                 rows[p.name] = object_row(p.name, p.obj, None, one_line(exc))
                 continue
             rows[p.name] = object_row(p.name, p.obj, result, None, mass=p.mass)
+            rows[p.name]["points"] = len(p.points)
             if record and result.simulated:
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in

@@ -123,9 +123,22 @@ def _pct(share: dict) -> str:
             f"[{100 * share['low']:.0f}, {100 * share['high']:.0f}]")
 
 
+def _cloud_words(rows: list[dict], points: int | None) -> str:
+    """How the clouds were sampled, in words."""
+    if points is not None:
+        return f"{points} points"
+    counts = [r["points"] for r in rows if r.get("points")]
+    if not counts:
+        return "points by the resolution rule"
+    return (f"points by the resolution rule (enough that the cloud's scale shows every "
+            f"finger-sized hole, at most the cap: median {int(np.median(counts))}, "
+            f"{min(counts)}-{max(counts)} per object, the table's points column)")
+
+
 def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
-                           points: int, *, noise: float, seed: int) -> Path:
-    """summary.json, report.md, plots and index.html of a benchmark folder."""
+                           points: int | None, *, noise: float, seed: int) -> Path:
+    """summary.json, report.md, plots and index.html of a benchmark folder (``points``
+    None: each object sampled by the resolution rule, its count in its row)."""
     summary = pooled(rows)
     write_atomically(out / "summary.json", json.dumps(
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
@@ -140,8 +153,9 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
              f"{len(summary['packages'])} packages", "",
              provenance_line(), "",
-             f"Procedure 1 at default settings, {points} points with {noise * 100:.1f} cm "
-             f"noise (seed {seed}), at most {config.run.max_hypotheses} hypotheses per object; "
+             f"Procedure 1 at default settings, {_cloud_words(rows, points)} with "
+             f"{noise * 100:.1f} cm noise (seed {seed}), at most "
+             f"{config.run.max_hypotheses} hypotheses per object; "
              f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
              "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
              "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "
@@ -223,16 +237,16 @@ def _table_lines(c: dict, d: dict, k: dict | None, out: Path) -> list[str]:
 def _object_lines(out: Path, rows: list[dict]) -> list[str]:
     """The report's per-object table."""
     pick = PICK in protocols_of(rows)
-    lines = ["| | object | package | kind | genus | loops | poses | rejected | simulated "
-             "| cage solved / any / held | DGB solved / any / held | "
+    lines = ["| | object | package | kind | genus | points | loops | poses | rejected "
+             "| simulated | cage solved / any / held | DGB solved / any / held | "
              + ("picked solved / any / held | " if pick else "") + "best grasp |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
     for r in rows:
         thumb = f"![](thumbnails/{r['object']}.png)" if (
             out / "thumbnails" / f"{r['object']}.png").exists() else ""
         if r["status"] != "done" or not r["simulated"]:
             lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
-                         f"| {r['genus_voxel']} | {r.get('loops', '-')} "
+                         f"| {r['genus_voxel']} | {r.get('points', '-')} | {r.get('loops', '-')} "
                          f"| {r.get('initial_poses', '-')} | {r.get('rejected', '-')} | 0 "
                          f"| nothing simulated: {r.get('why_nothing')} | | |"
                          + (" |" if pick else ""))
@@ -242,7 +256,8 @@ def _object_lines(out: Path, rows: list[dict]) -> list[str]:
         rec = r.get("recording") or []
         best = f"[{r['best']}]({rec[0]})" if rec else (r["best"] or "")
         lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
-                     f"| {r['genus_voxel']} | {r['loops']} | {r['initial_poses']} "
+                     f"| {r['genus_voxel']} | {r.get('points', '-')} | {r['loops']} "
+                     f"| {r['initial_poses']} "
                      f"| {r['rejected']} | {r['simulated']} | {' | '.join(cells)} | {best} |")
     return lines
 

@@ -18,7 +18,12 @@ import trimesh
 
 from ..errors import InputFileError, ObjectError
 from .models import MODEL_SUFFIXES, load_object_model
-from .sampling import DEFAULT_POINTS, sample_surface
+from .sampling import (
+    DEFAULT_FINGER_THICKNESS,
+    DENSE_POINTS_CAP,
+    DenseSample,
+    sample_to_show_holes,
+)
 from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
 from .third_party import THIRD_PARTY_OBJECTS, load_third_party
@@ -155,24 +160,32 @@ class ResolvedInput:
     scale: float = 1.0
     units: str = "m"
     mass: float | None = None
+    sampling: str | None = None  # how many points a mesh was sampled with, and why
+    shows_finger_holes: bool | None = None  # that sampling's verdict (None: not sampled)
 
     def to_json(self) -> dict:
         return {"name": self.name, "kind": self.kind, "points": int(len(self.points)),
-                "scale": self.scale, "units": self.units, "mass": self.mass}
+                "scale": self.scale, "units": self.units, "mass": self.mass,
+                "sampling": self.sampling}
 
 
 def resolve_input(
-    spec: str, num_points: int = DEFAULT_POINTS, noise: float = 0.0, seed: int = 0,
+    spec: str, num_points: int | None = None, noise: float = 0.0, seed: int = 0,
     *,
     scale: float = 1.0, units: str | None = None, voxel: float | None = None,
     max_points: int | None = None, package_paths: tuple | list = (), strict_paths: bool = False,
+    points_cap: int = DENSE_POINTS_CAP, finger_thickness: float = DEFAULT_FINGER_THICKNESS,
 ) -> ResolvedInput:
     """Turn a command-line INPUT into a point cloud in metres.
 
     Args:
         spec: a built-in object name, a third-party object name, a mesh file, or a point
             cloud file (.npy, .xyz, .txt, .ply, .pcd).
-        num_points, noise, seed: sampling of meshes and objects (noise in metres).
+        num_points, noise, seed: sampling of meshes and objects (noise in metres);
+            ``num_points`` None: the resolution rule (objects.sampling.sample_to_show_holes:
+            enough points that the cloud's own scale shows every hole a finger of
+            ``finger_thickness`` passes, at most ``points_cap``). A cloud file is used as it
+            is.
         scale: scale factor, applied to every input after its units.
         units: the file's units, "m", "cm" or "mm"; None: metres, checked for plausibility
             (an object over 3 m across is refused as likely millimetres).
@@ -186,11 +199,15 @@ def resolve_input(
         raise InputFileError(f"unknown units {units!r}; use one of {', '.join(UNITS)}")
     if not np.isfinite(scale):
         raise ObjectError(f"scale must be a finite number, got {scale}")
-    if num_points > MAX_CLOUD_POINTS:
+    if num_points is not None and num_points > MAX_CLOUD_POINTS:
         raise ObjectError(f"{num_points:,} points to sample, over the {MAX_CLOUD_POINTS:,} "
                           "the loops are computed on: pass --points N (num_points= in Python) "
                           f"up to {MAX_CLOUD_POINTS:,}")
-    src = _resolve(spec, num_points, noise, seed, scale, units, package_paths, strict_paths)
+    if points_cap > MAX_CLOUD_POINTS:
+        raise ObjectError(f"a points cap of {points_cap:,} is over the {MAX_CLOUD_POINTS:,} "
+                          f"points the loops are computed on")
+    sampler = _Sampler(num_points, noise, seed, points_cap, finger_thickness)
+    src = _resolve(spec, sampler, scale, units, package_paths, strict_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
     if len(src.points) > MAX_CLOUD_POINTS:
         raise InputFileError(f"{spec}: {len(src.points):,} points, over the "
@@ -200,8 +217,38 @@ def resolve_input(
     return src
 
 
-def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
-             units: str | None, package_paths, strict_paths: bool = False) -> ResolvedInput:
+@dataclass(frozen=True)
+class _Sampler:
+    """How resolve_input samples a mesh: a fixed count, or the resolution rule's."""
+
+    num_points: int | None
+    noise: float
+    seed: int
+    cap: int
+    finger_thickness: float
+
+    def __call__(self, mesh: trimesh.Trimesh) -> DenseSample:
+        """The cloud, how many points and why (a warning if it may miss a finger's hole)."""
+        if self.num_points is not None:
+            dense = sample_to_show_holes(mesh, self.finger_thickness, self.noise, self.seed,
+                                         start=self.num_points, given=True)
+        else:
+            dense = sample_to_show_holes(mesh, self.finger_thickness, self.noise, self.seed,
+                                         cap=self.cap)
+        if not dense.shows_finger_holes:
+            log.warning("sampled %s", dense.why)
+        return dense
+
+
+def _sampled(sample: _Sampler, mesh: trimesh.Trimesh, kind: str, spec: str, scale: float,
+             units: str = "m", mass: float | None = None) -> ResolvedInput:
+    dense = sample(mesh)
+    return ResolvedInput(dense.points, mesh, kind, spec, scale, units, mass, sampling=dense.why,
+                         shows_finger_holes=dense.shows_finger_holes)
+
+
+def _resolve(spec: str, sample: _Sampler, scale: float, units: str | None, package_paths,
+             strict_paths: bool = False) -> ResolvedInput:
     if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
         if units not in (None, "m"):
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
@@ -213,8 +260,7 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
             mesh, kind = load_third_party(spec), "third-party"
             _check_size(spec, float(mesh.extents.max()) * scale, "m", warn=False)
             mesh.apply_scale(scale)
-        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, kind, spec,
-                             scale)
+        return _sampled(sample, mesh, kind, spec, scale)
     path = Path(spec)
     suffix = path.suffix.lower()
     if not path.exists():
@@ -237,14 +283,12 @@ def _resolve(spec: str, num_points: int, noise: float, seed: int, scale: float,
         model = load_object_model(path, package_paths, strict_paths)
         _check_size(spec, float(model.mesh.extents.max()) * factor, units)
         model.mesh.apply_scale(factor)
-        return ResolvedInput(sample_surface(model.mesh, num_points, noise, seed), model.mesh,
-                             "model", spec, factor, units or "m", model.mass)
+        return _sampled(sample, model.mesh, "model", spec, factor, units or "m", model.mass)
     if suffix in MESH_SUFFIXES:
         mesh = load_mesh(path)
         _check_size(spec, float(mesh.extents.max()) * factor, units)
         mesh.apply_scale(factor)
-        return ResolvedInput(sample_surface(mesh, num_points, noise, seed), mesh, "mesh", spec,
-                             factor, units or "m")
+        return _sampled(sample, mesh, "mesh", spec, factor, units or "m")
     raise InputFileError(
         f"{spec}: unknown file type {suffix!r}; point clouds: .npy .xyz .txt .ply .pcd, "
         "meshes: .obj .stl .ply .off .glb, models: .sdf .urdf"

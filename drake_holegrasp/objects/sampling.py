@@ -23,24 +23,39 @@ DEFAULT_POINTS = 2100
 PAPER_NOISE = 0.003
 
 
+#: The most points a mesh input is sampled with by default (``SamplingParams.points_cap``):
+#: the resolution rule (:func:`sample_to_show_holes`) asks for more only on objects about a
+#: metre across.
+DENSE_POINTS_CAP = 40_000
+#: The finger whose holes a mesh input is sampled to show by default: the BH8-280's (its
+#: ``hand.barrett_sdf.FINGER_THICKNESS``, tested equal; a run passes its own hand's).
+DEFAULT_FINGER_THICKNESS = 0.018
+
+
 @dataclass(frozen=True)
 class SamplingParams:
     """How a mesh input is sampled into a cloud (a cloud given as a file is used as it is).
 
     Attributes:
-        points: how many points (N).
+        points: how many points (N); None (the default): as many as the resolution rule
+            asks (:func:`sample_to_show_holes`: enough that no hole a finger passes is
+            filled at the cloud's own scale), from the paper's 2100 up to ``points_cap``.
         noise: standard deviation of the Gaussian noise per coordinate (m).
         seed: the sampling and noise seed.
+        points_cap: the resolution rule's most points.
     """
 
-    points: int = DEFAULT_POINTS
+    points: int | None = None
     noise: float = 0.0
     seed: int = 0
+    points_cap: int = DENSE_POINTS_CAP
 
     def __post_init__(self):
-        check_setting("points", self.points, minimum=1, integer=True)
+        if self.points is not None:
+            check_setting("points", self.points, minimum=1, integer=True)
         check_setting("noise", self.noise, minimum=0)
         check_setting("seed", self.seed, minimum=0, integer=True)
+        check_setting("points_cap", self.points_cap, minimum=1, integer=True)
 
 
 #: A noise above this fraction of the object's size leaves nothing of its shape to sample.
@@ -92,3 +107,71 @@ def _solid_of(mesh: trimesh.Trimesh) -> Solid | None:
                                                                         rtol=0, atol=1e-9):
         return solid
     return None
+
+
+#: How far above the rule's estimate to sample, so one round usually suffices (the scale's
+#: neighbour distance falls a little slower than 1 / sqrt(N) once noise thickens the shell).
+_MARGIN = 1.1
+
+
+@dataclass(frozen=True)
+class DenseSample:
+    """A mesh sampled densely enough to show its finger-sized holes.
+
+    Attributes:
+        points: (N, 3) the cloud.
+        count: N.
+        smallest_hole: the narrowest hole (m across) the cloud's own scale shows.
+        shows_finger_holes: ``smallest_hole`` is at most the finger's thickness.
+        why: one line: the count, and the rule or the cap that set it.
+    """
+
+    points: np.ndarray
+    count: int
+    smallest_hole: float
+    shows_finger_holes: bool
+    why: str
+
+
+def sample_to_show_holes(mesh: trimesh.Trimesh, finger_thickness: float, noise: float = 0.0,
+                         seed: int = 0, *, start: int = DEFAULT_POINTS,
+                         cap: int = DENSE_POINTS_CAP, rounds: int = 4,
+                         given: bool = False) -> DenseSample:
+    """Sample ``mesh`` with enough points that its cloud's own scale (topology.scale's
+    ``spacing_max_edge``) cannot fill a hole a finger of ``finger_thickness`` (m) passes:
+    the smallest hole a complex at that scale shows (2 e / sqrt 3) is at most the finger.
+
+    Starts at ``start`` points (never fewer, unless ``cap`` is lower) and grows the count
+    by the scale's 1 / sqrt(N) law until the rule holds or ``cap`` is reached (at most
+    ``rounds`` resamplings); each count's cloud is :func:`sample_surface`'s for that count,
+    ``noise`` and ``seed``. ``given``: ``start`` points exactly (a count the user gave),
+    with the same verdict on whether they show every finger-sized hole.
+    """
+    from ..topology.scale import smallest_hole, spacing_max_edge
+
+    check_setting("finger_thickness", finger_thickness, minimum=0, above=True)
+    if given:
+        cap = start
+    start = count = min(int(start), int(cap))
+    for _ in range(rounds + 1):
+        points = sample_surface(mesh, count, noise, seed)
+        hole = smallest_hole(spacing_max_edge(points))
+        if hole <= finger_thickness or count >= cap:
+            break
+        count = min(int(cap), max(count + 1, int(np.ceil(
+            count * _MARGIN * (hole / finger_thickness) ** 2))))
+    shows = bool(hole <= finger_thickness)
+    limit = "as given" if given else "the cap"
+    if given and shows:
+        why = f"{count} points (as given; they show every hole over {hole:.3f} m across)"
+    elif count == start and shows:
+        why = f"{count} points (the default; they show every hole over {hole:.3f} m across)"
+    elif shows:
+        why = (f"{count} points: enough to show every hole a {finger_thickness:.3f} m "
+               f"finger passes (holes over {hole:.3f} m across)")
+    else:
+        needed = int(np.ceil(count * _MARGIN * (hole / finger_thickness) ** 2))
+        why = (f"{count} points ({limit}): holes narrower than {hole:.3f} m across may be "
+               f"filled, wider than the {finger_thickness:.3f} m finger; about {needed} "
+               "points would show every one")
+    return DenseSample(points, count, hole, shows, why)

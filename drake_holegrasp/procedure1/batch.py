@@ -33,7 +33,7 @@ from ..grasping.distance import cloud_surface_mesh  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
-from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE  # noqa: E402
+from ..objects.sampling import DENSE_POINTS_CAP, PAPER_NOISE  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
@@ -47,7 +47,8 @@ log = logging.getLogger(__name__)
 
 CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
 MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
-SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "loops", "initial_poses",
+SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "points", "sampling", "loops",
+                  "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
                   "wall_s", "why_nothing", "picked", "best_picked")
 
@@ -105,8 +106,8 @@ class _Planned:
 
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
-              *, points: int = DEFAULT_POINTS, noise: float = PAPER_NOISE, seed: int = 0,
-              scale: float = 1.0,
+              *, points: int | None = None, noise: float = PAPER_NOISE, seed: int = 0,
+              scale: float = 1.0, points_cap: int = DENSE_POINTS_CAP,
               progress: bool = True, units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
               strict_paths: bool = False, table_under_each: bool = False,
@@ -115,7 +116,9 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     ``entries`` (a manifest's, :func:`~.manifest.load_manifest`: each with its own name,
     units, scale and mass or density); the input options are those of
     objects.resolve_input, for every input; ``table_under_each``: each object on a table
-    under its own lowest point.
+    under its own lowest point; ``points`` None: each mesh sampled with as many points as
+    show every hole the run's finger passes (objects.sampling.sample_to_show_holes), at most
+    ``points_cap``.
 
     Returns:
         The path of ``report.md``.
@@ -129,7 +132,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     objects = _batch_objects(inputs, entries, units=units, scale=scale)
     read = {"num_points": points, "noise": noise, "seed": seed, "voxel": voxel,
             "max_points": max_points, "package_paths": package_paths,
-            "strict_paths": strict_paths}
+            "strict_paths": strict_paths, "points_cap": points_cap,
+            "finger_thickness": config.grasp.planning.finger_thickness}
     rows: dict[str, dict] = {}
     planned: list[_Planned] = []
     for entry in objects:
@@ -154,6 +158,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             write_index(out / p.name, p.name)  # the object's own page, linked from the report
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units,
+                                points=len(p.src.points), sampling=p.src.sampling or "",
                                 why_nothing=result.why_nothing() or "")
     ordered = [rows[e.name] for e in objects if e.name in rows]
     write_batch_summary(out, ordered, config)
@@ -185,7 +190,8 @@ def _plan_one(entry: ObjectEntry, config: Procedure1Config, read: dict,
     src = resolve_input(entry.file, read["num_points"], read["noise"], read["seed"],
                         scale=entry.scale, units=entry.units, voxel=read["voxel"],
                         max_points=read["max_points"], package_paths=read["package_paths"],
-                        strict_paths=read["strict_paths"])
+                        strict_paths=read["strict_paths"], points_cap=read["points_cap"],
+                        finger_thickness=read["finger_thickness"])
     if entry.mass is not None:
         src.mass = entry.mass
     mesh = (src.mesh if src.mesh is not None
@@ -233,15 +239,17 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
              f"{sum(r['simulated'] for r in done)} hypotheses simulated, "
              f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker).", "",
              provenance_line(), "",
-             "| object | loops | initial poses | rejected | simulated | failed | GLI >= 0.75 | "
-             "GLI >= 1.0 | caged | " + ("best-ranked picked (picked) | " if pick else "")
-             + "wall |", "|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
+             "| object | points | loops | initial poses | rejected | simulated | failed | "
+             "GLI >= 0.75 | GLI >= 1.0 | caged | "
+             + ("best-ranked picked (picked) | " if pick else "")
+             + "wall |", "|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
     for r in done:
         page = out / r["object"] / "index.html"
         name = f"[{r['object']}]({r['object']}/index.html)" if page.exists() else r["object"]
         picked = ("" if not pick else "| - " if r.get("picked") is None else
                   f"| {'yes' if r['best_picked'] else 'no'} ({r['picked']}) ")
-        lines.append(f"| {name} | {r['loops']} | {r['initial_poses']} | {r['rejected']} "
+        lines.append(f"| {name} | {r.get('points', '')} | {r['loops']} | "
+                     f"{r['initial_poses']} | {r['rejected']} "
                      f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
                      f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
                      f"{picked}| {r['wall_s']:.0f} s |")

@@ -47,6 +47,9 @@ def init_worker(setup: WorkerSetup) -> None:
     _WORKER.update(points=setup.points,
                    mesh=trimesh.Trimesh(setup.vertices, setup.faces, process=False),
                    loops=setup.loops, config=setup.config)
+    from ..systems.loop_extractor import remember_loops  # Drake: not at import
+
+    remember_loops(setup.points, setup.loops)
 
 
 def _diagram(finish: str):

@@ -24,6 +24,14 @@ def cloud_points(cloud: PointCloud) -> np.ndarray:
     return xyz[np.isfinite(xyz).all(axis=1)]
 
 
+def remember_loops(points: np.ndarray, loops: LoopSet) -> None:
+    """Give every LoopExtractor of this process ``loops``, computed (compute_loop_set) from
+    the (N, 3) ``points``, for the cloud and settings they were computed with: a worker
+    handed an object's loops does not compute them again (a dense cloud's take seconds)."""
+    pts = cloud_points(to_point_cloud(points))
+    _LOOP_CACHE.get((array_digest(pts, length=40), loops.settings), lambda: loops)
+
+
 def to_point_cloud(points: np.ndarray) -> PointCloud:
     """A Drake PointCloud (xyz only, float32 as Drake stores it) of (N, 3) points."""
     pts = np.asarray(points)

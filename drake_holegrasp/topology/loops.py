@@ -81,7 +81,8 @@ class LoopResult:
                    if self.dropped else "")
         if self.tears:
             dropped += (f"; dropped {self.tears} tear(s) (an empty disc under "
-                        f"{self.hole_ratio:g} x the point spacing; --holes all keeps them)")
+                        f"{self.hole_ratio:g} x the point spacing, or one inside the solid; "
+                        "--holes all keeps them)")
         if not self.loops:
             return (
                 f"no loop found: the complex has Betti numbers {list(b)} (b1 = 0), so the "
