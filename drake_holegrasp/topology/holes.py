@@ -129,11 +129,13 @@ def line_directions(normal: np.ndarray) -> np.ndarray:
 def clearest_direction(tree: cKDTree, start: np.ndarray, normal: np.ndarray,
                        reach: float) -> np.ndarray:
     """(3,) of :func:`line_directions` of ``normal``, the line through ``start`` (3,) that
-    keeps farthest from the cloud of ``tree`` within ``reach`` (m) on both sides."""
+    keeps farthest from the cloud of ``tree`` within ``reach`` (m) on both sides, on average
+    (a tilted line through a wide hole comes close to its rim; one through a bore, to its
+    wall)."""
     directions = line_directions(normal)
     t = np.linspace(-reach, reach, 25)
     lines = start + t[None, :, None] * directions[:, None, :]
-    clearance = tree.query(lines.reshape(-1, 3))[0].reshape(len(directions), -1).min(axis=1)
+    clearance = tree.query(lines.reshape(-1, 3))[0].reshape(len(directions), -1).mean(axis=1)
     return directions[int(np.argmax(clearance))]
 
 
