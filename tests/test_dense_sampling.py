@@ -89,3 +89,16 @@ def test_the_loops_command_records_the_count(tmp_path, capsys):
     assert main(["loops", "chair", "--scale", "0.6", "--points", "2100", "--json",
                  str(out)]) == 0
     assert json.loads(out.read_text())["input"]["points"] == 2100
+
+
+def test_a_count_that_tears_the_surface_is_backed_off():
+    # Noise-free, the big cup's 40,000-point scale comes down to its wall's thickness and
+    # the complex tears into thousands of classes; the rule halves back until it does not.
+    from drake_holegrasp.objects.sampling import TORN_CLASSES
+    from drake_holegrasp.topology.scale import filtered_delaunay
+
+    dense = sample_to_show_holes(make_object("cup_no_handle", 2.0), FINGER_THICKNESS, 0.0, 0)
+    classes = filtered_delaunay(dense.points).betti[1]
+    print(f"  {dense.why}; kept {classes} classes")
+    assert DEFAULT_POINTS < dense.count < 40_000 and classes <= TORN_CLASSES
+    assert "tore the surface" in dense.why

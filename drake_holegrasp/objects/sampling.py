@@ -146,6 +146,11 @@ def sample_to_show_holes(mesh: trimesh.Trimesh, finger_thickness: float, noise: 
     ``rounds`` resamplings); each count's cloud is :func:`sample_surface`'s for that count,
     ``noise`` and ``seed``. ``given``: ``start`` points exactly (a count the user gave),
     with the same verdict on whether they show every finger-sized hole.
+
+    A denser cloud's scale can come down to a thin wall's thickness, where the complex tears
+    everywhere (thousands of classes, which the exact basis would take minutes over): a count
+    whose complex has more than ``TORN_CLASSES`` classes of H1 is halved back towards
+    ``start`` until it has not, and the answer says so.
     """
     from ..topology.scale import smallest_hole, spacing_max_edge
 
@@ -160,18 +165,54 @@ def sample_to_show_holes(mesh: trimesh.Trimesh, finger_thickness: float, noise: 
             break
         count = min(int(cap), max(count + 1, int(np.ceil(
             count * _MARGIN * (hole / finger_thickness) ** 2))))
+    torn = None
+    if count > start:
+        points, count, torn = _untorn(mesh, points, count, start, noise, seed)
+        hole = smallest_hole(spacing_max_edge(points))
     shows = bool(hole <= finger_thickness)
-    limit = "as given" if given else "the cap"
-    if given and shows:
+    return DenseSample(points, count, hole, shows,
+                       _why(count, start, hole, finger_thickness, given=given, torn=torn))
+
+
+#: A complex with more classes of H1 than this is torn everywhere, not showing holes (the
+#: densest finger-sized sets have tens: a spoked wheel 25, a chair 7).
+TORN_CLASSES = 200
+
+
+def _untorn(mesh, points: np.ndarray, count: int, start: int, noise: float,
+            seed: int) -> tuple[np.ndarray, int, tuple[int, int] | None]:
+    """(the cloud, its count, (the torn count, its classes) or None): ``count`` halved back
+    towards ``start`` while its complex is torn (more than TORN_CLASSES classes)."""
+    from ..topology.scale import filtered_delaunay
+
+    torn = None
+    for _ in range(4):
+        classes = filtered_delaunay(points).betti[1]
+        if classes <= TORN_CLASSES or count <= start:
+            break
+        torn = torn or (count, classes)
+        count = max(start, (count + start) // 2)
+        points = sample_surface(mesh, count, noise, seed)
+    return points, count, torn
+
+
+def _why(count: int, start: int, hole: float, finger: float, *, given: bool,
+         torn: tuple[int, int] | None) -> str:
+    """One line: how many points a mesh was sampled with, and why."""
+    if given and hole <= finger:
         why = f"{count} points (as given; they show every hole over {hole:.3f} m across)"
-    elif count == start and shows:
+    elif count == start and hole <= finger and torn is None:
         why = f"{count} points (the default; they show every hole over {hole:.3f} m across)"
-    elif shows:
-        why = (f"{count} points: enough to show every hole a {finger_thickness:.3f} m "
-               f"finger passes (holes over {hole:.3f} m across)")
+    elif hole <= finger:
+        why = (f"{count} points: enough to show every hole a {finger:.3f} m finger passes "
+               f"(holes over {hole:.3f} m across)")
     else:
-        needed = int(np.ceil(count * _MARGIN * (hole / finger_thickness) ** 2))
+        needed = int(np.ceil(count * _MARGIN * (hole / finger) ** 2))
+        limit = ("as given" if given else "backed off" if torn else "the cap")
         why = (f"{count} points ({limit}): holes narrower than {hole:.3f} m across may be "
-               f"filled, wider than the {finger_thickness:.3f} m finger; about {needed} "
-               "points would show every one")
-    return DenseSample(points, count, hole, shows, why)
+               f"filled, wider than the {finger:.3f} m finger; about {needed} points would "
+               "show every one")
+    if torn is not None:
+        why += (f" ({torn[0]} points tore the surface into {torn[1]} classes of H1: the "
+                "scale came down to a thin wall's thickness)")
+    return why
