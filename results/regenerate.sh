@@ -17,7 +17,7 @@ step real && $HG experiment real-objects --out results/real_objects --cage
 step fallback && $HG experiment real-objects --out results/real_objects_fallback --cage --approach-fallback
 step cups && $HG experiment cup-scale --out results/cup_scale
 step view && $HG experiment partial-view --out results/partial_view --cage
-step chair && $HG hypotheses chair --scale 1.6 --noise 0.003 --out results/chair_adult
+step chair && $HG hypotheses chair --scale 1.6 --points 2100 --noise 0.003 --out results/chair_adult
 step baselines && $HG experiment baselines --out results/baselines --cage --max-hypotheses 10
 step benchmark && $HG experiment benchmark --out results/benchmark
 python3 results/headline.py --write

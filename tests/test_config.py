@@ -148,7 +148,8 @@ def test_the_cli_reads_a_config_file_and_records_it(tmp_path, capsys):
     assert recorded["simulation"]["max_time"] == 0.5
     assert recorded["planning"]["clearance"] == 0.07
     # the file's sampling, with the seed written on the command line on top
-    assert recorded["sampling"] == {"points": 900, "noise": 0.002, "seed": 4}
+    assert recorded["sampling"] == {"points": 900, "noise": 0.002, "seed": 4,
+                                    "points_cap": 40_000}
     assert doc["input"]["points"] == 900 and doc["input"]["seed"] == 4
 
 

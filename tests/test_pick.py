@@ -67,7 +67,7 @@ def cup_on_table():
     from drake_holegrasp.objects import resolve_input
     from drake_holegrasp.topology import compute_loop_set
 
-    src = resolve_input("cup")
+    src = resolve_input("cup", 2100)
     table = table_under(src.mesh.vertices)
     config = override(GraspConfig(), table=table)
     loops = compute_loop_set(src.points, config.loops)

@@ -80,6 +80,6 @@ def test_a_report_is_rebuilt_from_the_committed_records_without_simulating(tmp_p
     folder = RESULTS / "chair_adult"
     for name in ("hypotheses.jsonl", "run_setup.json"):
         shutil.copy(folder / name, tmp_path / name)
-    assert main(["hypotheses", "chair", "--scale", "1.6", "--noise", "0.003", "--out",
-                 str(tmp_path), "--workers", "1", "--record-best", "0"]) == 0
+    assert main(["hypotheses", "chair", "--scale", "1.6", "--points", "2100", "--noise",
+                 "0.003", "--out", str(tmp_path), "--workers", "1", "--record-best", "0"]) == 0
     assert (tmp_path / "hypotheses.csv").read_text() == (folder / "hypotheses.csv").read_text()

@@ -107,18 +107,17 @@ class _Planned:
 
 def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, executor: Executor,
               *, points: int | None = None, noise: float = PAPER_NOISE, seed: int = 0,
-              scale: float = 1.0, points_cap: int = DENSE_POINTS_CAP,
-              progress: bool = True, units: str | None = None, voxel: float | None = None,
+              scale: float = 1.0, points_cap: int = DENSE_POINTS_CAP, progress: bool = True,
+              units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
               strict_paths: bool = False, table_under_each: bool = False,
               entries: list[ObjectEntry] | None = None) -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`) and of
     ``entries`` (a manifest's, :func:`~.manifest.load_manifest`: each with its own name,
     units, scale and mass or density); the input options are those of
-    objects.resolve_input, for every input; ``table_under_each``: each object on a table
-    under its own lowest point; ``points`` None: each mesh sampled with as many points as
-    show every hole the run's finger passes (objects.sampling.sample_to_show_holes), at most
-    ``points_cap``.
+    objects.resolve_input, for every input (``points`` None: as many as show every hole
+    the run's finger passes, at most ``points_cap``); ``table_under_each``: each object on
+    a table under its own lowest point.
 
     Returns:
         The path of ``report.md``.
@@ -131,9 +130,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     out.mkdir(parents=True, exist_ok=True)
     objects = _batch_objects(inputs, entries, units=units, scale=scale)
     read = {"num_points": points, "noise": noise, "seed": seed, "voxel": voxel,
-            "max_points": max_points, "package_paths": package_paths,
-            "strict_paths": strict_paths, "points_cap": points_cap,
-            "finger_thickness": config.grasp.planning.finger_thickness}
+            "max_points": max_points, "package_paths": package_paths, "points_cap": points_cap,
+            "strict_paths": strict_paths, "finger": config.grasp.planning.finger_thickness}
     rows: dict[str, dict] = {}
     planned: list[_Planned] = []
     for entry in objects:
@@ -191,7 +189,7 @@ def _plan_one(entry: ObjectEntry, config: Procedure1Config, read: dict,
                         scale=entry.scale, units=entry.units, voxel=read["voxel"],
                         max_points=read["max_points"], package_paths=read["package_paths"],
                         strict_paths=read["strict_paths"], points_cap=read["points_cap"],
-                        finger_thickness=read["finger_thickness"])
+                        finger_thickness=read["finger"])
     if entry.mass is not None:
         src.mass = entry.mass
     mesh = (src.mesh if src.mesh is not None

@@ -139,7 +139,7 @@ def clearest_direction(tree: cKDTree, start: np.ndarray, normal: np.ndarray,
     return directions[int(np.argmax(clearance))]
 
 
-def capped_on_both_sides(tree: cKDTree, start: np.ndarray, direction: np.ndarray,
+def capped_on_both_sides(tree: cKDTree, start: np.ndarray, direction: np.ndarray, *,
                          hit: float, bounds: np.ndarray) -> bool:
     """Whether the line through ``start`` (3,) along ``direction`` (3,) meets the cloud of
     ``tree`` on both sides: passes within ``hit`` (m) of a point before it leaves the
@@ -157,7 +157,7 @@ def capped_on_both_sides(tree: cKDTree, start: np.ndarray, direction: np.ndarray
 
 
 def hole_evidence(points: np.ndarray, loops: list[np.ndarray], *, samples: int = 400,
-                  neighbours: int = 32, seed: int = 0) -> list[HoleEvidence]:
+                  neighbours: int = 32, seed: int = 0, solid: bool = True) -> list[HoleEvidence]:
     """The empty-disc test of each loop of a cloud.
 
     Args:
@@ -166,6 +166,8 @@ def hole_evidence(points: np.ndarray, loops: list[np.ndarray], *, samples: int =
         samples: points sampled on each spanning disc.
         neighbours: cloud points around each loop vertex that define the local spacing.
         seed: the disc samples' seed.
+        solid: also the capped-disc test (the loops of the solid); False: the disc's
+            emptiness alone (the raw shell's loops, whose meridians are its own).
 
     Returns:
         One :class:`HoleEvidence` per loop.
@@ -186,9 +188,9 @@ def hole_evidence(points: np.ndarray, loops: list[np.ndarray], *, samples: int =
         around = np.unique(tree.query(np.asarray(loop, dtype=float), k=k)[1])
         spacing = float(np.median(nearest[around]))
         start, normal = disc[np.argmax(empty)], disc_normal(loop)
-        enclosed = bool(np.any(normal)) and capped_on_both_sides(
+        enclosed = solid and bool(np.any(normal)) and capped_on_both_sides(
             tree, start, clearest_direction(tree, start, normal, _CLEARANCE_REACH * aperture),
-            min(SURFACE_HIT * spacing, aperture / 2), bounds)
+            hit=min(SURFACE_HIT * spacing, aperture / 2), bounds=bounds)
         out.append(HoleEvidence(aperture, spacing, enclosed))
     return out
 

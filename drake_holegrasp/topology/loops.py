@@ -226,8 +226,8 @@ def compute_loops(
             kept are still the shortest basis's; the dropped classes are not replaced.
         holes: "holes" keeps the loops that go round a hole by the empty-disc test
             (topology.holes: the largest empty ball on the loop's spanning disc is at least
-            ``hole_ratio`` times the local point spacing) and drops the tears; "all" keeps
-            every class of H1. Either way every loop carries its evidence (``Loop.hole``).
+            ``hole_ratio`` times the local point spacing, and with ``fill_voids`` not inside
+            the solid) and drops the tears; "all" keeps every class (with ``Loop.hole``).
         hole_ratio: the empty-disc test's threshold.
 
     Raises:
@@ -248,7 +248,7 @@ def compute_loops(
     loops = _persistent(basis.loops, min_persistence)
     kept = len(loops)
     t_holes = time.perf_counter()
-    evidence = hole_evidence(cx.points, [lp.points for lp in loops])
+    evidence = hole_evidence(cx.points, [lp.points for lp in loops], solid=fill_voids)
     loops = [replace(lp, hole=e) for lp, e in zip(loops, evidence)
              if holes == "all" or e.is_hole(hole_ratio)]
     t2 = time.perf_counter()
