@@ -6,10 +6,11 @@ ablation's, whose records carry the reference frictionless cage test,
 (evaluation.protocols.escape_load_protocol on one grasp tester per object) from its final
 state, and prints the AUROC of the escape load and of max GLI against the reference verdict,
 with the median wall and simulated time of the score. ``--compare-step`` scores every grasp at
-a second plant step too and compares the verdicts.
+a second plant step too and compares the verdicts; ``--compare-duration`` with shorter (or
+longer) ramps to the same load.
 
     python benchmarks/escape_load.py [--folder results/controller_ablation] [--limit N]
-                                     [--compare-step 0.008]
+                                     [--compare-step 0.008] [--compare-duration 0.2]
 """
 
 from __future__ import annotations
@@ -45,8 +46,13 @@ def main() -> None:
     parser.add_argument("--compare-step", type=float, default=None, metavar="DT",
                         help="also score every grasp at this plant step (s) and compare the "
                              "verdicts (the full load held or not) and the AUROC")
+    parser.add_argument("--compare-duration", type=float, default=None, metavar="S",
+                        help="also score every grasp with ramps this long (s; the same full "
+                             "load) and compare the verdicts and the AUROC")
     args = parser.parse_args()
     protocol = escape_load_protocol()
+    second = (escape_load_protocol(duration=args.compare_duration) if args.compare_duration
+              else protocol)
     testers: dict[str, GraspTester] = {}
     coarse: dict[str, GraspTester] = {}
     rows, other = [], []
@@ -60,11 +66,12 @@ def main() -> None:
         load, runs = testers[name].escape_load(protocol, HeldGrasp.of(r, loops[r.loop]))
         rows.append((load, r.max_linking, r.caged_without_friction,
                      time.perf_counter() - t0, runs.simulated_time))
-        if args.compare_step:
+        if args.compare_step or args.compare_duration:
             if name not in coarse:
-                coarse[name] = GraspTester(testers[name].mesh, time_step=args.compare_step)
+                coarse[name] = (GraspTester(testers[name].mesh, time_step=args.compare_step)
+                                if args.compare_step else testers[name])
             t0 = time.perf_counter()
-            other.append((coarse[name].escape_load(protocol, HeldGrasp.of(r, loops[r.loop]))[0],
+            other.append((coarse[name].escape_load(second, HeldGrasp.of(r, loops[r.loop]))[0],
                           time.perf_counter() - t0))
         if len(rows) % 20 == 0:
             print(f"{len(rows)} grasps scored", flush=True)
@@ -83,7 +90,9 @@ def main() -> None:
         full = protocol.perturbations[0].force
         full = float(np.linalg.norm(full)) / 9.81
         same = np.mean((load >= full - 1e-9) == (load2 >= full - 1e-9))
-        print(f"at a {args.compare_step * 1e3:g} ms step: the full-load verdict agrees on "
+        what = (f"at a {args.compare_step * 1e3:g} ms step" if args.compare_step else
+                f"with {args.compare_duration:g} s ramps")
+        print(f"{what}: the full-load verdict agrees on "
               f"{100 * same:.1f} % of {len(load)}, AUROC {auroc(load2, caged):.3f}, median "
               f"wall {np.median(wall2):.2f} s ({np.median(wall2) / np.median(wall):.2f} x), "
               f"largest load change {np.abs(load2 - load).max():.2f} g")

@@ -12,6 +12,7 @@ from drake_holegrasp.topology import (
     PointCloudError,
     filtered_delaunay,
 )
+from drake_holegrasp.topology.complex import DELAUNAY_OPTIONS
 
 
 def _cases():
@@ -54,9 +55,12 @@ def test_known_betti_numbers():
 
 
 def test_voids_are_filled_with_their_faces_and_only_enclosed_ones():
-    # Two hollow spheres side by side: two voids. The outside is not a void.
+    # Two hollow spheres side by side: two voids. The outside is not a void. (A sensor's
+    # 1 mm of noise: points exactly on one sphere are cospherical, the tetrahedralisation's
+    # degenerate case, whose slivers may seal a pocket of their own.)
     rng = np.random.default_rng(8)
-    pts = np.vstack([_sphere(900, 0.06, rng), _sphere(900, 0.06, rng) + [0.2, 0, 0]])
+    shells = [_sphere(900, 0.06, rng) for _ in range(2)]
+    pts = np.vstack([shells[0], shells[1] + [0.2, 0, 0]]) + rng.normal(0, 0.001, (1800, 3))
     cx = filtered_delaunay(pts, 0.03)
     assert cx.voids_filled == 2 and cx.betti_unfilled == (2, 0, 2) and cx.betti == (2, 0, 0)
     # Filled means solid: the sphere centres are inside kept tetrahedra.
@@ -64,7 +68,7 @@ def test_voids_are_filled_with_their_faces_and_only_enclosed_ones():
 
     inside = Delaunay(pts).find_simplex([[0, 0, 0], [0.2, 0, 0]])
     kept = {tuple(t) for t in cx.tetrahedra.tolist()}
-    tets = np.sort(Delaunay(pts, qhull_options="Qbb Qc Qz Q12").simplices, axis=1)
+    tets = np.sort(Delaunay(pts, qhull_options=DELAUNAY_OPTIONS).simplices, axis=1)
     assert all(tuple(tets[i]) in kept for i in inside)
     # Every face of a kept tetrahedron is in the complex (it is a simplicial complex).
     tris = {tuple(t) for t in cx.triangles.tolist()}

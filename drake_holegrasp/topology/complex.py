@@ -182,6 +182,14 @@ def _unique_rows(rows: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     return rows[first], inverse.reshape(-1)
 
 
+#: qhull's options for the tetrahedralisation: joggled input ("QJ": every simplex a true
+#: tetrahedron; a noise-free sample of flat faces is otherwise degenerate, and qhull took
+#: minutes on a 40,000-point table top and gave a complex whose classes disagreed with its
+#: Betti numbers), coordinates scaled to the unit box ("Qbb"). On clouds with noise the
+#: tetrahedralisation is unique and the joggle, a few 1e-11 of the box, changes nothing.
+DELAUNAY_OPTIONS = "QJ Qbb"
+
+
 def delaunay_complex(points: np.ndarray) -> DelaunayData:
     """The full Delaunay tetrahedralisation with edge/triangle/tet incidence.
 
@@ -190,7 +198,7 @@ def delaunay_complex(points: np.ndarray) -> DelaunayData:
     """
     n = len(points)
     try:
-        tri = Delaunay(points, qhull_options="Qbb Qc Qz Q12")
+        tri = Delaunay(points, qhull_options=DELAUNAY_OPTIONS)
     except QhullError as exc:
         raise PointCloudError(
             "the Delaunay tetrahedralisation failed (the cloud is probably degenerate: "
