@@ -73,6 +73,8 @@ CASES = [
     ["loops", "{cloud}", "--scale", "1e308"],
     ["loops", "torus", "--scale", "1e-6"],
     ["loops", "torus", "--points", "160000"],
+    ["loops", "torus", "--points-cap", "200000"],  # over the cloud limit: says the largest
+    ["loops", "torus", "--points-cap", "0"],
     ["loops", "{big}", "--units", "m"],  # over the cloud limit: names --max-points
     ["batch", "{tmp}/missing.obj", "--out", "{tmp}/b"],
     ["batch", "{complex}", "--out", "{tmp}/b"],  # nothing could be run

@@ -205,7 +205,8 @@ def resolve_input(
                           f"up to {MAX_CLOUD_POINTS:,}")
     if points_cap > MAX_CLOUD_POINTS:
         raise ObjectError(f"a points cap of {points_cap:,} is over the {MAX_CLOUD_POINTS:,} "
-                          f"points the loops are computed on")
+                          "points the loops are computed on: give --points-cap N "
+                          f"(points_cap= in Python) up to {MAX_CLOUD_POINTS:,}")
     sampler = _Sampler(num_points, noise, seed, points_cap, finger_thickness)
     src = _resolve(spec, sampler, scale, units, package_paths, strict_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
