@@ -11,7 +11,6 @@ from pathlib import Path
 from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
 from ..hand import HAND_FOOTPRINT
-from ..hand.barrett_sdf import FINGER_THICKNESS
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
 from ..topology import HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
@@ -104,7 +103,7 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "default they are filled, so a hollow shell's extra loops go)")
 
 
-def resolve_source(args: argparse.Namespace, finger_thickness: float = FINGER_THICKNESS):
+def resolve_source(args: argparse.Namespace, finger_thickness: float):
     """The object the command's INPUT names, read and sampled as the options say (a mesh
     by default with enough points to show every hole a finger of ``finger_thickness``
     passes)."""

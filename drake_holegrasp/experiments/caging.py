@@ -31,8 +31,7 @@ from ..objects.mass import mass_properties
 from ..objects.sampling import (
     PAPER_NOISE,
     SamplingParams,
-    sample_surface,
-    sample_to_show_holes,
+    sample_mesh,
 )
 from ..procedure1 import (
     Procedure1Config,
@@ -134,26 +133,20 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
     return None
 
 
-def _cloud(mesh, config: Procedure1Config, cloud: tuple[int | None, float, int]) -> np.ndarray:
-    """The benchmark's cloud of ``mesh``: (points, noise, seed); points None: the resolution
-    rule's count for the run's finger (objects.sampling.sample_to_show_holes)."""
-    points, noise, seed = cloud
-    if points is not None:
-        return sample_surface(mesh, points, noise, seed)
-    return sample_to_show_holes(mesh, config.grasp.planning.finger_thickness, noise, seed,
-                                cap=config.grasp.sampling.points_cap).points
-
-
 def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
-                  cloud: tuple[int | None, float, int], table: bool) -> list[_Planned]:
-    """Read, sample and plan every object (each on its table with ``table``), with its
-    thumbnail; an object that cannot be read or planned gets its row in ``rows``."""
+                  table: bool) -> list[_Planned]:
+    """Read, sample (as ``config.grasp.sampling`` says) and plan every object (each on its
+    table with ``table``), with its thumbnail; an object that cannot be read or planned gets
+    its row in ``rows``."""
+    sampling = config.grasp.sampling
     planned = []
     for obj in objects:
         mesh = None
         try:
             mesh = load_benchmark_mesh(obj)
-            points = _cloud(mesh, config, cloud)
+            points = sample_mesh(mesh, config.grasp.planning.finger_thickness,
+                                 points=sampling.points, noise=sampling.noise,
+                                 seed=sampling.seed, cap=sampling.points_cap).points
             own = (override(config, table=table_under(mesh.vertices), pick=True) if table
                    else config)
             planned.append(_Planned(obj.name, obj, mesh, points,
@@ -198,8 +191,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}; its objects "
                                  f"are: {', '.join(o.name for o in benchmark_objects())}")
     rows: dict[str, dict] = {}
-    planned = _plan_objects(objects, config, out, rows, cloud=(points, noise, seed),
-                            table=table)
+    planned = _plan_objects(objects, config, out, rows, table=table)
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"benchmark, {len(planned)} objects", unit="grasp",
               disable=not progress) as bar:

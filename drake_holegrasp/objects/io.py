@@ -18,12 +18,7 @@ import trimesh
 
 from ..errors import InputFileError, ObjectError
 from .models import MODEL_SUFFIXES, load_object_model
-from .sampling import (
-    DEFAULT_FINGER_THICKNESS,
-    DENSE_POINTS_CAP,
-    DenseSample,
-    sample_to_show_holes,
-)
+from .sampling import DEFAULT_FINGER_THICKNESS, DENSE_POINTS_CAP, sample_mesh
 from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
 from .third_party import THIRD_PARTY_OBJECTS, load_third_party
@@ -207,8 +202,9 @@ def resolve_input(
         raise ObjectError(f"a points cap of {points_cap:,} is over the {MAX_CLOUD_POINTS:,} "
                           "points the loops are computed on: give --points-cap N "
                           f"(points_cap= in Python) up to {MAX_CLOUD_POINTS:,}")
-    sampler = _Sampler(num_points, noise, seed, points_cap, finger_thickness)
-    src = _resolve(spec, sampler, scale, units, package_paths, strict_paths)
+    sample = functools.partial(sample_mesh, finger_thickness=finger_thickness,
+                               points=num_points, noise=noise, seed=seed, cap=points_cap)
+    src = _resolve(spec, sample, scale, units, package_paths, strict_paths)
     src.points = _reduce(src.points, voxel, max_points, seed)
     if len(src.points) > MAX_CLOUD_POINTS:
         raise InputFileError(f"{spec}: {len(src.points):,} points, over the "
@@ -218,37 +214,18 @@ def resolve_input(
     return src
 
 
-@dataclass(frozen=True)
-class _Sampler:
-    """How resolve_input samples a mesh: a fixed count, or the resolution rule's."""
-
-    num_points: int | None
-    noise: float
-    seed: int
-    cap: int
-    finger_thickness: float
-
-    def __call__(self, mesh: trimesh.Trimesh) -> DenseSample:
-        """The cloud, how many points and why (a warning if it may miss a finger's hole)."""
-        if self.num_points is not None:
-            dense = sample_to_show_holes(mesh, self.finger_thickness, self.noise, self.seed,
-                                         start=self.num_points, given=True)
-        else:
-            dense = sample_to_show_holes(mesh, self.finger_thickness, self.noise, self.seed,
-                                         cap=self.cap)
-        if not dense.shows_finger_holes:
-            log.warning("sampled %s", dense.why)
-        return dense
-
-
-def _sampled(sample: _Sampler, mesh: trimesh.Trimesh, kind: str, spec: str, scale: float,
+def _sampled(sample, mesh: trimesh.Trimesh, kind: str, spec: str, scale: float,
              units: str = "m", mass: float | None = None) -> ResolvedInput:
+    """The input of a mesh sampled by ``sample`` (:func:`.sampling.sample_mesh` with the
+    run's settings), warned of in one line if its cloud may miss a finger-sized hole."""
     dense = sample(mesh)
+    if not dense.shows_finger_holes:
+        log.warning("sampled %s", dense.why)
     return ResolvedInput(dense.points, mesh, kind, spec, scale, units, mass, sampling=dense.why,
                          shows_finger_holes=dense.shows_finger_holes)
 
 
-def _resolve(spec: str, sample: _Sampler, scale: float, units: str | None, package_paths,
+def _resolve(spec: str, sample, scale: float, units: str | None, package_paths,
              strict_paths: bool = False) -> ResolvedInput:
     if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
         if units not in (None, "m"):

@@ -174,6 +174,18 @@ def sample_to_show_holes(mesh: trimesh.Trimesh, finger_thickness: float, noise: 
                        _why(count, start, hole, finger_thickness, given=given, torn=torn))
 
 
+def sample_mesh(mesh: trimesh.Trimesh, finger_thickness: float = DEFAULT_FINGER_THICKNESS,
+                *, points: int | None = None, noise: float = 0.0, seed: int = 0,
+                cap: int = DENSE_POINTS_CAP) -> DenseSample:
+    """``mesh`` sampled as a run asks: exactly ``points`` points, or (None) as many as the
+    resolution rule asks for a finger of ``finger_thickness`` (:func:`sample_to_show_holes`,
+    at most ``cap``); either way with the verdict on the finger-sized holes."""
+    given = points is not None
+    return sample_to_show_holes(mesh, finger_thickness, noise, seed,
+                                start=points if given else DEFAULT_POINTS, cap=cap,
+                                given=given)
+
+
 #: A complex with more classes of H1 than this is torn everywhere, not showing holes (the
 #: densest finger-sized sets have tens: a spoked wheel 25, a chair 7).
 TORN_CLASSES = 200

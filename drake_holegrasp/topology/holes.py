@@ -11,9 +11,10 @@ local spacing; the radius itself says whether a finger fits.
 
 A disc can also be empty because it lies inside the solid: the meridian of a thick tube whose
 sampled shell did not close (a tear elsewhere lets the tube's inside count as outside). Such a
-disc is capped: a line through its emptiest point along the disc's normal meets the sampled
-surface on both sides, as a line through a hole does not (it leaves the object's bounds on one
-side at least). Such a loop is a tear too (``HoleEvidence.enclosed``).
+disc is capped: a line through its emptiest point, the one near the disc's normal that keeps
+clearest of the cloud, meets the sampled surface on both sides, as a line through a hole does
+not (it leaves the object's bounds on one side at least). Such a loop is a tear too
+(``HoleEvidence.enclosed``).
 """
 
 from __future__ import annotations
@@ -83,13 +84,10 @@ def spanning_fan_samples(loop_points: np.ndarray, num: int,
     centre = ((a + b) / 2 * seg[:, None]).sum(axis=0) / seg.sum()
     if not np.linalg.norm(np.cross(a - centre, b - centre), axis=1).sum() > 0:
         return np.repeat(centre[None], num, axis=0)
-    fan = _fan(len(a))
-    return sample_triangles(np.vstack([centre, a]), fan, num, rng)[0]
-
-
-def _fan(k: int) -> np.ndarray:
-    return np.stack([np.zeros(k, dtype=np.int64), 1 + np.arange(k), 1 + (np.arange(k) + 1) % k],
+    k = len(a)
+    fan = np.stack([np.zeros(k, dtype=np.int64), 1 + np.arange(k), 1 + (np.arange(k) + 1) % k],
                    axis=1)
+    return sample_triangles(np.vstack([centre, a]), fan, num, rng)[0]
 
 
 def disc_normal(loop_points: np.ndarray) -> np.ndarray:
