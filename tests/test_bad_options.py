@@ -38,6 +38,8 @@ CASES = [
     ["hypotheses", "torus", "--out", "{tmp}/h", "--workers", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--record-best", "-1"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--max-hypotheses", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--force-closure-budget", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--force-closure-budget", "1.5"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "5", "--workers", "1"],
     ["batch", "{tmp}/nothing/*.obj", "--out", "{tmp}/b"],

@@ -56,6 +56,7 @@ def test_procedure1_on_a_torus(serial_run):
         assert r.phase == "DONE" and len(r.linking) == 2
         assert r.start_pose and r.final_state and r.wall_time > 0
     assert max(r.max_linking for r in result.simulated) >= 1.0
+    assert result.grip is None  # a linked grasp: no force-closure search
     doc = json.loads((out / "hypotheses.json").read_text())
     assert len(doc["hypotheses"]) == len(result.records)
     # the scale the loops were found at, and what it cannot show, against the finger

@@ -240,6 +240,23 @@ def _best_line(best, full_load: float) -> str:
             f"best-ranked is {best.key} ({', '.join(facts)})")
 
 
+def _grip_line(grip) -> str:
+    """The force-closure grip in one line (an object with no linked grasp)."""
+    search = grip.grip
+    spent = (f"{search['attempts']} attempt(s), {search['simulated_time']:.1f} simulated s "
+             f"of {search['budget']:g}")
+    if not grip.simulated:
+        return f"no linked grasp, and no force-closure grip: {grip.reason}"
+    facts = [f"epsilon {search['epsilon']:.3f}"
+             + (" (not in force closure)" if search["epsilon"] <= 0 else ""),
+             f"spread {search['spread_deg']:.0f} deg"]
+    if grip.validation:
+        facts += [f"{'held' if r.held else 'not held'} by {name}"
+                  for name, r in grip.validation.items()]
+    return (f"no linked grasp: force-closure grip {grip.key} ({', '.join(facts)}; not a "
+            f"cage), from {spent}")
+
+
 def cmd_hypotheses(args: argparse.Namespace) -> int:
     """``holegrasp hypotheses``: Procedure 1 on one input, ranked, with its recordings and index
     page."""
@@ -265,6 +282,9 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     top = ranked(sims)[:1]
     if top:
         print(_best_line(top[0], config.test.validation.escape_max_load))
+    if result.grip is not None:
+        print(_grip_line(result.grip))
+    if top or (result.grip is not None and result.grip.simulated):
         print(f"wrote {out / 'grasps.json'} and grasps.yaml: the grasps for a robot, in rank "
               "order")
     if args.record_best:

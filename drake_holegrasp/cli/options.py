@@ -150,6 +150,8 @@ PROCEDURE1_FLAGS = {
     "retry_failed": ("retry_failed", lambda a: a.retry_failed),
     "finish": ("finish", lambda a: a.finish),
     "score": ("no_score", lambda a: not a.no_score),
+    "force_closure": ("no_force_closure", lambda a: not a.no_force_closure),
+    "force_closure_budget": ("force_closure_budget", lambda a: a.force_closure_budget),
 }
 
 
@@ -324,5 +326,12 @@ def add_procedure1_args(p: argparse.ArgumentParser) -> None:
                    help="also run the pick test on every final grasp (needs --table): lift "
                    "20 cm from the table, hold 2 s, shake; fails if the object moves 2 cm "
                    "in the hand")
+    p.add_argument("--no-force-closure", action="store_true",
+                   help="give an object with no linked grasp nothing (by default it gets "
+                   "the best force-closure grip of a GraspIt!-style search, marked "
+                   "kind: force-closure, never counted as a cage)")
+    p.add_argument("--force-closure-budget", type=positive_number, default=30.0,
+                   metavar="S", help="simulated seconds the force-closure search spends "
+                   "(default 30; at least 3, one grasp)")
     add_finish_args(p)
     add_engine_args(p)

@@ -20,6 +20,8 @@ def hold_rank(record: HypothesisRecord) -> tuple[float, float]:
 
 def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
     """The simulated records (``max_linking`` set), most likely to hold first
-    (:func:`hold_rank`)."""
-    return sorted((r for r in records if r.max_linking is not None), key=hold_rank,
+    (:func:`hold_rank`); a force-closure grip after every caging hypothesis (it is no
+    cage). Anything with ``load_g`` and ``max_linking`` can be ranked (a table's rows)."""
+    return sorted((r for r in records if r.max_linking is not None),
+                  key=lambda r: (not getattr(r, "is_grip", False), *hold_rank(r)),
                   reverse=True)

@@ -18,6 +18,9 @@ from .results import CageTest, Outcome, ProtocolResult
 
 #: A record's key: loop and segment ("---" for a loop the hand-size rule rejected).
 KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)")
+#: The kind and key of the one record that is not a caging hypothesis: the force-closure
+#: grip of an object with no linked grasp (procedure1.grip).
+FORCE_CLOSURE, FORCE_CLOSURE_KEY = "force-closure", "FC"
 #: No grasp links its loop more: a control curve has 7 straight segments, and a straight
 #: segment's Gauss integral with a closed loop is below 1 in magnitude.
 MAX_LINKING = 7.0
@@ -158,6 +161,10 @@ class HypothesisRecord:
         grasp_sim_time: simulated seconds of every finish tried.
         cage: the reference cage test (``--cage``), None if not run.
         validation: the benchmark's protocols by name, None if not run.
+        kind: None for a caging hypothesis (every record before the grip), FORCE_CLOSURE
+            for the force-closure grip (key FORCE_CLOSURE_KEY), never counted as a cage.
+        grip: the grip search's summary (its epsilon, pre-shape, attempts, budget, seed);
+            None for a hypothesis.
         extra: fields this version does not know (kept, written back after the known ones).
         layout: the fields of the JSON it was read from, in their order (None: built here),
             so that a record read back writes the same JSON.
@@ -196,6 +203,8 @@ class HypothesisRecord:
     grasp_sim_time: float | None = None
     cage: CageTest | None = None
     validation: dict[str, ProtocolResult] | None = None
+    kind: str | None = None
+    grip: dict | None = None
     extra: dict = field(default_factory=dict)
     layout: tuple[str, ...] | None = field(default=None, repr=False, compare=False)
 
@@ -220,8 +229,15 @@ class HypothesisRecord:
         return None if self.cage is None else self.cage.caged_with_friction
 
     def held(self, protocol: str) -> bool:
-        """Whether the grasp held under a validation protocol ("cage", "dexgraspbench")."""
-        return bool(self.validation and self.validation[protocol].held)
+        """Whether the grasp held under a validation protocol ("cage", "dexgraspbench");
+        False where that protocol was not run (a force-closure grip has no cage test)."""
+        return bool(self.validation and protocol in self.validation
+                    and self.validation[protocol].held)
+
+    @property
+    def is_grip(self) -> bool:
+        """The force-closure grip, not a caging hypothesis."""
+        return self.kind == FORCE_CLOSURE
 
     @property
     def spent_sim_time(self) -> float:
@@ -246,7 +262,10 @@ class HypothesisRecord:
         Empty for every record Procedure 1 writes."""
         out = []
         match = KEY_PATTERN.fullmatch(self.key) if isinstance(self.key, str) else None
-        if match is None:
+        if self.is_grip or self.key == FORCE_CLOSURE_KEY:
+            if self.key != FORCE_CLOSURE_KEY or not self.is_grip:
+                out.append(f"a force-closure grip is keyed {FORCE_CLOSURE_KEY}, and only it")
+        elif match is None:
             out.append(f"key {self.key!r} is not LxxSyyy")
         elif (int(match["loop"]) != self.loop
               or (None if match["segment"] == "---" else int(match["segment"])) != self.segment):
@@ -302,7 +321,8 @@ class HypothesisRecord:
             head = ("key", "loop", "segment", "accepted", "reason")
             return head + (("start_pose",) if self.start_pose is not None else ())
         tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
-                                  "cage", "validation") if getattr(self, name) is not None]
+                                  "cage", "validation", "kind", "grip")
+                if getattr(self, name) is not None]
         return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
 
     def _json_value(self, name: str):

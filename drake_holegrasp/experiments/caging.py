@@ -115,7 +115,19 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
     row["score_sim_s"] = float(sum(r.escape_load.simulated_time if r.escape_load else 0.0
                                    for r in sim))
     row["first_hold"] = first_hold(sim, result.timings.get("plan", 0.0))
+    if result.grip is not None:
+        row["grip"] = grip_row(result.grip)
     return row
+
+
+def grip_row(grip: HypothesisRecord) -> dict:
+    """What a benchmark row says of an object's force-closure grip (no cage)."""
+    search = grip.grip or {}
+    return {"key": grip.key, "simulated": grip.simulated, "reason": grip.reason,
+            "epsilon": search.get("epsilon"), "attempts": search.get("attempts"),
+            "sim_s": search.get("simulated_time"), "wall_s": search.get("wall_time"),
+            "max_linking": grip.max_linking,
+            "held": {name: r.held for name, r in (grip.validation or {}).items()}}
 
 
 def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None:
@@ -205,7 +217,7 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                 continue
             rows[p.name] = object_row(p.name, p.obj, result, None, mass=p.mass)
             rows[p.name]["points"] = len(p.points)
-            if record and result.simulated:
+            if record and (result.simulated or (result.grip and result.grip.simulated)):
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in
                     record_best(p.points, p.mesh, result, out / p.name, count=1,

@@ -58,6 +58,7 @@ def pooled(rows: list[dict]) -> dict:
                             "share": _share(sum(linked), len(linked))}
     out["auroc"] = score_aurocs(done)
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
+    out["grip"] = grip_figures(done, n_obj)
     firsts = [r["first_hold"] for r in done if r.get("first_hold")]
     out["first_hold"] = {"objects": len(firsts),
                          "median_wall_s": float(np.median([f["wall_s"] for f in firsts]))
@@ -65,6 +66,21 @@ def pooled(rows: list[dict]) -> dict:
                          "median_sim_s": float(np.median([f["sim_s"] for f in firsts]))
                          if firsts else None}
     return out
+
+
+def grip_figures(done: list[dict], n_obj: int) -> dict:
+    """The force-closure grips of the objects with no linked grasp: how many, how many hold
+    DexGraspBench's test, and DexGraspBench's solved share with them counted where no caging
+    grasp was (they never count for the cage test)."""
+    grips = [r["grip"] for r in done if r.get("grip")]
+    held = sum(1 for g in grips if g["held"].get("dexgraspbench"))
+    solved = sum(1 for r in done if r.get("dexgraspbench", {}).get("solved")
+                 or (r.get("grip") or {}).get("held", {}).get("dexgraspbench"))
+    return {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
+            "dexgraspbench_held": held,
+            "dexgraspbench_solved_with_grips": solved,
+            "dexgraspbench_solved_with_grips_share": _share(solved, n_obj),
+            "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None}
 
 
 def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
@@ -167,6 +183,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"{_pct(summary['gli_precision']['share'])}.", "",
              *_auroc_lines(summary["auroc"]), "",
              *_first_hold_lines(summary["first_hold"]),
+             *_grip_lines(summary["grip"]),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in protocols_of(rows)) + ".", "",
@@ -189,6 +206,19 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _grip_lines(grip: dict) -> list[str]:
+    """The report's line on the force-closure grips (never counted as cages)."""
+    if not grip["objects"]:
+        return []
+    return [f"Objects with no linked grasp get the force-closure grip of a GraspIt!-style "
+            f"search (`kind: force-closure`, never counted as a cage): {grip['objects']} "
+            f"objects, {grip['simulated']} with a grip (median "
+            f"{grip['median_sim_s']:.1f} simulated s of search); it holds DexGraspBench's "
+            f"test on {grip['dexgraspbench_held']}. DexGraspBench solved with them: "
+            f"{_pct(grip['dexgraspbench_solved_with_grips_share'])} (the cage column "
+            "above never counts them).", ""]
 
 
 def _first_hold_lines(first: dict) -> list[str]:
@@ -245,10 +275,16 @@ def _object_lines(out: Path, rows: list[dict]) -> list[str]:
         thumb = f"![](thumbnails/{r['object']}.png)" if (
             out / "thumbnails" / f"{r['object']}.png").exists() else ""
         if r["status"] != "done" or not r["simulated"]:
+            grip = r.get("grip")
+            why = r.get("why_nothing") if not grip else (
+                f"{r.get('why_nothing')}; force-closure grip "
+                + ("none" if not grip["simulated"] else
+                   f"epsilon {grip['epsilon']:.3f}, DGB "
+                   f"{'held' if grip['held'].get('dexgraspbench') else 'not held'}"))
             lines.append(f"| {thumb} | {r['object']} | {r['package']} | {r['kind']} "
                          f"| {r['genus_voxel']} | {r.get('points', '-')} | {r.get('loops', '-')} "
                          f"| {r.get('initial_poses', '-')} | {r.get('rejected', '-')} | 0 "
-                         f"| nothing simulated: {r.get('why_nothing')} | | |"
+                         f"| nothing simulated: {why} | | |"
                          + (" |" if pick else ""))
             continue
         cells = [f"{'yes' if r[p]['solved'] else 'no'} / {'yes' if r[p]['any'] else 'no'} / "

@@ -1,4 +1,5 @@
-"""A fair GraspIt!-style baseline: a grasp planner that searches, with no topology.
+"""A fair GraspIt!-style baseline: a grasp planner that searches, with no topology (the
+search of Procedure 1's force-closure grip, ``procedure1.grip``, run as a baseline).
 
 Per object, sampled attempts until the simulated time the topological pipeline spent on
 that object is used up (the same budget): each attempt draws a surface point of the
@@ -19,66 +20,32 @@ from __future__ import annotations
 import json
 import logging
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import trimesh
-from pydrake.math import RigidTransform, RotationMatrix
 from tqdm import tqdm
 
-from ..config import GraspConfig, straight_finish
-from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon, object_centre_and_radius
-from ..grasping.sampled_grasps import sampled_start_pose
-from ..hand.layout import palm_height
+from ..config import GraspConfig
+from ..grasping.grasp_quality import DEFAULT_FRICTION, object_centre_and_radius
 from ..objects.cache import write_atomically
-from ..topology.linking import gauss_linking
+from ..procedure1.grip import (
+    PRESHAPE_SPREADS,
+    STANDOFF,
+    attempt_grasp,
+    grip_config,
+    grip_rank,
+    loop_linking,
+)
 
 log = logging.getLogger(__name__)
-
-#: The Barrett pre-shapes the planner draws from: spread angles (rad), fingers open.
-PRESHAPE_SPREADS = (0.0, np.pi / 4, np.pi / 2)
-#: Palm-to-surface distance of a sampled start (m): the approach is short, as GraspIt!'s
-#: planner starts the hand near the object.
-STANDOFF = 0.08
-MAX_REDRAWS = 50  # per attempt, for a start whose open hand is clear of the object
-
-
-def graspit_config(config: GraspConfig, spread: float) -> GraspConfig:
-    """The planner's grasp run for one pre-shape: the straight approach-and-close of
-    ``config`` from an open hand at ``spread``."""
-    straight = straight_finish(config)
-    return replace(straight, controller=replace(straight.controller, preshape_spread=spread),
-                   auto_grasp=replace(straight.auto_grasp, max_travel=STANDOFF + 0.1))
-
-
-def _clear_start(g, X_WS: RigidTransform, p0: np.ndarray, scratch) -> bool:
-    """Whether the open hand at its start pose is clear of the object."""
-    hand = g.scene.hand
-    hand.set_start(scratch, X_WS)
-    hand.set_positions(scratch, p0)
-    kin = hand.kinematics(scratch)
-    dist, _ = g.distance.evaluate(kin.samples)
-    return bool((dist - kin.sample_radius).min() > 0.0)
-
-
-def _draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, p0: np.ndarray, scratch):
-    """A start pose whose open hand is clear of the object, or None after MAX_REDRAWS."""
-    for _ in range(MAX_REDRAWS):
-        point, face = trimesh.sample.sample_surface(mesh, 1, seed=rng)
-        start = sampled_start_pose(point[0], mesh.face_normals[face[0]], palm_height(),
-                                   STANDOFF, rng=rng)
-        X_WS = RigidTransform(RotationMatrix(start.rotation), start.base_position)
-        if _clear_start(g, X_WS, p0, scratch):
-            return start
-    return None
 
 
 def linking_with_loops(g, result, loops: list[np.ndarray], scratch) -> list[float]:
     """Max abs(GLI) of the final hand's control curves with each loop (the judge's)."""
     g.scene.hand.set_final_grasp(scratch, result)
-    curves = g.scene.hand.control_curves(scratch)
-    return [max(abs(gauss_linking(c, loop, False, True)) for c in curves) for loop in loops]
+    return [float(v) for v in np.abs(loop_linking(g.scene.hand.control_curves(scratch),
+                                                  loops)).max(axis=1)]
 
 
 def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float,
@@ -96,14 +63,13 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
         linking with each loop), ``best`` (index), ``simulated_time``, ``wall_time``.
     """
     from ..diagrams.grasp_diagram import build_grasp_diagram
-    from ..diagrams.grasp_run import run_grasp
 
     t0 = time.perf_counter()
     config = config or GraspConfig()
     object_frame = object_centre_and_radius(mesh)
     loop_points = [lp.points for lp in loops.loops]
     diagrams = [build_grasp_diagram(points, mesh, loops=loops,
-                                    config=graspit_config(config, s), extract_loops=False)
+                                    config=grip_config(config, s), extract_loops=False)
                 for s in PRESHAPE_SPREADS]
     scratches = [g.scene.plant.CreateDefaultContext() for g in diagrams]
     attempts, spent = [], 0.0
@@ -113,13 +79,11 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
         rng = np.random.default_rng([seed, k])
         which = k % len(PRESHAPE_SPREADS)
         g, scratch = diagrams[which], scratches[which]
-        start = _draw_start(g, mesh, rng, g.config.controller.initial_state(), scratch)
-        if start is None:
+        result, eps = attempt_grasp(g, mesh, rng, scratch, object_frame=object_frame, mu=mu)
+        if result is None:
             attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which], "start": None,
                              "sim_time": 0.0, "epsilon": 0.0})
             continue
-        result = run_grasp(g, 0, 0, start=start)
-        eps = grasp_epsilon(mesh, result.contact_points, mu, object_frame)
         links = linking_with_loops(g, result, loop_points, scratch)
         attempts.append({"attempt": k, "spread": PRESHAPE_SPREADS[which],
                          "epsilon": eps, "linking": links, "result": result.to_json(),
@@ -131,8 +95,8 @@ def plan_graspit(points: np.ndarray, mesh: trimesh.Trimesh, loops, budget: float
         g.release()
     scored = [a for a in attempts if "result" in a]
     # Ties (most often no force closure at all, epsilon 0) go to more contact patches.
-    best = max(range(len(scored)), key=lambda i: (
-        scored[i]["epsilon"], len(scored[i]["result"]["contact_points"]))) if scored else None
+    best = max(range(len(scored)), key=lambda i: grip_rank(
+        scored[i]["epsilon"], scored[i]["result"]["contact_points"])) if scored else None
     return {"attempts": attempts, "best": None if best is None else scored[best]["attempt"],
             "budget": budget, "simulated_time": spent, "friction": mu,
             "preshape_spreads": list(PRESHAPE_SPREADS), "standoff": STANDOFF,

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 from ..config import FINISHES, GraspConfig
-from ..errors import check_setting
+from ..errors import SettingError, check_setting
 from ..evaluation.protocols import ValidationParams
 from ..objects.mass import DEFAULT_DENSITY
 
@@ -72,6 +72,44 @@ class RunSettings:
         check_setting("retry_failed", self.retry_failed, flag=True)
 
 
+#: The smallest force-closure search budget that runs a grasp (simulated s): the open hand's
+#: approach from its standoff and the close take about 3 s (one attempt of the search).
+SMALLEST_GRIP_BUDGET = 3.0
+
+
+@dataclass(frozen=True)
+class GripSettings:
+    """The force-closure grip: what Procedure 1 gives an object it finds no cage on.
+
+    When no simulated grasp links a loop (max GLI below ``topology.linking.LINKED_GLI``:
+    no loop, no loop the hand-size rule keeps, every approach obstructed, or no grasp
+    that wraps), a GraspIt!-style search runs (``procedure1.grip``): sampled approaches of
+    the open hand in each of the three Barrett pre-shapes, each closed by the auto-grasp and
+    scored by the Ferrari-Canny epsilon of its contacts. Its best grasp is the run's
+    ``force_closure`` record (``kind: force-closure``), never counted as a cage.
+
+    Attributes:
+        force_closure: run the search when there is no linked grasp.
+        force_closure_budget: simulated seconds the search spends (split evenly over the
+            pre-shapes); at least SMALLEST_GRIP_BUDGET.
+        force_closure_seed: the search's seed (each attempt's generator is seeded from it).
+    """
+
+    force_closure: bool = True
+    force_closure_budget: float = 30.0
+    force_closure_seed: int = 0
+
+    def __post_init__(self):
+        check_setting("force_closure", self.force_closure, flag=True)
+        check_setting("force_closure_budget", self.force_closure_budget, minimum=0,
+                      above=True)
+        if self.force_closure_budget < SMALLEST_GRIP_BUDGET:
+            raise SettingError(
+                f"force_closure_budget {self.force_closure_budget:g} s is too small for one "
+                f"grasp: give at least {SMALLEST_GRIP_BUDGET:g} simulated seconds")
+        check_setting("force_closure_seed", self.force_closure_seed, minimum=0, integer=True)
+
+
 @dataclass(frozen=True)
 class Procedure1Config:
     """Parameters of Procedure 1, all recorded in the outputs.
@@ -88,12 +126,14 @@ class Procedure1Config:
             configured grasp alone, as the paper runs it.
         test: the physics tests.
         run: the run's limits.
+        grip: the force-closure grip of an object with no linked grasp.
     """
 
     grasp: GraspConfig = field(default_factory=GraspConfig, metadata={"group": True})
     finish: str = "best-of"
     test: PhysicsTests = field(default_factory=PhysicsTests, metadata={"group": True})
     run: RunSettings = field(default_factory=RunSettings, metadata={"group": True})
+    grip: GripSettings = field(default_factory=GripSettings, metadata={"group": True})
 
     def __post_init__(self):
         if self.finish not in FINISHES:

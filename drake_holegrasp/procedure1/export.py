@@ -18,6 +18,7 @@ from ..evaluation.records import HypothesisRecord
 from ..objects.cache import array_digest, write_atomically
 from ..provenance import provenance
 from .config import Procedure1Config
+from .grip import grip_config
 
 GRASPS_JSON, GRASPS_YAML = "grasps.json", "grasps.yaml"
 OBJECT_FRAME = ("the input file's frame after --units and --scale (m); the object rests at "
@@ -38,8 +39,10 @@ def object_doc(name: str, mesh: trimesh.Trimesh) -> dict:
 
 def grasp_quality(record: HypothesisRecord) -> dict:
     """What the record says of how well the grasp holds."""
-    out = {"max_linking": record.max_linking, "escape_load_g": record.load_g,
-           "finish": record.finish}
+    out = {"kind": record.kind or "cage", "max_linking": record.max_linking,
+           "escape_load_g": record.load_g, "finish": record.finish}
+    if record.grip is not None:
+        out["epsilon"] = record.grip["epsilon"]
     if record.cage is not None:
         out["caged_without_friction"] = record.caged_without_friction
         out["caged_with_friction"] = record.caged_with_friction
@@ -55,8 +58,12 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
 
     grasps = []
     for rank, r in enumerate(ranked([r for r in records if r.simulated]), 1):
-        grasp_config = straight_finish(config.grasp) if r.finish == "straight" \
-            else config.grasp
+        if r.is_grip:
+            grasp_config = grip_config(config.grasp, np.deg2rad(r.grip["spread_deg"]))
+        elif r.finish == "straight":
+            grasp_config = straight_finish(config.grasp)
+        else:
+            grasp_config = config.grasp
         exported = export_grasp(r, p_start=grasp_config.controller.initial_state())
         del exported["hand"]  # one hand for every grasp: said once, at the top
         grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,

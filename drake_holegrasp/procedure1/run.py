@@ -26,17 +26,19 @@ from tqdm import tqdm
 from ..config import check_table, straight_finish
 from ..errors import SettingError
 from ..evaluation.ranking import ranked
-from ..evaluation.records import HypothesisRecord, LoopRecord
+from ..evaluation.records import FORCE_CLOSURE_KEY, HypothesisRecord, LoopRecord
 from ..grasping.hypotheses import hypothesis_key
 from ..objects.cache import write_atomically
 from ..provenance import provenance
 from ..runs.executors import Executor, TaskFailure, closed_after, make_executor
 from ..runs.folder import run_setup
 from ..runs.store import RunStore
+from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
 from .export import write_grasps
+from .grip import PRESHAPE_SPREADS, grip_record, record_grip
 from .plan import Procedure1Plan, Task, plan_procedure1
-from .worker import WorkerSetup, init_worker, run_hypothesis
+from .worker import WorkerSetup, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
 
@@ -50,7 +52,7 @@ CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish"
               "escape_load_g", "max_linking", "linking_1",
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
-              "caged_without_friction", "caged_with_friction")
+              "caged_without_friction", "caged_with_friction", "kind")
 
 
 def failure_record(loop: int, segment: int, failure: TaskFailure) -> HypothesisRecord:
@@ -73,6 +75,8 @@ class Procedure1Result:
         resolution: the complex's scale against the finger (grasping.hypotheses.
             HoleResolution, JSON-ready).
         not_run: accepted hypotheses the run left out (``max_hypotheses``).
+        grip: the force-closure grip (procedure1.grip), when no grasp was linked and the
+            config asks for it; never one of ``records``, never a cage.
     """
 
     records: list[HypothesisRecord]
@@ -82,6 +86,7 @@ class Procedure1Result:
     loop_set: object = None
     resolution: dict | None = None
     not_run: int = 0
+    grip: HypothesisRecord | None = None
 
     def why_nothing(self) -> str | None:
         """Why no grasp was simulated, in words (None if one was): no loop, no loop a hand
@@ -171,9 +176,12 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
         try:
             done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
                                    config.run.hypothesis_timeout)
+            hypotheses = [done[_task_key(t)] for t in tasks]
+            grip = (_force_closure_grip(store, executor, initargs, config, label)
+                    if needs_grip(hypotheses, config) else None)
         finally:
             store.export()
-    records = plan.records + [done[_task_key(t)] for t in tasks]
+    records = plan.records + hypotheses
     records.sort(key=lambda r: (r.loop, -1 if r.segment is None else r.segment))
     loop_docs = [LoopRecord(v.loop, v.length, v.accepted, v.graspable,
                             (loops.loops[v.loop].hole.to_json()
@@ -184,10 +192,53 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None,
-                              not_run=plan.not_run)
+                              not_run=plan.not_run, grip=grip)
     write_results(out, result, config)
-    write_grasps(out, result.records, config, mesh, label=label)
+    write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
+                 label=label)
     return result
+
+
+def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
+    """Whether a run gives its object the force-closure grip: the config asks for it and no
+    simulated grasp links a loop (max GLI below LINKED_GLI)."""
+    return config.grip.force_closure and not any(
+        r.simulated and r.max_linking >= LINKED_GLI for r in hypotheses)
+
+
+def _force_closure_grip(store: RunStore, executor: Executor, initargs,
+                        config: Procedure1Config, label: str) -> HypothesisRecord:
+    """The object's force-closure grip: the stored one if it was searched with this budget
+    and seed, else a new search (one task per pre-shape, each a third of the budget), its
+    best judged by the run's tests and stored."""
+    settings = config.grip
+    stored = store.records().get(FORCE_CLOSURE_KEY)
+    if stored is not None and (stored.grip or {}).get("budget") == \
+            settings.force_closure_budget and stored.grip.get("seed") == \
+            settings.force_closure_seed:
+        return stored
+    log.info("%s: no linked grasp: searching %g simulated s for a force-closure grip", label,
+             settings.force_closure_budget)
+    share = settings.force_closure_budget / len(PRESHAPE_SPREADS)
+    tasks = [(k, share, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
+    parts = []
+    for task, outcome in executor.run(search_grip, tasks, init_worker, initargs):
+        if isinstance(outcome, TaskFailure):
+            log.warning("%s: the grip search in pre-shape %d failed: %s", label, task[0],
+                        outcome.reason)
+        else:
+            parts.append(outcome)
+    parts.sort(key=lambda p: p.spread)
+    record = grip_record(parts, budget=settings.force_closure_budget,
+                         seed=settings.force_closure_seed)
+    if record.simulated and (config.test.validate or config.test.pick):
+        for _, judged in executor.run(judge_grip, [record], init_worker, initargs):
+            if isinstance(judged, TaskFailure):
+                log.warning("%s: the grip's tests failed: %s", label, judged.reason)
+            else:
+                record = judged
+    store.add(record)
+    return record
 
 
 def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, initargs,
@@ -243,7 +294,7 @@ def _csv_row(r: HypothesisRecord) -> dict:
             "controller_iterations": r.controller_iterations,
             "sim_time": r.sim_time, "wall_time": r.wall_time,
             "caged_without_friction": r.caged_without_friction,
-            "caged_with_friction": r.caged_with_friction}
+            "caged_with_friction": r.caged_with_friction, "kind": r.kind or "cage"}
 
 
 def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
@@ -252,12 +303,14 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
            "betti": list(result.betti), "resolution": result.resolution,
            "loops": [lp.to_json() for lp in result.loops],
            "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
+    if result.grip is not None:
+        doc["force_closure"] = result.grip.to_json()
     # Replaced atomically: a crash or a full disk leaves the last complete files.
     write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))
     table = io.StringIO(newline="")
     writer = csv.DictWriter(table, CSV_FIELDS)
     writer.writeheader()
-    for r in result.records:
+    for r in result.records + ([result.grip] if result.grip is not None else []):
         writer.writerow(_csv_row(r))
     write_atomically(out / "hypotheses.csv", table.getvalue())
 
@@ -265,9 +318,10 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
 def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int = 3,
                 config: Procedure1Config | None = None) -> list[Path]:
     """Re-run the ``count`` best-ranked hypotheses
-    (:func:`~drake_holegrasp.evaluation.ranking.ranked`) with a Meshcat recording and a plot
-    of the run over time (``best_KEY.html``, ``best_KEY.png``), on the loops, approaches and
-    finishes Procedure 1 ran them with. Returns the recordings' paths."""
+    (:func:`~drake_holegrasp.evaluation.ranking.ranked`), and the force-closure grip if the
+    run has one, with a Meshcat recording and a plot of the run over time (``best_KEY.html``,
+    ``best_KEY.png``), on the loops, approaches and finishes Procedure 1 ran them with.
+    Returns the recordings' paths."""
     from ..diagrams.grasp_run import grasp_object
     from ..reports.report import trace_plot
 
@@ -287,5 +341,14 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
         if abs(rerun.max_linking - r.max_linking) > 1e-6:
             log.warning("the recording of %s does not replay its record: max GLI %.4f, "
                         "recorded %.4f", r.key, rerun.max_linking, r.max_linking)
+        paths.append(path)
+    grip = result.grip
+    if count and grip is not None and grip.simulated:
+        path = out / f"best_{grip.key}.html"
+        rerun = record_grip(points, mesh, grip, loops, path, config=config.grasp)
+        trace_plot(rerun.traces, path.with_suffix(".png"),
+                   f"{grip.key}: force-closure grip, epsilon {grip.grip['epsilon']:.3f}")
+        if rerun.final_state != grip.final_state:
+            log.warning("the recording of the force-closure grip does not replay its record")
         paths.append(path)
     return paths

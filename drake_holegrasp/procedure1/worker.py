@@ -6,6 +6,7 @@ validations). The executors call :func:`init_worker` once per object and
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,16 @@ from ..evaluation.ranking import hold_rank
 from ..evaluation.records import AlternativeFinish, EscapeLoad, HypothesisRecord
 from ..evaluation.results import ProtocolResult
 from ..grasping.hypotheses import hypothesis_key
+from .grip import (
+    MAX_BLOCKED,
+    PRESHAPE_SPREADS,
+    SpreadSearch,
+    attempt_grasp,
+    girth_loops,
+    grip_config,
+    grip_rank,
+    loop_linking,
+)
 
 _WORKER: dict = {}
 
@@ -153,3 +164,76 @@ def _validate(held) -> dict[str, ProtocolResult]:
         rule = w["config"].test.validation.rule
         w["protocols"] = (rule(cage_protocol(_tester().mass)), rule(dexgraspbench_protocol()))
     return _tester().run_all(w["protocols"], held)
+
+
+# -- the force-closure grip (procedure1.grip) ------------------------------------------
+def _grip_diagram(spread_index: int):
+    """(diagram, a scratch plant context) of this object's grip search in one pre-shape,
+    built once and reused; an object with no loop measures linking against its girth."""
+    from ..diagrams.grasp_diagram import build_grasp_diagram
+
+    w = _WORKER
+    key = f"diagram_grip_{spread_index}"
+    if key not in w:
+        loops = w["loops"] if w["loops"].loops else girth_loops(w["mesh"])
+        config = grip_config(w["config"].grasp, PRESHAPE_SPREADS[spread_index])
+        w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=loops, config=config,
+                                     extract_loops=False)
+        w[f"scratch_grip_{spread_index}"] = w[key].scene.plant.CreateDefaultContext()
+    return w[key], w[f"scratch_grip_{spread_index}"]
+
+
+def search_grip(task: tuple[int, float, int]) -> SpreadSearch:
+    """One pre-shape's part of the grip search on this worker's object: sampled attempts
+    until ``budget`` simulated seconds are spent. ``task``: (pre-shape index, budget, seed);
+    attempt k's generator is seeded (seed, pre-shape, k), so the search does not depend on
+    the number of workers."""
+    from ..grasping.grasp_quality import object_centre_and_radius
+
+    spread_index, budget, seed = task
+    t0 = time.perf_counter()
+    w = _WORKER
+    g, scratch = _grip_diagram(spread_index)
+    part = SpreadSearch(PRESHAPE_SPREADS[spread_index])
+    centre = object_centre_and_radius(w["mesh"])
+    blocked_in_a_row = 0
+    while part.simulated_time < budget and blocked_in_a_row < MAX_BLOCKED:
+        rng = np.random.default_rng([seed, spread_index, part.attempts])
+        result, epsilon = attempt_grasp(g, w["mesh"], rng, scratch, object_frame=centre)
+        part.attempts += 1
+        if result is None:
+            part.blocked, blocked_in_a_row = part.blocked + 1, blocked_in_a_row + 1
+            continue
+        blocked_in_a_row = 0
+        part.simulated_time += result.sim_time
+        part.with_force_closure += int(epsilon > 0)
+        if part.best is None or grip_rank(epsilon, result.contact_points) > \
+                grip_rank(part.epsilon, part.best.contact_points):
+            part.best, part.epsilon = result, epsilon
+    if part.best is not None and w["loops"].loops:
+        g.scene.hand.set_final_grasp(scratch, part.best)
+        part.linking = loop_linking(g.scene.hand.control_curves(scratch),
+                                    [lp.points for lp in w["loops"].loops])
+    part.wall_time = time.perf_counter() - t0
+    return part
+
+
+def judge_grip(record: HypothesisRecord) -> HypothesisRecord:
+    """The run's physics tests of a force-closure grip: DexGraspBench's protocol (with
+    ``validate``) and the pick test (with ``pick``); no cage test or escape load (it is no
+    cage). Returns the record with ``validation`` set."""
+    from ..evaluation.protocols import dexgraspbench_protocol
+    from ..evaluation.tester import HeldGrasp
+
+    tests = _WORKER["config"].test
+    loop = (np.zeros((0, 3)) if record.loop is None
+            else _WORKER["loops"].loops[record.loop].points)
+    held = HeldGrasp.of(record, loop)
+    validation = {}
+    if tests.validate:
+        protocol = tests.validation.rule(dexgraspbench_protocol())
+        validation["dexgraspbench"] = _tester().run(protocol, held)
+    if tests.pick:
+        validation["pick"] = _pick(held)
+    record.validation = validation or None
+    return record

@@ -1,0 +1,169 @@
+"""The force-closure grip (issue 35 item 4): an object with no linked grasp gets the best grasp
+of a GraspIt!-style search, marked ``kind: force-closure``, never counted as a cage."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+
+from drake_holegrasp.config import override
+from drake_holegrasp.errors import SettingError
+from drake_holegrasp.evaluation.ranking import ranked
+from drake_holegrasp.evaluation.records import FORCE_CLOSURE, FORCE_CLOSURE_KEY, HypothesisRecord
+from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
+from drake_holegrasp.procedure1.config import SMALLEST_GRIP_BUDGET, GripSettings
+from drake_holegrasp.procedure1.grip import (
+    PRESHAPE_SPREADS,
+    SpreadSearch,
+    girth_loops,
+    grip_record,
+)
+from drake_holegrasp.runs.executors import ProcessExecutor
+
+BUDGET = 6.0  # two seconds a pre-shape: one attempt each
+
+
+@pytest.mark.parametrize("budget", [0.0, -1.0, 1.5, SMALLEST_GRIP_BUDGET - 1e-6])
+def test_a_budget_too_small_for_one_grasp_is_refused_with_the_smallest_useful(budget):
+    with pytest.raises(SettingError) as info:
+        GripSettings(force_closure_budget=budget)
+    message = str(info.value)
+    assert "\n" not in message and "force_closure_budget" in message
+    if budget > 0:
+        assert f"at least {SMALLEST_GRIP_BUDGET:g}" in message
+    GripSettings(force_closure_budget=SMALLEST_GRIP_BUDGET)  # the smallest is allowed
+
+
+def test_the_girth_circle_goes_round_the_object_outside_it():
+    mesh = trimesh.creation.box((0.06, 0.12, 0.2))
+    loops = girth_loops(mesh)
+    (loop,) = loops.loops
+    centre = mesh.vertices.mean(axis=0)
+    radius = np.linalg.norm(loop.points - centre, axis=1)
+    assert np.ptp(radius) < 1e-12
+    assert radius.min() > 1.9 * np.linalg.norm(mesh.vertices - centre, axis=1).max()
+    assert loop.length == pytest.approx(2 * np.pi * radius[0], rel=2e-3)  # 64 chords
+    # in the plane of the two longest axes (the box's y and z), so it rings its girth
+    normal = np.cross(loop.points[1] - loop.points[0], loop.points[2] - loop.points[0])
+    assert abs(normal[0]) == pytest.approx(np.linalg.norm(normal), rel=1e-9)
+
+
+def _grasp(epsilon: float, contacts: int):
+    """A GraspResult-like value with the fields a record takes."""
+    from drake_holegrasp.evaluation.records import GRASP_FIELDS
+
+    values = dict.fromkeys(GRASP_FIELDS)
+    values.update(loop=0, segment=0, start_pose=np.eye(4).tolist(), windings=[0.1, 0.2],
+                  gamma=[0.1, 0.2, 0.0, 0.0], linking=[0.3, 0.4], max_linking=0.4,
+                  contact_points=[[0.0, 0.0, 0.0]] * contacts, sim_time=3.0, wall_time=0.5,
+                  palm_to_target_m=0.3, approach_deg=0.0, phase="DONE")
+    return type("Grasp", (), values)()
+
+
+def test_the_record_is_the_best_attempt_of_all_pre_shapes_and_names_its_loop():
+    parts = [SpreadSearch(s, attempts=2, with_force_closure=k, simulated_time=3.1)
+             for k, s in enumerate(PRESHAPE_SPREADS)]
+    parts[0].best, parts[0].epsilon = _grasp(0.0, 9), 0.0
+    parts[1].best, parts[1].epsilon = _grasp(0.05, 2), 0.05
+    parts[1].linking = np.array([[0.1, -0.2], [0.6, -0.9]])
+    parts[2].best, parts[2].epsilon = _grasp(0.05, 1), 0.05  # a tie on epsilon: fewer contacts
+    record = grip_record(parts, budget=9.0, seed=3)
+    assert record.key == FORCE_CLOSURE_KEY and record.kind == FORCE_CLOSURE and record.is_grip
+    assert record.grip["spread_deg"] == pytest.approx(45.0) and record.grip["epsilon"] == 0.05
+    assert record.grip["attempts"] == 6 and record.grip["with_force_closure"] == 3
+    assert record.grip["simulated_time"] == pytest.approx(9.3)
+    assert record.loop == 1 and record.linking == [0.6, -0.9] and record.max_linking == 0.9
+    assert record.segment is None and record.windings is None and record.gamma is None
+    assert record.problems() == []
+    again = HypothesisRecord.from_json(json.loads(json.dumps(record.to_json())))
+    assert again == record and again.to_json() == record.to_json()
+    # on an object with no loop there is nothing to link: the linking is 0
+    parts[1].linking = None
+    assert grip_record(parts, budget=9.0, seed=3).max_linking == 0.0
+    assert grip_record(parts, budget=9.0, seed=3).loop is None
+
+
+def test_every_attempt_blocked_gives_a_record_that_says_so():
+    record = grip_record([SpreadSearch(s, attempts=5, blocked=5) for s in PRESHAPE_SPREADS],
+                         budget=9.0, seed=0)
+    assert not record.simulated and not record.accepted and record.is_grip
+    assert "15 attempt(s)" in record.reason and record.problems() == []
+
+
+def test_ranking_puts_the_grip_after_every_caging_hypothesis():
+    cage = HypothesisRecord("L00S000", 0, 0, True, max_linking=0.2)
+    grip = HypothesisRecord(FORCE_CLOSURE_KEY, None, None, True, max_linking=0.9,
+                            kind=FORCE_CLOSURE)
+    assert ranked([grip, cage]) == [cage, grip]
+
+
+@pytest.fixture(scope="module")
+def box():
+    """A box: its one loop is a short tear the hand-size rule rejects, so nothing links."""
+    mesh = trimesh.creation.box((0.06, 0.12, 0.2))
+    return trimesh.sample.sample_surface(mesh, 2000, seed=0)[0], mesh
+
+
+@pytest.fixture(scope="module")
+def box_run(box, tmp_path_factory):
+    pts, mesh = box
+    out = tmp_path_factory.mktemp("grip")
+    config = override(Procedure1Config(), force_closure_budget=BUDGET, validate=True)
+    return run_procedure1(pts, mesh, out, config=config, workers=1, progress=False), out, config
+
+
+def test_an_object_with_no_linked_grasp_gets_a_force_closure_grip(box_run):
+    result, out, _ = box_run
+    assert not result.simulated and result.why_nothing()
+    grip = result.grip
+    assert grip.simulated and grip.kind == FORCE_CLOSURE and grip not in result.records
+    # each pre-shape spends its share of the budget: at least one attempt each
+    assert grip.grip["attempts"] >= len(PRESHAPE_SPREADS)
+    assert grip.grip["simulated_time"] >= BUDGET
+    assert grip.grip["epsilon"] >= 0 and grip.fingers_in_contact is not None
+    # judged by DexGraspBench's protocol only: no cage test, no escape load, no cage count
+    assert set(grip.validation) == {"dexgraspbench"} and grip.cage is None
+    assert grip.escape_load is None and not grip.held("cage")
+    doc = json.loads((out / "hypotheses.json").read_text())
+    assert doc["force_closure"]["kind"] == FORCE_CLOSURE
+    assert all(h.get("kind") is None for h in doc["hypotheses"])
+    exported = json.loads((out / "grasps.json").read_text())["grasps"]
+    assert [g["quality"]["kind"] for g in exported] == [FORCE_CLOSURE]
+    assert exported[0]["quality"]["epsilon"] == grip.grip["epsilon"]
+    assert "caged_without_friction" not in exported[0]["quality"]
+    assert (out / "hypotheses.csv").read_text().splitlines()[-1].endswith(FORCE_CLOSURE)
+
+
+def test_a_resumed_run_reads_the_grip_back_and_two_workers_find_the_same(box, box_run,
+                                                                          tmp_path):
+    pts, mesh = box
+    result, out, config = box_run
+    again = run_procedure1(pts, mesh, out, config=config, workers=1, progress=False)
+    assert again.grip.to_json() == result.grip.to_json()  # not searched again
+    parallel = run_procedure1(pts, mesh, tmp_path / "two", config=config,
+                              executor=ProcessExecutor(2), progress=False)
+    for name in ("start_pose", "final_state", "max_linking"):
+        assert getattr(parallel.grip, name) == getattr(result.grip, name), name
+    assert parallel.grip.grip["epsilon"] == result.grip.grip["epsilon"]
+
+
+def test_no_grip_when_asked_for_none(box, tmp_path):
+    pts, mesh = box
+    config = override(Procedure1Config(), force_closure=False)
+    result = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False)
+    assert result.grip is None
+    assert "force_closure" not in json.loads((tmp_path / "hypotheses.json").read_text())
+
+
+def test_the_grips_recording_replays_its_record(box, box_run, caplog):
+    from drake_holegrasp.procedure1 import record_best
+
+    pts, mesh = box
+    result, out, config = box_run
+    paths = record_best(pts, mesh, result, out, count=1, config=config)
+    assert [p.name for p in paths] == [f"best_{FORCE_CLOSURE_KEY}.html"]
+    assert paths[0].stat().st_size > 10_000 and paths[0].with_suffix(".png").exists()
+    assert "does not replay" not in caplog.text
