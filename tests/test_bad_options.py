@@ -40,6 +40,8 @@ CASES = [
     ["hypotheses", "torus", "--out", "{tmp}/h", "--max-hypotheses", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--force-closure-budget", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--force-closure-budget", "1.5"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--search-budget", "0"],
+    ["hypotheses", "torus", "--out", "{tmp}/h", "--search-budget", "9"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "0"],
     ["hypotheses", "torus", "--out", "{tmp}/h", "--hypothesis-timeout", "5", "--workers", "1"],
     ["batch", "{tmp}/nothing/*.obj", "--out", "{tmp}/b"],

@@ -33,7 +33,8 @@ def test_procedure1_config_is_a_grasp_config_and_the_procedures_own_groups():
     grasp = cfg.grasp
     assert type(grasp) is GraspConfig and grasp.planning.clearance == 0.02
     assert cfg.run.max_hypotheses == 3 and cfg.test.cage is True
-    assert [f.name for f in fields(Procedure1Config)] == ["grasp", "finish", "test", "run", "grip"]
+    assert [f.name for f in fields(Procedure1Config)] == ["grasp", "finish", "test", "run", "grip",
+                                                         "search"]
     assert [f.name for f in fields(GraspConfig)] == ["loops", "planning", "plant", "simulation",
                                                      "scene", "controller", "auto_grasp",
                                                      "sampling"]

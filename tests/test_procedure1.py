@@ -165,7 +165,8 @@ def test_the_approach_search_grasps_pybullets_thick_torus(tmp_path, caplog):
     assert all("obstructed" in r.reason for r in paper_plan.records)
     # By default the search turns the approaches of a loop the paper leaves untried, and the
     # loop says so; the per-segment fallback plans the same tasks here.
-    config = override(Procedure1Config(), max_hypotheses=1, max_edge=0.04)
+    config = override(Procedure1Config(), max_hypotheses=1, max_edge=0.04,
+                      grasp_search=False)  # the planned hypothesis alone (no grasp search)
     searched = plan_procedure1(src.points, override(config, max_hypotheses=None))
     fallback = plan_procedure1(src.points, override(config, max_hypotheses=None,
                                                     approach_fallback=True))

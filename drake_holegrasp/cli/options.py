@@ -152,6 +152,8 @@ PROCEDURE1_FLAGS = {
     "score": ("no_score", lambda a: not a.no_score),
     "force_closure": ("no_force_closure", lambda a: not a.no_force_closure),
     "force_closure_budget": ("force_closure_budget", lambda a: a.force_closure_budget),
+    "grasp_search": ("no_grasp_search", lambda a: not a.no_grasp_search),
+    "search_budget": ("search_budget", lambda a: a.search_budget),
 }
 
 
@@ -333,5 +335,12 @@ def add_procedure1_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force-closure-budget", type=positive_number, default=30.0,
                    metavar="S", help="simulated seconds the force-closure search spends "
                    "(default 30; at least 3, one grasp)")
+    p.add_argument("--no-grasp-search", action="store_true",
+                   help="leave an object none of whose hypotheses holds as planned (by "
+                   "default they are tried again from the other quarters of their segment's "
+                   "plane until one holds the full load or --search-budget is spent)")
+    p.add_argument("--search-budget", type=positive_number, default=120.0, metavar="S",
+                   help="simulated seconds the grasp search may spend per object (default "
+                   "120; at least 10, one grasp)")
     add_finish_args(p)
     add_engine_args(p)

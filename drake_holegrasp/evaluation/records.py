@@ -16,8 +16,9 @@ from dataclasses import asdict, dataclass, field, fields
 
 from .results import CageTest, Outcome, ProtocolResult
 
-#: A record's key: loop and segment ("---" for a loop the hand-size rule rejected).
-KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)")
+#: A record's key: loop and segment ("---" for a loop the hand-size rule rejected), and for
+#: the grasp search's turned approaches the angle in degrees (grasping.hypotheses).
+KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)(?:A(?P<turned>\d{3}))?")
 #: The kind and key of the one record that is not a caging hypothesis: the force-closure
 #: grip of an object with no linked grasp (procedure1.grip).
 FORCE_CLOSURE, FORCE_CLOSURE_KEY = "force-closure", "FC"
@@ -270,6 +271,9 @@ class HypothesisRecord:
         elif (int(match["loop"]) != self.loop
               or (None if match["segment"] == "---" else int(match["segment"])) != self.segment):
             out.append(f"key {self.key} is not loop {self.loop}, segment {self.segment}")
+        elif match["turned"] is not None and self.approach_deg is not None and \
+                round(self.approach_deg) % 360 != int(match["turned"]):
+            out.append(f"key {self.key} is not its approach, {self.approach_deg:g} deg")
         for name in NON_NEGATIVE:
             value = getattr(self, name)
             if value is not None and not _finite(value, minimum=0.0):

@@ -19,6 +19,7 @@ from ..objects import make_object, sample_surface
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..procedure1 import Procedure1Config, run_procedure1
+from ..procedure1.config import PAPER_STEPS_ONLY
 from ..provenance import provenance, provenance_line
 from ..reports.report import fmt
 from ..runs.store import read_records
@@ -65,7 +66,7 @@ def controller_ablation(out: str | Path, *, objects=("chair", "scissors", "doubl
         mesh = make_object(name)
         clouds[name] = (sample_surface(mesh, points, noise, seed), mesh)
     defaults = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                       sampling=SamplingParams(points, noise, seed))
+                       sampling=SamplingParams(points, noise, seed), **PAPER_STEPS_ONLY)
     for row in rows:
         config = row_config(row, defaults)
         for name, (pts, mesh) in clouds.items():

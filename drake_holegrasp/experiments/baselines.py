@@ -34,6 +34,7 @@ from ..objects import THIRD_PARTY_OBJECTS, load_third_party, make_object, sample
 from ..objects.cache import write_atomically
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..procedure1 import Procedure1Config, run_procedure1
+from ..procedure1.config import PAPER_STEPS_ONLY
 from ..provenance import provenance, provenance_line
 from ..reports.escape_analysis import escape_lines, escaped_grasps
 from ..reports.report import box_plot, fmt, roc_plot
@@ -54,7 +55,7 @@ def method_configs(max_hypotheses: int | None, cage: bool, seed: int = 0,
     defaults) with these hypotheses, cage test and sampling; the sampled starts use
     ``seed``."""
     defaults = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                       sampling=sampling or SamplingParams())
+                       sampling=sampling or SamplingParams(), **PAPER_STEPS_ONLY)
     configs = {m: load_config(SCENARIOS, Procedure1Config, scenario_name=m, defaults=defaults)
                for m in PROCEDURE_METHODS}
     configs["sampled-power"] = override(configs["sampled-power"], start_seed=seed)

@@ -117,6 +117,8 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
     row["first_hold"] = first_hold(sim, result.timings.get("plan", 0.0))
     if result.grip is not None:
         row["grip"] = grip_row(result.grip)
+    if result.search is not None:
+        row["search"] = result.search
     return row
 
 

@@ -59,6 +59,11 @@ def pooled(rows: list[dict]) -> dict:
     out["auroc"] = score_aurocs(done)
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
     out["grip"] = grip_figures(done, n_obj)
+    searches = [r["search"] for r in done if r.get("search")]
+    out["search"] = {"objects": len(searches), "run": sum(s["run"] for s in searches),
+                     "spent_s": float(sum(s["spent"] for s in searches)),
+                     "stopped_held": sum(1 for s in searches if s["stopped"] == "held"),
+                     "budget": searches[0]["budget"] if searches else None}
     firsts = [r["first_hold"] for r in done if r.get("first_hold")]
     out["first_hold"] = {"objects": len(firsts),
                          "median_wall_s": float(np.median([f["wall_s"] for f in firsts]))
@@ -183,6 +188,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"{_pct(summary['gli_precision']['share'])}.", "",
              *_auroc_lines(summary["auroc"]), "",
              *_first_hold_lines(summary["first_hold"]),
+             *_search_lines(summary["search"]),
              *_grip_lines(summary["grip"]),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
@@ -206,6 +212,18 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _search_lines(search: dict) -> list[str]:
+    """The report's line on the grasp search (objects none of whose hypotheses held)."""
+    if not search["objects"]:
+        return []
+    return [f"The grasp search (approaches turned in the segment's plane, {search['budget']:g} "
+            f"simulated s per object at most) ran on the {search['objects']} objects none of "
+            f"whose planned hypotheses held the full escape load: {search['run']} variants, "
+            f"{search['spent_s']:.0f} simulated s in all; it found one that holds the full "
+            f"load on {search['stopped_held']}. Its variants are hypotheses like the others "
+            "(keys LxxSyyyAzzz), counted in every figure here.", ""]
 
 
 def _grip_lines(grip: dict) -> list[str]:

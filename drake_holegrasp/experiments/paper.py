@@ -29,6 +29,7 @@ from ..objects import (  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.sampling import DEFAULT_POINTS, PAPER_NOISE, SamplingParams
 from ..procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
+from ..procedure1.config import PAPER_STEPS_ONLY
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.report import (  # noqa: E402
     box_plot,
@@ -197,7 +198,7 @@ def cup_scale(out: str | Path, *, workers: int = 2, points: int = 1000, seed: in
     """Figs. 6-7: the cup at 40 %..140 %, ~1000 points, no noise. ``base``: the settings to
     start from (None: the defaults), as every experiment takes them."""
     config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                     controller=controller or ControllerParams(), finish=finish)
+                     **PAPER_STEPS_ONLY, controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(f"cup_{int(round(100 * s))}", "cup", s, points, 0.0) for s in scales]
     paper = {spec.label: {"loops": PAPER_CUP_SCALE["loops"][s],
                           "initial_poses": PAPER_CUP_SCALE["initial_poses"].get(s, "11-15"),
@@ -225,7 +226,7 @@ def five_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POI
             back from its result files, goes into the report.
     """
     config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                     controller=controller or ControllerParams(), finish=finish)
+                     **PAPER_STEPS_ONLY, controller=controller or ControllerParams(), finish=finish)
     specs = [ExperimentSpec(n, n, 1.0, points, noise) for n in objects]
     paper = {n: {"loops": PAPER_FIVE["loops"][n], "initial_poses": PAPER_FIVE["initial_poses"][n],
                  "notes": f"GLI > 1.0: {PAPER_FIVE['gli_above_1'][n]}"} for n in objects}
@@ -267,7 +268,7 @@ def real_objects(out: str | Path, *, workers: int = 2, points: int = DEFAULT_POI
     ``approach_fallback``, obstructed approaches turned in the segment's plane (see
     GraspConfig)."""
     config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                     controller=controller or ControllerParams(), finish=finish,
+                     **PAPER_STEPS_ONLY, controller=controller or ControllerParams(), finish=finish,
                      approach_fallback=approach_fallback)
     specs = [ExperimentSpec(n, n, THIRD_PARTY_OBJECTS[n].scale, points, noise, True)
              for n in objects]

@@ -23,6 +23,7 @@ from ..objects import make_object  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.shapes import cup_hole_centre  # noqa: E402
 from ..procedure1 import Procedure1Config, record_best, run_procedure1  # noqa: E402
+from ..procedure1.config import PAPER_STEPS_ONLY
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.report import cage_section, common_notes, fmt, summarise  # noqa: E402
 
@@ -84,7 +85,8 @@ def partial_view_experiment(out: str | Path, *, workers: int = 2, seed: int = 0,
                "handle_loop": handle, "variants": {}}
     for surface in PARTIAL_VIEW_SURFACES:
         config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, cage=cage,
-                         potential_surface=surface, sampling=None,  # a camera's cloud
+                         **PAPER_STEPS_ONLY, potential_surface=surface,
+                         sampling=None,  # a camera's cloud
                          controller=controller or ControllerParams(), finish=finish)
         sub = out / f"hypotheses_{surface}"
         if view.loops.loops:

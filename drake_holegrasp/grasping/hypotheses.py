@@ -125,6 +125,11 @@ def hole_resolution(max_edge: float, spacing: float, num_points: int, *,
     return HoleResolution(float(max_edge), float(spacing), smallest, visible, needed)
 
 
-def hypothesis_key(loop: int, segment: int) -> str:
-    """The stable identifier of a hypothesis, used to resume runs."""
-    return f"L{loop:02d}S{segment:03d}"
+def hypothesis_key(loop: int, segment: int, turned: float | None = None) -> str:
+    """The stable identifier of a hypothesis, used to resume runs: "LxxSyyy", or for the
+    grasp search's turned approach to a segment already tried "LxxSyyyAzzz" (``turned``:
+    the approach angle in rad, zzz its degrees in [0, 360))."""
+    key = f"L{loop:02d}S{segment:03d}"
+    if turned is None:
+        return key
+    return key + f"A{round(float(np.rad2deg(turned))) % 360:03d}"

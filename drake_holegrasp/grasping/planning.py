@@ -91,18 +91,10 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
     """
 
     def plan(i: int, approach: float) -> SegmentPlan:
-        frame = segment_frame(loop_points, i, approach)
-        start = start_pose(frame, curves_in_hand, palm_height, standoff)
-        blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
-                                     surface_triangles, clearance=clearance, footprint=footprint)
-        free = approach_clearance(frame, start.palm_centre, points)
-        below = None
-        if table is not None:
-            lowest = float((start.matrix()[:3, :3] @ np.asarray(hand_outline).T)[2].min()
-                           + start.matrix()[2, 3])
-            below = table - lowest if lowest < table else None
-        return SegmentPlan(loop, i, frame, start, blocked or below is not None, where, free,
-                           below)
+        return _plan_one(points, loop_points, loop, i, approach, surface_vertices,
+                         surface_triangles=surface_triangles, curves_in_hand=curves_in_hand,
+                         palm_height=palm_height, clearance=clearance, standoff=standoff,
+                         footprint=footprint, table=table, hand_outline=hand_outline)
 
     def freest(paper: SegmentPlan) -> SegmentPlan:
         free = [p for p in (plan(paper.segment, a) for a in FALLBACK_APPROACHES)
@@ -114,6 +106,35 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
     if approach_fallback or (approach_search and every_blocked):
         plans = [freest(p) if p.obstructed else p for p in plans]
     return plans
+
+
+def plan_approaches(points: np.ndarray, loop_points: np.ndarray, loop: int,
+                    surface_vertices: np.ndarray, *, pairs: list[tuple[int, float]],
+                    **options) -> list[SegmentPlan]:
+    """The plan of each (segment, approach angle in rad) of ``pairs`` on one loop, as
+    :func:`plan_segments` plans one (the same keyword ``options``, without the approach
+    fallback or search): the grasp search's turned approaches to segments already tried."""
+    return [_plan_one(points, loop_points, loop, i, approach, surface_vertices, **options)
+            for i, approach in pairs]
+
+
+def _plan_one(points, loop_points, loop: int, i: int, approach: float, surface_vertices, *,
+              surface_triangles, curves_in_hand, palm_height: float,
+              clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
+              footprint=None, table: float | None = None, hand_outline=None) -> SegmentPlan:
+    """Segment ``i`` of a loop approached at ``approach``: its frame, start pose, obstruction
+    verdict (the table's included) and approach clearance (see :func:`plan_segments`)."""
+    frame = segment_frame(loop_points, i, approach)
+    start = start_pose(frame, curves_in_hand, palm_height, standoff)
+    blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
+                                 surface_triangles, clearance=clearance, footprint=footprint)
+    free = approach_clearance(frame, start.palm_centre, points)
+    below = None
+    if table is not None:
+        lowest = float((start.matrix()[:3, :3] @ np.asarray(hand_outline).T)[2].min()
+                       + start.matrix()[2, 3])
+        below = table - lowest if lowest < table else None
+    return SegmentPlan(loop, i, frame, start, blocked or below is not None, where, free, below)
 
 
 def best_segment(plans: list[SegmentPlan]) -> SegmentPlan:

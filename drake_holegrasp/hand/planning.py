@@ -84,3 +84,21 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
                                   approach_fallback=approach_fallback,
                                   approach_search=approach_search, table=table,
                                   hand_outline=None if table is None else hand_outline(params))
+
+
+def plan_loop_approaches(points: np.ndarray, loops: LoopSet, loop: int,
+                         surface: tuple[np.ndarray, np.ndarray], *,
+                         pairs: list[tuple[int, float]], clearance: float = DEFAULT_CLEARANCE,
+                         standoff: float = DEFAULT_STANDOFF,
+                         footprint: tuple[float, float] | None = None,
+                         params: ControllerParams | None = None,
+                         table: float | None = None) -> list[SegmentPlan]:
+    """:func:`~drake_holegrasp.grasping.planning.plan_approaches` for loop ``loop``: the plan
+    of each (segment, approach angle) of ``pairs``, with our hand pre-shaped as ``params``
+    has it (the other arguments as :func:`plan_loop_segments`'s)."""
+    vertices, triangles = surface
+    return planning.plan_approaches(
+        points, loops.loop_points(loop), loop, vertices, pairs=pairs,
+        surface_triangles=triangles, curves_in_hand=start_curves(params),
+        palm_height=palm_height(), clearance=clearance, standoff=standoff, footprint=footprint,
+        table=table, hand_outline=None if table is None else hand_outline(params))

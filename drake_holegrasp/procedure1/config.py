@@ -110,6 +110,45 @@ class GripSettings:
         check_setting("force_closure_seed", self.force_closure_seed, minimum=0, integer=True)
 
 
+#: What turns off the two steps Procedure 1 takes beyond the paper (the grasp search and the
+#: force-closure grip): the paper's experiments and the method comparisons run without them,
+#: so that their committed figures stay the paper's pipeline's.
+PAPER_STEPS_ONLY = {"grasp_search": False, "force_closure": False}
+
+#: The smallest grasp-search budget that runs a grasp (simulated s): one hypothesis, the
+#: controller's grasp and its escape load, takes about 10 s.
+SMALLEST_SEARCH_BUDGET = 10.0
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    """The grasp search: what Procedure 1 spends on an object none of whose hypotheses
+    holds the escape test's full load (``procedure1.search``).
+
+    The hand's free choice the paper fixes by hand, the approach direction in the segment's
+    plane (-V1), is searched: the simulated hypotheses, best-ranked first, are tried again
+    from each other quarter of the circle (V1 turned a quarter turn either way, or reversed)
+    whose approach is not obstructed, a few at a time, until one holds the full load or the
+    budget is spent. Each is a hypothesis like any other (key LxxSyyyAzzz), ranked with them.
+
+    Attributes:
+        grasp_search: run the search.
+        search_budget: simulated seconds it may spend per object (every finish tried and
+            its escape load count); at least SMALLEST_SEARCH_BUDGET.
+    """
+
+    grasp_search: bool = True
+    search_budget: float = 120.0
+
+    def __post_init__(self):
+        check_setting("grasp_search", self.grasp_search, flag=True)
+        check_setting("search_budget", self.search_budget, minimum=0, above=True)
+        if self.search_budget < SMALLEST_SEARCH_BUDGET:
+            raise SettingError(
+                f"search_budget {self.search_budget:g} s is too small for one grasp: give at "
+                f"least {SMALLEST_SEARCH_BUDGET:g} simulated seconds")
+
+
 @dataclass(frozen=True)
 class Procedure1Config:
     """Parameters of Procedure 1, all recorded in the outputs.
@@ -127,6 +166,7 @@ class Procedure1Config:
         test: the physics tests.
         run: the run's limits.
         grip: the force-closure grip of an object with no linked grasp.
+        search: the grasp search on an object none of whose hypotheses holds.
     """
 
     grasp: GraspConfig = field(default_factory=GraspConfig, metadata={"group": True})
@@ -134,6 +174,7 @@ class Procedure1Config:
     test: PhysicsTests = field(default_factory=PhysicsTests, metadata={"group": True})
     run: RunSettings = field(default_factory=RunSettings, metadata={"group": True})
     grip: GripSettings = field(default_factory=GripSettings, metadata={"group": True})
+    search: SearchSettings = field(default_factory=SearchSettings, metadata={"group": True})
 
     def __post_init__(self):
         if self.finish not in FINISHES:

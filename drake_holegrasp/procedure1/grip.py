@@ -180,8 +180,8 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int):
     return record
 
 
-def record_grip(points: np.ndarray, mesh: trimesh.Trimesh, grip, loops: LoopSet,
-                path, *, config: GraspConfig):
+def record_grip(points: np.ndarray, mesh: trimesh.Trimesh, grip, loops: LoopSet, *,
+                path, config: GraspConfig):
     """Re-run a force-closure grip (its record ``grip``) from its start pose with a Meshcat
     recording at ``path`` (offline HTML); returns the rerun's GraspResult. ``loops``: the
     object's (its girth circle stands in where it has none); ``config``: the run's grasp

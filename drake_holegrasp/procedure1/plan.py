@@ -50,6 +50,7 @@ class Procedure1Plan:
     resolution: HoleResolution | None = None
     approach_notes: dict[int, str] = field(default_factory=dict)
     not_run: int = 0  # accepted hypotheses left out by max_hypotheses
+    surface: tuple | None = None  # the obstruction test's (vertices, triangles)
 
 
 
@@ -71,7 +72,8 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     planning = config.grasp.planning
     loops = compute_loop_set(points, config.grasp.loops)
     verdicts = loop_verdicts(points, loops, planning)
-    records, every_task, notes = _plan_hypotheses(points, loops, verdicts, config)
+    surface = delaunay_surface(points, loops.max_edge)
+    records, every_task, notes = _plan_hypotheses(points, loops, verdicts, config, surface)
     tasks = _evenly(every_task, config.run.max_hypotheses)
     resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
                                  len(points), finger_thickness=planning.finger_thickness)
@@ -82,12 +84,13 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     for loop, note in notes.items():
         log.info("%s: loop %d: %s", label, loop, note)
     return Procedure1Plan(loops, verdicts, records, tasks, time.perf_counter() - t0,
-                          resolution, notes, not_run=len(every_task) - len(tasks))
+                          resolution, notes, not_run=len(every_task) - len(tasks),
+                          surface=surface)
 
 
 
-def _plan_hypotheses(points: np.ndarray, loops, verdicts,
-                     config: Procedure1Config) -> tuple[list[dict], list[Task], dict[int, str]]:
+def _plan_hypotheses(points: np.ndarray, loops, verdicts, config: Procedure1Config,
+                     surface) -> tuple[list[dict], list[Task], dict[int, str]]:
     """(records of the rejected loops and segments, the accepted (loop, segment, approach)
     tasks, a note per loop approached otherwise than the paper does): the hand-size rule,
     then the start pose and obstruction test of every segment (with the turned approaches
@@ -95,7 +98,6 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
     from ..hand.planning import plan_loop_segments  # the hand's kinematics: Drake
 
     planning = config.grasp.planning
-    vertices, surface = delaunay_surface(points, loops.max_edge)
     records: list[HypothesisRecord] = []
     tasks: list[Task] = []
     notes: dict[int, str] = {}
@@ -104,7 +106,7 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts,
             records.append(HypothesisRecord(f"L{v.loop:02d}S---", v.loop, None, False,
                                             reason=v.reason))
             continue
-        plans = plan_loop_segments(points, loops, v.loop, (vertices, surface),
+        plans = plan_loop_segments(points, loops, v.loop, surface,
                                    clearance=planning.clearance, standoff=planning.standoff,
                                    footprint=planning.footprint, params=config.grasp.controller,
                                    approach_fallback=planning.approach_fallback,

@@ -38,14 +38,16 @@ from .config import Procedure1Config
 from .export import write_grasps
 from .grip import PRESHAPE_SPREADS, grip_record, record_grip
 from .plan import Procedure1Plan, Task, plan_procedure1
+from .search import needs_search, run_search
 from .worker import WorkerSetup, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
 
 
-def _task_key(task: Task) -> str:
-    """The record key of a task: its (loop, segment); the approach is planned from them."""
-    return hypothesis_key(task[0], task[1])
+def _task_key(task: tuple) -> str:
+    """The record key of a task: its (loop, segment), the approach planned from them; a
+    grasp-search variant carries its own key (procedure1.search)."""
+    return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
 
 
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish",
@@ -55,11 +57,11 @@ CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish"
               "caged_without_friction", "caged_with_friction", "kind")
 
 
-def failure_record(loop: int, segment: int, failure: TaskFailure) -> HypothesisRecord:
+def failure_record(task: tuple, failure: TaskFailure) -> HypothesisRecord:
     """The record of a hypothesis that produced no result (it raised, timed out, or its
     worker died): accepted, not simulated, with the reason."""
-    return HypothesisRecord(hypothesis_key(loop, segment), loop, segment, True,
-                            reason=failure.reason, failed=True)
+    return HypothesisRecord(_task_key(task), task[0], task[1], True, reason=failure.reason,
+                            failed=True)
 
 
 @dataclass
@@ -77,6 +79,8 @@ class Procedure1Result:
         not_run: accepted hypotheses the run left out (``max_hypotheses``).
         grip: the force-closure grip (procedure1.grip), when no grasp was linked and the
             config asks for it; never one of ``records``, never a cage.
+        search: the grasp search's summary (procedure1.search.SearchSummary), None if it
+            did not run; its variants are among ``records``.
     """
 
     records: list[HypothesisRecord]
@@ -87,6 +91,7 @@ class Procedure1Result:
     resolution: dict | None = None
     not_run: int = 0
     grip: HypothesisRecord | None = None
+    search: dict | None = None
 
     def why_nothing(self) -> str | None:
         """Why no grasp was simulated, in words (None if one was): no loop, no loop a hand
@@ -174,15 +179,12 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     with RunStore(out, setup, retry_failed=config.run.retry_failed,
                   keys=[_task_key(t) for t in tasks]) as store:
         try:
-            done = _run_hypotheses(tasks, store, executor, initargs, progress, label,
-                                   config.run.hypothesis_timeout)
-            hypotheses = [done[_task_key(t)] for t in tasks]
-            grip = (_force_closure_grip(store, executor, initargs, config, label)
-                    if needs_grip(hypotheses, config) else None)
+            hypotheses, search, grip = _simulate(plan, points, store, executor, initargs,
+                                                 config=config, progress=progress, label=label)
         finally:
             store.export()
     records = plan.records + hypotheses
-    records.sort(key=lambda r: (r.loop, -1 if r.segment is None else r.segment))
+    records.sort(key=lambda r: (r.loop, -1 if r.segment is None else r.segment, r.key))
     loop_docs = [LoopRecord(v.loop, v.length, v.accepted, v.graspable,
                             (loops.loops[v.loop].hole.to_json()
                              if loops.loops[v.loop].hole is not None else None),
@@ -192,11 +194,34 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     timings = {"plan": plan.plan_time, "total": plan.plan_time + time.perf_counter() - t0}
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None,
-                              not_run=plan.not_run, grip=grip)
+                              not_run=plan.not_run, grip=grip,
+                              search=None if search is None else search.to_json())
     write_results(out, result, config)
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label)
     return result
+
+
+def _simulate(plan: Procedure1Plan, points: np.ndarray, store: RunStore, executor: Executor,
+              initargs, *, config: Procedure1Config, progress, label: str) -> tuple:
+    """(records of the plan's hypotheses and the search's variants, the search's summary or
+    None, the force-closure grip or None): everything a run simulates, each record stored
+    as it finishes."""
+    timeout = config.run.hypothesis_timeout
+    done = _run_hypotheses(plan.tasks, store, executor, initargs, progress, label, timeout)
+    hypotheses = [done[_task_key(t)] for t in plan.tasks]
+    search = None
+    if needs_search(hypotheses, config):
+        variants, search = run_search(points, plan, hypotheses, config, simulate=(
+            lambda batch: _run_hypotheses(batch, store, executor, initargs, False, label,
+                                          timeout)))
+        log.info("%s: grasp search: %d of %d variants run, %.0f of %g simulated s, stopped: "
+                 "%s", label, search.run, search.planned, search.spent, search.budget,
+                 search.stopped)
+        hypotheses += variants
+    grip = (_force_closure_grip(store, executor, initargs, config, label)
+            if needs_grip(hypotheses, config) else None)
+    return hypotheses, search, grip
 
 
 def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
@@ -267,7 +292,7 @@ def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, init
             if isinstance(outcome, TaskFailure):
                 log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
                             outcome.reason)
-                rec = failure_record(task[0], task[1], outcome)
+                rec = failure_record(task, outcome)
             else:
                 rec = outcome
                 best = rec.max_linking if best is None else max(best, rec.max_linking)
@@ -305,6 +330,8 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
            "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
     if result.grip is not None:
         doc["force_closure"] = result.grip.to_json()
+    if result.search is not None:
+        doc["search"] = result.search
     # Replaced atomically: a crash or a full disk leaves the last complete files.
     write_atomically(out / "hypotheses.json", json.dumps(doc, indent=1, allow_nan=False))
     table = io.StringIO(newline="")
@@ -345,7 +372,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
     grip = result.grip
     if count and grip is not None and grip.simulated:
         path = out / f"best_{grip.key}.html"
-        rerun = record_grip(points, mesh, grip, loops, path, config=config.grasp)
+        rerun = record_grip(points, mesh, grip, loops, path=path, config=config.grasp)
         trace_plot(rerun.traces, path.with_suffix(".png"),
                    f"{grip.key}: force-closure grip, epsilon {grip.grip['epsilon']:.3f}")
         if rerun.final_state != grip.final_state:

@@ -78,29 +78,31 @@ def _diagram(finish: str):
     return w[key]
 
 
-def _grasp(loop: int, segment: int, approach: float, finish: str) -> tuple:
-    """(GraspResult, its record) of one finish; the record holds its escape load when the
-    run scores grasps."""
+def _grasp(task: tuple, finish: str) -> tuple:
+    """(GraspResult, its record) of one finish of a task (loop, segment, approach[, key]);
+    the record holds its escape load when the run scores grasps."""
     from ..diagrams.grasp_run import run_grasp
 
     w = _WORKER
+    loop, segment, approach = task[:3]
+    key = task[3] if len(task) > 3 else hypothesis_key(loop, segment)
     result = run_grasp(_diagram(finish), loop, segment, approach=approach)
-    record = HypothesisRecord.of_grasp(result, key=hypothesis_key(loop, segment), finish=finish)
+    record = HypothesisRecord.of_grasp(result, key=key, finish=finish)
     if w["config"].test.score:
         record.escape_load = _escape_load(result, loop)
     return result, record
 
 
-def run_hypothesis(task: tuple[int, int, float]) -> HypothesisRecord:
-    """Run one (loop, segment, approach) hypothesis on this worker's object; returns its
-    record."""
-    loop, segment, approach = task
+def run_hypothesis(task: tuple) -> HypothesisRecord:
+    """Run one (loop, segment, approach) hypothesis on this worker's object (a grasp-search
+    variant has its key as a fourth element); returns its record."""
+    loop = task[0]
     w = _WORKER
     cfg = w["config"]
-    result, record = _grasp(loop, segment, approach, "controller")
+    result, record = _grasp(task, "controller")
     tests = cfg.test
     if cfg.finish == "best-of" and record.load_g < tests.validation.escape_max_load:
-        other, other_record = _grasp(loop, segment, approach, "straight")
+        other, other_record = _grasp(task, "straight")
         tried = [record, other_record]
         if hold_rank(other_record) > hold_rank(record):
             result, record, other_record = other, other_record, record

@@ -1,0 +1,135 @@
+"""The grasp search (issue 35): on an object none of whose hypotheses holds the escape test's
+full load, the approach directions the paper does not try, spent against a budget.
+
+The paper approaches each segment from -V1 only. Here the simulated hypotheses, best-ranked
+first (:func:`~drake_holegrasp.evaluation.ranking.ranked`), are tried again from each other
+quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
+V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
+turned) whose approach passes the obstruction test. They run ``BATCH`` at a time; after each
+batch the search stops if a grasp holds the full load or the budget (simulated seconds,
+every finish tried and every escape load counted) is spent. Every variant is a hypothesis
+like the others (key ``LxxSyyyAzzz``), stored at once, ranked with them; a resumed run walks
+the same batches and skips what is stored, so it stops where the first run did.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..evaluation.ranking import ranked
+from ..evaluation.records import HypothesisRecord
+from ..grasping.hypotheses import hypothesis_key
+from ..grasping.planning import FALLBACK_APPROACHES
+
+log = logging.getLogger(__name__)
+
+#: Variants run between two checks of the budget and the full load: a batch keeps two
+#: workers busy and spends at most a few grasps past the point where the search could stop.
+BATCH = 4
+
+#: One variant to simulate: (loop, segment, approach in rad, its record's key).
+Variant = tuple[int, int, float, str]
+
+
+@dataclass
+class SearchSummary:
+    """What a grasp search did (JSON-ready with ``asdict``).
+
+    Attributes:
+        budget: simulated seconds allowed; spent: spent (the stored variants included).
+        planned: variants planned; obstructed: those the obstruction test refused.
+        run: variants simulated; stopped: "held" (one holds the full load), "budget" or
+            "exhausted" (every unobstructed variant ran).
+    """
+
+    budget: float
+    planned: int = 0
+    obstructed: int = 0
+    run: int = 0
+    spent: float = 0.0
+    stopped: str = "exhausted"
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+def holds_full_load(record: HypothesisRecord, full_load: float) -> bool:
+    """Whether a simulated grasp held the escape test's full load."""
+    return record.simulated and record.load_g is not None and record.load_g >= full_load
+
+
+def needs_search(hypotheses: list[HypothesisRecord], config) -> bool:
+    """Whether a run searches: the config asks for it, the grasps are scored, some were
+    simulated and none holds the full load."""
+    full = config.test.validation.escape_max_load
+    simulated = [r for r in hypotheses if r.simulated]
+    return (config.search.grasp_search and config.test.score and bool(simulated)
+            and not any(holds_full_load(r, full) for r in simulated))
+
+
+def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, float]]:
+    """(loop, segment, approach) of every variant, in the search's order: the hypotheses
+    best-ranked first, each from the paper's approach and the turned ones, less the
+    approach it was tried from."""
+    out = []
+    for parent in ranked([r for r in hypotheses if r.simulated and not r.failed]):
+        tried = round(parent.approach_deg or 0.0) % 360
+        for approach in (*FALLBACK_APPROACHES, 0.0):
+            if round(float(np.rad2deg(approach))) % 360 != tried:
+                out.append((parent.loop, parent.segment, float(approach)))
+    return out
+
+
+def plan_variants(points: np.ndarray, plan, config,
+                  pairs: list[tuple[int, int, float]]) -> tuple[list[Variant], int]:
+    """The unobstructed variants of ``pairs`` (in order) and how many were obstructed, by the
+    obstruction test of ``plan`` (a Procedure1Plan: its loops and surface)."""
+    from ..hand.planning import plan_loop_approaches  # the hand's kinematics: Drake
+
+    planning = config.grasp.planning
+    free: dict[tuple[int, int, float], bool] = {}
+    for loop in sorted({p[0] for p in pairs}):
+        mine = [(s, a) for lp, s, a in pairs if lp == loop]
+        plans = plan_loop_approaches(points, plan.loops, loop, plan.surface, pairs=mine,
+                                     clearance=planning.clearance, standoff=planning.standoff,
+                                     footprint=planning.footprint,
+                                     params=config.grasp.controller,
+                                     table=config.grasp.scene.table)
+        free.update({(loop, s, a): not p.obstructed for (s, a), p in zip(mine, plans)})
+    variants = [(lp, s, a, hypothesis_key(lp, s, a)) for lp, s, a in pairs if free[(lp, s, a)]]
+    return variants, len(pairs) - len(variants)
+
+
+def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], config, *,
+               simulate) -> tuple[list[HypothesisRecord], SearchSummary]:
+    """The grasp search of one object (see the module).
+
+    Args:
+        plan: its Procedure1Plan; hypotheses: the records of its planned hypotheses.
+        simulate: ``simulate(variants) -> {key: record}``: every record of those variants,
+            the stored ones read back and the others run and stored (the run's engine).
+    Returns:
+        The variants' records, in the order run, and the summary.
+    """
+    settings, full = config.search, config.test.validation.escape_max_load
+    summary = SearchSummary(settings.search_budget)
+    variants, summary.obstructed = plan_variants(points, plan, config,
+                                                 candidate_pairs(hypotheses))
+    summary.planned = len(variants) + summary.obstructed
+    records: list[HypothesisRecord] = []
+    for start in range(0, len(variants), BATCH):
+        batch = variants[start:start + BATCH]
+        done = simulate(batch)
+        records += [done[v[3]] for v in batch]
+        summary.run += len(batch)
+        summary.spent += sum(done[v[3]].run_cost()[0] for v in batch if done[v[3]].simulated)
+        if any(holds_full_load(done[v[3]], full) for v in batch):
+            summary.stopped = "held"
+            break
+        if summary.spent >= settings.search_budget:
+            summary.stopped = "budget"
+            break
+    return records, summary

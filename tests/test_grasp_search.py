@@ -1,0 +1,125 @@
+"""The grasp search (issue 35 item 2): an object none of whose hypotheses holds the full
+escape load gets its hypotheses tried again from the other quarters of their segment's plane,
+a batch at a time, until one holds or the budget is spent."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from drake_holegrasp.config import override
+from drake_holegrasp.errors import SettingError
+from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord
+from drake_holegrasp.grasping.hypotheses import hypothesis_key
+from drake_holegrasp.objects import make_object
+from drake_holegrasp.objects.sampling import sample_mesh
+from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
+from drake_holegrasp.procedure1 import search as search_module
+from drake_holegrasp.procedure1.config import SMALLEST_SEARCH_BUDGET, SearchSettings
+from drake_holegrasp.procedure1.search import BATCH, candidate_pairs, run_search
+
+
+def test_a_variants_key_names_its_approach_and_reads_back():
+    assert hypothesis_key(3, 7) == "L03S007"
+    assert hypothesis_key(3, 7, np.pi / 2) == "L03S007A090"
+    assert hypothesis_key(3, 7, -np.pi / 2) == "L03S007A270"
+    assert hypothesis_key(3, 7, np.pi) == "L03S007A180"
+    ok = HypothesisRecord("L03S007A270", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
+    assert ok.problems() == []
+    wrong = HypothesisRecord("L03S007A090", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
+    assert any("approach" in p for p in wrong.problems())
+
+
+@pytest.mark.parametrize("budget", [0.0, -5.0, SMALLEST_SEARCH_BUDGET - 0.5])
+def test_a_budget_too_small_for_one_grasp_is_refused_with_the_smallest_useful(budget):
+    with pytest.raises(SettingError) as info:
+        SearchSettings(search_budget=budget)
+    assert "\n" not in str(info.value) and "search_budget" in str(info.value)
+    if budget > 0:
+        assert f"at least {SMALLEST_SEARCH_BUDGET:g}" in str(info.value)
+
+
+def _record(segment: int, load: float, approach: float = 0.0, sim: float = 3.0):
+    key = hypothesis_key(0, segment, None if approach == 0.0 else np.deg2rad(approach))
+    return HypothesisRecord(key, 0, segment, True, max_linking=0.5, approach_deg=approach,
+                            sim_time=sim, escape_load=EscapeLoad(load, [], 1.0, 0.1))
+
+
+def test_candidates_follow_the_ranking_and_skip_the_approach_already_tried():
+    hyps = [_record(1, 0.25), _record(2, 1.5, approach=90.0), _record(3, 0.5)]
+    pairs = candidate_pairs(hyps)
+    assert [p[1] for p in pairs] == [2] * 3 + [3] * 3 + [1] * 3  # best escape load first
+    degrees = [round(np.rad2deg(p[2])) % 360 for p in pairs]
+    assert degrees[:3] == [270, 180, 0]  # segment 2 was tried at 90 deg
+    assert degrees[3:6] == [90, 270, 180]
+
+
+def _fake_search(monkeypatch, loads: list[float], budget: float):
+    """run_search on planned variants whose grasps have these escape loads (no Drake)."""
+    config = override(Procedure1Config(), search_budget=budget)
+    hyps = [_record(s, 0.25) for s in range(len(loads))]
+    pairs = candidate_pairs(hyps)
+    loads = dict(zip([hypothesis_key(lp, s, a) for lp, s, a in pairs],
+                     [loads[k // 3] for k in range(len(pairs))]))
+    monkeypatch.setattr(search_module, "plan_variants", lambda points, plan, cfg, prs: (
+        [(lp, s, a, hypothesis_key(lp, s, a)) for lp, s, a in prs], 0))
+    asked = []
+
+    def simulate(batch):
+        asked.append([v[3] for v in batch])
+        return {v[3]: _record(v[1], loads[v[3]], np.rad2deg(v[2]) % 360) for v in batch}
+
+    records, summary = run_search(None, None, hyps, config, simulate=simulate)
+    return records, summary, asked
+
+
+def test_the_search_stops_after_the_batch_that_holds_the_full_load(monkeypatch):
+    records, summary, asked = _fake_search(monkeypatch, [0.5, 0.5, 4.0, 0.5], budget=1000.0)
+    assert summary.stopped == "held" and summary.run == 2 * BATCH
+    assert len(asked) == 2 and all(len(b) == BATCH for b in asked)
+    assert any(r.load_g >= 4.0 for r in records[BATCH:]) and len(records) == 2 * BATCH
+
+
+def test_the_search_stops_once_the_budget_is_spent_and_else_runs_every_variant(monkeypatch):
+    _, summary, asked = _fake_search(monkeypatch, [0.5] * 4, budget=SMALLEST_SEARCH_BUDGET)
+    per_batch = BATCH * (3.0 + 1.0)  # each variant: its grasp and its escape load
+    assert summary.stopped == "budget" and len(asked) == int(np.ceil(10.0 / per_batch))
+    assert summary.spent == pytest.approx(len(asked) * per_batch)
+    _, summary, asked = _fake_search(monkeypatch, [0.5] * 2, budget=1000.0)
+    assert summary.stopped == "exhausted" and summary.run == 6 and summary.planned == 6
+
+
+@pytest.fixture(scope="module")
+def short_torus():
+    """A torus whose grasps are cut short (1 s): none holds the full load."""
+    mesh = make_object("torus")
+    points = sample_mesh(mesh, 0.018, points=2100, noise=0.0, seed=0, cap=40_000).points
+    config = override(Procedure1Config(), max_hypotheses=2, max_time=1.0,
+                      search_budget=SMALLEST_SEARCH_BUDGET)
+    return points, mesh, config
+
+
+def test_the_search_runs_turned_variants_stored_and_resumed(short_torus, tmp_path):
+    points, mesh, config = short_torus
+    result = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    search = result.search
+    assert search["stopped"] in ("budget", "held", "exhausted") and search["run"] >= 1
+    assert search["spent"] >= SMALLEST_SEARCH_BUDGET or search["stopped"] != "budget"
+    variants = [r for r in result.records if "A" in r.key]
+    assert len(variants) == search["run"] and all(r.simulated for r in variants)
+    for r in variants:
+        assert r.problems() == [] and round(r.approach_deg) % 360 == int(r.key[-3:])
+    doc = json.loads((tmp_path / "hypotheses.json").read_text())
+    assert doc["search"] == search and len(doc["hypotheses"]) == len(result.records)
+    again = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    assert again.search == search  # the same batches, read back, the same stop
+    assert [r.to_json() for r in again.records] == [r.to_json() for r in result.records]
+
+
+def test_no_search_when_asked_for_none(short_torus, tmp_path):
+    points, mesh, config = short_torus
+    result = run_procedure1(points, mesh, tmp_path, config=override(config, grasp_search=False),
+                            workers=1, progress=False)
+    assert result.search is None and not [r for r in result.records if "A" in r.key]
