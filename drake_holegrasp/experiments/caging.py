@@ -43,6 +43,7 @@ from ..procedure1 import (
 from ..reports.report import BLOCKED_DISTANCE
 from ..runs.executors import Executor
 from ..topology.linking import LINKED_GLI
+from .budget_curve import anytime_points
 from .caging_report import PICK, PROTOCOLS, thumbnail, write_benchmark_report
 
 log = logging.getLogger(__name__)
@@ -119,6 +120,9 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
         row["grip"] = grip_row(result.grip)
     if result.search is not None:
         row["search"] = result.search
+    by_key = {r.key: r for r in sim}
+    row["anytime"] = anytime_points([by_key[k] for k in result.run_order if k in by_key],
+                                    result.grip)
     return row
 
 

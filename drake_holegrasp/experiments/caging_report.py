@@ -20,6 +20,7 @@ from ..reports.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import roc_plot  # noqa: E402
 from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
+from .budget_curve import budget_lines, budget_plot  # noqa: E402
 
 #: The benchmark's two validations, by the name their results have in a record.
 PROTOCOLS = ("cage", "dexgraspbench")
@@ -165,6 +166,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
          "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
     plot = _solved_plot(out, rows)
+    curve = budget_plot(out, rows)
     scores, caged = cage_scores([r for r in rows if r["status"] == "done"])
     if len(caged):
         roc_plot({k: scores[k] for k in ("escape load", "max GLI") if k in scores}, caged,
@@ -188,6 +190,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              f"{_pct(summary['gli_precision']['share'])}.", "",
              *_auroc_lines(summary["auroc"]), "",
              *_first_hold_lines(summary["first_hold"]),
+             *budget_lines(rows, curve),
              *_search_lines(summary["search"]),
              *_grip_lines(summary["grip"]),
              "Failures by mode (simulated grasps): "

@@ -81,6 +81,8 @@ class Procedure1Result:
             config asks for it; never one of ``records``, never a cage.
         search: the grasp search's summary (procedure1.search.SearchSummary), None if it
             did not run; its variants are among ``records``.
+        run_order: the keys of the hypotheses run, in the order the run took them (the
+            planned ones, then the search's variants); ``records`` are sorted by key.
     """
 
     records: list[HypothesisRecord]
@@ -92,6 +94,7 @@ class Procedure1Result:
     not_run: int = 0
     grip: HypothesisRecord | None = None
     search: dict | None = None
+    run_order: list[str] = field(default_factory=list)
 
     def why_nothing(self) -> str | None:
         """Why no grasp was simulated, in words (None if one was): no loop, no loop a hand
@@ -195,7 +198,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     result = Procedure1Result(records, loop_docs, loops.betti, timings, loops,
                               plan.resolution.to_json() if plan.resolution else None,
                               not_run=plan.not_run, grip=grip,
-                              search=None if search is None else search.to_json())
+                              search=None if search is None else search.to_json(),
+                              run_order=[r.key for r in hypotheses])
     write_results(out, result, config)
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label)
