@@ -33,6 +33,7 @@ EXPERIMENT_FLAGS = {
     "ablation": (None, ("five-objects",)),
     "approach_fallback": (False, ("real-objects",)),
     "objects": (None, ("benchmark",)),
+    "objects_from": (None, ("benchmark",)),
     "executor": ("local", ("benchmark",)),
     "scheduler": (None, ("benchmark",)),
     "hypothesis_timeout": (None, ("benchmark",)),
@@ -79,7 +80,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
             report = benchmark_experiment(
                 args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
                 names=args.objects, retry_failed=args.retry_failed,
-                hypothesis_timeout=args.hypothesis_timeout, base=base, table=args.table)
+                hypothesis_timeout=args.hypothesis_timeout, base=base, table=args.table,
+                objects_from=args.objects_from)
         print(f"wrote {report} and {report.parent / 'index.html'}")
         return 0
     if args.name == "cup-scale":
@@ -171,6 +173,10 @@ def add_experiment_parser(sub) -> None:
     add_config_args(p)
     p.add_argument("--objects", nargs="+", metavar="NAME", default=None,
                    help="benchmark: only these objects of the set (default: all)")
+    p.add_argument("--objects-from", metavar="MANIFEST.yaml", default=None,
+                   help="benchmark: your own objects (a manifest, as batch --manifest takes: "
+                   "file, name, units, scale, mass or density each) instead of the built-in "
+                   "set, with the same protocols and report")
     p.add_argument("--max-hypotheses", type=positive_int, default=None,
                    help="per object: run only this many accepted hypotheses (quick runs)")
     p.add_argument("--cage", action="store_true",

@@ -45,6 +45,7 @@ from ..runs.executors import Executor
 from ..topology.linking import LINKED_GLI
 from .budget_curve import anytime_points
 from .caging_report import PICK, PROTOCOLS, thumbnail, write_benchmark_report
+from .user_objects import UserObject, read_user_object, user_objects
 
 log = logging.getLogger(__name__)
 
@@ -161,6 +162,13 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
     for obj in objects:
         mesh = None
         try:
+            if isinstance(obj, UserObject):  # read as a batch reads its manifest
+                obj, mesh, points, own, mass = read_user_object(
+                    obj, config, table_under=table_under if table else None)
+                planned.append(_Planned(obj.name, obj, mesh, points,
+                                        plan_procedure1(points, own, obj.name), mass, own))
+                thumbnail(obj.name, mesh, out)
+                continue
             mesh = load_benchmark_mesh(obj)
             points = sample_mesh(mesh, config.grasp.planning.finger_thickness,
                                  points=sampling.points, noise=sampling.noise,
@@ -183,7 +191,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                          names: list[str] | None = None, record: bool = True,
                          progress: bool = True, retry_failed: bool = False,
                          hypothesis_timeout: float | None = None,
-                         base: Procedure1Config | None = None, table: bool = False) -> Path:
+                         base: Procedure1Config | None = None, table: bool = False,
+                         objects_from: str | Path | None = None) -> Path:
     """Run the benchmark into ``out`` (resumable); returns the path of ``report.md``.
 
     Args:
@@ -197,17 +206,21 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         base: the settings to start from (None: the defaults).
         table: every object on a table under its lowest point, and the pick test
             (``pick_protocol``) beside the two protocols.
+        objects_from: a manifest of objects of your own (procedure1.manifest) to run
+            instead of the built-in set (experiments.user_objects).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, validate=True,
                      retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
                      sampling=SamplingParams(points, noise, seed))
-    objects = [o for o in benchmark_objects() if names is None or o.name in names]
+    every = user_objects(objects_from) if objects_from else benchmark_objects()
+    objects = [o for o in every if names is None or o.name in names]
     unknown = sorted(set(names or ()) - {o.name for o in objects})
     if unknown:
-        raise UnknownObjectError(f"not in the benchmark: {', '.join(unknown)}; its objects "
-                                 f"are: {', '.join(o.name for o in benchmark_objects())}")
+        raise UnknownObjectError(f"not in the {'manifest' if objects_from else 'benchmark'}: "
+                                 f"{', '.join(unknown)}; its objects are: "
+                                 f"{', '.join(o.name for o in every)}")
     rows: dict[str, dict] = {}
     planned = _plan_objects(objects, config, out, rows, table=table)
     total = sum(len(p.plan.tasks) for p in planned)
@@ -229,5 +242,6 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                     record_best(p.points, p.mesh, result, out / p.name, count=1,
                                 config=p.config)]
     ordered = [rows[o.name] for o in objects if o.name in rows]
-    return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed)
+    return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed,
+                                  source=None if objects_from is None else Path(objects_from))
 

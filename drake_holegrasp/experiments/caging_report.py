@@ -158,9 +158,11 @@ def _cloud_words(rows: list[dict], points: int | None) -> str:
 
 
 def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
-                           points: int | None, *, noise: float, seed: int) -> Path:
+                           points: int | None, *, noise: float, seed: int,
+                           source: Path | None = None) -> Path:
     """summary.json, report.md, plots and index.html of a benchmark folder (``points``
-    None: each object sampled by the resolution rule, its count in its row)."""
+    None: each object sampled by the resolution rule, its count in its row; ``source``: the
+    manifest of a user's object set, None for the built-in set)."""
     summary = pooled(rows)
     write_atomically(out / "summary.json", json.dumps(
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
@@ -173,8 +175,10 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
                  out / "roc.png", "Benchmark: ROC against the frictionless cage test")
     c, d = summary["cage"], summary["dexgraspbench"]
     k = summary.get(PICK)  # with --table only
-    lines = [f"# Caging benchmark: {summary['objects']} third-party objects from "
-             f"{len(summary['packages'])} packages", "",
+    title = (f"{summary['objects']} objects of {source.name}" if source is not None else
+             f"{summary['objects']} third-party objects from {len(summary['packages'])} "
+             "packages")
+    lines = [f"# Caging benchmark: {title}", "",
              provenance_line(), "",
              f"Procedure 1 at default settings, {_cloud_words(rows, points)} with "
              f"{noise * 100:.1f} cm noise (seed {seed}), at most "
@@ -200,6 +204,16 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              *_object_lines(out, rows)]
     lines += ["", *escape_lines(escaped_grasps(out, [r["object"] for r in rows
                                                     if r.get("simulated")], [""]))]
+    lines += _appendix_lines(summary, rows)
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
+    write_index(out, "Caging benchmark")
+    return out / "report.md"
+
+
+def _appendix_lines(summary: dict, rows: list[dict]) -> list[str]:
+    """The report's closing sections: objects with nothing simulated, loops not tried or
+    turned, and every object's source."""
+    lines: list[str] = []
     lines += ["", "## Objects with nothing simulated", ""]
     lines += [f"- {k}: {v}" for k, v in summary["not_run"].items()] or ["- none"]
     lines += ["", "## Loops not tried, or not approached as the paper does", ""]
@@ -212,9 +226,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
               f"| {r['licence']} | {r['scale']} | "
               + (f"{r['mass_kg']:.3g} kg ({r['mass_rule']})" if r["mass_kg"] else "-") + " |"
               for r in rows]
-    write_atomically(out / "report.md", "\n".join(lines) + "\n")
-    write_index(out, "Caging benchmark")
-    return out / "report.md"
+    return lines
 
 
 def _search_lines(search: dict) -> list[str]:
