@@ -245,8 +245,12 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     from drake_holegrasp.grasping.task_map import CONTROLLERS
     from drake_holegrasp.objects.sampling import SamplingParams
 
+    from drake_holegrasp.procedure1.config import PAPER_STEPS_ONLY
+
     sampling = SamplingParams(1000, 0.0, 2)
-    ours = override(Procedure1Config(), max_hypotheses=3, cage=True, sampling=sampling)
+    # the method comparisons run the paper's steps only (no grasp search, no grip)
+    ours = override(Procedure1Config(), max_hypotheses=3, cage=True, sampling=sampling,
+                    **PAPER_STEPS_ONLY)
     topological = replace(ours, finish="controller")
     approach = replace(topological, grasp=straight_finish(topological.grasp))
     assert method_configs(3, True, 5, sampling) == {

@@ -26,6 +26,11 @@ def test_a_variants_key_names_its_approach_and_reads_back():
     assert hypothesis_key(3, 7, np.pi / 2) == "L03S007A090"
     assert hypothesis_key(3, 7, -np.pi / 2) == "L03S007A270"
     assert hypothesis_key(3, 7, np.pi) == "L03S007A180"
+    assert hypothesis_key(3, 7, 0.0, rolled=True) == "L03S007A000R"
+    assert hypothesis_key(3, 7, np.pi / 2, rolled=True) == "L03S007A090R"
+    rolled = HypothesisRecord("L03S007A000R", 3, 7, True, approach_deg=0.0, max_linking=0.1)
+    assert rolled.problems() == [] and rolled.rolled
+    assert not HypothesisRecord("L03S007A090", 3, 7, True).rolled
     ok = HypothesisRecord("L03S007A270", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
     assert ok.problems() == []
     wrong = HypothesisRecord("L03S007A090", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
@@ -47,13 +52,14 @@ def _record(segment: int, load: float, approach: float = 0.0, sim: float = 3.0):
                             sim_time=sim, escape_load=EscapeLoad(load, [], 1.0, 0.1))
 
 
-def test_candidates_follow_the_ranking_and_skip_the_approach_already_tried():
+def test_candidates_follow_the_ranking_rolled_first_then_the_other_quarters():
     hyps = [_record(1, 0.25), _record(2, 1.5, approach=90.0), _record(3, 0.5)]
     pairs = candidate_pairs(hyps)
-    assert [p[1] for p in pairs] == [2] * 3 + [3] * 3 + [1] * 3  # best escape load first
+    assert [p[1] for p in pairs] == [2] * 4 + [3] * 4 + [1] * 4  # best escape load first
     degrees = [round(np.rad2deg(p[2])) % 360 for p in pairs]
-    assert degrees[:3] == [270, 180, 0]  # segment 2 was tried at 90 deg
-    assert degrees[3:6] == [90, 270, 180]
+    assert [p[3] for p in pairs] == [True, False, False, False] * 3
+    assert degrees[:4] == [90, 270, 180, 0]  # segment 2 was tried at 90 deg: rolled there
+    assert degrees[4:8] == [0, 90, 270, 180]
 
 
 def _fake_search(monkeypatch, loads: list[float], budget: float):
@@ -61,10 +67,10 @@ def _fake_search(monkeypatch, loads: list[float], budget: float):
     config = override(Procedure1Config(), search_budget=budget)
     hyps = [_record(s, 0.25) for s in range(len(loads))]
     pairs = candidate_pairs(hyps)
-    loads = dict(zip([hypothesis_key(lp, s, a) for lp, s, a in pairs],
-                     [loads[k // 3] for k in range(len(pairs))]))
+    loads = dict(zip([hypothesis_key(lp, s, a, r) for lp, s, a, r in pairs],
+                     [loads[k // 4] for k in range(len(pairs))]))
     monkeypatch.setattr(search_module, "plan_variants", lambda points, plan, cfg, prs: (
-        [(lp, s, a, hypothesis_key(lp, s, a)) for lp, s, a in prs], 0))
+        [(lp, s, a, hypothesis_key(lp, s, a, r), r) for lp, s, a, r in prs], 0))
     asked = []
 
     def simulate(batch):
@@ -77,9 +83,10 @@ def _fake_search(monkeypatch, loads: list[float], budget: float):
 
 def test_the_search_stops_after_the_batch_that_holds_the_full_load(monkeypatch):
     records, summary, asked = _fake_search(monkeypatch, [0.5, 0.5, 4.0, 0.5], budget=1000.0)
-    assert summary.stopped == "held" and summary.run == 2 * BATCH
-    assert len(asked) == 2 and all(len(b) == BATCH for b in asked)
-    assert any(r.load_g >= 4.0 for r in records[BATCH:]) and len(records) == 2 * BATCH
+    # four variants a hypothesis, BATCH a batch: the third hypothesis's are the third batch
+    assert summary.stopped == "held" and summary.run == 3 * BATCH
+    assert len(asked) == 3 and all(len(b) == BATCH for b in asked)
+    assert any(r.load_g >= 4.0 for r in records[2 * BATCH:]) and len(records) == 3 * BATCH
 
 
 def test_the_search_stops_once_the_budget_is_spent_and_else_runs_every_variant(monkeypatch):
@@ -88,7 +95,7 @@ def test_the_search_stops_once_the_budget_is_spent_and_else_runs_every_variant(m
     assert summary.stopped == "budget" and len(asked) == int(np.ceil(10.0 / per_batch))
     assert summary.spent == pytest.approx(len(asked) * per_batch)
     _, summary, asked = _fake_search(monkeypatch, [0.5] * 2, budget=1000.0)
-    assert summary.stopped == "exhausted" and summary.run == 6 and summary.planned == 6
+    assert summary.stopped == "exhausted" and summary.run == 8 and summary.planned == 8
 
 
 @pytest.fixture(scope="module")
@@ -110,7 +117,7 @@ def test_the_search_runs_turned_variants_stored_and_resumed(short_torus, tmp_pat
     variants = [r for r in result.records if "A" in r.key]
     assert len(variants) == search["run"] and all(r.simulated for r in variants)
     for r in variants:
-        assert r.problems() == [] and round(r.approach_deg) % 360 == int(r.key[-3:])
+        assert r.problems() == [] and round(r.approach_deg) % 360 == int(r.key[8:11])
     doc = json.loads((tmp_path / "hypotheses.json").read_text())
     assert doc["search"] == search and len(doc["hypotheses"]) == len(result.records)
     again = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
@@ -123,3 +130,24 @@ def test_no_search_when_asked_for_none(short_torus, tmp_path):
     result = run_procedure1(points, mesh, tmp_path, config=override(config, grasp_search=False),
                             workers=1, progress=False)
     assert result.search is None and not [r for r in result.records if "A" in r.key]
+
+
+def test_the_rolled_start_is_the_paper_start_turned_half_a_turn_about_its_approach():
+    from drake_holegrasp.grasping.frames import segment_frame
+    from drake_holegrasp.grasping.start_pose import start_pose
+
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    loop = np.c_[0.1 * np.cos(t), 0.1 * np.sin(t), 0 * t]
+    rng = np.random.default_rng(0)
+    for segment in (0, 7, 21):
+        frame = segment_frame(loop, segment)
+        curves = rng.normal(scale=0.05, size=(2, 8, 3)) + [0, 0, 0.1]
+        paper = start_pose(frame, curves, 0.08, 0.3)
+        rolled = start_pose(frame, curves, 0.08, 0.3, rolled=True)
+        assert rolled.sign == -paper.sign
+        np.testing.assert_allclose(rolled.rotation, paper.rotation @ np.diag([-1, -1, 1]),
+                                   atol=1e-12)
+        np.testing.assert_allclose(rolled.base_position, paper.base_position)
+        np.testing.assert_allclose(rolled.palm_centre, paper.palm_centre)
+        # the paper's choice is the one whose smallest winding is larger (ties: +T)
+        assert paper.windings.min() >= rolled.windings.min()

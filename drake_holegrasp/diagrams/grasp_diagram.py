@@ -253,7 +253,8 @@ class GraspDiagram:
                                   X_WS)
 
     def prepare(self, root_context, loop: int, segment: int, *, approach: float = 0.0,
-                start: StartPose | None = None) -> tuple[SegmentFrame, StartPose]:
+                start: StartPose | None = None,
+                rolled: bool = False) -> tuple[SegmentFrame, StartPose]:
         """Set hypothesis (loop, segment) in a root context of this diagram, approached at
         ``approach`` (rad about the segment's tangent; 0: the paper's approach).
 
@@ -261,6 +262,8 @@ class GraspDiagram:
             start: a start pose of the caller's own (e.g. a sampled grasp planner's)
                 instead of the planned one; the segment still names the loop that the
                 linking is measured against.
+            rolled: the paper's start pose turned half a turn about its approach (the
+                grasp search's roll; grasping.start_pose.start_pose).
         Returns:
             The target's frame and the start pose.
         """
@@ -270,7 +273,7 @@ class GraspDiagram:
         selector.set_target(selector.GetMyMutableContextFromRoot(root_context),
                             loop, segment, approach)
         frame = selector.GetOutputPort("segment").Eval(selector.GetMyContextFromRoot(root_context))
-        start = start if start is not None else self._start_pose(frame, loop, segment)
+        start = start if start is not None else self._start_pose(frame, loop, segment, rolled)
         self.set_start_pose(root_context, RigidTransform(start.matrix()))
         if self.meshcat is not None:
             draw_target(self.meshcat, frame)
@@ -293,12 +296,14 @@ class GraspDiagram:
             out[name] = (log.sample_times().copy(), log.data().T.copy())
         return out
 
-    def _start_pose(self, frame: SegmentFrame, loop: int, segment: int) -> StartPose:
-        """The paper's start pose, or the sampled power-grasp baseline's (seeded per
-        hypothesis) toward the surface point nearest the segment's midpoint."""
+    def _start_pose(self, frame: SegmentFrame, loop: int, segment: int,
+                    rolled: bool = False) -> StartPose:
+        """The paper's start pose (``rolled``: half a turn about its approach), or the
+        sampled power-grasp baseline's (seeded per hypothesis) toward the surface point
+        nearest the segment's midpoint."""
         config, planning = self.config, self.config.planning
         if planning.start_mode == "paper":
-            return plan_start(frame, planning.standoff, config.controller)
+            return plan_start(frame, planning.standoff, config.controller, rolled=rolled)
         d, grad = self.potential.evaluate(frame.midpoint[None])
         if np.linalg.norm(grad[0]) > 0:
             surface, outward = frame.midpoint - d[0] * grad[0], grad[0]

@@ -73,6 +73,7 @@ def grasp_object(
     max_time: float | None = None,
     approach: float = 0.0,
     start: StartPose | None = None,
+    rolled: bool = False,
     **diagram_options,
 ) -> GraspResult:
     """Build the grasp diagram of an object and run one hypothesis on it (for many
@@ -86,7 +87,7 @@ def grasp_object(
         loops: the cloud's loops, if computed already (see
             :func:`~.grasp_diagram.build_grasp_diagram`).
         config: the run's settings (GraspConfig() if None).
-        record_html, max_time, approach, start: as :func:`run_grasp`'s.
+        record_html, max_time, approach, start, rolled: as :func:`run_grasp`'s.
         diagram_options: passed to :func:`~.grasp_diagram.build_grasp_diagram` (``refined``,
             ``extract_loops``, ``log_period``).
     """
@@ -98,7 +99,7 @@ def grasp_object(
                                   **diagram_options)
     built = time.perf_counter() - t0
     result = run_grasp(diagram, loop, segment, record_html=record_html, max_time=max_time,
-                       approach=approach, start=start)
+                       approach=approach, start=start, rolled=rolled)
     result.timings["build"] += built
     result.wall_time += built
     return result
@@ -113,6 +114,7 @@ def run_grasp(
     max_time: float | None = None,
     approach: float = 0.0,
     start: StartPose | None = None,
+    rolled: bool = False,
 ) -> GraspResult:
     """Run one hypothesis on a built diagram: start -> controller -> auto-grasp -> score.
 
@@ -126,6 +128,8 @@ def run_grasp(
         max_time: simulated-time limit (s); None: the diagram's ``config.simulation.max_time``.
         approach: angle (rad) about the segment's tangent, 0 the paper's (SegmentPlan's).
         start: a start pose of one's own instead of the planned one (GraspDiagram.prepare).
+        rolled: the planned start pose turned half a turn about its approach (the grasp
+            search's roll, GraspDiagram.prepare).
     """
     if not isinstance(diagram, GraspDiagram):
         raise TypeError(f"run_grasp takes a GraspDiagram (build_grasp_diagram), got "
@@ -137,7 +141,8 @@ def run_grasp(
     max_time = g.config.simulation.max_time if max_time is None else max_time
     t_built = time.perf_counter()
     root = g.diagram.CreateDefaultContext()
-    frame, start = g.prepare(root, loop, segment, approach=approach, start=start)
+    frame, start = g.prepare(root, loop, segment, approach=approach, start=start,
+                             rolled=rolled)
     simulator = Simulator(g.diagram, root)
     if record_html:
         g.scene.visualizer.DeleteRecording()

@@ -17,8 +17,10 @@ from dataclasses import asdict, dataclass, field, fields
 from .results import CageTest, Outcome, ProtocolResult
 
 #: A record's key: loop and segment ("---" for a loop the hand-size rule rejected), and for
-#: the grasp search's turned approaches the angle in degrees (grasping.hypotheses).
-KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)(?:A(?P<turned>\d{3}))?")
+#: the grasp search's variants the approach angle in degrees and R for a rolled hand
+#: (grasping.hypotheses).
+KEY_PATTERN = re.compile(
+    r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)(?:A(?P<turned>\d{3})(?P<rolled>R)?)?")
 #: The kind and key of the one record that is not a caging hypothesis: the force-closure
 #: grip of an object with no linked grasp (procedure1.grip).
 FORCE_CLOSURE, FORCE_CLOSURE_KEY = "force-closure", "FC"
@@ -234,6 +236,12 @@ class HypothesisRecord:
         False where that protocol was not run (a force-closure grip has no cage test)."""
         return bool(self.validation and protocol in self.validation
                     and self.validation[protocol].held)
+
+    @property
+    def rolled(self) -> bool:
+        """A grasp-search variant with the hand rolled half a turn about its approach (its
+        key ends in R)."""
+        return isinstance(self.key, str) and self.key.startswith("L") and self.key.endswith("R")
 
     @property
     def is_grip(self) -> bool:

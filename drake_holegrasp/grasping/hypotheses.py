@@ -125,11 +125,13 @@ def hole_resolution(max_edge: float, spacing: float, num_points: int, *,
     return HoleResolution(float(max_edge), float(spacing), smallest, visible, needed)
 
 
-def hypothesis_key(loop: int, segment: int, turned: float | None = None) -> str:
-    """The stable identifier of a hypothesis, used to resume runs: "LxxSyyy", or for the
-    grasp search's turned approach to a segment already tried "LxxSyyyAzzz" (``turned``:
-    the approach angle in rad, zzz its degrees in [0, 360))."""
+def hypothesis_key(loop: int, segment: int, turned: float | None = None,
+                   rolled: bool = False) -> str:
+    """The stable identifier of a hypothesis, used to resume runs: "LxxSyyy", or for a grasp
+    search variant of a segment already tried "LxxSyyyAzzz" (``turned``: its approach angle
+    in rad, zzz its degrees in [0, 360)), with "R" after it when the hand is rolled half a
+    turn about that approach."""
     key = f"L{loop:02d}S{segment:03d}"
-    if turned is None:
+    if turned is None and not rolled:
         return key
-    return key + f"A{round(float(np.rad2deg(turned))) % 360:03d}"
+    return key + f"A{round(float(np.rad2deg(turned or 0.0))) % 360:03d}" + ("R" if rolled else "")

@@ -109,23 +109,25 @@ def plan_segments(points: np.ndarray, loop_points: np.ndarray, loop: int,
 
 
 def plan_approaches(points: np.ndarray, loop_points: np.ndarray, loop: int,
-                    surface_vertices: np.ndarray, *, pairs: list[tuple[int, float]],
+                    surface_vertices: np.ndarray, *, pairs: list[tuple[int, float, bool]],
                     **options) -> list[SegmentPlan]:
-    """The plan of each (segment, approach angle in rad) of ``pairs`` on one loop, as
-    :func:`plan_segments` plans one (the same keyword ``options``, without the approach
-    fallback or search): the grasp search's turned approaches to segments already tried."""
-    return [_plan_one(points, loop_points, loop, i, approach, surface_vertices, **options)
-            for i, approach in pairs]
+    """The plan of each (segment, approach angle in rad, rolled) of ``pairs`` on one loop,
+    as :func:`plan_segments` plans one (the same keyword ``options``, without the approach
+    fallback or search): the grasp search's turned and rolled approaches to segments
+    already tried (``rolled``: the hand half a turn about its approach, see start_pose)."""
+    return [_plan_one(points, loop_points, loop, i, approach, surface_vertices,
+                      rolled=rolled, **options) for i, approach, rolled in pairs]
 
 
 def _plan_one(points, loop_points, loop: int, i: int, approach: float, surface_vertices, *,
               surface_triangles, curves_in_hand, palm_height: float,
               clearance: float = DEFAULT_CLEARANCE, standoff: float = DEFAULT_STANDOFF,
-              footprint=None, table: float | None = None, hand_outline=None) -> SegmentPlan:
+              footprint=None, table: float | None = None, hand_outline=None,
+              rolled: bool = False) -> SegmentPlan:
     """Segment ``i`` of a loop approached at ``approach``: its frame, start pose, obstruction
     verdict (the table's included) and approach clearance (see :func:`plan_segments`)."""
     frame = segment_frame(loop_points, i, approach)
-    start = start_pose(frame, curves_in_hand, palm_height, standoff)
+    start = start_pose(frame, curves_in_hand, palm_height, standoff, rolled=rolled)
     blocked, where = obstruction(frame, start.palm_centre, surface_vertices,
                                  surface_triangles, clearance=clearance, footprint=footprint)
     free = approach_clearance(frame, start.palm_centre, points)

@@ -59,6 +59,8 @@ def start_pose(
     curves_in_palm: np.ndarray,
     palm_height: float,
     standoff: float = DEFAULT_STANDOFF,
+    *,
+    rolled: bool = False,
 ) -> StartPose:
     """The starting pose for a segment.
 
@@ -68,10 +70,13 @@ def start_pose(
             base frame (from the hand model).
         palm_height: z of the palm centre in the base frame.
         standoff: distance from the palm centre to M (m).
+        rolled: the hand turned half a turn about its approach from the paper's choice
+            (palm x = -sign T instead of the sign whose windings are larger): the grasp
+            search's roll.
     """
     z = frame.v1
     palm = frame.midpoint - standoff * z
-    best = None
+    poses = []
     for sign in (1, -1):
         x = sign * frame.tangent
         y = np.cross(z, x)
@@ -79,10 +84,10 @@ def start_pose(
         base = palm - palm_height * z
         world = curves_in_palm @ R.T + base
         w = np.array([winding_number(frame.project(c)) for c in world])
-        score = w.min()
-        if best is None or score > best[0]:
-            best = (score, StartPose(R, base, palm, sign, w))
-    return best[1]
+        poses.append(StartPose(R, base, palm, sign, w))
+    # the paper's choice: the larger smallest winding (+T on a tie); the roll: the other
+    paper = 0 if poses[0].windings.min() >= poses[1].windings.min() else 1
+    return poses[1 - paper] if rolled else poses[paper]
 
 
 def segment_triangle_hits(origin: np.ndarray, target: np.ndarray, vertices: np.ndarray,

@@ -58,9 +58,10 @@ def start_curves(params: ControllerParams | None = None) -> np.ndarray:
 
 
 def plan_start(frame: SegmentFrame, standoff: float = DEFAULT_STANDOFF,
-               params: ControllerParams | None = None) -> StartPose:
-    """The start pose of a segment, with the hand in the controller's pre-shape."""
-    return start_pose(frame, start_curves(params), palm_height(), standoff)
+               params: ControllerParams | None = None, *, rolled: bool = False) -> StartPose:
+    """The start pose of a segment, with the hand in the controller's pre-shape
+    (``rolled``: half a turn about the approach from the paper's, see start_pose)."""
+    return start_pose(frame, start_curves(params), palm_height(), standoff, rolled=rolled)
 
 
 def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
@@ -88,13 +89,14 @@ def plan_loop_segments(points: np.ndarray, loops: LoopSet, loop: int,
 
 def plan_loop_approaches(points: np.ndarray, loops: LoopSet, loop: int,
                          surface: tuple[np.ndarray, np.ndarray], *,
-                         pairs: list[tuple[int, float]], clearance: float = DEFAULT_CLEARANCE,
+                         pairs: list[tuple[int, float, bool]],
+                         clearance: float = DEFAULT_CLEARANCE,
                          standoff: float = DEFAULT_STANDOFF,
                          footprint: tuple[float, float] | None = None,
                          params: ControllerParams | None = None,
                          table: float | None = None) -> list[SegmentPlan]:
     """:func:`~drake_holegrasp.grasping.planning.plan_approaches` for loop ``loop``: the plan
-    of each (segment, approach angle) of ``pairs``, with our hand pre-shaped as ``params``
+    of each (segment, approach angle, rolled) of ``pairs``, with our hand pre-shaped as ``params``
     has it (the other arguments as :func:`plan_loop_segments`'s)."""
     vertices, triangles = surface
     return planning.plan_approaches(

@@ -366,7 +366,8 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
                           record_html=path, log_period=0.05,
                           config=(straight_finish(config.grasp)
                                   if r.finish == "straight" else config.grasp),
-                          approach=float(np.deg2rad(r.approach_deg or 0.0)))
+                          approach=float(np.deg2rad(r.approach_deg or 0.0)),
+                          rolled=r.rolled)
         trace_plot(rerun.traces, path.with_suffix(".png"),
                    f"{r.key}: max GLI {rerun.max_linking:.2f}")
         if abs(rerun.max_linking - r.max_linking) > 1e-6:

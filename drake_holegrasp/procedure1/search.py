@@ -1,15 +1,18 @@
 """The grasp search (issue 35): on an object none of whose hypotheses holds the escape test's
 full load, the approach directions the paper does not try, spent against a budget.
 
-The paper approaches each segment from -V1 only. Here the simulated hypotheses, best-ranked
-first (:func:`~drake_holegrasp.evaluation.ranking.ranked`), are tried again from each other
-quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
+The paper approaches each segment from -V1 only, with the hand's roll about that approach
+chosen by the windings. Here the simulated hypotheses, best-ranked first
+(:func:`~drake_holegrasp.evaluation.ranking.ranked`), are tried again: first from the same
+approach with the hand rolled half a turn (F3 on the segment's other side), then from each
+other quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
 V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
-turned) whose approach passes the obstruction test. They run ``BATCH`` at a time; after each
+turned), each through the obstruction test. They run ``BATCH`` at a time; after each
 batch the search stops if a grasp holds the full load or the budget (simulated seconds,
 every finish tried and every escape load counted) is spent. Every variant is a hypothesis
-like the others (key ``LxxSyyyAzzz``), stored at once, ranked with them; a resumed run walks
-the same batches and skips what is stored, so it stops where the first run did.
+like the others (key ``LxxSyyyAzzz``, with ``R`` after it when rolled), stored at once,
+ranked with them; a resumed run walks the same batches and skips what is stored, so it stops
+where the first run did.
 """
 
 from __future__ import annotations
@@ -30,8 +33,8 @@ log = logging.getLogger(__name__)
 #: workers busy and spends at most a few grasps past the point where the search could stop.
 BATCH = 4
 
-#: One variant to simulate: (loop, segment, approach in rad, its record's key).
-Variant = tuple[int, int, float, str]
+#: One variant to simulate: (loop, segment, approach in rad, its record's key, rolled).
+Variant = tuple[int, int, float, str, bool]
 
 
 @dataclass
@@ -70,36 +73,38 @@ def needs_search(hypotheses: list[HypothesisRecord], config) -> bool:
             and not any(holds_full_load(r, full) for r in simulated))
 
 
-def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, float]]:
-    """(loop, segment, approach) of every variant, in the search's order: the hypotheses
-    best-ranked first, each from the paper's approach and the turned ones, less the
-    approach it was tried from."""
+def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, float, bool]]:
+    """(loop, segment, approach, rolled) of every variant, in the search's order: the
+    hypotheses best-ranked first, each first from its own approach with the hand rolled half
+    a turn, then from the other quarters of its segment's plane (the paper's hand)."""
     out = []
     for parent in ranked([r for r in hypotheses if r.simulated and not r.failed]):
         tried = round(parent.approach_deg or 0.0) % 360
+        out.append((parent.loop, parent.segment, float(np.deg2rad(tried)), True))
         for approach in (*FALLBACK_APPROACHES, 0.0):
             if round(float(np.rad2deg(approach))) % 360 != tried:
-                out.append((parent.loop, parent.segment, float(approach)))
+                out.append((parent.loop, parent.segment, float(approach), False))
     return out
 
 
 def plan_variants(points: np.ndarray, plan, config,
-                  pairs: list[tuple[int, int, float]]) -> tuple[list[Variant], int]:
+                  pairs: list[tuple[int, int, float, bool]]) -> tuple[list[Variant], int]:
     """The unobstructed variants of ``pairs`` (in order) and how many were obstructed, by the
     obstruction test of ``plan`` (a Procedure1Plan: its loops and surface)."""
     from ..hand.planning import plan_loop_approaches  # the hand's kinematics: Drake
 
     planning = config.grasp.planning
-    free: dict[tuple[int, int, float], bool] = {}
+    free: dict[tuple, bool] = {}
     for loop in sorted({p[0] for p in pairs}):
-        mine = [(s, a) for lp, s, a in pairs if lp == loop]
+        mine = [p[1:] for p in pairs if p[0] == loop]
         plans = plan_loop_approaches(points, plan.loops, loop, plan.surface, pairs=mine,
                                      clearance=planning.clearance, standoff=planning.standoff,
                                      footprint=planning.footprint,
                                      params=config.grasp.controller,
                                      table=config.grasp.scene.table)
-        free.update({(loop, s, a): not p.obstructed for (s, a), p in zip(mine, plans)})
-    variants = [(lp, s, a, hypothesis_key(lp, s, a)) for lp, s, a in pairs if free[(lp, s, a)]]
+        free.update({(loop, *m): not p.obstructed for m, p in zip(mine, plans)})
+    variants = [(lp, s, a, hypothesis_key(lp, s, a, rolled), rolled)
+                for lp, s, a, rolled in pairs if free[(lp, s, a, rolled)]]
     return variants, len(pairs) - len(variants)
 
 

@@ -79,14 +79,15 @@ def _diagram(finish: str):
 
 
 def _grasp(task: tuple, finish: str) -> tuple:
-    """(GraspResult, its record) of one finish of a task (loop, segment, approach[, key]);
-    the record holds its escape load when the run scores grasps."""
+    """(GraspResult, its record) of one finish of a task (loop, segment, approach[, key,
+    rolled]); the record holds its escape load when the run scores grasps."""
     from ..diagrams.grasp_run import run_grasp
 
     w = _WORKER
     loop, segment, approach = task[:3]
     key = task[3] if len(task) > 3 else hypothesis_key(loop, segment)
-    result = run_grasp(_diagram(finish), loop, segment, approach=approach)
+    rolled = bool(task[4]) if len(task) > 4 else False
+    result = run_grasp(_diagram(finish), loop, segment, approach=approach, rolled=rolled)
     record = HypothesisRecord.of_grasp(result, key=key, finish=finish)
     if w["config"].test.score:
         record.escape_load = _escape_load(result, loop)
@@ -95,7 +96,8 @@ def _grasp(task: tuple, finish: str) -> tuple:
 
 def run_hypothesis(task: tuple) -> HypothesisRecord:
     """Run one (loop, segment, approach) hypothesis on this worker's object (a grasp-search
-    variant has its key as a fourth element); returns its record."""
+    variant has its key and whether it is rolled as a fourth and fifth element); returns
+    its record."""
     loop = task[0]
     w = _WORKER
     cfg = w["config"]
