@@ -244,7 +244,6 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     from drake_holegrasp.experiments.baselines import method_configs
     from drake_holegrasp.grasping.task_map import CONTROLLERS
     from drake_holegrasp.objects.sampling import SamplingParams
-
     from drake_holegrasp.procedure1.config import PAPER_STEPS_ONLY
 
     sampling = SamplingParams(1000, 0.0, 2)
