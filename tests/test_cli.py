@@ -154,3 +154,25 @@ def test_each_experiment_has_its_own_help(capsys):
         main(["experiment", "benchmark", "--help"])
     out = capsys.readouterr().out
     assert "--objects" in out and "--scheduler" in out and "--ablation" not in out
+
+
+@pytest.mark.parametrize("command", [["loops", "torus"], ["grasp", "torus", "--max-time", "2"]])
+def test_meshcat_serves_the_scene_until_enter(command, monkeypatch, capsys):
+    """--meshcat prints the viewer's URL and keeps it up until Enter: the page is served while
+    the command waits (fetched here in place of the user's Enter)."""
+    import urllib.request
+
+    served = {}
+
+    def press_enter(prompt=""):
+        url = prompt.split()[1].rstrip(":")
+        with urllib.request.urlopen(url, timeout=10) as page:
+            served.update(url=url, status=page.status, text=page.read().decode())
+        return ""
+
+    monkeypatch.setattr("sys.stdin.isatty", lambda: True)
+    monkeypatch.setattr("builtins.input", press_enter)
+    assert main([*command, "--meshcat"]) == 0
+    out = capsys.readouterr().out
+    assert f"Meshcat: {served['url']}" in out
+    assert served["status"] == 200 and "meshcat" in served["text"].lower()

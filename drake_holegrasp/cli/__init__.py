@@ -56,6 +56,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def add_meshcat_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--meshcat", action="store_true",
+                   help="show it in a live Meshcat: print the viewer's URL, and keep serving "
+                   "(a grasp's run replays there) until Enter")
+
+
 def _add_single_object_parsers(sub) -> None:
     """loops, grasp and hypotheses: one INPUT each."""
     p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
@@ -64,6 +70,7 @@ def _add_single_object_parsers(sub) -> None:
     p.add_argument("--json", metavar="OUT", type=writable_file, help="write the results as JSON")
     p.add_argument("--html", metavar="OUT", type=writable_file,
                    help="write a self-contained Meshcat HTML scene")
+    add_meshcat_arg(p)
     p.set_defaults(func=commands.cmd_loops)
     p = sub.add_parser("grasp", help="one grasp hypothesis on a loop segment, simulated")
     add_input_args(p)
@@ -79,6 +86,7 @@ def _add_single_object_parsers(sub) -> None:
     p.add_argument("--plot", metavar="OUT.png", type=writable_plot,
                    help="log the run at 20 Hz and plot windings, linking, d, c, r and the "
                    "phase over time (PNG); the JSON then holds the traces too")
+    add_meshcat_arg(p)
     p.set_defaults(func=commands.cmd_grasp)
 
     p = sub.add_parser("hypotheses", help="Procedure 1: every grasp hypothesis of an object")

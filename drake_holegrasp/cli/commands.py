@@ -6,6 +6,7 @@ import argparse
 import json
 import logging
 import math
+import sys
 import time
 from pathlib import Path
 
@@ -57,15 +58,42 @@ def cmd_loops(args: argparse.Namespace) -> int:
         out.parent.mkdir(parents=True, exist_ok=True)
         write_atomically(out, json.dumps(doc, indent=1, allow_nan=False))
         print(f"wrote {out}")
-    if args.html:
-        from pydrake.geometry import Meshcat
-
+    if args.html or args.meshcat:
         from ..viz.meshcat_draw import draw_loops_scene, write_html
 
-        meshcat = Meshcat()
+        meshcat = live_meshcat() if args.meshcat else _meshcat()
         draw_loops_scene(meshcat, src.points, result.complex, result.loops)
-        print(f"wrote {write_html(meshcat, args.html)}")
+        if args.html:
+            print(f"wrote {write_html(meshcat, args.html)}")
+        if args.meshcat:
+            keep_serving(meshcat)
     return 0
+
+
+def _meshcat():
+    from pydrake.geometry import Meshcat
+
+    return Meshcat()
+
+
+def live_meshcat():
+    """A Meshcat for ``--meshcat``, its URL printed for the user to open."""
+    meshcat = _meshcat()
+    print(f"Meshcat: {meshcat.web_url()} (open it in a browser)")
+    return meshcat
+
+
+def keep_serving(meshcat) -> None:
+    """Keep the process (and so the viewer) up until the user presses Enter or Ctrl-C; at
+    once when stdin is not a terminal (a script, CI), saying so."""
+    if not sys.stdin.isatty():
+        print(f"--meshcat: stdin is not a terminal, so not waiting; {meshcat.web_url()} "
+              "closes with this process")
+        return
+    try:
+        input(f"serving {meshcat.web_url()}: press Enter to exit ")
+    except (EOFError, KeyboardInterrupt):
+        print()
 
 
 def _object_mesh(src, max_edge: float):
@@ -152,8 +180,9 @@ def cmd_grasp(args: argparse.Namespace) -> int:
                     args.loop, verdict.reason)
     segment, approach = _grasp_target(args, src, loops, config, n_seg)
     mesh = _object_mesh(src, args.max_edge)
+    meshcat = live_meshcat() if args.meshcat else None
     result = grasp_object(src.points, mesh, args.loop, segment,
-                       loops=loops, record_html=args.record, config=config,
+                       loops=loops, record_html=args.record, config=config, meshcat=meshcat,
                        approach=approach, log_period=0.05 if args.plot else None)
     if args.plot:
         from ..reports.report import trace_plot
@@ -179,6 +208,8 @@ def cmd_grasp(args: argparse.Namespace) -> int:
         print(f"wrote {args.json}")
     if args.record:
         print(f"wrote {args.record}")
+    if meshcat is not None:
+        keep_serving(meshcat)  # the run's recording replays there
     return 0
 
 

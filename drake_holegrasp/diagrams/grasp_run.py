@@ -74,6 +74,7 @@ def grasp_object(
     approach: float = 0.0,
     start: StartPose | None = None,
     rolled: bool = False,
+    meshcat: Meshcat | None = None,
     **diagram_options,
 ) -> GraspResult:
     """Build the grasp diagram of an object and run one hypothesis on it (for many
@@ -88,18 +89,23 @@ def grasp_object(
             :func:`~.grasp_diagram.build_grasp_diagram`).
         config: the run's settings (GraspConfig() if None).
         record_html, max_time, approach, start, rolled: as :func:`run_grasp`'s.
+        meshcat: a Meshcat of one's own to show the run in (a live viewer; the run is also
+            recorded there, so its animation replays in the browser); None: one is made
+            only for ``record_html``.
         diagram_options: passed to :func:`~.grasp_diagram.build_grasp_diagram` (``refined``,
             ``extract_loops``, ``log_period``).
     """
     if points is None or object_mesh is None:
         raise ValueError("grasp_object needs the object's points and its mesh")
     t0 = time.perf_counter()
+    if meshcat is None and record_html:
+        meshcat = Meshcat()
     diagram = build_grasp_diagram(points, object_mesh, loop, segment, loops=loops,
-                                  config=config, meshcat=Meshcat() if record_html else None,
-                                  **diagram_options)
+                                  config=config, meshcat=meshcat, **diagram_options)
     built = time.perf_counter() - t0
     result = run_grasp(diagram, loop, segment, record_html=record_html, max_time=max_time,
-                       approach=approach, start=start, rolled=rolled)
+                       approach=approach, start=start, rolled=rolled,
+                       record_live=meshcat is not None)
     result.timings["build"] += built
     result.wall_time += built
     return result
@@ -115,6 +121,7 @@ def run_grasp(
     approach: float = 0.0,
     start: StartPose | None = None,
     rolled: bool = False,
+    record_live: bool = False,
 ) -> GraspResult:
     """Run one hypothesis on a built diagram: start -> controller -> auto-grasp -> score.
 
@@ -130,11 +137,13 @@ def run_grasp(
         start: a start pose of one's own instead of the planned one (GraspDiagram.prepare).
         rolled: the planned start pose turned half a turn about its approach (the grasp
             search's roll, GraspDiagram.prepare).
+        record_live: record the run in the diagram's Meshcat and publish it there (a live
+            viewer replays it), with or without ``record_html``.
     """
     if not isinstance(diagram, GraspDiagram):
         raise TypeError(f"run_grasp takes a GraspDiagram (build_grasp_diagram), got "
                         f"{type(diagram).__name__}; grasp_object builds one and runs it")
-    if record_html and diagram.meshcat is None:
+    if (record_html or record_live) and diagram.meshcat is None:
         raise ValueError("this diagram was built without a Meshcat; it cannot record")
     t_wall = time.perf_counter()
     g = diagram
@@ -144,13 +153,13 @@ def run_grasp(
     frame, start = g.prepare(root, loop, segment, approach=approach, start=start,
                              rolled=rolled)
     simulator = Simulator(g.diagram, root)
-    if record_html:
+    if record_html or record_live:
         g.scene.visualizer.DeleteRecording()
         g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
     simulator.Initialize()
     converged_at, t = _advance(g, simulator, max_time, g.config.simulation.settle_time)
     t_sim = time.perf_counter()
-    if record_html:
+    if record_html or record_live:
         _write_recording(g, record_html)
     result = _score(g, root, loop, segment, frame, start, converged_at, t,
                     time.perf_counter() - t_wall)
@@ -162,10 +171,13 @@ def run_grasp(
 
 
 def _write_recording(g: GraspDiagram, path) -> None:
+    """Publish the run's recording in the diagram's Meshcat, and save it as HTML at ``path``
+    (None: published only, for a live viewer)."""
     g.drawer.finish()
     g.scene.visualizer.StopRecording()
     g.scene.visualizer.PublishRecording()
-    write_html(g.meshcat, path)
+    if path:
+        write_html(g.meshcat, path)
 
 
 def _traces_json(g: GraspDiagram, root) -> dict | None:
