@@ -136,3 +136,31 @@ def test_an_object_with_nothing_simulated_says_why_in_the_summary_and_report(tmp
     assert "- small_cup: no loop a hand can use: loop too short for the hand" in report
     assert "[torus](torus/index.html)" in report  # each object's own page, linked
     assert (tmp_path / "out" / "torus" / "index.html").exists()
+
+
+def test_batch_with_validate_says_whether_the_best_ranked_grasp_holds(tmp_path):
+    """--validate: each row says the best-ranked grasp, its escape load and whether each
+    protocol holds it; an object with no linked grasp gets its force-closure grip, named as
+    such; the accepted hypotheses --max-hypotheses left out are counted."""
+    from drake_holegrasp.objects import make_object
+
+    make_object("cup", 0.2).export(tmp_path / "small_cup.stl")
+    argv = ["batch", str(tmp_path / "small_cup.stl"), "torus", "--out", str(tmp_path / "out"),
+            "--max-hypotheses", "1", "--workers", "1", "--validate", "--no-grasp-search",
+            "--force-closure-budget", "6"]
+    assert main(argv) == 0
+    rows = {r["object"]: r for r in
+            json.loads((tmp_path / "out" / "summary.json").read_text())["objects"]}
+    torus, cup = rows["torus"], rows["small_cup"]
+    assert torus["best"].startswith("L00S") and torus["best_load_g"] is not None
+    assert isinstance(torus["best_caged"], bool)
+    assert isinstance(torus["best_dexgraspbench"], bool)
+    assert torus["not_run"] > 0 and cup["best"] is None
+    assert cup["grip"] == "FC" and isinstance(cup["grip_dexgraspbench"], bool)
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "| holds: cage / DGB |" in report
+    verdict = f"{'yes' if torus['best_caged'] else 'no'} / " \
+              f"{'yes' if torus['best_dexgraspbench'] else 'no'}"
+    assert f"| {torus['best']} ({torus['best_load_g']:g} x g) | {verdict} |" in report
+    assert "force-closure grip FC (not a cage)" in report
+    assert f"{torus['not_run']} accepted hypotheses not run" in report

@@ -145,6 +145,7 @@ GRASP_FLAGS = {
 PROCEDURE1_FLAGS = {
     "max_hypotheses": ("max_hypotheses", lambda a: a.max_hypotheses),
     "cage": ("cage", lambda a: a.cage),
+    "validate": ("validate", lambda a: a.validate),
     "pick": ("pick", lambda a: a.pick),
     "hypothesis_timeout": ("hypothesis_timeout", lambda a: a.hypothesis_timeout),
     "retry_failed": ("retry_failed", lambda a: a.retry_failed),
@@ -328,6 +329,10 @@ def add_procedure1_args(p: argparse.ArgumentParser) -> None:
                    help="also run the pick test on every final grasp (needs --table): lift "
                    "20 cm from the table, hold 2 s, shake; fails if the object moves 2 cm "
                    "in the hand")
+    p.add_argument("--validate", action="store_true",
+                   help="also judge every final grasp by the benchmark's two protocols (our "
+                   "frictionless cage test and DexGraspBench's); the reports say whether the "
+                   "best-ranked grasp holds under each")
     p.add_argument("--no-force-closure", action="store_true",
                    help="give an object with no linked grasp nothing (by default it gets "
                    "the best force-closure grip of a GraspIt!-style search, marked "

@@ -50,7 +50,8 @@ MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
 SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "points", "sampling", "loops",
                   "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
-                  "wall_s", "why_nothing", "picked", "best_picked")
+                  "wall_s", "why_nothing", "picked", "best_picked", "not_run", "best",
+                  "best_load_g", "best_caged", "best_dexgraspbench", "grip", "grip_dexgraspbench")
 
 
 def expand_inputs(inputs: list[str]) -> list[str]:
@@ -157,7 +158,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units,
                                 points=len(p.src.points), sampling=p.src.sampling or "",
-                                why_nothing=result.why_nothing() or "")
+                                why_nothing=result.why_nothing() or "",
+                                not_run=result.not_run)
     ordered = [rows[e.name] for e in objects if e.name in rows]
     write_batch_summary(out, ordered, config)
     if not any(r["status"] == "done" for r in ordered):
@@ -210,13 +212,32 @@ def _object_row(name: str, folder: Path) -> dict:
     sims = ranked([r for r in map(HypothesisRecord.from_json, doc["hypotheses"])
                    if r.simulated])
     picks = [r.held("pick") for r in sims if r.validation and "pick" in r.validation]
-    return {"object": name, "status": "done", "error": "", "loops": m["loops"],
+    return {**_verdicts(sims, doc.get("force_closure")),
+            "object": name, "status": "done", "error": "", "loops": m["loops"],
             "initial_poses": m["initial_poses"], "rejected": m["rejected"],
             "simulated": m["simulated"], "failed": m["failed"], "share_075": m["share_075"],
             "share_100": m["share_100"], "cage_rate": float(np.mean(caged)) if caged else None,
             "wall_s": m["wall_s"], "betti": doc["betti"],
             "picked": sum(picks) if picks else None,
             "best_picked": picks[0] if picks and len(picks) == len(sims) else None}
+
+
+def _verdicts(ranked_sims: list[HypothesisRecord], grip: dict | None) -> dict:
+    """The best-ranked grasp of an object and what the benchmark's protocols found of it
+    (None where they were not run), and its force-closure grip if it has one."""
+    best = ranked_sims[0] if ranked_sims else None
+    grip_record = HypothesisRecord.from_json(grip) if grip else None
+
+    def verdict(record, protocol):
+        if record is None or not record.validation or protocol not in record.validation:
+            return None
+        return record.held(protocol)
+
+    return {"best": best.key if best else None, "best_load_g": best.load_g if best else None,
+            "best_caged": verdict(best, "cage"),
+            "best_dexgraspbench": verdict(best, "dexgraspbench"),
+            "grip": grip_record.key if grip_record and grip_record.simulated else None,
+            "grip_dexgraspbench": verdict(grip_record, "dexgraspbench")}
 
 
 def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -> None:
@@ -231,36 +252,64 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
     done = [r for r in rows if r["status"] == "done"]
     plots = _batch_plots(out, done, config.test.cage)
     failed = [r for r in rows if r["status"] == "failed"]
-    pick = any(r.get("picked") is not None for r in done)  # a run with --pick
+    not_run = sum(r.get("not_run") or 0 for r in done)
     lines = [f"# Batch: {len(rows)} objects", "",
              f"{len(done)} run, {len(failed)} failed to read or plan; "
              f"{sum(r['simulated'] for r in done)} hypotheses simulated, "
-             f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker).", "",
-             provenance_line(), "",
-             "| object | points | loops | initial poses | rejected | simulated | failed | "
-             "GLI >= 0.75 | GLI >= 1.0 | caged | "
-             + ("best-ranked picked (picked) | " if pick else "")
-             + "wall |", "|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if pick else "")]
+             f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker)"
+             + (f"; {not_run} accepted hypotheses not run (--max-hypotheses: "
+                + ", ".join(f"{r['object']} {r['not_run']}" for r in done if r.get("not_run"))
+                + ")" if not_run else "") + ".", "",
+             provenance_line(), "", *_table_lines(out, done)]
+    idle = [r for r in done if not r["simulated"]]
+    if idle:
+        lines += ["", "## Objects with nothing simulated", "",
+                  *[f"- {r['object']}: {r.get('why_nothing') or 'see its hypotheses.csv'}"
+                    + _grip_words(r) for r in idle]]
+    lines += ["", *[f"![{p.stem}]({p.name})" for p in plots], ""]
+    if failed:
+        lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
+                  ""]
+    write_atomically(out / "report.md", "\n".join(lines) + "\n")
+
+
+def _grip_words(row: dict) -> str:
+    """What a row's force-closure grip adds to its line (empty without one)."""
+    if not row.get("grip"):
+        return ""
+    held = row.get("grip_dexgraspbench")
+    return ("; force-closure grip FC (not a cage)"
+            + ("" if held is None else f", {'held' if held else 'not held'} by DexGraspBench"))
+
+
+def _table_lines(out: Path, done: list[dict]) -> list[str]:
+    """The batch report's table: one row per object run, with the best-ranked grasp and, in
+    a run with --validate or --pick, what the protocols found of it."""
+    pick = any(r.get("picked") is not None for r in done)  # a run with --pick
+    validated = any(r.get("best_caged") is not None for r in done)  # with --validate
+    lines = ["| object | points | loops | initial poses | rejected | simulated | failed | "
+             "GLI >= 0.75 | GLI >= 1.0 | caged | best-ranked (escape load) | "
+             + ("holds: cage / DGB | " if validated else "")
+             + ("best-ranked picked (picked) | " if pick else "") + "wall |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if validated else "")
+             + ("---|" if pick else "")]
     for r in done:
         page = out / r["object"] / "index.html"
         name = f"[{r['object']}]({r['object']}/index.html)" if page.exists() else r["object"]
+        best = "-" if not r.get("best") else (
+            f"{r['best']} ({r['best_load_g']:g} x g)" if r.get("best_load_g") is not None
+            else r["best"])
+        holds = "" if not validated else "| " + " / ".join(
+            "-" if v is None else "yes" if v else "no"
+            for v in (r.get("best_caged"), r.get("best_dexgraspbench"))) + " "
         picked = ("" if not pick else "| - " if r.get("picked") is None else
                   f"| {'yes' if r['best_picked'] else 'no'} ({r['picked']}) ")
         lines.append(f"| {name} | {r.get('points', '')} | {r['loops']} | "
                      f"{r['initial_poses']} | {r['rejected']} "
                      f"| {r['simulated']} | {r['failed']} | {fmt(r['share_075'], True)} "
                      f"| {fmt(r['share_100'], True)} | {fmt(r['cage_rate'], True)} "
-                     f"{picked}| {r['wall_s']:.0f} s |")
-    idle = [r for r in done if not r["simulated"]]
-    if idle:
-        lines += ["", "## Objects with nothing simulated", "",
-                  *[f"- {r['object']}: {r.get('why_nothing') or 'see its hypotheses.csv'}"
-                    for r in idle]]
-    lines += ["", *[f"![{p.stem}]({p.name})" for p in plots], ""]
-    if failed:
-        lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
-                  ""]
-    write_atomically(out / "report.md", "\n".join(lines) + "\n")
+                     f"| {best} {holds}{picked}| {r['wall_s']:.0f} s |")
+    return lines
 
 
 def _batch_plots(out: Path, rows: list[dict], cage: bool) -> list[Path]:
