@@ -26,12 +26,14 @@ def torus():
 
 
 class CountingExecutor(SerialExecutor):
+    """Counts the hypotheses it simulates (the confirmation's cage tests apart)."""
+
     def __init__(self):
         self.count = 0
 
     def run(self, fn, tasks, initializer=None, initargs=(), timeout=None):
         for r in super().run(fn, tasks, initializer, initargs, timeout=timeout):
-            self.count += 1
+            self.count += fn.__name__ == "run_hypothesis"
             yield r
 
 

@@ -18,10 +18,26 @@ def hold_rank(record: HypothesisRecord) -> tuple[float, float]:
     return hold_key(record.load_g, record.max_linking)
 
 
-def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
-    """The simulated records (``max_linking`` set), most likely to hold first
-    (:func:`hold_rank`); a force-closure grip after every caging hypothesis (it is no
-    cage). Anything with ``load_g`` and ``max_linking`` can be ranked (a table's rows)."""
-    return sorted((r for r in records if r.max_linking is not None),
-                  key=lambda r: (not getattr(r, "is_grip", False), *hold_rank(r)),
+def by_score(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
+    """The simulated records by their score alone (:func:`hold_rank`), best first: the
+    order the run's own steps walk (the grasp search's parents, the confirmation's
+    candidates), which nothing they find changes, so a resumed run walks it again."""
+    return sorted((r for r in records if r.max_linking is not None), key=hold_rank,
                   reverse=True)
+
+
+def confirmation_rank(record) -> int:
+    """1 for a grasp the run's confirmation held (the reference cage test of its top-ranked
+    grasps, procedure1.run), -1 for one it did not, 0 for one it did not test."""
+    confirmed = getattr(record, "confirmed", None)
+    return 0 if confirmed is None else 1 if confirmed else -1
+
+
+def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
+    """The simulated records (``max_linking`` set), most likely to hold first: a grasp the
+    run's confirmation held, then the untested, then those it failed, each by
+    :func:`hold_rank`; a force-closure grip after every caging hypothesis (it is no cage).
+    Anything with ``load_g`` and ``max_linking`` can be ranked (a table's rows)."""
+    return sorted((r for r in records if r.max_linking is not None),
+                  key=lambda r: (not getattr(r, "is_grip", False), confirmation_rank(r),
+                                 *hold_rank(r)), reverse=True)

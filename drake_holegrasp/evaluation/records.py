@@ -164,6 +164,8 @@ class HypothesisRecord:
         grasp_sim_time: simulated seconds of every finish tried.
         cage: the reference cage test (``--cage``), None if not run.
         validation: the benchmark's protocols by name, None if not run.
+        confirmed: the run's confirmation of its top-ranked grasps (the reference cage
+            test's frictionless verdict, the test itself in ``cage``); None if not tested.
         kind: None for a caging hypothesis (every record before the grip), FORCE_CLOSURE
             for the force-closure grip (key FORCE_CLOSURE_KEY), never counted as a cage.
         grip: the grip search's summary (its epsilon, pre-shape, attempts, budget, seed);
@@ -206,6 +208,7 @@ class HypothesisRecord:
     grasp_sim_time: float | None = None
     cage: CageTest | None = None
     validation: dict[str, ProtocolResult] | None = None
+    confirmed: bool | None = None
     kind: str | None = None
     grip: dict | None = None
     extra: dict = field(default_factory=dict)
@@ -263,6 +266,14 @@ class HypothesisRecord:
         if self.alternative is not None:
             wall += self.alternative.wall_time
         return sim, wall
+
+    def confirmation_cost(self) -> float:
+        """Simulated seconds of the run's confirmation of this grasp (its reference cage
+        test, both halves), 0 if it was not confirmed."""
+        if self.confirmed is None or self.cage is None:
+            return 0.0
+        halves = (self.cage.without_friction, self.cage.with_friction)
+        return float(sum(h.simulated_time for h in halves if h is not None))
 
     def problems(self) -> list[str]:
         """What makes the record impossible, for records read from a file people can edit
@@ -333,7 +344,7 @@ class HypothesisRecord:
             head = ("key", "loop", "segment", "accepted", "reason")
             return head + (("start_pose",) if self.start_pose is not None else ())
         tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
-                                  "cage", "validation", "kind", "grip")
+                                  "cage", "validation", "confirmed", "kind", "grip")
                 if getattr(self, name) is not None]
         return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
 

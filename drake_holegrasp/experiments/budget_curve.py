@@ -3,9 +3,11 @@ the run stopped after B simulated seconds on an object, would its answer hold?
 
 Each object's hypotheses are walked in the order its run took them (the planned ones, then
 the grasp search's variants), each costing what the run spent on it (every finish and escape
-load, ``HypothesisRecord.run_cost``); the force-closure grip, where there is one, comes last
-at the cost of its search. At budget B the answer is the best-ranked of the hypotheses done
-by then (``evaluation.ranking.ranked``); it solves the object for a protocol if it holds
+load, ``HypothesisRecord.run_cost``); then the confirmation of the top-ranked grasps at the
+cost of its cage tests, and last the force-closure grip, where there is one, at the cost of
+its search. At budget B the answer is the best of the hypotheses done by then, by score
+(``evaluation.ranking.by_score``) before the confirmation and as the run ranks them
+(``evaluation.ranking.ranked``) after it; it solves the object for a protocol if it holds
 under it. The grip counts for DexGraspBench only, and only once the run reaches it.
 """
 
@@ -19,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..evaluation.ranking import ranked  # noqa: E402
+from ..evaluation.ranking import by_score, ranked  # noqa: E402
 
 #: The budgets (simulated s per object) the report's line gives.
 REPORTED_BUDGETS = (15.0, 30.0, 60.0, 120.0, 240.0)
@@ -32,8 +34,13 @@ def anytime_points(records: list, grip=None) -> list[list]:
     out, spent = [], 0.0
     for k, record in enumerate(records, 1):
         spent += record.run_cost()[0]
-        best = ranked(records[:k])[0]
+        best = by_score(records[:k])[0]  # the confirmation comes after them all
         out.append([spent, best.held("cage"), best.held("dexgraspbench")])
+    confirming = sum(r.confirmation_cost() for r in records)
+    if confirming:
+        best = ranked(records)[0]
+        out.append([spent + confirming, best.held("cage"), best.held("dexgraspbench")])
+        spent += confirming
     if grip is not None and grip.simulated:
         spent += grip.run_cost()[0]
         cage, dgb = (out[-1][1], out[-1][2]) if out else (False, False)

@@ -30,6 +30,9 @@ class PhysicsTests:
         density: the object's density (kg/m^3), when ``object_mass`` is None.
         validation: the escape-load and cage-rule settings of the physics tests
             (``evaluation.protocols.ValidationParams``).
+        confirm_top: the reference cage test (``cage``'s) on the run's top-ranked grasps,
+            this many, in rank order until one holds; the ranking then puts a grasp it held
+            first and one it failed after the untested (0: off).
     """
 
     score: bool = True
@@ -39,8 +42,10 @@ class PhysicsTests:
     object_mass: float | None = None
     density: float = DEFAULT_DENSITY
     validation: ValidationParams = field(default_factory=ValidationParams)
+    confirm_top: int = 3
 
     def __post_init__(self):
+        check_setting("confirm_top", self.confirm_top, minimum=0, integer=True)
         for name in ("score", "cage", "validate", "pick"):
             check_setting(name, getattr(self, name), flag=True)
         check_setting("object_mass", self.object_mass, minimum=0, above=True, optional=True)
@@ -110,10 +115,11 @@ class GripSettings:
         check_setting("force_closure_seed", self.force_closure_seed, minimum=0, integer=True)
 
 
-#: What turns off the two steps Procedure 1 takes beyond the paper (the grasp search and the
-#: force-closure grip): the paper's experiments and the method comparisons run without them,
-#: so that their committed figures stay the paper's pipeline's.
-PAPER_STEPS_ONLY = {"grasp_search": False, "force_closure": False}
+#: What turns off the steps Procedure 1 takes beyond the paper (the grasp search, the
+#: confirmation of the top-ranked grasps and the force-closure grip): the paper's
+#: experiments and the method comparisons run without them, so that their committed figures
+#: stay the paper's pipeline's.
+PAPER_STEPS_ONLY = {"grasp_search": False, "force_closure": False, "confirm_top": 0}
 
 #: The smallest grasp-search budget that runs a grasp (simulated s): one hypothesis, the
 #: controller's grasp and its escape load, takes about 10 s.

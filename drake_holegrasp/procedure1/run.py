@@ -2,7 +2,9 @@
 
 For each loop that passes the hand-size rule and each of its segments: the
 starting pose, the obstruction test (:mod:`.plan`), then (if accepted) the full diagram run
-(controller + auto-grasp) and its score (:mod:`.worker`). Each finished hypothesis is stored
+(controller + auto-grasp) and its score (:mod:`.worker`); then, as the run's settings ask,
+the grasp search, the confirmation of the top-ranked grasps and the force-closure grip
+(:mod:`.steps`). Each finished hypothesis is stored
 in the folder's database at once (:mod:`drake_holegrasp.runs.store`), so an interrupted run loses at
 most the hypotheses in flight; a rerun skips what is there (if it asks for the
 set-up the folder was run with, see :mod:`drake_holegrasp.runs.folder`). Results are sorted by
@@ -26,28 +28,20 @@ from tqdm import tqdm
 from ..config import check_table, straight_finish
 from ..errors import SettingError
 from ..evaluation.ranking import ranked
-from ..evaluation.records import FORCE_CLOSURE_KEY, HypothesisRecord, LoopRecord
-from ..grasping.hypotheses import hypothesis_key
+from ..evaluation.records import HypothesisRecord, LoopRecord
 from ..objects.cache import write_atomically
 from ..provenance import provenance
-from ..runs.executors import Executor, TaskFailure, closed_after, make_executor
+from ..runs.executors import Executor, closed_after, make_executor
 from ..runs.folder import run_setup
 from ..runs.store import RunStore
-from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
 from .export import write_grasps
-from .grip import PRESHAPE_SPREADS, grip_record, record_grip
-from .plan import Procedure1Plan, Task, plan_procedure1
-from .search import needs_search, run_search
-from .worker import WorkerSetup, init_worker, judge_grip, run_hypothesis, search_grip
+from .grip import record_grip
+from .plan import Procedure1Plan, plan_procedure1
+from .steps import simulate_plan, task_key
+from .worker import WorkerSetup
 
 log = logging.getLogger(__name__)
-
-
-def _task_key(task: tuple) -> str:
-    """The record key of a task: its (loop, segment), the approach planned from them; a
-    grasp-search variant carries its own key (procedure1.search)."""
-    return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
 
 
 CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish",
@@ -55,13 +49,6 @@ CSV_FIELDS = ("key", "loop", "segment", "accepted", "failed", "reason", "finish"
               "linking_2", "winding_1", "winding_2", "fingers_in_contact",
               "penetration_estimate_mm", "controller_iterations", "sim_time", "wall_time",
               "caged_without_friction", "caged_with_friction", "kind")
-
-
-def failure_record(task: tuple, failure: TaskFailure) -> HypothesisRecord:
-    """The record of a hypothesis that produced no result (it raised, timed out, or its
-    worker died): accepted, not simulated, with the reason."""
-    return HypothesisRecord(_task_key(task), task[0], task[1], True, reason=failure.reason,
-                            failed=True)
 
 
 @dataclass
@@ -180,10 +167,11 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     initargs = (WorkerSetup(np.asarray(points), np.asarray(mesh.vertices),
                             np.asarray(mesh.faces), loops, config),)
     with RunStore(out, setup, retry_failed=config.run.retry_failed,
-                  keys=[_task_key(t) for t in tasks]) as store:
+                  keys=[task_key(t) for t in tasks]) as store:
         try:
-            hypotheses, search, grip = _simulate(plan, points, store, executor, initargs,
-                                                 config=config, progress=progress, label=label)
+            hypotheses, search, grip = simulate_plan(
+                plan, points, store, executor=executor, initargs=initargs, config=config,
+                progress=progress, label=label)
         finally:
             store.export()
     records = plan.records + hypotheses
@@ -204,110 +192,6 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label)
     return result
-
-
-def _simulate(plan: Procedure1Plan, points: np.ndarray, store: RunStore, executor: Executor,
-              initargs, *, config: Procedure1Config, progress, label: str) -> tuple:
-    """(records of the plan's hypotheses and the search's variants, the search's summary or
-    None, the force-closure grip or None): everything a run simulates, each record stored
-    as it finishes."""
-    timeout = config.run.hypothesis_timeout
-    done = _run_hypotheses(plan.tasks, store, executor, initargs, progress, label, timeout)
-    hypotheses = [done[_task_key(t)] for t in plan.tasks]
-    search = None
-    if needs_search(hypotheses, config):
-        variants, search = run_search(points, plan, hypotheses, config, simulate=(
-            lambda batch: _run_hypotheses(batch, store, executor, initargs, False, label,
-                                          timeout)))
-        log.info("%s: grasp search: %d of %d variants run, %.0f of %g simulated s, stopped: "
-                 "%s", label, search.run, search.planned, search.spent, search.budget,
-                 search.stopped)
-        hypotheses += variants
-    grip = (_force_closure_grip(store, executor, initargs, config, label)
-            if needs_grip(hypotheses, config) else None)
-    return hypotheses, search, grip
-
-
-def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
-    """Whether a run gives its object the force-closure grip: the config asks for it and no
-    simulated grasp links a loop (max GLI below LINKED_GLI)."""
-    return config.grip.force_closure and not any(
-        r.simulated and r.max_linking >= LINKED_GLI for r in hypotheses)
-
-
-def _force_closure_grip(store: RunStore, executor: Executor, initargs,
-                        config: Procedure1Config, label: str) -> HypothesisRecord:
-    """The object's force-closure grip: the stored one if it was searched with this budget
-    and seed, else a new search (one task per pre-shape, each a third of the budget), its
-    best judged by the run's tests and stored."""
-    settings = config.grip
-    stored = store.records().get(FORCE_CLOSURE_KEY)
-    if stored is not None and (stored.grip or {}).get("budget") == \
-            settings.force_closure_budget and stored.grip.get("seed") == \
-            settings.force_closure_seed:
-        return stored
-    log.info("%s: no linked grasp: searching %g simulated s for a force-closure grip", label,
-             settings.force_closure_budget)
-    share = settings.force_closure_budget / len(PRESHAPE_SPREADS)
-    tasks = [(k, share, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
-    parts = []
-    for task, outcome in executor.run(search_grip, tasks, init_worker, initargs):
-        if isinstance(outcome, TaskFailure):
-            log.warning("%s: the grip search in pre-shape %d failed: %s", label, task[0],
-                        outcome.reason)
-        else:
-            parts.append(outcome)
-    parts.sort(key=lambda p: p.spread)
-    record = grip_record(parts, budget=settings.force_closure_budget,
-                         seed=settings.force_closure_seed)
-    if record.simulated and (config.test.validate or config.test.pick):
-        for _, judged in executor.run(judge_grip, [record], init_worker, initargs):
-            if isinstance(judged, TaskFailure):
-                log.warning("%s: the grip's tests failed: %s", label, judged.reason)
-            else:
-                record = judged
-    store.add(record)
-    return record
-
-
-def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, initargs,
-                    progress: bool | tqdm, label: str,
-                    timeout: float | None = None) -> dict[str, dict]:
-    """Simulate the tasks not yet in ``store``, storing each record as it finishes (a
-    failed one too, with its reason: the run goes on).
-
-    Returns:
-        Every record of the store by key, the earlier ones and the new.
-    """
-    done = store.records()
-    todo = [t for t in tasks if _task_key(t) not in done]
-    if len(todo) < len(tasks):
-        log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
-                 len(tasks))
-    own_bar = not isinstance(progress, tqdm)
-    bar = (tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=label,
-                disable=not progress, unit="grasp") if own_bar else progress)
-    if not own_bar:
-        bar.update(len(tasks) - len(todo))
-    best = max((r.max_linking for r in done.values() if r.simulated), default=None)
-    try:
-        for task, outcome in executor.run(run_hypothesis, todo, init_worker, initargs,
-                                          timeout=timeout):
-            if isinstance(outcome, TaskFailure):
-                log.warning("%s: hypothesis %s failed: %s", label, _task_key(task),
-                            outcome.reason)
-                rec = failure_record(task, outcome)
-            else:
-                rec = outcome
-                best = rec.max_linking if best is None else max(best, rec.max_linking)
-                bar.set_postfix(best_gli=f"{best:.2f}")  # the best so far, not the last
-            store.add(rec)
-            done[rec.key] = rec
-            bar.update(1)
-    finally:
-        if own_bar:
-            bar.close()
-    return done
 
 
 def _csv_row(r: HypothesisRecord) -> dict:

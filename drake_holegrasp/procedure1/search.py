@@ -2,8 +2,8 @@
 full load, the approach directions the paper does not try, spent against a budget.
 
 The paper approaches each segment from -V1 only, with the hand's roll about that approach
-chosen by the windings. Here the simulated hypotheses, best-ranked first
-(:func:`~drake_holegrasp.evaluation.ranking.ranked`), are tried again: first from the same
+chosen by the windings. Here the simulated hypotheses, best first by their score
+(:func:`~drake_holegrasp.evaluation.ranking.by_score`), are tried again: first from the same
 approach with the hand rolled half a turn (F3 on the segment's other side), then from each
 other quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
 V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..evaluation.ranking import ranked
+from ..evaluation.ranking import by_score
 from ..evaluation.records import HypothesisRecord
 from ..grasping.hypotheses import hypothesis_key
 from ..grasping.planning import FALLBACK_APPROACHES
@@ -78,7 +78,7 @@ def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, 
     hypotheses best-ranked first, each first from its own approach with the hand rolled half
     a turn, then from the other quarters of its segment's plane (the paper's hand)."""
     out = []
-    for parent in ranked([r for r in hypotheses if r.simulated and not r.failed]):
+    for parent in by_score([r for r in hypotheses if r.simulated and not r.failed]):
         tried = round(parent.approach_deg or 0.0) % 360
         out.append((parent.loop, parent.segment, float(np.deg2rad(tried)), True))
         for approach in (*FALLBACK_APPROACHES, 0.0):

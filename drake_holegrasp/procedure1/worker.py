@@ -222,6 +222,15 @@ def search_grip(task: tuple[int, float, int]) -> SpreadSearch:
     return part
 
 
+def confirm_cage(record: HypothesisRecord) -> HypothesisRecord:
+    """The run's confirmation of one top-ranked grasp: the reference cage test (as ``--cage``
+    runs it) on its final posture; returns the record with ``cage`` and ``confirmed`` set."""
+    tests = _WORKER["config"].test
+    record.cage = _tester().cage_test(_held(record, record.loop), params=tests.validation)
+    record.confirmed = bool(record.cage.caged_without_friction)
+    return record
+
+
 def judge_grip(record: HypothesisRecord) -> HypothesisRecord:
     """The run's physics tests of a force-closure grip: DexGraspBench's protocol (with
     ``validate``) and the pick test (with ``pick``); no cage test or escape load (it is no

@@ -1,0 +1,174 @@
+"""What a Procedure 1 run simulates after its plan, each record stored as it finishes: the
+planned hypotheses, the grasp search's variants (:mod:`.search`), the confirmation of the
+top-ranked grasps by the reference cage test, and the force-closure grip of an object with no
+linked grasp (:mod:`.grip`). :mod:`.run` sets the run up and writes its results."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from tqdm import tqdm
+
+from ..evaluation.ranking import by_score
+from ..evaluation.records import FORCE_CLOSURE_KEY, HypothesisRecord
+from ..grasping.hypotheses import hypothesis_key
+from ..runs.executors import Executor, TaskFailure
+from ..runs.store import RunStore
+from ..topology.linking import LINKED_GLI
+from .config import Procedure1Config
+from .grip import PRESHAPE_SPREADS, grip_record
+from .plan import Procedure1Plan, Task
+from .search import needs_search, run_search
+from .worker import confirm_cage, init_worker, judge_grip, run_hypothesis, search_grip
+
+log = logging.getLogger(__name__)
+
+
+def task_key(task: tuple) -> str:
+    """The record key of a task: its (loop, segment), the approach planned from them; a
+    grasp-search variant carries its own key (procedure1.search)."""
+    return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
+
+
+
+def failure_record(task: tuple, failure: TaskFailure) -> HypothesisRecord:
+    """The record of a hypothesis that produced no result (it raised, timed out, or its
+    worker died): accepted, not simulated, with the reason."""
+    return HypothesisRecord(task_key(task), task[0], task[1], True, reason=failure.reason,
+                            failed=True)
+
+
+
+def simulate_plan(plan: Procedure1Plan, points: np.ndarray, store: RunStore, *,
+                  executor: Executor, initargs, config: Procedure1Config, progress,
+                  label: str) -> tuple:
+    """(records of the plan's hypotheses and the search's variants, the search's summary or
+    None, the force-closure grip or None): everything a run simulates, each record stored
+    as it finishes."""
+    timeout = config.run.hypothesis_timeout
+    done = _run_hypotheses(plan.tasks, store, executor, initargs, progress, label, timeout)
+    hypotheses = [done[task_key(t)] for t in plan.tasks]
+    search = None
+    if needs_search(hypotheses, config):
+        variants, search = run_search(points, plan, hypotheses, config, simulate=(
+            lambda batch: _run_hypotheses(batch, store, executor, initargs, False, label,
+                                          timeout)))
+        log.info("%s: grasp search: %d of %d variants run, %.0f of %g simulated s, stopped: "
+                 "%s", label, search.run, search.planned, search.spent, search.budget,
+                 search.stopped)
+        hypotheses += variants
+    if config.test.confirm_top:
+        hypotheses = _confirm(hypotheses, store, executor, initargs, config, label)
+    grip = (_force_closure_grip(store, executor, initargs, config, label)
+            if needs_grip(hypotheses, config) else None)
+    return hypotheses, search, grip
+
+
+def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Executor,
+             initargs, config: Procedure1Config, label: str) -> list[HypothesisRecord]:
+    """The confirmation: the reference cage test on the top-ranked grasps
+    (``test.confirm_top`` of them), in rank order until one holds, each stored with its
+    verdict (a grasp ``--cage`` already tested keeps its test). Returns the hypotheses with
+    the confirmed ones replaced."""
+    by_key = {r.key: r for r in hypotheses}
+    for record in by_score(hypotheses)[:config.test.confirm_top]:
+        if record.confirmed is None:
+            if record.cage is not None:
+                record.confirmed = bool(record.cage.caged_without_friction)
+            else:
+                for _, outcome in executor.run(confirm_cage, [record], init_worker, initargs):
+                    if isinstance(outcome, TaskFailure):
+                        log.warning("%s: confirming %s failed: %s", label, record.key,
+                                    outcome.reason)
+                    else:
+                        record = outcome
+            store.add(record)
+            by_key[record.key] = record
+        if record.confirmed:
+            break
+    return [by_key[r.key] for r in hypotheses]
+
+
+def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
+    """Whether a run gives its object the force-closure grip: the config asks for it and no
+    simulated grasp links a loop (max GLI below LINKED_GLI)."""
+    return config.grip.force_closure and not any(
+        r.simulated and r.max_linking >= LINKED_GLI for r in hypotheses)
+
+
+def _force_closure_grip(store: RunStore, executor: Executor, initargs,
+                        config: Procedure1Config, label: str) -> HypothesisRecord:
+    """The object's force-closure grip: the stored one if it was searched with this budget
+    and seed, else a new search (one task per pre-shape, each a third of the budget), its
+    best judged by the run's tests and stored."""
+    settings = config.grip
+    stored = store.records().get(FORCE_CLOSURE_KEY)
+    if stored is not None and (stored.grip or {}).get("budget") == \
+            settings.force_closure_budget and stored.grip.get("seed") == \
+            settings.force_closure_seed:
+        return stored
+    log.info("%s: no linked grasp: searching %g simulated s for a force-closure grip", label,
+             settings.force_closure_budget)
+    share = settings.force_closure_budget / len(PRESHAPE_SPREADS)
+    tasks = [(k, share, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
+    parts = []
+    for task, outcome in executor.run(search_grip, tasks, init_worker, initargs):
+        if isinstance(outcome, TaskFailure):
+            log.warning("%s: the grip search in pre-shape %d failed: %s", label, task[0],
+                        outcome.reason)
+        else:
+            parts.append(outcome)
+    parts.sort(key=lambda p: p.spread)
+    record = grip_record(parts, budget=settings.force_closure_budget,
+                         seed=settings.force_closure_seed)
+    if record.simulated and (config.test.validate or config.test.pick):
+        for _, judged in executor.run(judge_grip, [record], init_worker, initargs):
+            if isinstance(judged, TaskFailure):
+                log.warning("%s: the grip's tests failed: %s", label, judged.reason)
+            else:
+                record = judged
+    store.add(record)
+    return record
+
+
+def _run_hypotheses(tasks: list[Task], store: RunStore, executor: Executor, initargs,
+                    progress: bool | tqdm, label: str,
+                    timeout: float | None = None) -> dict[str, dict]:
+    """Simulate the tasks not yet in ``store``, storing each record as it finishes (a
+    failed one too, with its reason: the run goes on).
+
+    Returns:
+        Every record of the store by key, the earlier ones and the new.
+    """
+    done = store.records()
+    todo = [t for t in tasks if task_key(t) not in done]
+    if len(todo) < len(tasks):
+        log.info("%s: %d of %d hypotheses already done", label, len(tasks) - len(todo),
+                 len(tasks))
+    own_bar = not isinstance(progress, tqdm)
+    bar = (tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=label,
+                disable=not progress, unit="grasp") if own_bar else progress)
+    if not own_bar:
+        bar.update(len(tasks) - len(todo))
+    best = max((r.max_linking for r in done.values() if r.simulated), default=None)
+    try:
+        for task, outcome in executor.run(run_hypothesis, todo, init_worker, initargs,
+                                          timeout=timeout):
+            if isinstance(outcome, TaskFailure):
+                log.warning("%s: hypothesis %s failed: %s", label, task_key(task),
+                            outcome.reason)
+                rec = failure_record(task, outcome)
+            else:
+                rec = outcome
+                best = rec.max_linking if best is None else max(best, rec.max_linking)
+                bar.set_postfix(best_gli=f"{best:.2f}")  # the best so far, not the last
+            store.add(rec)
+            done[rec.key] = rec
+            bar.update(1)
+    finally:
+        if own_bar:
+            bar.close()
+    return done
+
+
