@@ -261,8 +261,11 @@ def _best_line(best, full_load: float) -> str:
         [f"max GLI {best.max_linking:.2f}", f"finish {best.finish}"]
     if best.validation and "pick" in best.validation:
         facts.append(f"{'picked' if best.held('pick') else 'not picked'} from the table")
-    holds = (best.load_g is not None and best.load_g >= full_load) or \
-        bool(best.validation and any(r.held for r in best.validation.values()))
+    if best.confirmed is not None:
+        facts.append("caged in the reference cage test" if best.confirmed else
+                     "not caged in the reference cage test")
+    holds = (best.load_g is not None and best.load_g >= full_load) or bool(best.confirmed) \
+        or bool(best.validation and any(r.held for r in best.validation.values()))
     if best.load_g is None and not best.validation:
         return f"best-ranked: {best.key} ({', '.join(facts)}; no physics test was run)"
     if holds:
