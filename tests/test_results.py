@@ -70,13 +70,14 @@ def test_a_report_is_rebuilt_from_the_committed_records_without_simulating(tmp_p
     import shutil
 
     from drake_holegrasp.cli import main
-    from drake_holegrasp.procedure1 import run, worker
+    from drake_holegrasp.procedure1 import steps, worker
 
     def simulate(*args, **kwargs):
         raise AssertionError("a committed hypothesis was simulated again")
 
-    for module in (worker, run):
+    for module in (worker, steps):  # its grasps, and the confirmation's cage tests
         monkeypatch.setattr(module, "run_hypothesis", simulate)
+        monkeypatch.setattr(module, "confirm_cage", simulate)
     folder = RESULTS / "chair_adult"
     for name in ("hypotheses.jsonl", "run_setup.json"):
         shutil.copy(folder / name, tmp_path / name)

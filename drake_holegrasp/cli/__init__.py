@@ -57,6 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def add_meshcat_arg(p: argparse.ArgumentParser) -> None:
+    """``--meshcat``: a live viewer (loops, grasp)."""
     p.add_argument("--meshcat", action="store_true",
                    help="show it in a live Meshcat: print the viewer's URL, and keep serving "
                    "(a grasp's run replays there) until Enter")
