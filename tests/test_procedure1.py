@@ -10,6 +10,8 @@ import pytest
 from conftest import assert_plot, assert_recording
 
 from drake_holegrasp.config import GraspConfig, override
+from drake_holegrasp.evaluation.ranking import ranked
+from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord
 from drake_holegrasp.experiments import paper
 from drake_holegrasp.grasping.hypotheses import graspable_loops
 from drake_holegrasp.objects import make_object, sample_surface
@@ -239,3 +241,28 @@ def test_the_controller_finish_runs_one_grasp_and_best_of_needs_the_score(torus,
         override(CONFIG, score=False)
     with pytest.raises(ValueError, match="best-of, controller"):
         override(CONFIG, finish="squeeze")
+
+
+def test_the_confirmation_cage_tests_the_top_grasps_by_score_until_one_cages(serial_run):
+    from drake_holegrasp.evaluation.ranking import by_score
+
+    result, _ = serial_run
+    order = by_score(result.simulated)
+    tested = [r for r in order if r.confirmed is not None]
+    assert tested == order[:len(tested)] and 1 <= len(tested) <= 3  # a prefix, in order
+    assert all(r.confirmed is False for r in tested[:-1])  # it stops at the first cage
+    for r in tested:
+        assert r.cage is not None and r.confirmed == r.cage.caged_without_friction
+    if tested[-1].confirmed:
+        assert ranked(result.simulated)[0] is tested[-1]
+    assert len(tested) == 3 or tested[-1].confirmed
+
+
+def test_a_confirmed_cage_ranks_first_and_a_failed_one_keeps_its_place():
+    def rec(key, load, confirmed=None):
+        return HypothesisRecord(key, 0, int(key[-1]), True, max_linking=1.0,
+                                escape_load=EscapeLoad(load, [], 0.0, 0.0), confirmed=confirmed)
+
+    failed, untested, caged = rec("L00S001", 4.0, False), rec("L00S002", 2.0), \
+        rec("L00S003", 1.0, True)
+    assert ranked([untested, failed, caged]) == [caged, failed, untested]

@@ -27,16 +27,16 @@ def by_score(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
 
 
 def confirmation_rank(record) -> int:
-    """1 for a grasp the run's confirmation held (the reference cage test of its top-ranked
-    grasps, procedure1.run), -1 for one it did not, 0 for one it did not test."""
-    confirmed = getattr(record, "confirmed", None)
-    return 0 if confirmed is None else 1 if confirmed else -1
+    """1 for a grasp the run's confirmation caged (the reference cage test of its top grasps
+    by score, procedure1.steps), else 0: one it did not cage keeps its place by score (it
+    may still grip with friction; an untested one below it is no likelier to cage)."""
+    return int(getattr(record, "confirmed", None) is True)
 
 
 def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
     """The simulated records (``max_linking`` set), most likely to hold first: a grasp the
-    run's confirmation held, then the untested, then those it failed, each by
-    :func:`hold_rank`; a force-closure grip after every caging hypothesis (it is no cage).
+    run's confirmation caged, then the others by :func:`hold_rank`; a force-closure grip
+    after every caging hypothesis (it is no cage).
     Anything with ``load_g`` and ``max_linking`` can be ranked (a table's rows)."""
     return sorted((r for r in records if r.max_linking is not None),
                   key=lambda r: (not getattr(r, "is_grip", False), confirmation_rank(r),

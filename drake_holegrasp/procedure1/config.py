@@ -30,9 +30,9 @@ class PhysicsTests:
         density: the object's density (kg/m^3), when ``object_mass`` is None.
         validation: the escape-load and cage-rule settings of the physics tests
             (``evaluation.protocols.ValidationParams``).
-        confirm_top: the reference cage test (``cage``'s) on the run's top-ranked grasps,
-            this many, in rank order until one holds; the ranking then puts a grasp it held
-            first and one it failed after the untested (0: off).
+        confirm_top: the reference cage test (``cage``'s) on the run's top grasps by score,
+            this many, in order until one cages; the ranking then puts a grasp it caged
+            first (0: off).
     """
 
     score: bool = True
