@@ -60,6 +60,11 @@ def pooled(rows: list[dict]) -> dict:
     out["auroc"] = score_aurocs(done)
     out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
     out["grip"] = grip_figures(done, n_obj)
+    confirmed = [r["confirmation"] for r in done if (r.get("confirmation") or {}).get("tested")]
+    out["confirmation"] = {"objects": len(confirmed),
+                           "tested": sum(c["tested"] for c in confirmed),
+                           "caged": sum(1 for c in confirmed if c["caged"]),
+                           "sim_s": float(sum(c["sim_s"] for c in confirmed))}
     searches = [r["search"] for r in done if r.get("search")]
     out["search"] = {"objects": len(searches), "run": sum(s["run"] for s in searches),
                      "spent_s": float(sum(s["spent"] for s in searches)),
@@ -196,6 +201,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              *_first_hold_lines(summary["first_hold"]),
              *budget_lines(rows, curve),
              *_search_lines(summary["search"]),
+             *_confirmation_lines(summary["confirmation"]),
              *_grip_lines(summary["grip"]),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
@@ -233,12 +239,26 @@ def _search_lines(search: dict) -> list[str]:
     """The report's line on the grasp search (objects none of whose hypotheses held)."""
     if not search["objects"]:
         return []
-    return [f"The grasp search (approaches turned in the segment's plane, {search['budget']:g} "
-            f"simulated s per object at most) ran on the {search['objects']} objects none of "
-            f"whose planned hypotheses held the full escape load: {search['run']} variants, "
-            f"{search['spent_s']:.0f} simulated s in all; it found one that holds the full "
-            f"load on {search['stopped_held']}. Its variants are hypotheses like the others "
-            "(keys LxxSyyyAzzz), counted in every figure here.", ""]
+    return [f"The grasp search (the hand rolled half a turn, and approaches turned in the "
+            f"segment's plane; {search['budget']:g} simulated s per object at most) ran on "
+            f"the {search['objects']} objects none of whose planned hypotheses held the full "
+            f"escape load: {search['run']} variants, {search['spent_s']:.0f} simulated s in "
+            f"all; it found one that holds the full load on {search['stopped_held']}. Its "
+            "variants are hypotheses like the others (keys LxxSyyyAzzz, R when rolled), "
+            "counted in every figure here.", ""]
+
+
+def _confirmation_lines(confirmation: dict) -> list[str]:
+    """The report's line on the confirmation of the top grasps by the reference cage test."""
+    if not confirmation["objects"]:
+        return []
+    return [f"The confirmation (the reference cage test on each object's top three grasps by "
+            f"score, in order until one cages; a grasp it cages is ranked first) tested "
+            f"{confirmation['tested']} grasps on {confirmation['objects']} objects "
+            f"({confirmation['sim_s']:.0f} simulated s) and caged one on "
+            f"{confirmation['caged']}. The frictionless-cage column is therefore not "
+            "independent of the ranking where it found one (the validation runs the same "
+            "perturbations again); DexGraspBench's column is.", ""]
 
 
 def _grip_lines(grip: dict) -> list[str]:
