@@ -272,8 +272,10 @@ class HypothesisRecord:
         test, both halves), 0 if it was not confirmed."""
         if self.confirmed is None or self.cage is None:
             return 0.0
+        # its JSON keeps each perturbation's end, not the halves' totals
         halves = (self.cage.without_friction, self.cage.with_friction)
-        return float(sum(h.simulated_time for h in halves if h is not None))
+        return float(sum(o.end_time or 0.0 for h in halves if h is not None
+                         for o in h.outcomes))
 
     def problems(self) -> list[str]:
         """What makes the record impossible, for records read from a file people can edit
