@@ -256,7 +256,8 @@ def test_the_confirmation_cage_tests_the_top_grasps_by_score_until_one_cages(ser
         # what it cost: every perturbation of both halves until it ended (0.4 s at most)
         ends = [o.end_time for h in (r.cage.without_friction, r.cage.with_friction)
                 for o in h.outcomes]
-        assert 0 < r.confirmation_cost() == pytest.approx(sum(ends)) <= 0.4 * len(ends) + 1e-9
+        assert r.confirmation_cost() == pytest.approx(sum(ends))
+        assert 0 < r.confirmation_cost() <= 0.4 * len(ends) + 1e-9
     if tested[-1].confirmed:
         assert ranked(result.simulated)[0] is tested[-1]
     assert len(tested) == 3 or tested[-1].confirmed
