@@ -151,3 +151,33 @@ def test_the_rolled_start_is_the_paper_start_turned_half_a_turn_about_its_approa
         np.testing.assert_allclose(rolled.palm_centre, paper.palm_centre)
         # the paper's choice is the one whose smallest winding is larger (ties: +T)
         assert paper.windings.min() >= rolled.windings.min()
+
+
+def test_a_full_load_no_cage_test_confirms_starts_the_search_and_its_variants_are_confirmed(
+        tmp_path, monkeypatch):
+    """The torus's grasps hold the full load; with a cage test that cages nothing, the run
+    searches anyway (why: no confirmed cage), spends its budget, and confirms its best
+    variants; a resumed run repeats it exactly."""
+    from drake_holegrasp.procedure1 import steps
+
+    tested = []
+
+    def nothing_cages(record):
+        tested.append(record.key)
+        record.confirmed = False
+        return record
+
+    monkeypatch.setattr(steps, "confirm_cage", nothing_cages)
+    mesh = make_object("torus")
+    points = sample_mesh(mesh, 0.018, points=2100, noise=0.0, seed=0, cap=40_000).points
+    config = override(Procedure1Config(), max_hypotheses=2, max_time=15.0,
+                      search_budget=SMALLEST_SEARCH_BUDGET)
+    result = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    assert any(r.load_g >= 4.0 for r in result.records if "A" not in r.key)
+    search = result.search
+    assert search["why"] == "no confirmed cage" and search["stopped"] in ("budget", "exhausted")
+    variants = [r.key for r in result.records if "A" in r.key]
+    assert variants and len(tested) == 2 + min(3, len(variants))  # both planned, 3 variants
+    assert set(tested[2:]) <= set(variants)
+    again = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    assert again.search == search and len(tested) == 2 + min(3, len(variants))  # none again

@@ -1,5 +1,6 @@
 """The grasp search (issue 35): on an object none of whose hypotheses holds the escape test's
-full load, the approach directions the paper does not try, spent against a budget.
+full load (or, after the confirmation, none that the reference cage test cages), the hand's
+rolls and approach directions the paper does not try, spent against a budget.
 
 The paper approaches each segment from -V1 only, with the hand's roll about that approach
 chosen by the windings. Here the simulated hypotheses, best first by their score
@@ -8,8 +9,8 @@ approach with the hand rolled half a turn (F3 on the segment's other side), then
 other quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
 V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
 turned), each through the obstruction test. They run ``BATCH`` at a time; after each
-batch the search stops if a grasp holds the full load or the budget (simulated seconds,
-every finish tried and every escape load counted) is spent. Every variant is a hypothesis
+batch the search stops if a grasp holds the full load (when that is what it looks for) or
+the budget (simulated seconds, every finish tried and every escape load counted) is spent. Every variant is a hypothesis
 like the others (key ``LxxSyyyAzzz``, with ``R`` after it when rolled), stored at once,
 ranked with them; a resumed run walks the same batches and skips what is stored, so it stops
 where the first run did.
@@ -33,6 +34,11 @@ log = logging.getLogger(__name__)
 #: workers busy and spends at most a few grasps past the point where the search could stop.
 BATCH = 4
 
+#: What starts a search: no planned hypothesis holds the full escape load (it stops at the
+#: first variant that does), or some do but the confirmation caged none of the top ones (it
+#: spends its budget, and the confirmation tests its best variants).
+NO_FULL_LOAD, NO_CONFIRMED_CAGE = "no full load", "no confirmed cage"
+
 #: One variant to simulate: (loop, segment, approach in rad, its record's key, rolled).
 Variant = tuple[int, int, float, str, bool]
 
@@ -43,12 +49,16 @@ class SearchSummary:
 
     Attributes:
         budget: simulated seconds allowed; spent: spent (the stored variants included).
+        why: what started it: "no full load" (no planned hypothesis held the escape
+            test's full load) or "no confirmed cage" (some did, but the confirmation caged
+            none of the top ones).
         planned: variants planned; obstructed: those the obstruction test refused.
         run: variants simulated; stopped: "held" (one holds the full load), "budget" or
             "exhausted" (every unobstructed variant ran).
     """
 
     budget: float
+    why: str = NO_FULL_LOAD
     planned: int = 0
     obstructed: int = 0
     run: int = 0
@@ -64,13 +74,16 @@ def holds_full_load(record: HypothesisRecord, full_load: float) -> bool:
     return record.simulated and record.load_g is not None and record.load_g >= full_load
 
 
-def needs_search(hypotheses: list[HypothesisRecord], config) -> bool:
+def needs_search(hypotheses: list[HypothesisRecord], config, *,
+                 confirmed: bool = False) -> bool:
     """Whether a run searches: the config asks for it, the grasps are scored, some were
-    simulated and none holds the full load."""
+    simulated and none holds the full load (``confirmed``: after the confirmation, none
+    that it caged, whatever their loads)."""
     full = config.test.validation.escape_max_load
     simulated = [r for r in hypotheses if r.simulated]
-    return (config.search.grasp_search and config.test.score and bool(simulated)
-            and not any(holds_full_load(r, full) for r in simulated))
+    found = (any(r.confirmed for r in simulated) if confirmed
+             else any(holds_full_load(r, full) for r in simulated))
+    return config.search.grasp_search and config.test.score and bool(simulated) and not found
 
 
 def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, float, bool]]:
@@ -109,7 +122,8 @@ def plan_variants(points: np.ndarray, plan, config,
 
 
 def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], config, *,
-               simulate) -> tuple[list[HypothesisRecord], SearchSummary]:
+               simulate, why: str = NO_FULL_LOAD) -> tuple[list[HypothesisRecord],
+                                                            SearchSummary]:
     """The grasp search of one object (see the module).
 
     Args:
@@ -120,7 +134,7 @@ def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], con
         The variants' records, in the order run, and the summary.
     """
     settings, full = config.search, config.test.validation.escape_max_load
-    summary = SearchSummary(settings.search_budget)
+    summary = SearchSummary(settings.search_budget, why)
     variants, summary.obstructed = plan_variants(points, plan, config,
                                                  candidate_pairs(hypotheses))
     summary.planned = len(variants) + summary.obstructed
@@ -131,7 +145,7 @@ def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], con
         records += [done[v[3]] for v in batch]
         summary.run += len(batch)
         summary.spent += sum(done[v[3]].run_cost()[0] for v in batch if done[v[3]].simulated)
-        if any(holds_full_load(done[v[3]], full) for v in batch):
+        if why == NO_FULL_LOAD and any(holds_full_load(done[v[3]], full) for v in batch):
             summary.stopped = "held"
             break
         if summary.spent >= settings.search_budget:

@@ -19,7 +19,7 @@ from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
 from .grip import PRESHAPE_SPREADS, grip_record
 from .plan import Procedure1Plan, Task
-from .search import needs_search, run_search
+from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, needs_search, run_search
 from .worker import confirm_cage, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
@@ -49,20 +49,31 @@ def simulate_plan(plan: Procedure1Plan, points: np.ndarray, store: RunStore, *,
     timeout = config.run.hypothesis_timeout
     done = _run_hypotheses(plan.tasks, store, executor, initargs, progress, label, timeout)
     hypotheses = [done[task_key(t)] for t in plan.tasks]
-    search = None
-    if needs_search(hypotheses, config):
-        variants, search = run_search(points, plan, hypotheses, config, simulate=(
+
+    def search(why: str):
+        variants, summary = run_search(points, plan, hypotheses, config, why=why, simulate=(
             lambda batch: _run_hypotheses(batch, store, executor, initargs, False, label,
                                           timeout)))
-        log.info("%s: grasp search: %d of %d variants run, %.0f of %g simulated s, stopped: "
-                 "%s", label, search.run, search.planned, search.spent, search.budget,
-                 search.stopped)
-        hypotheses += variants
+        log.info("%s: grasp search (%s): %d of %d variants run, %.0f of %g simulated s, "
+                 "stopped: %s", label, why, summary.run, summary.planned, summary.spent,
+                 summary.budget, summary.stopped)
+        return variants, summary
+
+    summary = None
+    if needs_search(hypotheses, config):
+        variants, summary = search(NO_FULL_LOAD)
+        hypotheses = hypotheses + variants
     if config.test.confirm_top:
         hypotheses = _confirm(hypotheses, store, executor, initargs, config, label)
+        # a full load that no cage test confirms: search all the same, its whole budget,
+        # and confirm its best variants (the planned ones keep their verdicts)
+        if summary is None and needs_search(hypotheses, config, confirmed=True):
+            variants, summary = search(NO_CONFIRMED_CAGE)
+            hypotheses = hypotheses + _confirm(variants, store, executor, initargs, config,
+                                               label)
     grip = (_force_closure_grip(store, executor, initargs, config, label)
             if needs_grip(hypotheses, config) else None)
-    return hypotheses, search, grip
+    return hypotheses, summary, grip
 
 
 def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Executor,
