@@ -69,6 +69,8 @@ def pooled(rows: list[dict]) -> dict:
     out["search"] = {"objects": len(searches), "run": sum(s["run"] for s in searches),
                      "spent_s": float(sum(s["spent"] for s in searches)),
                      "stopped_held": sum(1 for s in searches if s["stopped"] == "held"),
+                     "after_confirmation": sum(1 for s in searches
+                                               if s.get("why") == "no confirmed cage"),
                      "budget": searches[0]["budget"] if searches else None}
     firsts = [r["first_hold"] for r in done if r.get("first_hold")]
     out["first_hold"] = {"objects": len(firsts),
@@ -239,11 +241,14 @@ def _search_lines(search: dict) -> list[str]:
     """The report's line on the grasp search (objects none of whose hypotheses held)."""
     if not search["objects"]:
         return []
+    after = search.get("after_confirmation", 0)
     return [f"The grasp search (the hand rolled half a turn, and approaches turned in the "
             f"segment's plane; {search['budget']:g} simulated s per object at most) ran on "
-            f"the {search['objects']} objects none of whose planned hypotheses held the full "
-            f"escape load: {search['run']} variants, {search['spent_s']:.0f} simulated s in "
-            f"all; it found one that holds the full load on {search['stopped_held']}. Its "
+            f"{search['objects']} objects: {search['objects'] - after} none of whose planned "
+            f"hypotheses held the full escape load (it found one that holds the full load on "
+            f"{search['stopped_held']}), and {after} whose full-load grasps the confirmation "
+            f"did not cage (their whole budget, then their best variants confirmed); "
+            f"{search['run']} variants, {search['spent_s']:.0f} simulated s in all. Its "
             "variants are hypotheses like the others (keys LxxSyyyAzzz, R when rolled), "
             "counted in every figure here.", ""]
 

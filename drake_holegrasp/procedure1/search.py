@@ -10,9 +10,9 @@ other quarter of the circle in the segment's plane (``grasping.planning.FALLBACK
 V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
 turned), each through the obstruction test. They run ``BATCH`` at a time; after each
 batch the search stops if a grasp holds the full load (when that is what it looks for) or
-the budget (simulated seconds, every finish tried and every escape load counted) is spent. Every variant is a hypothesis
-like the others (key ``LxxSyyyAzzz``, with ``R`` after it when rolled), stored at once,
-ranked with them; a resumed run walks the same batches and skips what is stored, so it stops
+the budget (simulated seconds, every finish tried and every escape load counted) is spent.
+Every variant is a hypothesis like the others (key ``LxxSyyyAzzz``, with ``R`` after it when
+rolled), stored at once, ranked with them; a resumed run walks the same batches and skips what is stored, so it stops
 where the first run did.
 """
 
