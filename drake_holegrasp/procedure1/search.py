@@ -12,8 +12,8 @@ turned), each through the obstruction test. They run ``BATCH`` at a time; after 
 batch the search stops if a grasp holds the full load (when that is what it looks for) or
 the budget (simulated seconds, every finish tried and every escape load counted) is spent.
 Every variant is a hypothesis like the others (key ``LxxSyyyAzzz``, with ``R`` after it when
-rolled), stored at once, ranked with them; a resumed run walks the same batches and skips what is stored, so it stops
-where the first run did.
+rolled), stored at once, ranked with them; a resumed run walks the same batches and skips
+what is stored, so it stops where the first run did.
 """
 
 from __future__ import annotations
