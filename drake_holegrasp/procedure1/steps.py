@@ -31,13 +31,11 @@ def task_key(task: tuple) -> str:
     return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
 
 
-
 def failure_record(task: tuple, failure: TaskFailure) -> HypothesisRecord:
     """The record of a hypothesis that produced no result (it raised, timed out, or its
     worker died): accepted, not simulated, with the reason."""
     return HypothesisRecord(task_key(task), task[0], task[1], True, reason=failure.reason,
                             failed=True)
-
 
 
 def simulate_plan(plan: Procedure1Plan, points: np.ndarray, store: RunStore, *,
