@@ -85,6 +85,7 @@ def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Exec
         if record.confirmed is None:
             if record.cage is not None:
                 record.confirmed = bool(record.cage.caged_without_friction)
+                record.layout = None  # written as a record built with its test is
             else:
                 for _, outcome in executor.run(confirm_cage, [record], init_worker, initargs):
                     if isinstance(outcome, TaskFailure):

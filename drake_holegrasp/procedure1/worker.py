@@ -228,6 +228,7 @@ def confirm_cage(record: HypothesisRecord) -> HypothesisRecord:
     tests = _WORKER["config"].test
     record.cage = _tester().cage_test(_held(record, record.loop), params=tests.validation)
     record.confirmed = bool(record.cage.caged_without_friction)
+    record.layout = None  # its JSON in the order of a record built with its test
     return record
 
 
