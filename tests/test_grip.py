@@ -167,3 +167,15 @@ def test_the_grips_recording_replays_its_record(box, box_run, caplog):
     assert [p.name for p in paths] == [f"best_{FORCE_CLOSURE_KEY}.html"]
     assert paths[0].stat().st_size > 10_000 and paths[0].with_suffix(".png").exists()
     assert "does not replay" not in caplog.text
+
+
+def test_on_a_table_the_grip_starts_above_it_and_says_so(box, tmp_path):
+    from drake_holegrasp.config import table_under
+
+    pts, mesh = box
+    table = table_under(mesh.vertices)
+    config = override(Procedure1Config(), force_closure_budget=BUDGET, table=table)
+    grip = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False).grip
+    assert grip.simulated and grip.grip["table"] == table
+    start = np.asarray(grip.start_pose)
+    assert start[2, 3] > table  # the hand's base starts above the table top

@@ -66,12 +66,17 @@ def girth_loops(mesh: trimesh.Trimesh, samples: int = 64) -> LoopSet:
 
 
 def clear_start(g, X_WS, p0: np.ndarray, scratch) -> bool:
-    """Whether the open hand (state ``p0``) at start pose ``X_WS`` is clear of the object."""
+    """Whether the open hand (state ``p0``) at start pose ``X_WS`` is clear of the object,
+    and above the table where the diagram's scene has one (a start through the table is
+    drawn again, as the planner rejects one)."""
     hand = g.scene.hand
     hand.set_start(scratch, X_WS)
     hand.set_positions(scratch, p0)
     kin = hand.kinematics(scratch)
     dist, _ = g.distance.evaluate(kin.samples)
+    table = g.config.scene.table
+    if table is not None and float((kin.samples[:, 2] - kin.sample_radius).min()) <= table:
+        return False
     return bool((dist - kin.sample_radius).min() > 0.0)
 
 
@@ -140,7 +145,8 @@ class SpreadSearch:
     linking: np.ndarray | None = None
 
 
-def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int):
+def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int,
+                table: float | None = None):
     """The force-closure record of a finished search (its parts, one per pre-shape): the
     best attempt of all, keyed FORCE_CLOSURE_KEY, with the search's summary in ``grip``.
 
@@ -152,7 +158,7 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int):
     """
     from ..evaluation.records import FORCE_CLOSURE, FORCE_CLOSURE_KEY, HypothesisRecord
 
-    summary = {"budget": budget, "seed": seed, "friction": DEFAULT_FRICTION,
+    summary = {"budget": budget, "seed": seed, "table": table, "friction": DEFAULT_FRICTION,
                "standoff": STANDOFF,
                "attempts": sum(p.attempts for p in parts),
                "blocked": sum(p.blocked for p in parts),

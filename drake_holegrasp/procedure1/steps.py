@@ -114,9 +114,9 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
     best judged by the run's tests and stored."""
     settings = config.grip
     stored = store.records().get(FORCE_CLOSURE_KEY)
-    if stored is not None and (stored.grip or {}).get("budget") == \
-            settings.force_closure_budget and stored.grip.get("seed") == \
-            settings.force_closure_seed:
+    searched = {"budget": settings.force_closure_budget, "seed": settings.force_closure_seed,
+                "table": config.grasp.scene.table}
+    if stored is not None and all((stored.grip or {}).get(k) == v for k, v in searched.items()):
         return stored
     log.info("%s: no linked grasp: searching %g simulated s for a force-closure grip", label,
              settings.force_closure_budget)
@@ -131,7 +131,7 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
             parts.append(outcome)
     parts.sort(key=lambda p: p.spread)
     record = grip_record(parts, budget=settings.force_closure_budget,
-                         seed=settings.force_closure_seed)
+                         seed=settings.force_closure_seed, table=config.grasp.scene.table)
     if record.simulated and (config.test.validate or config.test.pick):
         for _, judged in executor.run(judge_grip, [record], init_worker, initargs):
             if isinstance(judged, TaskFailure):
