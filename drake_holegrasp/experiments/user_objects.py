@@ -14,11 +14,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..config import override
-from ..grasping.distance import cloud_surface_mesh
-from ..objects import resolve_input
 from ..objects.mass import mass_properties
 from ..objects.voxel_topology import voxel_holes
-from ..procedure1.manifest import ObjectEntry, load_manifest
+from ..procedure1.manifest import ObjectEntry, load_manifest, read_entry
 
 #: What a user's object's row says in the columns the built-in set fills from its sources.
 USER_PACKAGE = "yours"
@@ -62,18 +60,14 @@ def read_user_object(obj: UserObject, config, *, table_under=None):
             (a run with the table), or None.
     """
     entry, sampling = obj.entry, config.grasp.sampling
-    src = resolve_input(entry.file, sampling.points, sampling.noise, sampling.seed,
-                        scale=entry.scale, units=entry.units, points_cap=sampling.points_cap,
-                        finger_thickness=config.grasp.planning.finger_thickness)
-    mesh = (src.mesh if src.mesh is not None
-            else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
-    own = config
+    src, mesh, own = read_entry(entry, config, num_points=sampling.points,
+                                noise=sampling.noise, seed=sampling.seed,
+                                points_cap=sampling.points_cap,
+                                finger_thickness=config.grasp.planning.finger_thickness)
     if table_under is not None:
         own = override(own, table=table_under(mesh.vertices), pick=True)
-    if entry.density is not None:
-        own = override(own, density=entry.density)
     props = mass_properties(mesh, own.test.density)
-    mass = entry.mass if entry.mass is not None else src.mass
+    mass = src.mass  # the manifest's, else the model's
     if mass is not None:  # the same shape: its inertia scales with the mass
         own = override(own, object_mass=mass)
         props = replace(props, mass=float(mass), inertia=props.inertia * mass / props.mass,

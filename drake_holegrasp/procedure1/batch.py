@@ -29,8 +29,7 @@ from ..config import override, table_under  # noqa: E402
 from ..errors import InputFileError, one_line  # noqa: E402
 from ..evaluation.ranking import ranked  # noqa: E402
 from ..evaluation.records import HypothesisRecord  # noqa: E402
-from ..grasping.distance import cloud_surface_mesh  # noqa: E402
-from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS, resolve_input  # noqa: E402
+from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES  # noqa: E402
 from ..objects.sampling import DENSE_POINTS_CAP, PAPER_NOISE  # noqa: E402
@@ -39,7 +38,7 @@ from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import fmt, summarise  # noqa: E402
 from ..runs.executors import Executor  # noqa: E402
 from .config import Procedure1Config  # noqa: E402
-from .manifest import ObjectEntry  # noqa: E402
+from .manifest import ObjectEntry, read_entry  # noqa: E402
 from .plan import plan_procedure1  # noqa: E402
 from .run import run_planned  # noqa: E402
 
@@ -187,18 +186,13 @@ def _plan_one(entry: ObjectEntry, config: Procedure1Config, read: dict,
               table_under_each: bool) -> _Planned:
     """Read one object as its entry says (its mass and density into the tests), make its
     contact mesh and plan it."""
-    src = resolve_input(entry.file, read["num_points"], read["noise"], read["seed"],
-                        scale=entry.scale, units=entry.units, voxel=read["voxel"],
-                        max_points=read["max_points"], package_paths=read["package_paths"],
-                        strict_paths=read["strict_paths"], points_cap=read["points_cap"],
-                        finger_thickness=read["finger"])
-    if entry.mass is not None:
-        src.mass = entry.mass
-    mesh = (src.mesh if src.mesh is not None
-            else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
-    own = override(config, table=table_under(mesh.vertices)) if table_under_each else config
-    if entry.density is not None:
-        own = override(own, density=entry.density)
+    src, mesh, own = read_entry(
+        entry, config, num_points=read["num_points"], noise=read["noise"], seed=read["seed"],
+        voxel=read["voxel"], max_points=read["max_points"],
+        package_paths=read["package_paths"], strict_paths=read["strict_paths"],
+        points_cap=read["points_cap"], finger_thickness=read["finger"])
+    if table_under_each:
+        own = override(own, table=table_under(mesh.vertices))
     return _Planned(entry.name, entry.file, src, mesh,
                     plan_procedure1(src.points, own, entry.name), own)
 

@@ -132,3 +132,21 @@ def _entry(raw, folder: Path) -> tuple[ObjectEntry | None, list[str], str | None
     return ObjectEntry(spec, name, units, float(raw.get("scale", 1.0)),
                        None if raw.get("mass") is None else float(raw["mass"]),
                        None if raw.get("density") is None else float(raw["density"])), [], name
+
+
+def read_entry(entry: ObjectEntry, config, **read):
+    """(the resolved input, its contact mesh, the run's config) of one entry read as it says:
+    its file at its units and scale (``read``: the other options of
+    ``objects.resolve_input``), its mass over the model's, its contact mesh (the input's, else
+    the filtered Delaunay surface at the run's max edge) and its density in the tests."""
+    from ..config import override
+    from ..grasping.distance import cloud_surface_mesh
+    from ..objects import resolve_input
+
+    src = resolve_input(entry.file, scale=entry.scale, units=entry.units, **read)
+    if entry.mass is not None:
+        src.mass = entry.mass
+    mesh = (src.mesh if src.mesh is not None
+            else cloud_surface_mesh(src.points, config.grasp.loops.max_edge))
+    own = config if entry.density is None else override(config, density=entry.density)
+    return src, mesh, own

@@ -24,8 +24,15 @@ from .config import Procedure1Config
 
 log = logging.getLogger(__name__)
 
-#: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's).
+#: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's); a
+#: grasp-search variant adds its key and whether it is rolled (procedure1.search).
 Task = tuple[int, int, float]
+
+
+def task_key(task: tuple) -> str:
+    """The record key of a task: its (loop, segment), the approach planned from them; a
+    grasp-search variant carries its own key."""
+    return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
 
 
 def _evenly(items: list, n: int | None) -> list:

@@ -37,8 +37,8 @@ from ..runs.store import RunStore
 from .config import Procedure1Config
 from .export import write_grasps
 from .grip import record_grip
-from .plan import Procedure1Plan, plan_procedure1
-from .steps import simulate_plan, task_key
+from .plan import Procedure1Plan, plan_procedure1, task_key
+from .steps import simulate_plan
 from .worker import WorkerSetup
 
 log = logging.getLogger(__name__)

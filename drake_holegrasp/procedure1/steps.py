@@ -12,23 +12,16 @@ from tqdm import tqdm
 
 from ..evaluation.ranking import by_score
 from ..evaluation.records import FORCE_CLOSURE_KEY, HypothesisRecord
-from ..grasping.hypotheses import hypothesis_key
 from ..runs.executors import Executor, TaskFailure
 from ..runs.store import RunStore
 from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
 from .grip import PRESHAPE_SPREADS, grip_record
-from .plan import Procedure1Plan, Task
+from .plan import Procedure1Plan, Task, task_key
 from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, needs_search, run_search
 from .worker import confirm_cage, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
-
-
-def task_key(task: tuple) -> str:
-    """The record key of a task: its (loop, segment), the approach planned from them; a
-    grasp-search variant carries its own key (procedure1.search)."""
-    return task[3] if len(task) > 3 else hypothesis_key(task[0], task[1])
 
 
 def failure_record(task: tuple, failure: TaskFailure) -> HypothesisRecord:
@@ -85,14 +78,11 @@ def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Exec
         if record.confirmed is None:
             if record.cage is not None:
                 record.confirmed = bool(record.cage.caged_without_friction)
-                record.layout = None  # written as a record built with its test is
             else:
-                for _, outcome in executor.run(confirm_cage, [record], init_worker, initargs):
-                    if isinstance(outcome, TaskFailure):
-                        log.warning("%s: confirming %s failed: %s", label, record.key,
-                                    outcome.reason)
-                    else:
-                        record = outcome
+                record = _run_one(executor, confirm_cage, record, initargs,
+                                  f"{label}: confirming {record.key}")
+            if record.confirmed is not None:
+                record.layout = None  # written as a record built with its test is
             store.add(record)
             by_key[record.key] = record
         if record.confirmed:
@@ -133,12 +123,20 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
     record = grip_record(parts, budget=settings.force_closure_budget,
                          seed=settings.force_closure_seed, table=config.grasp.scene.table)
     if record.simulated and (config.test.validate or config.test.pick):
-        for _, judged in executor.run(judge_grip, [record], init_worker, initargs):
-            if isinstance(judged, TaskFailure):
-                log.warning("%s: the grip's tests failed: %s", label, judged.reason)
-            else:
-                record = judged
+        record = _run_one(executor, judge_grip, record, initargs, f"{label}: the grip's tests")
     store.add(record)
+    return record
+
+
+def _run_one(executor: Executor, fn, record: HypothesisRecord, initargs,
+             what: str) -> HypothesisRecord:
+    """``fn(record)`` on the run's engine: its record, or ``record`` as it was if the task
+    failed (said in a warning that starts with ``what``)."""
+    for _, outcome in executor.run(fn, [record], init_worker, initargs):
+        if isinstance(outcome, TaskFailure):
+            log.warning("%s failed: %s", what, outcome.reason)
+            return record
+        return outcome
     return record
 
 

@@ -16,7 +16,6 @@ from ..config import straight_finish
 from ..evaluation.ranking import hold_rank
 from ..evaluation.records import AlternativeFinish, EscapeLoad, HypothesisRecord
 from ..evaluation.results import ProtocolResult
-from ..grasping.hypotheses import hypothesis_key
 from .grip import (
     MAX_BLOCKED,
     PRESHAPE_SPREADS,
@@ -27,6 +26,7 @@ from .grip import (
     grip_rank,
     loop_linking,
 )
+from .plan import task_key
 
 _WORKER: dict = {}
 
@@ -85,7 +85,7 @@ def _grasp(task: tuple, finish: str) -> tuple:
 
     w = _WORKER
     loop, segment, approach = task[:3]
-    key = task[3] if len(task) > 3 else hypothesis_key(loop, segment)
+    key = task_key(task)
     rolled = bool(task[4]) if len(task) > 4 else False
     result = run_grasp(_diagram(finish), loop, segment, approach=approach, rolled=rolled)
     record = HypothesisRecord.of_grasp(result, key=key, finish=finish)
@@ -228,7 +228,6 @@ def confirm_cage(record: HypothesisRecord) -> HypothesisRecord:
     tests = _WORKER["config"].test
     record.cage = _tester().cage_test(_held(record, record.loop), params=tests.validation)
     record.confirmed = bool(record.cage.caged_without_friction)
-    record.layout = None  # its JSON in the order of a record built with its test
     return record
 
 
