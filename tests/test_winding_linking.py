@@ -136,3 +136,21 @@ def test_bad_curve_shapes_raise():
         gauss_linking(np.zeros((1, 3)), np.zeros((3, 3)))
     with pytest.raises(ValueError):
         winding_number(np.zeros((3, 3)))
+
+
+def test_curves_linking_is_each_curves_own_linking_and_the_hopf_value():
+    from drake_holegrasp.topology.linking import curves_linking
+
+    rng = np.random.default_rng(5)
+    for n in (2, 8):
+        curves = np.cumsum(rng.normal(0, 0.3, (3, n, 3)), axis=1)
+        loop = np.cumsum(rng.normal(0, 0.3, (9, 3)), axis=0)
+        expected = [gauss_linking(c, loop, False, True) for c in curves]
+        np.testing.assert_allclose(curves_linking(curves, loop), expected, atol=1e-12)
+    # a closed circle threaded by a long straight open curve: linking +-1 (Hopf-like)
+    s = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    circle = np.c_[np.cos(s), np.sin(s), np.zeros_like(s)]
+    axis = np.c_[np.zeros(2), np.zeros(2), [-1e4, 1e4]][None]
+    assert abs(curves_linking(axis, circle)[0]) == pytest.approx(1.0, abs=1e-3)
+    with pytest.raises(ValueError):
+        curves_linking(np.zeros((2, 1, 3)), circle)

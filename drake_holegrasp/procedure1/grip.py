@@ -28,7 +28,7 @@ from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon
 from ..grasping.sampled_grasps import sampled_start_pose
 from ..hand.layout import palm_height
 from ..topology.homology import Loop
-from ..topology.linking import gauss_linking
+from ..topology.linking import curves_linking
 from ..topology.loop_set import LoopSet
 
 #: The Barrett pre-shapes the search draws from: spread angles (rad), fingers open.
@@ -118,7 +118,7 @@ def loop_linking(curves: np.ndarray, loops: list[np.ndarray]) -> np.ndarray:
     """(L, 2) each control curve's GLI with each loop (curves (2, 8, 3), loops (k_i, 3))."""
     if not loops:
         return np.zeros((0, len(curves)))
-    return np.array([[gauss_linking(c, loop, False, True) for c in curves] for loop in loops])
+    return np.array([curves_linking(curves, loop) for loop in loops])
 
 
 @dataclass

@@ -6,7 +6,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..hand.plant import BarrettHand
-from ..topology.linking import gauss_linking
+from ..topology.linking import curves_linking
 from .hand_state_reader import HandStateReader
 from .segment_selector import PLACEHOLDER_SEGMENT
 
@@ -44,4 +44,4 @@ class LinkingMonitor(LeafSystem):
     def _calc(self, context, output: BasicVector) -> None:
         curves = self._hand.control_curves(self._reader.hand_context(context))
         loop = self._segment.Eval(context).loop
-        output.SetFromVector([gauss_linking(c, loop, False, True) for c in curves])
+        output.SetFromVector(curves_linking(curves, loop))

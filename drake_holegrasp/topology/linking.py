@@ -65,3 +65,27 @@ def gauss_linking(curve_a, curve_b, closed_a: bool = False, closed_b: bool = Fal
         disjoint curves; a real measure of how much they wind otherwise.
     """
     return float(gauss_linking_matrix(curve_a, curve_b, closed_a, closed_b).sum())
+
+
+def curves_linking(curves, loop, closed_loop: bool = True) -> np.ndarray:
+    """The Gauss linking integral of each of several open polylines with one loop, in one
+    vectorised pass (the hand's control curves against a grasped loop).
+
+    Args:
+        curves: (c, n, 3) c open polylines of n >= 2 vertices each.
+        loop: (m, 3) the loop's vertices.
+        closed_loop: whether the loop closes back to its first vertex.
+
+    Returns:
+        (c,) ``gauss_linking(curves[i], loop, False, closed_loop)`` for each i.
+    """
+    curves = np.asarray(curves, dtype=float)
+    if curves.ndim != 3 or curves.shape[2] != 3 or curves.shape[1] < 2:
+        raise ValueError(f"curves must be a (c, n >= 2, 3) array, got shape {curves.shape}")
+    c, n = curves.shape[:2]
+    # every curve's segments in one open polyline's worth of pairs; the joins between
+    # consecutive curves are dropped before summing
+    matrix = gauss_linking_matrix(curves.reshape(c * n, 3), loop, False, closed_loop)
+    keep = np.ones(c * n - 1, bool)
+    keep[n - 1::n] = False
+    return matrix[keep].reshape(c, n - 1, -1).sum(axis=(1, 2))
