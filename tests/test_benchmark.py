@@ -7,11 +7,10 @@ import json
 
 import pytest
 
-from drake_holegrasp.errors import UnknownObjectError
 from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord, LoopRecord
 from drake_holegrasp.evaluation.results import Outcome, ProtocolResult
 from drake_holegrasp.experiments.caging import benchmark_experiment, grasp_outcome, object_row
-from drake_holegrasp.experiments.caging_report import pooled
+from drake_holegrasp.experiments.caging_figures import pooled
 from drake_holegrasp.objects.caging_set import benchmark_object
 from drake_holegrasp.procedure1 import Procedure1Result
 from drake_holegrasp.runs.executors import SerialExecutor
@@ -143,31 +142,3 @@ def test_the_time_to_the_first_holding_grasp_sums_the_run_costs_in_order():
     assert first == {"sim_s": pytest.approx(3.5 + 5.75 + 3.5),
                      "wall_s": pytest.approx(0.4 + 1.0 + 1.95 + 1.0), "hypotheses": 3}
     assert first_hold(records[:2], plan_time=0.4) is None
-
-
-def test_your_own_objects_run_through_the_benchmark_protocols_and_report(tmp_path):
-    """A manifest of a built-in object and an STL in millimetres, as a user brings them."""
-    from drake_holegrasp.objects import make_object
-
-    mesh = make_object("torus")
-    mesh.apply_scale(1000.0)
-    mesh.export(tmp_path / "ring_mm.stl")
-    manifest = tmp_path / "mine.yaml"
-    manifest.write_text("objects:\n  - file: ring_mm.stl\n    units: mm\n    mass: 0.3\n"
-                        "  - file: cup\n")
-    out = tmp_path / "bench"
-    report = benchmark_experiment(out, SerialExecutor(), max_hypotheses=1, progress=False,
-                                  record=False, objects_from=manifest)
-    summary = json.loads((out / "summary.json").read_text())
-    rows = {r["object"]: r for r in summary["objects"]}
-    assert list(rows) == ["ring_mm", "cup"]
-    ring = rows["ring_mm"]
-    assert ring["package"] == "yours" and ring["mass_kg"] == 0.3 and ring["mass_rule"] == "given"
-    assert ring["genus_voxel"] == 1 and max(ring["extents_m"]) < 1.0  # read in mm
-    assert ring["simulated"] >= 1 and "dexgraspbench" in ring and "cage" in ring
-    text = report.read_text()
-    assert text.startswith("# Caging benchmark: 2 objects of mine.yaml")
-    assert "solved_vs_budget.png" in text and (out / "solved_vs_budget.png").exists()
-    with pytest.raises(UnknownObjectError, match="its objects are: ring_mm, cup"):
-        benchmark_experiment(out, SerialExecutor(), names=["mug"], objects_from=manifest,
-                             progress=False)

@@ -36,7 +36,13 @@ from .options import (
     add_sampling_args,
     given_options,
 )
-from .values import non_negative_int, writable_file, writable_plot
+from .values import (
+    MADE_FOLDERS,
+    non_negative_int,
+    remove_made_folders,
+    writable_file,
+    writable_plot,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -156,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
     2 for bad input (one line), 1 for a bug, 130 on Ctrl-C, 143 on SIGTERM (the workers are
     stopped and the finished hypotheses kept, either way)."""
     parser = build_parser()
+    MADE_FOLDERS.clear()  # this invocation's only
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.given = given_options(args.parser, argv)  # what --config FILE does not override
@@ -171,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     except HolegraspError as exc:  # (a manifest's problems: one line each)
         for line in str(exc).splitlines() or [""]:
             print(f"holegrasp: error: {line}", file=sys.stderr)
+        remove_made_folders()  # refused: no empty output folder left behind
         return 2
     except KeyboardInterrupt as exc:
         what = "terminated" if isinstance(exc, Terminated) else "interrupted"

@@ -105,6 +105,21 @@ def writable_plot(text: str) -> Path:
     return writable_file(text)
 
 
+#: Folders ``writable_dir`` made in this process, deepest first: a command refused before it
+#: wrote anything leaves none of them behind (``remove_made_folders``).
+MADE_FOLDERS: list[Path] = []
+
+
+def remove_made_folders() -> None:
+    """Remove the folders ``writable_dir`` made that are still empty (a refused run)."""
+    while MADE_FOLDERS:
+        folder = MADE_FOLDERS.pop(0)
+        try:
+            folder.rmdir()  # only if empty
+        except OSError:
+            pass
+
+
 def writable_dir(text: str) -> Path:
     """An output folder that can be written: checked (and made) before any work."""
     if not text.strip():
@@ -113,8 +128,10 @@ def writable_dir(text: str) -> Path:
     path = Path(text)
     if path.exists() and not path.is_dir():
         raise argparse.ArgumentTypeError(f"{text} exists and is not a folder; give a folder")
+    missing = [p for p in (path, *path.parents) if not p.exists()]
     try:
         path.mkdir(parents=True, exist_ok=True)
+        MADE_FOLDERS.extend(missing)  # deepest first
         probe = path / ".holegrasp-write-test"
         probe.touch()
         probe.unlink()

@@ -16,6 +16,7 @@ object's results are resumable, like a batch's.
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,7 +45,8 @@ from ..reports.report import BLOCKED_DISTANCE
 from ..runs.executors import Executor
 from ..topology.linking import LINKED_GLI
 from .budget_curve import anytime_points
-from .caging_report import PICK, PROTOCOLS, thumbnail, write_benchmark_report
+from .caging_figures import PICK, PROTOCOLS
+from .caging_report import thumbnail, write_benchmark_report
 from .user_objects import UserObject, read_user_object, user_objects
 
 log = logging.getLogger(__name__)
@@ -188,6 +190,26 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
     return planned
 
 
+def _chosen(names: list[str] | None, objects_from: str | Path | None) -> list:
+    """The objects of the set (or the manifest) a run names, in the set's order.
+
+    Raises:
+        UnknownObjectError: a name not in it, with the names there are (and, for what looks
+            like a file, where files go).
+    """
+    every = user_objects(objects_from) if objects_from else benchmark_objects()
+    objects = [o for o in every if names is None or o.name in names]
+    unknown = sorted(set(names or ()) - {o.name for o in objects})
+    if unknown:
+        files = [n for n in unknown if Path(n).suffix or Path(n).exists()]
+        hint = ("; a file of your own goes in a manifest (file, units, mass each), run with "
+                "--objects-from MANIFEST.yaml" if files and not objects_from else "")
+        raise UnknownObjectError(f"not in the {'manifest' if objects_from else 'benchmark'}: "
+                                 f"{', '.join(unknown)}; its objects are: "
+                                 f"{', '.join(o.name for o in every)}{hint}")
+    return objects
+
+
 def benchmark_experiment(out: str | Path, executor: Executor,
                          *, max_hypotheses: int | None = BENCHMARK_HYPOTHESES,
                          points: int | None = None, noise: float = PAPER_NOISE, seed: int = 0,
@@ -212,18 +234,13 @@ def benchmark_experiment(out: str | Path, executor: Executor,
         objects_from: a manifest of objects of your own (procedure1.manifest) to run
             instead of the built-in set (experiments.user_objects).
     """
+    started = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     config = override(base or Procedure1Config(), max_hypotheses=max_hypotheses, validate=True,
                      retry_failed=retry_failed, hypothesis_timeout=hypothesis_timeout,
                      sampling=SamplingParams(points, noise, seed))
-    every = user_objects(objects_from) if objects_from else benchmark_objects()
-    objects = [o for o in every if names is None or o.name in names]
-    unknown = sorted(set(names or ()) - {o.name for o in objects})
-    if unknown:
-        raise UnknownObjectError(f"not in the {'manifest' if objects_from else 'benchmark'}: "
-                                 f"{', '.join(unknown)}; its objects are: "
-                                 f"{', '.join(o.name for o in every)}")
+    objects = _chosen(names, objects_from)
     rows: dict[str, dict] = {}
     planned = _plan_objects(objects, config, out, rows, table=table)
     total = sum(len(p.plan.tasks) for p in planned)
@@ -246,5 +263,6 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                                 config=p.config)]
     ordered = [rows[o.name] for o in objects if o.name in rows]
     return write_benchmark_report(out, ordered, config, points, noise=noise, seed=seed,
-                                  source=None if objects_from is None else Path(objects_from))
+                                  source=None if objects_from is None else Path(objects_from),
+                                  wall_s=time.perf_counter() - started)
 

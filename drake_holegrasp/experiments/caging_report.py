@@ -1,6 +1,6 @@
-"""The caging benchmark's figures and report: pooled shares with their intervals, AUROCs,
-the per-object table, plots and ``report.md`` / ``summary.json`` / ``index.html`` of a
-benchmark folder (:mod:`.caging` runs it)."""
+"""The caging benchmark's report: its words, the per-object table, plots and ``report.md`` /
+``summary.json`` / ``index.html`` of a benchmark folder (:mod:`.caging` runs it, its pooled
+figures are :mod:`.caging_figures`')."""
 
 from __future__ import annotations
 
@@ -13,116 +13,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..config import override  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..procedure1 import Procedure1Config  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import roc_plot  # noqa: E402
-from ..reports.statistics import auroc, lexicographic_scores, wilson_interval  # noqa: E402
+from ..runs.store import setup_differences  # noqa: E402
 from .budget_curve import budget_lines, budget_plot  # noqa: E402
-
-#: The benchmark's two validations, by the name their results have in a record.
-PROTOCOLS = ("cage", "dexgraspbench")
-#: The pick test, in a benchmark run with the table (``--table``).
-PICK = "pick"
-HEADERS = {"cage": "frictionless cage", "dexgraspbench": "DexGraspBench",
-           "pick": "picked from the table"}
-
-
-def protocols_of(rows: list[dict]) -> tuple[str, ...]:
-    """The protocols a benchmark's rows hold: the two, and the pick test where it ran."""
-    return PROTOCOLS + ((PICK,) if any(PICK in r for r in rows) else ())
-
-def pooled(rows: list[dict]) -> dict:
-    """Pooled figures over objects and grasps, each share with its Wilson 95 % interval."""
-    done = [r for r in rows if r["status"] == "done"]
-    n_obj = len(rows)
-    sims = sum(r["simulated"] for r in done)
-    out = {"objects": n_obj, "packages": sorted({r["package"] for r in rows}),
-           "simulated": sims, "objects_with_grasps": sum(1 for r in done if r["simulated"])}
-    for p in protocols_of(done):
-        runs = [r for r in done if p in r]
-        solved = sum(1 for r in runs if r[p]["solved"])
-        any_ = sum(1 for r in runs if r[p]["any"])
-        held = sum(r[p]["held"] for r in runs)
-        modes = {m: sum(r[p]["modes"][m] for r in runs)
-                 for m in ("held", "blocked", "unlinked", "escaped")}
-        by_gli = sum(1 for r in runs if r[p]["solved_by_gli"])
-        out[p] = {"solved": solved, "any": any_, "held": held,
-                  "solved_share": _share(solved, n_obj), "any_share": _share(any_, n_obj),
-                  "solved_by_gli_share": _share(by_gli, n_obj),
-                  "held_share": _share(held, sims), "modes": modes}
-    pairs = [tuple(x) for r in done for x in r["gli_caged"]]
-    linked = [caged for gli, caged in pairs if gli >= 1.0]
-    out["gli_precision"] = {"predicted": len(linked), "caged": sum(linked),
-                            "share": _share(sum(linked), len(linked))}
-    out["auroc"] = score_aurocs(done)
-    out["not_run"] = {r["object"]: r.get("why_nothing") for r in rows if not r["simulated"]}
-    out["grip"] = grip_figures(done, n_obj)
-    confirmed = [r["confirmation"] for r in done if (r.get("confirmation") or {}).get("tested")]
-    out["confirmation"] = {"objects": len(confirmed),
-                           "tested": sum(c["tested"] for c in confirmed),
-                           "caged": sum(1 for c in confirmed if c["caged"]),
-                           "sim_s": float(sum(c["sim_s"] for c in confirmed))}
-    searches = [r["search"] for r in done if r.get("search")]
-    out["search"] = {"objects": len(searches), "run": sum(s["run"] for s in searches),
-                     "spent_s": float(sum(s["spent"] for s in searches)),
-                     "stopped_held": sum(1 for s in searches if s["stopped"] == "held"),
-                     "after_confirmation": sum(1 for s in searches
-                                               if s.get("why") == "no confirmed cage"),
-                     "budget": searches[0]["budget"] if searches else None}
-    firsts = [r["first_hold"] for r in done if r.get("first_hold")]
-    out["first_hold"] = {"objects": len(firsts),
-                         "median_wall_s": float(np.median([f["wall_s"] for f in firsts]))
-                         if firsts else None,
-                         "median_sim_s": float(np.median([f["sim_s"] for f in firsts]))
-                         if firsts else None}
-    return out
-
-
-def grip_figures(done: list[dict], n_obj: int) -> dict:
-    """The force-closure grips of the objects with no linked grasp: how many, how many hold
-    DexGraspBench's test, and DexGraspBench's solved share with them counted where no caging
-    grasp was (they never count for the cage test)."""
-    grips = [r["grip"] for r in done if r.get("grip")]
-    held = sum(1 for g in grips if g["held"].get("dexgraspbench"))
-    solved = sum(1 for r in done if r.get("dexgraspbench", {}).get("solved")
-                 or (r.get("grip") or {}).get("held", {}).get("dexgraspbench"))
-    return {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
-            "dexgraspbench_held": held,
-            "dexgraspbench_solved_with_grips": solved,
-            "dexgraspbench_solved_with_grips_share": _share(solved, n_obj),
-            "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None}
-
-
-def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:
-    """The scores of every simulated grasp of ``rows`` and whether each was caged: Procedure
-    1's ranking (escape load, then GLI) and the escape load alone where every grasp was
-    scored, and GLI. Returns ({name: (n,)}, caged (n,))."""
-    load = [x[0] for r in rows for x in r["load_caged"]]
-    gli = np.array([g for r in rows for g, _ in r["gli_caged"]], float)
-    caged = np.array([c for r in rows for _, c in r["gli_caged"]], bool)
-    scores = {"max GLI": gli}
-    if load and None not in load:
-        scores = {"escape load, then GLI": lexicographic_scores(list(zip(load, gli))),
-                  "escape load": np.array(load, float), **scores}
-    return scores, caged
-
-
-def score_aurocs(rows: list[dict]) -> dict:
-    """AUROC against the frictionless cage test, over every simulated grasp of ``rows``
-    and over the linked ones (GLI >= 1), of each of :func:`cage_scores`."""
-    scores, caged = cage_scores(rows)
-    linked = scores["max GLI"] >= 1.0
-    return {"grasps": len(caged), "linked": int(linked.sum()),
-            "all": {k: auroc(v, caged) for k, v in scores.items()},
-            "linked_only": {k: auroc(v[linked], caged[linked]) for k, v in scores.items()}}
-
-
-def _share(k: int, n: int) -> dict:
-    lo, hi = wilson_interval(k, n)
-    return {"k": k, "n": n, "share": k / n if n else None, "low": lo, "high": hi}
+from .caging_figures import (  # noqa: E402
+    PICK,
+    PROTOCOLS,
+    cage_scores,
+    pooled,
+    protocols_of,
+)
 
 
 def thumbnail(name: str, mesh, out: Path) -> None:
@@ -164,16 +70,43 @@ def _cloud_words(rows: list[dict], points: int | None) -> str:
             f"{min(counts)}-{max(counts)} per object, the table's points column)")
 
 
+def settings_words(config: Procedure1Config) -> str:
+    """"Procedure 1 at default settings", or the settings a run changed, each with its
+    default (the benchmark's own choices, its hypotheses per object, its cloud and the
+    validation it always runs, are stated elsewhere and not counted)."""
+    run = config.run
+    reference = override(Procedure1Config(), max_hypotheses=run.max_hypotheses, validate=True,
+                         retry_failed=run.retry_failed,
+                         hypothesis_timeout=run.hypothesis_timeout,
+                         sampling=config.grasp.sampling)
+    changed = []
+    for line in setup_differences(reference.to_json(), config.to_json()):
+        name, values = line.split(": ", 1)
+        default, value = values.split(" -> ", 1)
+        changed.append(f"{name} {value} (default {default})")
+    if not changed:
+        return "Procedure 1 at default settings"
+    return "Procedure 1 with " + ", ".join(changed) + ", the rest at defaults"
+
+
+def _hypotheses_words(max_hypotheses: int | None) -> str:
+    if max_hypotheses is None:
+        return "every accepted hypothesis of each object"
+    return f"at most {max_hypotheses} hypothes{'is' if max_hypotheses == 1 else 'es'} per object"
+
+
 def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config,
                            points: int | None, *, noise: float, seed: int,
-                           source: Path | None = None) -> Path:
+                           source: Path | None = None, wall_s: float | None = None) -> Path:
     """summary.json, report.md, plots and index.html of a benchmark folder (``points``
     None: each object sampled by the resolution rule, its count in its row; ``source``: the
-    manifest of a user's object set, None for the built-in set)."""
+    manifest of a user's object set, None for the built-in set; ``wall_s``: the wall seconds
+    of the invocation that wrote it, None if unknown)."""
     summary = pooled(rows)
     write_atomically(out / "summary.json", json.dumps(
         {"config": config.to_json(), "cloud": {"points": points, "noise": noise, "seed": seed},
-         "provenance": provenance(), "pooled": summary, "objects": rows}, indent=1))
+         "provenance": provenance(), "wall_s": wall_s, "pooled": summary, "objects": rows},
+        indent=1))
     plot = _solved_plot(out, rows)
     curve = budget_plot(out, rows)
     scores, caged = cage_scores([r for r in rows if r["status"] == "done"])
@@ -187,15 +120,16 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              "packages")
     lines = [f"# Caging benchmark: {title}", "",
              provenance_line(), "",
-             f"Procedure 1 at default settings, {_cloud_words(rows, points)} with "
-             f"{noise * 100:.1f} cm noise (seed {seed}), at most "
-             f"{config.run.max_hypotheses} hypotheses per object; "
-             f"{summary['simulated']} grasps simulated. Each is validated by our frictionless "
-             "cage test (fingers locked) and by DexGraspBench's protocol in Drake (friction "
-             "0.6, motors holding, +-x, +-y, +-z at 10 m/s^2 x mass for 2 s, fail at "
-             ">= 10 cm, every object 100 g as DexGraspBench sets it); the cage test's mass: "
-             "600 kg/m^3 of the solid (voxel solid for open meshes). "
-             "Shares with Wilson 95 % intervals.", "",
+             f"{settings_words(config)}; {_cloud_words(rows, points)} with "
+             f"{noise * 100:.1f} cm noise (seed {seed}), "
+             f"{_hypotheses_words(config.run.max_hypotheses)}; "
+             f"{summary['simulated']} grasps simulated{_wall_words(wall_s, rows)}. Each is "
+             "validated by our frictionless cage test (fingers locked) and by "
+             "DexGraspBench's protocol in Drake (friction 0.6, motors holding, +-x, +-y, "
+             "+-z at 10 m/s^2 x mass for 2 s, fail at >= 10 cm, every object 100 g as "
+             "DexGraspBench sets it); the cage test's mass: "
+             f"{config.test.density:g} kg/m^3 of the solid (voxel solid for open meshes) "
+             "unless the object gives its own. Shares with Wilson 95 % intervals.", "",
              *_table_lines(c, d, k, out),
              f"GLI >= 1.0 predicts the frictionless cage with precision "
              f"{_pct(summary['gli_precision']['share'])}.", "",
@@ -216,6 +150,17 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _wall_words(wall_s: float | None, rows: list[dict]) -> str:
+    """The run's time: this invocation's wall time, and the simulations' own."""
+    spent = sum(r.get("grasp_wall_s", 0.0) + sum(r[p].get("wall_s", 0.0)
+                                                 for p in PROTOCOLS if p in r)
+                for r in rows if r["status"] == "done")
+    own = f"the grasps and their validations {spent / 60:.1f} min of worker time"
+    if wall_s is None:
+        return f" ({own})"
+    return f" in {wall_s / 60:.1f} min wall (this invocation; {own})"
 
 
 def _appendix_lines(summary: dict, rows: list[dict]) -> list[str]:
@@ -257,11 +202,11 @@ def _confirmation_lines(confirmation: dict) -> list[str]:
     """The report's line on the confirmation of the top grasps by the reference cage test."""
     if not confirmation["objects"]:
         return []
-    return [f"The confirmation (the reference cage test on each object's top three grasps by "
+    return [f"The confirmation (the reference cage test on each object's top grasps by "
             f"score, in order until one cages; a grasp it cages is ranked first) tested "
             f"{confirmation['tested']} grasps on {confirmation['objects']} objects "
-            f"({confirmation['sim_s']:.0f} simulated s) and caged one on "
-            f"{confirmation['caged']}. The frictionless-cage column is therefore not "
+            f"({confirmation['sim_s']:.0f} simulated s) and caged a grasp on "
+            f"{confirmation['caged']} of them. The frictionless-cage column is therefore not "
             "independent of the ranking where it found one (the validation runs the same "
             "perturbations again); DexGraspBench's column is.", ""]
 
@@ -295,8 +240,11 @@ def _auroc_lines(a: dict) -> list[str]:
     def cell(x):
         return "-" if x is None else f"{x:.3f}"
 
+    cells = [*a["all"].values(), *a["linked_only"].values()]
+    undefined = (["A - is undefined: among those grasps all held, or none did.", ""]
+                 if any(v is None for v in cells) else [])
     return ["AUROC against the frictionless cage test ([ROC](roc.png)); Procedure 1 ranks by "
-            "the first row:", "",
+            "the first row:", "", *undefined,
             f"| score | all {a['grasps']} grasps | the {a['linked']} linked ones (GLI >= 1) |",
             "|---|---|---|"] + [f"| {k} | {cell(v)} | {cell(a['linked_only'][k])} |"
                                 for k, v in a["all"].items()]

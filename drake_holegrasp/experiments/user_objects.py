@@ -14,12 +14,15 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..config import override
+from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS
 from ..objects.mass import mass_properties
 from ..objects.voxel_topology import voxel_holes
 from ..procedure1.manifest import ObjectEntry, load_manifest, read_entry
 
 #: What a user's object's row says in the columns the built-in set fills from its sources.
 USER_PACKAGE = "yours"
+#: ... and a manifest entry that names one of this package's own objects.
+NAMED_PACKAGE = "drake_holegrasp"
 
 
 @dataclass(frozen=True)
@@ -30,8 +33,30 @@ class UserObject:
     genus_voxel: int | None = None  # the voxel oracle's, once read
     extents_m: tuple = ()  # (m), once read
 
-    dist = version = licence = kind = USER_PACKAGE
     procedural = False
+
+    @property
+    def named(self) -> bool:
+        """The entry names one of this package's objects instead of a file."""
+        return self.entry.file in BUILTIN_OBJECTS or self.entry.file in THIRD_PARTY_OBJECTS
+
+    @property
+    def dist(self) -> str:
+        return NAMED_PACKAGE if self.named else USER_PACKAGE
+
+    @property
+    def kind(self) -> str:
+        return "built-in" if self.entry.file in BUILTIN_OBJECTS else self.dist
+
+    @property
+    def version(self) -> str:
+        return "this one" if self.named else USER_PACKAGE
+
+    @property
+    def licence(self) -> str:
+        if self.entry.file in THIRD_PARTY_OBJECTS:
+            return THIRD_PARTY_OBJECTS[self.entry.file].licence
+        return "BSD-3-Clause (this package's)" if self.named else USER_PACKAGE
 
     @property
     def name(self) -> str:
@@ -42,8 +67,11 @@ class UserObject:
         return self.entry.file
 
     @property
-    def scale(self) -> float:
-        return self.entry.scale
+    def scale(self) -> str | float:
+        """The entry's scale, after its units where it has them (e.g. "mm x 1")."""
+        if self.entry.units is None:
+            return self.entry.scale
+        return f"{self.entry.units} x {self.entry.scale:g}"
 
 
 def user_objects(manifest: str | Path) -> list[UserObject]:

@@ -253,7 +253,9 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
              f"{sum(r['failed'] for r in done)} failed (error, timeout or dead worker)"
              + (f"; {not_run} accepted hypotheses not run (--max-hypotheses: "
                 + ", ".join(f"{r['object']} {r['not_run']}" for r in done if r.get("not_run"))
-                + ")" if not_run else "") + ".", "",
+                + ")" if not_run else "")
+             + f"; {_minutes(sum(r.get('wall_s') or 0.0 for r in done))} of wall time over "
+               "the objects run (their wall column summed).", "",
              provenance_line(), "", *_table_lines(out, done)]
     idle = [r for r in done if not r["simulated"]]
     if idle:
@@ -265,6 +267,10 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
         lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
                   ""]
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
 
 
 def _grip_words(row: dict) -> str:
