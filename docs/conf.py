@@ -2,11 +2,25 @@
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "_ext"))
+
+# The tutorials (tutorials/*.ipynb) are rendered here with their outputs, executed at every
+# build in a fresh kernel; Sphinx reads sources under docs/ only, so a copy goes to
+# docs/notebooks/ (made anew each build, not committed), and what they write goes to a
+# temporary folder (their $HOLEGRASP_OUT), never the clone.
+NOTEBOOKS = HERE / "notebooks"
+shutil.rmtree(NOTEBOOKS, ignore_errors=True)
+NOTEBOOKS.mkdir()
+for book in sorted((HERE.parent / "tutorials").glob("*.ipynb")):
+    shutil.copy(book, NOTEBOOKS / book.name)
+os.environ["HOLEGRASP_OUT"] = tempfile.mkdtemp(prefix="holegrasp_docs_")
 
 project = "drake_holegrasp"
 author = "the drake_holegrasp developers"
@@ -14,10 +28,14 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.viewcode",
-    "myst_parser",
+    "myst_nb",  # MyST markdown (it includes myst_parser) and the executed notebooks
     "pydrake_system",
 ]
-source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+nb_execution_mode = "force"  # run every notebook at every build: the outputs are today's
+nb_execution_timeout = 900
+nb_execution_raise_on_error = True  # a notebook that fails fails the build
+nb_output_stderr = "remove"  # Drake's and the workers' log lines
 exclude_patterns = ["_build"]
 html_theme = "alabaster"
 html_static_path: list[str] = []

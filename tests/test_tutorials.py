@@ -52,7 +52,7 @@ def test_procedure1_lists_the_hypotheses_most_likely_to_hold_first(tmp_path):
     assert result["loads"] == sorted(result["loads"], reverse=True)
     for path in result["recordings"]:
         assert_recording(Path(path))
-    assert "hypothesis  escape load (g)  max GLI  finish" in printed
+    assert "hypothesis  escape load (x g)  max GLI  finish" in printed
 
 
 def test_your_own_diagram_grasps_the_ring_as_the_library_does(tmp_path):
@@ -105,3 +105,19 @@ def test_the_notebooks_are_committed_without_outputs():
             if cell.cell_type == "code":
                 assert not cell.outputs and cell.execution_count is None, path.name
                 ast.parse(cell.source)  # plain Python, no magics
+
+
+def test_every_tutorial_writes_under_the_folder_the_user_names(tmp_path, monkeypatch):
+    """Issue 40: a notebook's outputs go under $HOLEGRASP_OUT (default ~/holegrasp_out), not
+    into the clone it was opened from."""
+    monkeypatch.setenv("HOLEGRASP_OUT", str(tmp_path / "mine"))
+    for name in TUTORIALS.glob("*.ipynb"):
+        (cell,) = cells_tagged(notebook(name.stem), "parameters")
+        namespace: dict = {}
+        exec(cell.source, namespace)  # noqa: S102  (the notebook's own parameters cell)
+        assert Path(namespace["out"]).is_relative_to(tmp_path / "mine"), name.stem
+    monkeypatch.delenv("HOLEGRASP_OUT")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    namespace = {}
+    exec(cells_tagged(notebook("01_barrett_hand"), "parameters")[0].source, namespace)  # noqa: S102
+    assert Path(namespace["out"]).is_relative_to(tmp_path / "home" / "holegrasp_out")

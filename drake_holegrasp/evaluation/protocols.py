@@ -274,7 +274,7 @@ class ValidationParams:
     so a resumed run with other ones is refused rather than mixed).
 
     Attributes:
-        escape_max_load: the escape-load ramps' full load (g).
+        escape_max_load: the escape-load ramps' full load (in multiples of g).
         escape_duration: each escape-load ramp's length (s).
         escape_radius: the cage rule's ball around the palm (m) the loop must stay in.
         min_linking: the cage rule's smallest abs(GLI) that still counts as linked.

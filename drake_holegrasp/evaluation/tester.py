@@ -219,7 +219,7 @@ class GraspTester:
         return CageTest(dry, wet)
 
     def escape_load(self, protocol: Protocol, grasp: HeldGrasp) -> tuple[float, ProtocolResult]:
-        """The graded cage score: the load (g) at which the object first escapes under
+        """The graded cage score: the load (in multiples of g) at which the object first escapes under
         ``protocol``'s ramps (protocols.escape_load_protocol), and the runs.
 
         Only the smallest escape load counts, so each direction runs only until the

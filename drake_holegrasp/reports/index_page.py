@@ -161,6 +161,6 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
     return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<p>Most likely to hold first: by "
             "escape load (the load in g the frictionless grasp withstood), then max GLI.</p>"
             "\n<table><tr><th>key</th><th>outcome</th><th>finish</th>"
-            "<th>escape load (g)</th><th>max GLI</th><th>cage (no friction)</th>"
+            "<th>escape load (x g)</th><th>max GLI</th><th>cage (no friction)</th>"
             "<th>recording</th></tr>\n"
             + "\n".join(rows) + "</table>")
