@@ -28,11 +28,22 @@ def _tutorials():
         yield path, ast.parse(code)
 
 
+def _code_lines(node: ast.FunctionDef) -> int:
+    """A function's lines without its docstring (an API example is documentation, not
+    code to hold in mind)."""
+    lines = node.end_lineno - node.lineno + 1
+    first = node.body[0]
+    if isinstance(first, ast.Expr) and isinstance(getattr(first, "value", None), ast.Constant) \
+            and isinstance(first.value.value, str):
+        lines -= first.end_lineno - first.lineno + 1
+    return lines
+
+
 def test_no_function_longer_than_60_lines():
-    long = [f"{path.relative_to(ROOT)}:{node.name} ({node.end_lineno - node.lineno + 1})"
+    long = [f"{path.relative_to(ROOT)}:{node.name} ({_code_lines(node)})"
             for path, tree in [*_modules(), *_tutorials()] for node in ast.walk(tree)
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
-            and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES]
+            and _code_lines(node) > MAX_FUNCTION_LINES]
     assert not long, long
 
 

@@ -65,6 +65,15 @@ def load_config(path, cls: type = GraspConfig, *, scenario_name: str | None = No
     Raises:
         ConfigFileError: the file cannot be read, is not YAML, has no scenario of that name
             (the message lists the names there are), or names an unknown setting.
+
+    Example:
+        >>> import tempfile
+        >>> from pathlib import Path
+        >>> from drake_holegrasp.procedure1 import Procedure1Config
+        >>> path = Path(tempfile.mkdtemp()) / "run.yaml"
+        >>> _ = path.write_text("search:\\n  search_budget: 30.0\\n")
+        >>> load_config(path, Procedure1Config).search.search_budget
+        30.0
     """
     import yaml
 

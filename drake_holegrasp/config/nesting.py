@@ -70,6 +70,11 @@ def override(config, **settings):
 
     Raises:
         TypeError: a name that is not a setting of ``config`` (the message lists them).
+
+    Example:
+        >>> from drake_holegrasp.procedure1 import Procedure1Config
+        >>> override(Procedure1Config(), search_budget=30.0).search.search_budget
+        30.0
     """
     cls = type(config)
     own = {f.name for f in fields(cls)}

@@ -94,6 +94,14 @@ def grasp_object(
             only for ``record_html``.
         diagram_options: passed to :func:`~.grasp_diagram.build_grasp_diagram` (``refined``,
             ``extract_loops``, ``log_period``).
+
+    Example:
+        >>> from drake_holegrasp.objects import make_object, sample_surface
+        >>> mesh = make_object("torus")
+        >>> points = sample_surface(mesh, 2100, noise=0.003, seed=0)
+        >>> result = grasp_object(points, mesh, loop=0, segment=0)
+        >>> result.phase, result.max_linking > 0.5
+        ('DONE', True)
     """
     if points is None or object_mesh is None:
         raise ValueError("grasp_object needs the object's points and its mesh")

@@ -143,6 +143,19 @@ class GraspTester:
         mass: the object's own mass (kg), e.g. from its model file; None: from ``density``.
             A protocol with a mass of its own (DexGraspBench's) overrides it.
         time_step: the plant's step (s) for every protocol; None: each protocol's own.
+
+    Example:
+        >>> from drake_holegrasp.diagrams.grasp_run import grasp_object
+        >>> from drake_holegrasp.evaluation.protocols import escape_load_protocol
+        >>> from drake_holegrasp.objects import make_object, sample_surface
+        >>> from drake_holegrasp.topology import compute_loops
+        >>> mesh = make_object("torus")
+        >>> points = sample_surface(mesh, 2100, noise=0.003, seed=0)
+        >>> grasp = grasp_object(points, mesh, loop=0, segment=0)
+        >>> held = HeldGrasp.of(grasp, compute_loops(points).loops[0].points)
+        >>> load, runs = GraspTester(mesh).escape_load(escape_load_protocol(), held)
+        >>> load  # in multiples of g: held to the ramps' full load
+        4.0
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, *, density: float = DEFAULT_DENSITY,
@@ -219,8 +232,8 @@ class GraspTester:
         return CageTest(dry, wet)
 
     def escape_load(self, protocol: Protocol, grasp: HeldGrasp) -> tuple[float, ProtocolResult]:
-        """The graded cage score: the load (in multiples of g) at which the object first escapes under
-        ``protocol``'s ramps (protocols.escape_load_protocol), and the runs.
+        """The graded cage score: the load (in multiples of g) at which the object first
+        escapes under ``protocol``'s ramps (protocols.escape_load_protocol), and the runs.
 
         Only the smallest escape load counts, so each direction runs only until the
         earliest escape so far: a grasp that lets go early costs little. (Running the

@@ -337,6 +337,14 @@ def add_barrett_hand(
 
     Gravity is disabled for the hand (a real hand hangs from an arm). Call
     ``plant.Finalize()`` afterwards, then use the returned handles.
+
+    Example:
+        >>> from pydrake.multibody.plant import MultibodyPlant
+        >>> plant = MultibodyPlant(0.01)
+        >>> hand = add_barrett_hand(plant)
+        >>> plant.Finalize()
+        >>> plant.num_actuators()  # the base's six, the spread, three finger motors, 3 distal
+        13
     """
     start = start or RigidTransform()
     parser = Parser(plant)

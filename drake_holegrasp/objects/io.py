@@ -187,6 +187,14 @@ def resolve_input(
         voxel: voxel-grid downsampling of the cloud (m); max_points: a seeded subsample.
         package_paths: folders of packages for ``package://`` URIs in .sdf / .urdf models.
         strict_paths: refuse a model whose meshes lie outside its folder and packages.
+
+    Example:
+        A built-in object by name, sampled by the resolution rule (enough points that every
+        hole a finger passes shows):
+
+        >>> src = resolve_input("torus", noise=0.003)
+        >>> src.kind, src.points.shape[1], src.shows_finger_holes
+        ('builtin', 3, True)
     """
     if not scale > 0:
         raise ObjectError(f"scale must be positive, got {scale}")

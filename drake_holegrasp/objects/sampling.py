@@ -75,6 +75,11 @@ def sample_surface(
 
     Returns:
         (N, 3) float64 points.
+
+    Example:
+        >>> from drake_holegrasp.objects import make_object
+        >>> sample_surface(make_object("torus"), 500, noise=0.003, seed=1).shape
+        (500, 3)
     """
     num_points = int(num_points)
     if num_points <= 0:

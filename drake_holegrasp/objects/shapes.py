@@ -257,6 +257,11 @@ def make_object(name: str, scale: float = 1.0) -> trimesh.Trimesh:
     Raises:
         UnknownObjectError: for an unknown name (a KeyError), with the known names.
         ObjectError: for a scale that is not a positive number.
+
+    Example:
+        >>> mesh = make_object("cup")
+        >>> mesh.is_watertight, [round(float(e), 2) for e in mesh.extents]  # metres
+        (True, [0.3, 0.16, 0.22])
     """
     if name not in BUILTIN_OBJECTS:
         raise UnknownObjectError(

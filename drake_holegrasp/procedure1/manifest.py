@@ -56,6 +56,14 @@ def load_manifest(path: str | Path) -> list[ObjectEntry]:
 
     Raises:
         InputFileError: the file cannot be read, or lists problems (one line each).
+
+    Example:
+        >>> import tempfile
+        >>> from pathlib import Path
+        >>> path = Path(tempfile.mkdtemp()) / "set.yaml"
+        >>> _ = path.write_text("objects:\\n  - {file: torus, mass: 0.2, name: ring}\\n")
+        >>> [(entry.name, entry.mass) for entry in load_manifest(path)]
+        [('ring', 0.2)]
     """
     import yaml
 

@@ -74,7 +74,18 @@ def loop_verdicts(points: np.ndarray, loops, planning) -> list:
 def plan_procedure1(points: np.ndarray, config: Procedure1Config,
                     label: str = "hypotheses") -> Procedure1Plan:
     """The loops of the cloud, the hand-size rule, and every segment's start pose and
-    obstruction test (cheap: a batch plans all its objects first)."""
+    obstruction test (cheap: a batch plans all its objects first).
+
+    Example:
+        >>> from drake_holegrasp.objects import make_object, sample_surface
+        >>> from drake_holegrasp.procedure1 import Procedure1Config
+        >>> points = sample_surface(make_object("torus"), 2100, noise=0.003, seed=0)
+        >>> plan = plan_procedure1(points, Procedure1Config())
+        >>> len(plan.tasks) > 0  # the accepted hypotheses: each a task to simulate
+        True
+        >>> len(plan.loops.loops)  # the ring's one hole a finger passes
+        1
+    """
     t0 = time.perf_counter()
     planning = config.grasp.planning
     loops = compute_loop_set(points, config.grasp.loops)

@@ -130,6 +130,19 @@ def run_procedure1(
         workers: processes (1 = in this process).
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
+
+    Example:
+        >>> import tempfile
+        >>> from drake_holegrasp.config import override
+        >>> from drake_holegrasp.evaluation.ranking import ranked
+        >>> from drake_holegrasp.objects import make_object, sample_surface
+        >>> mesh = make_object("torus")
+        >>> points = sample_surface(mesh, 2100, noise=0.003, seed=0)
+        >>> config = override(Procedure1Config(), max_hypotheses=1)
+        >>> result = run_procedure1(points, mesh, tempfile.mkdtemp(), config=config, workers=1,
+        ...                         progress=False)
+        >>> ranked(result.records)[0].load_g  # the best holds the full escape load, 4 x g
+        4.0
     """
     config = config or Procedure1Config()
     plan = plan_procedure1(points, config, label)

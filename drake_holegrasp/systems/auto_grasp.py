@@ -20,11 +20,26 @@ __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
 
 
 class Phase(IntEnum):
-    TRACKING = 0  # pass the controller's desired state through
+    """Where a grasp run is: :class:`AutoGrasp`'s ``phase`` output, and the ``phase`` of a
+    ``GraspResult`` and its record (by name, e.g. ``"DONE"``).
+
+    Example:
+        >>> Phase(5).name, Phase["CLOSE_F2"].value
+        ('DONE', 3)
+    """
+
+    #: the controller drives the hand: its desired state is passed through
+    TRACKING = 0
+    #: the controller has converged: the palm advances along its normal until a contact
+    #: or ``max_travel``
     APPROACH = 1
+    #: finger F1 closes until its motor stalls or reaches its limit
     CLOSE_F1 = 2
+    #: then F2
     CLOSE_F2 = 3
+    #: then F3
     CLOSE_F3 = 4
+    #: every finger closed and the hand settled: the grasp is final
     DONE = 5
 
 

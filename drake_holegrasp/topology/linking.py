@@ -63,6 +63,16 @@ def gauss_linking(curve_a, curve_b, closed_a: bool = False, closed_b: bool = Fal
     Returns:
         The linking integral: the integer linking number for two closed,
         disjoint curves; a real measure of how much they wind otherwise.
+
+    Example:
+        Two unit circles linked once (a Hopf link):
+
+        >>> import numpy as np
+        >>> s = np.linspace(0, 2 * np.pi, 100, endpoint=False)
+        >>> a = np.c_[np.cos(s), np.sin(s), 0 * s]
+        >>> b = np.c_[1 + np.cos(s), 0 * s, np.sin(s)]
+        >>> round(abs(gauss_linking(a, b, True, True)), 6)
+        1.0
     """
     return float(gauss_linking_matrix(curve_a, curve_b, closed_a, closed_b).sum())
 

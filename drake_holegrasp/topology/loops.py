@@ -232,6 +232,13 @@ def compute_loops(
 
     Raises:
         PointCloudError, ComplexParameterError: for bad input (see filtered_delaunay).
+
+    Example:
+        >>> from drake_holegrasp.objects import make_object, sample_surface
+        >>> points = sample_surface(make_object("torus"), 2100, noise=0.003, seed=0)
+        >>> result = compute_loops(points)
+        >>> len(result.loops), round(result.loops[0].length, 1)  # the ring's hole, 0.43 m round
+        (1, 0.4)
     """
     _check_filters(min_persistence, holes, hole_ratio)
     t0 = time.perf_counter()

@@ -31,6 +31,12 @@ def winding_number(points_2d, center=(0.0, 0.0), closed: bool = False) -> float:
 
     Returns:
         The (real-valued, for open curves) number of turns, counter-clockwise positive.
+
+    Example:
+        >>> import numpy as np
+        >>> square = np.array([[1, -1], [1, 1], [-1, 1], [-1, -1]], float)
+        >>> winding_number(square, closed=True)
+        1.0
     """
     pts, c = _as_polyline(points_2d, center)
     a = pts - c
