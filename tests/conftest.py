@@ -121,3 +121,17 @@ def assert_share(outcomes, at_least: float, what: str) -> None:
     got = int(sum(outcomes))
     print(f"{what}: {got} of {len(outcomes)} (claimed >= {need}, margin {got - need:+d})")
     assert got >= need, f"{what}: only {got} of {len(outcomes)}, claimed >= {need}"
+
+
+#: A URDF model of a ring: its collision mesh ``torus_mm.obj`` (in millimetres, the file beside
+#: it) 0.1 m along x and turned a quarter about x, with a mass of 0.2 kg.
+RING_URDF = """<?xml version="1.0"?>
+<robot name="ring">
+  <link name="base">
+    <inertial><mass value="0.2"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0"
+      iyz="0"/></inertial>
+    <collision><origin xyz="0.1 0 0" rpy="1.5707963 0 0"/>
+      <geometry><mesh filename="torus_mm.obj" scale="0.001 0.001 0.001"/></geometry></collision>
+  </link>
+</robot>
+"""

@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import RING_URDF
 
 from drake_holegrasp.cli import main
 from drake_holegrasp.errors import InputFileError
@@ -32,16 +33,6 @@ SDF = """<?xml version="1.0"?>
 </sdf>
 """
 
-URDF = """<?xml version="1.0"?>
-<robot name="ring">
-  <link name="base">
-    <inertial><mass value="0.2"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0"
-      iyz="0"/></inertial>
-    <collision><origin xyz="0.1 0 0" rpy="1.5707963 0 0"/>
-      <geometry><mesh filename="torus_mm.obj" scale="0.001 0.001 0.001"/></geometry></collision>
-  </link>
-</robot>
-"""
 
 PACKAGE_XML = """<?xml version="1.0"?>
 <package format="2"><name>rings</name><version>0.0.1</version><description>test</description>
@@ -59,7 +50,7 @@ def models(tmp_path_factory):
     mm = make_object("torus")
     mm.apply_scale(1000.0)
     mm.export(root / "torus_mm.obj")
-    (root / "ring.urdf").write_text(URDF)
+    (root / "ring.urdf").write_text(RING_URDF)
     return root, torus.extents
 
 
@@ -114,7 +105,7 @@ def test_a_mesh_outside_the_models_folder_is_reported_or_refused(models, tmp_pat
     root, _ = models
     inside = tmp_path / "model"
     inside.mkdir()
-    (inside / "ring.urdf").write_text(URDF.replace('filename="torus_mm.obj"',
+    (inside / "ring.urdf").write_text(RING_URDF.replace('filename="torus_mm.obj"',
                                                    f'filename="{root / "torus_mm.obj"}"'))
     with caplog.at_level("WARNING"):
         load_object_model(inside / "ring.urdf")

@@ -23,17 +23,8 @@ from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
+from conftest import RING_URDF
 
-URDF = """<?xml version="1.0"?>
-<robot name="ring">
-  <link name="base">
-    <inertial><mass value="0.2"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0"
-      iyz="0"/></inertial>
-    <collision><origin xyz="0.1 0 0" rpy="1.5707963 0 0"/>
-      <geometry><mesh filename="torus_mm.obj" scale="0.001 0.001 0.001"/></geometry></collision>
-  </link>
-</robot>
-"""
 QUICK = ("test:\n  confirm_top: 1\ngrip:\n  force_closure_budget: 3.0\n"
          "search:\n  search_budget: 10.0\n")
 #: What the issue found a new user reading, that no command may print or write again.
@@ -64,7 +55,7 @@ def the_users_folder(root: Path, built_in: str) -> Path:
     mm.apply_scale(1000.0)
     mm.export(root / "ring_mm.stl")
     mm.export(root / "torus_mm.obj")
-    (root / "ring.urdf").write_text(URDF)
+    (root / "ring.urdf").write_text(RING_URDF)
     (root / "mine.yaml").write_text(
         "objects:\n  - {file: ring_mm.stl, units: mm, mass: 0.3, name: my_ring}\n"
         f"  - {{file: ring.urdf, name: urdf_ring}}\n  - {{file: {built_in}}}\n")
