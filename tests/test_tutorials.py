@@ -82,6 +82,20 @@ def test_your_own_diagram_grasps_the_ring_as_the_library_does(tmp_path):
     assert np.allclose(result["linking"], library, atol=1e-6), (result["linking"], library)
 
 
+def test_an_arm_picks_the_cup_with_the_best_grasp_the_pick_test_passed(tmp_path):
+    """Tutorial 5 (issue 37's target): the arm executes the run's exported grasp from the
+    table and the cup comes up with the hand."""
+    out = tmp_path / "t05"
+    result, printed = run_notebook(
+        "05_arm_pick", tmp_path, {"out": str(out), "max_hypotheses": 4, "workers": 2},
+        "{'picked': pick.picked, 'rise': pick.rise, 'motion': pick.in_hand_motion, "
+        "'key': best['key'], 'recording': str(recording)}")
+    print(printed)
+    assert result["picked"] and result["rise"] > 0.15 and result["motion"] < 0.02
+    assert f"{result['key']}: the arm stands at" in printed and "picked" in printed
+    assert_recording(Path(result["recording"]))
+
+
 def _user_lines(cells) -> list[str]:
     return [ln for c in cells for ln in c.source.splitlines()
             if ln.strip() and not ln.strip().startswith("#")]
