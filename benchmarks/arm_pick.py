@@ -1,0 +1,60 @@
+"""The arm against the pick test: on each object of a benchmark run with the table
+(``experiment benchmark --table``), the best-ranked grasp the pick test passed is executed by
+the arm (evaluation.arm_pick.execute_grasp: the KUKA iiwa with the BH8-280, inverse kinematics
+from a place on the table) and judged by the same rule; prints each object's verdict, rise and
+in-hand motion and the counts.
+
+It reads each object's ``grasps.json``, which a run writes and the committed results folders
+do not keep (run the benchmark with ``--table`` into the folder first).
+
+Measured (2026-12-24, a local rerun of results/benchmark_table at commit 10d64c3): of 10
+objects with a grasp the pick test passed, the arm picks 7; the other 3 (hockey-goal rim,
+microwave door, plug wall) come up 0.18 m with the hand but move 2.3-4.0 cm in it (the rule's
+limit is 2 cm); no grasp was out of the arm's reach.
+
+    python benchmarks/arm_pick.py [--folder results/benchmark_table]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import time
+from pathlib import Path
+
+from drake_holegrasp.evaluation.arm_pick import ReachError, execute_grasp
+from drake_holegrasp.objects.caging_set import benchmark_object, load_benchmark_mesh
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--folder", default="results/benchmark_table")
+    args = parser.parse_args()
+    logging.getLogger("drake").setLevel(logging.ERROR)
+    counts = {"picked": 0, "not picked": 0, "unreachable": 0}
+    for path in sorted(Path(args.folder).glob("*/grasps.json")):
+        doc = json.loads(path.read_text())
+        passed = [g for g in doc["grasps"] if (g["quality"].get("held") or {}).get("pick")]
+        if not passed or doc.get("table") is None:
+            continue
+        grasp, name = passed[0], path.parent.name
+        t0 = time.perf_counter()
+        try:
+            pick = execute_grasp(grasp, load_benchmark_mesh(benchmark_object(name)),
+                                 table=doc["table"]["height"])
+        except ReachError as exc:
+            counts["unreachable"] += 1
+            print(f"{name:22s} {grasp['key']}: {exc}")
+            continue
+        verdict = "picked" if pick.picked else "not picked"
+        counts[verdict] += 1
+        print(f"{name:22s} {grasp['key']} (rank {grasp['rank']}): {verdict}, rose "
+              f"{pick.rise:.3f} m, moved {1000 * pick.in_hand_motion:.1f} mm in the hand "
+              f"({time.perf_counter() - t0:.1f} s)")
+    print(f"{sum(counts.values())} objects with a grasp the pick test passed: "
+          + ", ".join(f"{k} {v}" for k, v in counts.items()))
+
+
+if __name__ == "__main__":
+    main()
