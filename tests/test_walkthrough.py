@@ -31,7 +31,7 @@ QUICK = ("test:\n  confirm_top: 1\ngrip:\n  force_closure_budget: 3.0\n"
 NEVER = {
     "Meshcat listening": re.compile(r"Meshcat (is )?listening", re.I),
     "a load in grams ('4 g')": re.compile(r"\b\d+(\.\d+)? g\)|escape load \d+(\.\d+)? g\b"),
-    "'hole aperture' for a radius": re.compile(r"hole aperture"),
+    "'hole aperture' for a radius": re.compile(r"hole aperture(?! radius)"),
     "a takeover warning": re.compile(r"taking (the folder )?over", re.I),
     "'1 hypotheses'": re.compile(r"\b1 hypotheses\b"),
     "a traceback": re.compile(r"Traceback \(most recent call last\)"),
@@ -49,12 +49,15 @@ def holegrasp(*args: str, cwd: Path, ok: bool = True) -> str:
 
 def the_users_folder(root: Path, built_in: str) -> Path:
     """Their files: an STL in mm, a URDF whose mesh is in mm, a manifest naming a built-in."""
+    import trimesh
+
     from drake_holegrasp.objects import make_object
 
     mm = make_object("torus")
     mm.apply_scale(1000.0)
     mm.export(root / "ring_mm.stl")
     mm.export(root / "torus_mm.obj")
+    trimesh.creation.box((80.0, 50.0, 30.0)).export(root / "block_mm.stl")  # no hole at all
     (root / "ring.urdf").write_text(RING_URDF)
     (root / "mine.yaml").write_text(
         "objects:\n  - {file: ring_mm.stl, units: mm, mass: 0.3, name: my_ring}\n"
@@ -73,7 +76,14 @@ def walk(root: Path, *, quick: bool) -> dict[str, str]:
            "a name not in the manifest": holegrasp(
                "experiment", "benchmark", "--objects-from", "mine.yaml", "--objects", "mug",
                "--out", "x", cwd=root, ok=False),
-           "a bad manifest": _bad_manifest(root)}
+           "a bad manifest": _bad_manifest(root),
+           "loops": holegrasp("loops", "ring_mm.stl", "--units", "mm", cwd=root),
+           "grasp": holegrasp("grasp", "ring_mm.stl", "--units", "mm", "--json", "g.json",
+                              cwd=root)}
+    one = ["hypotheses", "block_mm.stl", "--units", "mm", "--out", "block", "--validate",
+           *(["--force-closure-budget", "3"] if quick else [])]
+    out["an object with no hole"] = holegrasp(*one, cwd=root)
+    out["an object with no hole, again"] = holegrasp(*one, cwd=root)
     out["benchmark"] = holegrasp("experiment", "benchmark", "--objects-from", "mine.yaml",
                                  "--out", "bench", "--workers", "2", *budgets,
                                  *(["--config", "quick.yaml"] if quick else []), cwd=root)
@@ -143,6 +153,12 @@ def check_the_walk(root: Path, said: dict[str, str], names: list[str], *, quick:
     for step, text in said.items():
         for what, pattern in NEVER.items():
             assert not pattern.search(text), f"{step} printed {what}: {pattern.search(text)}"
+    assert "hole aperture radius" in said["loops"]  # a radius, named so
+    assert said["grasp"].strip().splitlines()[-2].startswith("verdict: ")  # then "wrote g.json"
+    nothing = said["an object with no hole"]
+    assert "0 loop(s)" in nothing and "no linked grasp" in nothing
+    assert "best-ranked" not in nothing  # no caging grasp, so none is "best-ranked"
+    assert "best_gli=" in said["benchmark"] and "max_gli=" not in said["benchmark"]
 
     bench = root / "bench"
     report = (bench / "report.md").read_text()
@@ -172,6 +188,8 @@ def check_the_walk(root: Path, said: dict[str, str], names: list[str], *, quick:
         assert row["status"] == "done" and int(row["loops"]) >= 1
         assert row["best_caged"] in ("True", "False") and row["best_dexgraspbench"] in (
             "True", "False"), row  # the verdicts, in the summary
+    index = (batch / "index.html").read_text()
+    assert all(f'href="{name}/index.html"' in index for name in names)  # each object's page
     batch_report = (batch / "report.md").read_text()
     assert "of wall time over the objects" in batch_report
     if quick:  # --max-hypotheses 1 left hypotheses out: counted and named per object

@@ -277,11 +277,13 @@ def _best_line(best, full_load: float) -> str:
 def _grip_line(grip) -> str:
     """The force-closure grip in one line (an object with no linked grasp)."""
     search = grip.grip
-    spent = (f"{search['attempts']} attempt(s), {search['simulated_time']:.1f} simulated s "
-             f"of {search['budget']:g}")
+    over = search["simulated_time"] > search["budget"]
+    spent = (f"{search['attempts']} attempt(s) in {search['simulated_time']:.1f} simulated s "
+             f"(budget {search['budget']:g} s"
+             + ("; the last attempt ran past it)" if over else ")"))
     if not grip.simulated:
         return f"no linked grasp, and no force-closure grip: {grip.reason}"
-    facts = [f"epsilon {search['epsilon']:.3f}"
+    facts = [f"epsilon {search['epsilon']:.3g}"
              + (" (not in force closure)" if search["epsilon"] <= 0 else ""),
              f"spread {search['spread_deg']:.0f} deg"]
     if grip.validation:
