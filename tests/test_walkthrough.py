@@ -192,6 +192,8 @@ def check_the_walk(root: Path, said: dict[str, str], names: list[str], *, quick:
     assert all(f'href="{name}/index.html"' in index for name in names)  # each object's page
     batch_report = (batch / "report.md").read_text()
     assert "of wall time over the objects" in batch_report
+    assert "The best-ranked grasp holds (objects run, Wilson 95 % interval): the frictionless " \
+           "cage" in batch_report  # the solved line, with the verdicts
     if quick:  # --max-hypotheses 1 left hypotheses out: counted and named per object
         assert re.search(r"\d+ accepted hypotheses not run \(--max-hypotheses: my_ring \d+",
                          batch_report), batch_report[:600]

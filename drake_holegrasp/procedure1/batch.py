@@ -256,7 +256,7 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
                 + ")" if not_run else "")
              + f"; {_minutes(sum(r.get('wall_s') or 0.0 for r in done))} of wall time over "
                "the objects run (their wall column summed).", "",
-             provenance_line(), "", *_table_lines(out, done)]
+             provenance_line(), "", *_table_lines(out, done), *_solved_lines(done)]
     idle = [r for r in done if not r["simulated"]]
     if idle:
         lines += ["", "## Objects with nothing simulated", "",
@@ -267,6 +267,26 @@ def write_batch_summary(out: Path, rows: list[dict], config: Procedure1Config) -
         lines += ["## Objects not run", "", *[f"- {r['object']}: {r['error']}" for r in failed],
                   ""]
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
+
+
+def _solved_lines(done: list[dict]) -> list[str]:
+    """With --validate: on how many objects the best-ranked grasp holds, per protocol, with
+    its Wilson 95 % interval (empty without validation)."""
+    from ..reports.statistics import wilson_interval
+
+    cells = []
+    for key, name in (("best_caged", "the frictionless cage"),
+                      ("best_dexgraspbench", "DexGraspBench")):
+        judged = [r for r in done if r.get(key) is not None]
+        if not judged:
+            continue
+        held = sum(1 for r in judged if r[key])
+        lo, hi = wilson_interval(held, len(done))
+        cells.append(f"{name} {held}/{len(done)} [{100 * lo:.0f}, {100 * hi:.0f}] %")
+    if not cells:
+        return []
+    return ["", "The best-ranked grasp holds (objects run, Wilson 95 % interval): "
+            + "; ".join(cells) + "."]
 
 
 def _minutes(seconds: float) -> str:
