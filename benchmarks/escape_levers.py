@@ -29,9 +29,8 @@ from pathlib import Path
 
 import numpy as np
 from escape_load import cage_tested
+from pydrake.systems.analysis import Simulator
 
-from drake_holegrasp.config import PlantSettings
-from drake_holegrasp.evaluation import tester as tester_module
 from drake_holegrasp.evaluation.perturbation_run import PerturbationRun
 from drake_holegrasp.evaluation.protocols import escape_load_of, escape_load_protocol
 from drake_holegrasp.evaluation.results import ProtocolResult
@@ -54,28 +53,6 @@ class LockedBaseTester(GraspTester):
         return setup, pc
 
 
-class ApproximationTester(GraspTester):
-    """The tester on a plant with another discrete contact approximation."""
-
-    def __init__(self, mesh, approximation: str):
-        super().__init__(mesh)
-        self.approximation = approximation
-
-    def _setup(self, protocol):
-        original = tester_module.make_hand_scene
-
-        def scene(**kw):
-            kw["plant"] = PlantSettings(time_step=kw["plant"].time_step,
-                                        discrete_contact_approximation=self.approximation)
-            return original(**kw)
-
-        tester_module.make_hand_scene = scene
-        try:
-            return super()._setup(protocol)
-        finally:
-            tester_module.make_hand_scene = original
-
-
 class InTurnsTester(GraspTester):
     """The six ramps on six simulators of the one diagram, a check at a time in turns."""
 
@@ -85,7 +62,7 @@ class InTurnsTester(GraspTester):
         runs = []
         for k, pert in enumerate(protocol.perturbations):
             if k not in self._lanes:
-                self._lanes[k] = tester_module.Simulator(setup.diagram)
+                self._lanes[k] = Simulator(setup.diagram)
             setup.simulator = self._lanes[k]
             self._start(protocol, pert, grasp)
             runs.append(PerturbationRun(protocol, pert, setup, simulator=setup.simulator,
@@ -112,7 +89,7 @@ def lever_tester(lever: str, mesh) -> GraspTester:
     if lever == "locked-base":
         return LockedBaseTester(mesh)
     if lever in ("similar", "lagged"):
-        return ApproximationTester(mesh, lever)
+        return GraspTester(mesh, contact_approximation=lever)
     return InTurnsTester(mesh)
 
 

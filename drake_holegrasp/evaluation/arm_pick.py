@@ -39,6 +39,7 @@ from ..hand.grasp_export import pose_from_doc
 from ..hand.layout import DISTAL_JOINTS, HAND_JOINTS
 from ..hand.transmission import FINGER_GAINS
 from ..objects.mass import DEFAULT_DENSITY
+from .perturbation_run import com_in_hand
 from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG
 
 #: The iiwa's link 7 to its flange face, where the hand's base (``bh_palm``) mounts (m).
@@ -187,16 +188,17 @@ def place_arm(doc: dict, X_WO: RigidTransform, table: float, *,
     away = path[0].translation() - path[-2].translation()  # the approach, backwards
     heading = np.arctan2(away[1], away[0]) if np.hypot(away[0], away[1]) > 1e-6 else 0.0
     centre = X_WO.translation()
+    kinematics = ArmKinematics(RigidTransform())  # one plant: the path in each base's frame
     for radius in BASE_RADII:
         for angle in BASE_ANGLES:
             yaw = heading + angle
             spot = centre[:2] + radius * np.array([np.cos(yaw), np.sin(yaw)])
             base = RigidTransform(RotationMatrix.MakeZRotation(yaw + np.pi),
                                   [spot[0], spot[1], table])
-            kinematics = ArmKinematics(base)
+            local = [base.InvertAndCompose(X) for X in path]
             try:
-                qs = [kinematics.solve(path[0], np.array([0, 0.6, 0, -1.2, 0, 0.8, 0]))]
-                for X in path[1:]:
+                qs = [kinematics.solve(local[0], np.array([0, 0.6, 0, -1.2, 0, 0.8, 0]))]
+                for X in local[1:]:
                     qs.append(kinematics.solve(X, qs[-1]))
             except ReachError:
                 continue
@@ -309,15 +311,13 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
 def _run_pick(simulator, plant, hand, body, plan: ArmPlan, lift: float, meshcat) -> ArmPick:
     """Simulate the plan and apply the pick test's rule at the lift's end and the hold's."""
     pc = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    base = plant.GetBodyByName("bh_palm", hand)
     com = body.default_com()
 
     def height() -> float:
         return float(plant.EvalBodyPoseInWorld(pc, body).multiply(com)[2])
 
     def in_hand() -> np.ndarray:
-        return base.EvalPoseInWorld(pc).inverse().multiply(
-            plant.EvalBodyPoseInWorld(pc, body).multiply(com))
+        return com_in_hand(plant, pc, hand=hand, body=body, com=com)
 
     if meshcat is not None:
         meshcat.StartRecording()

@@ -102,11 +102,11 @@ class PerturbationRun:
                        peak_loop_to_palm=self.peak if protocol.rule == Rule.CAGE else None)
 
 
-def in_hand(setup, pc, com0: np.ndarray) -> np.ndarray:
-    """(3,) the object's centre of mass in the hand's base frame now."""
-    plant, hand, body = setup.scene.plant, setup.scene.hand, setup.scene.object_body
-    X_WB = plant.GetBodyByName("bh_palm", hand.instance).EvalPoseInWorld(pc)
-    return X_WB.inverse().multiply(plant.EvalBodyPoseInWorld(pc, body).multiply(com0))
+def com_in_hand(plant, pc, *, hand, body, com: np.ndarray) -> np.ndarray:
+    """(3,) the centre of mass ``com`` (in ``body``'s frame) of the object ``body`` in the
+    base frame (``bh_palm``) of the hand model instance ``hand`` now."""
+    X_WB = plant.GetBodyByName("bh_palm", hand).EvalPoseInWorld(pc)
+    return X_WB.inverse().multiply(plant.EvalBodyPoseInWorld(pc, body).multiply(com))
 
 
 def _in_hand_check(protocol: Protocol, pert: Perturbation, setup, pc, com0: np.ndarray,
@@ -120,7 +120,9 @@ def _in_hand_check(protocol: Protocol, pert: Perturbation, setup, pc, com0: np.n
         X = setup.scene.plant.EvalBodyPoseInWorld(pc, setup.scene.object_body)
         lag = pert.lift_height(t) - float(X.multiply(com0)[2] - com0[2])
         return lag > protocol.max_lag, 0.0
-    here = in_hand(setup, pc, com0)
+    scene = setup.scene
+    here = com_in_hand(scene.plant, pc, hand=scene.hand.instance, body=scene.object_body,
+                       com=com0)
     reference = watch.setdefault("reference", here)
     slip = float(np.linalg.norm(here - reference))
     return slip >= protocol.fail_distance, slip

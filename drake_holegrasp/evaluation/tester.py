@@ -18,7 +18,7 @@ against the full ones.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import trimesh
@@ -143,6 +143,8 @@ class GraspTester:
         mass: the object's own mass (kg), e.g. from its model file; None: from ``density``.
             A protocol with a mass of its own (DexGraspBench's) overrides it.
         time_step: the plant's step (s) for every protocol; None: each protocol's own.
+        contact_approximation: the plant's discrete contact approximation (Drake's name;
+            None: ``PlantSettings``'s, SAP), for comparing the verdicts under another.
 
     Example:
         >>> from drake_holegrasp.diagrams.grasp_run import grasp_object
@@ -159,8 +161,11 @@ class GraspTester:
     """
 
     def __init__(self, object_mesh: trimesh.Trimesh, *, density: float = DEFAULT_DENSITY,
-                 mass: float | None = None, time_step: float | None = None):
+                 mass: float | None = None, time_step: float | None = None,
+                 contact_approximation: str | None = None):
         self.mesh, self.density, self.time_step = object_mesh, density, time_step
+        self.plant_settings = PlantSettings() if contact_approximation is None else \
+            PlantSettings(discrete_contact_approximation=contact_approximation)
         self._setups: dict[tuple, _Setup] = {}
         self._solid_mass = mass_properties(object_mesh, density).mass
         self.mass = self._solid_mass if mass is None else float(mass)
@@ -178,7 +183,7 @@ class GraspTester:
                                     object_welded=False, object_density=key[2],
                                     object_mu=protocol.mu, object_gravity=False,
                                     floor_height=protocol.table,
-                                    plant=PlantSettings(time_step=key[1]))
+                                    plant=replace(self.plant_settings, time_step=key[1]))
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
             scene.builder.Connect(source.GetOutputPort("spatial_forces"),

@@ -20,6 +20,7 @@ def protocols_of(rows: list[dict]) -> tuple[str, ...]:
     """The protocols a benchmark's rows hold: the two, and the pick test where it ran."""
     return PROTOCOLS + ((PICK,) if any(PICK in r for r in rows) else ())
 
+
 def pooled(rows: list[dict]) -> dict:
     """Pooled figures over objects and grasps, each share with its Wilson 95 % interval."""
     done = [r for r in rows if r["status"] == "done"]

@@ -20,7 +20,7 @@ from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.escape_analysis import escape_lines, escaped_grasps  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
 from ..reports.report import roc_plot  # noqa: E402
-from ..runs.store import setup_differences  # noqa: E402
+from ..runs.store import changed_settings  # noqa: E402
 from .budget_curve import budget_lines, budget_plot  # noqa: E402
 from .caging_figures import (  # noqa: E402
     PICK,
@@ -79,11 +79,8 @@ def settings_words(config: Procedure1Config) -> str:
                          retry_failed=run.retry_failed,
                          hypothesis_timeout=run.hypothesis_timeout,
                          sampling=config.grasp.sampling)
-    changed = []
-    for line in setup_differences(reference.to_json(), config.to_json()):
-        name, values = line.split(": ", 1)
-        default, value = values.split(" -> ", 1)
-        changed.append(f"{name} {value} (default {default})")
+    changed = [f"{name} {value} (default {default})" for name, default, value
+               in changed_settings(reference.to_json(), config.to_json())]
     if not changed:
         return "Procedure 1 at default settings"
     return "Procedure 1 with " + ", ".join(changed) + ", the rest at defaults"

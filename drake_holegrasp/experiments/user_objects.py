@@ -15,6 +15,7 @@ from pathlib import Path
 
 from ..config import override
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS
+from ..objects.io import is_object_name
 from ..objects.mass import mass_properties
 from ..objects.voxel_topology import voxel_holes
 from ..procedure1.manifest import ObjectEntry, load_manifest, read_entry
@@ -38,7 +39,7 @@ class UserObject:
     @property
     def named(self) -> bool:
         """The entry names one of this package's objects instead of a file."""
-        return self.entry.file in BUILTIN_OBJECTS or self.entry.file in THIRD_PARTY_OBJECTS
+        return is_object_name(self.entry.file)
 
     @property
     def dist(self) -> str:

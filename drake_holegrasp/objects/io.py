@@ -233,9 +233,14 @@ def _sampled(sample, mesh: trimesh.Trimesh, kind: str, spec: str, scale: float,
                          shows_finger_holes=dense.shows_finger_holes)
 
 
+def is_object_name(spec: str) -> bool:
+    """``spec`` names one of this package's objects (built-in or third-party), not a file."""
+    return spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS
+
+
 def _resolve(spec: str, sample, scale: float, units: str | None, package_paths,
              strict_paths: bool = False) -> ResolvedInput:
-    if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
+    if is_object_name(spec):
         if units not in (None, "m"):
             raise InputFileError(f"{spec}: built-in and third-party objects are in metres; "
                                  "--units applies to files")

@@ -31,7 +31,7 @@ from ..evaluation.ranking import ranked  # noqa: E402
 from ..evaluation.records import HypothesisRecord  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
-from ..objects.io import MESH_SUFFIXES  # noqa: E402
+from ..objects.io import MESH_SUFFIXES, is_object_name  # noqa: E402
 from ..objects.sampling import DENSE_POINTS_CAP, PAPER_NOISE  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
@@ -59,7 +59,7 @@ def expand_inputs(inputs: list[str]) -> list[str]:
     suffixes = set(MESH_SUFFIXES) | set(CLOUD_SUFFIXES) | set(MODEL_FILE_SUFFIXES)
     found: list[str] = []
     for spec in inputs:
-        if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS:
+        if is_object_name(spec):
             found.append(spec)
             continue
         path = Path(spec)
@@ -85,7 +85,7 @@ def _names(specs: list[str]) -> list[str]:
     ``b/mug.obj``) each get a digest of their absolute path, so a name does not depend on
     the order of the arguments."""
     def stem(spec: str) -> str:
-        return spec if spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS else Path(spec).stem
+        return spec if is_object_name(spec) else Path(spec).stem
 
     counts: dict[str, int] = {}
     for spec in specs:

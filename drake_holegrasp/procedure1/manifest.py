@@ -22,8 +22,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from ..errors import InputFileError
-from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS
-from ..objects.io import UNITS
+from ..objects.io import UNITS, is_object_name
 
 #: A manifest lists at most this many objects (a larger set is a benchmark of its own).
 MAX_OBJECTS = 10_000
@@ -113,7 +112,7 @@ def _entry(raw, folder: Path) -> tuple[ObjectEntry | None, list[str], str | None
     if not isinstance(spec, str) or not spec.strip():
         return None, wrong + ["no file: give the path of a mesh, cloud or model, or an "
                               "object's name"], raw.get("name")
-    named = spec in BUILTIN_OBJECTS or spec in THIRD_PARTY_OBJECTS
+    named = is_object_name(spec)
     if not named:
         path = Path(spec) if Path(spec).is_absolute() else folder / spec
         if not path.is_file():

@@ -51,12 +51,19 @@ def setup_differences(old: dict, new: dict, prefix: str = "") -> list[str]:
     out = []
     if prefix == "" and "loops_sha1" in new and "loops_sha1" not in old:
         out.append("loops_sha1: not recorded -> " + new["loops_sha1"][:12])
+    return out + [f"{name}: {a} -> {b}" for name, a, b in changed_settings(old, new, prefix)]
+
+
+def changed_settings(old: dict, new: dict, prefix: str = "") -> list[tuple[str, object, object]]:
+    """(dotted name, old value, new value) of every setting both nested documents record
+    and that differs, in name order (the versions that made a run are not settings)."""
+    out = []
     for key in sorted((set(old) & set(new)) - {"provenance", "earlier_provenance"}):
         a, b = old.get(key), new.get(key)
         if isinstance(a, dict) and isinstance(b, dict):
-            out += setup_differences(a, b, f"{prefix}{key}.")
+            out += changed_settings(a, b, f"{prefix}{key}.")
         elif a != b:
-            out.append(f"{prefix}{key}: {a} -> {b}")
+            out.append((f"{prefix}{key}", a, b))
     return out
 
 
