@@ -135,3 +135,20 @@ RING_URDF = """<?xml version="1.0"?>
   </link>
 </robot>
 """
+
+
+def headless_dom(page: Path, profile: Path, timeout: float = 180) -> tuple[str, str]:
+    """(the DOM headless Chromium dumps of ``page`` once its scripts have run, Chromium's
+    stderr); skips the test where Chromium is not installed."""
+    import shutil
+    import subprocess
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("chromium is not installed (.ci/run installs Debian's chromium)")
+    proc = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={profile}", "--virtual-time-budget=3000", "--dump-dom",
+         f"file://{page}"], capture_output=True, text=True, timeout=timeout)
+    return proc.stdout, proc.stderr

@@ -4,14 +4,13 @@ GLI, cage result and recording link; it renders in headless chromium."""
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
+from conftest import headless_dom  # noqa: E402
 
 from drake_holegrasp.reports.index_page import write_index  # noqa: E402
 
@@ -53,17 +52,8 @@ def test_index_page_content(run_folder):
 
 
 def test_index_page_renders_in_headless_chromium(run_folder, tmp_path_factory):
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        pytest.skip("chromium is not installed (.ci/run installs Debian's chromium)")
     page = write_index(run_folder)
-    profile = tmp_path_factory.mktemp("profile")
-    proc = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         f"--user-data-dir={profile}", "--virtual-time-budget=3000", "--dump-dom",
-         f"file://{page}"], capture_output=True, text=True, timeout=120)
-    dom = proc.stdout
-    assert dom.count("<table>") == 2, proc.stderr[-1500:]  # the report's and the hypotheses'
+    dom, stderr = headless_dom(page, tmp_path_factory.mktemp("profile"), timeout=120)
+    assert dom.count("<table>") == 2, stderr[-1500:]  # the report's and the hypotheses'
     assert dom.count("<tr>") >= 1 + 1 + 1 + 3  # header rows and one per hypothesis
     assert dom.count("<img") == 1 and "data:image/png;base64," in dom

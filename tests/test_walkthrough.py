@@ -15,7 +15,6 @@ from __future__ import annotations
 import csv
 import json
 import re
-import shutil
 import subprocess
 import sys
 from html.parser import HTMLParser
@@ -23,7 +22,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
-from conftest import RING_URDF
+from conftest import RING_URDF, headless_dom
 
 QUICK = ("test:\n  confirm_top: 1\ngrip:\n  force_closure_budget: 3.0\n"
          "search:\n  search_budget: 10.0\n")
@@ -124,16 +123,9 @@ def local_links(html: str) -> list[str]:
 
 def rendered(page: Path, profile: Path) -> str:
     """The page's DOM after headless Chromium has run its scripts."""
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if browser is None:
-        pytest.skip("chromium is not installed (.ci/run installs Debian's chromium)")
-    proc = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         f"--user-data-dir={profile}", "--virtual-time-budget=3000", "--dump-dom",
-         f"file://{page}"], capture_output=True, text=True, timeout=180)
-    assert "<body" in proc.stdout, proc.stderr[-1500:]
-    return proc.stdout
+    dom, stderr = headless_dom(page, profile)
+    assert "<body" in dom, stderr[-1500:]
+    return dom
 
 
 def check_the_walk(root: Path, said: dict[str, str], names: list[str], *, quick: bool) -> None:

@@ -20,7 +20,7 @@ solution.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +33,7 @@ from pydrake.multibody.tree import PdControllerGains
 from pydrake.solvers import Solve
 from pydrake.systems.framework import DiagramBuilder
 
+from ..config import PlantSettings
 from ..errors import HolegraspError
 from ..hand.barrett_sdf import MODEL_PATH
 from ..hand.grasp_export import pose_from_doc
@@ -40,7 +41,7 @@ from ..hand.layout import DISTAL_JOINTS, HAND_JOINTS
 from ..hand.transmission import FINGER_GAINS
 from ..objects.mass import DEFAULT_DENSITY
 from .perturbation_run import com_in_hand
-from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG
+from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG, Protocol
 
 #: The iiwa's link 7 to its flange face, where the hand's base (``bh_palm``) mounts (m).
 FLANGE = RigidTransform([0.0, 0.0, 0.045])
@@ -48,8 +49,8 @@ FLANGE = RigidTransform([0.0, 0.0, 0.045])
 ARM_GAINS, ARM_EFFORT = (20000.0, 400.0), 300.0
 #: The pre-grasp: this far back from the grasp along the exported approach (m).
 PRE_GRASP = 0.15
-#: The finger motors' push past the grasp's proximal angles (rad), as the pick test's.
-SQUEEZE = 0.15
+#: The finger motors' push past the grasp's proximal angles (rad): the pick test's.
+SQUEEZE = Protocol.squeeze
 #: Where the arm's base may stand: this far from the object's origin (m), facing it.
 BASE_RADII = (0.95, 0.8, 0.65, 0.5, 1.1)
 #: ... at these angles (rad) from the approach's horizontal direction.
@@ -236,8 +237,7 @@ def new_arm_scene(mesh: trimesh.Trimesh, plan: ArmPlan, *, table: float, X_WO: R
 
     builder = DiagramBuilder()
     plant, graph = AddMultibodyPlant(MultibodyPlantConfig(
-        time_step=time_step, contact_model="hydroelastic",
-        discrete_contact_approximation="sap"), builder)
+        **asdict(PlantSettings(time_step=time_step))), builder)
     arm, hand, _ = add_arm_and_hand(plant, plan.arm_base, actuated=True)
     body = add_mesh_object(plant, mesh, pose=X_WO, welded=False, density=density)
     add_floor(plant, table, size=0.8)
