@@ -122,7 +122,7 @@ def _grasp_target(args, src, loops, config: GraspConfig, n_seg: int) -> tuple[in
                                params=config.controller,
                                approach_fallback=planning.approach_fallback,
                                approach_search=planning.approach_search,
-                               table=config.scene.table)
+                               table=config.scene.table, hand=config.scene.hand)
     plan = best_segment(plans) if args.segment is None else plans[args.segment]
     if plan.below_table is not None:
         log.warning("loop %d segment %d: %s; simulating it as asked", args.loop,
@@ -218,7 +218,8 @@ def _export(result, src, mesh, config: GraspConfig) -> dict:
     from ..hand.grasp_export import export_grasp
     from ..procedure1.export import object_doc
 
-    exported = export_grasp(result, p_start=config.controller.initial_state())
+    exported = export_grasp(result, p_start=config.controller.initial_state(),
+                            hand=config.scene.hand)
     return {"hand": exported.pop("hand"), "object": object_doc(src.name, mesh), **exported}
 
 

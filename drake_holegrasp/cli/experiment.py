@@ -7,16 +7,19 @@ import argparse
 
 from ..experiments.methods import METHODS
 from ..grasping.task_map import controller_params
+from ..hand.spec import DEFAULT_HAND, HANDS
 from ..reports.index_page import write_index
 from ..topology import (
     HolegraspError,
 )
 from .options import (
+    _with_hand,
     add_config_args,
     add_controller_arg,
     add_engine_args,
     add_finish_args,
     engine,
+    hand_name,
 )
 from .values import positive_int, writable_dir
 
@@ -39,6 +42,7 @@ EXPERIMENT_FLAGS = {
     "hypothesis_timeout": (None, ("benchmark",)),
     "retry_failed": (False, ("benchmark",)),
     "table": (False, ("benchmark",)),
+    "hand": (DEFAULT_HAND, ("benchmark",)),
 }
 
 
@@ -70,6 +74,10 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
     _refuse_ignored_flags(args)
     base = _base_config(args)
+    if args.hand != DEFAULT_HAND:
+        from ..procedure1 import Procedure1Config
+
+        base = _with_hand(base or Procedure1Config(), args.hand)
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
               "cage": args.cage, "controller": controller_params(args.controller),
               "finish": args.finish, "base": base}
@@ -188,6 +196,9 @@ def add_experiment_parser(sub) -> None:
                    f"(default all: {', '.join(METHODS)})")
     p.add_argument("--ablation", metavar="DIR", default=None,
                    help="five-objects: put the controller ablation in DIR into the report")
+    p.add_argument("--hand", default=DEFAULT_HAND, metavar="NAME", type=hand_name,
+                   help="benchmark: the hand that grasps (" + ", ".join(HANDS)
+                   + f"; default {DEFAULT_HAND})")
     p.add_argument("--table", action="store_true",
                    help="benchmark: every object on a table under its lowest point, and the "
                    "pick test (lift 20 cm, hold, shake) beside the two protocols")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from ..config import FINISHES, GraspConfig
 from ..grasping.task_map import CONTROLLERS, controller_params
-from ..hand import HAND_FOOTPRINT
+from ..hand.spec import DEFAULT_HAND, HANDS, hand_spec
 from ..objects import BUILTIN_OBJECTS, SamplingParams, resolve_input
 from ..topology import HolegraspError, resolve_max_edge, validate_points
 from ..topology.loops import HOLE_MODES
@@ -132,7 +132,8 @@ GRASP_FLAGS = {
     "max_time": ("max_time", lambda a: a.max_time),
     "controller": ("controller", lambda a: controller_params(a.controller)),
     "footprint": ("footprint",
-                  lambda a: HAND_FOOTPRINT if getattr(a, "footprint", False) else None),
+                  lambda a: hand_spec(getattr(a, "hand", DEFAULT_HAND)).footprint
+                  if getattr(a, "footprint", False) else None),
     "approach_fallback": ("approach_fallback",
                           lambda a: bool(getattr(a, "approach_fallback", False))),
     "approach_search": ("no_approach_search",
@@ -140,6 +141,7 @@ GRASP_FLAGS = {
     # "under" (--table alone) is the object's lowest point, resolved once the object is read
     "table": ("table", lambda a: None if getattr(a, "table", None) in (None, TABLE_UNDER)
               else a.table),
+    "hand": ("hand", lambda a: getattr(a, "hand", DEFAULT_HAND)),
 }
 #: Procedure 1's own settings the command line sets (hypotheses, batch).
 PROCEDURE1_FLAGS = {
@@ -213,7 +215,10 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
     if procedure1 and merged["finish"] == "best-of" and not merged["score"]:
         raise HolegraspError("--no-score needs --finish controller: the best-of finish "
                              "chooses between two grasps by their escape load")
+    hand = settings.pop("hand", None)
     config = override(base, **settings)
+    if hand is not None:
+        config = _with_hand(config, hand)
     sim = setting(config, "simulation")
     shortest = sim.settle_time + sim.control_period
     if sim.max_time < shortest:
@@ -225,6 +230,25 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
     sampling = setting(config, "sampling")
     args.points, args.noise, args.seed = sampling.points, sampling.noise, sampling.seed
     return config
+
+
+def hand_name(text: str) -> str:
+    """``--hand``: a hand's name; an unknown one lists the hands there are."""
+    try:
+        return hand_spec(text).name
+    except HolegraspError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _with_hand(config, hand: str):
+    """A GraspConfig (or a Procedure1Config's grasp) with the hand and its hand-size rule."""
+    from dataclasses import replace
+
+    from ..config import with_hand
+
+    if isinstance(config, GraspConfig):
+        return with_hand(config, hand)
+    return replace(config, grasp=with_hand(config.grasp, hand))
 
 
 @contextlib.contextmanager
@@ -295,6 +319,10 @@ def add_config_args(p: argparse.ArgumentParser) -> None:
 def add_run_args(p: argparse.ArgumentParser) -> None:
     """The settings of a simulated grasp run (defaults from GraspConfig)."""
     add_config_args(p)
+    p.add_argument("--hand", default=DEFAULT_HAND, metavar="NAME", type=hand_name,
+                   help="the hand that grasps: " + ", ".join(
+                       f"{h.name} ({h.title})" for h in HANDS.values())
+                   + f" (default {DEFAULT_HAND}); its finger sets the hand-size rule")
     p.add_argument("--clearance", type=non_negative_number, default=DEFAULTS.planning.clearance,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
     p.add_argument("--max-time", type=positive_number, default=DEFAULTS.simulation.max_time,

@@ -22,6 +22,7 @@ from .grasp import (
     check_table,
     straight_finish,
     table_under,
+    with_hand,
 )
 from .nesting import config_from_dict, flat_settings, nested_form, override, setting
 
@@ -31,6 +32,7 @@ __all__ = [
     "CONTACT_APPROXIMATIONS", "CONTACT_MODELS", "DEFAULT_CONTROL_PERIOD", "DEFAULT_TIME_STEP",
     "FINISHES", "MAX_CONFIG_BYTES", "ConfigFileError", "GraspConfig", "PlanningSettings",
     "PlantSettings", "SceneSettings", "SimulationSettings", "check_table", "table_under",
+    "with_hand",
     "config_from_dict", "flat_settings", "load_config", "nested_form", "override",
     "save_config", "setting", "straight_finish",
 ]

@@ -18,7 +18,7 @@ from ..grasping.hypotheses import min_loop_length
 from ..grasping.planning import DEFAULT_CLEARANCE
 from ..grasping.start_pose import DEFAULT_STANDOFF
 from ..grasping.task_map import ControllerParams
-from ..hand.barrett_sdf import FINGER_THICKNESS
+from ..hand.spec import DEFAULT_HAND, hand_spec
 from ..objects.sampling import SamplingParams
 from ..topology.loop_set import LoopSettings
 
@@ -73,8 +73,8 @@ class PlanningSettings:
             and the hypothesis.
     """
 
-    finger_thickness: float = FINGER_THICKNESS
-    min_loop_length: float = min_loop_length(FINGER_THICKNESS)
+    finger_thickness: float = hand_spec(DEFAULT_HAND).finger_thickness
+    min_loop_length: float = min_loop_length(hand_spec(DEFAULT_HAND).finger_thickness)
     clearance: float = DEFAULT_CLEARANCE
     standoff: float = DEFAULT_STANDOFF
     footprint: tuple[float, float] | None = None
@@ -173,12 +173,31 @@ class SceneSettings:
             tests do not yet). ``--table`` alone puts it under the object's lowest point
             (:func:`table_under`); a table above that point would cut the object and is
             refused where the object is known.
+        hand: the hand that grasps (``hand.spec.HANDS``): ``"bh8_280"``, the Barrett
+            BH8-280, or ``"shadow"``, the human-sized Shadow hand. :func:`with_hand` sets it
+            with the planning's hand-size rule.
     """
 
     table: float | None = None
+    hand: str = DEFAULT_HAND
 
     def __post_init__(self):
         check_setting("table", self.table, optional=True)
+        hand_spec(self.hand)  # an unknown name lists the hands
+
+
+def with_hand(config: GraspConfig, hand: str) -> GraspConfig:
+    """The config with another hand, and the planning's finger thickness, shortest loop and
+    standoff following it where they were the old hand's (a value set apart stays)."""
+    old, new = hand_spec(config.scene.hand), hand_spec(hand)
+    planning = config.planning
+    if planning.standoff == old.standoff:
+        planning = replace(planning, standoff=new.standoff)
+    if planning.finger_thickness == old.finger_thickness:
+        planning = replace(planning, finger_thickness=new.finger_thickness)
+    if config.planning.min_loop_length == min_loop_length(old.finger_thickness):
+        planning = replace(planning, min_loop_length=min_loop_length(new.finger_thickness))
+    return replace(config, scene=replace(config.scene, hand=new.name), planning=planning)
 
 
 def table_under(vertices) -> float:

@@ -29,9 +29,8 @@ from ..grasping.distance import MeshDistanceField, object_distance, potential_fi
 from ..grasping.frames import SegmentFrame, loop_segment_frame
 from ..grasping.sampled_grasps import sampled_start_pose
 from ..grasping.start_pose import StartPose
-from ..hand.layout import palm_height
-from ..hand.planning import plan_start
-from ..hand.plant import BarrettHand
+from ..hand.planning import palm_height, plan_start
+from ..hand.plant import Hand
 from ..systems import (
     AutoGrasp,
     JacobianTransposeController,
@@ -92,7 +91,7 @@ class TopologicalGrasp:
             builder.ConnectInput(start_in, system.GetInputPort("start_pose"))
 
 
-def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, object_body,
+def add_topological_grasp(builder: DiagramBuilder, plant, hand: Hand, object_body,
                           *, potential: MeshDistanceField, config: GraspConfig | None = None,
                           loops: LoopSet | None = None, target: tuple[int, int] = (0, 0),
                           refined: bool = False,
@@ -152,7 +151,7 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: BarrettHand, obj
     return grasp
 
 
-def _connect_chain(builder, plant, hand: BarrettHand, grasp: TopologicalGrasp) -> None:
+def _connect_chain(builder, plant, hand: Hand, grasp: TopologicalGrasp) -> None:
     """Wire the chain's systems to each other and to the plant, by port name."""
     connect, state = builder.Connect, plant.get_state_output_port()
     coords, controller, auto = grasp.coordinates, grasp.controller, grasp.auto_grasp
@@ -303,14 +302,16 @@ class GraspDiagram:
         nearest the segment's midpoint."""
         config, planning = self.config, self.config.planning
         if planning.start_mode == "paper":
-            return plan_start(frame, planning.standoff, config.controller, rolled=rolled)
+            return plan_start(frame, planning.standoff, config.controller, rolled=rolled,
+                              hand=config.scene.hand)
         d, grad = self.potential.evaluate(frame.midpoint[None])
         if np.linalg.norm(grad[0]) > 0:
             surface, outward = frame.midpoint - d[0] * grad[0], grad[0]
         else:  # the midpoint is off the surface's band: approach it as the paper does
             surface, outward = frame.midpoint, -frame.v1
         rng = np.random.default_rng([planning.start_seed, loop, segment])
-        return sampled_start_pose(surface, outward, palm_height(), planning.standoff,
+        return sampled_start_pose(surface, outward, palm_height(config.scene.hand),
+                                  planning.standoff,
                                   rng=rng)
 
 
@@ -348,12 +349,13 @@ def build_grasp_diagram(
     config = config or GraspConfig()
     loops = loops if loops is not None else compute_loop_set(points, config.loops)
     start = plan_start(loop_segment_frame(loops, loop, segment, refined=refined),
-                       config.planning.standoff, config.controller)
+                       config.planning.standoff, config.controller, hand=config.scene.hand)
     check_table(config.scene.table, object_mesh.vertices)
     scene = make_hand_scene(start=RigidTransform(start.matrix()), object_mesh=object_mesh,
                             plant=config.plant, meshcat=meshcat,
                             floor_height=config.scene.table,
-                            p_initial=config.controller.initial_state())
+                            p_initial=config.controller.initial_state(),
+                            hand=config.scene.hand)
     b, plant = scene.builder, scene.plant
     potential = potential_field(points, object_mesh, config.simulation.potential_surface,
                                 config.loops.max_edge)

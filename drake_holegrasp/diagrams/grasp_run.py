@@ -21,6 +21,7 @@ from ..config import GraspConfig
 from ..grasping.frames import SegmentFrame
 from ..grasping.start_pose import StartPose
 from ..hand.layout import STATE_NAMES
+from ..hand.spec import DEFAULT_HAND
 from ..systems import Phase
 from ..topology import LoopSet
 from ..viz.meshcat_draw import write_html
@@ -56,6 +57,7 @@ class GraspResult:
     recording: str | None = None
     traces: dict | None = None  # {name: {"t": [...], "values": [[...]]}} if logged
     contact_points: list = field(default_factory=list)  # (k, 3) hand-object patch centroids
+    hand: str = DEFAULT_HAND  # which hand (hand.spec.HANDS)
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -256,4 +258,4 @@ def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: Sta
             grasp.controller.GetMyContextFromRoot(root)),
         converged_time=converged_at, sim_time=float(sim_time), wall_time=float(wall),
         phase=Phase(int(output(grasp.auto_grasp, "phase")[0])).name,
-        contact_points=centroids.tolist())
+        contact_points=centroids.tolist(), hand=hand.spec.name)

@@ -1,4 +1,4 @@
-"""A MultibodyPlant scene: the Barrett hand, an object, optional floor, Meshcat.
+"""A MultibodyPlant scene: a hand (the Barrett by default), an object, optional floor, Meshcat.
 
 One function builds the plant the way every simulation here needs it, from a
 ``config.PlantSettings`` applied as Drake's ``MultibodyPlantConfig``: by default discrete SAP
@@ -17,7 +17,9 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, Multibody
 from pydrake.systems.framework import DiagramBuilder
 
 from ..config import PlantSettings
-from ..hand.plant import BarrettHand, add_barrett_hand
+from ..hand.assembly import add_hand
+from ..hand.plant import Hand
+from ..hand.spec import DEFAULT_HAND
 from ..objects.in_plant import add_floor, add_mesh_object
 from ..objects.mass import DEFAULT_DENSITY
 from ..systems.torque_switch import TorqueSwitch
@@ -30,7 +32,7 @@ class HandScene:
     builder: DiagramBuilder
     plant: MultibodyPlant
     scene_graph: SceneGraph
-    hand: BarrettHand
+    hand: Hand
     object_body: object | None
     meshcat: Meshcat | None
     visualizer: MeshcatVisualizer | None
@@ -50,6 +52,7 @@ def make_hand_scene(
     object_density: float = DEFAULT_DENSITY,
     object_gravity: bool = True,
     p_initial=None,
+    hand: str = DEFAULT_HAND,
 ) -> HandScene:
     """Build plant + scene graph with the hand (and an object) in a DiagramBuilder.
 
@@ -68,11 +71,12 @@ def make_hand_scene(
         object_gravity: whether gravity acts on the object (the cage test applies
             its own loads instead).
         p_initial: (10,) the hand's default p (zeros: a flat, open hand at the start).
+        hand: which hand (``hand.spec.HANDS``; the BH8-280 by default).
     """
     builder = builder or DiagramBuilder()
     settings = plant or PlantSettings()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(**asdict(settings)), builder)
-    hand = add_barrett_hand(plant, start, p_initial=p_initial)
+    hand = add_hand(plant, start, hand=hand, p_initial=p_initial)
     body = None
     if object_mesh is not None:
         body = add_mesh_object(plant, object_mesh, pose=object_pose, welded=object_welded,

@@ -213,6 +213,10 @@ def place_arm(doc: dict, X_WO: RigidTransform, table: float, *,
 def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float) -> ArmPlan:
     """The timed path: hold at the pre-grasp 1 s, approach 1.5 s, close 1.5 s, hold 0.5 s,
     lift 2 s, hold 1 s."""
+    if (doc.get("hand") or {}).get("id", "bh8_280") != "bh8_280":
+        raise ReachError(f"the arm carries the BH8-280; this grasp is for "
+                         f"{doc['hand'].get('name', doc['hand']['id'])}: its pick test in the "
+                         "hand alone (--pick) applies to it, the arm does not yet")
     base, qs = place_arm(doc, X_WO, table, lift=lift)
     approach = qs[:-1]
     t_arrive = 1.0 + 1.5

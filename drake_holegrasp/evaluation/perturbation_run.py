@@ -102,10 +102,12 @@ class PerturbationRun:
                        peak_loop_to_palm=self.peak if protocol.rule == Rule.CAGE else None)
 
 
-def com_in_hand(plant, pc, *, hand, body, com: np.ndarray) -> np.ndarray:
+def com_in_hand(plant, pc, *, hand, body, com: np.ndarray,
+                palm_body: str = "bh_palm") -> np.ndarray:
     """(3,) the centre of mass ``com`` (in ``body``'s frame) of the object ``body`` in the
-    base frame (``bh_palm``) of the hand model instance ``hand`` now."""
-    X_WB = plant.GetBodyByName("bh_palm", hand).EvalPoseInWorld(pc)
+    base frame (``palm_body``, the BH8-280's ``bh_palm``) of the hand model instance
+    ``hand`` now."""
+    X_WB = plant.GetBodyByName(palm_body, hand).EvalPoseInWorld(pc)
     return X_WB.inverse().multiply(plant.EvalBodyPoseInWorld(pc, body).multiply(com))
 
 
@@ -122,6 +124,7 @@ def _in_hand_check(protocol: Protocol, pert: Perturbation, setup, pc, com0: np.n
         return lag > protocol.max_lag, 0.0
     scene = setup.scene
     here = com_in_hand(scene.plant, pc, hand=scene.hand.instance, body=scene.object_body,
+                       palm_body=scene.hand.spec.palm_body,
                        com=com0)
     reference = watch.setdefault("reference", here)
     slip = float(np.linalg.norm(here - reference))

@@ -6,7 +6,7 @@ The hand is held at the grasp's final configuration (the base by its PD drives, 
 fingers locked or pushed by their motors as the protocol says), the object is a free body
 with its real mass, and each perturbation acts on it through the plant's applied-spatial-force
 port (the object's own gravity is off so the test decides its direction). The hand's start
-frame is a parameter of the context (``BarrettHand.set_start``), so one diagram serves every
+frame is a parameter of the context (``Hand.set_start``), so one diagram serves every
 grasp of an object. A run stops a perturbation as soon as it is decided (the object escaped,
 or has come to rest held) when ``early``, and a protocol at its first failure when
 ``stop_at_failure``; the reference cage test runs everything to its horizon.
@@ -32,7 +32,8 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from ..config import PlantSettings
 from ..diagrams.scene import make_hand_scene
 from ..hand.layout import MOTOR_INDEX
-from ..hand.plant import BarrettHand, final_grasp
+from ..hand.plant import Hand, final_grasp
+from ..hand.spec import DEFAULT_HAND
 from ..objects.mass import DEFAULT_DENSITY, mass_properties
 from .perturbation_run import PerturbationRun
 from .protocols import (
@@ -55,18 +56,22 @@ class HeldGrasp:
         p: (10,) the hand's final state p.
         distal: (3,) its distal angles (None: a third of each proximal).
         loop: (k, 3) the grasped loop in world coordinates (it moves with the object).
+        hand: the hand that holds it (``hand.spec.HANDS``).
     """
 
     start: RigidTransform
     p: np.ndarray
     distal: np.ndarray | None
     loop: np.ndarray
+    hand: str = DEFAULT_HAND
 
     @classmethod
-    def of(cls, grasp, loop) -> HeldGrasp:
-        """The held grasp of a ``GraspResult`` or its record, around ``loop`` (k, 3)."""
+    def of(cls, grasp, loop, hand: str | None = None) -> HeldGrasp:
+        """The held grasp of a ``GraspResult`` or its record, around ``loop`` (k, 3), by
+        ``hand`` (None: the grasp's own, the BH8-280 for a record that names none)."""
         start, p, distal = final_grasp(grasp)
-        return cls(start, p, distal, np.asarray(loop, float))
+        hand = hand or getattr(grasp, "hand", None) or DEFAULT_HAND
+        return cls(start, p, distal, np.asarray(loop, float), hand)
 
 
 class HoldSource(LeafSystem):
@@ -87,7 +92,7 @@ class HoldSource(LeafSystem):
         desired_state: the hand held at ``p_hold`` (the base shaken by the perturbation).
     """
 
-    def __init__(self, hand: BarrettHand, body, mass: float):
+    def __init__(self, hand: Hand, body, mass: float):
         super().__init__()
         self._hand, self._body, self._mass = hand, body, mass
         self._hold = self.DeclareAbstractParameter(
@@ -175,15 +180,16 @@ class GraspTester:
         mass = self.mass if protocol.mass is None else protocol.mass
         return self.density * mass / self._solid_mass
 
-    def _setup(self, protocol: Protocol) -> _Setup:
+    def _setup(self, protocol: Protocol, hand: str = DEFAULT_HAND) -> _Setup:
         key = (protocol.mu, self.time_step or protocol.time_step, self._density(protocol),
-               protocol.table)
+               protocol.table, hand)
         if key not in self._setups:
             scene = make_hand_scene(start=RigidTransform(), object_mesh=self.mesh,
                                     object_welded=False, object_density=key[2],
                                     object_mu=protocol.mu, object_gravity=False,
                                     floor_height=protocol.table,
-                                    plant=replace(self.plant_settings, time_step=key[1]))
+                                    plant=replace(self.plant_settings, time_step=key[1]),
+                                    hand=hand)
             body = scene.object_body
             source = scene.builder.AddSystem(HoldSource(scene.hand, body, body.default_mass()))
             scene.builder.Connect(source.GetOutputPort("spatial_forces"),
@@ -267,7 +273,7 @@ class GraspTester:
     def _start(self, protocol: Protocol, pert: Perturbation, grasp: HeldGrasp):
         """Reset the protocol's simulator to the grasp, held as the protocol says, with
         ``pert`` applied; returns (its set-up, the plant's context)."""
-        setup = self._setup(protocol)
+        setup = self._setup(protocol, grasp.hand)
         plant, hand = setup.scene.plant, setup.scene.hand
         simulator = setup.simulator
         root = simulator.get_mutable_context()

@@ -7,9 +7,12 @@ same as a 4 x 4):
 
 - the object frame ``O``: the input file's frame after ``--units`` and ``--scale``. Every
   simulation here holds the object at the world origin, so ``X_WO`` is the identity;
-- the hand's ``base`` frame: its root link ``bh_palm``, where an arm's flange mounts it;
-  z is the palm normal and the approach direction;
-- ``palm_centre``: the palm surface's centre, ``PALM_SURFACE_Z`` along the base's z.
+- the hand's ``base`` frame: its root link (the BH8-280's ``bh_palm``, the Shadow hand's
+  ``sh_palm``), where an arm's flange mounts it; z is the palm normal and the approach
+  direction;
+- ``palm_centre``: the palm surface's centre, the hand's palm height along the base's z.
+
+The ``hand`` block names the hand (``id``, as ``--hand`` does) and its model's digest.
 """
 
 from __future__ import annotations
@@ -22,30 +25,60 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from ..errors import InputFileError
-from .barrett_sdf import MODEL_PATH, PALM_SURFACE_Z
-from .layout import BASE_JOINTS, DISTAL_JOINTS, STATE_NAMES
+from .layout import BASE_JOINTS, STATE_NAMES
 from .planning import hand_alone
 from .plant import final_grasp
+from .spec import DEFAULT_HAND, HANDS, HandSpec, hand_spec
 
 #: The version of the exported grasp's layout.
 GRASP_FORMAT = "drake_holegrasp.grasp/1"
-#: The hand's joints in an exported grasp, by their names in the model.
-JOINT_NAMES = ("f1_spread", "f2_spread", "f1_proximal", "f2_proximal", "f3_proximal",
-               *DISTAL_JOINTS)
 #: Points on the approach from the pre-grasp to the grasp, both included.
 APPROACH_WAYPOINTS = 5
 
 
+def joint_names(hand: str | HandSpec = DEFAULT_HAND) -> tuple[str, ...]:
+    """A hand's joints in an exported grasp, by their names in the model: the spread and
+    the joints mimicking it, the proximals, the distals, then the other mimicking joints."""
+    spec = hand_spec(hand)
+    spread = spec.hand_joints[0]
+    return (spread, *[f for f, lead, _ in spec.followers if lead == spread],
+            *spec.hand_joints[1:], *spec.distal_joints,
+            *[f for f, lead, _ in spec.followers if lead != spread])
+
+
+#: The BH8-280's joints in an exported grasp.
+JOINT_NAMES = joint_names()
+
+
 @cache
-def hand_model() -> dict:
-    """The hand an exported grasp is for: its model file, digest and frame conventions."""
-    return {"name": "Barrett BH8-280", "model": MODEL_PATH.name,
-            "sha256": hashlib.sha256(MODEL_PATH.read_bytes()).hexdigest(),
-            "base_frame": "bh_palm",
+def hand_model(hand: str = DEFAULT_HAND) -> dict:
+    """The hand an exported grasp is for: its name, model file, digest and frame conventions."""
+    spec = hand_spec(hand)
+    return {"name": "Barrett BH8-280" if spec.name == DEFAULT_HAND else spec.title,
+            "id": spec.name, "model": spec.model_path.name,
+            "sha256": hashlib.sha256(spec.model_path.read_bytes()).hexdigest(),
+            "base_frame": spec.palm_body,
             "palm_frame": "palm_centre",
             "convention": f"z of the base frame is the palm normal and the approach "
-                          f"direction; the palm surface is {PALM_SURFACE_Z:g} m along it "
+                          f"direction; the palm surface is {spec.palm_height:g} m along it "
                           "(palm_centre); joint angles in rad, zero the flat open hand"}
+
+
+def hand_of(doc: dict, where: str = "the grasp") -> str:
+    """The name of the hand an exported grasp (or grasp list) is for, by its model's digest.
+
+    Raises:
+        InputFileError: the digest is none of this package's hands'.
+    """
+    digest = (doc.get("hand") or {}).get("sha256")
+    for name in HANDS:
+        if hand_model(name)["sha256"] == digest:
+            return name
+    raise InputFileError(f"{where} is for another hand model "
+                         f"({(doc.get('hand') or {}).get('model', 'unknown')}); the hands "
+                         "here are " + ", ".join(
+                             f"{hand_model(n)['name']} ({hand_model(n)['model']})"
+                             for n in HANDS))
 
 
 def pose_doc(X: RigidTransform) -> dict:
@@ -78,19 +111,20 @@ def pose_from_doc(doc: dict, where: str = "the grasp") -> RigidTransform:
     return RigidTransform(RotationMatrix(Quaternion(q / norm)), t)
 
 
-def _hand_at(X_WS: RigidTransform, p, distal) -> dict:
+def _hand_at(X_WS: RigidTransform, p, distal, name: str) -> dict:
     """The hand's base and palm poses (world) and joint angles at a state."""
-    hand, context = hand_alone()
+    hand, context = hand_alone(name)
     hand.set_start(context, X_WS)
     hand.set_positions(context, np.asarray(p, float), distal)
     plant = hand.plant
-    base = plant.GetBodyByName("bh_palm", hand.instance).EvalPoseInWorld(context)
-    joints = {name: float(plant.GetJointByName(name, hand.instance).get_angle(context))
-              for name in JOINT_NAMES}
+    base = plant.GetBodyByName(hand.spec.palm_body, hand.instance).EvalPoseInWorld(context)
+    joints = {j: float(plant.GetJointByName(j, hand.instance).get_angle(context))
+              for j in joint_names(name)}
     return {"base": base, "palm": hand.palm_pose(context), "joints": joints}
 
 
-def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None) -> dict:
+def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None,
+                 hand: str | None = None) -> dict:
     """A finished grasp (a GraspResult or its record) as a robot reads it.
 
     Args:
@@ -99,6 +133,7 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None) -> dict:
         p_start: (10,) the hand's state as the simulation started (the controller's
             pre-shape, ``ControllerParams.initial_state()``): the pre-grasp.
         X_WO: the object's pose in the world (None: the identity, as simulated here).
+        hand: the hand (None: the grasp's own, the BH8-280 for a record that names none).
 
     Returns:
         {"hand", "grasp", "pre_grasp", "approach"}: poses of the base and palm in the
@@ -108,7 +143,8 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None) -> dict:
     X_WO = RigidTransform() if X_WO is None else X_WO
     X_OW = X_WO.inverse()
     X_WS, p, distal = final_grasp(grasp)
-    held, before = _hand_at(X_WS, p, distal), _hand_at(X_WS, p_start, None)
+    hand = hand or getattr(grasp, "hand", None) or DEFAULT_HAND
+    held, before = _hand_at(X_WS, p, distal, hand), _hand_at(X_WS, p_start, None, hand)
 
     def frames(state: dict) -> dict:
         return {"base": pose_doc(X_OW @ state["base"]), "palm": pose_doc(X_OW @ state["palm"]),
@@ -117,7 +153,7 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None) -> dict:
     start, end = X_OW @ before["base"], X_OW @ held["base"]
     travel = end.translation() - start.translation()
     distance = float(np.linalg.norm(travel))
-    return {"hand": hand_model(), "grasp": frames(held), "pre_grasp": frames(before),
+    return {"hand": hand_model(hand), "grasp": frames(held), "pre_grasp": frames(before),
             "approach": {"direction": (travel / distance).tolist() if distance > 0 else None,
                          "distance": distance,
                          "waypoints": [pose_doc(_between(start, end, s)) for s in
@@ -138,27 +174,25 @@ def held_state(doc: dict, *, X_WO: RigidTransform | None = None,
                where: str = "the grasp") -> tuple[RigidTransform, np.ndarray, np.ndarray]:
     """(X_WS, p (10,), distal (3,)) that put the hand where an exported grasp's ``grasp``
     block says, around the object at ``X_WO`` (None: the identity): the start frame at the
-    base's pose, the base joints at zero, the fingers at their angles.
+    base's pose, the base joints at zero, the fingers at their angles (the hand is the one
+    :func:`hand_of` finds).
 
     Raises:
         InputFileError: for another hand model, or a missing or impossible pose or joint.
     """
-    if doc.get("hand", {}).get("sha256") != hand_model()["sha256"]:
-        raise InputFileError(f"{where} is for another hand model "
-                             f"({doc.get('hand', {}).get('model', 'unknown')}); this is "
-                             f"{hand_model()['name']} ({hand_model()['model']})")
+    spec = hand_spec(hand_of(doc, where))
+    names = joint_names(spec)
     block = doc.get("grasp") or {}
     X_OB = pose_from_doc(block.get("base") or {}, f"{where}: grasp.base")
     joints = block.get("joints") or {}
-    missing = [n for n in JOINT_NAMES if n not in joints]
+    missing = [n for n in names if n not in joints]
     if missing:
         raise InputFileError(f"{where}: joint angle(s) missing: {', '.join(missing)}")
-    angles = {n: float(joints[n]) for n in JOINT_NAMES}
+    angles = {n: float(joints[n]) for n in names}
     if not all(math.isfinite(v) for v in angles.values()):
         raise InputFileError(f"{where}: joint angles that are not finite")
     p = np.zeros(len(STATE_NAMES))
-    p[len(BASE_JOINTS):] = [angles["f1_spread"], angles["f1_proximal"], angles["f2_proximal"],
-                            angles["f3_proximal"]]
-    distal = np.array([angles[n] for n in DISTAL_JOINTS])
+    p[len(BASE_JOINTS):] = [angles[n] for n in spec.hand_joints]
+    distal = np.array([angles[n] for n in spec.distal_joints])
     X_WO = RigidTransform() if X_WO is None else X_WO
     return X_WO @ X_OB, p, distal

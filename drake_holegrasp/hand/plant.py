@@ -1,4 +1,4 @@
-"""The Barrett hand in a MultibodyPlant on a PD-driven 6-DoF base.
+"""A hand in a MultibodyPlant on a PD-driven 6-DoF base (see ``assembly`` for adding one).
 
 The paper's state p = (position, orientation, 4 hand DoF) lives in R^10 here:
 
@@ -11,10 +11,11 @@ about the start frame's axes; its gimbal lock (pitch = +-90 deg) is far from
 the working range of a grasp approach that starts at p = 0.
 
 All ten DoF are actuated by PD controllers fed through the plant's desired
-state port. F2's spread follows F1's through a coupler constraint (so the plant
-must be discrete with SAP). Each distal joint has a PD actuator of its own,
-whose target the finger's transmission sets (distal = proximal / 3 until the
-TorqueSwitch breaks away; see ``transmission``); p holds the four motors.
+state port. The joints the model couples (the BH8-280's F2 spread follows F1's) follow
+through coupler constraints (so the plant must be discrete with SAP). Each distal joint
+has a PD actuator of its own, whose target the finger's transmission sets (the BH8-280's
+distal = proximal / 3 until the TorqueSwitch breaks away; see ``transmission``); p holds
+the four motors. What differs between hands is the hand's :class:`~.spec.HandSpec`.
 """
 
 from __future__ import annotations
@@ -24,36 +25,16 @@ from functools import cached_property
 import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import (
     FixedOffsetFrame,
     JacobianWrtVariable,
     ModelInstanceIndex,
-    PdControllerGains,
-    PrismaticJoint,
-    RevoluteJoint,
-    SpatialInertia,
-    UnitInertia,
 )
 
 from ..grasping.task_map import HandKinematics
-from .barrett_sdf import (
-    DISTAL_RATIO,
-    MODEL_PATH,
-)
-from .layout import (
-    BASE_JOINTS,
-    COLLISION_SAMPLES,
-    CONTROL_CURVES,
-    CURVE_POINTS,
-    DISTAL_JOINTS,
-    HAND_JOINTS,
-    MOTOR_INDEX,
-    STATE_NAMES,
-    STATE_SIZE,
-)
-from .transmission import FINGER_GAINS
+from .layout import MOTOR_INDEX, STATE_NAMES, STATE_SIZE
+from .spec import BARRETT, HandSpec
 
 # p by name: HandState(p).spread, HandState(p).f3, ... (a view: writes go to p).
 HandState = namedview("HandState", STATE_NAMES)
@@ -69,17 +50,11 @@ def final_grasp(grasp) -> tuple[RigidTransform, np.ndarray, np.ndarray | None]:
             None if distal is None else np.asarray(distal, float))
 
 
-# Default PD gains: (kp, kd) per DoF kind.
-BASE_TRANSLATION_GAINS = (4000.0, 150.0)
-BASE_ROTATION_GAINS = (300.0, 12.0)
-BASE_FORCE_LIMIT = 400.0  # N
-BASE_TORQUE_LIMIT = 60.0  # N m
-
-
-class BarrettHand:
-    """Handles to a Barrett hand added to a plant (see :func:`add_barrett_hand`).
+class Hand:
+    """Handles to a hand added to a plant (see :func:`~.assembly.add_hand`).
 
     Attributes:
+        spec: what the hand is (its HandSpec).
         plant: the plant it was added to.
         instance: the hand's model instance (base joints included).
         start: X_WS, the default pose of the start frame in which p is expressed.
@@ -91,8 +66,10 @@ class BarrettHand:
     """
 
     def __init__(self, plant: MultibodyPlant, instance: ModelInstanceIndex,
-                 start: RigidTransform, start_frame: FixedOffsetFrame, *, joints: list):
+                 start: RigidTransform, start_frame: FixedOffsetFrame, *, joints: list,
+                 spec: HandSpec = BARRETT):
         self.plant, self.instance, self.start, self.joints = plant, instance, start, joints
+        self.spec = spec
         self.start_frame = start_frame
         self._frames: dict[str, object] = {}
 
@@ -122,7 +99,7 @@ class BarrettHand:
         """(3,) position index in the plant's q of the F1, F2, F3 distal joints."""
         self._require_finalized()
         return np.array([self.plant.GetJointByName(n, self.instance).position_start()
-                         for n in DISTAL_JOINTS])
+                         for n in self.spec.distal_joints])
 
     @cached_property
     def proximal_v_index(self) -> np.ndarray:
@@ -134,19 +111,20 @@ class BarrettHand:
     def coupled(self) -> list[tuple[int, int, float]]:
         """(follower q index, leader q index, ratio) of each coupled joint.
 
-        F2's spread follows F1's (a constraint); each distal is at 1/3 of its
-        proximal while the TorqueSwitch is engaged (the nominal coupling that
-        p and the Jacobians assume).
+        The model's mimic constraints (the BH8-280's F2 spread follows F1's) and each
+        distal at the hand's ratio of its proximal while the TorqueSwitch is engaged (the
+        nominal coupling that p and the Jacobians assume), leaders before their followers.
         """
         self._require_finalized()
-        plant, inst = self.plant, self.instance
-        rows = [(plant.GetJointByName("f2_spread", inst).position_start(),
-                 plant.GetJointByName("f1_spread", inst).position_start(), 1.0)]
-        for f in ("f1", "f2", "f3"):
-            rows.append((plant.GetJointByName(f"{f}_distal", inst).position_start(),
-                         plant.GetJointByName(f"{f}_proximal", inst).position_start(),
-                         DISTAL_RATIO))
-        return rows
+        spec = self.spec
+
+        def q(name: str) -> int:
+            return self.plant.GetJointByName(name, self.instance).position_start()
+
+        on_p = [f for f in spec.followers if f[1] in spec.hand_joints]
+        on_distal = [f for f in spec.followers if f[1] not in spec.hand_joints]
+        distal = list(zip(spec.distal_joints, spec.hand_joints[1:], spec.distal_ratio))
+        return [(q(f), q(lead), ratio) for f, lead, ratio in [*on_p, *distal, *on_distal]]
 
     @cached_property
     def actuator_order(self) -> np.ndarray:
@@ -154,7 +132,7 @@ class BarrettHand:
         its p index for the ten p joints, or STATE_SIZE + k for finger k's distal."""
         self._require_finalized()
         source = {j.index(): i for i, j in enumerate(self.joints)}
-        for k, name in enumerate(DISTAL_JOINTS):
+        for k, name in enumerate(self.spec.distal_joints):
             source[self.plant.GetJointByName(name, self.instance).index()] = STATE_SIZE + k
         return np.array([source[self.plant.get_joint_actuator(a).joint().index()]
                          for a in self.plant.GetJointActuatorIndices(self.instance)])
@@ -182,11 +160,11 @@ class BarrettHand:
         return q
 
     def lock_fingers(self, context) -> None:
-        """Lock the finger joints where they are in this context (SAP): the BH8-280's worm
-        drives do not backdrive, so a closed hand holds its posture under load. The spread
-        stays on its PD drive: locking F2's spread beside its coupler constraint makes SAP
-        fail (NaN)."""
-        for name in (*HAND_JOINTS[1:], *DISTAL_JOINTS):
+        """Lock the motors' finger joints where they are in this context (SAP): the BH8-280's
+        worm drives do not backdrive, so a closed hand holds its posture under load. The
+        spread and the mimicking joints stay as they are: locking F2's spread beside its
+        coupler constraint makes SAP fail (NaN)."""
+        for name in self.spec.finger_joints:
             self.plant.GetJointByName(name, self.instance).Lock(context)
 
     def distal_angles(self, q_all: np.ndarray) -> np.ndarray:
@@ -209,9 +187,8 @@ class BarrettHand:
         self._require_finalized()
         s = np.zeros((self.plant.num_positions(), STATE_SIZE))
         s[self.q_index, np.arange(STATE_SIZE)] = 1.0
-        for follower, leader, ratio in self.coupled:
-            col = np.flatnonzero(self.q_index == leader)[0]
-            s[follower, col] = ratio
+        for follower, leader, ratio in self.coupled:  # leaders come first
+            s[follower] = ratio * s[leader]
         return s
 
     def frame(self, name: str):
@@ -222,12 +199,13 @@ class BarrettHand:
 
     @cached_property
     def _curve_points_by_frame(self) -> list[tuple[str, np.ndarray, np.ndarray]]:
-        """The control points grouped by frame: (frame, flat indices into the (2 * 8)
+        """The control points grouped by frame: (frame, flat indices into the (2 * n)
         points, (3, n) points in that frame); one kinematics query per frame."""
         groups: dict[str, list] = {}
-        for c, spec in enumerate(CONTROL_CURVES):
-            for k, (frame, point) in enumerate(spec.points):
-                groups.setdefault(frame, []).append((c * CURVE_POINTS + k, point))
+        n = self.spec.curve_points
+        for c, curve in enumerate(self.spec.control_curves):
+            for k, (frame, point) in enumerate(curve.points):
+                groups.setdefault(frame, []).append((c * n + k, point))
         return [(f, np.array([i for i, _ in g]), np.array([p for _, p in g], float).T)
                 for f, g in groups.items()]
 
@@ -236,12 +214,13 @@ class BarrettHand:
 
         Args:
             p_desired: (10,) target p; v_desired: (10,) target velocities (zeros).
-            distal: (3,) distal joint targets; None for 1/3 of each target proximal.
+            distal: (3,) distal joint targets; None for the hand's distal ratio (the
+                BH8-280's 1/3) of each target proximal.
         """
         p_desired = np.asarray(p_desired, dtype=float).reshape(STATE_SIZE)
         v = np.zeros(STATE_SIZE) if v_desired is None else np.asarray(v_desired, float)
         if distal is None:
-            distal = DISTAL_RATIO * p_desired[MOTOR_INDEX]
+            distal = np.asarray(self.spec.distal_ratio) * p_desired[MOTOR_INDEX]
         q_src = np.concatenate([p_desired, np.asarray(distal, dtype=float).reshape(3)])
         v_src = np.concatenate([v, np.zeros(3)])
         return np.concatenate([q_src[self.actuator_order], v_src[self.actuator_order]])
@@ -256,26 +235,28 @@ class BarrettHand:
         return X.translation().copy(), X.rotation().matrix()[:, 2].copy()
 
     def control_curves(self, context) -> np.ndarray:
-        """(2, 8, 3) world positions of the control points of alpha_1 and alpha_2."""
-        out = np.zeros((len(CONTROL_CURVES) * CURVE_POINTS, 3))
+        """(2, n, 3) world positions of the control points of alpha_1 and alpha_2."""
+        n_curves, n = len(self.spec.control_curves), self.spec.curve_points
+        out = np.zeros((n_curves * n, 3))
         world = self.plant.world_frame()
         for frame, rows, local in self._curve_points_by_frame:
             out[rows] = self.plant.CalcPointsPositions(context, self.frame(frame), local,
                                                        world).T
-        return out.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3)
+        return out.reshape(n_curves, n, 3)
 
     def control_curve_jacobians(self, context) -> tuple[np.ndarray, np.ndarray]:
         """Control points and their Jacobians with respect to p.
 
         Returns:
-            (points (2, 8, 3), jacobians (2, 8, 3, 10)): d(point)/dp, from
+            (points (2, n, 3), jacobians (2, n, 3, 10)): d(point)/dp, from
             Drake's translational point Jacobians (w.r.t. qdot) and the
             constant coupling map dq/dp.
         """
         plant = self.plant
         world = plant.world_frame()
         s = self._dq_dp
-        n = len(CONTROL_CURVES) * CURVE_POINTS
+        n_curves, per_curve = len(self.spec.control_curves), self.spec.curve_points
+        n = n_curves * per_curve
         pts = np.zeros((n, 3))
         jac = np.zeros((n, 3, STATE_SIZE))
         for frame, rows, local in self._curve_points_by_frame:
@@ -284,8 +265,8 @@ class BarrettHand:
             j_q = plant.CalcJacobianTranslationalVelocity(
                 context, JacobianWrtVariable.kQDot, f, local, world, world)
             jac[rows] = (j_q @ s).reshape(len(rows), 3, STATE_SIZE)
-        return (pts.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3),
-                jac.reshape(len(CONTROL_CURVES), CURVE_POINTS, 3, STATE_SIZE))
+        return (pts.reshape(n_curves, per_curve, 3),
+                jac.reshape(n_curves, per_curve, 3, STATE_SIZE))
 
     def kinematics(self, context) -> HandKinematics:
         """Control curves, palm centre and collision samples with their Jacobians wrt p."""
@@ -295,7 +276,7 @@ class BarrettHand:
         pts, jacs, radii = [], [], []
         plant, world = self.plant, self.plant.world_frame()
         s = self._dq_dp
-        for frame_name, local, radius in COLLISION_SAMPLES:
+        for frame_name, local, radius in self.spec.collision_samples:
             f = self.frame(frame_name)
             pts.append(plant.CalcPointsPositions(context, f, local.T, world).T)
             j = plant.CalcJacobianTranslationalVelocity(
@@ -314,87 +295,5 @@ class BarrettHand:
         return j_q @ self._dq_dp
 
 
-def add_barrett_hand(
-    plant: MultibodyPlant,
-    start: RigidTransform | None = None,
-    *,
-    name: str = "barrett",
-    finger_gains: tuple[float, float] = FINGER_GAINS,
-    base_gains: tuple[tuple[float, float], tuple[float, float]] = (
-        BASE_TRANSLATION_GAINS, BASE_ROTATION_GAINS),
-    p_initial=None,
-) -> BarrettHand:
-    """Add the BH8-280 on an actuated 6-DoF base to an (unfinalised) plant.
-
-    Args:
-        plant: a discrete MultibodyPlant (SAP is needed for the couplers).
-        start: X_WS, the pose of the palm base frame at p = 0.
-        name: model instance name.
-        finger_gains: (kp, kd) of the four hand actuators.
-        base_gains: ((kp, kd) translation, (kp, kd) rotation) of the base actuators.
-        p_initial: (10,) the default p (zeros: the start pose with a flat, open hand);
-            the distals default to 1/3 of their proximals.
-
-    Gravity is disabled for the hand (a real hand hangs from an arm). Call
-    ``plant.Finalize()`` afterwards, then use the returned handles.
-
-    Example:
-        >>> from pydrake.multibody.plant import MultibodyPlant
-        >>> plant = MultibodyPlant(0.01)
-        >>> hand = add_barrett_hand(plant)
-        >>> plant.Finalize()
-        >>> plant.num_actuators()  # the base's six, the spread, three finger motors, 3 distal
-        13
-    """
-    start = start or RigidTransform()
-    parser = Parser(plant)
-    parser.SetAutoRenaming(True)
-    (instance,) = parser.AddModels(str(MODEL_PATH))
-    if plant.GetModelInstanceName(instance) != name:
-        plant.RenameModelInstance(instance, name)
-    start_frame = plant.AddFrame(FixedOffsetFrame(f"{name}_start", plant.world_frame(), start))
-    joints = _add_base_joints(plant, instance, start_frame, base_gains)
-    for jname in HAND_JOINTS + DISTAL_JOINTS:
-        act = plant.GetJointActuatorByName(jname, instance)
-        act.set_controller_gains(PdControllerGains(p=finger_gains[0], d=finger_gains[1]))
-    joints += [plant.GetJointByName(jname, instance) for jname in HAND_JOINTS]
-    _set_default_posture(plant, instance, joints, p_initial)
-    plant.set_gravity_enabled(instance, False)
-    return BarrettHand(plant, instance, start, start_frame, joints=joints)
-
-
-def _add_base_joints(plant: MultibodyPlant, instance, start_frame, base_gains) -> list:
-    """The 6-DoF base from the start frame to the palm: x, y, z prismatic, then
-    rotations about z, y, x (see BASE_JOINTS), each with a PD actuator."""
-    tiny = SpatialInertia(1e-3, np.zeros(3), UnitInertia(1e-4, 1e-4, 1e-4))
-    axes = [np.eye(3)[0], np.eye(3)[1], np.eye(3)[2], np.eye(3)[2], np.eye(3)[1], np.eye(3)[0]]
-    palm = plant.GetBodyByName("bh_palm", instance)
-    parent, joints = start_frame, []
-    for k, (jname, axis) in enumerate(zip(BASE_JOINTS, axes)):
-        last = k == len(BASE_JOINTS) - 1
-        child = palm if last else plant.AddRigidBody(f"{jname}_link", instance, tiny)
-        if k < 3:
-            joint = PrismaticJoint(jname, parent, child.body_frame(), axis)
-            joint.set_position_limits([-2.0], [2.0])
-        else:
-            joint = RevoluteJoint(jname, parent, child.body_frame(), axis, damping=0.0)
-        joint = plant.AddJoint(joint)
-        act = plant.AddJointActuator(f"{jname}_actuator", joint,
-                                     BASE_FORCE_LIMIT if k < 3 else BASE_TORQUE_LIMIT)
-        kp, kd = base_gains[0] if k < 3 else base_gains[1]
-        act.set_controller_gains(PdControllerGains(p=kp, d=kd))
-        joints.append(joint)
-        parent = child.body_frame()
-    return joints
-
-
-def _set_default_posture(plant: MultibodyPlant, instance, joints: list, p_initial) -> None:
-    """Default positions: p_initial (10,) on the base and motor joints (zeros if None), the
-    distals at DISTAL_RATIO of their proximals, the F2 spread mimicking F1's."""
-    p_initial = np.zeros(STATE_SIZE) if p_initial is None else np.asarray(p_initial, float)
-    for joint, value in zip(joints, p_initial):
-        joint.set_default_positions([value])
-    for k, jname in enumerate(DISTAL_JOINTS):
-        plant.GetJointByName(jname, instance).set_default_positions(
-            [DISTAL_RATIO * p_initial[MOTOR_INDEX[k]]])
-    plant.GetJointByName("f2_spread", instance).set_default_positions([p_initial[6]])
+#: The name the Barrett-only versions of this package gave :class:`Hand`.
+BarrettHand = Hand

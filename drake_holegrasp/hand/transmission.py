@@ -1,4 +1,5 @@
-"""The BH8-280 finger transmission: one motor, two links, and the TorqueSwitch.
+"""A finger transmission: one motor, two links, and the TorqueSwitch (the BH8-280's; another
+hand's ratios and limits come from its HandSpec, ``TorqueSwitchParams.for_hand``).
 
 Plain numpy; the Drake system that applies it is
 ``drake_holegrasp.systems.torque_switch.TorqueSwitch``.
@@ -20,17 +21,17 @@ is geared 125:1 and the distal 93.75:1, so per unit of m the distal link turns
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .barrett_sdf import DISTAL_RANGE, DISTAL_RATIO
+from .spec import BARRETT, HandSpec
 
-# The PD gains (kp, kd) of every finger joint's drive: the plant's actuators use them,
-# and the TorqueSwitch estimates the proximal torque with them.
-FINGER_GAINS = (8.0, 0.3)
-# Per unit of motor travel after breakaway, the distal turns 125 / 93.75 = 4/3.
-DISTAL_ALONE_RATIO = 4.0 / 3.0
+# The BH8-280's PD gains (kp, kd) of every finger joint's drive: the plant's actuators use
+# them, and the TorqueSwitch estimates the proximal torque with them.
+FINGER_GAINS = BARRETT.finger_gains
+# Per unit of motor travel after breakaway, the BH8-280's distal turns 125 / 93.75 = 4/3.
+DISTAL_ALONE_RATIO = BARRETT.distal_alone_ratio
 # The clutch re-engages when the motor opens this far back past the breakaway angle.
 REENGAGE_MARGIN = 0.02  # rad
 
@@ -50,12 +51,29 @@ class TorqueSwitchParams:
             closes a finger from flat to 140 deg in about a second. A command
             further away is reached at this speed, so a step command does not
             read as a blocked link.
+        distal_ratio: distal / proximal while engaged (the BH8-280's 1/3), or one per finger.
+        distal_alone_ratio: the distal's turn per unit of motor once broken away (4/3).
+        distal_upper: (3,) each distal joint's upper limit (rad; the lower is 0).
+
+    Another hand's values: :meth:`for_hand`.
     """
 
-    breakaway_torque: float = 0.6
+    breakaway_torque: float = BARRETT.breakaway_torque
     kp: float = FINGER_GAINS[0]
     kd: float = FINGER_GAINS[1]
     max_speed: float = 2.5
+    distal_ratio: float | tuple[float, float, float] = BARRETT.distal_ratio[0]
+    distal_alone_ratio: float = BARRETT.distal_alone_ratio
+    distal_upper: tuple[float, float, float] = field(default=BARRETT.distal_upper)
+
+    @classmethod
+    def for_hand(cls, hand: HandSpec, **changes) -> TorqueSwitchParams:
+        """The transmission of that hand (``changes`` override any field)."""
+        values = dict(breakaway_torque=hand.breakaway_torque, kp=hand.finger_gains[0],
+                      kd=hand.finger_gains[1], distal_ratio=tuple(hand.distal_ratio),
+                      distal_alone_ratio=hand.distal_alone_ratio,
+                      distal_upper=tuple(hand.distal_upper))
+        return cls(**{**values, **changes})
 
 
 def motor_step(motor: np.ndarray, command: np.ndarray, dt: float,
@@ -71,8 +89,8 @@ def proximal_torque(command: np.ndarray, q: np.ndarray, v: np.ndarray,
     return params.kp * (np.asarray(command) - q) - params.kd * np.asarray(v)
 
 
-def joint_targets(motor: np.ndarray, engaged: np.ndarray,
-                  breakaway_angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def joint_targets(motor: np.ndarray, engaged: np.ndarray, breakaway_angle: np.ndarray,
+                  params: TorqueSwitchParams) -> tuple[np.ndarray, np.ndarray]:
     """Proximal and distal joint targets for the motor angles.
 
     Args:
@@ -86,16 +104,18 @@ def joint_targets(motor: np.ndarray, engaged: np.ndarray,
     motor = np.asarray(motor, float)
     m_b = np.asarray(breakaway_angle, float)
     proximal = np.where(engaged, motor, m_b)
-    distal = np.where(engaged, DISTAL_RATIO * motor,
-                      DISTAL_RATIO * m_b + DISTAL_ALONE_RATIO * (motor - m_b))
-    return proximal, np.clip(distal, *DISTAL_RANGE)
+    ratio, alone = np.asarray(params.distal_ratio, float), params.distal_alone_ratio
+    distal = np.where(engaged, ratio * motor, ratio * m_b + alone * (motor - m_b))
+    return proximal, np.clip(distal, 0.0, np.asarray(params.distal_upper, float))
 
 
 def motor_angles(q_proximal: np.ndarray, q_distal: np.ndarray, engaged: np.ndarray,
-                 breakaway_angle: np.ndarray) -> np.ndarray:
+                 breakaway_angle: np.ndarray, params: TorqueSwitchParams) -> np.ndarray:
     """(3,) where each motor really is, from the joint angles (the inverse of joint_targets)."""
     m_b = np.asarray(breakaway_angle, float)
-    alone = m_b + (np.asarray(q_distal) - DISTAL_RATIO * m_b) / DISTAL_ALONE_RATIO
+    ratio = np.asarray(params.distal_ratio, float)
+    alone = m_b + ((np.asarray(q_distal) - ratio * m_b)
+                   / params.distal_alone_ratio)
     return np.where(engaged, q_proximal, alone)
 
 

@@ -64,11 +64,12 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
             grasp_config = straight_finish(config.grasp)
         else:
             grasp_config = config.grasp
-        exported = export_grasp(r, p_start=grasp_config.controller.initial_state())
+        exported = export_grasp(r, p_start=grasp_config.controller.initial_state(),
+                                hand=config.grasp.scene.hand)
         del exported["hand"]  # one hand for every grasp: said once, at the top
         grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,
                        "quality": grasp_quality(r), **exported})
-    return {"format": GRASP_FORMAT, "hand": hand_model(),
+    return {"format": GRASP_FORMAT, "hand": hand_model(config.grasp.scene.hand),
             "object": object_doc(label, mesh),
             "X_WO": np.eye(4).tolist(),
             "table": (None if config.grasp.scene.table is None else
@@ -101,7 +102,7 @@ def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[d
     """
     import yaml
 
-    from ..hand.grasp_export import GRASP_FORMAT, hand_model
+    from ..hand.grasp_export import GRASP_FORMAT, hand_of
 
     path = Path(path)
     try:
@@ -111,10 +112,7 @@ def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[d
         raise InputFileError(f"{path}: not a readable grasp file ({exc})") from None
     if not isinstance(doc, dict) or doc.get("format") != GRASP_FORMAT:
         raise InputFileError(f"{path}: not a {GRASP_FORMAT} grasp file")
-    if (doc.get("hand") or {}).get("sha256") != hand_model()["sha256"]:
-        raise InputFileError(f"{path}: its grasps are for another hand model "
-                             f"({(doc.get('hand') or {}).get('model', 'unknown')}); this is "
-                             f"{hand_model()['model']}")
+    hand_of(doc, f"{path}: its grasps")  # a hand of this package's, or refused
     if mesh is not None and (doc.get("object") or {}).get("mesh_digest") != mesh_digest(mesh):
         raise InputFileError(f"{path}: its grasps are for another object (mesh digest "
                              f"{(doc.get('object') or {}).get('mesh_digest')}, this one's "

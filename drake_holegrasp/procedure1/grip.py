@@ -26,13 +26,14 @@ import trimesh
 from ..config import GraspConfig, straight_finish
 from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon
 from ..grasping.sampled_grasps import sampled_start_pose
-from ..hand.layout import palm_height
+from ..hand.spec import BARRETT, hand_spec
 from ..topology.homology import Loop
 from ..topology.linking import curves_linking
 from ..topology.loop_set import LoopSet
 
-#: The Barrett pre-shapes the search draws from: spread angles (rad), fingers open.
-PRESHAPE_SPREADS = (0.0, np.pi / 4, np.pi / 2)
+#: The Barrett pre-shapes the search draws from: spread angles (rad), fingers open (another
+#: hand's: its HandSpec's ``preshape_spreads``, as many).
+PRESHAPE_SPREADS = BARRETT.preshape_spreads
 #: Palm-to-surface distance of a sampled start (m): the approach is short, as GraspIt!'s
 #: planner starts the hand near the object.
 STANDOFF = 0.08
@@ -88,7 +89,8 @@ def draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, *, p0: np.nda
 
     for _ in range(MAX_REDRAWS):
         point, face = trimesh.sample.sample_surface(mesh, 1, seed=rng)
-        start = sampled_start_pose(point[0], mesh.face_normals[face[0]], palm_height(),
+        start = sampled_start_pose(point[0], mesh.face_normals[face[0]],
+                                   hand_spec(g.config.scene.hand).palm_height,
                                    STANDOFF, rng=rng)
         if clear_start(g, RigidTransform(RotationMatrix(start.rotation), start.base_position),
                        p0, scratch):
@@ -196,8 +198,8 @@ def record_grip(points: np.ndarray, mesh: trimesh.Trimesh, grip, loops: LoopSet,
     from ..grasping.start_pose import StartPose
 
     X = np.asarray(grip.start_pose, float)
-    start = StartPose(X[:3, :3], X[:3, 3], X[:3, 3] + palm_height() * X[:3, 2], 1,
-                      np.zeros(2))
+    palm = hand_spec(config.scene.hand).palm_height
+    start = StartPose(X[:3, :3], X[:3, 3], X[:3, 3] + palm * X[:3, 2], 1, np.zeros(2))
     return grasp_object(points, mesh, 0, 0, loops=loops if loops.loops else girth_loops(mesh),
                         record_html=path, log_period=0.05, start=start, extract_loops=False,
                         config=grip_config(config, np.deg2rad(grip.grip["spread_deg"])))

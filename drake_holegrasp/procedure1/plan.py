@@ -129,7 +129,8 @@ def _plan_hypotheses(points: np.ndarray, loops, verdicts, config: Procedure1Conf
                                    footprint=planning.footprint, params=config.grasp.controller,
                                    approach_fallback=planning.approach_fallback,
                                    approach_search=planning.approach_search,
-                                   table=config.grasp.scene.table)
+                                   table=config.grasp.scene.table,
+                                   hand=config.grasp.scene.hand)
         turned = sum(1 for p in plans if p.approach != 0.0)
         if turned:
             blocked = turned + sum(1 for p in plans if p.obstructed)

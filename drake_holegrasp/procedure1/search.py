@@ -114,7 +114,8 @@ def plan_variants(points: np.ndarray, plan, config,
                                      clearance=planning.clearance, standoff=planning.standoff,
                                      footprint=planning.footprint,
                                      params=config.grasp.controller,
-                                     table=config.grasp.scene.table)
+                                     table=config.grasp.scene.table,
+                                     hand=config.grasp.scene.hand)
         free.update({(loop, *m): not p.obstructed for m, p in zip(mine, plans)})
     variants = [(lp, s, a, hypothesis_key(lp, s, a, rolled), rolled)
                 for lp, s, a, rolled in pairs if free[(lp, s, a, rolled)]]

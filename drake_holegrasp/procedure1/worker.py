@@ -16,9 +16,9 @@ from ..config import straight_finish
 from ..evaluation.ranking import hold_rank
 from ..evaluation.records import AlternativeFinish, EscapeLoad, HypothesisRecord
 from ..evaluation.results import ProtocolResult
+from ..hand.spec import hand_spec
 from .grip import (
     MAX_BLOCKED,
-    PRESHAPE_SPREADS,
     SpreadSearch,
     attempt_grasp,
     girth_loops,
@@ -138,7 +138,8 @@ def _held(result, loop: int):
     """A finished grasp as the tests hold it, around its loop."""
     from ..evaluation.tester import HeldGrasp
 
-    return HeldGrasp.of(result, _WORKER["loops"].loops[loop].points)
+    return HeldGrasp.of(result, _WORKER["loops"].loops[loop].points,
+                        _WORKER["config"].grasp.scene.hand)
 
 
 def _tester():
@@ -180,7 +181,8 @@ def _grip_diagram(spread_index: int):
     key = f"diagram_grip_{spread_index}"
     if key not in w:
         loops = w["loops"] if w["loops"].loops else girth_loops(w["mesh"])
-        config = grip_config(w["config"].grasp, PRESHAPE_SPREADS[spread_index])
+        grasp = w["config"].grasp
+        config = grip_config(grasp, hand_spec(grasp.scene.hand).preshape_spreads[spread_index])
         w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=loops, config=config,
                                      extract_loops=False)
         w[f"scratch_grip_{spread_index}"] = w[key].scene.plant.CreateDefaultContext()
@@ -198,7 +200,7 @@ def search_grip(task: tuple[int, float, int]) -> SpreadSearch:
     t0 = time.perf_counter()
     w = _WORKER
     g, scratch = _grip_diagram(spread_index)
-    part = SpreadSearch(PRESHAPE_SPREADS[spread_index])
+    part = SpreadSearch(hand_spec(w["config"].grasp.scene.hand).preshape_spreads[spread_index])
     centre = object_centre_and_radius(w["mesh"])
     blocked_in_a_row = 0
     while part.simulated_time < budget and blocked_in_a_row < MAX_BLOCKED:
@@ -241,7 +243,7 @@ def judge_grip(record: HypothesisRecord) -> HypothesisRecord:
     tests = _WORKER["config"].test
     loop = (np.zeros((0, 3)) if record.loop is None
             else _WORKER["loops"].loops[record.loop].points)
-    held = HeldGrasp.of(record, loop)
+    held = HeldGrasp.of(record, loop, _WORKER["config"].grasp.scene.hand)
     validation = {}
     if tests.validate:
         protocol = tests.validation.rule(dexgraspbench_protocol())

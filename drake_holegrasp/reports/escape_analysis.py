@@ -31,13 +31,13 @@ LINKED = 1.0
 _AXIS_SAMPLES = 8
 
 
-def _hand():
+def _hand(name: str = "bh8_280"):
     from pydrake.multibody.plant import MultibodyPlant
 
-    from ..hand.plant import add_barrett_hand
+    from ..hand.assembly import add_hand
 
     plant = MultibodyPlant(0.001)
-    hand = add_barrett_hand(plant)
+    hand = add_hand(plant, hand=name)
     plant.Finalize()
     return hand, plant.CreateDefaultContext()
 
@@ -58,14 +58,12 @@ def _finger_axes(hand, context) -> np.ndarray:
 
 def grasp_geometry(record: HypothesisRecord, loop: np.ndarray, kinematics=None) -> dict:
     """Where the loop sits in the final hand of one record (see the module docstring)."""
-    from ..hand.barrett_sdf import FINGER_RADIUS
-
     hand, context = kinematics or _hand()
     hand.set_final_grasp(context, record)
     palm = hand.palm_centre_and_normal(context)[0]
     axes = _finger_axes(hand, context)
     dist = np.linalg.norm(axes[:, :, None] - loop[None, None], axis=-1).min(axis=(1, 2))
-    gaps = np.maximum(dist - FINGER_RADIUS, 0.0)
+    gaps = np.maximum(dist - hand.spec.finger_radius, 0.0)
     enclosing = [f"F{j + 1}-F3" for j, v in enumerate(record.linking or []) if abs(v) >= 0.5]
     return {"palm_to_loop": float(np.linalg.norm(loop - palm, axis=1).min()),
             "enclosing": " and ".join(enclosing) if enclosing else "none",

@@ -12,8 +12,8 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.closing import AutoGraspParams
-from ..hand.layout import MOTOR_INDEX, STATE_LOWER, STATE_SIZE, STATE_UPPER
-from ..hand.plant import BarrettHand
+from ..hand.layout import MOTOR_INDEX, STATE_SIZE
+from ..hand.plant import Hand
 from .hand_state_reader import HandStateReader
 
 __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
@@ -87,7 +87,7 @@ class AutoGrasp(LeafSystem):
         params: AutoGraspParams.
     """
 
-    def __init__(self, hand: BarrettHand, object_geometries, *, period: float,
+    def __init__(self, hand: Hand, object_geometries, *, period: float,
                  params: AutoGraspParams | None = None):
         super().__init__()
         self._hand = hand
@@ -98,13 +98,15 @@ class AutoGrasp(LeafSystem):
         self._finger_geoms = []
         for f in ("f1", "f2", "f3"):
             ids = set()
-            for link in ("proximal", "distal"):
-                ids |= set(plant.GetCollisionGeometriesForBody(
-                    plant.GetBodyByName(f"{f}_{link}_link", hand.instance)))
+            for link in ("proximal", "distal", "tip"):  # a tip link where the hand has one
+                if plant.HasBodyNamed(f"{f}_{link}_link", hand.instance):
+                    ids |= set(plant.GetCollisionGeometriesForBody(
+                        plant.GetBodyByName(f"{f}_{link}_link", hand.instance)))
             self._finger_geoms.append(ids)
             self._hand_geoms |= ids
         self._hand_geoms |= set(plant.GetCollisionGeometriesForBody(
-            plant.GetBodyByName("bh_palm", hand.instance)))
+            plant.GetBodyByName(hand.spec.palm_body, hand.instance)))
+        self._lower, self._upper = hand.spec.state_lower, hand.spec.state_upper
         self.params = params = params or AutoGraspParams()
         self._approach_step = params.approach_speed * period
         self._close_step = params.close_speed * period
@@ -175,11 +177,11 @@ class AutoGrasp(LeafSystem):
             k = int(phase) - int(Phase.CLOSE_F1)
             i = MOTOR_INDEX[k]
             stalled = p_cmd[i] - self._motor.Eval(context)[k] > self.params.stall
-            if stalled or p_cmd[i] >= STATE_UPPER[i] - 1e-9:
+            if stalled or p_cmd[i] >= self._upper[i] - 1e-9:
                 phase = Phase(int(phase) + 1)
             else:
-                p_cmd[i] = min(p_cmd[i] + self._close_step, STATE_UPPER[i])
-        p_cmd = np.clip(p_cmd, STATE_LOWER, STATE_UPPER)
+                p_cmd[i] = min(p_cmd[i] + self._close_step, self._upper[i])
+        p_cmd = np.clip(p_cmd, self._lower, self._upper)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([[float(phase)], p_cmd, [travel]]))
 

@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.task_map import ControllerParams, jacobian_transpose_step
-from ..hand.layout import STATE_LOWER, STATE_SIZE, STATE_UPPER
-from ..hand.plant import BarrettHand
+from ..hand.layout import STATE_SIZE
+from ..hand.plant import Hand
 
 
 class JacobianTransposeController(LeafSystem):
@@ -44,10 +44,11 @@ class JacobianTransposeController(LeafSystem):
         period: update period (s) (a run's: ``GraspConfig.periods()``).
     """
 
-    def __init__(self, hand: BarrettHand, *, period: float, p0=None,
+    def __init__(self, hand: Hand, *, period: float, p0=None,
                  params: ControllerParams | None = None):
         super().__init__()
         self.params = params or ControllerParams()
+        self._lower, self._upper = hand.spec.state_lower, hand.spec.state_upper
         band = self.params.tracking_band
         self._band = (None if band is None
                       else np.r_[np.full(3, band[0]), np.full(STATE_SIZE - 3, band[1])])
@@ -82,8 +83,8 @@ class JacobianTransposeController(LeafSystem):
         jac = self._jacobian.Eval(context)
         measured = self._hand_state.Eval(context)
         p = xd[:STATE_SIZE]
-        p_new = jacobian_transpose_step(p, gamma, jac, self.params, lower=STATE_LOWER,
-                                        upper=STATE_UPPER)
+        p_new = jacobian_transpose_step(p, gamma, jac, self.params, lower=self._lower,
+                                        upper=self._upper)
         if self._band is not None:
             p_new = np.clip(p_new, measured - self._band, measured + self._band)
         k = int(xd[STATE_SIZE]) + 1

@@ -6,7 +6,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from ..hand.plant import BarrettHand
+from ..hand.plant import Hand
 
 
 class HandStateReader:
@@ -22,7 +22,7 @@ class HandStateReader:
     of date whenever either input changes), so two contexts of one diagram never share it.
     """
 
-    def __init__(self, system: LeafSystem, hand: BarrettHand):
+    def __init__(self, system: LeafSystem, hand: Hand):
         plant = hand.plant
         self.hand = hand
         self._nq = plant.num_positions()

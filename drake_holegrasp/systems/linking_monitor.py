@@ -5,7 +5,7 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..hand.plant import BarrettHand
+from ..hand.plant import Hand
 from ..topology.linking import curves_linking
 from .hand_state_reader import HandStateReader
 from .segment_selector import PLACEHOLDER_SEGMENT
@@ -33,7 +33,7 @@ class LinkingMonitor(LeafSystem):
         linking: (2,) signed linking of alpha_1 and alpha_2 with the loop.
     """
 
-    def __init__(self, hand: BarrettHand):
+    def __init__(self, hand: Hand):
         super().__init__()
         self._hand = hand
         self._reader = HandStateReader(self, hand)

@@ -9,7 +9,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from ..grasping.distance import MeshDistanceField
 from ..grasping.task_map import COLLISION_INFLUENCE, task_map
 from ..hand.layout import STATE_SIZE
-from ..hand.plant import BarrettHand
+from ..hand.plant import Hand
 from .hand_state_reader import HandStateReader
 from .segment_selector import PLACEHOLDER_SEGMENT
 
@@ -46,7 +46,7 @@ class TopologyCoordinates(LeafSystem):
         influence: collision potential range (m).
     """
 
-    def __init__(self, hand: BarrettHand, distance: MeshDistanceField | None,
+    def __init__(self, hand: Hand, distance: MeshDistanceField | None,
                  influence: float = COLLISION_INFLUENCE):
         super().__init__()
         self._hand, self._distance, self._influence = hand, distance, influence

@@ -1,4 +1,4 @@
-"""TorqueSwitch: the BH8-280's four motor commands -> the plant's joint targets."""
+"""TorqueSwitch: a hand's four motor commands -> the plant's joint targets."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..hand.layout import MOTOR_INDEX, STATE_SIZE
-from ..hand.plant import BarrettHand
+from ..hand.plant import Hand
 from ..hand.transmission import (
     TorqueSwitchParams,
     joint_targets,
@@ -54,11 +54,11 @@ class TorqueSwitch(LeafSystem):
         motor_initial: (3,) the motor angles at the start (the hand's initial fingers).
     """
 
-    def __init__(self, hand: BarrettHand, *, period: float,
+    def __init__(self, hand: Hand, *, period: float,
                  params: TorqueSwitchParams | None = None, motor_initial=(0.0, 0.0, 0.0)):
         super().__init__()
         self._hand = hand
-        self.params = params or TorqueSwitchParams()
+        self.params = params or TorqueSwitchParams.for_hand(hand.spec)
         self._period = period
         plant = hand.plant
         self._nq = plant.num_positions()
@@ -104,14 +104,14 @@ class TorqueSwitch(LeafSystem):
         engaged, m_b = self._clutch(context)
         p = self._command.Eval(context).copy()
         motor = context.get_discrete_state(self._state).get_value()[6:]
-        proximal, distal = joint_targets(motor, engaged, m_b)
+        proximal, distal = joint_targets(motor, engaged, m_b, self.params)
         p[MOTOR_INDEX] = proximal
         output.SetFromVector(self._hand.desired_state(p, distal=distal))
 
     def _out_motor(self, context, output: BasicVector) -> None:
         engaged, m_b = self._clutch(context)
         q_prox, _, q_dist = self._joints(context)
-        output.SetFromVector(motor_angles(q_prox, q_dist, engaged, m_b))
+        output.SetFromVector(motor_angles(q_prox, q_dist, engaged, m_b, self.params))
 
     def _out_engaged(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._clutch(context)[0].astype(float))

@@ -10,7 +10,7 @@ import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, Rgba
 from pydrake.systems.framework import LeafSystem
 
-from ..hand.plant import BarrettHand
+from ..hand.plant import Hand
 from ..systems.hand_state_reader import HandStateReader
 from .meshcat_draw import draw_tube
 
@@ -38,7 +38,7 @@ class ControlCurveDrawer(LeafSystem):
         period: seconds between slices.
     """
 
-    def __init__(self, meshcat: Meshcat, hand: BarrettHand,
+    def __init__(self, meshcat: Meshcat, hand: Hand,
                  visualizer: MeshcatVisualizer | None = None, period: float = 0.1):
         super().__init__()
         self._meshcat, self._hand, self._visualizer = meshcat, hand, visualizer
