@@ -20,7 +20,7 @@ from pydrake.multibody.tree import (
 from ..errors import SettingError
 from .layout import BASE_JOINTS, MOTOR_INDEX, STATE_SIZE
 from .plant import Hand
-from .spec import BARRETT, HandSpec, hand_spec
+from .spec import BARRETT, HandSpec, check_model, hand_spec
 
 # Default PD gains: (kp, kd) per DoF kind.
 BASE_TRANSLATION_GAINS = (4000.0, 150.0)
@@ -58,9 +58,13 @@ def add_hand(
     spec = hand_spec(hand)
     name = name or ("barrett" if spec is BARRETT else spec.name)
     start = start or RigidTransform()
+    if not spec.model_path.is_file():
+        raise SettingError(f"hand {spec.name!r}: its model {spec.model_path} is not a file")
     parser = Parser(plant)
     parser.SetAutoRenaming(True)
     (instance,) = parser.AddModels(str(spec.model_path))
+    check_model(spec, lambda f: plant.HasFrameNamed(f, instance),
+                lambda j: plant.HasJointNamed(j, instance))
     if plant.GetModelInstanceName(instance) != name:
         plant.RenameModelInstance(instance, name)
     start_frame = plant.AddFrame(FixedOffsetFrame(f"{name}_start", plant.world_frame(), start))

@@ -157,6 +157,10 @@ class Hand:
             q[follower] = ratio * q[leader]
         if distal is not None:
             q[self.distal_q_index] = distal
+            distals = set(self.distal_q_index.tolist())
+            for follower, leader, ratio in self.coupled:  # the joints mimicking a distal
+                if leader in distals:
+                    q[follower] = ratio * q[leader]
         return q
 
     def lock_fingers(self, context) -> None:

@@ -92,6 +92,11 @@ class HandSpec:
     preshape_spreads: tuple[float, ...]
     licence: str
 
+    def __post_init__(self):
+        why = _unusable(self)
+        if why:
+            raise SettingError(f"hand {self.name!r} cannot be used: {why}")
+
     @property
     def state_lower(self) -> np.ndarray:
         """(10,) the lower limits of p."""
@@ -111,6 +116,43 @@ class HandSpec:
     def finger_joints(self) -> tuple[str, ...]:
         """Every joint the motors move: the proximals, the distals and their followers."""
         return (*self.hand_joints[1:], *self.distal_joints)
+
+
+def _unusable(spec: HandSpec) -> str | None:
+    """Why a hand's description cannot drive the paper's method (None if it can)."""
+    if len(spec.hand_joints) != 4 or len(spec.distal_joints) != 3:
+        return ("it needs a spread and three finger motors (4 hand joints, 3 distal joints), "
+                f"got {len(spec.hand_joints)} and {len(spec.distal_joints)}")
+    if len(spec.control_curves) != 2:
+        return f"it needs two control curves (F1-F3, F2-F3), got {len(spec.control_curves)}"
+    ends = [(c.points[0][0], c.points[-1][0]) for c in spec.control_curves]
+    if any(a == b for a, b in ends) or ends[0][1] != ends[1][1] or ends[0][0] == ends[1][0]:
+        return ("no pair of opposable fingers: each control curve must run from its own "
+                "fingertip to one opposing fingertip, the same for both "
+                f"(got {' and '.join(f'{a} -> {b}' for a, b in ends)})")
+    if len({len(c.points) for c in spec.control_curves}) != 1 or spec.curve_points < 3:
+        return "its control curves need the same number of points, at least 3"
+    joints = {*spec.hand_joints, *spec.distal_joints}
+    lost = [lead for _, lead, _ in spec.followers if lead not in joints | {
+        f for f, _, _ in spec.followers}]
+    if lost:
+        return f"a mimicking joint follows {lost[0]!r}, which no motor moves"
+    return None
+
+
+def check_model(spec: HandSpec, has_frame, has_joint) -> None:
+    """Refuse, in one line, a hand whose model lacks a frame its control curves pass through
+    or a joint it drives (``has_frame(name)``, ``has_joint(name)``: the parsed model's)."""
+    for curve in spec.control_curves:
+        for frame, _ in curve.points:
+            if not has_frame(frame):
+                raise SettingError(f"hand {spec.name!r}: its control curve {curve.name} passes "
+                                   f"through frame {frame!r}, which {spec.model_path.name} "
+                                   "has not: the curves cannot be built")
+    for joint in (*spec.hand_joints, *spec.distal_joints, *[f for f, _, _ in spec.followers]):
+        if not has_joint(joint):
+            raise SettingError(f"hand {spec.name!r}: {spec.model_path.name} has no joint "
+                               f"{joint!r}")
 
 
 def _curve(finger: str, joints: tuple[str, ...], thumb: tuple[str, ...]) -> ControlCurveSpec:
