@@ -32,6 +32,7 @@ from .options import (
     add_config_args,
     add_input_args,
     add_procedure1_args,
+    add_hand_arg,
     add_run_args,
     add_sampling_args,
     given_options,
@@ -74,6 +75,7 @@ def _add_single_object_parsers(sub) -> None:
     p = sub.add_parser("loops", help="loops of an object: an exact shortest basis of H1")
     add_input_args(p)
     add_config_args(p)
+    add_hand_arg(p)
     p.add_argument("--json", metavar="OUT", type=writable_file, help="write the results as JSON")
     p.add_argument("--html", metavar="OUT", type=writable_file,
                    help="write a self-contained Meshcat HTML scene")

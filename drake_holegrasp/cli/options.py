@@ -167,7 +167,7 @@ def given_options(parser: argparse.ArgumentParser, argv: list[str]) -> set[str]:
 
 
 #: The loop settings the command line sets (every command: ``loops`` has only these).
-LOOP_FLAGS = ("max_edge", "fill_voids", "min_persistence", "holes")
+LOOP_FLAGS = ("max_edge", "fill_voids", "min_persistence", "holes", "hand")
 
 
 def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only: bool = False):
@@ -178,7 +178,8 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
 
     Args:
         procedure1: a Procedure1Config, with Procedure 1's own flags.
-        loops_only: only the loop flags are on the command line (``holegrasp loops``).
+        loops_only: only the loop flags (and the hand) are on the command line
+            (``holegrasp loops``).
 
     Returns:
         A GraspConfig, or a Procedure1Config with ``procedure1``.
@@ -316,13 +317,19 @@ def add_config_args(p: argparse.ArgumentParser) -> None:
                    "to settings); run this one")
 
 
-def add_run_args(p: argparse.ArgumentParser) -> None:
-    """The settings of a simulated grasp run (defaults from GraspConfig)."""
-    add_config_args(p)
+def add_hand_arg(p: argparse.ArgumentParser) -> None:
+    """``--hand NAME``: the hand that grasps, whose finger sets the hand-size rule."""
     p.add_argument("--hand", default=DEFAULT_HAND, metavar="NAME", type=hand_name,
                    help="the hand that grasps: " + ", ".join(
                        f"{h.name} ({h.title})" for h in HANDS.values())
-                   + f" (default {DEFAULT_HAND}); its finger sets the hand-size rule")
+                   + f" (default {DEFAULT_HAND}); its finger sets the hand-size rule (the "
+                   "holes a cloud must show and the shortest loop tried)")
+
+
+def add_run_args(p: argparse.ArgumentParser) -> None:
+    """The settings of a simulated grasp run (defaults from GraspConfig)."""
+    add_config_args(p)
+    add_hand_arg(p)
     p.add_argument("--clearance", type=non_negative_number, default=DEFAULTS.planning.clearance,
                    help="obstruction test: hits nearer than this to the target are ignored (m)")
     p.add_argument("--max-time", type=positive_number, default=DEFAULTS.simulation.max_time,

@@ -138,6 +138,19 @@ def _outcome(h: _Row) -> tuple[str, str]:
     return "simulated", "ok"
 
 
+def _hand_line(doc_path: Path) -> str:
+    """Which hand made the grasps (from the run's settings), as a paragraph."""
+    from ..hand.spec import DEFAULT_HAND, HANDS
+
+    try:
+        config = json.loads(doc_path.read_text()).get("config") or {}
+    except (OSError, ValueError):
+        return ""
+    name = ((config.get("grasp") or config).get("scene") or {}).get("hand", DEFAULT_HAND)
+    title = HANDS[name].title if name in HANDS else name
+    return f"<p>Hand: {html.escape(title)} (<code>--hand {html.escape(name)}</code>).</p>\n"
+
+
 def _hypothesis_table(doc_path: Path, root: Path) -> str:
     where = doc_path.parent
     name = where.relative_to(root).as_posix() if where != root else root.name
@@ -158,7 +171,8 @@ def _hypothesis_table(doc_path: Path, root: Path) -> str:
         rows.append(f"<tr><td>{html.escape(h.key)}</td><td class=\"{cls}\">"
                     f"{html.escape(outcome)}</td><td>{finish}</td><td>{load}</td><td>{gli}</td>"
                     f"<td>{caged}</td><td>{link}</td></tr>")
-    return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n<p>Most likely to hold first: by "
+    return (f"<h2>Hypotheses: {html.escape(name)}</h2>\n{_hand_line(doc_path)}"
+            "<p>Most likely to hold first: by "
             "escape load (the load in g the frictionless grasp withstood), then max GLI.</p>"
             "\n<table><tr><th>key</th><th>outcome</th><th>finish</th>"
             "<th>escape load (x g)</th><th>max GLI</th><th>cage (no friction)</th>"

@@ -1,0 +1,110 @@
+"""Benchmark: two hands on the same object set, side by side.
+
+Reads two benchmark folders (``holegrasp experiment benchmark --out DIR [--hand NAME]``, one
+per hand) and prints, per object and pooled: whether the best-ranked grasp is solved by the
+frictionless cage test and by DexGraspBench's protocol, the grasps simulated, and the wall
+seconds of one hypothesis (its grasp, then its grasp with the validations and score), with
+each hand's ratio to the first's. Objects are grouped by the width of their narrowest
+graspable hole (twice its aperture radius, from the first folder's ``hypotheses.json``): 2-6 cm,
+the holes of household objects at their real size, and wider, so the table shows where each
+hand belongs.
+
+    python benchmarks/hands.py results/benchmark /tmp/bench_shadow [--labels bh8_280 shadow]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def _rows(folder: Path) -> dict[str, dict]:
+    doc = json.loads((folder / "summary.json").read_text())
+    return {r["object"]: r for r in doc["objects"]}, doc
+
+
+def _records(folder: Path, name: str) -> list[dict]:
+    path = folder / name / "hypotheses.jsonl"
+    if not path.exists():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def _hypothesis_seconds(folder: Path, names: list[str]) -> tuple[float, float, int]:
+    """(median grasp wall s, median grasp + validations wall s, count) of the simulated
+    hypotheses (the paper's ones, not grips) of these objects; a grasp's seconds are both of
+    its finishes' (the best-of finish simulates two). The escape load's are not recorded."""
+    grasp, whole = [], []
+    for name in names:
+        for r in _records(folder, name):
+            if r.get("wall_time") is None or r.get("grip"):
+                continue
+            both = r["wall_time"] + ((r.get("alternative") or {}).get("wall_time") or 0.0)
+            grasp.append(both)
+            checks = sum(v.get("wall_time") or 0.0 for v in (r.get("validation") or {}).values()
+                         if isinstance(v, dict))
+            whole.append(both + checks)
+    if not grasp:
+        return float("nan"), float("nan"), 0
+    return float(np.median(grasp)), float(np.median(whole)), len(grasp)
+
+
+def _hole_width(folder: Path, name: str) -> float | None:
+    """The narrowest graspable hole's width (m) of an object's run, None without one."""
+    path = folder / name / "hypotheses.json"
+    if not path.exists():
+        return None
+    loops = json.loads(path.read_text()).get("loops") or []
+    widths = [2 * lp["hole"]["aperture"] for lp in loops if lp.get("graspable") and lp.get("hole")]
+    return min(widths) if widths else None
+
+
+def _solved(row: dict | None, protocol: str) -> str:
+    if row is None or row.get("status") != "done":
+        return "-" if row is None else row.get("status", "-")
+    return "yes" if (row.get(protocol) or {}).get("solved") else "no"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folders", nargs=2, type=Path)
+    ap.add_argument("--labels", nargs=2, default=None)
+    args = ap.parse_args()
+    labels = args.labels or [f.name for f in args.folders]
+    (a, doc_a), (b, doc_b) = (_rows(f) for f in args.folders)
+    names = [n for n in a if n in b]
+    hole = {n: _hole_width(args.folders[0], n) or _hole_width(args.folders[1], n)
+            for n in names}
+    print(f"{'object':22s} {'hole (cm)':>9s}  " + "  ".join(
+        f"{lab[:9]:>9s} cage/DGB/n" for lab in labels))
+    for n in sorted(names, key=lambda n: hole[n] or 0.0):
+        cells = [f"{_solved(r[n], 'cage'):>9s} {_solved(r[n], 'dexgraspbench'):>3s} "
+                 f"{r[n].get('simulated', 0):3d}" for r in (a, b)]
+        width = "-" if hole[n] is None else f"{100 * hole[n]:.1f}"
+        print(f"{n:22s} {width:>9s}  " + "  ".join(cells))
+    print()
+    groups = (("holes 2-6 cm", lambda w: w is not None and 0.02 <= w <= 0.06),
+              ("wider holes", lambda w: w is not None and w > 0.06),
+              ("no graspable loop", lambda w: w is None), ("all", lambda w: True))
+    for words, belongs in groups:
+        group = [n for n in names if belongs(hole[n])]
+        parts = []
+        for lab, r in zip(labels, (a, b)):
+            cage = sum(_solved(r[n], "cage") == "yes" for n in group)
+            dgb = sum(_solved(r[n], "dexgraspbench") == "yes" for n in group)
+            parts.append(f"{lab}: cage {cage}/{len(group)}, DGB {dgb}/{len(group)}")
+        print(f"{words} ({len(group)} objects): " + "; ".join(parts))
+    print()
+    base = None
+    for lab, folder in zip(labels, args.folders):
+        g, w, k = _hypothesis_seconds(folder, names)
+        base = base or (g, w)
+        print(f"{lab}: one hypothesis {g:.2f} s to grasp ({g / base[0]:.2f}x), {w:.2f} s with "
+              f"its validations ({w / base[1]:.2f}x), median of {k}")
+
+
+if __name__ == "__main__":
+    main()
