@@ -120,6 +120,14 @@ def rows() -> list[tuple[str, str]]:
                     f"{share(b['cage']['solved_share'])}, DexGraspBench "
                     f"{share(b['dexgraspbench']['solved_share'])}, picked from the table "
                     f"{share(b['pick']['solved_share'])}"))
+    if (RESULTS / "benchmark_shadow" / "summary.json").exists():
+        b = _load("benchmark_shadow/summary.json")["pooled"]
+        out.append(("caging benchmark with the Shadow hand", f"{b['objects']} objects, "
+                    f"{b['simulated']} grasps; solved (best-ranked grasp holds): cage "
+                    f"{share(b['cage']['solved_share'])}, DexGraspBench "
+                    f"{share(b['dexgraspbench']['solved_share'])}; grasps held: cage "
+                    f"{share(b['cage']['held_share'])}, DexGraspBench "
+                    f"{share(b['dexgraspbench']['held_share'])}"))
     return out
 
 
@@ -156,6 +164,12 @@ def short_rows() -> list[tuple[str, str]]:
         pick = b["pick"]["solved_share"]
         out.append(("the same on a table", f"best-ranked grasp picked from the table: "
                     f"{pick['k']} ({_pct(pick['share'])})"))
+    if (RESULTS / "benchmark_shadow" / "summary.json").exists():
+        b = _load("benchmark_shadow/summary.json")["pooled"]
+        cage, dex = b["cage"]["solved_share"], b["dexgraspbench"]["solved_share"]
+        out.append(("the same with the Shadow hand (`--hand shadow`)",
+                    f"solved: cage {cage['k']} ({_pct(cage['share'])}), DexGraspBench "
+                    f"{dex['k']} ({_pct(dex['share'])})"))
     return out
 
 

@@ -216,3 +216,22 @@ def test_a_shadow_grasp_exports_with_its_hand_and_reads_back():
     np.testing.assert_allclose(p[6:], [result.final_state[n] for n in
                                        ("spread", "f1", "f2", "f3")], atol=1e-9)
     np.testing.assert_allclose(distal, result.final_distal, atol=1e-9)
+
+
+def test_hypotheses_with_the_shadow_hand_name_it_everywhere(tmp_path, capsys):
+    import json
+
+    from drake_holegrasp.objects.caging_set import BENCHMARK_DIR, benchmark_object
+
+    mug = BENCHMARK_DIR / benchmark_object("mug_pb").file  # pybullet's mug at its real size
+    out = tmp_path / "mug"
+    assert main(["hypotheses", str(mug), "--hand", "shadow", "--out", str(out),
+                 "--max-hypotheses", "1", "--no-grasp-search", "--no-force-closure",
+                 "--workers", "1"]) == 0
+    assert "every hole over 0.020 m across" in capsys.readouterr().out  # the hand's finger
+    setup = json.loads((out / "run_setup.json").read_text())
+    assert setup["grasp"]["scene"]["hand"] == "shadow"
+    assert setup["grasp"]["planning"]["finger_thickness"] == SHADOW.finger_thickness
+    grasps = json.loads((out / "grasps.json").read_text())
+    assert grasps["hand"]["id"] == "shadow" and grasps["grasps"]
+    assert "Hand: Shadow Dexterous Hand" in (out / "index.html").read_text()

@@ -30,9 +30,9 @@ from . import commands
 from .experiment import add_experiment_parser
 from .options import (
     add_config_args,
+    add_hand_arg,
     add_input_args,
     add_procedure1_args,
-    add_hand_arg,
     add_run_args,
     add_sampling_args,
     given_options,
