@@ -13,11 +13,11 @@ from ..topology import (
     HolegraspError,
 )
 from .options import (
-    _with_hand,
     add_config_args,
     add_controller_arg,
     add_engine_args,
     add_finish_args,
+    config_with_hand,
     engine,
     hand_name,
 )
@@ -77,7 +77,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     if args.hand != DEFAULT_HAND:
         from ..procedure1 import Procedure1Config
 
-        base = _with_hand(base or Procedure1Config(), args.hand)
+        base = config_with_hand(base or Procedure1Config(), args.hand)
     kwargs = {"workers": args.workers, "max_hypotheses": args.max_hypotheses,
               "cage": args.cage, "controller": controller_params(args.controller),
               "finish": args.finish, "base": base}

@@ -219,7 +219,7 @@ def run_config(args: argparse.Namespace, procedure1: bool = False, *, loops_only
     hand = settings.pop("hand", None)
     config = override(base, **settings)
     if hand is not None:
-        config = _with_hand(config, hand)
+        config = config_with_hand(config, hand)
     sim = setting(config, "simulation")
     shortest = sim.settle_time + sim.control_period
     if sim.max_time < shortest:
@@ -241,7 +241,7 @@ def hand_name(text: str) -> str:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-def _with_hand(config, hand: str):
+def config_with_hand(config, hand: str):
     """A GraspConfig (or a Procedure1Config's grasp) with the hand and its hand-size rule."""
     from dataclasses import replace
 

@@ -100,7 +100,7 @@ def _inertia_rod(m: float, r: float, length: float) -> tuple[float, float, float
     return (side, side, m * r * r / 2)
 
 
-def _inertial(m: float, xyz, diag) -> str:
+def inertial_xml(m: float, xyz, diag) -> str:
     x, y, z = xyz
     ixx, iyy, izz = diag
     return f"""      <inertial>
@@ -112,7 +112,7 @@ def _inertial(m: float, xyz, diag) -> str:
 """
 
 
-def _proximity(resolution: float | None) -> str:
+def proximity_xml(resolution: float | None) -> str:
     hint = (f"\n          <drake:mesh_resolution_hint>{resolution:.6g}</drake:mesh_resolution_hint>"
             if resolution else "")
     return f"""        <drake:proximity_properties>
@@ -129,7 +129,7 @@ def _capsule(name: str, z: float, radius: float, length: float, rgba: str) -> st
     return f"""      <collision name="{name}_collision">
         <pose>0 0 {z:.6g} 0 0 0</pose>
         <geometry><capsule><radius>{radius:.6g}</radius><length>{length:.6g}</length></capsule></geometry>
-{_proximity(radius)}      </collision>
+{proximity_xml(radius)}      </collision>
       <visual name="{name}_visual">
         <pose>0 0 {z:.6g} 0 0 0</pose>
         <geometry><capsule><radius>{radius:.6g}</radius><length>{length:.6g}</length></capsule></geometry>
@@ -165,7 +165,7 @@ def _knuckle(f: FingerLayout) -> tuple[str, str, str, str]:
         spread_effort = EFFORT["spread"] if f.name == "f1" else 0
         out.append(f"""    <link name="{f.name}_knuckle_link">
       <pose relative_to="bh_palm">{knuckle_pose}</pose>
-{_inertial(MASS['knuckle'], (0.02, 0, 0.02), _inertia_box(MASS['knuckle'], 0.04, 0.02, 0.03))}      <visual name="{f.name}_knuckle_visual">
+{inertial_xml(MASS['knuckle'], (0.02, 0, 0.02), _inertia_box(MASS['knuckle'], 0.04, 0.02, 0.03))}      <visual name="{f.name}_knuckle_visual">
         <pose>0.03 0 {PROXIMAL_UP - 0.004:.6g} 0 0 0</pose>
         <geometry><box><size>0.05 0.022 0.014</size></box></geometry>
         <material><diffuse>0.25 0.25 0.28 1</diffuse></material>
@@ -203,7 +203,7 @@ def _proximal_and_distal(f: FingerLayout, prox_parent: str, prox_frame: str,
     dist_len = DISTAL_LENGTH - 0.004 - 2 * dist_r
     return f"""    <link name="{f.name}_proximal_link">
       <pose relative_to="{prox_frame}">{prox_pose}</pose>
-{_inertial(m_p, (0, 0, PROXIMAL_LENGTH / 2), _inertia_rod(m_p, FINGER_RADIUS, PROXIMAL_LENGTH))}{_capsule(f"{f.name}_proximal", PROXIMAL_LENGTH / 2, FINGER_RADIUS, prox_len, "0.82 0.82 0.85 1")}    </link>
+{inertial_xml(m_p, (0, 0, PROXIMAL_LENGTH / 2), _inertia_rod(m_p, FINGER_RADIUS, PROXIMAL_LENGTH))}{_capsule(f"{f.name}_proximal", PROXIMAL_LENGTH / 2, FINGER_RADIUS, prox_len, "0.82 0.82 0.85 1")}    </link>
     <joint name="{f.name}_proximal" type="revolute">
       <parent>{prox_parent}</parent>
       <child>{f.name}_proximal_link</child>
@@ -219,7 +219,7 @@ def _proximal_and_distal(f: FingerLayout, prox_parent: str, prox_frame: str,
     </frame>
     <link name="{f.name}_distal_link">
       <pose relative_to="{f.name}_distal_zero">0 0 0 0 0 0</pose>
-{_inertial(m_d, (0, 0, DISTAL_LENGTH / 2), _inertia_rod(m_d, dist_r, DISTAL_LENGTH))}{_capsule(f"{f.name}_distal", 0.004 + dist_r + dist_len / 2, dist_r, dist_len, "0.75 0.75 0.78 1")}    </link>
+{inertial_xml(m_d, (0, 0, DISTAL_LENGTH / 2), _inertia_rod(m_d, dist_r, DISTAL_LENGTH))}{_capsule(f"{f.name}_distal", 0.004 + dist_r + dist_len / 2, dist_r, dist_len, "0.75 0.75 0.78 1")}    </link>
     <frame name="{f.name}_tip" attached_to="{f.name}_distal_link">
       <pose relative_to="{f.name}_distal_link">0 0 {DISTAL_LENGTH:.6g} 0 0 0</pose>
     </frame>
@@ -251,14 +251,14 @@ def barrett_sdf_text() -> str:
 <sdf version="1.9" xmlns:drake="http://drake.mit.edu">
   <model name="barrett_bh8_280">
     <link name="bh_palm">
-{_inertial(MASS['palm'], (0, 0, PALM_SURFACE_Z / 2), palm_i)}      <collision name="palm_collision">
+{inertial_xml(MASS['palm'], (0, 0, PALM_SURFACE_Z / 2), palm_i)}      <collision name="palm_collision">
         <pose>0 0 {PALM_SURFACE_Z - pz / 2:.6g} 0 0 0</pose>
         <geometry><box><size>{px} {py} {pz}</size></box></geometry>
-{_proximity(None)}      </collision>
+{proximity_xml(None)}      </collision>
       <collision name="base_collision">
         <pose>0 0 {bz / 2:.6g} 0 0 0</pose>
         <geometry><box><size>{bx} {by} {bz}</size></box></geometry>
-{_proximity(None)}      </collision>
+{proximity_xml(None)}      </collision>
       <visual name="base_visual">
         <pose>0 0 {bz / 2:.6g} 0 0 0</pose>
         <geometry><cylinder><radius>{bx / 2:.6g}</radius><length>{bz:.6g}</length></cylinder></geometry>

@@ -69,7 +69,7 @@ CURVE_POINTS = len(CONTROL_CURVES[0].points)
 SAMPLE_SPACING = 0.01
 
 
-def _axis_samples(z0: float, z1: float, spacing: float) -> np.ndarray:
+def axis_samples(z0: float, z1: float, spacing: float) -> np.ndarray:
     """(k, 3) points on the z axis from z0 to z1, at most ``spacing`` apart."""
     z = np.linspace(z0, z1, int(np.ceil((z1 - z0) / spacing)) + 1)
     return np.c_[0 * z, 0 * z, z]
@@ -111,11 +111,11 @@ def _collision_samples() -> tuple[tuple[str, np.ndarray, float], ...]:
     dist_centre = 0.004 + dist_r + dist_half
     for f in ("f1", "f2", "f3"):
         rows.append((f"{f}_proximal_link",
-                     _axis_samples(PROXIMAL_LENGTH / 2 - prox_half,
+                     axis_samples(PROXIMAL_LENGTH / 2 - prox_half,
                                    PROXIMAL_LENGTH / 2 + prox_half, SAMPLE_SPACING),
                      FINGER_RADIUS))
         rows.append((f"{f}_distal_link",
-                     _axis_samples(dist_centre - dist_half, dist_centre + dist_half,
+                     axis_samples(dist_centre - dist_half, dist_centre + dist_half,
                                    SAMPLE_SPACING), dist_r))
     pad = box_surface_samples(PALM_PAD, (0, 0, PALM_SURFACE_Z - PALM_PAD[2] / 2),
                               SAMPLE_SPACING)

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .barrett_sdf import MODEL_DIR, _inertial, _proximity
+from .barrett_sdf import MODEL_DIR, inertial_xml, proximity_xml
 
 MODEL_PATH = MODEL_DIR / "shadow_hand.sdf"
 
@@ -119,7 +119,7 @@ def _capsule(name: str, link: Phalanx, rgba: str) -> str:
     return f"""      <collision name="{name}_collision">
         <pose>0 0 {z:.6g} 0 0 0</pose>
         {geom}
-{_proximity(link.radius)}      </collision>
+{proximity_xml(link.radius)}      </collision>
       <visual name="{name}_visual">
         <pose>0 0 {z:.6g} 0 0 0</pose>
         {geom}
@@ -133,7 +133,7 @@ def _link(name: str, parent_frame: str, pose: str, link: Phalanx, rgba: str) -> 
     side = link.mass * (3 * r * r + (2 * h) ** 2) / 12
     return f"""    <link name="{name}">
       <pose relative_to="{parent_frame}">{pose}</pose>
-{_inertial(link.mass, (0, 0, h), (side, side, link.mass * r * r / 2))}{_capsule(name, link, rgba)}    </link>
+{inertial_xml(link.mass, (0, 0, h), (side, side, link.mass * r * r / 2))}{_capsule(name, link, rgba)}    </link>
 """
 
 
@@ -171,7 +171,7 @@ def _finger(name: str, knuckle_m, *, spread: tuple | None, curled: tuple | None)
     grey = "0.80 0.78 0.74 1"
     out = [f"""    <link name="{name}_knuckle_link">
       <pose relative_to="palm_mjcf">{_pose(knuckle_m)}</pose>
-{_inertial(MASS['knuckle'], (0, 0, 0), (1e-6, 1e-6, 1e-6))}    </link>
+{inertial_xml(MASS['knuckle'], (0, 0, 0), (1e-6, 1e-6, 1e-6))}    </link>
 """]
     if spread is None:
         out.append(_joint(f"{name}_spread", "sh_palm", f"{name}_knuckle_link", None, None, 0))
@@ -215,7 +215,7 @@ def _thumb() -> str:
     </frame>
     <link name="f3_knuckle_link">
       <pose relative_to="f3_base">{_pose((0, 0, 0), (0, 0, -THUMB_OPPOSITION))}</pose>
-{_inertial(0.01, (0, 0, 0), (1e-6, 1e-6, 1e-6))}    </link>
+{inertial_xml(0.01, (0, 0, 0), (1e-6, 1e-6, 1e-6))}    </link>
 """, _joint("f3_opposition", "sh_palm", "f3_knuckle_link", None, None, 0)]
     prox, mid, dist = THUMB_LINKS
     out.append(_link("f3_proximal_link", "f3_knuckle_link", _pose((0, 0, 0)), prox, skin))
@@ -239,7 +239,7 @@ def _palm() -> str:
         boxes.append(f"""      <collision name="palm{k}_collision">
         <pose>{_pose(c)}</pose>
         {geom}
-{_proximity(None)}      </collision>
+{proximity_xml(None)}      </collision>
       <visual name="palm{k}_visual">
         <pose>{_pose(c)}</pose>
         {geom}
@@ -247,7 +247,7 @@ def _palm() -> str:
       </visual>
 """)
     return f"""    <link name="sh_palm">
-{_inertial(MASS['palm'], (0, 0, PALM_HALF_THICKNESS), (3e-4, 1e-4, 3e-4))}{''.join(boxes)}    </link>
+{inertial_xml(MASS['palm'], (0, 0, PALM_HALF_THICKNESS), (3e-4, 1e-4, 3e-4))}{''.join(boxes)}    </link>
     <frame name="palm_mjcf" attached_to="sh_palm">
       <pose relative_to="sh_palm">{_palm_pose()}</pose>
     </frame>

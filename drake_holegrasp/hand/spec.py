@@ -26,7 +26,7 @@ from .layout import (
     HAND_JOINTS,
     SAMPLE_SPACING,
     ControlCurveSpec,
-    _axis_samples,
+    axis_samples,
     box_surface_samples,
 )
 
@@ -173,7 +173,7 @@ def _shadow_samples() -> tuple:
                           ("little", sh.FINGER_LINKS)):
         for link in links:
             rows.append((f"{finger}_{link.suffix}_link",
-                         _axis_samples(0.0, 2 * link.half, SAMPLE_SPACING), link.radius))
+                         axis_samples(0.0, 2 * link.half, SAMPLE_SPACING), link.radius))
     pts = []
     for centre, half in sh.PALM_BOXES:
         c = sh.R_H_M @ (np.asarray(centre) - sh.PALM_CENTRE_M) + [0, 0, sh.PALM_SURFACE_Z]

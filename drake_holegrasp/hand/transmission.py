@@ -110,7 +110,7 @@ def joint_targets(motor: np.ndarray, engaged: np.ndarray, breakaway_angle: np.nd
 
 
 def motor_angles(q_proximal: np.ndarray, q_distal: np.ndarray, engaged: np.ndarray,
-                 breakaway_angle: np.ndarray, params: TorqueSwitchParams) -> np.ndarray:
+                 breakaway_angle: np.ndarray, *, params: TorqueSwitchParams) -> np.ndarray:
     """(3,) where each motor really is, from the joint angles (the inverse of joint_targets)."""
     m_b = np.asarray(breakaway_angle, float)
     ratio = np.asarray(params.distal_ratio, float)

@@ -111,7 +111,7 @@ class TorqueSwitch(LeafSystem):
     def _out_motor(self, context, output: BasicVector) -> None:
         engaged, m_b = self._clutch(context)
         q_prox, _, q_dist = self._joints(context)
-        output.SetFromVector(motor_angles(q_prox, q_dist, engaged, m_b, self.params))
+        output.SetFromVector(motor_angles(q_prox, q_dist, engaged, m_b, params=self.params))
 
     def _out_engaged(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._clutch(context)[0].astype(float))
