@@ -9,7 +9,12 @@ graspable hole (twice its aperture radius, from the first folder's ``hypotheses.
 the holes of household objects at their real size, and wider, so the table shows where each
 hand belongs.
 
-    python benchmarks/hands.py results/benchmark /tmp/bench_shadow [--labels bh8_280 shadow]
+    python benchmarks/hands.py results/benchmark results/benchmark_shadow \
+        --labels bh8_280 shadow --plot results/benchmark_shadow/hands.png
+
+``--plot`` draws each object at its narrowest graspable hole's width and its shortest loop's
+length, marked by which hands' best-ranked grasps the cage test solves, with each hand's
+hand-size rule (its finger thickness and shortest loop).
 """
 
 from __future__ import annotations
@@ -62,6 +67,58 @@ def _hole_width(folder: Path, name: str) -> float | None:
     return min(widths) if widths else None
 
 
+def _shortest_loop(folder: Path, name: str) -> float | None:
+    path = folder / name / "hypotheses.json"
+    if not path.exists():
+        return None
+    lengths = [lp["length"] for lp in json.loads(path.read_text()).get("loops") or []
+               if lp.get("graspable")]
+    return min(lengths) if lengths else None
+
+
+def _plot(path: Path, names, hole, loop, solved, labels) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from drake_holegrasp.grasping.hypotheses import min_loop_length
+    from drake_holegrasp.hand.spec import HANDS
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    style = {(True, True): ("o", "tab:green", "both"), (True, False): ("s", "tab:blue", None),
+             (False, True): ("D", "tab:orange", None), (False, False): ("x", "tab:gray", "neither")}
+    style[(True, False)] = ("s", "tab:blue", f"{labels[0]} only")
+    style[(False, True)] = ("D", "tab:orange", f"{labels[1]} only")
+    seen = set()
+    for n in names:
+        if hole[n] is None or loop[n] is None:
+            continue
+        key = (solved[0][n], solved[1][n])
+        marker, colour, label = style[key]
+        ax.scatter(100 * hole[n], 100 * loop[n], marker=marker, color=colour,
+                   label=None if key in seen else f"cage solved: {label}")
+        seen.add(key)
+        ax.annotate(n.rsplit("_", 1)[0], (100 * hole[n], 100 * loop[n]), fontsize=6,
+                    xytext=(3, 2), textcoords="offset points")
+    for lab, dash in zip(labels, ("--", ":")):
+        spec = HANDS.get(lab)
+        if spec is not None:
+            ax.axvline(100 * spec.finger_thickness, ls=dash, color="k", lw=0.8)
+            ax.axhline(100 * min_loop_length(spec.finger_thickness), ls=dash, color="k", lw=0.8,
+                       label=f"{lab}: finger {100 * spec.finger_thickness:.1f} cm, shortest "
+                             f"loop {100 * min_loop_length(spec.finger_thickness):.1f} cm")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("narrowest graspable hole (cm across)")
+    ax.set_ylabel("shortest graspable loop (cm)")
+    ax.set_title("Which objects each hand cages (the benchmark's best-ranked grasps)")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    print(f"wrote {path}")
+
+
 def _solved(row: dict | None, protocol: str) -> str:
     if row is None or row.get("status") != "done":
         return "-" if row is None else row.get("status", "-")
@@ -72,6 +129,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folders", nargs=2, type=Path)
     ap.add_argument("--labels", nargs=2, default=None)
+    ap.add_argument("--plot", type=Path, default=None, help="write the picture here (PNG)")
     args = ap.parse_args()
     labels = args.labels or [f.name for f in args.folders]
     (a, doc_a), (b, doc_b) = (_rows(f) for f in args.folders)
@@ -98,6 +156,11 @@ def main() -> None:
             parts.append(f"{lab}: cage {cage}/{len(group)}, DGB {dgb}/{len(group)}")
         print(f"{words} ({len(group)} objects): " + "; ".join(parts))
     print()
+    if args.plot is not None:
+        loop = {n: _shortest_loop(args.folders[0], n) or _shortest_loop(args.folders[1], n)
+                for n in names}
+        solved = [{n: _solved(r[n], "cage") == "yes" for n in names} for r in (a, b)]
+        _plot(args.plot, names, hole, loop, solved, labels)
     base = None
     for lab, folder in zip(labels, args.folders):
         g, w, k = _hypothesis_seconds(folder, names)

@@ -67,8 +67,8 @@ def test_the_barrett_transmission_is_the_one_it_had():
 def test_with_hand_follows_the_hand_and_keeps_what_was_set_apart():
     shadow = with_hand(GraspConfig(), "shadow")
     assert shadow.scene.hand == "shadow"
-    assert shadow.planning.finger_thickness == SHADOW.finger_thickness == 0.020
-    assert shadow.planning.min_loop_length == pytest.approx(np.pi * 2 * 0.020)
+    assert shadow.planning.finger_thickness == SHADOW.finger_thickness == 0.0161
+    assert shadow.planning.min_loop_length == pytest.approx(np.pi * 2 * 0.0161)
     assert shadow.planning.standoff == SHADOW.standoff
     own = dataclasses.replace(GraspConfig().planning, finger_thickness=0.03, clearance=0.002)
     kept = with_hand(dataclasses.replace(GraspConfig(), planning=own), "shadow").planning
@@ -228,7 +228,7 @@ def test_hypotheses_with_the_shadow_hand_name_it_everywhere(tmp_path, capsys):
     assert main(["hypotheses", str(mug), "--hand", "shadow", "--out", str(out),
                  "--max-hypotheses", "1", "--no-grasp-search", "--no-force-closure",
                  "--workers", "1"]) == 0
-    assert "every hole over 0.020 m across" in capsys.readouterr().out  # the hand's finger
+    assert "a 0.016 m finger" in capsys.readouterr().out  # the sampling follows the finger
     setup = json.loads((out / "run_setup.json").read_text())
     assert setup["grasp"]["scene"]["hand"] == "shadow"
     assert setup["grasp"]["planning"]["finger_thickness"] == SHADOW.finger_thickness

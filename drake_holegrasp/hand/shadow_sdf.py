@@ -58,10 +58,11 @@ DISTAL_RANGE = (0.0, 1.571)  # FFJ1, MFJ1 (the thumb's THJ1, turned, to 0.524)
 THUMB_DISTAL_RANGE = (0.0, 0.524)
 THUMB_OPPOSITION = 1.047  # THJ4 at its limit: the thumb faces the fingers
 CURLED = (1.4, 1.2, 0.8)  # ring and little J2, J1, J0
-#: The thinnest grasping link (m): the middle phalanx, 2 x 8.05 mm (the proximal one is
-#: 20 mm, the distal 14.1 mm); the hand-size rule's hole must be wider than the fingers
-#: that go through it, taken as the proximal's 20 mm.
-FINGER_THICKNESS = 0.020
+#: The hand-size rule's finger (m): the middle phalanx, 2 x 8.05 mm. The links that go
+#: through a hole when the fingers hook it are the middle and distal phalanges (16.1 and
+#: 14.1 mm thick); the proximal (20 mm) stays at its mouth, so a hole must be wider than the
+#: middle one.
+FINGER_THICKNESS = 0.0161
 FINGER_RADIUS = 0.010
 #: Half-widths of the hand seen along its approach: across the four fingers' knuckles, and
 #: along them (the palm's half length).
