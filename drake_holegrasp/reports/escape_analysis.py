@@ -111,7 +111,7 @@ def linked_grasps(records: list[HypothesisRecord], loops: dict,
 def escaped_grasps(out: Path, objects, methods) -> dict:
     """{method: [linked grasp rows, with their object]} of a baselines-style folder
     (``out/<method>/<object>/hypotheses.json``; a method "" reads ``out/<object>/``)."""
-    kinematics = _hand()
+    kinematics = {}  # per hand, as each run's settings name it
     rows: dict[str, list] = {m: [] for m in methods}
     for name in objects:
         for method in methods:
@@ -119,8 +119,12 @@ def escaped_grasps(out: Path, objects, methods) -> dict:
             if not path.exists():
                 continue
             doc = json.loads(path.read_text())
+            hand = (((doc.get("config") or {}).get("grasp") or {}).get("scene") or {}).get(
+                "hand", "bh8_280")
+            if hand not in kinematics:
+                kinematics[hand] = _hand(hand)
             loops = {lp.loop: np.asarray(lp.points) for lp in loops_of(doc) if lp.points}
-            for row in linked_grasps(records_of(doc), loops, kinematics):
+            for row in linked_grasps(records_of(doc), loops, kinematics[hand]):
                 rows[method].append({"object": name, **row})
     return rows
 
