@@ -12,6 +12,12 @@ hand belongs.
     python benchmarks/hands.py results/benchmark results/benchmark_shadow \
         --labels bh8_280 shadow --plot results/benchmark_shadow/hands.png
 
+``--cost OBJECT ...`` instead runs the same hypotheses of those benchmark objects with each
+hand, one process, nothing else running (``hypotheses --max-hypotheses 8 --validate``, no grasp
+search or grip), and prints each hand's median seconds per hypothesis and their ratio:
+
+    python benchmarks/hands.py --cost mug_pb peg_ring_mw hoop_mw
+
 ``--plot`` draws each object at its narrowest graspable hole's width and its shortest loop's
 length, marked by which hands' best-ranked grasps the cage test solves, with each hand's
 hand-size rule (its finger thickness and shortest loop).
@@ -125,12 +131,43 @@ def _solved(row: dict | None, protocol: str) -> str:
     return "yes" if (row.get(protocol) or {}).get("solved") else "no"
 
 
+def cost(objects: list[str], hands=("bh8_280", "shadow"), hypotheses: int = 8) -> None:
+    """Each hand's median wall seconds per hypothesis on the same objects, run in turn."""
+    import subprocess
+    import sys
+    import tempfile
+
+    from drake_holegrasp.objects.caging_set import BENCHMARK_DIR, benchmark_object
+
+    root = Path(tempfile.mkdtemp(prefix="hands_cost_"))
+    medians = {}
+    for hand in hands:
+        for name in objects:
+            mesh = BENCHMARK_DIR / benchmark_object(name).file
+            subprocess.run([sys.executable, "-m", "drake_holegrasp.cli", "hypotheses", str(mesh),
+                            "--hand", hand, "--out", str(root / hand / name), "--validate",
+                            "--max-hypotheses", str(hypotheses), "--workers", "1",
+                            "--no-grasp-search", "--no-force-closure"],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        medians[hand] = _hypothesis_seconds(root / hand, objects)
+        g, w, k = medians[hand]
+        print(f"{hand}: {g:.2f} s to grasp, {w:.2f} s with its validations (median of {k})")
+    (g0, w0, _), (g1, w1, _) = medians[hands[0]], medians[hands[1]]
+    print(f"{hands[1]} / {hands[0]}: {g1 / g0:.2f}x to grasp, {w1 / w0:.2f}x with validations")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("folders", nargs=2, type=Path)
+    ap.add_argument("folders", nargs="*", type=Path)
+    ap.add_argument("--cost", nargs="+", metavar="OBJECT", default=None)
     ap.add_argument("--labels", nargs=2, default=None)
     ap.add_argument("--plot", type=Path, default=None, help="write the picture here (PNG)")
     args = ap.parse_args()
+    if args.cost:
+        cost(args.cost)
+        return
+    if len(args.folders) != 2:
+        ap.error("give two benchmark folders (or --cost OBJECT ...)")
     labels = args.labels or [f.name for f in args.folders]
     (a, doc_a), (b, doc_b) = (_rows(f) for f in args.folders)
     names = [n for n in a if n in b]
