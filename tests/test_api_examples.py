@@ -21,7 +21,7 @@ ENTRY_POINTS = {
     "drake_holegrasp.config.files": ["load_config"],
     "drake_holegrasp.procedure1.manifest": ["load_manifest"],
     "drake_holegrasp.procedure1.plan": ["plan_procedure1"],
-    "drake_holegrasp.hand.plant": ["add_barrett_hand"],
+    "drake_holegrasp.hand.assembly": ["add_barrett_hand", "add_hand"],
     "drake_holegrasp.systems.auto_grasp": ["Phase"],
     "drake_holegrasp.diagrams.grasp_run": ["grasp_object"],
     "drake_holegrasp.evaluation.tester": ["GraspTester"],

@@ -54,6 +54,16 @@ def add_hand(
 
     Gravity is disabled for the hand (a real hand hangs from an arm). Call
     ``plant.Finalize()`` afterwards, then use the returned handles.
+
+    Example:
+        >>> from pydrake.multibody.plant import MultibodyPlant
+        >>> plant = MultibodyPlant(0.01)
+        >>> hand = add_hand(plant, hand="shadow")
+        >>> plant.Finalize()
+        >>> hand.spec.title
+        'Shadow Dexterous Hand (thumb, index, middle)'
+        >>> plant.num_actuators()  # the base's six, the spread, three finger motors, 3 distal
+        13
     """
     spec = hand_spec(hand)
     name = name or ("barrett" if spec is BARRETT else spec.name)
