@@ -100,9 +100,9 @@ def test_a_record_says_its_verdicts_from_its_typed_parts():
 
 def test_unknown_fields_of_a_newer_version_are_kept(tmp_path):
     doc = {"key": "L00S---", "loop": 0, "segment": None, "accepted": False,
-           "reason": "loop too short for the hand", "hand": "some-future-hand"}
+           "reason": "loop too short for the hand", "wrist": "some-future-field"}
     record = HypothesisRecord.from_json(doc)
-    assert record.extra == {"hand": "some-future-hand"} and record.to_json() == doc
+    assert record.extra == {"wrist": "some-future-field"} and record.to_json() == doc
     path = tmp_path / "hypotheses.jsonl"
     path.write_text(json.dumps(doc) + "\n")
     (back,) = read_records(path)
@@ -131,9 +131,23 @@ def test_every_committed_loop_document_reads_back_as_a_loop_record():
 
 def test_the_grasp_fields_are_the_grasp_results():
     """records.py names a GraspResult's fields itself (it imports no Drake): they must stay
-    the dataclass's, in its order."""
+    the dataclass's, in its order, with its hand apart (named by a record when it is not the
+    BH8-280, the package's default)."""
     from dataclasses import fields
 
     from drake_holegrasp.diagrams.grasp_run import GraspResult
+    from drake_holegrasp.evaluation.records import NAMELESS_HAND
+    from drake_holegrasp.hand.spec import DEFAULT_HAND
 
-    assert GRASP_FIELDS == tuple(f.name for f in fields(GraspResult))
+    assert GRASP_FIELDS + ("hand",) == tuple(f.name for f in fields(GraspResult))
+    assert NAMELESS_HAND == DEFAULT_HAND
+
+
+def test_a_record_names_its_hand_unless_it_is_the_barrett():
+    doc = {"key": "L00S---", "loop": 0, "segment": None, "accepted": False,
+           "reason": "loop too short for the hand", "hand": "shadow"}
+    record = HypothesisRecord.from_json(doc)
+    assert record.hand == "shadow" and record.extra == {} and record.to_json() == doc
+    barrett = {k: v for k, v in doc.items() if k != "hand"}
+    back = HypothesisRecord.from_json(barrett)
+    assert back.hand is None and back.to_json() == barrett

@@ -31,8 +31,12 @@ MAX_LINKING = 7.0
 NON_NEGATIVE = ("sim_time", "wall_time", "grasp_sim_time", "converged_time",
                 "palm_to_target_m", "penetration_estimate_mm", "max_linking")
 
+#: The hand a record that names none was made by (``hand.spec.DEFAULT_HAND``).
+NAMELESS_HAND = "bh8_280"
+
 #: The fields of a simulated grasp, in the order its record has always listed them
-#: (diagrams.grasp_run.GraspResult's).
+#: (diagrams.grasp_run.GraspResult's, its ``hand`` apart: a record names it only when it is
+#: not the BH8-280).
 GRASP_FIELDS = ("loop", "segment", "start_pose", "final_state", "final_distal", "windings",
                 "gamma", "linking", "max_linking", "fingers_in_contact", "contact_patches",
                 "penetration_estimate_mm", "palm_to_target_m", "controller_iterations",
@@ -170,6 +174,8 @@ class HypothesisRecord:
             for the force-closure grip (key FORCE_CLOSURE_KEY), never counted as a cage.
         grip: the grip search's summary (its epsilon, pre-shape, attempts, budget, seed);
             None for a hypothesis.
+        hand: the hand that made the grasp (``hand.spec.HANDS``); None for the BH8-280, whose
+            records have never named it (so they read and write as they always have).
         extra: fields this version does not know (kept, written back after the known ones).
         layout: the fields of the JSON it was read from, in their order (None: built here),
             so that a record read back writes the same JSON.
@@ -211,6 +217,7 @@ class HypothesisRecord:
     confirmed: bool | None = None
     kind: str | None = None
     grip: dict | None = None
+    hand: str | None = None
     extra: dict = field(default_factory=dict)
     layout: tuple[str, ...] | None = field(default=None, repr=False, compare=False)
 
@@ -346,7 +353,7 @@ class HypothesisRecord:
             head = ("key", "loop", "segment", "accepted", "reason")
             return head + (("start_pose",) if self.start_pose is not None else ())
         tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
-                                  "cage", "validation", "confirmed", "kind", "grip")
+                                  "cage", "validation", "confirmed", "kind", "grip", "hand")
                 if getattr(self, name) is not None]
         return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
 
@@ -362,7 +369,9 @@ class HypothesisRecord:
     def of_grasp(cls, grasp, *, key: str, finish: str) -> HypothesisRecord:
         """The record of a finished grasp (a ``GraspResult``: its fields by name)."""
         values = {name: getattr(grasp, name) for name in GRASP_FIELDS}
-        return cls(key=key, accepted=True, finish=finish, **values)
+        hand = getattr(grasp, "hand", None)
+        return cls(key=key, accepted=True, finish=finish, **values,
+                   hand=None if hand == NAMELESS_HAND else hand)
 
 
 def _finite(value, minimum: float = -math.inf) -> bool:

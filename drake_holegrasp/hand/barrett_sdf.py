@@ -101,6 +101,7 @@ def _inertia_rod(m: float, r: float, length: float) -> tuple[float, float, float
 
 
 def inertial_xml(m: float, xyz, diag) -> str:
+    """An SDF ``<inertial>`` block: mass m (kg) at xyz (m) with principal moments diag."""
     x, y, z = xyz
     ixx, iyy, izz = diag
     return f"""      <inertial>
@@ -113,6 +114,8 @@ def inertial_xml(m: float, xyz, diag) -> str:
 
 
 def proximity_xml(resolution: float | None) -> str:
+    """An SDF compliant-hydroelastic ``<drake:proximity_properties>`` block (``resolution``:
+    the mesh resolution hint, m, or None for a box)."""
     hint = (f"\n          <drake:mesh_resolution_hint>{resolution:.6g}</drake:mesh_resolution_hint>"
             if resolution else "")
     return f"""        <drake:proximity_properties>
