@@ -188,7 +188,8 @@ class SceneSettings:
 
 def with_hand(config: GraspConfig, hand: str) -> GraspConfig:
     """The config with another hand, and the planning's finger thickness, shortest loop and
-    standoff following it where they were the old hand's (a value set apart stays)."""
+    standoff and the controller's finger pre-shape following it where they were the old
+    hand's (a value set apart stays)."""
     old, new = hand_spec(config.scene.hand), hand_spec(hand)
     planning = config.planning
     if planning.standoff == old.standoff:
@@ -197,7 +198,11 @@ def with_hand(config: GraspConfig, hand: str) -> GraspConfig:
         planning = replace(planning, finger_thickness=new.finger_thickness)
     if config.planning.min_loop_length == min_loop_length(old.finger_thickness):
         planning = replace(planning, min_loop_length=min_loop_length(new.finger_thickness))
-    return replace(config, scene=replace(config.scene, hand=new.name), planning=planning)
+    controller = config.controller
+    if controller.preshape_fingers == old.preshape_fingers:
+        controller = replace(controller, preshape_fingers=new.preshape_fingers)
+    return replace(config, scene=replace(config.scene, hand=new.name), planning=planning,
+                   controller=controller)
 
 
 def table_under(vertices) -> float:

@@ -64,6 +64,8 @@ class HandSpec:
         finger_gains: (kp, kd) of the finger joints' PD drives.
         breakaway_torque: the transmission's proximal torque at which the distal goes on alone.
         preshape_spreads: the spreads the force-closure grip tries.
+        preshape_fingers: the finger motors' angle as the controller starts (rad): open enough
+            that a bar gets between the fingers and the palm.
         licence: where the model comes from and under what terms.
     """
 
@@ -90,6 +92,7 @@ class HandSpec:
     finger_gains: tuple[float, float]
     breakaway_torque: float
     preshape_spreads: tuple[float, ...]
+    preshape_fingers: float
     licence: str
 
     def __post_init__(self):
@@ -195,7 +198,7 @@ BARRETT = HandSpec(
     footprint=bh.HAND_FOOTPRINT, palm_height=bh.PALM_SURFACE_Z, standoff=DEFAULT_STANDOFF,
     outline_box=(bh.BASE_BOX, (0.0, 0.0, bh.BASE_BOX[2] / 2)),
     finger_gains=(8.0, 0.3), breakaway_torque=0.6,
-    preshape_spreads=(0.0, np.pi / 4, np.pi / 2),
+    preshape_spreads=(0.0, np.pi / 4, np.pi / 2), preshape_fingers=float(np.deg2rad(45.0)),
     licence="ours, from Barrett's public kinematic facts (hand.barrett_sdf)")
 
 SHADOW = HandSpec(
@@ -216,7 +219,7 @@ SHADOW = HandSpec(
     footprint=sh.HAND_FOOTPRINT, palm_height=sh.PALM_SURFACE_Z, standoff=0.15,
     outline_box=((0.086, 0.098, sh.PALM_SURFACE_Z), (0.0, 0.0, sh.PALM_SURFACE_Z / 2)),
     finger_gains=(2.0, 0.05), breakaway_torque=0.25,
-    preshape_spreads=(0.0, 0.17, 0.349),
+    preshape_spreads=(0.0, 0.17, 0.349), preshape_fingers=0.35,
     licence="gymnasium-robotics' MuJoCo model (ShadowRobot, OpenAI, Vikash Kumar), "
             "Apache License 2.0: models/LICENSE.shadow_hand.md")
 
