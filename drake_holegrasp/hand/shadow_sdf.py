@@ -64,7 +64,7 @@ CURLED = (1.4, 1.2, 0.8)  # ring and little J2, J1, J0
 #: middle one.
 FINGER_THICKNESS = 0.0161
 FINGER_RADIUS = 0.010
-#: Half-widths of the hand seen along its approach: across the four fingers' knuckles, and
+#: The hand's half-widths (m) seen along its approach, across the four fingers' knuckles and
 #: along them (the palm's half length).
 HAND_FOOTPRINT = (0.045, 0.05)
 
