@@ -32,14 +32,11 @@ _AXIS_SAMPLES = 8
 
 
 def _hand(name: str = "bh8_280"):
-    from pydrake.multibody.plant import MultibodyPlant
+    """(Hand, a context of its plant) of that hand alone, for its forward kinematics (the
+    planning's cached plant; each grasp sets its own start frame and state in it)."""
+    from ..hand.planning import hand_alone
 
-    from ..hand.assembly import add_hand
-
-    plant = MultibodyPlant(0.001)
-    hand = add_hand(plant, hand=name)
-    plant.Finalize()
-    return hand, plant.CreateDefaultContext()
+    return hand_alone(name)
 
 
 def _finger_axes(hand, context) -> np.ndarray:
