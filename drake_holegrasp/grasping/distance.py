@@ -26,6 +26,7 @@ import trimesh
 from scipy.spatial import cKDTree
 
 from ..objects.cache import BoundedCache, array_digest
+from ..objects.shell import contact_solid
 from ..topology import DEFAULT_MAX_EDGE, filtered_delaunay, port_points
 
 #: Beyond this distance (m) a query reads ``band`` with a zero gradient: the
@@ -224,9 +225,12 @@ _DISTANCE_CACHE = BoundedCache(size=4)
 
 def object_distance(mesh: trimesh.Trimesh, signed: bool = True) -> MeshDistanceField:
     """The distance field of a mesh (unsigned for an open surface), built once per mesh
-    (the last few are kept, keyed by the mesh's vertices and faces)."""
+    (the last few are kept, keyed by the mesh's vertices and faces). A signed field is that
+    of the object's contact solid (``objects.shell.contact_solid``: an open mesh's sheet),
+    so it reads the distance the plant's contact sees."""
     key = (array_digest(mesh.vertices, mesh.faces), signed)
-    return _DISTANCE_CACHE.get(key, lambda: mesh_distance_field(mesh, signed))
+    return _DISTANCE_CACHE.get(
+        key, lambda: mesh_distance_field(contact_solid(mesh) if signed else mesh, signed))
 
 
 def delaunay_surface(points: np.ndarray,

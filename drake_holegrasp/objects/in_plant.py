@@ -2,7 +2,8 @@
 
 A rigid-hydroelastic ``Mesh`` is used as it is, so a handle's hole stays a
 hole in contact (compliant meshes, point contact and the rigid-rigid fallback
-would all use the convex hull). The hand's geometry is compliant, so every
+would all use the convex hull); an open mesh collides as its closed sheet
+(``objects.shell``), since contact takes a surface's side from its normals. The hand's geometry is compliant, so every
 hand-object pair is a rigid-compliant hydroelastic pair.
 """
 
@@ -26,6 +27,7 @@ from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 
 from .cache import array_digest, cache_dir, write_atomically
 from .mass import DEFAULT_DENSITY, mass_properties
+from .shell import contact_solid
 
 
 def obj_text(mesh: trimesh.Trimesh) -> str:
@@ -80,11 +82,12 @@ def add_mesh_object(
     mu: float = 0.6,
     rgba=(0.85, 0.55, 0.25, 1.0),
 ):
-    """Add a watertight mesh as a rigid-hydroelastic body.
+    """Add a mesh as a rigid-hydroelastic body (an open mesh collides as its sheet,
+    ``objects.shell.contact_solid``; it is drawn as it is).
 
     Args:
         plant: the (unfinalised) plant.
-        mesh: watertight mesh in the object frame (m).
+        mesh: the object's mesh in the object frame (m).
         name: model instance and body name.
         pose: X_WO; for a welded object its fixed pose, else the default free pose.
         welded: weld to the world (the paper's setting) or leave it free.
@@ -96,11 +99,13 @@ def add_mesh_object(
     """
     pose = pose or RigidTransform()
     path = write_obj(mesh)
+    solid = contact_solid(mesh)
+    solid_path = path if solid is mesh else write_obj(solid)
     instance = plant.AddModelInstance(name)
     inertia = mesh_spatial_inertia(mesh, density)
     body = plant.AddRigidBody(name, instance, inertia)
-    plant.RegisterCollisionGeometry(body, RigidTransform(), Mesh(str(path)), f"{name}_collision",
-                                    rigid_proximity(mu))
+    plant.RegisterCollisionGeometry(body, RigidTransform(), Mesh(str(solid_path)),
+                                    f"{name}_collision", rigid_proximity(mu))
     plant.RegisterVisualGeometry(body, RigidTransform(), Mesh(str(path)), f"{name}_visual",
                                  np.asarray(rgba, dtype=float))
     if welded:
