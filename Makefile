@@ -39,9 +39,12 @@ demo: $(STAMP)
 	$(VENV)/bin/holegrasp loops cup --noise 0.003 --json out/cup_loops.json --html out/cup_loops.html
 	$(VENV)/bin/holegrasp grasp cup --noise 0.003 --json out/cup_grasp.json --record out/cup_grasp.html
 
+# The suite runs on both cores of the reference machine (pytest-xdist); TEST_WORKERS=1 for one.
+TEST_WORKERS ?= 2
+
 test: check-lock $(STAMP)
 	$(VENV)/bin/ruff check .
-	$(PY) -m pytest -m "not slow" -q
+	$(PY) -m pytest -m "not slow" -q -n $(TEST_WORKERS)
 
 test-all: check-lock $(STAMP)
 	$(PY) -m pytest -q

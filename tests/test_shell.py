@@ -143,3 +143,17 @@ def test_a_ball_dropped_on_the_back_of_an_open_sheet_rests_on_it(monkeypatch):
     print(f"ball centre z after the drop: {z:.4f} on the sheet, {z_raw:.4f} on the raw mesh")
     assert 0.005 < z < 0.0125  # resting on the sheet's back (2 mm up), radius 1 cm
     assert z_raw < -0.01  # through the open mesh's back
+
+
+def test_a_contact_on_the_back_of_an_open_sheet_gets_the_backs_normal():
+    """The grip's epsilon reads its contacts' normals off the contact solid: a contact on the
+    back of an open square pushes into the square from the back."""
+    from drake_holegrasp.grasping.grasp_quality import contact_normals_from_mesh
+
+    square = trimesh.Trimesh([[-0.05, -0.05, 0], [0.05, -0.05, 0], [0.05, 0.05, 0],
+                              [-0.05, 0.05, 0]], [[0, 2, 1], [0, 3, 2]], process=False)
+    above = np.array([[0.01, 0.01, 0.003]])  # over the back (the face normal points down)
+    _, raw = contact_normals_from_mesh(square, above)
+    _, sheet = contact_normals_from_mesh(contact_solid(square), above)
+    assert raw[0] @ [0, 0, 1] > 0.99  # the open mesh's inward normal: up, out of its back
+    assert sheet[0] @ [0, 0, -1] > 0.99  # the sheet's: down, into it

@@ -19,6 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
+from ..objects.shell import contact_solid
+
 #: Friction of the GraspIt!-style baseline's quality (the benchmark's, DexGraspBench's).
 DEFAULT_FRICTION = 0.6
 #: Generators per friction cone (GraspIt! uses 8).
@@ -125,14 +127,16 @@ def object_centre_and_radius(mesh) -> tuple[np.ndarray, float]:
 def grasp_epsilon(mesh, contact_points, mu: float = DEFAULT_FRICTION,
                   centre_and_radius: tuple[np.ndarray, float] | None = None) -> float:
     """The epsilon quality of a grasp's contacts on a mesh: each contact moved to the
-    nearest surface point with its inward face normal, torques about the object's centre
-    over its radius.
+    nearest surface point of the mesh's contact solid (``objects.shell.contact_solid``: an
+    open mesh's sheet, whose back has its own normals) with its inward face normal, torques
+    about the object's centre over its radius.
 
     Args:
         mesh: the object (trimesh.Trimesh); contact_points: (k, 3) contact points.
         centre_and_radius: :func:`object_centre_and_radius` of ``mesh``, if already known.
     """
     centre, radius = centre_and_radius or object_centre_and_radius(mesh)
-    surface, normals = contact_normals_from_mesh(mesh, np.reshape(contact_points, (-1, 3)))
+    surface, normals = contact_normals_from_mesh(contact_solid(mesh),
+                                                 np.reshape(contact_points, (-1, 3)))
     return epsilon_quality(surface, normals, centre, mu=mu, torque_radius=radius)
 

@@ -3,8 +3,9 @@
 A rigid-hydroelastic ``Mesh`` is used as it is, so a handle's hole stays a
 hole in contact (compliant meshes, point contact and the rigid-rigid fallback
 would all use the convex hull); an open mesh collides as its closed sheet
-(``objects.shell``), since contact takes a surface's side from its normals. The hand's geometry is compliant, so every
-hand-object pair is a rigid-compliant hydroelastic pair.
+(``objects.shell``), since contact takes a surface's side from its normals.
+The hand's geometry is compliant, so every hand-object pair is a
+rigid-compliant hydroelastic pair.
 """
 
 from __future__ import annotations

@@ -24,9 +24,14 @@ import numpy as np
 import trimesh
 from trimesh.grouping import group_rows
 
+from .cache import BoundedCache, array_digest
 from .mass import MIN_PITCH, VOXELS_ACROSS
 
 log = logging.getLogger(__name__)
+
+#: The last few objects' contact solids: a worker builds several plants and distance fields
+#: of one object, and scores many grasps on it.
+_SOLIDS = BoundedCache(size=4)
 
 
 class OpenMeshError(ValueError):
@@ -90,11 +95,18 @@ def contact_solid(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """The mesh that contact and the signed distance use for an object: the mesh itself when
     it is closed, else its :func:`thickened_sheet` at :func:`shell_thickness` (see the
     module). An open mesh whose faces disagree on their winding is used as it is, with a
-    warning: it has no side to thicken towards."""
+    warning: it has no side to thicken towards. The last few are kept, keyed by the mesh's
+    vertices and faces."""
+    solid = _SOLIDS.get(array_digest(mesh.vertices, mesh.faces), lambda: _contact_solid(mesh))
+    return mesh if solid is None else solid
+
+
+def _contact_solid(mesh: trimesh.Trimesh) -> trimesh.Trimesh | None:
+    """The sheet of an open mesh, or None where the mesh is used as it is."""
     if len(boundary_edges(mesh)) == 0:
-        return mesh
+        return None
     try:
         return thickened_sheet(mesh, shell_thickness(mesh))
     except OpenMeshError as err:
         log.warning("open mesh used as it is in contact: %s", err)
-        return mesh
+        return None
