@@ -113,7 +113,13 @@ def test_a_signal_during_the_imports_is_one_line(signum, code):
     command at once, without a traceback (libraries' optional imports would swallow an
     exception raised there)."""
     results = []
-    for delay in (0.05, 0.2, 0.4):
+    # The delays count from when a bare interpreter is up on this machine now (a loaded
+    # machine, e.g. the suite on both cores, takes longer): a signal before that lands in
+    # CPython's own start-up, before any of the package runs.
+    t0 = time.perf_counter()
+    subprocess.run([str(HOLEGRASP.parent / "python"), "-c", "pass"], check=True)
+    start_up = time.perf_counter() - t0
+    for delay in (start_up + 0.05, start_up + 0.2, start_up + 0.4):
         proc = subprocess.Popen([str(HOLEGRASP), "loops", "double_torus"],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                                 preexec_fn=_as_in_a_terminal)
