@@ -46,6 +46,12 @@ def channel_ring(r_in=0.10, r_out=0.12, height=0.02, sections=48) -> trimesh.Tri
     return mesh
 
 
+def back_up_square() -> trimesh.Trimesh:
+    """An open 10 cm square in z = 0 whose face normal points down: its back is on top."""
+    return trimesh.Trimesh([[-0.05, -0.05, 0], [0.05, -0.05, 0], [0.05, 0.05, 0],
+                            [-0.05, 0.05, 0]], [[0, 2, 1], [0, 3, 2]], process=False)
+
+
 def test_a_closed_mesh_is_its_own_contact_solid():
     torus = trimesh.creation.torus(0.1, 0.02)
     assert len(boundary_edges(torus)) == 0
@@ -134,8 +140,7 @@ def test_a_ball_dropped_on_the_back_of_an_open_sheet_rests_on_it(monkeypatch):
     """A square sheet whose normal points down (its front is underneath): the ball lands on
     its back. The sheet stops it; without the contact solid Drake's rigid hydroelastic
     surface pushes it on through (the fault the module fixes)."""
-    square = trimesh.Trimesh([[-0.05, -0.05, 0], [0.05, -0.05, 0], [0.05, 0.05, 0],
-                              [-0.05, 0.05, 0]], [[0, 2, 1], [0, 3, 2]], process=False)
+    square = back_up_square()
     assert square.face_normals[0, 2] < 0
     z = _ball_on_sheet(square)
     monkeypatch.setattr("drake_holegrasp.objects.in_plant.contact_solid", lambda mesh: mesh)
@@ -150,8 +155,7 @@ def test_a_contact_on_the_back_of_an_open_sheet_gets_the_backs_normal():
     back of an open square pushes into the square from the back."""
     from drake_holegrasp.grasping.grasp_quality import contact_normals_from_mesh
 
-    square = trimesh.Trimesh([[-0.05, -0.05, 0], [0.05, -0.05, 0], [0.05, 0.05, 0],
-                              [-0.05, 0.05, 0]], [[0, 2, 1], [0, 3, 2]], process=False)
+    square = back_up_square()
     above = np.array([[0.01, 0.01, 0.003]])  # over the back (the face normal points down)
     _, raw = contact_normals_from_mesh(square, above)
     _, sheet = contact_normals_from_mesh(contact_solid(square), above)

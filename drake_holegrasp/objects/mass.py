@@ -39,6 +39,12 @@ class MassProperties:
     volume: float
 
 
+def voxel_pitch(mesh: trimesh.Trimesh) -> float:
+    """The voxel solid's pitch (m): the largest extent / ``VOXELS_ACROSS``, at least
+    ``MIN_PITCH`` (the open mesh's shell is about this thick)."""
+    return max(float(np.max(mesh.extents)) / VOXELS_ACROSS, MIN_PITCH)
+
+
 def mass_properties(mesh: trimesh.Trimesh, density: float) -> MassProperties:
     """The mass properties of ``mesh`` at ``density`` (kg/m^3); see the module's rule."""
     if mesh.is_volume:
@@ -47,7 +53,7 @@ def mass_properties(mesh: trimesh.Trimesh, density: float) -> MassProperties:
         return MassProperties(float(m.mass), np.asarray(m.center_mass, float),
                               np.asarray(m.moment_inertia, float), "closed mesh",
                               float(m.volume))
-    pitch = max(float(np.max(mesh.extents)) / VOXELS_ACROSS, MIN_PITCH)
+    pitch = voxel_pitch(mesh)
     grid = mesh.voxelized(pitch).fill()
     centres = np.asarray(grid.points, float)  # (n, 3) filled voxel centres
     return voxel_mass_properties(centres, pitch, density)

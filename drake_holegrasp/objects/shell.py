@@ -25,7 +25,7 @@ import trimesh
 from trimesh.grouping import group_rows
 
 from .cache import BoundedCache, array_digest
-from .mass import MIN_PITCH, VOXELS_ACROSS
+from .mass import voxel_pitch
 
 log = logging.getLogger(__name__)
 
@@ -48,7 +48,7 @@ def boundary_edges(mesh: trimesh.Trimesh) -> np.ndarray:
 def shell_thickness(mesh: trimesh.Trimesh) -> float:
     """The sheet's thickness (m): the mass rule's voxel pitch (largest extent / 64, at
     least 2 mm), so that the contact solid and the mass are the same shell."""
-    return max(float(np.max(mesh.extents)) / VOXELS_ACROSS, MIN_PITCH)
+    return voxel_pitch(mesh)
 
 
 def sheet_offsets(mesh: trimesh.Trimesh, most: float = 2.0) -> np.ndarray:
