@@ -31,6 +31,15 @@ def test_a_variants_key_names_its_approach_and_reads_back():
     rolled = HypothesisRecord("L03S007A000R", 3, 7, True, approach_deg=0.0, max_linking=0.1)
     assert rolled.problems() == [] and rolled.rolled
     assert not HypothesisRecord("L03S007A090", 3, 7, True).rolled
+    assert hypothesis_key(3, 7, 0.0, spread=np.pi / 2) == "L03S007A000P090"
+    assert hypothesis_key(3, 7, np.pi, rolled=True, spread=0.349) == "L03S007A180RP020"
+    spread = HypothesisRecord("L03S007A000P090", 3, 7, True, approach_deg=0.0, max_linking=0.1)
+    assert spread.problems() == [] and not spread.rolled
+    assert spread.preshape_spread == pytest.approx(np.pi / 2)
+    both = HypothesisRecord("L03S007A180RP020", 3, 7, True, approach_deg=180.0)
+    assert both.rolled and both.preshape_spread == pytest.approx(np.deg2rad(20))
+    assert HypothesisRecord("L03S007A090", 3, 7, True).preshape_spread is None
+    assert HypothesisRecord("L03S007", 3, 7, True).preshape_spread is None
     ok = HypothesisRecord("L03S007A270", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
     assert ok.problems() == []
     wrong = HypothesisRecord("L03S007A090", 3, 7, True, approach_deg=-90.0, max_linking=0.1)
@@ -52,25 +61,45 @@ def _record(segment: int, load: float, approach: float = 0.0, sim: float = 3.0):
                             sim_time=sim, escape_load=EscapeLoad(load, [], 1.0, 0.1))
 
 
-def test_candidates_follow_the_ranking_rolled_first_then_the_other_quarters():
+def test_candidates_follow_the_ranking_rolled_first_then_spread_then_the_other_quarters():
     hyps = [_record(1, 0.25), _record(2, 1.5, approach=90.0), _record(3, 0.5)]
-    pairs = candidate_pairs(hyps)
-    assert [p[1] for p in pairs] == [2] * 4 + [3] * 4 + [1] * 4  # best escape load first
+    pairs = candidate_pairs(hyps, np.pi / 2)
+    assert [p[1] for p in pairs] == [2] * 5 + [3] * 5 + [1] * 5  # best escape load first
     degrees = [round(np.rad2deg(p[2])) % 360 for p in pairs]
-    assert [p[3] for p in pairs] == [True, False, False, False] * 3
-    assert degrees[:4] == [90, 270, 180, 0]  # segment 2 was tried at 90 deg: rolled there
-    assert degrees[4:8] == [0, 90, 270, 180]
+    assert [p[3] for p in pairs] == [True, False, False, False, False] * 3
+    assert [p[4] for p in pairs] == [None, np.pi / 2, None, None, None] * 3
+    assert degrees[:5] == [90, 90, 270, 180, 0]  # segment 2 was tried at 90 deg: rolled,
+    assert degrees[5:10] == [0, 0, 90, 270, 180]  # then spread there
+    # a run that starts at the widest spread already: no spread variants
+    assert [p[:4] for p in candidate_pairs(hyps)] == [p[:4] for p in pairs if p[4] is None]
+
+
+def test_the_spread_variant_is_the_hands_widest_preshape_unless_the_run_starts_there():
+    from drake_holegrasp.procedure1.search import other_spread
+
+    assert other_spread(Procedure1Config()) == pytest.approx(np.pi / 2)
+    from dataclasses import replace
+
+    from drake_holegrasp.config import with_hand
+
+    base = Procedure1Config()
+    shadow = replace(base, grasp=with_hand(base.grasp, "shadow"))
+    assert np.rad2deg(other_spread(shadow)) == pytest.approx(20.0)
+    controller = replace(base.grasp.controller, preshape_spread=np.pi / 2)
+    wide = override(base, controller=controller)
+    assert other_spread(wide) is None
 
 
 def _fake_search(monkeypatch, loads: list[float], budget: float):
     """run_search on planned variants whose grasps have these escape loads (no Drake)."""
     config = override(Procedure1Config(), search_budget=budget)
     hyps = [_record(s, 0.25) for s in range(len(loads))]
-    pairs = candidate_pairs(hyps)
-    loads = dict(zip([hypothesis_key(lp, s, a, r) for lp, s, a, r in pairs],
-                     [loads[k // 4] for k in range(len(pairs))]))
+    pairs = candidate_pairs(hyps, search_module.other_spread(config))
+    per_parent = len(pairs) // len(hyps)
+    loads = dict(zip([hypothesis_key(*p[:4], spread=p[4]) for p in pairs],
+                     [loads[k // per_parent] for k in range(len(pairs))]))
     monkeypatch.setattr(search_module, "plan_variants", lambda points, plan, cfg, prs: (
-        [(lp, s, a, hypothesis_key(lp, s, a, r), r) for lp, s, a, r in prs], 0))
+        [(*p[:3], hypothesis_key(*p[:4], spread=p[4]), *p[3:]) for p in prs], 0))
     asked = []
 
     def simulate(batch):
@@ -83,7 +112,8 @@ def _fake_search(monkeypatch, loads: list[float], budget: float):
 
 def test_the_search_stops_after_the_batch_that_holds_the_full_load(monkeypatch):
     records, summary, asked = _fake_search(monkeypatch, [0.5, 0.5, 4.0, 0.5], budget=1000.0)
-    # four variants a hypothesis, BATCH a batch: the third hypothesis's are the third batch
+    # five variants a hypothesis, BATCH a batch: the third hypothesis's first ones (10, 11)
+    # end the third batch
     assert summary.stopped == "held" and summary.run == 3 * BATCH
     assert len(asked) == 3 and all(len(b) == BATCH for b in asked)
     assert any(r.load_g >= 4.0 for r in records[2 * BATCH:]) and len(records) == 3 * BATCH
@@ -95,7 +125,7 @@ def test_the_search_stops_once_the_budget_is_spent_and_else_runs_every_variant(m
     assert summary.stopped == "budget" and len(asked) == int(np.ceil(10.0 / per_batch))
     assert summary.spent == pytest.approx(len(asked) * per_batch)
     _, summary, asked = _fake_search(monkeypatch, [0.5] * 2, budget=1000.0)
-    assert summary.stopped == "exhausted" and summary.run == 8 and summary.planned == 8
+    assert summary.stopped == "exhausted" and summary.run == 10 and summary.planned == 10
 
 
 @pytest.fixture(scope="module")
@@ -118,6 +148,11 @@ def test_the_search_runs_turned_variants_stored_and_resumed(short_torus, tmp_pat
     assert len(variants) == search["run"] and all(r.simulated for r in variants)
     for r in variants:
         assert r.problems() == [] and round(r.approach_deg) % 360 == int(r.key[8:11])
+    # the first batch has the best hypothesis rolled, then spread: its hand closes spread
+    # (within 0.2 rad after these 1 s grasps; the run's own hand stays at 0)
+    spread = [r for r in variants if r.preshape_spread is not None]
+    assert spread and all(abs(r.final_state["spread"] - np.pi / 2) < 0.2 for r in spread)
+    assert all(abs(r.final_state["spread"]) < 0.05 for r in variants if r.preshape_spread is None)
     doc = json.loads((tmp_path / "hypotheses.json").read_text())
     assert doc["search"] == search and len(doc["hypotheses"]) == len(result.records)
     again = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
@@ -181,3 +216,16 @@ def test_a_full_load_no_cage_test_confirms_starts_the_search_and_its_variants_ar
     assert set(tested[2:]) <= set(variants)
     again = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
     assert again.search == search and len(tested) == 2 + min(3, len(variants))  # none again
+
+
+def test_a_records_grasp_config_is_the_one_it_ran_with():
+    from drake_holegrasp.procedure1.finishes import record_config
+
+    grasp = Procedure1Config().grasp
+    plain = HypothesisRecord("L00S001", 0, 1, True, finish="controller")
+    assert record_config(plain, grasp) == grasp
+    spread = HypothesisRecord("L00S001A000P090", 0, 1, True, finish="straight")
+    config = record_config(spread, grasp)
+    assert config.controller.preshape_spread == pytest.approx(np.pi / 2)
+    assert config.controller.max_iterations == 0  # approach-and-close, as it ran
+    assert config.controller.preshape_fingers == 0.0

@@ -17,10 +17,10 @@ from dataclasses import asdict, dataclass, field, fields
 from .results import CageTest, Outcome, ProtocolResult
 
 #: A record's key: loop and segment ("---" for a loop the hand-size rule rejected), and for
-#: the grasp search's variants the approach angle in degrees and R for a rolled hand
-#: (grasping.hypotheses).
-KEY_PATTERN = re.compile(
-    r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)(?:A(?P<turned>\d{3})(?P<rolled>R)?)?")
+#: the grasp search's variants the approach angle in degrees, R for a rolled hand and P with
+#: the pre-shape spread in degrees for a hand spread otherwise (grasping.hypotheses).
+KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)"
+                         r"(?:A(?P<turned>\d{3})(?P<rolled>R)?(?:P(?P<spread>\d{3}))?)?")
 #: The kind and key of the one record that is not a caging hypothesis: the force-closure
 #: grip of an object with no linked grasp (procedure1.grip).
 FORCE_CLOSURE, FORCE_CLOSURE_KEY = "force-closure", "FC"
@@ -251,7 +251,19 @@ class HypothesisRecord:
     def rolled(self) -> bool:
         """A grasp-search variant with the hand rolled half a turn about its approach (its
         key ends in R)."""
-        return isinstance(self.key, str) and self.key.startswith("L") and self.key.endswith("R")
+        match = self._key_match()
+        return match is not None and match["rolled"] is not None
+
+    @property
+    def preshape_spread(self) -> float | None:
+        """A grasp-search variant's pre-shape spread (rad) when its hand starts spread
+        otherwise than the run's (its key ends in Pppp, ppp in degrees); None if not."""
+        match = self._key_match()
+        spread = None if match is None else match["spread"]
+        return None if spread is None else math.radians(int(spread))
+
+    def _key_match(self):
+        return KEY_PATTERN.fullmatch(self.key) if isinstance(self.key, str) else None
 
     @property
     def is_grip(self) -> bool:
@@ -290,7 +302,7 @@ class HypothesisRecord:
         negative durations, linking beyond :data:`MAX_LINKING`, an escape load below 0.
         Empty for every record Procedure 1 writes."""
         out = []
-        match = KEY_PATTERN.fullmatch(self.key) if isinstance(self.key, str) else None
+        match = self._key_match()
         if self.is_grip or self.key == FORCE_CLOSURE_KEY:
             if self.key != FORCE_CLOSURE_KEY or not self.is_grip:
                 out.append(f"a force-closure grip is keyed {FORCE_CLOSURE_KEY}, and only it")

@@ -184,15 +184,16 @@ def _search_lines(search: dict) -> list[str]:
     if not search["objects"]:
         return []
     after = search.get("after_confirmation", 0)
-    return [f"The grasp search (the hand rolled half a turn, and approaches turned in the "
-            f"segment's plane; {search['budget']:g} simulated s per object at most) ran on "
+    return [f"The grasp search (the hand rolled half a turn, spread to its widest pre-shape, "
+            f"and approaches turned in the segment's plane; {search['budget']:g} simulated s "
+            f"per object at most) ran on "
             f"{search['objects']} objects: {search['objects'] - after} none of whose planned "
             f"hypotheses held the full escape load (it found one that holds the full load on "
             f"{search['stopped_held']}), and {after} whose full-load grasps the confirmation "
             f"did not cage (their whole budget, then their best variants confirmed); "
             f"{search['run']} variants, {search['spent_s']:.0f} simulated s in all. Its "
-            "variants are hypotheses like the others (keys LxxSyyyAzzz, R when rolled), "
-            "counted in every figure here.", ""]
+            "variants are hypotheses like the others (keys LxxSyyyAzzz, R when rolled, Pppp "
+            "when spread ppp degrees), counted in every figure here.", ""]
 
 
 def _confirmation_lines(confirmation: dict) -> list[str]:

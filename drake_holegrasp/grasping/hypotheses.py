@@ -126,12 +126,19 @@ def hole_resolution(max_edge: float, spacing: float, num_points: int, *,
 
 
 def hypothesis_key(loop: int, segment: int, turned: float | None = None,
-                   rolled: bool = False) -> str:
+                   rolled: bool = False, *, spread: float | None = None) -> str:
     """The stable identifier of a hypothesis, used to resume runs: "LxxSyyy", or for a grasp
     search variant of a segment already tried "LxxSyyyAzzz" (``turned``: its approach angle
     in rad, zzz its degrees in [0, 360)), with "R" after it when the hand is rolled half a
-    turn about that approach."""
+    turn about that approach and "Pppp" when it starts spread otherwise than the run's
+    pre-shape (``spread``: the spread in rad, ppp its whole degrees)."""
     key = f"L{loop:02d}S{segment:03d}"
-    if turned is None and not rolled:
+    if turned is None and not rolled and spread is None:
         return key
-    return key + f"A{round(float(np.rad2deg(turned or 0.0))) % 360:03d}" + ("R" if rolled else "")
+    key += f"A{round(float(np.rad2deg(turned or 0.0))) % 360:03d}" + ("R" if rolled else "")
+    return key if spread is None else key + f"P{spread_degrees(spread):03d}"
+
+
+def spread_degrees(spread: float) -> int:
+    """A pre-shape spread (rad) in the whole degrees a key names it by."""
+    return round(float(np.rad2deg(spread)))

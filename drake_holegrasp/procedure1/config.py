@@ -131,11 +131,13 @@ class SearchSettings:
     """The grasp search: what Procedure 1 spends on an object none of whose hypotheses
     holds the escape test's full load (``procedure1.search``).
 
-    The hand's free choice the paper fixes by hand, the approach direction in the segment's
-    plane (-V1), is searched: the simulated hypotheses, best-ranked first, are tried again
-    from each other quarter of the circle (V1 turned a quarter turn either way, or reversed)
-    whose approach is not obstructed, a few at a time, until one holds the full load or the
-    budget is spent. Each is a hypothesis like any other (key LxxSyyyAzzz), ranked with them.
+    The hand's free choices the paper fixes by hand, its roll about the approach, its spread
+    and the approach direction in the segment's plane (-V1), are searched: the simulated
+    hypotheses, best-ranked first, are tried again rolled half a turn, spread to the hand's
+    widest pre-shape, and from each other quarter of the circle (V1 turned a quarter turn
+    either way, or reversed) whose approach is not obstructed, a few at a time, until one
+    holds the full load or the budget is spent. Each is a hypothesis like any other (key
+    LxxSyyyAzzz, R rolled, Pppp spread), ranked with them.
 
     Attributes:
         grasp_search: run the search.

@@ -11,14 +11,13 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ..config import straight_finish
 from ..errors import InputFileError
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord
 from ..objects.cache import array_digest, write_atomically
 from ..provenance import provenance
 from .config import Procedure1Config
-from .grip import grip_config
+from .finishes import record_config
 
 GRASPS_JSON, GRASPS_YAML = "grasps.json", "grasps.yaml"
 OBJECT_FRAME = ("the input file's frame after --units and --scale (m); the object rests at "
@@ -58,12 +57,7 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
 
     grasps = []
     for rank, r in enumerate(ranked([r for r in records if r.simulated]), 1):
-        if r.is_grip:
-            grasp_config = grip_config(config.grasp, np.deg2rad(r.grip["spread_deg"]))
-        elif r.finish == "straight":
-            grasp_config = straight_finish(config.grasp)
-        else:
-            grasp_config = config.grasp
+        grasp_config = record_config(r, config.grasp)
         exported = export_grasp(r, p_start=grasp_config.controller.initial_state(),
                                 hand=config.grasp.scene.hand)
         del exported["hand"]  # one hand for every grasp: said once, at the top

@@ -25,7 +25,8 @@ from .config import Procedure1Config
 log = logging.getLogger(__name__)
 
 #: One hypothesis to simulate: (loop, segment, approach angle in rad; 0 is the paper's); a
-#: grasp-search variant adds its key and whether it is rolled (procedure1.search).
+#: grasp-search variant adds its key, whether it is rolled and its pre-shape spread
+#: (procedure1.search).
 Task = tuple[int, int, float]
 
 

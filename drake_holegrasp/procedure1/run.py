@@ -25,7 +25,7 @@ import numpy as np
 import trimesh
 from tqdm import tqdm
 
-from ..config import check_table, straight_finish
+from ..config import check_table
 from ..errors import SettingError
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord, LoopRecord
@@ -36,6 +36,7 @@ from ..runs.folder import run_setup
 from ..runs.store import RunStore
 from .config import Procedure1Config
 from .export import write_grasps
+from .finishes import record_config
 from .grip import record_grip
 from .plan import Procedure1Plan, plan_procedure1, task_key
 from .steps import simulate_plan
@@ -261,8 +262,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
         path = out / f"best_{r.key}.html"
         rerun = grasp_object(points, mesh, r.loop, r.segment, loops=loops,
                           record_html=path, log_period=0.05,
-                          config=(straight_finish(config.grasp)
-                                  if r.finish == "straight" else config.grasp),
+                          config=record_config(r, config.grasp),
                           approach=float(np.deg2rad(r.approach_deg or 0.0)),
                           rolled=r.rolled)
         trace_plot(rerun.traces, path.with_suffix(".png"),

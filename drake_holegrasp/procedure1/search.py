@@ -3,29 +3,32 @@ full load (or, after the confirmation, none that the reference cage test cages),
 rolls and approach directions the paper does not try, spent against a budget.
 
 The paper approaches each segment from -V1 only, with the hand's roll about that approach
-chosen by the windings. Here the simulated hypotheses, best first by their score
-(:func:`~drake_holegrasp.evaluation.ranking.by_score`), are tried again: first from the same
-approach with the hand rolled half a turn (F3 on the segment's other side), then from each
-other quarter of the circle in the segment's plane (``grasping.planning.FALLBACK_APPROACHES``:
-V1 turned a quarter turn either way, or reversed; the paper's own where the first try was
-turned), each through the obstruction test. They run ``BATCH`` at a time; after each
-batch the search stops if a grasp holds the full load (when that is what it looks for) or
-the budget (simulated seconds, every finish tried and every escape load counted) is spent.
-Every variant is a hypothesis like the others (key ``LxxSyyyAzzz``, with ``R`` after it when
-rolled), stored at once, ranked with them; a resumed run walks the same batches and skips
-what is stored, so it stops where the first run did.
+chosen by the windings and its spread fixed. Here the simulated hypotheses, best first by
+their score (:func:`~drake_holegrasp.evaluation.ranking.by_score`), are tried again: first
+from the same approach with the hand rolled half a turn (F3 on the segment's other side),
+then from the same approach with the hand at its widest pre-shape spread (the Barrett's
+fingers 1 and 2 face each other, closing across a bar the spread-0 hand closes along), then
+from each other quarter of the circle in the segment's plane
+(``grasping.planning.FALLBACK_APPROACHES``: V1 turned a quarter turn either way, or reversed;
+the paper's own where the first try was turned), each through the obstruction test. They run
+``BATCH`` at a time; after each batch the search stops if a grasp holds the full load (when
+that is what it looks for) or the budget (simulated seconds, every finish tried and every
+escape load counted) is spent. Every variant is a hypothesis like the others (key
+``LxxSyyyAzzz``, with ``R`` after it when rolled and ``Pppp`` when spread ppp degrees), stored
+at once, ranked with them; a resumed run walks the same batches and skips what is stored,
+so it stops where the first run did.
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from ..evaluation.ranking import by_score
 from ..evaluation.records import HypothesisRecord
-from ..grasping.hypotheses import hypothesis_key
+from ..grasping.hypotheses import hypothesis_key, spread_degrees
 from ..grasping.planning import FALLBACK_APPROACHES
 
 log = logging.getLogger(__name__)
@@ -39,8 +42,12 @@ BATCH = 4
 #: spends its budget, and the confirmation tests its best variants).
 NO_FULL_LOAD, NO_CONFIRMED_CAGE = "no full load", "no confirmed cage"
 
-#: One variant to simulate: (loop, segment, approach in rad, its record's key, rolled).
-Variant = tuple[int, int, float, str, bool]
+#: One variant to plan: (loop, segment, approach in rad, rolled, pre-shape spread in rad or
+#: None for the run's).
+Candidate = tuple[int, int, float, bool, float | None]
+#: One variant to simulate: (loop, segment, approach in rad, its record's key, rolled,
+#: pre-shape spread in rad or None).
+Variant = tuple[int, int, float, str, bool, float | None]
 
 
 @dataclass
@@ -86,39 +93,58 @@ def needs_search(hypotheses: list[HypothesisRecord], config, *,
     return config.search.grasp_search and config.test.score and bool(simulated) and not found
 
 
-def candidate_pairs(hypotheses: list[HypothesisRecord]) -> list[tuple[int, int, float, bool]]:
-    """(loop, segment, approach, rolled) of every variant, in the search's order: the
-    hypotheses best-ranked first, each first from its own approach with the hand rolled half
-    a turn, then from the other quarters of its segment's plane (the paper's hand)."""
+def other_spread(config) -> float | None:
+    """The pre-shape spread (rad) the search tries besides the run's: the widest of the
+    hand's pre-shapes (``HandSpec.preshape_spreads``, the Barrett's 90 degrees: fingers 1 and
+    2 turned to face each other across the palm), in the whole degrees its key names; None
+    when the run already starts there."""
+    from ..hand.spec import hand_spec  # the hand's facts: no Drake at import
+
+    grasp = config.grasp
+    widest = np.deg2rad(spread_degrees(max(hand_spec(grasp.scene.hand).preshape_spreads)))
+    same = spread_degrees(widest) == spread_degrees(grasp.controller.preshape_spread)
+    return None if same else float(widest)
+
+
+def candidate_pairs(hypotheses: list[HypothesisRecord],
+                    spread: float | None = None) -> list[Candidate]:
+    """(loop, segment, approach, rolled, spread) of every variant, in the search's order:
+    the hypotheses best-ranked first, each first from its own approach with the hand rolled
+    half a turn, then (``spread`` given) from its own approach with the hand spread so, then
+    from the other quarters of its segment's plane (the run's hand; spread None)."""
     out = []
     for parent in by_score([r for r in hypotheses if r.simulated and not r.failed]):
         tried = round(parent.approach_deg or 0.0) % 360
-        out.append((parent.loop, parent.segment, float(np.deg2rad(tried)), True))
+        own = float(np.deg2rad(tried))
+        out.append((parent.loop, parent.segment, own, True, None))
+        if spread is not None:
+            out.append((parent.loop, parent.segment, own, False, spread))
         for approach in (*FALLBACK_APPROACHES, 0.0):
             if round(float(np.rad2deg(approach))) % 360 != tried:
-                out.append((parent.loop, parent.segment, float(approach), False))
+                out.append((parent.loop, parent.segment, float(approach), False, None))
     return out
 
 
 def plan_variants(points: np.ndarray, plan, config,
-                  pairs: list[tuple[int, int, float, bool]]) -> tuple[list[Variant], int]:
+                  pairs: list[Candidate]) -> tuple[list[Variant], int]:
     """The unobstructed variants of ``pairs`` (in order) and how many were obstructed, by the
-    obstruction test of ``plan`` (a Procedure1Plan: its loops and surface)."""
+    obstruction test of ``plan`` (a Procedure1Plan: its loops and surface), each with the
+    hand pre-shaped as it will start."""
     from ..hand.planning import plan_loop_approaches  # the hand's kinematics: Drake
 
-    planning = config.grasp.planning
+    planning, controller = config.grasp.planning, config.grasp.controller
     free: dict[tuple, bool] = {}
-    for loop in sorted({p[0] for p in pairs}):
-        mine = [p[1:] for p in pairs if p[0] == loop]
+    for loop, spread in sorted({(p[0], p[4]) for p in pairs}, key=lambda k: (k[0], k[1] or 0)):
+        mine = [p[1:4] for p in pairs if p[0] == loop and p[4] == spread]
+        params = controller if spread is None else replace(controller, preshape_spread=spread)
         plans = plan_loop_approaches(points, plan.loops, loop, plan.surface, pairs=mine,
                                      clearance=planning.clearance, standoff=planning.standoff,
-                                     footprint=planning.footprint,
-                                     params=config.grasp.controller,
+                                     footprint=planning.footprint, params=params,
                                      table=config.grasp.scene.table,
                                      hand=config.grasp.scene.hand)
-        free.update({(loop, *m): not p.obstructed for m, p in zip(mine, plans)})
-    variants = [(lp, s, a, hypothesis_key(lp, s, a, rolled), rolled)
-                for lp, s, a, rolled in pairs if free[(lp, s, a, rolled)]]
+        free.update({(loop, *m, spread): not p.obstructed for m, p in zip(mine, plans)})
+    variants = [(lp, s, a, hypothesis_key(lp, s, a, rolled, spread=spread), rolled, spread)
+                for lp, s, a, rolled, spread in pairs if free[(lp, s, a, rolled, spread)]]
     return variants, len(pairs) - len(variants)
 
 
@@ -137,7 +163,8 @@ def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], con
     settings, full = config.search, config.test.validation.escape_max_load
     summary = SearchSummary(settings.search_budget, why)
     variants, summary.obstructed = plan_variants(points, plan, config,
-                                                 candidate_pairs(hypotheses))
+                                                 candidate_pairs(hypotheses,
+                                                                 other_spread(config)))
     summary.planned = len(variants) + summary.obstructed
     records: list[HypothesisRecord] = []
     for start in range(0, len(variants), BATCH):

@@ -12,11 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from ..config import straight_finish
 from ..evaluation.ranking import hold_rank
 from ..evaluation.records import AlternativeFinish, EscapeLoad, HypothesisRecord
 from ..evaluation.results import ProtocolResult
 from ..hand.spec import hand_spec
+from .finishes import finish_config
 from .grip import (
     MAX_BLOCKED,
     SpreadSearch,
@@ -63,31 +63,31 @@ def init_worker(setup: WorkerSetup) -> None:
     remember_loops(setup.points, setup.loops)
 
 
-def _diagram(finish: str):
+def _diagram(finish: str, spread: float | None = None):
     """The worker's grasp diagram of this object for a finish ("controller": the run's
-    config, "straight": its approach-and-close), built once and reused."""
+    config, "straight": its approach-and-close) and a pre-shape spread (None: the run's),
+    built once and reused."""
     from ..diagrams.grasp_diagram import build_grasp_diagram
 
     w = _WORKER
-    key = f"diagram_{finish}"
+    key = f"diagram_{finish}_{spread}"
     if key not in w:
-        grasp = w["config"].grasp
         w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=w["loops"],
-                                     config=grasp if finish == "controller"
-                                     else straight_finish(grasp))
+                                     config=finish_config(w["config"].grasp, finish, spread))
     return w[key]
 
 
 def _grasp(task: tuple, finish: str) -> tuple:
     """(GraspResult, its record) of one finish of a task (loop, segment, approach[, key,
-    rolled]); the record holds its escape load when the run scores grasps."""
+    rolled[, spread]]); the record holds its escape load when the run scores grasps."""
     from ..diagrams.grasp_run import run_grasp
 
     w = _WORKER
     loop, segment, approach = task[:3]
     key = task_key(task)
     rolled = bool(task[4]) if len(task) > 4 else False
-    result = run_grasp(_diagram(finish), loop, segment, approach=approach, rolled=rolled)
+    spread = task[5] if len(task) > 5 else None
+    result = run_grasp(_diagram(finish, spread), loop, segment, approach=approach, rolled=rolled)
     record = HypothesisRecord.of_grasp(result, key=key, finish=finish)
     if w["config"].test.score:
         record.escape_load = _escape_load(result, loop)
@@ -96,8 +96,8 @@ def _grasp(task: tuple, finish: str) -> tuple:
 
 def run_hypothesis(task: tuple) -> HypothesisRecord:
     """Run one (loop, segment, approach) hypothesis on this worker's object (a grasp-search
-    variant has its key and whether it is rolled as a fourth and fifth element); returns
-    its record."""
+    variant has its key, whether it is rolled and its pre-shape spread or None as a fourth,
+    fifth and sixth element); returns its record."""
     loop = task[0]
     w = _WORKER
     cfg = w["config"]
