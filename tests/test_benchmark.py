@@ -142,3 +142,23 @@ def test_the_time_to_the_first_holding_grasp_sums_the_run_costs_in_order():
     assert first == {"sim_s": pytest.approx(3.5 + 5.75 + 3.5),
                      "wall_s": pytest.approx(0.4 + 1.0 + 1.95 + 1.0), "hypotheses": 3}
     assert first_hold(records[:2], plan_time=0.4) is None
+
+
+def test_grips_count_for_the_friction_protocols_where_no_caging_grasp_holds():
+    from drake_holegrasp.experiments.caging_figures import grip_figures
+
+    def grip(dex, pick):
+        return {"simulated": True, "sim_s": 30.0, "held": {"dexgraspbench": dex, "pick": pick}}
+
+    rows = [{"dexgraspbench": {"solved": True}, "pick": {"solved": False}},  # caging grasp
+            {"dexgraspbench": {"solved": False}, "pick": {"solved": False},
+             "grip": grip(True, True)},
+            {"grip": grip(False, True)},  # nothing simulated but the grip
+            {"grip": grip(True, False)}]
+    out = grip_figures(rows, 5)
+    assert out["objects"] == 3 and out["median_sim_s"] == 30.0
+    assert out["dexgraspbench_held"] == 2 and out["dexgraspbench_solved_with_grips"] == 3
+    assert out["pick_held"] == 2 and out["pick_solved_with_grips"] == 2
+    assert out["pick_solved_with_grips_share"]["n"] == 5
+    without_pick = grip_figures([{k: v for k, v in r.items() if k != "pick"} for r in rows], 5)
+    assert "pick_held" not in without_pick and without_pick["dexgraspbench_held"] == 2

@@ -70,17 +70,20 @@ def pooled(rows: list[dict]) -> dict:
 
 def grip_figures(done: list[dict], n_obj: int) -> dict:
     """The force-closure grips of the objects with no linked grasp: how many, how many hold
-    DexGraspBench's test, and DexGraspBench's solved share with them counted where no caging
-    grasp was (they never count for the cage test)."""
+    DexGraspBench's test (and the pick test, where it ran), and those protocols' solved
+    shares with them counted where no caging grasp was (they never count for the cage
+    test)."""
     grips = [r["grip"] for r in done if r.get("grip")]
-    held = sum(1 for g in grips if g["held"].get("dexgraspbench"))
-    solved = sum(1 for r in done if r.get("dexgraspbench", {}).get("solved")
-                 or (r.get("grip") or {}).get("held", {}).get("dexgraspbench"))
-    return {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
-            "dexgraspbench_held": held,
-            "dexgraspbench_solved_with_grips": solved,
-            "dexgraspbench_solved_with_grips_share": _share(solved, n_obj),
-            "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None}
+    out = {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
+           "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None}
+    ran_pick = any("pick" in r for r in done)
+    for protocol in ("dexgraspbench",) + (("pick",) if ran_pick else ()):
+        held = sum(1 for g in grips if g["held"].get(protocol))
+        solved = sum(1 for r in done if r.get(protocol, {}).get("solved")
+                     or (r.get("grip") or {}).get("held", {}).get(protocol))
+        out.update({f"{protocol}_held": held, f"{protocol}_solved_with_grips": solved,
+                    f"{protocol}_solved_with_grips_share": _share(solved, n_obj)})
+    return out
 
 
 def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:

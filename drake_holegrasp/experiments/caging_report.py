@@ -218,8 +218,11 @@ def _grip_lines(grip: dict) -> list[str]:
             f"objects, {grip['simulated']} with a grip (median "
             f"{grip['median_sim_s']:.1f} simulated s of search); it holds DexGraspBench's "
             f"test on {grip['dexgraspbench_held']}. DexGraspBench solved with them: "
-            f"{_pct(grip['dexgraspbench_solved_with_grips_share'])} (the cage column "
-            "above never counts them).", ""]
+            f"{_pct(grip['dexgraspbench_solved_with_grips_share'])}"
+            + ("" if "pick_held" not in grip else
+               f"; it is picked from the table on {grip['pick_held']}, picked with them: "
+               f"{_pct(grip['pick_solved_with_grips_share'])}")
+            + " (the cage column above never counts them).", ""]
 
 
 def _first_hold_lines(first: dict) -> list[str]:
