@@ -4,7 +4,7 @@
 # Runs resume: an interrupted regeneration picks up where it stopped, and a folder run with
 # other settings (or another loop set) is refused. FRESH=1 deletes the run databases and logs
 # first, for a change of code that the settings do not show. ONLY="a b" runs only the named
-# steps (ablation five real fallback cups view chair baselines benchmark shadow).
+# steps (ablation five real fallback cups view chair baselines benchmark table shadow).
 set -euo pipefail
 if [ "${FRESH:-0}" = 1 ]; then
   find results \( -name hypotheses.jsonl -o -name 'run.sqlite*' -o -name run.lock \) -delete
@@ -20,5 +20,6 @@ step view && $HG experiment partial-view --out results/partial_view --cage
 step chair && $HG hypotheses chair --scale 1.6 --points 2100 --noise 0.003 --out results/chair_adult
 step baselines && $HG experiment baselines --out results/baselines --cage --max-hypotheses 10
 step benchmark && $HG experiment benchmark --out results/benchmark
+step table && $HG experiment benchmark --out results/benchmark_table --table
 step shadow && $HG experiment benchmark --out results/benchmark_shadow --hand shadow
 python3 results/headline.py --write
