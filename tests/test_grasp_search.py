@@ -5,6 +5,7 @@ a batch at a time, until one holds or the budget is spent."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -75,13 +76,10 @@ def test_candidates_follow_the_ranking_rolled_first_then_spread_then_the_other_q
 
 
 def test_the_spread_variant_is_the_hands_widest_preshape_unless_the_run_starts_there():
+    from drake_holegrasp.config import with_hand
     from drake_holegrasp.procedure1.search import other_spread
 
     assert other_spread(Procedure1Config()) == pytest.approx(np.pi / 2)
-    from dataclasses import replace
-
-    from drake_holegrasp.config import with_hand
-
     base = Procedure1Config()
     shadow = replace(base, grasp=with_hand(base.grasp, "shadow"))
     assert np.rad2deg(other_spread(shadow)) == pytest.approx(20.0)

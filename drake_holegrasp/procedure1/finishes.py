@@ -13,8 +13,8 @@ from ..config import GraspConfig, straight_finish
 from ..evaluation.records import HypothesisRecord
 from .grip import grip_config
 
-#: The finishes a hypothesis can have: the paper's controller, or approach-and-close.
-CONTROLLER, STRAIGHT = "controller", "straight"
+#: The paper's controller finish (the other, "straight", is approach-and-close).
+CONTROLLER = "controller"
 
 
 def finish_config(grasp: GraspConfig, finish: str, spread: float | None = None) -> GraspConfig:

@@ -22,7 +22,7 @@ so it stops where the first run did.
 from __future__ import annotations
 
 import logging
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from ..evaluation.ranking import by_score
 from ..evaluation.records import HypothesisRecord
 from ..grasping.hypotheses import hypothesis_key, spread_degrees
 from ..grasping.planning import FALLBACK_APPROACHES
+from .finishes import CONTROLLER, finish_config
 
 log = logging.getLogger(__name__)
 
@@ -101,9 +102,10 @@ def other_spread(config) -> float | None:
     from ..hand.spec import hand_spec  # the hand's facts: no Drake at import
 
     grasp = config.grasp
-    widest = np.deg2rad(spread_degrees(max(hand_spec(grasp.scene.hand).preshape_spreads)))
-    same = spread_degrees(widest) == spread_degrees(grasp.controller.preshape_spread)
-    return None if same else float(widest)
+    widest = spread_degrees(max(hand_spec(grasp.scene.hand).preshape_spreads))
+    if widest == spread_degrees(grasp.controller.preshape_spread):
+        return None
+    return float(np.deg2rad(widest))
 
 
 def candidate_pairs(hypotheses: list[HypothesisRecord],
@@ -132,11 +134,11 @@ def plan_variants(points: np.ndarray, plan, config,
     hand pre-shaped as it will start."""
     from ..hand.planning import plan_loop_approaches  # the hand's kinematics: Drake
 
-    planning, controller = config.grasp.planning, config.grasp.controller
+    planning = config.grasp.planning
     free: dict[tuple, bool] = {}
-    for loop, spread in sorted({(p[0], p[4]) for p in pairs}, key=lambda k: (k[0], k[1] or 0)):
+    for loop, spread in dict.fromkeys((p[0], p[4]) for p in pairs):
         mine = [p[1:4] for p in pairs if p[0] == loop and p[4] == spread]
-        params = controller if spread is None else replace(controller, preshape_spread=spread)
+        params = finish_config(config.grasp, CONTROLLER, spread).controller
         plans = plan_loop_approaches(points, plan.loops, loop, plan.surface, pairs=mine,
                                      clearance=planning.clearance, standoff=planning.standoff,
                                      footprint=planning.footprint, params=params,
