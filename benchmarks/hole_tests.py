@@ -9,13 +9,16 @@ this script, keyed by each mesh's digest, and recomputed for a mesh that changed
 
 Each cloud (``--points``, ``--noise``, ``--seeds`` seeds) gets its exact H1 at every candidate
 scale (the paper's 4 cm; ``c`` x the median nearest-neighbour spacing, capped at 4 cm or not;
-``c`` x the median distance to the k-th neighbour: ``knn6x2.5`` is the default), and each candidate
+``c`` x the median distance to the k-th neighbour: ``knn6x2.5`` is the default; ``local6x2.5``, that
+rule at each edge's own density), and each candidate
 test labels its classes: ``raw`` (every class), ``persistence>=R`` (death / birth), and
 ``disc>=K`` (the empty-disc test of topology/holes.py at K x the local spacing, with its
 capped-disc test; ``open-disc>=K`` without it). A loop is
 counted as a finger-sized hole when the test keeps it and its empty disc is at least the
 finger's radius (``graspable``, as Procedure 1 decides). A case is right when that count
-equals the oracle's finger-sized holes, and "lost" when it is smaller.
+equals the oracle's finger-sized holes, and "lost" when it is smaller; "lost unflagged" when
+the resolution block (the narrowest hole the scale shows is no wider than the finger) did not
+warn that a finger's hole may be filled.
 
     python benchmarks/hole_tests.py                      # every candidate, 2100 points, 0.3 cm
     python benchmarks/hole_tests.py --points 1000 --scales spacing6 --tests disc>=3.5
@@ -61,7 +64,9 @@ SCALES = {"paper4cm": None, "spacing4": (4.0, PAPER_MAX_EDGE), "spacing5": (5.0,
           # factor x the median distance to the k-th neighbour (k, factor)
           "knn6x2.5": ("knn", 6, 2.5), "knn6x3": ("knn", 6, 3.0), "knn6x4": ("knn", 6, 4.0),
           "knn10x2.5": ("knn", 10, 2.5),
-          "knn10x3": ("knn", 10, 3.0)}
+          "knn10x3": ("knn", 10, 3.0),
+          # the same rule at each edge's own density (topology.scale.local_filtration)
+          "local6x2.5": ("local",)}
 TESTS = ("raw", "persistence>=1.3", "persistence>=1.6", "disc>=3", "disc>=3.5", "disc>=4",
          "open-disc>=3.5")
 
@@ -145,6 +150,8 @@ def _run_case(args):
             rule = SCALES[scale]
             if rule is None:
                 max_edge = PAPER_MAX_EDGE
+            elif rule[0] == "local":
+                max_edge = "local"
             elif rule[0] == "knn":
                 max_edge = rule[2] * neighbour_distance(pts, rule[1])
             else:
@@ -159,6 +166,8 @@ def _run_case(args):
                              for k, lp in zip(keep, result.loops))
                 rows.append({"case": label, "seed": seed, "scale": scale, "test": test,
                              "points": len(pts),
+                             # the resolution block's warning: a finger's hole may be filled
+                             "flagged": bool(result.smallest_hole > FINGER_THICKNESS),
                              "holes": holes, "finger": finger, "classes": len(result.loops),
                              "seconds": seconds, "hole_seconds": result.timings["loops.holes"]})
     return rows
@@ -208,19 +217,21 @@ def main() -> None:
     clouds = len(all_cases) * args.seeds
     print(f"\n{clouds} clouds ({args.points} points, noise {args.noise} m, {args.seeds} seeds); "
           "share whose finger-sized loops equal the oracle's finger-sized holes (lost: fewer):")
-    print("candidate | all | stand-ins | third-party | benchmark set | lost | median s")
+    print("candidate | all | stand-ins | third-party | benchmark set | lost | lost unflagged "
+          "| median s")
     best = None
     for scale in scales:
         for test in tests:
             sel = [r for r in rows if r["scale"] == scale and r["test"] == test]
             right = [r["finger"] == oracle[r["case"]]["finger_holes"] for r in sel]
-            lost = sum(r["finger"] < oracle[r["case"]]["finger_holes"] for r in sel)
+            lost = [r["finger"] < oracle[r["case"]]["finger_holes"] for r in sel]
+            unflagged = sum(x and not r["flagged"] for x, r in zip(lost, sel))
             by = {g: [ok for r, ok in zip(sel, right) if groups[r["case"]] == g]
                   for g in ("stand-in", "third-party", "benchmark set")}
             share = 100 * np.mean(right)
             cells = " | ".join(f"{100 * np.mean(v):.0f} %" if v else "-" for v in by.values())
             print(f"{scale}:{test} | {sum(right)}/{len(sel)} = {share:.1f} % | {cells} | "
-                  f"{lost} | {np.median([r['seconds'] for r in sel]):.3f}")
+                  f"{sum(lost)} | {unflagged} | {np.median([r['seconds'] for r in sel]):.3f}")
             if best is None or share > best[0]:
                 best = (share, f"{scale}:{test}")
     sel = [r for r in rows if f"{r['scale']}:{r['test']}" == best[1]]
@@ -228,7 +239,8 @@ def main() -> None:
     print(f"\nbest {best[1]}: wrong on {len(wrong)} clouds:")
     for r in wrong:
         print(f"  {r['case']} seed {r['seed']}: {r['finger']} finger-sized loops, oracle "
-              f"{oracle[r['case']]['finger_holes']} (classes {r['classes']})")
+              f"{oracle[r['case']]['finger_holes']} (classes {r['classes']})"
+              + ("; the resolution block flags it" if r["flagged"] else ""))
     counts = np.array([r["points"] for r in sel])
     print(f"points per cloud: median {np.median(counts):.0f} (min {counts.min()}, max "
           f"{counts.max()})")

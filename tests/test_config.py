@@ -279,7 +279,7 @@ def test_the_experiments_scenarios_build_the_methods_and_rows_they_name():
     ("validation: {escape_radius: -1}\n", "escape_radius must be a finite number > 0"),
     ('cage: "no"\n', "cage must be true or false, got 'no'"),
     ("footprint: [0.1, 0.1, 0.1]\n", "footprint must be two half-widths"),
-    ("max_edge: wide\n", "max_edge must be a length (m) or one of spacing, auto"),
+    ("max_edge: wide\n", "max_edge must be a length (m) or one of spacing, local, auto"),
     ("contact_model: soft\n", "contact_model must be one of"),
     ("sampling: {seed: 1.5}\n", "seed must be a whole number >= 0"),
     ("max_time: 5\nmax_time: 6\n", "max_time set twice in one mapping"),

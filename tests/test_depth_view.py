@@ -48,3 +48,33 @@ def test_full_resolution_cloud_keeps_every_finite_pixel():
     assert len(large) == partial_view(mesh, camera, sigma=0.0).raw_points
     d = np.abs(trimesh.proximity.signed_distance(mesh, large[::20]))
     assert np.percentile(d, 95) < 0.004
+
+
+def test_a_slanted_view_keeps_the_handle_at_the_cameras_local_scale():
+    """From above and beside the handle (azimuth 120, elevation 60 deg) the view is sparse
+    where the handle is: the cloud-wide spacing rule tears it, the camera's local scale
+    (each edge at its own density) finds the handle's loop, at every noise seed."""
+    mesh = make_object("cup")
+    camera = view_pose(mesh.bounds.mean(axis=0), 0.7, 120, 60)
+    found = {scale: sum(handle_loop(partial_view(mesh, camera, seed=seed,
+                                                 max_edge=scale).loops) is not None
+                        for seed in range(3))
+             for scale in ("local", "spacing")}
+    assert found == {"local": 3, "spacing": 0}, found
+
+
+def test_sweep_figures_count_views_seeds_and_other_loops():
+    from drake_holegrasp.experiments.partial_view import sweep_figures
+
+    sweep = [{"max_edge": scale, "azimuth": az, "elevation": 0.0, "seed": seed,
+              "loops": loops, "handle_found": found}
+             for scale, az, seed, loops, found in [
+                 ("local", 0, 0, 2, True), ("local", 0, 1, 1, False),
+                 ("local", 30, 0, 0, False), ("local", 30, 1, 1, True),
+                 (0.04, 0, 0, 1, True), (0.04, 0, 1, 3, True),
+                 (0.04, 30, 0, 0, False), (0.04, 30, 1, 0, False)]]
+    rows = {r["max_edge"]: r for r in sweep_figures(sweep)}
+    assert rows["local"] == {"max_edge": "local", "views": 2, "views_found": 1, "pairs": 4,
+                             "pairs_found": 2, "other_loops": 2}
+    assert rows[0.04] == {"max_edge": 0.04, "views": 2, "views_found": 1, "pairs": 4,
+                          "pairs_found": 2, "other_loops": 2}

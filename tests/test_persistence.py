@@ -19,7 +19,7 @@ def test_barcode_matches_gudhi():
     dt = delaunay_complex(pts)
     st = gudhi.SimplexTree()
     st.insert_batch(np.arange(len(pts))[None], np.zeros(len(pts)))
-    st.insert_batch(dt.edges.T, dt.edge_length)
+    st.insert_batch(dt.edges.T, dt.edge_value)
     st.insert_batch(dt.triangles.T, dt.triangle_value)
     st.insert_batch(dt.tetrahedra.T, dt.tet_value)
     st.compute_persistence()

@@ -31,7 +31,8 @@ SAMPLING = SamplingParams()
 
 
 def resolve_max_edge_arg(points, max_edge) -> float:
-    """A number; 'spacing' (2.5 x the median distance to the 6th nearest neighbour); or 'auto':
+    """A number; 'spacing' (2.5 x the median distance to the 6th nearest neighbour); 'local'
+    (kept named: the complex is cut at each edge's own density); or 'auto':
     chosen from the persistence of H1 (the bars that live at least 3 times as long as they took to
     form; see topology.persistence.choose_max_edge)."""
     if max_edge == "spacing":
@@ -62,7 +63,8 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
                    "the paper's); 'spacing' (default): 2.5 x the median distance to the 6th "
                    "nearest neighbour, "
                    "so the scale follows the sampling and holes a finger passes stay open; "
-                   "'auto': chosen from the persistence of H1")
+                   "'local': the same rule at each edge's own density (for a depth view or "
+                   "scan, denser near the sensor); 'auto': chosen from the persistence of H1")
     p.add_argument("--points", type=positive_int, default=SAMPLING.points, metavar="N",
                    help="points sampled from a mesh or built-in object (default: as many as "
                    "show every hole a finger passes at the cloud's own scale, from 2100 up to "

@@ -142,7 +142,7 @@ def writable_dir(text: str) -> Path:
 
 
 def max_edge_value(text: str):
-    """An argparse type: ``--max-edge``'s length (m) or a named scale (spacing, auto)."""
+    """An argparse type: ``--max-edge``'s length (m) or a named scale (spacing, local, auto)."""
     if text in MAX_EDGE_MODES:
         return text
     return number(text)

@@ -6,6 +6,11 @@
 
 The paper used a real RGB-D view of a mug; the same pipeline here runs on a
 rendered depth image, so views can be swept to see when the hole is lost.
+
+A camera's cloud is denser where the surface is near and faces it, sparser where it is far
+or seen at a slant, so its loops are found at the "local" scale (each edge cut at its own
+density, ``topology.scale.local_filtration``) rather than at one length for the cloud:
+``experiments.partial_view`` measures both over a sweep of views.
 """
 
 from __future__ import annotations
@@ -31,9 +36,11 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from ..objects.in_plant import add_mesh_object
 from ..systems import LoopExtractor, LoopSet, cloud_points, to_point_cloud
-from ..topology import DEFAULT_MAX_EDGE, LoopSettings
+from ..topology import LoopSettings
 
 RENDERER = "holegrasp_vtk"
+#: The scale of a camera cloud's complex (see the module notes).
+CAMERA_MAX_EDGE = "local"
 
 
 def camera_pose_looking_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
@@ -165,7 +172,7 @@ def partial_view(
     fov_y: float = np.deg2rad(45),
     sigma: float = 0.003,
     max_points: int = 3000,
-    max_edge: float = DEFAULT_MAX_EDGE,
+    max_edge: float | str = CAMERA_MAX_EDGE,
     seed: int = 0,
 ) -> ViewResult:
     """Render one depth view of ``mesh`` and extract the loops of its cloud, in one diagram.
@@ -175,6 +182,8 @@ def partial_view(
         camera: X_WC, e.g. from :func:`view_pose`.
         width, height, fov_y: the depth camera.
         sigma: sensor noise (m); max_points: cloud size cap (the paper's view has 3213).
+        max_edge: the loops' scale (a length in m or a named scale; see the module notes).
+        seed: the noise's seed.
     """
     builder, to_cloud, noise, extractor = _view_diagram(
         mesh, camera, width, height, fov_y, sigma, max_points, seed, max_edge)

@@ -181,6 +181,8 @@ def _settings(points: int, noise: float, seed: int, config: Procedure1Config,
     scale = (f"{loops.max_edge} m" if not isinstance(loops.max_edge, str) else
              "2.5 x the median distance to the 6th nearest neighbour"
              if loops.max_edge == "spacing"
+             else "2.5 x each edge's own distance to the 6th nearest neighbour"
+             if loops.max_edge == "local"
              else "chosen from H1 persistence")
     return (f"{points} points, Gaussian noise sigma {noise} m, seed {seed}; max edge "
             f"{scale}, {voids}{persistence}; obstruction clearance "

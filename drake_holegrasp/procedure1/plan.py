@@ -94,7 +94,7 @@ def plan_procedure1(points: np.ndarray, config: Procedure1Config,
     surface = delaunay_surface(points, loops.max_edge)
     records, every_task, notes = _plan_hypotheses(points, loops, verdicts, config, surface)
     tasks = _evenly(every_task, config.run.max_hypotheses)
-    resolution = hole_resolution(loops.max_edge, median_spacing(port_points(points)),
+    resolution = hole_resolution(loops.edge_cut, median_spacing(port_points(points)),
                                  len(points), finger_thickness=planning.finger_thickness)
     log.info("%s: %d loops, %d accepted hypotheses, %d rejected", label, len(loops.loops),
              len(tasks), len(records))

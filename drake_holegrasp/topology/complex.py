@@ -138,16 +138,19 @@ class SimplicialComplex:
 
 @dataclass(frozen=True)
 class DelaunayData:
-    """The full (unfiltered) Delaunay complex, kept for persistence queries.
+    """The full (unfiltered) Delaunay complex and its filtration, kept for persistence queries.
 
     Attributes:
-        edges: (E, 2) all Delaunay edges; edge_length: (E,) their lengths.
+        edges: (E, 2) all Delaunay edges; edge_value: (E,) their filtration values (m): their
+            lengths, or under a local scale their lengths relative to the local sampling
+            density (``topology.scale.local_filtration``).
         triangles: (F, 3); triangle_edges: (F, 3) edge indices;
-        triangle_value: (F,) filtration value (longest edge) of each triangle.
+        triangle_value: (F,) filtration value (largest edge value) of each triangle;
+        tet_value: (T,) the same of each tetrahedron.
     """
 
     edges: np.ndarray
-    edge_length: np.ndarray
+    edge_value: np.ndarray
     triangles: np.ndarray
     triangle_edges: np.ndarray
     triangle_value: np.ndarray
@@ -229,7 +232,7 @@ def delaunay_complex(points: np.ndarray) -> DelaunayData:
     tet_value = edge_length[tet_edge_idx].max(axis=1)
     return DelaunayData(
         edges=edges,
-        edge_length=edge_length,
+        edge_value=edge_length,
         triangles=triangles,
         triangle_edges=tri_edges,
         triangle_value=tri_value,
@@ -321,7 +324,7 @@ def subcomplex_at(points: np.ndarray, dt: DelaunayData, max_edge: float,
                   fill_voids: bool = False) -> SimplicialComplex:
     """The sublevel set of the Delaunay edge-length filtration at ``max_edge``,
     optionally with its enclosed voids filled (see ``topology.scale.filtered_delaunay``)."""
-    kept_edge = dt.edge_length <= max_edge
+    kept_edge = dt.edge_value <= max_edge
     kept_tri = dt.triangle_value <= max_edge
     kept_tet = dt.tet_value <= max_edge
     betti_raw, voids = None, 0

@@ -275,7 +275,7 @@ def loop_deaths(
     all_keys = dt.edges[:, 0] * nv + dt.edges[:, 1]
     old_index = np.searchsorted(old_keys, all_keys)
     old_index = np.minimum(old_index, max(len(old_keys) - 1, 0))
-    is_old = dt.edge_length <= max_edge
+    is_old = dt.edge_value <= max_edge
     coord = [0] * len(dt.edges)
     tris = np.flatnonzero(dt.triangle_value > max_edge)
     # Only the old edges of the triangles still to come need their class as an int.
@@ -284,7 +284,7 @@ def loop_deaths(
     for e, c in zip(touched.tolist(), words_to_ints(ann[old_index[touched]])):
         coord[e] = c
     new_edges = np.flatnonzero(~is_old)
-    new_edges = new_edges[np.argsort(dt.edge_length[new_edges], kind="stable")]
+    new_edges = new_edges[np.argsort(dt.edge_value[new_edges], kind="stable")]
     for k, e in enumerate(new_edges.tolist()):
         coord[e] = 1 << (g + k)
     tris = tris[np.argsort(dt.triangle_value[tris], kind="stable")]

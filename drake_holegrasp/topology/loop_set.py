@@ -22,8 +22,11 @@ class LoopSet:
         loops: exact loops (shortest first).
         refined: (k_i, 3) each loop resampled to at most ``settings.max_segment``.
         betti: Betti numbers of the complex.
-        settings: the settings used, ``max_edge`` the length a named scale resolved to.
+        settings: the settings used, ``max_edge`` the length a named scale resolved to (the
+            "local" scale stays named: its complex has no one length).
         num_points: finite points the loops were computed from.
+        edge_cut: the complex's edge cut-off (m; under the "local" scale, at the cloud's
+            median density).
     """
 
     loops: list[Loop] = field(default_factory=list)
@@ -31,10 +34,11 @@ class LoopSet:
     betti: tuple[int, int, int] = (0, 0, 0)
     settings: LoopSettings = field(default_factory=LoopSettings)
     num_points: int = 0
+    edge_cut: float = float("nan")
 
     @property
     def max_edge(self) -> float | str:
-        """The complex's edge cut-off (m) these loops were computed with."""
+        """The scale to rebuild these loops' complex with: its cut-off (m), or "local"."""
         return self.settings.max_edge
 
     def loop_points(self, loop: int, refined: bool = False) -> np.ndarray:
@@ -61,5 +65,6 @@ def compute_loop_set(points: np.ndarray, settings: LoopSettings | None = None) -
     pts = port_points(points)
     r = compute_loops(pts, **settings.options())
     # the length the scale resolved to, so every later complex of this cloud matches
-    return LoopSet(r.loops, r.refined, r.complex.betti,
-                   replace(settings, max_edge=r.complex.max_edge), len(pts))
+    scale = "local" if settings.max_edge == "local" else r.complex.max_edge
+    return LoopSet(r.loops, r.refined, r.complex.betti, replace(settings, max_edge=scale),
+                   len(pts), r.complex.max_edge)

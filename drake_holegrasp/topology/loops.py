@@ -53,6 +53,8 @@ class LoopResult:
         spacing: the cloud's median nearest-neighbour spacing (m).
         neighbour_distance: its median distance to the 6th nearest neighbour (m), which the
             default scale is a multiple of.
+        local: the complex was cut at each edge's own density (the "local" scale);
+            ``complex.max_edge`` is then the cut at the median density.
     """
 
     complex: SimplicialComplex
@@ -67,6 +69,7 @@ class LoopResult:
     tears: int = 0
     spacing: float = float("nan")
     neighbour_distance: float = float("nan")
+    local: bool = False
 
     @property
     def smallest_hole(self) -> float:
@@ -95,6 +98,11 @@ class LoopResult:
     def scale_note(self) -> str:
         """The scale the complex was built at, and what it cannot show."""
         factor = self.complex.max_edge / self.neighbour_distance
+        if self.local:
+            return (f"local scale: each edge cut at {factor:.1f} x its sparser end's distance to "
+                    f"its {SPACING_NEIGHBOUR}th neighbour ({self.complex.max_edge:.4f} m at the "
+                    f"median density): holes narrower than {self.smallest_hole:.3f} m across are "
+                    "filled there, wider ones where the cloud is sparser")
         return (f"max edge {self.complex.max_edge:.4f} m ({factor:.1f} x the median distance "
                 f"{self.neighbour_distance:.4f} m to the {SPACING_NEIGHBOUR}th neighbour): holes "
                 f"narrower than {self.smallest_hole:.3f} m across are filled")
@@ -103,6 +111,7 @@ class LoopResult:
         return {
             "num_points": int(len(self.complex.points)),
             "max_edge": float(self.complex.max_edge),
+            "local_scale": bool(self.local),
             "spacing": float(self.spacing),
             "neighbour_distance": float(self.neighbour_distance),
             "smallest_hole": float(self.smallest_hole),
@@ -160,7 +169,8 @@ class LoopSettings:
     Attributes:
         max_edge: the filtered Delaunay complex keeps edges up to this long (m), or a named
             scale resolved per cloud: "spacing" (the default, 2.5 x the median 6th-neighbour
-            distance) or "auto" (from persistence).
+            distance), "local" (that rule at each edge's own density, for clouds whose density
+            varies: a depth view, a scan) or "auto" (from persistence).
         max_segment: segment length of the refined loops (m).
         fill_voids: loops of the solid (enclosed voids filled); False: the raw complex.
         min_persistence: drop loops whose death / birth ratio is below this (None: keep);
@@ -214,7 +224,8 @@ def compute_loops(
         points: (N, 3) point cloud (m).
         max_edge: the complex's edge threshold (m), or "spacing" (the default:
             ``topology.scale.SPACING_FACTOR`` times the median distance to the 6th nearest
-            neighbour) or "auto" (from persistence); see topology.scale.resolve_max_edge.
+            neighbour), "local" (that rule at each edge's own density) or "auto" (from
+            persistence); see topology.scale.resolve_max_edge.
         max_segment: segment length of the refined loops (m).
         compute_persistence: also compute each loop's death in the filtration.
         fill_voids: fill the voids the complex encloses first, so the loops are those
@@ -264,4 +275,4 @@ def compute_loops(
                **{f"loops.{k}": v for k, v in basis.timings.items()}}
     return LoopResult(cx, loops, refined, max_segment, timings, min_persistence,
                       len(basis.loops) - kept, holes, hole_ratio, kept - len(loops), spacing,
-                      sixth)
+                      sixth, max_edge == "local")

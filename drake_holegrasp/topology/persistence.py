@@ -35,13 +35,13 @@ def h1_barcode(dt: DelaunayData) -> np.ndarray:
 
     The full Delaunay complex is contractible, so every bar dies.
     """
-    order = np.lexsort((np.arange(len(dt.edges)), dt.edge_length))
+    order = np.lexsort((np.arange(len(dt.edges)), dt.edge_value))
     rank = np.empty(len(order), dtype=np.int64)
     rank[order] = np.arange(len(order))
     tri_ranks = rank[dt.triangle_edges]
     tri_order = np.lexsort((tri_ranks.max(axis=1), dt.triangle_value))
     basis = XorBasis()
-    sorted_len = dt.edge_length[order]
+    sorted_len = dt.edge_value[order]
     bars = []
     for t in tri_order.tolist():
         r0, r1, r2 = tri_ranks[t].tolist()
