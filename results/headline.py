@@ -22,6 +22,7 @@ START, END = "<!-- headline:start -->", "<!-- headline:end -->"
 SHORT_START, SHORT_END = "<!-- readme:start -->", "<!-- readme:end -->"
 
 
+
 def _objects(summary: dict) -> dict:
     return {k: v for k, v in summary.items() if k != "provenance"}
 
@@ -34,6 +35,18 @@ def _cage_counts(summary: dict) -> tuple[int, int]:
     """(grasps caged, grasps cage-tested) over a summary's objects."""
     flags = [c for m in _objects(summary).values() for c in m.get("caged", []) if c is not None]
     return sum(flags), len(flags)
+
+
+def _sweep_cell(view: dict) -> str:
+    """The partial view's sweep: in how many views (first seed) each scale finds the handle's
+    loop (as experiments.partial_view.sweep_figures counts)."""
+    cells = {}
+    for row in view.get("sweep", []):
+        scale = row.get("max_edge", "spacing")
+        seeds = cells.setdefault(scale, {})
+        seeds.setdefault(row.get("seed", 0), []).append(bool(row["handle_found"]))
+    return "".join(f"; sweep at {scale}: the handle in {sum(first)} of {len(first)} views"
+                   for scale, seeds in cells.items() for first in [seeds[min(seeds)]])
 
 
 def _share_row(summary: dict) -> str:
@@ -70,7 +83,7 @@ def rows() -> list[tuple[str, str]]:
     out.append(("partial view", f"{view['points']} points, {view['loops']} loop(s), the handle "
                 + ("found" if view["handle_loop"] is not None else "not found") + "; " + "; ".join(
                     f"potential on the {k}: GLI >= 1.0 in {v['count_100']} of {v['simulated']}"
-                    for k, v in variants.items())))
+                    for k, v in variants.items()) + _sweep_cell(view)))
     ablation = _load("controller_ablation/ablation.json")
     out.append(("controller ablation", "GLI >= 0.75 / >= 1.0 / caged: " + ", ".join(
         f"{row} {_pct(t['all']['share_075'])} / {_pct(t['all']['share_100'])} / "
