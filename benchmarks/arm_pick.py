@@ -1,8 +1,9 @@
 """The arm against the pick test: on each object of a benchmark run with the table
 (``experiment benchmark --table``), the best-ranked grasp the pick test passed is executed by
 the arm (evaluation.arm_pick.execute_grasp: the KUKA iiwa with the BH8-280, inverse kinematics
-from a place on the table) and judged by the same rule; prints each object's verdict, rise and
-in-hand motion and the counts.
+from a place on the table whose path keeps the arm's links 1 cm from the table and the
+object) and judged by the same rule; prints each object's verdict, rise, in-hand motion and
+the arm's closest pass, and the counts.
 
 It reads each object's ``grasps.json``, which a run writes and the committed results folders
 do not keep (run the benchmark with ``--table`` into the folder first).
@@ -49,9 +50,12 @@ def main() -> None:
             continue
         verdict = "picked" if pick.picked else "not picked"
         counts[verdict] += 1
+        gap = pick.plan.clearance
         print(f"{name:22s} {grasp['key']} (rank {grasp['rank']}): {verdict}, rose "
-              f"{pick.rise:.3f} m, moved {1000 * pick.in_hand_motion:.1f} mm in the hand "
-              f"({time.perf_counter() - t0:.1f} s)")
+              f"{pick.rise:.3f} m, moved {1000 * pick.in_hand_motion:.1f} mm in the hand; the "
+              f"arm {1000 * gap.table:.0f} mm from the table, "
+              + (f"{1000 * gap.object:.0f} mm" if gap.object < float("inf") else "over 20 mm")
+              + f" from the object ({time.perf_counter() - t0:.1f} s)")
     print(f"{sum(counts.values())} objects with a grasp the pick test passed: "
           + ", ".join(f"{k} {v}" for k, v in counts.items()))
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
+from drake_holegrasp.evaluation.arm_clearance import ARM_CLEARANCE, joint_path, path_clearance
 from drake_holegrasp.evaluation.arm_pick import (
     PRE_GRASP,
     ArmKinematics,
@@ -36,7 +37,8 @@ def test_the_path_is_reached_pose_by_pose_and_the_pre_grasp_is_back_along_the_ap
     path = grasp_path(doc, RigidTransform(), lift=0.2)
     assert np.allclose(path[0].translation(), [0.0, 0.0, 0.3 + PRE_GRASP])
     assert np.allclose(path[-1].translation(), [0.0, 0.0, 0.5])
-    base, qs = place_arm(doc, RigidTransform(), 0.0, lift=0.2)
+    base, qs, clearance = place_arm(doc, RigidTransform(), 0.0, lift=0.2)
+    assert clearance.clear() and clearance.object == np.inf  # no object given: the table only
     kinematics = ArmKinematics(base)
     for X, q in zip(path, qs):  # forward kinematics of each solution: the pose asked for
         kinematics.plant.SetPositions(kinematics.context, np.r_[q, np.zeros(
@@ -51,6 +53,61 @@ def test_a_grasp_no_place_on_the_table_reaches_is_refused_in_one_line():
     with pytest.raises(ReachError, match="lets the arm follow the grasp's approach") as error:
         execute_grasp(_grasp(deep), None, table=0.0)
     assert "\n" not in str(error.value)
+
+
+def test_the_clearance_sees_a_link_through_the_table_and_one_inside_the_object():
+    """Forward kinematics of the arm at its base: upright, every link is well above the
+    table; bent over at the shoulder, the elbow's links go below it; a box put where the
+    upright forearm is holds link points inside it (a negative distance)."""
+    import trimesh
+
+    from drake_holegrasp.grasping.distance import object_distance
+
+    kinematics = ArmKinematics(RigidTransform())
+    upright = path_clearance([kinematics.link_poses(np.zeros(7))], table=0.0)
+    assert upright.table > 0.1 and upright.clear()
+    bent = path_clearance([kinematics.link_poses(np.array([0, 2.0, 0, 0.0, 0, 0, 0]))],
+                          table=0.3)
+    assert bent.table < 0.0 and not bent.clear() and "from the table" in bent.reason
+    forearm = kinematics.link_poses(np.zeros(7))["lbr_iiwa_link_4"][:3, 3]
+    box = trimesh.creation.box((0.3, 0.3, 0.1), trimesh.transformations.translation_matrix(
+        forearm))
+    inside = path_clearance([kinematics.link_poses(np.zeros(7))], table=0.0,
+                            distance=object_distance(box))
+    assert inside.object < 0.0 and inside.link in ("lbr_iiwa_link_3", "lbr_iiwa_link_4",
+                                                   "lbr_iiwa_link_5")
+    assert "from the object" in inside.reason
+
+
+def test_the_joint_path_steps_between_its_knots_straight_and_small():
+    knots = np.array([[0.0, 0.0], [0.5, -0.1], [0.5, -0.1], [0.0, 1.0]])
+    path = joint_path(knots, step=0.02)
+    assert np.abs(np.diff(path, axis=0)).max() <= 0.02 + 1e-12
+    for knot in knots:  # every knot is a row
+        assert np.min(np.linalg.norm(path - knot, axis=1)) < 1e-12
+    first = path[: 1 + 25]  # 0.5 rad in 0.02 steps: straight from the first knot to the next
+    np.testing.assert_allclose(np.cross(np.c_[first - knots[0], np.zeros(len(first))],
+                                        [0.5, -0.1, 0.0])[:, 2], 0.0, atol=1e-12)
+
+
+def test_a_place_whose_path_would_hit_the_object_is_passed_over():
+    """A wall beside the approach, where the first place's arm would pass through it: the
+    arm is placed elsewhere, and its path keeps the clearance from the wall."""
+    import trimesh
+
+    from drake_holegrasp.grasping.distance import object_distance
+
+    down = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.0, 0.0, 0.3])
+    doc = _grasp(down)
+    base, qs, _ = place_arm(doc, RigidTransform(), 0.0, lift=0.2)
+    kinematics = ArmKinematics(base)
+    elbow = kinematics.link_poses(qs[0])["lbr_iiwa_link_4"][:3, 3]
+    wall = trimesh.creation.box((0.12, 0.12, 0.12),
+                                trimesh.transformations.translation_matrix(elbow))
+    moved, _, clearance = place_arm(doc, RigidTransform(), 0.0, lift=0.2,
+                                    distance=object_distance(wall))
+    assert not np.allclose(moved.translation(), base.translation())
+    assert clearance.clear() and clearance.object >= ARM_CLEARANCE  # inf: beyond the 2 cm band
 
 
 @pytest.mark.slow

@@ -89,9 +89,11 @@ def test_an_arm_picks_the_cup_with_the_best_grasp_the_pick_test_passed(tmp_path)
     result, printed = run_notebook(
         "05_arm_pick", tmp_path, {"out": str(out), "max_hypotheses": 4, "workers": 2},
         "{'picked': pick.picked, 'rise': pick.rise, 'motion': pick.in_hand_motion, "
-        "'key': best['key'], 'recording': str(recording)}")
+        "'key': best['key'], 'recording': str(recording), "
+        "'clearance': min(pick.plan.clearance.table, pick.plan.clearance.object)}")
     print(printed)
     assert result["picked"] and result["rise"] > 0.15 and result["motion"] < 0.02
+    assert result["clearance"] >= 0.01 and "the arm's links keep" in printed
     assert f"{result['key']}: the arm stands at" in printed and "picked" in printed
     assert_recording(Path(result["recording"]))
 

@@ -14,7 +14,8 @@ the base along it to the grasp with the fingers in their pre-shape, closes the f
 grasp's angles and a little past them (the motors keep pushing, as in the pick test), and lifts
 ``PICK_LIFT`` straight up. The arm's base is placed on the table at the first of a few
 candidate places round the object from which every pose of that path has an inverse-kinematics
-solution.
+solution and along which the arm's links keep clear of the table and the object
+(:mod:`~drake_holegrasp.evaluation.arm_clearance`).
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from ..hand.grasp_export import pose_from_doc
 from ..hand.layout import DISTAL_JOINTS, HAND_JOINTS
 from ..hand.transmission import FINGER_GAINS
 from ..objects.mass import DEFAULT_DENSITY
+from .arm_clearance import ARM_LINKS, PathClearance, joint_path, path_clearance
 from .perturbation_run import com_in_hand
 from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG, Protocol
 
@@ -115,6 +117,15 @@ class ArmKinematics:
         self.index = [j.position_start() for j in joints]
         self.lower = self.plant.GetPositionLowerLimits()[self.index]
         self.upper = self.plant.GetPositionUpperLimits()[self.index]
+        self.links = {name: self.plant.GetBodyByName(name) for name in ARM_LINKS}
+
+    def link_poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Each checked link's (4, 4) pose in the world at arm joint angles ``q`` (7,)."""
+        positions = self.plant.GetPositions(self.context).copy()
+        positions[self.index] = q
+        self.plant.SetPositions(self.context, positions)
+        return {name: self.plant.EvalBodyPoseInWorld(self.context, body).GetAsMatrix4()
+                for name, body in self.links.items()}
 
     def solve(self, X_WB: RigidTransform, seed: np.ndarray, *, tries: int = 20) -> np.ndarray:
         """(7,) joint angles putting the hand base at X_WB (1 mm, 0.01 rad), from ``seed``
@@ -162,6 +173,7 @@ class ArmPlan:
     t_closed: float
     t_lift: float
     t_end: float
+    clearance: PathClearance | None = None
 
 
 def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float,
@@ -177,19 +189,23 @@ def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float,
     return path + [RigidTransform(X_WG.rotation(), X_WG.translation() + [0.0, 0.0, lift])]
 
 
-def place_arm(doc: dict, X_WO: RigidTransform, table: float, *,
-              lift: float) -> tuple[RigidTransform, list]:
-    """(the arm's base pose, its joint angles for each pose of ``grasp_path``) at the first
-    candidate place on the table, round the object, from which the whole path solves.
+def place_arm(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
+              distance=None) -> tuple[RigidTransform, list, PathClearance]:
+    """(the arm's base pose, its joint angles for each pose of ``grasp_path``, the path's
+    clearance) at the first candidate place on the table, round the object, from which the
+    whole path solves and along which the arm's links keep ``ARM_CLEARANCE`` from the table
+    and the object (``distance``: its signed distance field in the world; None: the table
+    only).
 
     Raises:
-        ReachError: from none of the places tried.
+        ReachError: from none of the places tried (the last blocked path's reason with it).
     """
     path = grasp_path(doc, X_WO, lift=lift)
     away = path[0].translation() - path[-2].translation()  # the approach, backwards
     heading = np.arctan2(away[1], away[0]) if np.hypot(away[0], away[1]) > 1e-6 else 0.0
     centre = X_WO.translation()
     kinematics = ArmKinematics(RigidTransform())  # one plant: the path in each base's frame
+    blocked = None
     for radius in BASE_RADII:
         for angle in BASE_ANGLES:
             yaw = heading + angle
@@ -203,21 +219,39 @@ def place_arm(doc: dict, X_WO: RigidTransform, table: float, *,
                     qs.append(kinematics.solve(X, qs[-1]))
             except ReachError:
                 continue
-            if max(np.abs(np.diff(qs, axis=0)).max(axis=1)) < 0.5:  # no jump between knots
-                return base, qs
+            if max(np.abs(np.diff(qs, axis=0)).max(axis=1)) >= 0.5:  # a jump between knots
+                continue
+            clearance = _clearance(kinematics, base, qs, table, distance)
+            if clearance.clear():
+                return base, qs, clearance
+            blocked = clearance
     raise ReachError(f"no place tried ({len(BASE_RADII) * len(BASE_ANGLES)}, "
                      f"{min(BASE_RADII)}-{max(BASE_RADII)} m from the object) lets the arm "
-                     "follow the grasp's approach and lift")
+                     "follow the grasp's approach and lift"
+                     + (f" clear of the table and the object (closest: {blocked.reason})"
+                        if blocked is not None else ""))
 
 
-def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float) -> ArmPlan:
+def _clearance(kinematics: ArmKinematics, base: RigidTransform, qs: list, table: float,
+               distance) -> PathClearance:
+    """The clearance of the arm based at ``base`` along the path through the knots ``qs``
+    (``kinematics`` is based at the world's origin: its poses are moved to ``base``)."""
+    X_WA = base.GetAsMatrix4()
+    poses = [{name: X_WA @ X for name, X in kinematics.link_poses(q).items()}
+             for q in joint_path(np.asarray(qs))]
+    return path_clearance(poses, table=table, distance=distance)
+
+
+def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
+             distance=None) -> ArmPlan:
     """The timed path: hold at the pre-grasp 1 s, approach 1.5 s, close 1.5 s, hold 0.5 s,
-    lift 2 s, hold 1 s."""
+    lift 2 s, hold 1 s; clear of the table and the object (``distance``, see
+    :func:`place_arm`)."""
     if (doc.get("hand") or {}).get("id", "bh8_280") != "bh8_280":
         raise ReachError(f"the arm carries the BH8-280; this grasp is for "
                          f"{doc['hand'].get('name', doc['hand']['id'])}: its pick test in the "
                          "hand alone (--pick) applies to it, the arm does not yet")
-    base, qs = place_arm(doc, X_WO, table, lift=lift)
+    base, qs, clearance = place_arm(doc, X_WO, table, lift=lift, distance=distance)
     approach = qs[:-1]
     t_arrive = 1.0 + 1.5
     times = [0.0, 1.0, *np.linspace(1.0, t_arrive, len(approach))[1:]]
@@ -230,7 +264,7 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float) -> A
                             SQUEEZE / 3 if n.endswith("distal") else 0.0)
               for n in HAND_JOINTS + DISTAL_JOINTS}
     return ArmPlan(base, times, arm, {n: pre[n] for n in closed}, closed, t_arrive, t_closed,
-                   t_lift, t_end)
+                   t_lift, t_end, clearance)
 
 
 def new_arm_scene(mesh: trimesh.Trimesh, plan: ArmPlan, *, table: float, X_WO: RigidTransform,
@@ -287,7 +321,7 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
     from pydrake.trajectories import PiecewisePolynomial
 
     X_WO = RigidTransform() if X_WO is None else X_WO
-    plan = arm_plan(doc, X_WO, table, lift=lift)
+    plan = arm_plan(doc, X_WO, table, lift=lift, distance=_object_distance(mesh, X_WO))
     builder, plant, graph, arm, hand, body = new_arm_scene(mesh, plan, table=table,
                                                            X_WO=X_WO, density=density)
     order = [plant.get_joint_actuator(i).name() for i in plant.GetJointActuatorIndices(hand)]
@@ -310,6 +344,15 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
     for name in order:
         plant.GetJointByName(name, hand).set_angle(pc, plan.fingers_open[name])
     return _run_pick(simulator, plant, hand, body, plan, lift, meshcat)
+
+
+def _object_distance(mesh: trimesh.Trimesh | None, X_WO: RigidTransform):
+    """The object's signed distance field where it rests (None without a mesh)."""
+    if mesh is None:
+        return None
+    from ..grasping.distance import object_distance
+
+    return object_distance(mesh.copy().apply_transform(X_WO.GetAsMatrix4()))
 
 
 def _run_pick(simulator, plant, hand, body, plan: ArmPlan, lift: float, meshcat) -> ArmPick:
