@@ -13,6 +13,18 @@ objects with a grasp the pick test passed, the arm picks 7; the other 3 (hockey-
 microwave door, plug wall) come up 0.18 m with the hand but move 2.3-4.0 cm in it (the rule's
 limit is 2 cm); no grasp was out of the arm's reach.
 
+Measured (2026-12-25, results/benchmark_table at 8fcd3fb, the arm's path now kept 1 cm clear
+of the table and the object): of 16 objects with a grasp the pick test passed, the arm picks 7
+(diff stand, kettle, mug, plug wall, window frame, both sashes); the counter top's grasp is out
+of reach from every place tried; the other 8 come up 0.10-0.19 m but move 2.6-9.7 cm in the
+hand (bike frame, hinge door, hockey rim, microwave door, racecar chassis, soccer goal) or stay
+on the table (torus, hoop). Every reached path kept 11-147 mm from the table and over 2 cm from
+the object. The arm replays the exported grasp as a straight approach from the pre-grasp and a
+re-closing at the grasp's base pose, which is not the path the simulated hand took when the
+controller moved it (the torus's hand travelled 0.47 m in its start frame); closing the fingers
+one at a time, as the auto-grasp does, and commanding the spread the run commanded instead of
+the measured one changed none of the 16 verdicts.
+
     python benchmarks/arm_pick.py [--folder results/benchmark_table]
 """
 
