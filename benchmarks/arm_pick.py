@@ -23,9 +23,14 @@ the object. The arm replays the exported grasp as a straight approach from the p
 re-closing at the grasp's base pose, which is not the path the simulated hand took when the
 controller moved it (the torus's hand travelled 0.47 m in its start frame); closing the fingers
 one at a time, as the auto-grasp does, and commanding the spread the run commanded instead of
-the measured one changed none of the 16 verdicts.
+the measured one changed none of the 16 verdicts. Replaying the simulated path instead
+(``--follow simulated``, on 11 of those objects rerun with the path kept) picks the same 3 of
+them and loses the hockey rim to the arm's reach. Of the 8 failures one is the object's rest
+pose: pybullet's torus stands on its rim in its model's frame and falls flat (its centre 7.6
+cm down, 90 degrees over) within 2 s on the table alone, before the arm arrives; the other
+objects stand still there.
 
-    python benchmarks/arm_pick.py [--folder results/benchmark_table]
+    python benchmarks/arm_pick.py [--folder results/benchmark_table] [--follow simulated]
 """
 
 from __future__ import annotations
@@ -37,12 +42,15 @@ import time
 from pathlib import Path
 
 from drake_holegrasp.evaluation.arm_pick import ReachError, execute_grasp
+from drake_holegrasp.evaluation.arm_planning import FOLLOW_MODES
 from drake_holegrasp.objects.caging_set import benchmark_object, load_benchmark_mesh
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--folder", default="results/benchmark_table")
+    parser.add_argument("--follow", default="straight", choices=FOLLOW_MODES,
+                        help="the straight approach, or each grasp's simulated path replayed")
     args = parser.parse_args()
     logging.getLogger("drake").setLevel(logging.ERROR)
     counts = {"picked": 0, "not picked": 0, "unreachable": 0}
@@ -55,7 +63,7 @@ def main() -> None:
         t0 = time.perf_counter()
         try:
             pick = execute_grasp(grasp, load_benchmark_mesh(benchmark_object(name)),
-                                 table=doc["table"]["height"])
+                                 table=doc["table"]["height"], follow=args.follow)
         except ReachError as exc:
             counts["unreachable"] += 1
             print(f"{name:22s} {grasp['key']}: {exc}")

@@ -16,7 +16,9 @@ from drake_holegrasp.evaluation.arm_pick import (
     execute_grasp,
     grasp_path,
     place_arm,
+    replayed_waypoints,
 )
+from drake_holegrasp.evaluation.arm_planning import SQUEEZE
 from drake_holegrasp.hand.grasp_export import pose_doc
 from drake_holegrasp.hand.layout import DISTAL_JOINTS, HAND_JOINTS
 
@@ -108,6 +110,38 @@ def test_a_place_whose_path_would_hit_the_object_is_passed_over():
                                     distance=object_distance(wall))
     assert not np.allclose(moved.translation(), base.translation())
     assert clearance.clear() and clearance.object >= ARM_CLEARANCE  # inf: beyond the 2 cm band
+
+
+def test_a_simulated_path_is_replayed_from_near_the_grasp_with_the_fingers_along_it():
+    """Told to follow an export's simulated path, the arm's knots are its waypoints from the
+    first one within REPLAY_REACH of the grasp, at their own times after a 1 s hold, the
+    fingers' targets the waypoints' joints; an export without a path is refused for it, and
+    the straight approach stays the default."""
+    from drake_holegrasp.evaluation.arm_planning import REPLAY_REACH, arm_plan
+
+    down = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.0, 0.0, 0.3])
+    doc = _grasp(down)
+    straight = arm_plan(doc, RigidTransform(), 0.0, lift=0.2)
+    assert straight.finger_knots is None and replayed_waypoints(doc, "straight") == []
+    with pytest.raises(ValueError, match="without its simulated path"):
+        arm_plan(doc, RigidTransform(), 0.0, lift=0.2, follow="simulated")
+    # straight down onto the grasp, from twice REPLAY_REACH; the fifth is the first within it
+    heights = 0.3 + REPLAY_REACH * np.array([2.0, 1.6, 1.3, 1.1, 0.8, 0.6, 0.4, 0.2, 0.0])
+    doc["approach"] = {"waypoints": [
+        {**pose_doc(RigidTransform(down.rotation(), [0.0, 0.0, z])), "t": 0.5 * k,
+         "joints": {**OPEN, "f1_proximal": 0.1 * k}} for k, z in enumerate(heights)]}
+    kept = replayed_waypoints(doc)  # "simulated" unless told
+    assert [w["t"] for w in kept] == [w["t"] for w in doc["approach"]["waypoints"][4:]]
+    assert arm_plan(doc, RigidTransform(), 0.0, lift=0.2).finger_knots is None  # the default
+    plan = arm_plan(doc, RigidTransform(), 0.0, lift=0.2, follow="simulated")
+    assert plan.times[:len(kept) + 1] == pytest.approx([0.0, *(1.0 + 0.5 * k for k in
+                                                               range(len(kept)))])
+    assert plan.t_arrive == pytest.approx(1.0 + 0.5 * (len(kept) - 1))
+    assert len(plan.finger_times) == len(plan.finger_knots)
+    assert [k["f1_proximal"] for k in plan.finger_knots[1:len(kept) + 1]] == \
+        pytest.approx([0.1 * k for k in range(4, 9)])
+    assert plan.finger_knots[-1]["f1_proximal"] == pytest.approx(OPEN["f1_proximal"] + SQUEEZE)
+    assert plan.clearance.clear()
 
 
 @pytest.mark.slow

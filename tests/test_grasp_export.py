@@ -89,6 +89,34 @@ def test_the_exported_frames_are_what_they_say(torus_run):
     assert [g["rank"] for g in doc["grasps"]] == list(range(1, len(doc["grasps"]) + 1))
 
 
+def test_the_exported_approach_is_the_hands_simulated_path(torus_run):
+    """Each waypoint is the hand as the simulation had it at that time (its record's path,
+    put on a fresh hand): the base's pose and the joints, in time order from the pre-grasp to
+    the grasp (the base's origin where the start frame and the base joints put it)."""
+    from drake_holegrasp.diagrams.grasp_run import PATH_SAMPLES
+    from drake_holegrasp.procedure1.export import GRASPS_JSON
+
+    out, result = torus_run
+    doc = json.loads((out / GRASPS_JSON).read_text())
+    records = {r.key: r for r in result.simulated}
+    moved = 0
+    for g in doc["grasps"]:
+        way, path = g["approach"]["waypoints"], records[g["key"]].path
+        assert len(way) == len(path["t"]) <= PATH_SAMPLES and len(way) >= 2
+        times = [w["t"] for w in way]
+        assert times == path["t"] and all(b > a for a, b in zip(times, times[1:]))
+        assert times[-1] == pytest.approx(records[g["key"]].sim_time, abs=0.11)
+        for name, angle in g["grasp"]["joints"].items():
+            assert way[-1]["joints"][name] == pytest.approx(angle, abs=1e-6)
+        # the base's origin is the start frame's moved by the base joints (x, y, z first)
+        X_WS = np.asarray(records[g["key"]].start_pose)
+        for w, p in zip(way, path["p"]):
+            np.testing.assert_allclose(w["translation"], X_WS[:3, :3] @ p[:3] + X_WS[:3, 3],
+                                       atol=1e-6)
+        moved += np.linalg.norm(np.subtract(path["p"][-1][:3], path["p"][0][:3])) > 0.01
+    assert moved >= 1  # some hand travelled over 1 cm along its path
+
+
 def test_a_grasp_file_for_another_object_or_hand_is_refused(torus_run, tmp_path):
     from drake_holegrasp.hand.grasp_export import held_state
     from drake_holegrasp.objects import resolve_input

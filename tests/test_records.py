@@ -131,15 +131,15 @@ def test_every_committed_loop_document_reads_back_as_a_loop_record():
 
 def test_the_grasp_fields_are_the_grasp_results():
     """records.py names a GraspResult's fields itself (it imports no Drake): they must stay
-    the dataclass's, in its order, with its hand apart (named by a record when it is not the
-    BH8-280, the package's default)."""
+    the dataclass's, in its order, with its hand and its path apart (named by a record when
+    it is not the BH8-280, the package's default; the path written only when there is one)."""
     from dataclasses import fields
 
     from drake_holegrasp.diagrams.grasp_run import GraspResult
     from drake_holegrasp.evaluation.records import NAMELESS_HAND
     from drake_holegrasp.hand.spec import DEFAULT_HAND
 
-    assert GRASP_FIELDS + ("hand",) == tuple(f.name for f in fields(GraspResult))
+    assert GRASP_FIELDS + ("hand", "path") == tuple(f.name for f in fields(GraspResult))
     assert NAMELESS_HAND == DEFAULT_HAND
 
 

@@ -29,6 +29,10 @@ from .grasp_diagram import GraspDiagram, build_grasp_diagram
 
 log = logging.getLogger(__name__)
 
+#: How many states of the hand's simulated path a result keeps (evenly in time, the first and
+#: the last among them).
+PATH_SAMPLES = 20
+
 
 @dataclass
 class GraspResult:
@@ -58,6 +62,9 @@ class GraspResult:
     traces: dict | None = None  # {name: {"t": [...], "values": [[...]]}} if logged
     contact_points: list = field(default_factory=list)  # (k, 3) hand-object patch centroids
     hand: str = DEFAULT_HAND  # which hand (hand.spec.HANDS)
+    #: the hand's simulated path, start to end: {"t": (k,), "p": (k, 10), "distal": (k, 3)}
+    #: at PATH_SAMPLES times (what an exported grasp's approach replays)
+    path: dict | None = None
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -167,7 +174,7 @@ def run_grasp(
         g.scene.visualizer.DeleteRecording()
         g.scene.visualizer.StartRecording(set_transforms_while_recording=False)
     simulator.Initialize()
-    converged_at, t = _advance(g, simulator, max_time, g.config.simulation.settle_time)
+    converged_at, t, path = _advance(g, simulator, max_time, g.config.simulation.settle_time)
     t_sim = time.perf_counter()
     if record_html or record_live:
         _write_recording(g, record_html)
@@ -177,6 +184,7 @@ def run_grasp(
                       "record": time.perf_counter() - t_sim}
     result.recording, result.traces = (str(record_html) if record_html else None,
                                        _traces_json(g, root))
+    result.path = path
     return result
 
 
@@ -203,18 +211,29 @@ def _advance(g: GraspDiagram, simulator: Simulator, max_time: float,
     """Simulate until the grasp is done and settled (or the time limit).
 
     Returns:
-        (simulated time at which the controller converged or None, the final time).
+        (simulated time at which the controller converged or None, the final time, the
+        hand's path: GraspResult.path).
     """
     root = simulator.get_context()
     auto, controller = g.grasp.auto_grasp, g.grasp.controller
     auto_ctx = auto.GetMyContextFromRoot(root)
     ctrl_ctx = controller.GetMyContextFromRoot(root)
+    plant, hand = g.scene.plant, g.scene.hand
+    pc = plant.GetMyContextFromRoot(root)
+    states = []
+
+    def sample(time_now: float) -> None:
+        states.append((time_now, hand.get_state(pc),
+                       hand.distal_angles(plant.GetPositions(pc))))
+
     done_at = converged_at = None
     t = 0.0
     next_log = 2.0
+    sample(t)
     while t < max_time:
         t = min(t + 0.1, max_time)
         simulator.AdvanceTo(t)
+        sample(t)
         if converged_at is None and controller.GetOutputPort("converged").Eval(ctrl_ctx)[0]:
             converged_at = t
         if done_at is None and auto.GetOutputPort("done").Eval(auto_ctx)[0] > 0.5:
@@ -224,7 +243,18 @@ def _advance(g: GraspDiagram, simulator: Simulator, max_time: float,
         if t >= next_log:
             log.info("t=%.1f s, iterations %d", t, controller.iterations(ctrl_ctx))
             next_log += 2.0
-    return converged_at, t
+    return converged_at, t, path_samples(states)
+
+
+def path_samples(states: list) -> dict:
+    """GraspResult.path from the (t, p (10,), distal (3,)) states of a run, thinned to
+    PATH_SAMPLES evenly spaced in time (the first and the last kept)."""
+    times = np.array([s[0] for s in states])
+    keep = np.unique(np.searchsorted(times, np.linspace(times[0], times[-1], PATH_SAMPLES)))
+    keep = np.minimum(keep, len(states) - 1)
+    return {"t": [round(float(times[i]), 4) for i in keep],
+            "p": [[round(float(v), 9) for v in states[i][1]] for i in keep],
+            "distal": [[round(float(v), 9) for v in states[i][2]] for i in keep]}
 
 
 def _score(g: GraspDiagram, root, loop, segment, frame: SegmentFrame, start: StartPose,

@@ -176,6 +176,7 @@ class HypothesisRecord:
             None for a hypothesis.
         hand: the hand that made the grasp (``hand.spec.HANDS``); None for the BH8-280, whose
             records have never named it (so they read and write as they always have).
+        path: the hand's simulated path (``GraspResult.path``); None in older records.
         extra: fields this version does not know (kept, written back after the known ones).
         layout: the fields of the JSON it was read from, in their order (None: built here),
             so that a record read back writes the same JSON.
@@ -218,6 +219,7 @@ class HypothesisRecord:
     kind: str | None = None
     grip: dict | None = None
     hand: str | None = None
+    path: dict | None = None
     extra: dict = field(default_factory=dict)
     layout: tuple[str, ...] | None = field(default=None, repr=False, compare=False)
 
@@ -365,7 +367,8 @@ class HypothesisRecord:
             head = ("key", "loop", "segment", "accepted", "reason")
             return head + (("start_pose",) if self.start_pose is not None else ())
         tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
-                                  "cage", "validation", "confirmed", "kind", "grip", "hand")
+                                  "cage", "validation", "confirmed", "kind", "grip", "hand",
+                                  "path")
                 if getattr(self, name) is not None]
         return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
 
@@ -383,7 +386,7 @@ class HypothesisRecord:
         values = {name: getattr(grasp, name) for name in GRASP_FIELDS}
         hand = getattr(grasp, "hand", None)
         return cls(key=key, accepted=True, finish=finish, **values,
-                   hand=None if hand == NAMELESS_HAND else hand)
+                   hand=None if hand == NAMELESS_HAND else hand, path=getattr(grasp, "path", None))
 
 
 def _finite(value, minimum: float = -math.inf) -> bool:

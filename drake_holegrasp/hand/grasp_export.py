@@ -138,7 +138,9 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None,
     Returns:
         {"hand", "grasp", "pre_grasp", "approach"}: poses of the base and palm in the
         object frame (and the world), the joint angles by name, and the approach from the
-        pre-grasp's base to the grasp's (direction, distance, waypoints).
+        pre-grasp's base to the grasp's (direction, distance, waypoints): the hand's
+        simulated path where the grasp has one (``path``: each waypoint the base's pose, the
+        joint angles and the time), else the straight path between the two.
     """
     X_WO = RigidTransform() if X_WO is None else X_WO
     X_OW = X_WO.inverse()
@@ -153,14 +155,24 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None,
     start, end = X_OW @ before["base"], X_OW @ held["base"]
     travel = end.translation() - start.translation()
     distance = float(np.linalg.norm(travel))
+    approach = {"direction": (travel / distance).tolist() if distance > 0 else None,
+                "distance": distance}
+    path = getattr(grasp, "path", None)
+    if path:
+        approach["waypoints"] = [
+            {**pose_doc(X_OW @ state["base"]), "joints": state["joints"], "t": float(t)}
+            for t, state in ((t, _hand_at(X_WS, p_k, d_k, hand))
+                             for t, p_k, d_k in zip(path["t"], path["p"], path["distal"]))]
+        approach["note"] = ("the hand's simulated path from the pre-grasp to the grasp: the "
+                            "base's pose and the joint angles at each waypoint's time (s)")
+    else:
+        approach["waypoints"] = [pose_doc(_between(start, end, s))
+                                 for s in np.linspace(0.0, 1.0, APPROACH_WAYPOINTS)]
+        approach["note"] = ("the base's straight path from the pre-grasp to the grasp, "
+                            "rotation interpolated (slerp); the simulated hand closed its "
+                            "fingers along it (this record holds no simulated path)")
     return {"hand": hand_model(hand), "grasp": frames(held), "pre_grasp": frames(before),
-            "approach": {"direction": (travel / distance).tolist() if distance > 0 else None,
-                         "distance": distance,
-                         "waypoints": [pose_doc(_between(start, end, s)) for s in
-                                       np.linspace(0.0, 1.0, APPROACH_WAYPOINTS)],
-                         "note": "the base's straight path from the pre-grasp to the grasp, "
-                                 "rotation interpolated (slerp); the simulated hand closed "
-                                 "its fingers along it"}}
+            "approach": approach}
 
 
 def _between(a: RigidTransform, b: RigidTransform, s: float) -> RigidTransform:
