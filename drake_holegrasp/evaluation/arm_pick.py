@@ -32,6 +32,7 @@ from .arm_planning import (
 )
 from .perturbation_run import com_in_hand
 from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG
+from .rest import table_size
 
 #: What callers import from here (the plan's parts live in .arm_planning, the model in
 #: .arm_model).
@@ -51,7 +52,7 @@ def new_arm_scene(mesh: trimesh.Trimesh, plan: ArmPlan, *, table: float, X_WO: R
         **asdict(PlantSettings(time_step=time_step))), builder)
     arm, hand, _ = add_arm_and_hand(plant, plan.arm_base, actuated=True)
     body = add_mesh_object(plant, mesh, pose=X_WO, welded=False, density=density)
-    add_floor(plant, table, size=0.8)
+    add_floor(plant, table, size=table_size(mesh))
     plant.Finalize()
     return builder, plant, graph, arm, hand, body
 

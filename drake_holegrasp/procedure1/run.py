@@ -71,6 +71,8 @@ class Procedure1Result:
             did not run; its variants are among ``records``.
         run_order: the keys of the hypotheses run, in the order the run took them (the
             planned ones, then the search's variants); ``records`` are sorted by key.
+        table_rest: with a table, whether the object rests on it as placed
+            (evaluation.rest.RestCheck, JSON-ready); None without one.
     """
 
     records: list[HypothesisRecord]
@@ -83,6 +85,7 @@ class Procedure1Result:
     grip: HypothesisRecord | None = None
     search: dict | None = None
     run_order: list[str] = field(default_factory=list)
+    table_rest: dict | None = None
 
     def why_nothing(self) -> str | None:
         """Why no grasp was simulated, in words (None if one was): no loop, no loop a hand
@@ -173,6 +176,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
     tests = config.test
+    rest = _table_rest(mesh, config, label)
     setup = run_setup(config.grasp.to_json(), tests.cage, tests.object_mass, points,
                       vertices=mesh.vertices, faces=mesh.faces,
                       loops=[lp.vertices for lp in loops.loops],
@@ -201,11 +205,25 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                               plan.resolution.to_json() if plan.resolution else None,
                               not_run=plan.not_run, grip=grip,
                               search=None if search is None else search.to_json(),
-                              run_order=[r.key for r in hypotheses])
+                              run_order=[r.key for r in hypotheses],
+                              table_rest=None if rest is None else rest.to_json())
     write_results(out, result, config)
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label)
     return result
+
+
+def _table_rest(mesh: trimesh.Trimesh, config: Procedure1Config, label: str):
+    """With a table: whether the object rests on it as placed (a warning when not)."""
+    from ..evaluation.rest import rest_on_table
+
+    table = config.grasp.scene.table
+    if table is None:
+        return None
+    rest = rest_on_table(mesh, table, density=config.test.density)
+    if rest.warning:
+        log.warning("%s: %s", label, rest.warning)
+    return rest
 
 
 def _csv_row(r: HypothesisRecord) -> dict:
@@ -230,6 +248,8 @@ def write_results(out: Path, result: Procedure1Result, config: Procedure1Config)
            "betti": list(result.betti), "resolution": result.resolution,
            "loops": [lp.to_json() for lp in result.loops],
            "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
+    if result.table_rest is not None:
+        doc["table_rest"] = result.table_rest
     if result.grip is not None:
         doc["force_closure"] = result.grip.to_json()
     if result.search is not None:
