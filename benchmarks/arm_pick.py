@@ -41,7 +41,8 @@ import logging
 import time
 from pathlib import Path
 
-from drake_holegrasp.evaluation.arm_pick import ReachError, execute_grasp
+from drake_holegrasp.evaluation.arm_model import ReachError
+from drake_holegrasp.evaluation.arm_pick import execute_grasp
 from drake_holegrasp.evaluation.arm_planning import FOLLOW_MODES
 from drake_holegrasp.objects.caging_set import benchmark_object, load_benchmark_mesh
 

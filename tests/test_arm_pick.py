@@ -9,16 +9,16 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_holegrasp.evaluation.arm_clearance import ARM_CLEARANCE, joint_path, path_clearance
-from drake_holegrasp.evaluation.arm_pick import (
+from drake_holegrasp.evaluation.arm_model import ReachError
+from drake_holegrasp.evaluation.arm_pick import execute_grasp
+from drake_holegrasp.evaluation.arm_planning import (
     PRE_GRASP,
+    SQUEEZE,
     ArmKinematics,
-    ReachError,
-    execute_grasp,
     grasp_path,
     place_arm,
     replayed_waypoints,
 )
-from drake_holegrasp.evaluation.arm_planning import SQUEEZE
 from drake_holegrasp.hand.grasp_export import pose_doc
 from drake_holegrasp.hand.layout import DISTAL_JOINTS, HAND_JOINTS
 

@@ -20,25 +20,11 @@ from pydrake.systems.framework import DiagramBuilder
 
 from ..config import PlantSettings
 from ..objects.mass import DEFAULT_DENSITY
-from .arm_model import ReachError, add_arm_and_hand, arm_model
-from .arm_planning import (
-    PRE_GRASP,
-    ArmKinematics,
-    ArmPlan,
-    arm_plan,
-    grasp_path,
-    place_arm,
-    replayed_waypoints,
-)
+from .arm_model import add_arm_and_hand
+from .arm_planning import ArmPlan, arm_plan
 from .perturbation_run import com_in_hand
 from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG
 from .rest import table_size
-
-#: What callers import from here (the plan's parts live in .arm_planning, the model in
-#: .arm_model).
-__all__ = ["PRE_GRASP", "ArmKinematics", "ArmPick", "ArmPlan", "ReachError", "arm_model",
-           "arm_plan", "execute_grasp", "grasp_path", "new_arm_scene", "place_arm",
-           "replayed_waypoints"]
 
 
 def new_arm_scene(mesh: trimesh.Trimesh, plan: ArmPlan, *, table: float, X_WO: RigidTransform,
@@ -91,7 +77,8 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
     ``arm_planning.FOLLOW_MODES``).
 
     Raises:
-        ReachError: the arm reaches the grasp's path from none of the places tried.
+        ReachError: the arm reaches the grasp's path from none of the places tried (it is
+            ``evaluation.arm_model``'s).
         ValueError: "simulated" for a grasp exported without its path.
     """
     from pydrake.systems.analysis import Simulator
