@@ -157,6 +157,7 @@ def configured_source(args: argparse.Namespace, procedure1: bool = False, *,
 def cmd_grasp(args: argparse.Namespace) -> int:
     """``holegrasp grasp``: one grasp hypothesis simulated, with its JSON, recording and plot."""
     from ..diagrams.grasp_run import grasp_object
+    from ..evaluation.rest import warn_unless_at_rest
     from ..topology import compute_loop_set
 
     config, src = configured_source(args)
@@ -180,7 +181,7 @@ def cmd_grasp(args: argparse.Namespace) -> int:
                     args.loop, verdict.reason)
     segment, approach = _grasp_target(args, src, loops, config, n_seg)
     mesh = _object_mesh(src, args.max_edge)
-    _warn_unless_at_rest(mesh, config.scene.table)
+    warn_unless_at_rest(mesh, config.scene.table)
     meshcat = live_meshcat() if args.meshcat else None
     result = grasp_object(src.points, mesh, args.loop, segment,
                        loops=loops, record_html=args.record, config=config, meshcat=meshcat,
@@ -222,17 +223,6 @@ def _export(result, src, mesh, config: GraspConfig) -> dict:
     exported = export_grasp(result, p_start=config.controller.initial_state(),
                             hand=config.scene.hand)
     return {"hand": exported.pop("hand"), "object": object_doc(src.name, mesh), **exported}
-
-
-def _warn_unless_at_rest(mesh, table: float | None) -> None:
-    """With a table: a warning when the object does not rest on it as placed."""
-    if table is None:
-        return
-    from ..evaluation.rest import rest_on_table
-
-    warning = rest_on_table(mesh, table).warning
-    if warning:
-        log.warning("%s", warning)
 
 
 def _judge(result, src, mesh, loop_points, table: float | None) -> tuple:

@@ -250,8 +250,8 @@ def path_samples(states: list) -> dict:
     """GraspResult.path from the (t, p (10,), distal (3,)) states of a run, thinned to
     PATH_SAMPLES evenly spaced in time (the first and the last kept)."""
     times = np.array([s[0] for s in states])
+    # linspace ends on times[-1] exactly, so every index is in range
     keep = np.unique(np.searchsorted(times, np.linspace(times[0], times[-1], PATH_SAMPLES)))
-    keep = np.minimum(keep, len(states) - 1)
     return {"t": [round(float(times[i]), 4) for i in keep],
             "p": [[round(float(v), 9) for v in states[i][1]] for i in keep],
             "distal": [[round(float(v), 9) for v in states[i][2]] for i in keep]}

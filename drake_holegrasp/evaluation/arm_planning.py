@@ -151,12 +151,12 @@ def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float, steps: int = 5,
     if replayed:
         path = [X_WO @ pose_from_doc(w, f"the grasp: approach waypoint {k}")
                 for k, w in enumerate(replayed)]
-        return path + [RigidTransform(X_WG.rotation(), X_WG.translation() + [0.0, 0.0, lift])]
-    X_WF = X_WO @ pose_from_doc(doc["pre_grasp"]["base"], "the grasp: pre_grasp.base")
-    back = X_WF.translation() - X_WG.translation()
-    back = back / max(np.linalg.norm(back), 1e-9) * PRE_GRASP
-    path = [RigidTransform(X_WG.rotation(), X_WG.translation() + (1 - s) * back)
-            for s in np.linspace(0.0, 1.0, steps + 1)]
+    else:
+        X_WF = X_WO @ pose_from_doc(doc["pre_grasp"]["base"], "the grasp: pre_grasp.base")
+        back = X_WF.translation() - X_WG.translation()
+        back = back / max(np.linalg.norm(back), 1e-9) * PRE_GRASP
+        path = [RigidTransform(X_WG.rotation(), X_WG.translation() + (1 - s) * back)
+                for s in np.linspace(0.0, 1.0, steps + 1)]
     return path + [RigidTransform(X_WG.rotation(), X_WG.translation() + [0.0, 0.0, lift])]
 
 
@@ -244,10 +244,10 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
     closed = {n: held[n] + (SQUEEZE if n.endswith("proximal") else
                             SQUEEZE / 3 if n.endswith("distal") else 0.0)
               for n in HAND_JOINTS + DISTAL_JOINTS}
-    plan = ArmPlan(base, times, arm, {n: pre[n] for n in closed}, closed, t_arrive, t_closed,
-                   t_lift, t_end, clearance)
+    start = replayed[0]["joints"] if replayed else pre  # the fingers as the arm sets off
+    plan = ArmPlan(base, times, arm, {n: start[n] for n in closed}, closed, t_arrive,
+                   t_closed, t_lift, t_end, clearance)
     if replayed:
-        plan.fingers_open = {n: replayed[0]["joints"][n] for n in closed}
         plan.finger_times = [*times[:-3], t_closed, t_end]
         plan.finger_knots = ([plan.fingers_open]
                              + [{n: w["joints"][n] for n in closed} for w in replayed]

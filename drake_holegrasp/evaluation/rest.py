@@ -6,12 +6,15 @@ does, never sees it fall.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import asdict, dataclass
 
 import numpy as np
 import trimesh
 
 from ..objects.mass import DEFAULT_DENSITY
+
+log = logging.getLogger(__name__)
 
 #: At rest: the centre of mass moves less than this (m) and the object turns less (deg).
 REST_MOVE, REST_TURN = 0.002, 1.0
@@ -50,6 +53,19 @@ class RestCheck:
 
     def to_json(self) -> dict:
         return {**asdict(self), "rests": self.rests}
+
+
+def warn_unless_at_rest(mesh: trimesh.Trimesh, table: float | None, *,
+                        density: float = DEFAULT_DENSITY, label: str | None = None
+                        ) -> RestCheck | None:
+    """With a table (None: none, nothing done): :func:`rest_on_table`, logged as a warning
+    (after ``label``) when the object does not rest."""
+    if table is None:
+        return None
+    rest = rest_on_table(mesh, table, density=density)
+    if rest.warning:
+        log.warning("%s", rest.warning if label is None else f"{label}: {rest.warning}")
+    return rest
 
 
 def table_size(mesh: trimesh.Trimesh) -> float:

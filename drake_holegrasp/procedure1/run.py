@@ -29,6 +29,7 @@ from ..config import check_table
 from ..errors import SettingError
 from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord, LoopRecord
+from ..evaluation.rest import warn_unless_at_rest
 from ..objects.cache import write_atomically
 from ..provenance import provenance
 from ..runs.executors import Executor, closed_after, make_executor
@@ -176,7 +177,8 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     out.mkdir(parents=True, exist_ok=True)
     loops, tasks = plan.loops, plan.tasks
     tests = config.test
-    rest = _table_rest(mesh, config, label)
+    rest = warn_unless_at_rest(mesh, config.grasp.scene.table, density=tests.density,
+                               label=label)
     setup = run_setup(config.grasp.to_json(), tests.cage, tests.object_mass, points,
                       vertices=mesh.vertices, faces=mesh.faces,
                       loops=[lp.vertices for lp in loops.loops],
@@ -211,19 +213,6 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label)
     return result
-
-
-def _table_rest(mesh: trimesh.Trimesh, config: Procedure1Config, label: str):
-    """With a table: whether the object rests on it as placed (a warning when not)."""
-    from ..evaluation.rest import rest_on_table
-
-    table = config.grasp.scene.table
-    if table is None:
-        return None
-    rest = rest_on_table(mesh, table, density=config.test.density)
-    if rest.warning:
-        log.warning("%s: %s", label, rest.warning)
-    return rest
 
 
 def _csv_row(r: HypothesisRecord) -> dict:

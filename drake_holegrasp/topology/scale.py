@@ -71,7 +71,8 @@ def local_spacings(points: np.ndarray, k: int = SPACING_NEIGHBOUR) -> np.ndarray
 
 def local_filtration(dt: DelaunayData, points: np.ndarray,
                      k: int = SPACING_NEIGHBOUR) -> DelaunayData:
-    """The Delaunay complex ``dt`` of (N, 3) ``points`` filtered by density-relative length.
+    """The Delaunay complex ``dt`` of (N, 3) ``points`` (its length filtration, as
+    :func:`~.complex.delaunay_complex` gives it) filtered by density-relative length.
 
     An edge's value is its length times the cloud's median k-th neighbour distance over the
     larger of its two ends' k-th neighbour distances: its length where the cloud is as dense
@@ -81,8 +82,7 @@ def local_filtration(dt: DelaunayData, points: np.ndarray,
     """
     spacings = local_spacings(points, k)
     ends = np.maximum(spacings[dt.edges[:, 0]], spacings[dt.edges[:, 1]])
-    lengths = np.linalg.norm(points[dt.edges[:, 1]] - points[dt.edges[:, 0]], axis=1)
-    edge_value = lengths * (float(np.median(spacings)) / ends)
+    edge_value = dt.edge_value * (float(np.median(spacings)) / ends)  # the lengths, rescaled
     triangle_value = edge_value[dt.triangle_edges].max(axis=1)
     # every edge of a tetrahedron is an edge of one of its triangles
     tet_value = triangle_value[dt.tet_triangles].max(axis=1)
