@@ -1,5 +1,5 @@
-"""The force-closure grip (issue 35 item 4): an object with no linked grasp gets the best grasp
-of a GraspIt!-style search, marked ``kind: force-closure``, never counted as a cage."""
+"""The force-closure grip (issue 35 item 4): an object the run finds no cage on gets the best
+grasp of a GraspIt!-style search, marked ``kind: force-closure``, never counted as a cage."""
 
 from __future__ import annotations
 
@@ -93,11 +93,44 @@ def test_every_attempt_blocked_gives_a_record_that_says_so():
     assert "15 attempt(s)" in record.reason and record.problems() == []
 
 
-def test_ranking_puts_the_grip_after_every_caging_hypothesis():
-    cage = HypothesisRecord("L00S000", 0, 0, True, max_linking=0.2)
+def test_ranking_puts_the_grip_after_a_confirmed_cage_and_before_the_unconfirmed():
+    caged = HypothesisRecord("L00S001", 0, 1, True, max_linking=1.1, confirmed=True,
+                             escape_load=_load(1.0))
+    other = HypothesisRecord("L00S000", 0, 0, True, max_linking=1.3, escape_load=_load(4.0))
     grip = HypothesisRecord(FORCE_CLOSURE_KEY, None, None, True, max_linking=0.9,
                             kind=FORCE_CLOSURE)
-    assert ranked([grip, cage]) == [cage, grip]
+    assert ranked([grip, other, caged]) == [caged, grip, other]
+    assert ranked([other, grip]) == [grip, other]
+
+
+def _load(g: float):
+    from drake_holegrasp.evaluation.records import EscapeLoad
+
+    return EscapeLoad(g, [], 1.0, 0.1)
+
+
+@pytest.mark.parametrize("gli, load, confirmed, cage", [
+    (1.2, 4.0, True, True),     # linked, full load, caged by the confirmation
+    (1.2, 4.0, False, False),   # the full load, but the confirmation did not cage it
+    (1.2, 4.0, None, False),    # not among the grasps the confirmation tested
+    (0.6, 4.0, True, False),    # not linked: no cage whatever a test said
+])
+def test_a_run_gives_the_grip_where_its_own_tests_found_no_cage(gli, load, confirmed, cage):
+    from drake_holegrasp.procedure1.steps import found_cage, needs_grip
+
+    record = HypothesisRecord("L00S000", 0, 0, True, max_linking=gli, confirmed=confirmed,
+                              escape_load=_load(load))
+    config = Procedure1Config()
+    assert found_cage([record], config) is cage and needs_grip([record], config) is not cage
+    # a run that does not confirm goes on the escape load: the full load is a cage
+    unconfirmed = override(config, confirm_top=0)
+    assert found_cage([record], unconfirmed) is (gli >= 1.0)
+    low = HypothesisRecord("L00S000", 0, 0, True, max_linking=gli, escape_load=_load(1.5))
+    assert not found_cage([low], unconfirmed)
+    # a run that neither scores nor confirms has only linking to go on
+    assert found_cage([low], override(config, confirm_top=0, score=False,
+                                      finish="controller")) is (gli >= 1.0)
+    assert not needs_grip([], override(config, force_closure=False))
 
 
 @pytest.fixture(scope="module")

@@ -258,8 +258,9 @@ def _verdict(max_linking: float, load) -> str:
             "fingers held)")
 
 
-def _best_line(best, full_load: float) -> str:
-    """The run's answer in one line: the best-ranked grasp and whether it holds."""
+def _best_line(best, full_load: float, *, title: str = "best-ranked") -> str:
+    """The run's answer in one line: the best-ranked grasp (or, ``title``, the best caging
+    hypothesis where a grip ranks first) and whether it holds."""
     facts = ([f"escape load {best.load_g:.2f} x g"] if best.load_g is not None else []) + \
         [f"max GLI {best.max_linking:.2f}", f"finish {best.finish}"]
     if best.validation and "pick" in best.validation:
@@ -270,30 +271,30 @@ def _best_line(best, full_load: float) -> str:
     holds = (best.load_g is not None and best.load_g >= full_load) or bool(best.confirmed) \
         or bool(best.validation and any(r.held for r in best.validation.values()))
     if best.load_g is None and not best.validation:
-        return f"best-ranked: {best.key} ({', '.join(facts)}; no physics test was run)"
+        return f"{title}: {best.key} ({', '.join(facts)}; no physics test was run)"
     if holds:
-        return f"best-ranked: {best.key} ({', '.join(facts)})"
+        return f"{title}: {best.key} ({', '.join(facts)})"
     return (f"no grasp holds (the full {full_load:g} x g escape load, or a test passed); the "
-            f"best-ranked is {best.key} ({', '.join(facts)})")
+            f"{title} is {best.key} ({', '.join(facts)})")
 
 
-def _grip_line(grip) -> str:
-    """The force-closure grip in one line (an object with no linked grasp)."""
+def _grip_line(grip, why: str) -> str:
+    """The force-closure grip in one line (an object the run found no cage on, ``why``)."""
     search = grip.grip
     over = search["simulated_time"] > search["budget"]
     spent = (f"{search['attempts']} attempt(s) in {search['simulated_time']:.1f} simulated s "
              f"(budget {search['budget']:g} s"
              + ("; the last attempt ran past it)" if over else ")"))
     if not grip.simulated:
-        return f"no linked grasp, and no force-closure grip: {grip.reason}"
+        return f"{why}, and no force-closure grip: {grip.reason}"
     facts = [f"epsilon {search['epsilon']:.3g}"
              + (" (not in force closure)" if search["epsilon"] <= 0 else ""),
              f"spread {search['spread_deg']:.0f} deg"]
     if grip.validation:
         facts += [f"{'held' if r.held else 'not held'} by {name}"
                   for name, r in grip.validation.items()]
-    return (f"no linked grasp: force-closure grip {grip.key} ({', '.join(facts)}; not a "
-            f"cage), from {spent}")
+    return (f"{why}: force-closure grip {grip.key}, ranked first ({', '.join(facts)}; not "
+            f"a cage), from {spent}")
 
 
 def cmd_hypotheses(args: argparse.Namespace) -> int:
@@ -320,9 +321,13 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
           f"in {sum(g >= 1.0 for g in gli)}, >= 0.75 in {sum(g >= 0.75 for g in gli)}")
     top = ranked(sims)[:1]
     if top:
-        print(_best_line(top[0], config.test.validation.escape_max_load))
+        gripped = result.grip is not None and result.grip.simulated
+        print(_best_line(top[0], config.test.validation.escape_max_load,
+                         title="best caging hypothesis" if gripped else "best-ranked"))
     if result.grip is not None:
-        print(_grip_line(result.grip))
+        linked = any(r.max_linking >= LINKED_GLI for r in sims)
+        print(_grip_line(result.grip, "no grasp that links is caged" if linked
+                         else "no linked grasp"))
     if top or (result.grip is not None and result.grip.simulated):
         print(f"wrote {out / 'grasps.json'} and grasps.yaml: the grasps for a robot, in rank "
               "order")

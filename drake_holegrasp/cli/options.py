@@ -371,7 +371,7 @@ def add_procedure1_args(p: argparse.ArgumentParser) -> None:
                    "frictionless cage test and DexGraspBench's); the reports say whether the "
                    "best-ranked grasp holds under each")
     p.add_argument("--no-force-closure", action="store_true",
-                   help="give an object with no linked grasp nothing (by default it gets "
+                   help="give an object the run finds no cage on nothing (by default it gets "
                    "the best force-closure grip of a GraspIt!-style search, marked "
                    "kind: force-closure, never counted as a cage)")
     p.add_argument("--force-closure-budget", type=positive_number, default=30.0,

@@ -35,9 +35,9 @@ def confirmation_rank(record) -> int:
 
 def ranked(records: list[HypothesisRecord]) -> list[HypothesisRecord]:
     """The simulated records (``max_linking`` set), most likely to hold first: a grasp the
-    run's confirmation caged, then the others by :func:`hold_rank`; a force-closure grip
-    after every caging hypothesis (it is no cage).
+    run's confirmation caged, then a force-closure grip (a run has one only when it found
+    no cage: procedure1.steps.found_cage), then the others by :func:`hold_rank`.
     Anything with ``load_g`` and ``max_linking`` can be ranked (a table's rows)."""
     return sorted((r for r in records if r.max_linking is not None),
-                  key=lambda r: (not getattr(r, "is_grip", False), confirmation_rank(r),
+                  key=lambda r: (confirmation_rank(r), bool(getattr(r, "is_grip", False)),
                                  *hold_rank(r)), reverse=True)

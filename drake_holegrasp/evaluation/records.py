@@ -22,7 +22,7 @@ from .results import CageTest, Outcome, ProtocolResult
 KEY_PATTERN = re.compile(r"L(?P<loop>\d{2,})S(?P<segment>\d{3,}|---)"
                          r"(?:A(?P<turned>\d{3})(?P<rolled>R)?(?:P(?P<spread>\d{3}))?)?")
 #: The kind and key of the one record that is not a caging hypothesis: the force-closure
-#: grip of an object with no linked grasp (procedure1.grip).
+#: grip of an object the run finds no cage on (procedure1.grip).
 FORCE_CLOSURE, FORCE_CLOSURE_KEY = "force-closure", "FC"
 #: No grasp links its loop more: a control curve has 7 straight segments, and a straight
 #: segment's Gauss integral with a closed loop is below 1 in magnitude.

@@ -69,21 +69,31 @@ def pooled(rows: list[dict]) -> dict:
 
 
 def grip_figures(done: list[dict], n_obj: int) -> dict:
-    """The force-closure grips of the objects with no linked grasp: how many, how many hold
-    DexGraspBench's test (and the pick test, where it ran), and those protocols' solved
-    shares with them counted where no caging grasp was (they never count for the cage
-    test)."""
+    """The force-closure grips of the objects the runs found no cage on: how many, how many
+    hold DexGraspBench's test (and the pick test, where it ran), and those protocols' solved
+    shares with them: an object with a grip is solved when the grip holds (it ranks first
+    where the run found no cage), any other when its best-ranked grasp does. They never
+    count for the cage test."""
     grips = [r["grip"] for r in done if r.get("grip")]
     out = {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
-           "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None}
+           "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None,
+           "with_hypotheses": sum(1 for r in done if r.get("grip") and r.get("simulated"))}
     ran_pick = any("pick" in r for r in done)
     for protocol in ("dexgraspbench",) + (("pick",) if ran_pick else ()):
         held = sum(1 for g in grips if g["held"].get(protocol))
-        solved = sum(1 for r in done if r.get(protocol, {}).get("solved")
-                     or (r.get("grip") or {}).get("held", {}).get(protocol))
+        solved = sum(1 for r in done if _answer_holds(r, protocol))
         out.update({f"{protocol}_held": held, f"{protocol}_solved_with_grips": solved,
                     f"{protocol}_solved_with_grips_share": _share(solved, n_obj)})
     return out
+
+
+def _answer_holds(row: dict, protocol: str) -> bool:
+    """Whether the run's first-ranked grasp holds ``protocol``: its simulated grip where it
+    has one, else its best-ranked hypothesis."""
+    grip = row.get("grip") or {}
+    if grip.get("simulated"):
+        return bool(grip["held"].get(protocol))
+    return bool(row.get(protocol, {}).get("solved"))
 
 
 def cage_scores(rows: list[dict]) -> tuple[dict[str, np.ndarray], np.ndarray]:

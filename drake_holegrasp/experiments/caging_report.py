@@ -213,11 +213,14 @@ def _grip_lines(grip: dict) -> list[str]:
     """The report's line on the force-closure grips (never counted as cages)."""
     if not grip["objects"]:
         return []
-    return [f"Objects with no linked grasp get the force-closure grip of a GraspIt!-style "
-            f"search (`kind: force-closure`, never counted as a cage): {grip['objects']} "
-            f"objects, {grip['simulated']} with a grip (median "
+    return [f"Objects the run finds no cage on (no linked grasp, or none its confirmation "
+            f"cages) get the force-closure grip of a GraspIt!-style search (`kind: "
+            f"force-closure`, ranked first there, never counted as a cage): {grip['objects']} "
+            f"objects ({grip.get('with_hypotheses', 0)} of them with simulated hypotheses), "
+            f"{grip['simulated']} with a grip (median "
             f"{grip['median_sim_s']:.1f} simulated s of search); it holds DexGraspBench's "
-            f"test on {grip['dexgraspbench_held']}. DexGraspBench solved with them: "
+            f"test on {grip['dexgraspbench_held']}. DexGraspBench solved with them (the grip "
+            f"judged where it ran, else the best-ranked grasp): "
             f"{_pct(grip['dexgraspbench_solved_with_grips_share'])}"
             + ("" if "pick_held" not in grip else
                f"; it is picked from the table on {grip['pick_held']}, picked with them: "

@@ -86,15 +86,18 @@ SMALLEST_GRIP_BUDGET = 3.0
 class GripSettings:
     """The force-closure grip: what Procedure 1 gives an object it finds no cage on.
 
-    When no simulated grasp links a loop (max GLI below ``topology.linking.LINKED_GLI``:
-    no loop, no loop the hand-size rule keeps, every approach obstructed, or no grasp
-    that wraps), a GraspIt!-style search runs (``procedure1.grip``): sampled approaches of
-    the open hand in each of the three Barrett pre-shapes, each closed by the auto-grasp and
-    scored by the Ferrari-Canny epsilon of its contacts. Its best grasp is the run's
-    ``force_closure`` record (``kind: force-closure``), never counted as a cage.
+    When the run's own tests find no cage (``procedure1.steps.found_cage``: no simulated
+    grasp links a loop, max GLI below ``topology.linking.LINKED_GLI``, because there is no
+    loop, none the hand-size rule keeps, every approach is obstructed or no grasp wraps;
+    or none that links is caged by the confirmation, or holds the escape test's full load
+    where the run does not confirm), a GraspIt!-style search runs (``procedure1.grip``):
+    sampled approaches of the open hand in each of the three Barrett pre-shapes, each closed
+    by the auto-grasp and scored by the Ferrari-Canny epsilon of its contacts. Its best
+    grasp is the run's ``force_closure`` record (``kind: force-closure``), ranked first in
+    that run's grasps (``evaluation.ranking.ranked``), never counted as a cage.
 
     Attributes:
-        force_closure: run the search when there is no linked grasp.
+        force_closure: run the search when the run finds no cage.
         force_closure_budget: simulated seconds the search spends (split evenly over the
             pre-shapes); at least SMALLEST_GRIP_BUDGET.
         force_closure_seed: the search's seed (each attempt's generator is seeded from it).
@@ -173,7 +176,7 @@ class Procedure1Config:
             configured grasp alone, as the paper runs it.
         test: the physics tests.
         run: the run's limits.
-        grip: the force-closure grip of an object with no linked grasp.
+        grip: the force-closure grip of an object the run finds no cage on.
         search: the grasp search on an object none of whose hypotheses holds.
     """
 

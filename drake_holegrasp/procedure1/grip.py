@@ -1,6 +1,7 @@
 """The force-closure grip: the best grasp of a GraspIt!-style search, for an object on which
-Procedure 1 finds no linked grasp (issue 35). It is a grip, not a cage: its record has
-``kind: force-closure`` and no cage test or escape load, and no count of cages includes it.
+Procedure 1 finds no cage (issue 35: no linked grasp, or none its own tests cage; it ranks
+first there). It is a grip, not a cage: its record has ``kind: force-closure`` and no cage
+test or escape load, and no count of cages includes it.
 
 The search (the same one the GraspIt!-style baseline runs, ``experiments.graspit``): each
 attempt draws a surface point of the object's mesh (area-uniform), an approach direction

@@ -1,7 +1,7 @@
 """What a Procedure 1 run simulates after its plan, each record stored as it finishes: the
 planned hypotheses, the grasp search's variants (:mod:`.search`), the confirmation of the
-top-ranked grasps by the reference cage test, and the force-closure grip of an object with no
-linked grasp (:mod:`.grip`). :mod:`.run` sets the run up and writes its results."""
+top-ranked grasps by the reference cage test, and the force-closure grip of an object the run
+found no cage on (:mod:`.grip`). :mod:`.run` sets the run up and writes its results."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
 from .grip import PRESHAPE_SPREADS, grip_record
 from .plan import Procedure1Plan, Task, task_key
-from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, needs_search, run_search
+from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, holds_full_load, needs_search, run_search
 from .worker import confirm_cage, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
@@ -91,10 +91,23 @@ def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Exec
 
 
 def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
-    """Whether a run gives its object the force-closure grip: the config asks for it and no
-    simulated grasp links a loop (max GLI below LINKED_GLI)."""
-    return config.grip.force_closure and not any(
-        r.simulated and r.max_linking >= LINKED_GLI for r in hypotheses)
+    """Whether a run gives its object the force-closure grip: the config asks for it and the
+    run's own tests found no cage (:func:`found_cage`)."""
+    return config.grip.force_closure and not found_cage(hypotheses, config)
+
+
+def found_cage(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
+    """Whether the run stands behind one of its grasps as a cage: a simulated grasp links a
+    loop (max GLI at least LINKED_GLI) and, as far as the run judged it, holds: the
+    confirmation caged it (when the run confirms), else it held the escape test's full load
+    (when the run scores). Linking alone is all a run that does neither can go on. The
+    benchmark's validations are never consulted: they judge the run's answer."""
+    linked = [r for r in hypotheses if r.simulated and r.max_linking >= LINKED_GLI]
+    if config.test.confirm_top:
+        return any(r.confirmed for r in linked)
+    if config.test.score:
+        return any(holds_full_load(r, config.test.validation.escape_max_load) for r in linked)
+    return bool(linked)
 
 
 def _force_closure_grip(store: RunStore, executor: Executor, initargs,
@@ -108,7 +121,7 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
                 "table": config.grasp.scene.table}
     if stored is not None and all((stored.grip or {}).get(k) == v for k, v in searched.items()):
         return stored
-    log.info("%s: no linked grasp: searching %g simulated s for a force-closure grip", label,
+    log.info("%s: no cage found: searching %g simulated s for a force-closure grip", label,
              settings.force_closure_budget)
     share = settings.force_closure_budget / len(PRESHAPE_SPREADS)
     tasks = [(k, share, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
