@@ -73,7 +73,8 @@ def main() -> None:
         counts[verdict] += 1
         gap = pick.plan.clearance
         print(f"{name:22s} {grasp['key']} (rank {grasp['rank']}): {verdict}, rose "
-              f"{pick.rise:.3f} m, moved {1000 * pick.in_hand_motion:.1f} mm in the hand; the "
+              f"{pick.rise:.3f} m, sagged {1000 * pick.sag:.0f} mm into the hand as it left the "
+              f"table, then moved {1000 * pick.in_hand_motion:.1f} mm in it; the "
               f"arm {1000 * gap.table:.0f} mm from the table, "
               + (f"{1000 * gap.object:.0f} mm" if gap.object < float("inf") else "over 20 mm")
               + f" from the object ({time.perf_counter() - t0:.1f} s)")

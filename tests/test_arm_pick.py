@@ -19,6 +19,7 @@ from drake_holegrasp.evaluation.arm_planning import (
     place_arm,
     replayed_waypoints,
 )
+from drake_holegrasp.evaluation.protocols import PICK_HOLD, PICK_SHAKE, PICK_SHAKE_AMPLITUDE
 from drake_holegrasp.hand.grasp_export import pose_doc
 from drake_holegrasp.hand.layout import DISTAL_JOINTS, HAND_JOINTS
 
@@ -38,7 +39,10 @@ def test_the_path_is_reached_pose_by_pose_and_the_pre_grasp_is_back_along_the_ap
     doc = _grasp(down)
     path = grasp_path(doc, RigidTransform(), lift=0.2)
     assert np.allclose(path[0].translation(), [0.0, 0.0, 0.3 + PRE_GRASP])
-    assert np.allclose(path[-1].translation(), [0.0, 0.0, 0.5])
+    lifted = np.array([0.0, 0.0, 0.5])
+    assert np.allclose(path[-3].translation(), lifted)  # then the shake's two extremes
+    assert np.allclose(path[-2].translation(), lifted + PICK_SHAKE_AMPLITUDE)
+    assert np.allclose(path[-1].translation(), lifted - np.asarray(PICK_SHAKE_AMPLITUDE))
     base, qs, clearance = place_arm(doc, RigidTransform(), 0.0, lift=0.2)
     assert clearance.clear() and clearance.object == np.inf  # no object given: the table only
     kinematics = ArmKinematics(base)
@@ -110,6 +114,37 @@ def test_a_place_whose_path_would_hit_the_object_is_passed_over():
                                     distance=object_distance(wall))
     assert not np.allclose(moved.translation(), base.translation())
     assert clearance.clear() and clearance.object >= ARM_CLEARANCE  # inf: beyond the 2 cm band
+
+
+def test_the_plan_lifts_holds_and_shakes_as_the_pick_test_does():
+    """After the lift the arm holds PICK_HOLD, then its knots swing the hand through the
+    shake's sine (SHAKE_KNOTS a period) for PICK_SHAKE: at its quarter periods the hand is
+    at the extremes and back at the lifted pose."""
+    from drake_holegrasp.evaluation.arm_planning import SHAKE_FREQUENCY, SHAKE_KNOTS, arm_plan
+
+    down = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.0, 0.0, 0.3])
+    plan = arm_plan(_grasp(down), RigidTransform(), 0.0, lift=0.2)
+    times = np.asarray(plan.times)
+    t_shake = plan.t_lift + PICK_HOLD
+    shake = times > t_shake + 1e-9
+    assert plan.t_end == pytest.approx(t_shake + PICK_SHAKE)
+    assert np.diff(times[shake]) == pytest.approx(1 / (SHAKE_KNOTS * SHAKE_FREQUENCY))
+    assert len(times) == plan.arm.shape[1]
+    kinematics = ArmKinematics(plan.arm_base)
+    rest = kinematics.plant.num_positions() - 7
+
+    def hand_at(q):
+        kinematics.plant.SetPositions(kinematics.context, np.r_[q, np.zeros(rest)])
+        return kinematics.base.CalcPoseInWorld(kinematics.context).translation()
+
+    quarters = np.flatnonzero(shake)[SHAKE_KNOTS // 4 - 1::SHAKE_KNOTS // 4][:4]
+    offsets = np.array([hand_at(q) for q in plan.arm.T[quarters]]) - hand_at(
+        plan.arm[:, int(np.argmax(times >= t_shake - 1e-9))])
+    # each pose solved to 1 mm a side: two of them differ by up to 2 sqrt(3) mm
+    amplitude, tolerance = np.linalg.norm(PICK_SHAKE_AMPLITUDE), 2e-3 * np.sqrt(3)
+    assert np.linalg.norm(offsets, axis=1)[[0, 2]] == pytest.approx(amplitude, abs=tolerance)
+    assert np.linalg.norm(offsets, axis=1)[[1, 3]] == pytest.approx(0.0, abs=tolerance)
+    assert offsets[0] @ offsets[2] < 0  # + then -
 
 
 def test_a_simulated_path_is_replayed_from_near_the_grasp_with_the_fingers_along_it():

@@ -5,7 +5,8 @@ fingers' targets) followed by its PD drives with gravity on everything, and the 
 verdict on what happens. The exported grasp (:mod:`drake_holegrasp.hand.grasp_export`) gives
 the hand base's pose in the object's frame, the joint angles and the approach; after the
 approach the fingers close to the grasp's angles and a little past them (the motors keep
-pushing, as in the pick test), and the arm lifts ``PICK_LIFT`` straight up.
+pushing, as in the pick test), the arm lifts ``PICK_LIFT`` straight up, holds and shakes the
+wrist as the pick test does, and the pick test's rule judges it.
 """
 
 from __future__ import annotations
@@ -23,8 +24,11 @@ from ..objects.mass import DEFAULT_DENSITY
 from .arm_model import add_arm_and_hand
 from .arm_planning import ArmPlan, arm_plan
 from .perturbation_run import com_in_hand
-from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG
+from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG, PICK_SETTLE
 from .rest import table_size
+
+#: How often the in-hand motion is sampled over the hold and the shake (s).
+MOTION_STEP = 0.02
 
 
 def new_arm_scene(mesh: trimesh.Trimesh, plan: ArmPlan, *, table: float, X_WO: RigidTransform,
@@ -49,10 +53,14 @@ class ArmPick:
 
     Attributes:
         picked: the pick test's rule held: the object came up with the hand (its lag behind
-            the lift at most ``PICK_MAX_LAG``) and moved under ``PICK_FAIL_DISTANCE`` in the
-            hand from the end of the closing to the end.
+            the lift at most ``PICK_MAX_LAG``: a cage lets it sag as it leaves the table)
+            and, from ``PICK_SETTLE`` after the lift to the end of the hold and the shake,
+            stayed within ``PICK_FAIL_DISTANCE`` of where it was in the hand.
         rise: the object's centre of mass rose this much (m).
-        in_hand_motion: its motion in the hand's base frame over the lift and hold (m).
+        in_hand_motion: its largest motion in the hand's base frame over that part of the
+            hold and the shake (m, sampled every MOTION_STEP).
+        sag: its motion in the hand from the end of the closing to ``PICK_SETTLE`` after the
+            lift (m): how far it settled into the grasp as it left the table.
         arm_base: X_W of the arm's base (on the table).
         plan: the path executed.
         simulated_time: s.
@@ -64,6 +72,7 @@ class ArmPick:
     arm_base: RigidTransform
     plan: ArmPlan
     simulated_time: float
+    sag: float = 0.0
 
 
 def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
@@ -144,10 +153,17 @@ def _run_pick(simulator, plant, hand, body, plan: ArmPlan, lift: float, meshcat)
     held = in_hand()
     simulator.AdvanceTo(plan.t_lift)
     lag = lift - (height() - z0)
-    simulator.AdvanceTo(plan.t_end)
-    motion = float(np.linalg.norm(in_hand() - held))
+    # the pick test's rule: the in-hand motion counts once the object has settled after
+    # the lift (a caging grasp lets it sag into the cage as it leaves the table)
+    simulator.AdvanceTo(plan.t_lift + PICK_SETTLE)
+    settled, motion = in_hand(), 0.0
+    for t in np.arange(plan.t_lift + PICK_SETTLE, plan.t_end, MOTION_STEP)[1:].tolist() + [
+            plan.t_end]:  # the largest motion over the hold and the shake, as the test's
+        simulator.AdvanceTo(t)
+        motion = max(motion, float(np.linalg.norm(in_hand() - settled)))
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
     picked = lag <= PICK_MAX_LAG and motion < PICK_FAIL_DISTANCE
-    return ArmPick(bool(picked), height() - z0, motion, plan.arm_base, plan, plan.t_end)
+    return ArmPick(bool(picked), height() - z0, motion, plan.arm_base, plan, plan.t_end,
+                   sag=float(np.linalg.norm(settled - held)))

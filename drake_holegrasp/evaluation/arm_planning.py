@@ -24,12 +24,14 @@ from ..hand.grasp_export import pose_from_doc
 from ..hand.layout import DISTAL_JOINTS, HAND_JOINTS
 from .arm_clearance import ARM_LINKS, PathClearance, joint_path, path_clearance
 from .arm_model import ReachError, add_arm_and_hand
-from .protocols import Protocol
+from .protocols import PICK_HOLD, PICK_SHAKE, PICK_SHAKE_AMPLITUDE, Perturbation, Protocol
 
 #: The pre-grasp: this far back from the grasp along the exported approach (m).
 PRE_GRASP = 0.15
 #: The finger motors' push past the grasp's proximal angles (rad): the pick test's.
 SQUEEZE = Protocol.squeeze
+#: The pick test's shake frequency (Hz), which the arm's shake keeps.
+SHAKE_FREQUENCY = Perturbation.shake_frequency
 #: A simulated path is replayed from its first waypoint this close to the grasp's base (m):
 #: the controller's start is half a metre out, where the path only carries the hand in.
 REPLAY_REACH = 0.3
@@ -145,7 +147,9 @@ def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float, steps: int = 5,
                follow: str = "straight") -> list[RigidTransform]:
     """The hand base's poses (world): the pre-grasp and ``steps`` along the straight
     approach to the grasp, or (``follow="simulated"``) the simulated path's replayed
-    waypoints (:func:`replayed_waypoints`); then the grasp lifted by ``lift`` (m)."""
+    waypoints (:func:`replayed_waypoints`); then the grasp lifted by ``lift`` (m), and that
+    pose moved by + and - the pick test's shake amplitude (the shake's two extremes, along
+    the world's diagonal where the test's is along its start frame's)."""
     X_WG = X_WO @ pose_from_doc(doc["grasp"]["base"], "the grasp: grasp.base")
     replayed = replayed_waypoints(doc, follow)
     if replayed:
@@ -157,7 +161,27 @@ def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float, steps: int = 5,
         back = back / max(np.linalg.norm(back), 1e-9) * PRE_GRASP
         path = [RigidTransform(X_WG.rotation(), X_WG.translation() + (1 - s) * back)
                 for s in np.linspace(0.0, 1.0, steps + 1)]
-    return path + [RigidTransform(X_WG.rotation(), X_WG.translation() + [0.0, 0.0, lift])]
+    lifted = X_WG.translation() + [0.0, 0.0, lift]
+    return path + [RigidTransform(X_WG.rotation(), lifted + sign * np.asarray(
+        PICK_SHAKE_AMPLITUDE, float)) for sign in (0.0, 1.0, -1.0)]
+
+
+#: Knots a period of the arm's shake: a sine through the lifted pose's joints and those of
+#: the shake's two extremes (joint space is all but straight over 2 cm), smooth enough that
+#: the arm's drives follow it as the pick test's wrist moves.
+SHAKE_KNOTS = 16
+
+
+def shake_knots(lifted: list, duration: float) -> tuple[np.ndarray, list]:
+    """(times from the shake's start (s), joint angles (7,) at each) of a ``duration`` s
+    shake at SHAKE_FREQUENCY from ``lifted`` = (the lifted pose's joints, the + extreme's,
+    the - extreme's)."""
+    t = np.arange(1, int(round(duration * SHAKE_FREQUENCY * SHAKE_KNOTS)) + 1) / (
+        SHAKE_FREQUENCY * SHAKE_KNOTS)
+    phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)
+    centre, plus, minus = (np.asarray(q, float) for q in lifted)
+    return t, [centre + s * (plus - centre) if s >= 0 else centre - s * (minus - centre)
+               for s in phase]
 
 
 def place_arm(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
@@ -218,8 +242,9 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
              distance=None, follow: str = "straight") -> ArmPlan:
     """The timed path: hold at the pre-grasp 1 s, approach 1.5 s, close 1.5 s (a replayed
     simulated path: its own times, the fingers with it, then 0.5 s to squeeze), hold 0.5 s,
-    lift 2 s, hold 1 s; clear of the table and the object (``distance``, see
-    :func:`place_arm`); ``follow``: FOLLOW_MODES."""
+    lift 2 s, hold PICK_HOLD (the pick test's 2 s), shake as the pick test does (PICK_SHAKE
+    s of its sine: :func:`shake_knots`); clear of the table and the object
+    (``distance``, see :func:`place_arm`); ``follow``: FOLLOW_MODES."""
     if (doc.get("hand") or {}).get("id", "bh8_280") != "bh8_280":
         raise ReachError(f"the arm carries the BH8-280; this grasp is for "
                          f"{doc['hand'].get('name', doc['hand']['id'])}: its pick test in the "
@@ -227,7 +252,7 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
     replayed = replayed_waypoints(doc, follow)  # refused before any inverse kinematics
     base, qs, clearance = place_arm(doc, X_WO, table, lift=lift, distance=distance,
                                     follow=follow)
-    approach = qs[:-1]
+    approach, lifted = qs[:-3], qs[-3:]
     if replayed:  # the simulated path at its own pace, the fingers with it; then the squeeze
         t0 = float(replayed[0]["t"])
         times = [0.0, *(1.0 + float(w["t"]) - t0 for w in replayed)]
@@ -237,9 +262,12 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
         t_arrive = 1.0 + 1.5
         times = [0.0, 1.0, *np.linspace(1.0, t_arrive, len(approach))[1:]]
         t_closed = t_arrive + 1.5
-    t_lift, t_end = t_closed + 0.5 + 2.0, t_closed + 0.5 + 3.0
-    times += [t_closed + 0.5, t_lift, t_end]
-    arm = np.array([qs[0], *approach, approach[-1], qs[-1], qs[-1]]).T
+    t_lift = t_closed + 0.5 + 2.0
+    t_shake = t_lift + PICK_HOLD
+    shake_times, shake = shake_knots(lifted, PICK_SHAKE)
+    t_end = t_shake + float(shake_times[-1])
+    times += [t_closed + 0.5, t_lift, t_shake, *(t_shake + shake_times).tolist()]
+    arm = np.array([qs[0], *approach, approach[-1], lifted[0], lifted[0], *shake]).T
     pre, held = doc["pre_grasp"]["joints"], doc["grasp"]["joints"]
     closed = {n: held[n] + (SQUEEZE if n.endswith("proximal") else
                             SQUEEZE / 3 if n.endswith("distal") else 0.0)
@@ -248,7 +276,7 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
     plan = ArmPlan(base, times, arm, {n: start[n] for n in closed}, closed, t_arrive,
                    t_closed, t_lift, t_end, clearance)
     if replayed:
-        plan.finger_times = [*times[:-3], t_closed, t_end]
+        plan.finger_times = [*times[:-3 - len(shake)], t_closed, t_end]
         plan.finger_knots = ([plan.fingers_open]
                              + [{n: w["joints"][n] for n in closed} for w in replayed]
                              + [closed, closed])
