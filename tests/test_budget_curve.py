@@ -52,4 +52,10 @@ def test_the_grip_counts_for_dexgraspbench_only_once_reached():
     steps = anytime_points(records, grip)
     assert steps == [[6.0, False, False], [36.0, False, True]]
     assert anytime_points([], grip) == [[30.0, False, True]]
+    # once reached, the grip is the answer (it ranks first where the run found no cage)
+    held = [_record("L00S000", 0.25, cage=False, dgb=True)]
+    dropped = HypothesisRecord(FORCE_CLOSURE_KEY, None, None, True, max_linking=0.0,
+                               kind=FORCE_CLOSURE, sim_time=3.0, grasp_sim_time=30.0,
+                               validation={"dexgraspbench": _verdict("dexgraspbench", False)})
+    assert anytime_points(held, dropped) == [[6.0, False, True], [36.0, False, False]]
     assert list(solved_at([{"anytime": steps}], np.array([35.0, 36.0]), 2)) == [0, 1]

@@ -8,7 +8,8 @@ cost of its cage tests, and last the force-closure grip, where there is one, at 
 its search. At budget B the answer is the best of the hypotheses done by then, by score
 (``evaluation.ranking.by_score``) before the confirmation and as the run ranks them
 (``evaluation.ranking.ranked``) after it; it solves the object for a protocol if it holds
-under it. The grip counts for DexGraspBench only, and only once the run reaches it.
+under it. The grip counts for DexGraspBench only, and only once the run reaches it: then it
+is the answer (a run has one only where it found no cage, and ranks it first there).
 """
 
 from __future__ import annotations
@@ -43,8 +44,8 @@ def anytime_points(records: list, grip=None) -> list[list]:
         spent += confirming
     if grip is not None and grip.simulated:
         spent += grip.run_cost()[0]
-        cage, dgb = (out[-1][1], out[-1][2]) if out else (False, False)
-        out.append([spent, cage, dgb or grip.held("dexgraspbench")])
+        cage = out[-1][1] if out else False
+        out.append([spent, cage, grip.held("dexgraspbench")])
     return out
 
 
