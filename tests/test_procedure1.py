@@ -170,7 +170,7 @@ def test_the_approach_search_grasps_pybullets_thick_torus(tmp_path, caplog):
     # By default the search turns the approaches of a loop the paper leaves untried, and the
     # loop says so; the per-segment fallback plans the same tasks here.
     config = override(Procedure1Config(), max_hypotheses=1, max_edge=0.04,
-                      grasp_search=False)  # the planned hypothesis alone (no grasp search)
+                      grasp_search=False, force_closure=False)  # the planned one alone
     searched = plan_procedure1(src.points, override(config, max_hypotheses=None))
     fallback = plan_procedure1(src.points, override(config, max_hypotheses=None,
                                                     approach_fallback=True))
