@@ -174,6 +174,34 @@ def test_a_hand_edited_export_is_verified_on_import(tmp_path, caplog):
         assert what in warning[0]
 
 
+def test_an_export_keeps_the_search_variants_and_the_grip_of_its_plans_segments(tmp_path,
+                                                                                caplog):
+    """A run's folder holds more than its plan: the grasp search's variants of its segments
+    and the force-closure grip. Imported from hypotheses.jsonl alone (a committed results
+    folder), they are kept, so that a rerun rebuilds its report without simulating them; a
+    variant of a segment the plan does not have is still refused."""
+    from drake_holegrasp.evaluation.records import FORCE_CLOSURE, FORCE_CLOSURE_KEY
+    from drake_holegrasp.procedure1.search import run_keys
+
+    plan = ["L00S000", "L00S001A090"]  # the second planned from a turned approach
+    made = [HypothesisRecord(key, 0, int(key[4:7]), True, max_linking=1.0, linking=[1.0, 0.5])
+            for key in ("L00S000", "L00S001A090", "L00S000A000R", "L00S001A270P090")]
+    grip = HypothesisRecord(FORCE_CLOSURE_KEY, None, None, True, max_linking=0.0,
+                            kind=FORCE_CLOSURE)
+    stranger = HypothesisRecord("L00S002A000R", 0, 2, True, max_linking=1.0,
+                                linking=[1.0, 0.5])
+    lines = [json.dumps(r.to_json()) for r in (*made, grip, stranger)]
+    (tmp_path / RECORDS).write_text("\n".join(lines) + "\n")
+    (tmp_path / RUN_SETUP).write_text(json.dumps(_setup()))
+    belongs = run_keys(plan)
+    assert not belongs("L00S001") and not belongs("L01S000A000R") and not belongs("XX")
+    with caplog.at_level(logging.WARNING), RunStore(tmp_path, _setup(), keys=belongs) as store:
+        kept = store.records()
+    assert sorted(kept) == sorted([r.key for r in made] + [FORCE_CLOSURE_KEY])
+    (warning,) = [r.getMessage() for r in caplog.records if RECORDS in r.getMessage()]
+    assert "1 of 6 line(s)" in warning and "L00S002A000R" in warning
+
+
 def test_records_procedure1_writes_have_no_problems():
     """The import's checks refuse nothing a run writes: every committed record passes."""
     root = Path(__file__).resolve().parent.parent / "results"

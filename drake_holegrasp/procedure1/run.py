@@ -40,6 +40,7 @@ from .export import write_grasps
 from .finishes import record_config
 from .grip import record_grip
 from .plan import Procedure1Plan, plan_procedure1, task_key
+from .search import run_keys
 from .steps import simulate_plan
 from .worker import WorkerSetup
 
@@ -187,7 +188,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
     initargs = (WorkerSetup(np.asarray(points), np.asarray(mesh.vertices),
                             np.asarray(mesh.faces), loops, config),)
     with RunStore(out, setup, retry_failed=config.run.retry_failed,
-                  keys=[task_key(t) for t in tasks]) as store:
+                  keys=run_keys([task_key(t) for t in tasks])) as store:
         try:
             hypotheses, search, grip = simulate_plan(
                 plan, points, store, executor=executor, initargs=initargs, config=config,

@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..evaluation.ranking import by_score
-from ..evaluation.records import HypothesisRecord
+from ..evaluation.records import FORCE_CLOSURE_KEY, KEY_PATTERN, HypothesisRecord
 from ..grasping.hypotheses import hypothesis_key, spread_degrees
 from ..grasping.planning import FALLBACK_APPROACHES
 from .finishes import CONTROLLER, finish_config
@@ -182,3 +182,27 @@ def run_search(points: np.ndarray, plan, hypotheses: list[HypothesisRecord], con
             summary.stopped = "budget"
             break
     return records, summary
+
+
+def run_keys(planned: list[str]):
+    """The test of a key a run's folder may hold (``runs.store.RunStore``'s ``keys``): one of
+    its ``planned`` hypotheses', a grasp-search variant of one of their segments (the
+    search's keys, LxxSyyyAzzz[R][Pppp]), or the force-closure grip's. A folder's records
+    imported from its ``hypotheses.jsonl`` alone keep the variants and the grip, so a rerun
+    rebuilds its report without simulating them again."""
+    planned = set(planned)
+    segments = {_segment(k) for k in planned} - {None}
+
+    def belongs(key: str) -> bool:
+        match = KEY_PATTERN.fullmatch(key)
+        return key in planned or key == FORCE_CLOSURE_KEY or (
+            match is not None and match["turned"] is not None and _segment(key) in segments)
+
+    return belongs
+
+
+def _segment(key: str) -> tuple[str, str] | None:
+    """(loop, segment) of a hypothesis key, None for another key."""
+    match = KEY_PATTERN.fullmatch(key)
+    return None if match is None else (match["loop"], match["segment"])
+

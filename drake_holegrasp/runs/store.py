@@ -24,7 +24,7 @@ import os
 import socket
 import sqlite3
 import time
-from collections.abc import Collection
+from collections.abc import Callable, Collection
 from pathlib import Path
 
 from ..errors import RunFolderError
@@ -85,6 +85,8 @@ class RunStore:
         setup: what the records depend on (``run_folder.run_setup``).
         retry_failed: forget the failed records (timeout, worker died, error), so that the
             run computes them again.
+        keys: the keys a ``hypotheses.jsonl`` imported without its database may hold: a
+            collection (the plan's), or a test of a key; None: any.
 
     Raises:
         RunFolderError: the folder is in use by another run, was run with another set-up, or
@@ -92,9 +94,13 @@ class RunStore:
     """
 
     def __init__(self, folder: str | Path, setup: dict, retry_failed: bool = False, *,
-                 keys: Collection[str] | None = None):
+                 keys: Collection[str] | Callable[[str], bool] | None = None):
         self.folder = Path(folder)
-        self._keys = None if keys is None else set(keys)
+        if keys is None or callable(keys):
+            self._belongs = keys
+        else:
+            planned = set(keys)
+            self._belongs = planned.__contains__
         self.folder.mkdir(parents=True, exist_ok=True)
         self._lock_fd = self._take_lock()
         try:
@@ -223,7 +229,8 @@ class RunStore:
     def _import_legacy_records(self) -> None:
         """Read ``hypotheses.jsonl`` into a new database (a folder from before it, or one
         whose database was moved away), verifying each line: a record it can read, with
-        possible values, of a key of this run's plan (``keys``), once. What is refused is
+        possible values, of a key of this run (``keys``: the plan's keys, or whether a key
+        is one the run makes), once. What is refused is
         counted in one warning and run again."""
         path = self.folder / RECORDS
         if not path.exists():
@@ -243,7 +250,7 @@ class RunStore:
                 problems = rec.problems()
                 if problems:
                     kind, detail = "impossible", f": {problems[0]}"
-                elif self._keys is not None and rec.key not in self._keys:
+                elif self._belongs is not None and not self._belongs(rec.key):
                     kind, detail = "not of this run's plan", f": {rec.key}"
                 elif rec.key in seen:
                     kind, detail = "a second record of one key", f": {rec.key}"
