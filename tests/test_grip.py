@@ -113,7 +113,8 @@ def _load(g: float):
     (1.2, 4.0, True, True),     # linked, full load, caged by the confirmation
     (1.2, 4.0, False, False),   # the full load, but the confirmation did not cage it
     (1.2, 4.0, None, False),    # not among the grasps the confirmation tested
-    (0.6, 4.0, True, False),    # not linked: no cage whatever a test said
+    (0.6, 4.0, True, True),     # the cage test's rule kept it linked: a cage
+    (0.6, 4.0, None, False),    # neither linked nor confirmed
 ])
 def test_a_run_gives_the_grip_where_its_own_tests_found_no_cage(gli, load, confirmed, cage):
     from drake_holegrasp.procedure1.steps import found_cage, needs_grip
@@ -124,12 +125,12 @@ def test_a_run_gives_the_grip_where_its_own_tests_found_no_cage(gli, load, confi
     assert found_cage([record], config) is cage and needs_grip([record], config) is not cage
     # a run that does not confirm goes on the escape load: the full load is a cage
     unconfirmed = override(config, confirm_top=0)
-    assert found_cage([record], unconfirmed) is (gli >= 1.0)
+    assert found_cage([record], unconfirmed) is (gli >= 0.75)  # linked, and the full load
     low = HypothesisRecord("L00S000", 0, 0, True, max_linking=gli, escape_load=_load(1.5))
     assert not found_cage([low], unconfirmed)
     # a run that neither scores nor confirms has only linking to go on
     assert found_cage([low], override(config, confirm_top=0, score=False,
-                                      finish="controller")) is (gli >= 1.0)
+                                      finish="controller")) is (gli >= 0.75)
     assert not needs_grip([], override(config, force_closure=False))
 
 

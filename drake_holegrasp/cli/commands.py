@@ -326,7 +326,7 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
                          title="best caging hypothesis" if gripped else "best-ranked"))
     if result.grip is not None:
         linked = any(r.max_linking >= LINKED_GLI for r in sims)
-        print(_grip_line(result.grip, "no grasp that links is caged" if linked
+        print(_grip_line(result.grip, "no grasp is caged" if linked
                          else "no linked grasp"))
     if top or (result.grip is not None and result.grip.simulated):
         print(f"wrote {out / 'grasps.json'} and grasps.yaml: the grasps for a robot, in rank "

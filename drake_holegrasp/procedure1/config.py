@@ -89,8 +89,8 @@ class GripSettings:
     When the run's own tests find no cage (``procedure1.steps.found_cage``: no simulated
     grasp links a loop, max GLI below ``topology.linking.LINKED_GLI``, because there is no
     loop, none the hand-size rule keeps, every approach is obstructed or no grasp wraps;
-    or none that links is caged by the confirmation, or holds the escape test's full load
-    where the run does not confirm), a GraspIt!-style search runs (``procedure1.grip``):
+    or the confirmation cages none, or, where the run does not confirm, none that links
+    holds the escape test's full load), a GraspIt!-style search runs (``procedure1.grip``):
     sampled approaches of the open hand in each of the three Barrett pre-shapes, each closed
     by the auto-grasp and scored by the Ferrari-Canny epsilon of its contacts. Its best
     grasp is the run's ``force_closure`` record (``kind: force-closure``), ranked first in

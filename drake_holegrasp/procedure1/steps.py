@@ -97,14 +97,14 @@ def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> 
 
 
 def found_cage(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
-    """Whether the run stands behind one of its grasps as a cage: a simulated grasp links a
-    loop (max GLI at least LINKED_GLI) and, as far as the run judged it, holds: the
-    confirmation caged it (when the run confirms), else it held the escape test's full load
-    (when the run scores). Linking alone is all a run that does neither can go on. The
-    benchmark's validations are never consulted: they judge the run's answer."""
-    linked = [r for r in hypotheses if r.simulated and r.max_linking >= LINKED_GLI]
+    """Whether the run stands behind one of its grasps as a cage: the confirmation caged one
+    (when the run confirms: the reference cage test, whose rule has the loop stay linked);
+    else a simulated grasp links a loop (max GLI at least LINKED_GLI) and held the escape
+    test's full load (when the run scores). Linking alone is all a run that does neither can
+    go on. The benchmark's validations are never consulted: they judge the run's answer."""
     if config.test.confirm_top:
-        return any(r.confirmed for r in linked)
+        return any(r.confirmed for r in hypotheses if r.simulated)
+    linked = [r for r in hypotheses if r.simulated and r.max_linking >= LINKED_GLI]
     if config.test.score:
         return any(holds_full_load(r, config.test.validation.escape_max_load) for r in linked)
     return bool(linked)
