@@ -35,7 +35,9 @@ pick test's own rule, the in-hand motion counted from 0.5 s after the lift, and 
 hold and wrist shake added): of 16 objects with a grasp the pick test passed (four of them
 force-closure grips, ranked first where the run found no cage), the arm picks 11; the counter
 top is out of reach; the bicycle frame, hockey rim and microwave door move 20.2-42.2 mm in the
-hand under the shake; the hoop's grip leaves it on the table. The earlier figures counted the
+hand under the shake; the hoop's grip leaves it on the table. With ``--follow simulated``: 10
+of 16 (the hockey rim out of reach as well, and the torus, which falls flat on the table by
+itself, falls before the slower replay closes on it). The earlier figures counted the
 sag into a cage as the object leaves the table (73-86 mm on the doors and frames, which the
 pick test allows up to its 10 cm lag) as a slip.
 
