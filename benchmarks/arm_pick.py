@@ -30,15 +30,15 @@ pose: pybullet's torus stands on its rim in its model's frame and falls flat (it
 cm down, 90 degrees over) within 2 s on the table alone, before the arm arrives; the other
 objects stand still there.
 
-Measured (2026-12-25, the table benchmark rerun at da1c51e, the arm at c8627f1: judged by the
-pick test's own rule, the in-hand motion counted from 0.5 s after the lift, and the test's 2 s
-hold and wrist shake added): of 16 objects with a grasp the pick test passed (four of them
-force-closure grips, ranked first where the run found no cage), the arm picks 11; the counter
-top is out of reach; the bicycle frame, hockey rim and microwave door move 20.2-42.2 mm in the
-hand under the shake; the hoop's grip leaves it on the table. With ``--follow simulated``: 10
-of 16 (the hockey rim out of reach as well, and the torus, which falls flat on the table by
-itself, falls before the slower replay closes on it). The earlier figures counted the
-sag into a cage as the object leaves the table (73-86 mm on the doors and frames, which the
+Measured (2026-12-25, the table benchmark rerun at da1c51e, the arm as fixed after 62c980b:
+judged by the pick test's own rule, the in-hand motion counted from 0.5 s after the lift, and
+the test's 2 s hold and wrist shake added): of 16 objects with a grasp the pick test passed
+(four of them force-closure grips, ranked first where the run found no cage), the arm picks
+12; the counter top is out of reach; the bicycle frame and hockey rim move 83.1 and 22.0 mm in
+the hand under the shake; the hoop's grip leaves it on the table. With ``--follow
+simulated``: 11 of 16 (the hockey rim out of reach as well, and the torus, which falls flat on
+the table by itself, falls before the slower replay closes on it). The earlier figures counted
+the sag into a cage as the object leaves the table (73-86 mm on the doors and frames, which the
 pick test allows up to its 10 cm lag) as a slip.
 
     python benchmarks/arm_pick.py [--folder results/benchmark_table] [--follow simulated]

@@ -54,6 +54,17 @@ def test_the_path_is_reached_pose_by_pose_and_the_pre_grasp_is_back_along_the_ap
         assert reached.rotation().InvertAndCompose(X.rotation()).ToAngleAxis().angle() < 0.02
 
 
+def test_the_arm_stands_behind_the_approach_whatever_the_lift_and_shake():
+    """The base's first place faces the approach's horizontal direction, taken from the
+    pre-grasp to the grasp, not to the lifted or shaken poses after it."""
+    from drake_holegrasp.evaluation.arm_planning import BASE_RADII
+
+    side = RigidTransform(RotationMatrix.MakeYRotation(np.pi / 2), [0.0, 0.0, 0.3])  # along +x
+    base, _, _ = place_arm(_grasp(side), RigidTransform(), 0.0, lift=0.2)
+    x, y, _ = base.translation()
+    assert abs(y) < 1e-9 and any(np.isclose(-x, r) for r in BASE_RADII)  # behind, at -x
+
+
 def test_a_grasp_no_place_on_the_table_reaches_is_refused_in_one_line():
     deep = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.0, 0.0, -2.0])
     with pytest.raises(ReachError, match="lets the arm follow the grasp's approach") as error:

@@ -38,6 +38,9 @@ REPLAY_REACH = 0.3
 #: How the arm approaches: "straight" (the default: from PRE_GRASP back along the approach,
 #: fingers pre-shaped, then the close) or "simulated" (the export's simulated path replayed).
 FOLLOW_MODES = ("straight", "simulated")
+#: The poses after the grasp in :func:`grasp_path`, as multiples of the pick test's shake
+#: amplitude from the lifted grasp: the lifted pose and the shake's + and - extremes.
+LIFTED_SIGNS = (0.0, 1.0, -1.0)
 #: Where the arm's base may stand: this far from the object's origin (m), facing it.
 BASE_RADII = (0.95, 0.8, 0.65, 0.5, 1.1)
 #: ... at these angles (rad) from the approach's horizontal direction.
@@ -163,7 +166,8 @@ def grasp_path(doc: dict, X_WO: RigidTransform, *, lift: float, steps: int = 5,
                 for s in np.linspace(0.0, 1.0, steps + 1)]
     lifted = X_WG.translation() + [0.0, 0.0, lift]
     return path + [RigidTransform(X_WG.rotation(), lifted + sign * np.asarray(
-        PICK_SHAKE_AMPLITUDE, float)) for sign in (0.0, 1.0, -1.0)]
+        PICK_SHAKE_AMPLITUDE, float)) for sign in LIFTED_SIGNS]
+
 
 
 #: Knots a period of the arm's shake: a sine through the lifted pose's joints and those of
@@ -197,7 +201,8 @@ def place_arm(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
         ReachError: from none of the places tried (the last blocked path's reason with it).
     """
     path = grasp_path(doc, X_WO, lift=lift, follow=follow)
-    away = path[0].translation() - path[-2].translation()  # the approach, backwards
+    grasp = path[-len(LIFTED_SIGNS) - 1]
+    away = path[0].translation() - grasp.translation()  # the approach, backwards
     heading = np.arctan2(away[1], away[0]) if np.hypot(away[0], away[1]) > 1e-6 else 0.0
     centre = X_WO.translation()
     kinematics = ArmKinematics(RigidTransform())  # one plant: the path in each base's frame
@@ -252,7 +257,7 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
     replayed = replayed_waypoints(doc, follow)  # refused before any inverse kinematics
     base, qs, clearance = place_arm(doc, X_WO, table, lift=lift, distance=distance,
                                     follow=follow)
-    approach, lifted = qs[:-3], qs[-3:]
+    approach, lifted = qs[:-len(LIFTED_SIGNS)], qs[-len(LIFTED_SIGNS):]
     if replayed:  # the simulated path at its own pace, the fingers with it; then the squeeze
         t0 = float(replayed[0]["t"])
         times = [0.0, *(1.0 + float(w["t"]) - t0 for w in replayed)]
@@ -276,7 +281,7 @@ def arm_plan(doc: dict, X_WO: RigidTransform, table: float, *, lift: float,
     plan = ArmPlan(base, times, arm, {n: start[n] for n in closed}, closed, t_arrive,
                    t_closed, t_lift, t_end, clearance)
     if replayed:
-        plan.finger_times = [*times[:-3 - len(shake)], t_closed, t_end]
+        plan.finger_times = [*times[:len(approach) + 1], t_closed, t_end]
         plan.finger_knots = ([plan.fingers_open]
                              + [{n: w["joints"][n] for n in closed} for w in replayed]
                              + [closed, closed])
