@@ -191,18 +191,12 @@ def run_keys(planned: list[str]):
     imported from its ``hypotheses.jsonl`` alone keep the variants and the grip, so a rerun
     rebuilds its report without simulating them again."""
     planned = set(planned)
-    segments = {_segment(k) for k in planned} - {None}
+    segments = {(m["loop"], m["segment"]) for m in map(KEY_PATTERN.fullmatch, planned) if m}
 
     def belongs(key: str) -> bool:
         match = KEY_PATTERN.fullmatch(key)
         return key in planned or key == FORCE_CLOSURE_KEY or (
-            match is not None and match["turned"] is not None and _segment(key) in segments)
+            match is not None and match["turned"] is not None
+            and (match["loop"], match["segment"]) in segments)
 
     return belongs
-
-
-def _segment(key: str) -> tuple[str, str] | None:
-    """(loop, segment) of a hypothesis key, None for another key."""
-    match = KEY_PATTERN.fullmatch(key)
-    return None if match is None else (match["loop"], match["segment"])
-
