@@ -200,7 +200,7 @@ def test_a_full_load_no_cage_test_confirms_starts_the_search_and_its_variants_ar
         record.confirmed = False
         return record
 
-    monkeypatch.setattr(steps, "confirm_cage", nothing_cages)
+    monkeypatch.setattr(steps, "confirm_grasp", nothing_cages)
     mesh = make_object("torus")
     points = sample_mesh(mesh, 0.018, points=2100, noise=0.0, seed=0, cap=40_000).points
     config = override(Procedure1Config(), max_hypotheses=2, max_time=15.0,

@@ -125,3 +125,38 @@ def test_a_batch_with_the_pick_test_reports_what_it_picked(tmp_path):
     row = next(csv.DictReader((out / "summary.csv").open()))
     assert row["best_picked"] in ("True", "False") and 0 <= int(row["picked"]) <= 2
     assert "best-ranked picked (picked)" in (out / "report.md").read_text()
+
+
+def test_on_a_table_the_confirmation_is_the_pick_test_and_a_resumed_run_keeps_it(
+        tmp_path, monkeypatch):
+    """On a table, the run's confirmation picks its top grasps by score, in order until one
+    is picked (each verdict the pick test's own, in ``pick_check``); a picked grasp ranks
+    first; a resumed run tests nothing again."""
+    from drake_holegrasp.config import override, table_under
+    from drake_holegrasp.evaluation.ranking import by_score, ranked
+    from drake_holegrasp.objects import make_object
+    from drake_holegrasp.objects.sampling import sample_mesh
+    from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1, steps
+
+    mesh = make_object("cup")
+    points = sample_mesh(mesh, 0.018, points=2100, noise=0.0, seed=0, cap=40_000).points
+    config = override(Procedure1Config(), table=table_under(mesh.vertices), max_hypotheses=3,
+                      grasp_search=False, force_closure=False, confirm_top=3)
+    result = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    order = by_score(result.records)
+    tested = [r for r in order if r.confirmed is not None]
+    assert tested and tested == order[:len(tested)]  # the top ones, in order
+    assert all(r.pick_check is not None and r.confirmed == r.pick_check.held
+               and r.cage is None for r in tested)
+    assert all(not r.confirmed for r in tested[:-1])  # it stops at the first picked
+    if any(r.confirmed for r in tested):
+        assert ranked(result.records)[0].key == tested[-1].key
+    else:
+        assert len(tested) == min(3, len(order))
+
+    def again(record):
+        raise AssertionError(f"{record.key} was confirmed again")
+
+    monkeypatch.setattr(steps, "confirm_grasp", again)
+    resumed = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
+    assert [r.confirmed for r in by_score(resumed.records)] == [r.confirmed for r in order]

@@ -77,7 +77,7 @@ def test_a_report_is_rebuilt_from_the_committed_records_without_simulating(tmp_p
 
     for module in (worker, steps):  # its grasps, and the confirmation's cage tests
         monkeypatch.setattr(module, "run_hypothesis", simulate)
-        monkeypatch.setattr(module, "confirm_cage", simulate)
+        monkeypatch.setattr(module, "confirm_grasp", simulate)
     folder = RESULTS / "chair_adult"
     for name in ("hypotheses.jsonl", "run_setup.json"):
         shutil.copy(folder / name, tmp_path / name)

@@ -265,7 +265,10 @@ def _best_line(best, full_load: float, *, title: str = "best-ranked") -> str:
         [f"max GLI {best.max_linking:.2f}", f"finish {best.finish}"]
     if best.validation and "pick" in best.validation:
         facts.append(f"{'picked' if best.held('pick') else 'not picked'} from the table")
-    if best.confirmed is not None:
+    if best.confirmed is not None and best.pick_check is not None:
+        facts.append("picked in the run's pick test" if best.confirmed else
+                     "not picked in the run's pick test")
+    elif best.confirmed is not None:
         facts.append("caged in the reference cage test" if best.confirmed else
                      "not caged in the reference cage test")
     holds = (best.load_g is not None and best.load_g >= full_load) or bool(best.confirmed) \

@@ -1,6 +1,7 @@
 """Procedure 1's records as typed values (maths only): one :class:`HypothesisRecord` per
 hypothesis, rejected, failed or simulated, with its grasp, escape load, alternative finish,
-cage test and validations typed too; one :class:`LoopRecord` per loop of the run.
+cage test and validations typed too; one :class:`LoopRecord` per loop of the run (in
+:mod:`.loop_record`).
 
 ``from_json`` / ``to_json`` are used at the run store (:mod:`drake_holegrasp.runs.store`), the
 one JSON boundary: a record's JSON keeps the layout every earlier run wrote, so records read
@@ -12,9 +13,12 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field, fields
 
+from .loop_record import LoopRecord
 from .results import CageTest, Outcome, ProtocolResult
+
+__all__ = ["AlternativeFinish", "EscapeLoad", "HypothesisRecord", "LoopRecord"]
 
 #: A record's key: loop and segment ("---" for a loop the hand-size rule rejected), and for
 #: the grasp search's variants the approach angle in degrees, R for a rolled hand and P with
@@ -42,44 +46,6 @@ GRASP_FIELDS = ("loop", "segment", "start_pose", "final_state", "final_distal", 
                 "penetration_estimate_mm", "palm_to_target_m", "controller_iterations",
                 "converged_time", "sim_time", "wall_time", "phase", "approach_deg", "timings",
                 "recording", "traces", "contact_points")
-
-
-@dataclass
-class LoopRecord:
-    """One loop of a run, as Procedure 1 planned on it.
-
-    Attributes:
-        loop: its index in the run's loop set.
-        length: its length (m).
-        accepted: it passed the hand-size rule (its hypotheses were planned).
-        graspable: True, False or "unknown" (a cloud too sparse to tell).
-        hole: its hole evidence (topology.holes, JSON), None if not computed.
-        reason: why it was rejected (None if accepted).
-        persistence: [birth, death] in the edge-length filtration (m).
-        points: (k, 3) its points, as nested lists.
-        approach: how its segments were approached where not as the paper does (the
-            approach search, ``PlanningSettings.approach_search``); None: the paper's.
-    """
-
-    loop: int
-    length: float
-    accepted: bool
-    graspable: bool | str | None = None
-    hole: dict | None = None
-    reason: str | None = None
-    persistence: list | None = None
-    points: list | None = None
-    approach: str | None = None
-
-    def to_json(self) -> dict:
-        doc = asdict(self)
-        if doc["approach"] is None:  # as loops were recorded before the approach search
-            del doc["approach"]
-        return doc
-
-    @classmethod
-    def from_json(cls, doc: dict) -> LoopRecord:
-        return cls(**{f.name: doc.get(f.name) for f in fields(cls)})
 
 
 @dataclass
@@ -168,8 +134,11 @@ class HypothesisRecord:
         grasp_sim_time: simulated seconds of every finish tried.
         cage: the reference cage test (``--cage``), None if not run.
         validation: the benchmark's protocols by name, None if not run.
-        confirmed: the run's confirmation of its top-ranked grasps (the reference cage
-            test's frictionless verdict, the test itself in ``cage``); None if not tested.
+        pick_check: the run's own pick test of this grasp (its confirmation on a table),
+            None if not run.
+        confirmed: the run's confirmation of its top-ranked grasps: the reference cage
+            test's frictionless verdict (the test in ``cage``), or on a table the pick
+            test's (in ``pick_check``); None if not tested.
         kind: None for a caging hypothesis (every record before the grip), FORCE_CLOSURE
             for the force-closure grip (key FORCE_CLOSURE_KEY), never counted as a cage.
         grip: the grip search's summary (its epsilon, pre-shape, attempts, budget, seed);
@@ -215,6 +184,7 @@ class HypothesisRecord:
     grasp_sim_time: float | None = None
     cage: CageTest | None = None
     validation: dict[str, ProtocolResult] | None = None
+    pick_check: ProtocolResult | None = None
     confirmed: bool | None = None
     kind: str | None = None
     grip: dict | None = None
@@ -289,8 +259,10 @@ class HypothesisRecord:
         return sim, wall
 
     def confirmation_cost(self) -> float:
-        """Simulated seconds of the run's confirmation of this grasp (its reference cage
-        test, both halves), 0 if it was not confirmed."""
+        """Simulated seconds of the run's confirmation of this grasp (its pick test, or its
+        reference cage test, both halves), 0 if it was not confirmed."""
+        if self.confirmed is not None and self.pick_check is not None:
+            return float(self.pick_check.simulated_time)
         if self.confirmed is None or self.cage is None:
             return 0.0
         # its JSON keeps each perturbation's end, not the halves' totals
@@ -338,6 +310,8 @@ class HypothesisRecord:
         values["escape_load"] = EscapeLoad.from_json(doc.get("escape_load"))
         values["alternative"] = AlternativeFinish.from_json(doc.get("alternative"))
         values["cage"] = None if doc.get("cage") is None else CageTest.from_json(doc["cage"])
+        if doc.get("pick_check") is not None:
+            values["pick_check"] = ProtocolResult.from_json(doc["pick_check"], "pick")
         if doc.get("validation") is not None:
             values["validation"] = {name: ProtocolResult.from_json(v, name)
                                     for name, v in doc["validation"].items()}
@@ -367,8 +341,8 @@ class HypothesisRecord:
             head = ("key", "loop", "segment", "accepted", "reason")
             return head + (("start_pose",) if self.start_pose is not None else ())
         tail = [name for name in ("finish", "escape_load", "alternative", "grasp_sim_time",
-                                  "cage", "validation", "confirmed", "kind", "grip", "hand",
-                                  "path")
+                                  "cage", "validation", "pick_check", "confirmed", "kind",
+                                  "grip", "hand", "path")
                 if getattr(self, name) is not None]
         return GRASP_FIELDS + ("key", "accepted", "reason", *tail)
 

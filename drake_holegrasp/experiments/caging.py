@@ -125,7 +125,8 @@ def object_row(name: str, obj, result: Procedure1Result | None, error: str | Non
         row["search"] = result.search
     tested = [r for r in sim if r.confirmed is not None]
     row["confirmation"] = {"tested": len(tested), "caged": sum(bool(r.confirmed) for r in tested),
-                           "sim_s": float(sum(r.confirmation_cost() for r in tested))}
+                           "sim_s": float(sum(r.confirmation_cost() for r in tested)),
+                           "test": "pick" if any(r.pick_check for r in tested) else "cage"}
     by_key = {r.key: r for r in sim}
     row["anytime"] = anytime_points([by_key[k] for k in result.run_order if k in by_key],
                                     result.grip)

@@ -51,7 +51,8 @@ def pooled(rows: list[dict]) -> dict:
     out["confirmation"] = {"objects": len(confirmed),
                            "tested": sum(c["tested"] for c in confirmed),
                            "caged": sum(1 for c in confirmed if c["caged"]),
-                           "sim_s": float(sum(c["sim_s"] for c in confirmed))}
+                           "sim_s": float(sum(c["sim_s"] for c in confirmed)),
+                           "test": next((c["test"] for c in confirmed if "test" in c), "cage")}
     searches = [r["search"] for r in done if r.get("search")]
     out["search"] = {"objects": len(searches), "run": sum(s["run"] for s in searches),
                      "spent_s": float(sum(s["spent"] for s in searches)),

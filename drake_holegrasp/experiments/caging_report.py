@@ -135,7 +135,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              *budget_lines(rows, curve),
              *_search_lines(summary["search"]),
              *_confirmation_lines(summary["confirmation"]),
-             *_grip_lines(summary["grip"]),
+             *_grip_lines(summary["grip"], summary["confirmation"].get("test", "cage")),
              "Failures by mode (simulated grasps): "
              + "; ".join(f"{p}: " + ", ".join(f"{k} {v}" for k, v in summary[p]["modes"].items())
                          for p in protocols_of(rows)) + ".", "",
@@ -197,9 +197,18 @@ def _search_lines(search: dict) -> list[str]:
 
 
 def _confirmation_lines(confirmation: dict) -> list[str]:
-    """The report's line on the confirmation of the top grasps by the reference cage test."""
+    """The report's line on the confirmation of the top grasps by the run's reference test
+    (the cage test, or on a table the pick test)."""
     if not confirmation["objects"]:
         return []
+    if confirmation.get("test") == "pick":
+        return [f"The confirmation (on a table, the pick test on each object's top grasps by "
+                f"score, in order until one is picked; a grasp it picks is ranked first) "
+                f"tested {confirmation['tested']} grasps on {confirmation['objects']} objects "
+                f"({confirmation['sim_s']:.0f} simulated s) and picked a grasp on "
+                f"{confirmation['caged']} of them. The picked column is therefore not "
+                "independent of the ranking where it found one (the validation runs the same "
+                "pick again); the frictionless-cage and DexGraspBench columns are.", ""]
     return [f"The confirmation (the reference cage test on each object's top grasps by "
             f"score, in order until one cages; a grasp it cages is ranked first) tested "
             f"{confirmation['tested']} grasps on {confirmation['objects']} objects "
@@ -209,15 +218,17 @@ def _confirmation_lines(confirmation: dict) -> list[str]:
             "perturbations again); DexGraspBench's column is.", ""]
 
 
-def _grip_lines(grip: dict) -> list[str]:
-    """The report's line on the force-closure grips (never counted as cages)."""
+def _grip_lines(grip: dict, test: str = "cage") -> list[str]:
+    """The report's line on the force-closure grips (never counted as cages); ``test``: the
+    confirmation's ("cage", or "pick" on a table)."""
     if not grip["objects"]:
         return []
-    return [f"Objects the run finds no cage on (no linked grasp, or none its confirmation "
-            f"cages) get the force-closure grip of a GraspIt!-style search (`kind: "
-            f"force-closure`, ranked first there, never counted as a cage): {grip['objects']} "
-            f"objects ({grip.get('with_hypotheses', 0)} of them with simulated hypotheses), "
-            f"{grip['simulated']} with a grip (median "
+    which = ("no cage on (no linked grasp, or none its confirmation cages)" if test == "cage"
+             else "no grasp to stand behind on (none its confirmation picks from the table)")
+    return [f"Objects the run finds {which} get the force-closure grip of a GraspIt!-style "
+            f"search (`kind: force-closure`, ranked first there, never counted as a cage): "
+            f"{grip['objects']} objects ({grip.get('with_hypotheses', 0)} of them with "
+            f"simulated hypotheses), {grip['simulated']} with a grip (median "
             f"{grip['median_sim_s']:.1f} simulated s of search); it holds DexGraspBench's "
             f"test on {grip['dexgraspbench_held']}. DexGraspBench solved with them (the grip "
             f"judged where it ran, else the best-ranked grasp): "

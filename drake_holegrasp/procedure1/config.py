@@ -30,8 +30,9 @@ class PhysicsTests:
         density: the object's density (kg/m^3), when ``object_mass`` is None.
         validation: the escape-load and cage-rule settings of the physics tests
             (``evaluation.protocols.ValidationParams``).
-        confirm_top: the reference cage test (``cage``'s) on the run's top grasps by score,
-            this many, in order until one cages; the ranking then puts a grasp it caged
+        confirm_top: the run's reference test on its top grasps by score, this many, in
+            order until one passes: the cage test (``cage``'s), or on a table the pick test
+            (what a robot will do with the grasp); the ranking then puts a grasp it passed
             first (0: off).
     """
 

@@ -27,8 +27,9 @@ from tqdm import tqdm
 
 from ..config import check_table
 from ..errors import SettingError
+from ..evaluation.loop_record import LoopRecord
 from ..evaluation.ranking import ranked
-from ..evaluation.records import HypothesisRecord, LoopRecord
+from ..evaluation.records import HypothesisRecord
 from ..evaluation.rest import warn_unless_at_rest
 from ..objects.cache import write_atomically
 from ..provenance import provenance

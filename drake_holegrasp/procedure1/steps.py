@@ -19,7 +19,7 @@ from .config import Procedure1Config
 from .grip import PRESHAPE_SPREADS, grip_record
 from .plan import Procedure1Plan, Task, task_key
 from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, holds_full_load, needs_search, run_search
-from .worker import confirm_cage, init_worker, judge_grip, run_hypothesis, search_grip
+from .worker import confirm_grasp, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)
 
@@ -69,18 +69,22 @@ def simulate_plan(plan: Procedure1Plan, points: np.ndarray, store: RunStore, *,
 
 def _confirm(hypotheses: list[HypothesisRecord], store: RunStore, executor: Executor,
              initargs, config: Procedure1Config, label: str) -> list[HypothesisRecord]:
-    """The confirmation: the reference cage test on the top-ranked grasps
+    """The confirmation: the run's reference test on the top-ranked grasps
     (``test.confirm_top`` of them), in rank order until one holds, each stored with its
-    verdict (a grasp ``--cage`` already tested keeps its test). Returns the hypotheses with
-    the confirmed ones replaced."""
+    verdict: on a table the pick test, in the air the reference cage test (a grasp ``--cage``
+    already tested keeps its test). Returns the hypotheses with the confirmed ones replaced."""
     by_key = {r.key: r for r in hypotheses}
+    on_table = config.grasp.scene.table is not None
     for record in by_score(hypotheses)[:config.test.confirm_top]:
-        if record.confirmed is None:
-            if record.cage is not None:
-                record.confirmed = bool(record.cage.caged_without_friction)
-            else:
-                record = _run_one(executor, confirm_cage, record, initargs,
+        # a verdict stands unless it is the cage test's where a table asks for the pick test
+        if record.confirmed is None or (on_table and record.pick_check is None):
+            tested = record.pick_check if on_table else record.cage
+            if tested is None:
+                record = _run_one(executor, confirm_grasp, record, initargs,
                                   f"{label}: confirming {record.key}")
+            else:
+                record.confirmed = bool(tested.held if on_table
+                                        else tested.caged_without_friction)
             if record.confirmed is not None:
                 record.layout = None  # written as a record built with its test is
             store.add(record)
@@ -97,8 +101,9 @@ def needs_grip(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> 
 
 
 def found_cage(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> bool:
-    """Whether the run stands behind one of its grasps as a cage: the confirmation caged one
-    (when the run confirms: the reference cage test, whose rule has the loop stay linked);
+    """Whether the run stands behind one of its grasps: the confirmation passed one (when the
+    run confirms: the reference cage test, whose rule has the loop stay linked, or on a
+    table the pick test);
     else a simulated grasp links a loop (max GLI at least LINKED_GLI) and held the escape
     test's full load (when the run scores). Linking alone is all a run that does neither can
     go on. The benchmark's validations are never consulted: they judge the run's answer."""

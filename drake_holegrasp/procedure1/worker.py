@@ -224,12 +224,18 @@ def search_grip(task: tuple[int, float, int]) -> SpreadSearch:
     return part
 
 
-def confirm_cage(record: HypothesisRecord) -> HypothesisRecord:
-    """The run's confirmation of one top-ranked grasp: the reference cage test (as ``--cage``
-    runs it) on its final posture; returns the record with ``cage`` and ``confirmed`` set."""
+def confirm_grasp(record: HypothesisRecord) -> HypothesisRecord:
+    """The run's confirmation of one top-ranked grasp on its final posture: on a table the
+    pick test (what a robot does with it; in ``pick_check``), in the air the reference cage
+    test (as ``--cage`` runs it; in ``cage``). Returns the record with ``confirmed`` set."""
     tests = _WORKER["config"].test
-    record.cage = _tester().cage_test(_held(record, record.loop), params=tests.validation)
-    record.confirmed = bool(record.cage.caged_without_friction)
+    held = _held(record, record.loop)
+    if _WORKER["config"].grasp.scene.table is not None:
+        record.pick_check = _pick(held)
+        record.confirmed = record.pick_check.held
+    else:
+        record.cage = _tester().cage_test(held, params=tests.validation)
+        record.confirmed = bool(record.cage.caged_without_friction)
     return record
 
 

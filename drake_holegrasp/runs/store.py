@@ -28,7 +28,8 @@ from collections.abc import Callable, Collection
 from pathlib import Path
 
 from ..errors import RunFolderError
-from ..evaluation.records import HypothesisRecord, LoopRecord
+from ..evaluation.loop_record import LoopRecord
+from ..evaluation.records import HypothesisRecord
 from ..objects.cache import write_atomically
 from ..provenance import provenance_differences
 from .folder import upgrade_setup
