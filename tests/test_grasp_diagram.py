@@ -265,3 +265,36 @@ def test_the_documented_ports_are_the_diagrams():
         == spec["input_ports"]
     assert [d.get_output_port(i).get_name() for i in range(d.num_output_ports())] \
         == spec["output_ports"]
+
+
+@pytest.mark.parametrize("on_table", [True, False])
+def test_the_approach_is_a_guarded_move_that_stops_at_the_table(on_table):
+    """The open hand straight down beside the cup, over nothing but the table: the approach
+    ends where the hand first touches the table, its lowest point at the table top (not
+    pushed through it); with no table it runs its whole travel."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from drake_holegrasp.config import GraspConfig, straight_finish, table_under
+    from drake_holegrasp.grasping.start_pose import StartPose
+
+    cup = make_object("cup")
+    table = table_under(cup.vertices)
+    config = straight_finish(override(GraspConfig(), table=table if on_table else None))
+    points = sample_surface(cup, 800, seed=0)
+    g = build_grasp_diagram(points, cup, config=config)
+    R = np.diag([1.0, -1.0, -1.0])  # the palm faces down
+    palm = np.array([0.3, 0.0, table + 0.2])
+    start = StartPose(R, palm + 0.08 * np.array([0.0, 0.0, 1.0]), palm, 1, np.zeros(2))
+    result = run_grasp(g, start=start, max_time=4.0)
+    travel = result.final_state["z"]  # along the palm normal, in the start frame
+    if not on_table:
+        assert travel == pytest.approx(config.auto_grasp.max_travel, abs=0.01)
+        return
+    assert travel < config.auto_grasp.max_travel - 0.02
+    context = g.scene.plant.CreateDefaultContext()
+    g.scene.hand.set_start(context, RigidTransform(RotationMatrix(R), start.base_position))
+    g.scene.hand.set_positions(context, np.array(list(result.final_state.values())))
+    kin = g.scene.hand.kinematics(context)
+    lowest = float((kin.samples[:, 2] - kin.sample_radius).min()) - table
+    print(f"approach {travel * 1000:.0f} mm, lowest point {lowest * 1000:+.1f} mm off the table")
+    assert -0.005 < lowest < 0.01  # the samples stand in for the links to a few mm

@@ -88,12 +88,13 @@ class AutoGrasp(LeafSystem):
     """
 
     def __init__(self, hand: Hand, object_geometries, *, period: float,
-                 params: AutoGraspParams | None = None):
+                 params: AutoGraspParams | None = None, obstacle_geometries=()):
         super().__init__()
         self._hand = hand
         plant = hand.plant
         self._nq = plant.num_positions()
         self._object = set(object_geometries)
+        self._obstacles = set(obstacle_geometries)
         self._hand_geoms = set()
         self._finger_geoms = []
         for f in ("f1", "f2", "f3"):
@@ -146,6 +147,15 @@ class AutoGrasp(LeafSystem):
                 fingers[k] |= bool(pair & self._finger_geoms[k])
         return any_contact, fingers
 
+    def touching_obstacle(self, results: ContactResults) -> bool:
+        """Whether any hand part touches an obstacle (the table)."""
+        for i in range(results.num_hydroelastic_contacts()):
+            s = results.hydroelastic_contact_info(i).contact_surface()
+            pair = {s.id_M(), s.id_N()}
+            if pair & self._obstacles and pair & self._hand_geoms:
+                return True
+        return False
+
     def object_contact_points(self, results: ContactResults) -> np.ndarray:
         """(k, 3) world centroids of the hand's contact patches with the object."""
         return np.reshape([s.centroid() for s, pair in self._object_contacts(results)
@@ -164,9 +174,12 @@ class AutoGrasp(LeafSystem):
             measured = self._hand.state_from_positions(x[: self._nq])
             measured[MOTOR_INDEX] = self._motor.Eval(context)
             phase, p_cmd, travel = Phase.APPROACH, measured, 0.0
-        any_contact, _ = self.touching(self._contacts.Eval(context))
+        results = self._contacts.Eval(context)
+        any_contact, _ = self.touching(results)
         if phase == Phase.APPROACH:
-            if any_contact or travel >= self.params.max_travel:
+            # a guarded move: it ends at the first contact, with the object or the table
+            if any_contact or travel >= self.params.max_travel or (
+                    self._obstacles and self.touching_obstacle(results)):
                 phase = Phase.CLOSE_F1
             else:
                 _, normal = self._hand.palm_centre_and_normal(self._reader.hand_context(context))
