@@ -45,6 +45,8 @@ def grasp_quality(record: HypothesisRecord) -> dict:
     if record.cage is not None:
         out["caged_without_friction"] = record.caged_without_friction
         out["caged_with_friction"] = record.caged_with_friction
+    if record.pick_check is not None:
+        out["picked_in_check"] = record.pick_check.held  # the run's own pick test
     if record.validation:
         out["held"] = {name: result.held for name, result in record.validation.items()}
     return out
