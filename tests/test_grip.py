@@ -213,3 +213,112 @@ def test_on_a_table_the_grip_starts_above_it_and_says_so(box, tmp_path):
     assert grip.simulated and grip.grip["table"] == table
     start = np.asarray(grip.start_pose)
     assert start[2, 3] > table  # the hand's base starts above the table top
+
+
+@pytest.fixture(scope="module")
+def flat_ring_on_table():
+    """A flat ring lying on its table (a washer a hand-width across) and a grip diagram of
+    the top-down pre-shape (curl 0.8 of the deepest reach)."""
+    from drake_holegrasp.config import table_under
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.procedure1.grip import deepest_reach, grip_config
+
+    ring = trimesh.creation.annulus(r_min=0.037, r_max=0.066, height=0.029)
+    table = table_under(ring.vertices)
+    points = trimesh.sample.sample_surface(ring, 2000, seed=0)[0]
+    grasp = override(Procedure1Config(), table=table).grasp
+    flat = build_grasp_diagram(points, ring, loops=girth_loops(ring),
+                               config=grip_config(grasp, 0.0), extract_loops=False)
+    reach = deepest_reach(flat.scene.hand, flat.scene.plant.CreateDefaultContext())
+    g = build_grasp_diagram(points, ring, loops=girth_loops(ring),
+                            config=grip_config(grasp, 0.0, 0.8 * reach), extract_loops=False)
+    return ring, table, g, reach
+
+
+def test_the_deepest_reach_is_where_the_fingertips_are_farthest_along_the_palm_normal(
+        flat_ring_on_table):
+    """At the deepest reach the fingertips are farther out along the palm normal than at any
+    other curl (an independent sweep, 1 deg apart), and the BH8-280's is well inside its
+    range (the distal's 42 deg offset points the tips down before the proximal is upright)."""
+    from pydrake.math import RigidTransform
+
+    *_, g, reach = flat_ring_on_table
+    hand, context = g.scene.hand, g.scene.plant.CreateDefaultContext()
+    hand.set_start(context, RigidTransform())
+
+    def depth(angle):
+        p = np.zeros(10)
+        p[7:] = angle
+        hand.set_positions(context, p)
+        curves = hand.control_curves(context)
+        return float(np.mean([curves[0][0][2], curves[1][0][2], curves[0][-1][2]]))
+
+    at = depth(reach)
+    others = [depth(a) for a in np.deg2rad(np.arange(0.0, 140.0, 1.0))]
+    print(f"deepest reach {np.rad2deg(reach):.1f} deg, tips {at * 1000:.1f} mm along z")
+    assert at >= max(others) - 1e-4 and np.deg2rad(40) < reach < np.deg2rad(80)
+
+
+def test_a_top_down_start_is_over_the_centre_facing_down_and_clear_above_the_top(
+        flat_ring_on_table):
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from drake_holegrasp.procedure1.grip import (
+        TOP_DOWN_CLEARANCE,
+        TOP_DOWN_JITTER,
+        TOP_DOWN_TILT,
+        top_down_start,
+    )
+
+    ring, table, g, _ = flat_ring_on_table
+    scratch = g.scene.plant.CreateDefaultContext()
+    p0 = g.config.controller.initial_state()
+    top = float(ring.vertices[:, 2].max())
+    for seed in range(8):
+        start = top_down_start(g, ring, np.random.default_rng(seed), p0=p0, scratch=scratch)
+        z = start.rotation[:, 2]
+        assert np.arccos(np.clip(-z[2], -1, 1)) <= TOP_DOWN_TILT + 1e-9  # facing down
+        assert np.linalg.norm(start.palm_centre[:2]) <= TOP_DOWN_JITTER + 1e-9
+        g.scene.hand.set_start(scratch, RigidTransform(RotationMatrix(start.rotation),
+                                                       start.base_position))
+        g.scene.hand.set_positions(scratch, p0)
+        kin = g.scene.hand.kinematics(scratch)
+        lowest = float((kin.samples[:, 2] - kin.sample_radius).min())
+        assert lowest == pytest.approx(top + TOP_DOWN_CLEARANCE, abs=1e-6)
+        assert lowest > table
+
+
+def test_on_a_table_the_search_also_goes_top_down_and_a_replay_keeps_its_curl(box, tmp_path):
+    from drake_holegrasp.config import table_under
+    from drake_holegrasp.procedure1.finishes import record_config
+    from drake_holegrasp.procedure1.grip import TOP_DOWN_CURLS
+
+    pts, mesh = box
+    config = override(Procedure1Config(), force_closure_budget=BUDGET,
+                      table=table_under(mesh.vertices))
+    grip = run_procedure1(pts, mesh, tmp_path, config=config, workers=1, progress=False).grip
+    assert grip.grip["top_down_attempts"] >= len(TOP_DOWN_CURLS)  # one part per curl
+    assert grip.grip["attempts"] >= len(PRESHAPE_SPREADS) + len(TOP_DOWN_CURLS)
+    curl = np.deg2rad(grip.grip.get("curl_deg", 0.0))
+    assert record_config(grip, config.grasp).controller.preshape_fingers == pytest.approx(curl)
+
+
+def test_top_down_attempts_close_round_a_flat_ring_and_lift_it(flat_ring_on_table):
+    """The washer lying flat: top-down attempts (curl 0.8 of the deepest reach) close round
+    its rim in force closure, and the best lifts it off the table (the pick test)."""
+    from drake_holegrasp.evaluation.protocols import pick_protocol
+    from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
+    from drake_holegrasp.grasping.grasp_quality import object_centre_and_radius
+    from drake_holegrasp.procedure1.grip import attempt_grasp
+
+    ring, table, g, _ = flat_ring_on_table
+    scratch = g.scene.plant.CreateDefaultContext()
+    frame = object_centre_and_radius(ring)
+    tries = [attempt_grasp(g, ring, np.random.default_rng([0, 0, k, 100]), scratch,
+                           object_frame=frame, top_down=True) for k in range(8)]
+    epsilons = [eps for _, eps in tries]
+    print("epsilons", np.round(epsilons, 3))
+    assert sum(e > 0 for e in epsilons) >= 2  # of 8
+    best, _ = max(tries, key=lambda t: t[1])
+    tester = GraspTester(ring, density=600.0)
+    assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held

@@ -106,8 +106,7 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: Hand, object_bod
         builder: the DiagramBuilder holding ``plant``.
         plant: a finalised MultibodyPlant (discrete, SAP, hydroelastic contact).
         hand: the Barrett hand in it.
-        object_body: the object's body (its collision geometries end the approach, as do
-            the world body's: a table).
+        object_body: the object's body (its geometry ends the approach, as the table does).
         potential: the distance field the collision potential reads (e.g.
             ``grasping.object_distance(mesh)``).
         config: the run's settings (GraspConfig() if None).
@@ -135,11 +134,10 @@ def add_topological_grasp(builder: DiagramBuilder, plant, hand: Hand, object_bod
     coords = add(TopologyCoordinates(hand, potential), "topology_coordinates")
     controller = add(JacobianTransposeController(hand, p0=p0, params=config.controller,
                                                  period=periods["controller"]), "jt_controller")
-    # the world's own collision geometry is the table where the scene has one
+    table = plant.GetCollisionGeometriesForBody(plant.world_body())  # the world's own
     auto = add(AutoGrasp(hand, plant.GetCollisionGeometriesForBody(object_body),
                          period=periods["auto_grasp"], params=config.auto_grasp,
-                         obstacle_geometries=plant.GetCollisionGeometriesForBody(
-                             plant.world_body())), "auto_grasp")
+                         obstacle_geometries=table), "auto_grasp")
     switch = add(TorqueSwitch(hand, period=periods["motors"], motor_initial=p0[7:]),
                  "torque_switch")
     linking = add(LinkingMonitor(hand), "linking_monitor")

@@ -7,11 +7,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
-
 from ..config import GraspConfig, straight_finish
 from ..evaluation.records import HypothesisRecord
-from .grip import grip_config
+from .grip import grip_config, grip_preshape
 
 #: The paper's controller finish (the other, "straight", is approach-and-close).
 CONTROLLER = "controller"
@@ -29,5 +27,5 @@ def finish_config(grasp: GraspConfig, finish: str, spread: float | None = None) 
 def record_config(record: HypothesisRecord, grasp: GraspConfig) -> GraspConfig:
     """The grasp config ``record``'s grasp ran with, in a run whose config is ``grasp``."""
     if record.is_grip:
-        return grip_config(grasp, float(np.deg2rad(record.grip["spread_deg"])))
+        return grip_config(grasp, *grip_preshape(record.grip))
     return finish_config(grasp, record.finish or CONTROLLER, record.preshape_spread)

@@ -12,6 +12,15 @@ auto-grasp. Each final grasp is scored by the Ferrari-Canny epsilon of its conta
 friction 0.6 (grasping.grasp_quality, GraspIt!'s default measure); ties (most often no force
 closure at all) go to more contacts.
 
+On a table the search also makes top-down attempts, what a robot tries first on an object
+lying there (a sampled approach from the side cannot get under a flat ring): the hand
+straight down over the object's centre (tilted at most ``TOP_DOWN_TILT``, any roll), its
+fingers curled to ``TOP_DOWN_CURLS`` of their deepest reach (:func:`deepest_reach`: the curl
+at which the fingertips are farthest along the palm normal, where closing stops driving them
+down), the hand ``TOP_DOWN_CLEARANCE`` above the object's top; the guarded approach descends
+to the first contact, the object's or the table's, and the auto-grasp closes. One task per
+curl, in the tight pre-shape (spread 0), each a share of the budget like a pre-shape's.
+
 The diagram needs a loop to measure linking against; an object without one is given its
 *girth circle* (:func:`girth_loops`), far outside it, and its grip's linking is recorded as
 0 (there is no loop to link).
@@ -27,6 +36,7 @@ import trimesh
 from ..config import GraspConfig, straight_finish
 from ..grasping.grasp_quality import DEFAULT_FRICTION, grasp_epsilon
 from ..grasping.sampled_grasps import sampled_start_pose
+from ..grasping.start_pose import StartPose
 from ..hand.spec import BARRETT, hand_spec
 from ..topology.homology import Loop
 from ..topology.linking import curves_linking
@@ -42,14 +52,42 @@ MAX_REDRAWS = 50  # per attempt, for a start whose open hand is clear of the obj
 #: Attempts in a row whose open hand found no clear start end a search (an object the hand
 #: cannot stand off from anywhere), so that a budget is not waited on forever.
 MAX_BLOCKED = 5
+#: The top-down attempts' finger curls, as fractions of the deepest reach: from a curl whose
+#: fingertips start outside a hand-wide object to the deepest (set by trying four flat
+#: objects of the benchmark: see the docs).
+TOP_DOWN_CURLS = (0.8, 0.9, 1.0)
+TOP_DOWN_TILT = np.deg2rad(10.0)  # the approach's largest tilt off straight down
+TOP_DOWN_JITTER = 0.01  # m: the palm axis within this of the object's centre
+TOP_DOWN_CLEARANCE = 0.02  # m: the hand's lowest point above the object's top at the start
 
 
-def grip_config(config: GraspConfig, spread: float) -> GraspConfig:
+def grip_config(config: GraspConfig, spread: float, curl: float = 0.0) -> GraspConfig:
     """The search's grasp run for one pre-shape: the straight approach-and-close of
-    ``config`` from an open hand at ``spread`` (rad)."""
+    ``config`` from an open hand at ``spread`` (rad), its fingers at ``curl`` (rad; 0: flat
+    open, GraspIt!'s pre-shape)."""
     straight = straight_finish(config)
-    return replace(straight, controller=replace(straight.controller, preshape_spread=spread),
+    controller = replace(straight.controller, preshape_spread=spread, preshape_fingers=curl)
+    return replace(straight, controller=controller,
                    auto_grasp=replace(straight.auto_grasp, max_travel=STANDOFF + 0.1))
+
+
+def deepest_reach(hand, scratch, *, steps: int = 141) -> float:
+    """The finger motors' angle (rad) at which the fingertips reach farthest along the palm
+    normal (the mean of the three tips; the hand's ``hand.plant.Hand``, ``scratch`` a plant
+    context of it, its start and positions overwritten): from there on closing lifts them."""
+    from pydrake.math import RigidTransform
+
+    hand.set_start(scratch, RigidTransform())
+    angles = np.linspace(0.0, float(min(hand.spec.proximal_upper)), steps)
+    depth = []
+    for angle in angles:
+        p = np.zeros(10)
+        p[7:] = angle
+        hand.set_positions(scratch, p)
+        curves = hand.control_curves(scratch)
+        tips = np.vstack([curves[0][0], curves[1][0], curves[0][-1]])
+        depth.append(float(tips[:, 2].mean()))
+    return float(angles[int(np.argmax(depth))])
 
 
 def girth_loops(mesh: trimesh.Trimesh, samples: int = 64) -> LoopSet:
@@ -99,13 +137,48 @@ def draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, *, p0: np.nda
     return None
 
 
+def top_down_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, *, p0: np.ndarray,
+                   scratch):
+    """A top-down start over the object's centre (see the module), its open hand clear of
+    the object and the table, or None after MAX_REDRAWS draws."""
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    hand = g.scene.hand
+    centre = np.asarray(mesh.vertices, float).mean(axis=0)
+    top = float(np.asarray(mesh.vertices)[:, 2].max())
+    palm_height = hand_spec(g.config.scene.hand).palm_height
+    for _ in range(MAX_REDRAWS):
+        tilt, azimuth = TOP_DOWN_TILT * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
+        z = -np.array([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth),
+                       np.cos(tilt)])
+        x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0, 0], z)
+        x /= np.linalg.norm(x)
+        roll = rng.uniform(0, 2 * np.pi)
+        x = np.cos(roll) * x + np.sin(roll) * np.cross(z, x)
+        R = np.stack([x, np.cross(z, x), z], axis=1)
+        r, a = TOP_DOWN_JITTER * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
+        palm = centre + [r * np.cos(a), r * np.sin(a), 0.0]
+        palm[2] = top + 0.5  # far above, then lowered to the clearance
+        hand.set_start(scratch, RigidTransform(RotationMatrix(R), palm - palm_height * z))
+        hand.set_positions(scratch, p0)
+        kin = hand.kinematics(scratch)
+        palm[2] -= float((kin.samples[:, 2] - kin.sample_radius).min()) - top \
+            - TOP_DOWN_CLEARANCE
+        X = RigidTransform(RotationMatrix(R), palm - palm_height * z)
+        if clear_start(g, X, p0, scratch):
+            return StartPose(R, palm - palm_height * z, palm, 1, np.zeros(2))
+    return None
+
+
 def attempt_grasp(g, mesh: trimesh.Trimesh, rng: np.random.Generator, scratch, *,
-                  object_frame, mu: float = DEFAULT_FRICTION):
+                  object_frame, mu: float = DEFAULT_FRICTION, top_down: bool = False):
     """One sampled attempt on a grip diagram: (GraspResult, epsilon), or (None, 0.0) when no
-    clear start was found. ``object_frame``: grasp_quality.object_centre_and_radius's."""
+    clear start was found. ``object_frame``: grasp_quality.object_centre_and_radius's;
+    ``top_down``: a top-down start (:func:`top_down_start`) instead of a sampled one."""
     from ..diagrams.grasp_run import run_grasp
 
-    start = draw_start(g, mesh, rng, p0=g.config.controller.initial_state(), scratch=scratch)
+    draw = top_down_start if top_down else draw_start
+    start = draw(g, mesh, rng, p0=g.config.controller.initial_state(), scratch=scratch)
     if start is None:
         return None, 0.0
     result = run_grasp(g, 0, 0, start=start)
@@ -130,6 +203,8 @@ class SpreadSearch:
 
     Attributes:
         spread: the pre-shape's spread (rad).
+        curl: the fingers' curl (rad): 0 for the sampled approaches of the flat open hand,
+            a top-down part's otherwise (``top_down``).
         attempts: attempts made; blocked: those with no clear start.
         with_force_closure: attempts whose contacts are in force closure (epsilon > 0).
         simulated_time, wall_time: seconds of this part.
@@ -138,6 +213,8 @@ class SpreadSearch:
     """
 
     spread: float
+    curl: float = 0.0
+    top_down: bool = False
     attempts: int = 0
     blocked: int = 0
     with_force_closure: int = 0
@@ -168,6 +245,8 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int,
                "with_force_closure": sum(p.with_force_closure for p in parts),
                "simulated_time": sum(p.simulated_time for p in parts),
                "wall_time": sum(p.wall_time for p in parts)}
+    if any(p.top_down for p in parts):
+        summary["top_down_attempts"] = sum(p.attempts for p in parts if p.top_down)
     done = [p for p in parts if p.best is not None]
     if not done:
         return HypothesisRecord(FORCE_CLOSURE_KEY, None, None, False, kind=FORCE_CLOSURE,
@@ -186,6 +265,8 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int,
     record.grasp_sim_time = summary["simulated_time"]
     record.grip = {"epsilon": float(best.epsilon),
                    "spread_deg": float(np.rad2deg(best.spread)), **summary}
+    if best.top_down:  # its pre-shape: what a replay of the grip needs
+        record.grip["curl_deg"] = float(np.rad2deg(best.curl))
     return record
 
 
@@ -196,11 +277,17 @@ def record_grip(points: np.ndarray, mesh: trimesh.Trimesh, grip, loops: LoopSet,
     object's (its girth circle stands in where it has none); ``config``: the run's grasp
     settings the grip's pre-shape is applied to."""
     from ..diagrams.grasp_run import grasp_object
-    from ..grasping.start_pose import StartPose
 
     X = np.asarray(grip.start_pose, float)
     palm = hand_spec(config.scene.hand).palm_height
     start = StartPose(X[:3, :3], X[:3, 3], X[:3, 3] + palm * X[:3, 2], 1, np.zeros(2))
     return grasp_object(points, mesh, 0, 0, loops=loops if loops.loops else girth_loops(mesh),
                         record_html=path, log_period=0.05, start=start, extract_loops=False,
-                        config=grip_config(config, np.deg2rad(grip.grip["spread_deg"])))
+                        config=grip_config(config, *grip_preshape(grip.grip)))
+
+
+def grip_preshape(summary: dict) -> tuple[float, float]:
+    """(spread, curl) in rad of a grip record's best grasp (its ``grip`` summary): its
+    pre-shape, curl 0 (flat open) unless it was a top-down attempt."""
+    return (float(np.deg2rad(summary["spread_deg"])),
+            float(np.deg2rad(summary.get("curl_deg", 0.0))))

@@ -16,7 +16,7 @@ from ..runs.executors import Executor, TaskFailure
 from ..runs.store import RunStore
 from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
-from .grip import PRESHAPE_SPREADS, grip_record
+from .grip import PRESHAPE_SPREADS, TOP_DOWN_CURLS, grip_record
 from .plan import Procedure1Plan, Task, task_key
 from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, holds_full_load, needs_search, run_search
 from .worker import confirm_grasp, init_worker, judge_grip, run_hypothesis, search_grip
@@ -117,19 +117,26 @@ def found_cage(hypotheses: list[HypothesisRecord], config: Procedure1Config) -> 
 
 def _force_closure_grip(store: RunStore, executor: Executor, initargs,
                         config: Procedure1Config, label: str) -> HypothesisRecord:
-    """The object's force-closure grip: the stored one if it was searched with this budget
-    and seed, else a new search (one task per pre-shape, each a third of the budget), its
-    best judged by the run's tests and stored."""
+    """The object's force-closure grip: the stored one if it was searched with this budget,
+    seed and table, else a new search (one task per pre-shape, and on a table one per
+    top-down curl, each an equal share of the budget), its best judged by the run's tests
+    and stored."""
     settings = config.grip
     stored = store.records().get(FORCE_CLOSURE_KEY)
+    table = config.grasp.scene.table
     searched = {"budget": settings.force_closure_budget, "seed": settings.force_closure_seed,
-                "table": config.grasp.scene.table}
-    if stored is not None and all((stored.grip or {}).get(k) == v for k, v in searched.items()):
+                "table": table}
+    summary = (stored.grip or {}) if stored is not None else {}
+    if stored is not None and all(summary.get(k) == v for k, v in searched.items()) and \
+            ("top_down_attempts" in summary) == (table is not None):
         return stored
     log.info("%s: no cage found: searching %g simulated s for a force-closure grip", label,
              settings.force_closure_budget)
-    share = settings.force_closure_budget / len(PRESHAPE_SPREADS)
-    tasks = [(k, share, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
+    tasks = [(k, settings.force_closure_seed) for k in range(len(PRESHAPE_SPREADS))]
+    if table is not None:  # and top-down, in the tight pre-shape
+        tasks += [(0, settings.force_closure_seed, c) for c in range(len(TOP_DOWN_CURLS))]
+    share = settings.force_closure_budget / len(tasks)
+    tasks = [(t[0], share, *t[1:]) for t in tasks]
     parts = []
     for task, outcome in executor.run(search_grip, tasks, init_worker, initargs):
         if isinstance(outcome, TaskFailure):
@@ -137,7 +144,7 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
                         outcome.reason)
         else:
             parts.append(outcome)
-    parts.sort(key=lambda p: p.spread)
+    parts.sort(key=lambda p: (p.top_down, p.spread, p.curl))
     record = grip_record(parts, budget=settings.force_closure_budget,
                          seed=settings.force_closure_seed, table=config.grasp.scene.table)
     if record.simulated and (config.test.validate or config.test.pick):

@@ -19,8 +19,10 @@ from ..hand.spec import hand_spec
 from .finishes import finish_config
 from .grip import (
     MAX_BLOCKED,
+    TOP_DOWN_CURLS,
     SpreadSearch,
     attempt_grasp,
+    deepest_reach,
     girth_loops,
     grip_config,
     grip_rank,
@@ -172,40 +174,59 @@ def _validate(held) -> dict[str, ProtocolResult]:
 
 
 # -- the force-closure grip (procedure1.grip) ------------------------------------------
-def _grip_diagram(spread_index: int):
-    """(diagram, a scratch plant context) of this object's grip search in one pre-shape,
-    built once and reused; an object with no loop measures linking against its girth."""
+def _grip_diagram(spread_index: int, curl_index: int | None = None):
+    """(diagram, a scratch plant context) of this object's grip search in one pre-shape
+    (its fingers flat open, or curled as top-down curl ``curl_index`` has them), built once
+    and reused; an object with no loop measures linking against its girth."""
     from ..diagrams.grasp_diagram import build_grasp_diagram
 
     w = _WORKER
-    key = f"diagram_grip_{spread_index}"
+    key = f"diagram_grip_{spread_index}_{curl_index}"
     if key not in w:
         loops = w["loops"] if w["loops"].loops else girth_loops(w["mesh"])
         grasp = w["config"].grasp
-        config = grip_config(grasp, hand_spec(grasp.scene.hand).preshape_spreads[spread_index])
-        w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=loops, config=config,
+        spread = hand_spec(grasp.scene.hand).preshape_spreads[spread_index]
+        curl = 0.0 if curl_index is None else _top_down_curl(curl_index)
+        w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=loops,
+                                     config=grip_config(grasp, spread, curl),
                                      extract_loops=False)
-        w[f"scratch_grip_{spread_index}"] = w[key].scene.plant.CreateDefaultContext()
-    return w[key], w[f"scratch_grip_{spread_index}"]
+        w[f"scratch_{key}"] = w[key].scene.plant.CreateDefaultContext()
+    return w[key], w[f"scratch_{key}"]
 
 
-def search_grip(task: tuple[int, float, int]) -> SpreadSearch:
-    """One pre-shape's part of the grip search on this worker's object: sampled attempts
-    until ``budget`` simulated seconds are spent. ``task``: (pre-shape index, budget, seed);
-    attempt k's generator is seeded (seed, pre-shape, k), so the search does not depend on
-    the number of workers."""
+def _top_down_curl(curl_index: int) -> float:
+    """Top-down curl ``curl_index``'s finger angle (rad): its fraction of the hand's deepest
+    reach (grip.deepest_reach, found once per worker on the flat pre-shape's diagram)."""
+    w = _WORKER
+    if "deepest_reach" not in w:
+        g, scratch = _grip_diagram(0)
+        w["deepest_reach"] = deepest_reach(g.scene.hand, scratch)
+    return TOP_DOWN_CURLS[curl_index] * w["deepest_reach"]
+
+
+def search_grip(task: tuple) -> SpreadSearch:
+    """One part of the grip search on this worker's object: attempts until ``budget``
+    simulated seconds are spent. ``task``: (pre-shape index, budget, seed), and for a
+    top-down part its curl's index (grip.TOP_DOWN_CURLS) fourth; attempt k's generator is
+    seeded (seed, pre-shape, k) (a top-down part's with 100 + its curl's index after), so the
+    search does not depend on the number of workers."""
     from ..grasping.grasp_quality import object_centre_and_radius
 
-    spread_index, budget, seed = task
+    spread_index, budget, seed = task[:3]
+    curl_index = task[3] if len(task) > 3 else None
     t0 = time.perf_counter()
     w = _WORKER
-    g, scratch = _grip_diagram(spread_index)
-    part = SpreadSearch(hand_spec(w["config"].grasp.scene.hand).preshape_spreads[spread_index])
+    g, scratch = _grip_diagram(spread_index, curl_index)
+    part = SpreadSearch(hand_spec(w["config"].grasp.scene.hand).preshape_spreads[spread_index],
+                        curl=g.config.controller.preshape_fingers,
+                        top_down=curl_index is not None)
+    stream = [] if curl_index is None else [100 + curl_index]
     centre = object_centre_and_radius(w["mesh"])
     blocked_in_a_row = 0
     while part.simulated_time < budget and blocked_in_a_row < MAX_BLOCKED:
-        rng = np.random.default_rng([seed, spread_index, part.attempts])
-        result, epsilon = attempt_grasp(g, w["mesh"], rng, scratch, object_frame=centre)
+        rng = np.random.default_rng([seed, spread_index, part.attempts, *stream])
+        result, epsilon = attempt_grasp(g, w["mesh"], rng, scratch, object_frame=centre,
+                                        top_down=part.top_down)
         part.attempts += 1
         if result is None:
             part.blocked, blocked_in_a_row = part.blocked + 1, blocked_in_a_row + 1
