@@ -292,7 +292,9 @@ def _grip_line(grip, why: str) -> str:
         return f"{why}, and no force-closure grip: {grip.reason}"
     facts = [f"epsilon {search['epsilon']:.3g}"
              + (" (not in force closure)" if search["epsilon"] <= 0 else ""),
-             f"spread {search['spread_deg']:.0f} deg"]
+             f"spread {search['spread_deg']:.0f} deg"
+             + (f", top-down, fingers curled {search['curl_deg']:.0f} deg"
+                if "curl_deg" in search else "")]
     if grip.validation:
         facts += [f"{'held' if r.held else 'not held'} by {name}"
                   for name, r in grip.validation.items()]

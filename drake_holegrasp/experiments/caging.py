@@ -139,7 +139,7 @@ def grip_row(grip: HypothesisRecord) -> dict:
     return {"key": grip.key, "simulated": grip.simulated, "reason": grip.reason,
             "epsilon": search.get("epsilon"), "attempts": search.get("attempts"),
             "sim_s": search.get("simulated_time"), "wall_s": search.get("wall_time"),
-            "max_linking": grip.max_linking,
+            "max_linking": grip.max_linking, "top_down": "curl_deg" in search,
             "held": {name: r.held for name, r in (grip.validation or {}).items()}}
 
 

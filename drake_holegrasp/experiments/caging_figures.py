@@ -78,7 +78,10 @@ def grip_figures(done: list[dict], n_obj: int) -> dict:
     grips = [r["grip"] for r in done if r.get("grip")]
     out = {"objects": len(grips), "simulated": sum(1 for g in grips if g["simulated"]),
            "median_sim_s": float(np.median([g["sim_s"] for g in grips])) if grips else None,
-           "with_hypotheses": sum(1 for r in done if r.get("grip") and r.get("simulated"))}
+           "with_hypotheses": sum(1 for r in done if r.get("grip") and r.get("simulated")),
+           "top_down": sum(1 for g in grips if g.get("top_down")),
+           "top_down_picked": sum(1 for g in grips
+                                  if g.get("top_down") and g["held"].get("pick"))}
     ran_pick = any("pick" in r for r in done)
     for protocol in ("dexgraspbench",) + (("pick",) if ran_pick else ()):
         held = sum(1 for g in grips if g["held"].get(protocol))

@@ -234,7 +234,9 @@ def _grip_lines(grip: dict, test: str = "cage") -> list[str]:
             f"judged where it ran, else the best-ranked grasp): "
             f"{_pct(grip['dexgraspbench_solved_with_grips_share'])}"
             + ("" if "pick_held" not in grip else
-               f"; it is picked from the table on {grip['pick_held']}, picked with them: "
+               f"; it is picked from the table on {grip['pick_held']} ("
+               f"{grip.get('top_down', 0)} grips are top-down, {grip.get('top_down_picked', 0)}"
+               f" of them picked), picked with them: "
                f"{_pct(grip['pick_solved_with_grips_share'])}")
             + " (the cage column above never counts them).", ""]
 
