@@ -41,6 +41,14 @@ the table by itself, falls before the slower replay closes on it). The earlier f
 the sag into a cage as the object leaves the table (73-86 mm on the doors and frames, which the
 pick test allows up to its 10 cm lag) as a slip.
 
+Measured (2026-12-25, results/benchmark_table rerun at 5496ba8: the pick test confirms a table
+run's top grasps, the approach stops at the table, top-down grips): of 19 objects with a grasp
+the pick test passed (five of them force-closure grips, four of those top-down), the arm picks
+14 (diff stand, hinge door, kettle, microwave door, mug, peg ring, racecar chassis, round nut,
+soccer goal, square nut, torus, window frame, both sashes); the counter top is out of reach;
+the bicycle frame, hockey rim and plug wall (its grip) move 83.1, 22.0 and 32.8 mm in the hand;
+the hoop's grip leaves it on the table.
+
     python benchmarks/arm_pick.py [--folder results/benchmark_table] [--follow simulated]
 """
 
