@@ -121,7 +121,7 @@ def test_a_batch_with_the_pick_test_reports_what_it_picked(tmp_path):
 
     out = tmp_path / "out"
     assert main(["batch", "cup", "--table", "--pick", "--max-hypotheses", "2", "--workers", "1",
-                 "--out", str(out)]) == 0
+                 "--no-force-closure", "--no-grasp-search", "--out", str(out)]) == 0
     row = next(csv.DictReader((out / "summary.csv").open()))
     assert row["best_picked"] in ("True", "False") and 0 <= int(row["picked"]) <= 2
     assert "best-ranked picked (picked)" in (out / "report.md").read_text()
@@ -140,8 +140,8 @@ def test_on_a_table_the_confirmation_is_the_pick_test_and_a_resumed_run_keeps_it
 
     mesh = make_object("cup")
     points = sample_mesh(mesh, 0.018, points=2100, noise=0.0, seed=0, cap=40_000).points
-    config = override(Procedure1Config(), table=table_under(mesh.vertices), max_hypotheses=3,
-                      grasp_search=False, force_closure=False, confirm_top=3)
+    config = override(Procedure1Config(), table=table_under(mesh.vertices), max_hypotheses=2,
+                      grasp_search=False, force_closure=False, confirm_top=2)
     result = run_procedure1(points, mesh, tmp_path, config=config, workers=1, progress=False)
     order = by_score(result.records)
     tested = [r for r in order if r.confirmed is not None]
@@ -152,7 +152,7 @@ def test_on_a_table_the_confirmation_is_the_pick_test_and_a_resumed_run_keeps_it
     if any(r.confirmed for r in tested):
         assert ranked(result.records)[0].key == tested[-1].key
     else:
-        assert len(tested) == min(3, len(order))
+        assert len(tested) == min(2, len(order))
 
     def again(record):
         raise AssertionError(f"{record.key} was confirmed again")

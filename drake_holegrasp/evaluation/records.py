@@ -1,7 +1,7 @@
 """Procedure 1's records as typed values (maths only): one :class:`HypothesisRecord` per
 hypothesis, rejected, failed or simulated, with its grasp, escape load, alternative finish,
-cage test and validations typed too; one :class:`LoopRecord` per loop of the run (in
-:mod:`.loop_record`).
+cage test and validations typed too; one
+:class:`~drake_holegrasp.evaluation.loop_record.LoopRecord` per loop of the run.
 
 ``from_json`` / ``to_json`` are used at the run store (:mod:`drake_holegrasp.runs.store`), the
 one JSON boundary: a record's JSON keeps the layout every earlier run wrote, so records read
@@ -15,10 +15,8 @@ import math
 import re
 from dataclasses import dataclass, field, fields
 
-from .loop_record import LoopRecord
+from .loop_record import LoopRecord as LoopRecord  # re-exported: records read it from here
 from .results import CageTest, Outcome, ProtocolResult
-
-__all__ = ["AlternativeFinish", "EscapeLoad", "HypothesisRecord", "LoopRecord"]
 
 #: A record's key: loop and segment ("---" for a loop the hand-size rule rejected), and for
 #: the grasp search's variants the approach angle in degrees, R for a rolled hand and P with
