@@ -221,15 +221,13 @@ def flat_ring_on_table():
     the top-down pre-shape (curl 0.8 of the deepest reach)."""
     from drake_holegrasp.config import table_under
     from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
-    from drake_holegrasp.procedure1.grip import deepest_reach, grip_config
+    from drake_holegrasp.procedure1.grip import grip_config, hand_deepest_reach
 
     ring = trimesh.creation.annulus(r_min=0.037, r_max=0.066, height=0.029)
     table = table_under(ring.vertices)
     points = trimesh.sample.sample_surface(ring, 2000, seed=0)[0]
     grasp = override(Procedure1Config(), table=table).grasp
-    flat = build_grasp_diagram(points, ring, loops=girth_loops(ring),
-                               config=grip_config(grasp, 0.0), extract_loops=False)
-    reach = deepest_reach(flat.scene.hand, flat.scene.plant.CreateDefaultContext())
+    reach = hand_deepest_reach(grasp.scene.hand)
     g = build_grasp_diagram(points, ring, loops=girth_loops(ring),
                             config=grip_config(grasp, 0.0, 0.8 * reach), extract_loops=False)
     return ring, table, g, reach

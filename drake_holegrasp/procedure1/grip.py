@@ -28,6 +28,7 @@ The diagram needs a loop to measure linking against; an object without one is gi
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -88,6 +89,16 @@ def deepest_reach(hand, scratch, *, steps: int = 141) -> float:
         tips = np.vstack([curves[0][0], curves[1][0], curves[0][-1]])
         depth.append(float(tips[:, 2].mean()))
     return float(angles[int(np.argmax(depth))])
+
+
+@functools.cache
+def hand_deepest_reach(hand_name: str) -> float:
+    """:func:`deepest_reach` of a hand (``hand.spec.HANDS``), on a scene of the hand alone:
+    it is the model's, the same for every object, so found once per process."""
+    from ..diagrams.scene import make_hand_scene
+
+    scene = make_hand_scene(hand=hand_name)
+    return deepest_reach(scene.hand, scene.plant.CreateDefaultContext())
 
 
 def girth_loops(mesh: trimesh.Trimesh, samples: int = 64) -> LoopSet:

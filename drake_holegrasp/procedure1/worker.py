@@ -22,10 +22,10 @@ from .grip import (
     TOP_DOWN_CURLS,
     SpreadSearch,
     attempt_grasp,
-    deepest_reach,
     girth_loops,
     grip_config,
     grip_rank,
+    hand_deepest_reach,
     loop_linking,
 )
 from .plan import task_key
@@ -196,12 +196,8 @@ def _grip_diagram(spread_index: int, curl_index: int | None = None):
 
 def _top_down_curl(curl_index: int) -> float:
     """Top-down curl ``curl_index``'s finger angle (rad): its fraction of the hand's deepest
-    reach (grip.deepest_reach, found once per worker on the flat pre-shape's diagram)."""
-    w = _WORKER
-    if "deepest_reach" not in w:
-        g, scratch = _grip_diagram(0)
-        w["deepest_reach"] = deepest_reach(g.scene.hand, scratch)
-    return TOP_DOWN_CURLS[curl_index] * w["deepest_reach"]
+    reach (grip.hand_deepest_reach, found once per process on the hand alone)."""
+    return TOP_DOWN_CURLS[curl_index] * hand_deepest_reach(_WORKER["config"].grasp.scene.hand)
 
 
 def search_grip(task: tuple) -> SpreadSearch:

@@ -129,13 +129,19 @@ class AutoGrasp(LeafSystem):
                                      prerequisites_of_calc={self.xd_ticket()})
 
     # -- contact bookkeeping ---------------------------------------------------
-    def _object_contacts(self, results: ContactResults):
-        """Each hydroelastic contact surface with the object: (surface, its geometry pair)."""
+    @staticmethod
+    def _contacts_with(results: ContactResults, geometries: set):
+        """Each hydroelastic contact surface with one of ``geometries``: (surface, its
+        geometry pair)."""
         for i in range(results.num_hydroelastic_contacts()):
             s = results.hydroelastic_contact_info(i).contact_surface()
             pair = {s.id_M(), s.id_N()}
-            if pair & self._object:
+            if pair & geometries:
                 yield s, pair
+
+    def _object_contacts(self, results: ContactResults):
+        """Each hydroelastic contact surface with the object: (surface, its geometry pair)."""
+        return self._contacts_with(results, self._object)
 
     def touching(self, results: ContactResults) -> tuple[bool, list[bool]]:
         """(any hand part touches the object, per-finger contact with the object)."""
@@ -149,12 +155,8 @@ class AutoGrasp(LeafSystem):
 
     def touching_obstacle(self, results: ContactResults) -> bool:
         """Whether any hand part touches an obstacle (the table)."""
-        for i in range(results.num_hydroelastic_contacts()):
-            s = results.hydroelastic_contact_info(i).contact_surface()
-            pair = {s.id_M(), s.id_N()}
-            if pair & self._obstacles and pair & self._hand_geoms:
-                return True
-        return False
+        return any(pair & self._hand_geoms
+                   for _, pair in self._contacts_with(results, self._obstacles))
 
     def object_contact_points(self, results: ContactResults) -> np.ndarray:
         """(k, 3) world centroids of the hand's contact patches with the object."""
