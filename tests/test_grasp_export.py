@@ -193,3 +193,42 @@ def test_the_grasp_simulation_has_the_table_and_a_table_inside_the_object_is_ref
     with pytest.raises(SettingError, match="above the object's lowest point"):
         build_grasp_diagram(src.points, src.mesh, loops=loops,
                             config=override(GraspConfig(), table=lowest + 0.01))
+
+
+def test_a_turned_objects_grasps_are_exported_in_its_files_frame(tmp_path):
+    """The torus turned by --object-pose (roll 90, yaw 30 deg): ``X_WO`` is the turn, and a
+    grasp's base pose in the object's frame, put round the torus as its file has it, links
+    the file's loop as the record (simulated in the world) says; put at ``X_WO`` round the
+    turned torus, it is the simulated pose."""
+    from pydrake.math import RigidTransform
+
+    from drake_holegrasp.config import override
+    from drake_holegrasp.hand.grasp_export import held_state
+    from drake_holegrasp.objects import resolve_input
+    from drake_holegrasp.procedure1 import Procedure1Config, run_procedure1
+    from drake_holegrasp.procedure1.export import GRASPS_JSON, read_grasps
+    from drake_holegrasp.topology.linking import gauss_linking
+
+    src = resolve_input("torus", pose=(90.0, 0.0, 30.0))
+    config = override(Procedure1Config(), max_hypotheses=2, grasp_search=False,
+                      force_closure=False)
+    result = run_procedure1(src.points, src.mesh, tmp_path, config=config, workers=1,
+                            progress=False, label="turned torus", X_WO=src.X_WO)
+    doc = json.loads((tmp_path / GRASPS_JSON).read_text())
+    np.testing.assert_allclose(doc["X_WO"], src.X_WO, atol=1e-12)
+    assert not np.allclose(doc["X_WO"], np.eye(4)) and "--object-pose" in doc["object"]["frame"]
+    grasps = read_grasps(tmp_path / GRASPS_JSON, resolve_input("torus", pose="90,0,30").mesh)
+    records = {r.key: r for r in result.simulated}
+    X_OW = np.linalg.inv(src.X_WO)
+    assert len(grasps) == len(records) >= 1
+    for g in grasps:
+        world_loop = result.loop_set.loops[g["loop"]].points
+        file_loop = world_loop @ X_OW[:3, :3].T  # the loop in the file's frame
+        X_OS, p, distal = held_state(g)  # the object's (file's) frame
+        linking = [gauss_linking(c, file_loop, False, True)
+                   for c in _hand_curves(X_OS, p, distal)]
+        assert np.allclose(linking, records[g["key"]].linking, atol=0.01), g["key"]
+        X_WS, _, _ = held_state(g, X_WO=RigidTransform(src.X_WO))
+        np.testing.assert_allclose(X_WS.GetAsMatrix4(), src.X_WO @ X_OS.GetAsMatrix4(),
+                                   atol=1e-12)
+        assert not np.allclose(X_WS.GetAsMatrix4(), X_OS.GetAsMatrix4(), atol=1e-3)

@@ -25,17 +25,19 @@ def cup_mm(tmp_path):
 
 def test_a_manifest_reads_files_relative_to_itself_and_names_built_ins(tmp_path, cup_mm):
     (tmp_path / "set.yaml").write_text(
-        "objects:\n  - {file: cup_mm.stl, units: mm, mass: 0.3, name: my_cup}\n"
-        "  - {file: torus, density: 800}\n")
+        "objects:\n  - {file: cup_mm.stl, units: mm, mass: 0.3, name: my_cup, pose: stable}\n"
+        "  - {file: torus, density: 800, pose: [90, 0, 15]}\n")
     entries = load_manifest(tmp_path / "set.yaml")
-    assert entries == [ObjectEntry(str(cup_mm), "my_cup", "mm", 1.0, 0.3, None),
-                       ObjectEntry("torus", "torus", None, 1.0, None, 800.0)]
+    assert entries == [ObjectEntry(str(cup_mm), "my_cup", "mm", 1.0, 0.3, None, "stable"),
+                       ObjectEntry("torus", "torus", None, 1.0, None, 800.0,
+                                   (90.0, 0.0, 15.0))]
 
 
 def test_every_problem_is_refused_at_once_one_line_each(tmp_path, cup_mm, capsys):
     (tmp_path / "bad.yaml").write_text(
         "objects:\n  - {file: missing.stl}\n  - {file: cup_mm.stl, units: furlong}\n"
-        "  - {file: torus, mass: -1, colour: red}\n  - {file: cup_mm.stl, name: torus}\n"
+        "  - {file: torus, mass: -1, colour: red}\n"
+        "  - {file: cup_mm.stl, name: torus, pose: sideways}\n"
         "  - {file: torus, units: mm, mass: 1, density: 2}\n")
     with pytest.raises(InputFileError) as err:
         load_manifest(tmp_path / "bad.yaml")
@@ -44,6 +46,7 @@ def test_every_problem_is_refused_at_once_one_line_each(tmp_path, cup_mm, capsys
                 "entry 3 (torus): unknown key 'colour'", "entry 3 (torus): mass must be a "
                 "positive number", "entry 5 (torus): built-in and third-party objects are in "
                 "metres", "entry 5 (torus): mass and density both given",
+                "entry 4 (cup_mm.stl): object pose 'sideways' is not one I read",
                 "the name torus is used by 3 entries"]
     assert len(lines) == len(expected)
     for want in expected:

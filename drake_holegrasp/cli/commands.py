@@ -217,12 +217,15 @@ def cmd_grasp(args: argparse.Namespace) -> int:
 
 def _export(result, src, mesh, config: GraspConfig) -> dict:
     """The grasp as a robot reads it (as in a run's grasps.json, hand and object included)."""
+    from pydrake.math import RigidTransform
+
     from ..hand.grasp_export import export_grasp
     from ..procedure1.export import object_doc
 
     exported = export_grasp(result, p_start=config.controller.initial_state(),
-                            hand=config.scene.hand)
-    return {"hand": exported.pop("hand"), "object": object_doc(src.name, mesh), **exported}
+                            hand=config.scene.hand, X_WO=RigidTransform(src.X_WO))
+    return {"hand": exported.pop("hand"), "object": object_doc(src.name, mesh),
+            "X_WO": src.X_WO.tolist(), **exported}
 
 
 def _judge(result, src, mesh, loop_points, table: float | None) -> tuple:
@@ -313,7 +316,8 @@ def cmd_hypotheses(args: argparse.Namespace) -> int:
     with engine(args) as executor:
         mesh = _object_mesh(src, args.max_edge)  # built once: the run and the recordings
         result = run_procedure1(src.points, mesh, out, config=config,
-                                executor=executor, label=Path(args.input).stem)
+                                executor=executor, label=Path(args.input).stem,
+                                X_WO=src.X_WO)
     sims = result.simulated
     gli = [r.max_linking for r in sims]
     failed = sum(1 for r in result.records if r.failed)
@@ -366,7 +370,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
                            seed=args.seed, scale=args.scale, units=args.units, voxel=args.voxel,
                            max_points=args.max_points, package_paths=args.package_path,
                            strict_paths=args.strict_paths, points_cap=args.points_cap,
-                           table_under_each=args.table == TABLE_UNDER, entries=entries)
+                           table_under_each=args.table == TABLE_UNDER, entries=entries,
+                           pose=args.object_pose)
     index = write_index(Path(args.out))
     print(f"wrote {report}, {Path(args.out) / 'summary.csv'} and {index}")
     return 0

@@ -21,7 +21,7 @@ from .options import (
     engine,
     hand_name,
 )
-from .values import positive_int, writable_dir
+from .values import object_pose_value, positive_int, writable_dir
 
 PAPER_EXPERIMENTS = ("cup-scale", "five-objects", "real-objects", "partial-view")
 
@@ -89,7 +89,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
                 args.out, executor, max_hypotheses=args.max_hypotheses or BENCHMARK_HYPOTHESES,
                 names=args.objects, retry_failed=args.retry_failed,
                 hypothesis_timeout=args.hypothesis_timeout, base=base, table=args.table,
-                objects_from=args.objects_from)
+                objects_from=args.objects_from, object_pose=args.object_pose)
         print(f"wrote {report} and {report.parent / 'index.html'}")
         return 0
     if args.name == "cup-scale":
@@ -202,6 +202,11 @@ def add_experiment_parser(sub) -> None:
     p.add_argument("--table", action="store_true",
                    help="benchmark: every object on a table under its lowest point, and the "
                    "pick test (lift 20 cm, hold, shake) beside the two protocols")
+    p.add_argument("--object-pose", type=object_pose_value, default="file", metavar="POSE",
+                   help="benchmark: turn each of the set's objects before anything else: "
+                   "file (default), settled (the resting pose on a table nearest its file's), "
+                   "stable, stable:K, or R,P,Y degrees (see holegrasp hypotheses --help); a "
+                   "manifest's entries say their own (pose:)")
     p.add_argument("--approach-fallback", action="store_true",
                    help="real-objects: where the paper's approach is obstructed, approach "
                    "from the freest of three other directions in the segment's plane")

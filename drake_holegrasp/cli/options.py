@@ -20,6 +20,7 @@ from .values import (
     non_negative_int,
     non_negative_number,
     number,
+    object_pose_value,
     positive_int,
     positive_number,
     table_height,
@@ -82,6 +83,14 @@ def add_sampling_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
                    help="units of a mesh or cloud file (default m; a file object over 3 m "
                    "across is refused as likely millimetres)")
+    p.add_argument("--object-pose", type=object_pose_value, default="file", metavar="POSE",
+                   help="turn the object about its file's origin before anything else: file "
+                   "(default, as it is), settled (the resting pose on a table nearest the "
+                   "file's: what it settles into when put down so; the file's own where it "
+                   "rests), stable (the pose it most likely comes to rest in when dropped, "
+                   "from its convex hull and centre of mass), stable:K (the "
+                   "K-th most likely), or R,P,Y (roll, pitch, yaw in degrees); the grasps "
+                   "are exported in the file's frame with the pose as X_WO")
     p.add_argument("--voxel", type=positive_number, default=None, metavar="SIZE",
                    help="downsample the cloud on a voxel grid of SIZE metres")
     p.add_argument("--max-points", type=positive_int, default=None, metavar="N",
@@ -112,7 +121,10 @@ def resolve_source(args: argparse.Namespace, finger_thickness: float):
     src = resolve_input(args.input, args.points, args.noise, args.seed, scale=args.scale,
                         units=args.units, voxel=args.voxel, max_points=args.max_points,
                         package_paths=args.package_path, strict_paths=args.strict_paths,
-                        points_cap=args.points_cap, finger_thickness=finger_thickness)
+                        points_cap=args.points_cap, finger_thickness=finger_thickness,
+                        pose=args.object_pose)
+    if not src.pose.is_identity:
+        print(f"object turned by {src.pose.how}")
     if src.shows_finger_holes:  # (a sampling that may miss a hole was warned of)
         print(f"sampled {src.sampling}")
     return src

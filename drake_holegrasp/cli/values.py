@@ -43,6 +43,17 @@ def table_height(text: str) -> float | str:
     return v
 
 
+def object_pose_value(text: str) -> str | tuple:
+    """``--object-pose``'s value: ``file``, ``stable``, ``stable:K`` or ``R,P,Y`` degrees."""
+    from ..errors import ObjectError
+    from ..objects.object_pose import parse_object_pose
+
+    try:
+        return parse_object_pose(text)
+    except ObjectError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def positive_number(text: str) -> float:
     """An argparse type: a finite number above zero."""
     v = number(text)

@@ -48,8 +48,8 @@ class RestCheck:
         return (f"the object does not rest on the table as it is placed: alone there its "
                 f"centre moves {100 * self.moved:.1f} cm ({100 * self.drop:+.1f} cm in "
                 f"height) and it turns {self.turned:.0f} deg in {self.seconds:g} s; the pick "
-                "test starts from the closed grasp and does not see this. Rotate the object "
-                "(its file) into a pose it rests in")
+                "test starts from the closed grasp and does not see this. Turn it into a pose "
+                "it rests in: --object-pose settled (objects.resolve_input(pose=\"settled\"))")
 
     def to_json(self) -> dict:
         return {**asdict(self), "rests": self.rests}

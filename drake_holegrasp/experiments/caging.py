@@ -29,6 +29,7 @@ from ..evaluation.ranking import ranked
 from ..evaluation.records import HypothesisRecord
 from ..objects.caging_set import benchmark_objects, load_benchmark_mesh
 from ..objects.mass import mass_properties
+from ..objects.object_pose import FILE_POSE, POSE_FILE, ObjectPose, object_pose
 from ..objects.sampling import (
     PAPER_NOISE,
     SamplingParams,
@@ -63,6 +64,7 @@ class _Planned:
     plan: object
     mass: object
     config: Procedure1Config
+    pose: ObjectPose = FILE_POSE
 
 
 def grasp_outcome(record: HypothesisRecord, protocol: str) -> str:
@@ -159,10 +161,11 @@ def first_hold(records: list[HypothesisRecord], plan_time: float) -> dict | None
 
 
 def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
-                  table: bool) -> list[_Planned]:
-    """Read, sample (as ``config.grasp.sampling`` says) and plan every object (each on its
-    table with ``table``), with its thumbnail; an object that cannot be read or planned gets
-    its row in ``rows``."""
+                  table: bool, pose: str | tuple = POSE_FILE) -> list[_Planned]:
+    """Read, turn (the set's objects, as ``pose`` says; a manifest's entry says its own),
+    sample (as ``config.grasp.sampling`` says) and plan every object (each on its table with
+    ``table``), with its thumbnail; an object that cannot be read or planned gets its row in
+    ``rows``."""
     sampling = config.grasp.sampling
     planned = []
     for obj in objects:
@@ -171,11 +174,16 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
             if isinstance(obj, UserObject):  # read as a batch reads its manifest
                 obj, mesh, points, own, mass = read_user_object(
                     obj, config, table_under=table_under if table else None)
+                turned = ObjectPose(np.asarray(obj.X_WO)[:3, :3], obj.pose_how)
                 planned.append(_Planned(obj.name, obj, mesh, points,
-                                        plan_procedure1(points, own, obj.name), mass, own))
+                                        plan_procedure1(points, own, obj.name), mass, own,
+                                        turned))
                 thumbnail(obj.name, mesh, out)
                 continue
             mesh = load_benchmark_mesh(obj)
+            turned = object_pose(pose, mesh)
+            if not turned.is_identity:
+                mesh.apply_transform(turned.X_WO)
             points = sample_mesh(mesh, config.grasp.planning.finger_thickness,
                                  points=sampling.points, noise=sampling.noise,
                                  seed=sampling.seed, cap=sampling.points_cap).points
@@ -183,7 +191,7 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
                    else config)
             planned.append(_Planned(obj.name, obj, mesh, points,
                                     plan_procedure1(points, own, obj.name),
-                                    mass_properties(mesh, config.test.density), own))
+                                    mass_properties(mesh, config.test.density), own, turned))
         except Exception as exc:  # noqa: BLE001  (recorded with its reason; the run goes on)
             log.warning("%s: not run: %s", obj.name, one_line(exc))
             rows[obj.name] = object_row(obj.name, obj, None, one_line(exc))
@@ -218,7 +226,8 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                          progress: bool = True, retry_failed: bool = False,
                          hypothesis_timeout: float | None = None,
                          base: Procedure1Config | None = None, table: bool = False,
-                         objects_from: str | Path | None = None) -> Path:
+                         objects_from: str | Path | None = None,
+                         object_pose: str | tuple = POSE_FILE) -> Path:
     """Run the benchmark into ``out`` (resumable); returns the path of ``report.md``.
 
     Args:
@@ -234,6 +243,9 @@ def benchmark_experiment(out: str | Path, executor: Executor,
             (``pick_protocol``) beside the two protocols.
         objects_from: a manifest of objects of your own (procedure1.manifest) to run
             instead of the built-in set (experiments.user_objects).
+        object_pose: how the set's objects are turned into the world
+            (``objects.object_pose``; "settled": each in the resting pose nearest its
+            file's); a manifest's entries say their own.
     """
     started = time.perf_counter()
     out = Path(out)
@@ -243,20 +255,22 @@ def benchmark_experiment(out: str | Path, executor: Executor,
                      sampling=SamplingParams(points, noise, seed))
     objects = _chosen(names, objects_from)
     rows: dict[str, dict] = {}
-    planned = _plan_objects(objects, config, out, rows, table=table)
+    planned = _plan_objects(objects, config, out, rows, table=table, pose=object_pose)
     total = sum(len(p.plan.tasks) for p in planned)
     with tqdm(total=total, desc=f"benchmark, {len(planned)} objects", unit="grasp",
               disable=not progress) as bar:
         for p in planned:
             try:
                 result = run_planned(p.plan, p.points, p.mesh, out / p.name, config=p.config,
-                                     executor=executor, progress=bar, label=p.name)
+                                     executor=executor, progress=bar, label=p.name,
+                                     X_WO=p.pose.X_WO)
             except Exception as exc:  # noqa: BLE001
                 log.warning("%s: not run: %s", p.name, one_line(exc))
                 rows[p.name] = object_row(p.name, p.obj, None, one_line(exc))
                 continue
             rows[p.name] = object_row(p.name, p.obj, result, None, mass=p.mass)
             rows[p.name]["points"] = len(p.points)
+            rows[p.name]["object_pose"] = p.pose.to_json()
             if record and (result.simulated or (result.grip and result.grip.simulated)):
                 rows[p.name]["recording"] = [
                     str(path.relative_to(out)) for path in

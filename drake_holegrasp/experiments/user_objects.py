@@ -33,6 +33,8 @@ class UserObject:
     entry: ObjectEntry
     genus_voxel: int | None = None  # the voxel oracle's, once read
     extents_m: tuple = ()  # (m), once read
+    X_WO: tuple = ()  # (4, 4) as nested tuples: how its entry turned it, once read ...
+    pose_how: str = ""  # ... in words
 
     procedural = False
 
@@ -102,5 +104,6 @@ def read_user_object(obj: UserObject, config, *, table_under=None):
         props = replace(props, mass=float(mass), inertia=props.inertia * mass / props.mass,
                         rule="given")
     genus = voxel_holes(mesh, radius=config.grasp.planning.finger_thickness / 2).genus
-    read = UserObject(entry, genus, tuple(float(e) for e in mesh.extents))
+    read = UserObject(entry, genus, tuple(float(e) for e in mesh.extents),
+                      tuple(map(tuple, src.X_WO)), src.pose.how)
     return read, mesh, src.points, own, props

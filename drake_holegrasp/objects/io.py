@@ -18,6 +18,7 @@ import trimesh
 
 from ..errors import InputFileError, ObjectError
 from .models import MODEL_SUFFIXES, load_object_model
+from .object_pose import FILE_POSE, POSE_FILE, ObjectPose, object_pose
 from .sampling import DEFAULT_FINGER_THICKNESS, DENSE_POINTS_CAP, sample_mesh
 from .sensor import finite_points, load_pcd, subsample, voxel_downsample
 from .shapes import BUILTIN_OBJECTS, make_object
@@ -157,11 +158,18 @@ class ResolvedInput:
     mass: float | None = None
     sampling: str | None = None  # how many points a mesh was sampled with, and why
     shows_finger_holes: bool | None = None  # that sampling's verdict (None: not sampled)
+    #: how the object was turned into the world (``points`` and ``mesh`` are turned already)
+    pose: ObjectPose = FILE_POSE
+
+    @property
+    def X_WO(self) -> np.ndarray:
+        """(4, 4) the file's frame in the world ``points`` and ``mesh`` are in."""
+        return self.pose.X_WO
 
     def to_json(self) -> dict:
         return {"name": self.name, "kind": self.kind, "points": int(len(self.points)),
                 "scale": self.scale, "units": self.units, "mass": self.mass,
-                "sampling": self.sampling}
+                "sampling": self.sampling, "object_pose": self.pose.to_json()}
 
 
 def resolve_input(
@@ -170,6 +178,7 @@ def resolve_input(
     scale: float = 1.0, units: str | None = None, voxel: float | None = None,
     max_points: int | None = None, package_paths: tuple | list = (), strict_paths: bool = False,
     points_cap: int = DENSE_POINTS_CAP, finger_thickness: float = DEFAULT_FINGER_THICKNESS,
+    pose: str | tuple = POSE_FILE,
 ) -> ResolvedInput:
     """Turn a command-line INPUT into a point cloud in metres.
 
@@ -187,6 +196,10 @@ def resolve_input(
         voxel: voxel-grid downsampling of the cloud (m); max_points: a seeded subsample.
         package_paths: folders of packages for ``package://`` URIs in .sdf / .urdf models.
         strict_paths: refuse a model whose meshes lie outside its folder and packages.
+        pose: how to turn the object into the world (:func:`.object_pose.object_pose`):
+            "file" as it is, "stable" the pose it most likely rests in on a table,
+            "stable:K" the K-th, or (roll, pitch, yaw) degrees; the result's ``pose`` says
+            which rotation, and its points and mesh are turned.
 
     Example:
         A built-in object by name, sampled by the resolution rule (enough points that every
@@ -213,6 +226,12 @@ def resolve_input(
     sample = functools.partial(sample_mesh, finger_thickness=finger_thickness,
                                points=num_points, noise=noise, seed=seed, cap=points_cap)
     src = _resolve(spec, sample, scale, units, package_paths, strict_paths)
+    src.pose = object_pose(pose, src.mesh, src.points)
+    if not src.pose.is_identity:
+        src.points = src.pose.apply(src.points)
+        if src.mesh is not None:
+            src.mesh.apply_transform(src.pose.X_WO)
+        log.info("%s: turned into the world by %s", spec, src.pose.how)
     src.points = _reduce(src.points, voxel, max_points, seed)
     if len(src.points) > MAX_CLOUD_POINTS:
         raise InputFileError(f"{spec}: {len(src.points):,} points, over the "

@@ -46,7 +46,8 @@ log = logging.getLogger(__name__)
 
 CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
 MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
-SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "points", "sampling", "loops",
+SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "object_pose", "points",
+                  "sampling", "loops",
                   "initial_poses",
                   "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
                   "wall_s", "why_nothing", "picked", "best_picked", "not_run", "best",
@@ -111,13 +112,14 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
               strict_paths: bool = False, table_under_each: bool = False,
-              entries: list[ObjectEntry] | None = None) -> Path:
+              entries: list[ObjectEntry] | None = None, pose: str | tuple = "file") -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`) and of
     ``entries`` (a manifest's, :func:`~.manifest.load_manifest`: each with its own name,
     units, scale and mass or density); the input options are those of
     objects.resolve_input, for every input (``points`` None: as many as show every hole
     the run's finger passes, at most ``points_cap``); ``table_under_each``: each object on
-    a table under its own lowest point.
+    a table under its own lowest point; ``pose``: how every input (not a manifest's entry,
+    which says its own) is turned into the world.
 
     Returns:
         The path of ``report.md``.
@@ -128,7 +130,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    objects = _batch_objects(inputs, entries, units=units, scale=scale)
+    objects = _batch_objects(inputs, entries, units=units, scale=scale, pose=pose)
     read = {"num_points": points, "noise": noise, "seed": seed, "voxel": voxel,
             "max_points": max_points, "package_paths": package_paths, "points_cap": points_cap,
             "strict_paths": strict_paths, "finger": config.grasp.planning.finger_thickness}
@@ -148,7 +150,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             try:
                 result = run_planned(p.plan, p.src.points, p.mesh, out / p.name,
                                      config=override(p.config, object_mass=p.src.mass),
-                                     executor=executor, progress=bar, label=p.name)
+                                     executor=executor, progress=bar, label=p.name,
+                                     X_WO=p.src.X_WO)
             except Exception as exc:  # noqa: BLE001  (a folder conflict, say: the batch goes on)
                 log.warning("%s: not run: %s", p.spec, one_line(exc))
                 rows[p.name] = {"object": p.name, "status": "failed", "error": one_line(exc)}
@@ -156,6 +159,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
             write_index(out / p.name, p.name)  # the object's own page, linked from the report
             rows[p.name] = _object_row(p.name, out / p.name)
             rows[p.name].update(scale=p.src.scale, units=p.src.units,
+                                object_pose=p.src.pose.how,
                                 points=len(p.src.points), sampling=p.src.sampling or "",
                                 why_nothing=result.why_nothing() or "",
                                 not_run=result.not_run)
@@ -168,11 +172,11 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
 
 
 def _batch_objects(inputs: list[str], entries, *, units: str | None,
-                   scale: float) -> list[ObjectEntry]:
+                   scale: float, pose: str | tuple = "file") -> list[ObjectEntry]:
     """The inputs (with the command's units and scale) and the manifest's entries, as one
     list of entries with distinct names."""
     specs = expand_inputs(inputs) if inputs else []
-    objects = [ObjectEntry(spec, name, units, scale) for name, spec in
+    objects = [ObjectEntry(spec, name, units, scale, pose=pose) for name, spec in
                zip(_names(specs), specs)] + list(entries or [])
     names = [o.name for o in objects]
     twice = sorted({n for n in names if names.count(n) > 1})

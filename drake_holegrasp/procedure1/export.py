@@ -20,8 +20,9 @@ from .config import Procedure1Config
 from .finishes import record_config
 
 GRASPS_JSON, GRASPS_YAML = "grasps.json", "grasps.yaml"
-OBJECT_FRAME = ("the input file's frame after --units and --scale (m); the object rests at "
-                "the world origin in every simulation here (X_WO the identity)")
+OBJECT_FRAME = ("the input file's frame after --units and --scale (m); X_WO places it in "
+                "the world the grasps were simulated in (z up, the table horizontal there): "
+                "the identity unless --object-pose turned the object about the file's origin")
 
 
 def mesh_digest(mesh: trimesh.Trimesh) -> str:
@@ -53,34 +54,41 @@ def grasp_quality(record: HypothesisRecord) -> dict:
 
 
 def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
-                    mesh: trimesh.Trimesh, *, label: str = "") -> dict:
-    """The ranked simulated grasps of a run, exported (see the module)."""
+                    mesh: trimesh.Trimesh, *, label: str = "",
+                    X_WO: np.ndarray | None = None) -> dict:
+    """The ranked simulated grasps of a run, exported (see the module): ``mesh`` as
+    simulated (in the world), ``X_WO`` (4, 4) the pose there of the frame the grasps are
+    given in (None: the identity)."""
+    from pydrake.math import RigidTransform
+
     from ..hand.grasp_export import GRASP_FORMAT, export_grasp, hand_model
 
+    X = np.eye(4) if X_WO is None else np.asarray(X_WO, float)
     grasps = []
     for rank, r in enumerate(ranked([r for r in records if r.simulated]), 1):
         grasp_config = record_config(r, config.grasp)
         exported = export_grasp(r, p_start=grasp_config.controller.initial_state(),
-                                hand=config.grasp.scene.hand)
+                                hand=config.grasp.scene.hand, X_WO=RigidTransform(X))
         del exported["hand"]  # one hand for every grasp: said once, at the top
         grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,
                        "quality": grasp_quality(r), **exported})
     return {"format": GRASP_FORMAT, "hand": hand_model(config.grasp.scene.hand),
             "object": object_doc(label, mesh),
-            "X_WO": np.eye(4).tolist(),
+            "X_WO": X.tolist(),
             "table": (None if config.grasp.scene.table is None else
                       {"height": config.grasp.scene.table, "normal": [0.0, 0.0, 1.0],
-                       "frame": "object"}),
+                       "frame": "world"}),
             "grasps": grasps, "provenance": provenance()}
 
 
 def write_grasps(out: Path, records: list[HypothesisRecord], config: Procedure1Config,
-                 mesh: trimesh.Trimesh, *, label: str = "") -> Path:
+                 mesh: trimesh.Trimesh, *, label: str = "",
+                 X_WO: np.ndarray | None = None) -> Path:
     """Write ``grasps.json`` and ``grasps.yaml`` in ``out`` (atomically); returns the JSON's
     path."""
     import yaml
 
-    doc = grasps_document(records, config, mesh, label=label)
+    doc = grasps_document(records, config, mesh, label=label, X_WO=X_WO)
     write_atomically(out / GRASPS_YAML,
                      yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
     return write_atomically(out / GRASPS_JSON, json.dumps(doc, indent=1, allow_nan=False))
@@ -113,5 +121,5 @@ def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[d
         raise InputFileError(f"{path}: its grasps are for another object (mesh digest "
                              f"{(doc.get('object') or {}).get('mesh_digest')}, this one's "
                              f"{mesh_digest(mesh)}): load the object with the same file, "
-                             "--units, --scale and sampling")
+                             "--units, --scale, --object-pose and sampling")
     return [{**g, "hand": doc["hand"]} for g in doc.get("grasps") or []]

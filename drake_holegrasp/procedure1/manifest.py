@@ -40,6 +40,8 @@ class ObjectEntry:
         scale: a factor after the units.
         mass: the object's mass (kg) for the physics tests, or None.
         density: its density (kg/m^3) when no mass is given, or None (the default).
+        pose: how it is turned into the world (``objects.object_pose``): "file" (the
+            default), "stable", "stable:K", or roll, pitch, yaw in degrees (a list of three).
     """
 
     file: str
@@ -48,6 +50,7 @@ class ObjectEntry:
     scale: float = 1.0
     mass: float | None = None
     density: float | None = None
+    pose: str | tuple = "file"
 
 
 def load_manifest(path: str | Path) -> list[ObjectEntry]:
@@ -131,6 +134,7 @@ def _entry(raw, folder: Path) -> tuple[ObjectEntry | None, list[str], str | None
             wrong.append(f"{key} must be a positive number, got {value!r}")
     if raw.get("mass") is not None and raw.get("density") is not None:
         wrong.append("mass and density both given; keep one")
+    pose = _pose(raw.get("pose", "file"), wrong)
     name = raw.get("name", spec if named else Path(spec).stem)
     if not isinstance(name, str) or not name.strip() or "/" in name:
         wrong.append(f"name must be a folder name, got {name!r}")
@@ -138,7 +142,23 @@ def _entry(raw, folder: Path) -> tuple[ObjectEntry | None, list[str], str | None
         return None, wrong, name
     return ObjectEntry(spec, name, units, float(raw.get("scale", 1.0)),
                        None if raw.get("mass") is None else float(raw["mass"]),
-                       None if raw.get("density") is None else float(raw["density"])), [], name
+                       None if raw.get("density") is None else float(raw["density"]),
+                       pose), [], name
+
+
+def _pose(raw, wrong: list[str]) -> str | tuple:
+    """An entry's ``pose`` read (a word, or three angles as a list or "R,P,Y"); what is
+    wrong with it goes on ``wrong``."""
+    from ..errors import ObjectError
+    from ..objects.object_pose import parse_object_pose
+
+    if isinstance(raw, (list, tuple)):
+        raw = ",".join(str(v) for v in raw)
+    try:
+        return parse_object_pose(str(raw))
+    except ObjectError as exc:
+        wrong.append(str(exc))
+        return "file"
 
 
 def read_entry(entry: ObjectEntry, config, **read):
@@ -150,7 +170,8 @@ def read_entry(entry: ObjectEntry, config, **read):
     from ..grasping.distance import cloud_surface_mesh
     from ..objects import resolve_input
 
-    src = resolve_input(entry.file, scale=entry.scale, units=entry.units, **read)
+    src = resolve_input(entry.file, scale=entry.scale, units=entry.units, pose=entry.pose,
+                        **read)
     if entry.mass is not None:
         src.mass = entry.mass
     mesh = (src.mesh if src.mesh is not None

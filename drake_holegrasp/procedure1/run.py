@@ -127,6 +127,7 @@ def run_procedure1(
     executor: Executor | None = None,
     progress: bool = True,
     label: str = "hypotheses",
+    X_WO: np.ndarray | None = None,
 ) -> Procedure1Result:
     """All grasp hypotheses of an object (Procedure 1).
 
@@ -137,6 +138,9 @@ def run_procedure1(
         workers: processes (1 = in this process).
         executor: an engine to use instead of the default for ``workers``.
         progress: show a progress bar.
+        X_WO: (4, 4) the pose in this world of the frame the grasps are exported in (the
+            input file's, where ``points`` and ``mesh`` were turned from it, as
+            ``objects.resolve_input``'s ``pose`` does; None: the identity).
 
     Example:
         >>> import tempfile
@@ -155,20 +159,22 @@ def run_procedure1(
     plan = plan_procedure1(points, config, label)
     if executor is not None:
         return run_planned(plan, points, mesh, out_dir, config=config, executor=executor,
-                           progress=progress, label=label)
+                           progress=progress, label=label, X_WO=X_WO)
     with closed_after(make_executor(workers)) as own:
         return run_planned(plan, points, mesh, out_dir, config=config, executor=own,
-                           progress=progress, label=label)
+                           progress=progress, label=label, X_WO=X_WO)
 
 
 def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                 out_dir: str | Path, *, config: Procedure1Config, executor: Executor,
-                progress: bool | tqdm = True, label: str = "hypotheses") -> Procedure1Result:
+                progress: bool | tqdm = True, label: str = "hypotheses",
+                X_WO: np.ndarray | None = None) -> Procedure1Result:
     """Simulate a plan's tasks (resuming from ``hypotheses.jsonl``) and write the results.
 
     Args:
         progress: show a progress bar, or a tqdm bar to advance (a batch's, over all
             its objects).
+        X_WO: as :func:`run_procedure1`'s.
     """
     t0 = time.perf_counter()
     check_table(config.grasp.scene.table, mesh.vertices)
@@ -213,7 +219,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                               table_rest=None if rest is None else rest.to_json())
     write_results(out, result, config)
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
-                 label=label)
+                 label=label, X_WO=X_WO)
     return result
 
 
