@@ -60,6 +60,9 @@ import logging
 import time
 from pathlib import Path
 
+import numpy as np
+from pydrake.math import RigidTransform
+
 from drake_holegrasp.evaluation.arm_model import ReachError
 from drake_holegrasp.evaluation.arm_pick import execute_grasp
 from drake_holegrasp.evaluation.arm_planning import FOLLOW_MODES
@@ -82,8 +85,10 @@ def main() -> None:
         grasp, name = passed[0], path.parent.name
         t0 = time.perf_counter()
         try:
+            # the mesh in its file's frame, placed as the run turned it (--object-pose)
             pick = execute_grasp(grasp, load_benchmark_mesh(benchmark_object(name)),
-                                 table=doc["table"]["height"], follow=args.follow)
+                                 table=doc["table"]["height"], follow=args.follow,
+                                 X_WO=RigidTransform(np.asarray(doc["X_WO"], float)))
         except ReachError as exc:
             counts["unreachable"] += 1
             print(f"{name:22s} {grasp['key']}: {exc}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from drake_holegrasp.evaluation.records import EscapeLoad, HypothesisRecord, LoopRecord
@@ -103,13 +104,15 @@ def test_benchmark_on_every_object_one_hypothesis(tmp_path):
 
 def test_benchmark_end_to_end_on_two_objects(tmp_path):
     names = ["peg_ring_mw", "stove_rim_gr"]
+    turn = (0.0, 0.0, 30.0)  # the set's objects turned (yaw 30 deg) before anything else
     report = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1, names=names,
-                                  progress=False)
+                                  progress=False, object_pose=turn)
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert [r["object"] for r in summary["objects"]] == names
     assert summary["pooled"]["objects"] == 2
     text = report.read_text()
     assert "Wilson" in text and "DexGraspBench" in text and "commit" in text
+    assert "peg_ring_mw by roll 0, pitch 0, yaw 30 deg" in text  # the turn is reported
     for row in summary["objects"]:
         assert (tmp_path / "thumbnails" / f"{row['object']}.png").exists()
         if row["simulated"]:
@@ -117,10 +120,15 @@ def test_benchmark_end_to_end_on_two_objects(tmp_path):
             sim = [h for h in v["hypotheses"] if h.get("validation")]
             assert {"cage", "dexgraspbench"} <= set(sim[0]["validation"])
             assert row["recording"] and (tmp_path / row["recording"][0]).exists()
+            assert row["object_pose"]["how"] == "roll 0, pitch 0, yaw 30 deg"
+            grasps = json.loads((tmp_path / row["object"] / "grasps.json").read_text())
+            np.testing.assert_allclose(grasps["X_WO"], row["object_pose"]["X_WO"])
+            assert np.degrees(np.arctan2(grasps["X_WO"][1][0], grasps["X_WO"][0][0])) == \
+                pytest.approx(30.0)
     assert (tmp_path / "index.html").exists()
     # resumable: a second run simulates nothing new and reports the same figures
     again = benchmark_experiment(tmp_path, SerialExecutor(), max_hypotheses=1, names=names,
-                                 progress=False, record=False)
+                                 progress=False, record=False, object_pose=turn)
     summary2 = json.loads((again.parent / "summary.json").read_text())
     assert summary2["pooled"]["cage"] == summary["pooled"]["cage"]
 

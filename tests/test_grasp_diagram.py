@@ -151,7 +151,7 @@ def test_recording_renders_in_a_headless_browser(cup_grasp, tmp_path):
                  "--disable-component-update", "--disable-sync",
                  f"--user-data-dir={tmp_path / f'profile{attempt}'}", "--enable-logging=stderr",
                  "--window-size=800,600", "--virtual-time-budget=8000", f"--screenshot={shot}",
-                 f"file://{html}"], capture_output=True, text=True, timeout=120)
+                 f"file://{html}"], capture_output=True, text=True, timeout=45)
             break
         except subprocess.TimeoutExpired:
             if attempt:

@@ -49,6 +49,7 @@ def test_the_tilt_is_the_least_rotation_that_puts_a_direction_down():
 def test_the_pose_forms_are_read_and_anything_else_is_refused_in_one_line():
     assert parse_object_pose("file") == "file"
     assert parse_object_pose(" stable ") == "stable"
+    assert parse_object_pose("settled") == "settled"
     assert parse_object_pose("stable:02") == "stable:2"
     assert parse_object_pose("90,0,-30.5") == (90.0, 0.0, -30.5)
     for bad in ("upright", "stable:0", "stable:x", "90,0", "1,2,nan", ""):

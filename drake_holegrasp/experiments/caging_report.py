@@ -127,6 +127,7 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
              "DexGraspBench sets it); the cage test's mass: "
              f"{config.test.density:g} kg/m^3 of the solid (voxel solid for open meshes) "
              "unless the object gives its own. Shares with Wilson 95 % intervals.", "",
+             *_pose_lines(rows),
              *_table_lines(c, d, k, out),
              f"GLI >= 1.0 predicts the frictionless cage with precision "
              f"{_pct(summary['gli_precision']['share'])}.", "",
@@ -147,6 +148,16 @@ def write_benchmark_report(out: Path, rows: list[dict], config: Procedure1Config
     write_atomically(out / "report.md", "\n".join(lines) + "\n")
     write_index(out, "Caging benchmark")
     return out / "report.md"
+
+
+def _pose_lines(rows: list[dict]) -> list[str]:
+    """The objects turned into the world before anything else (``--object-pose``), if any."""
+    turned = [f"{r['object']} by {r['object_pose']['how']}" for r in rows
+              if r.get("object_pose") and not np.allclose(r["object_pose"]["X_WO"], np.eye(4))]
+    if not turned:
+        return []
+    return [f"Objects turned about their file's origin before sampling (--object-pose; every "
+            f"grasp exported in the file's frame with X_WO): {'; '.join(turned)}.", ""]
 
 
 def _wall_words(wall_s: float | None, rows: list[dict]) -> str:
