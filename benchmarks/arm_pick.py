@@ -49,6 +49,12 @@ soccer goal, square nut, torus, window frame, both sashes); the counter top is o
 the bicycle frame, hockey rim and plug wall (its grip) move 83.1, 22.0 and 32.8 mm in the hand;
 the hoop's grip leaves it on the table.
 
+Measured (2026-12-25, results/benchmark_table with every object in its settled pose, df57436:
+the torus laid flat off its rim, the hoop and the handlebar turned 6 deg): of 19 objects with a
+grasp the pick test passed, the arm picks 15: the same 14 objects as above (the torus now
+lying flat: L00S012, 10.1 mm in the hand) and the hoop (hypothesis L00S005, which the pick test
+passed; its grip no longer does); the same four fail as above.
+
     python benchmarks/arm_pick.py [--folder results/benchmark_table] [--follow simulated]
 """
 
