@@ -20,6 +20,6 @@ step view && $HG experiment partial-view --out results/partial_view --cage
 step chair && $HG hypotheses chair --scale 1.6 --points 2100 --noise 0.003 --out results/chair_adult
 step baselines && $HG experiment baselines --out results/baselines --cage --max-hypotheses 10
 step benchmark && $HG experiment benchmark --out results/benchmark
-step table && $HG experiment benchmark --out results/benchmark_table --table
+step table && $HG experiment benchmark --out results/benchmark_table --table --object-pose settled
 step shadow && $HG experiment benchmark --out results/benchmark_shadow --hand shadow
 python3 results/headline.py --write

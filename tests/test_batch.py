@@ -58,7 +58,9 @@ def test_batch_runs_every_object_records_failures_and_resumes(object_folder, tmp
 def test_dask_local_cluster_gives_the_process_pools_records(tmp_path):
     mesh = make_object("torus")
     pts = sample_surface(mesh, 2100, 0.002, seed=0)
-    config = override(Procedure1Config(), max_hypotheses=2, max_time=12.0)
+    # the engines' records are the test: no grasp search or grip after the two hypotheses
+    config = override(Procedure1Config(), max_hypotheses=2, max_time=12.0, grasp_search=False,
+                      force_closure=False)
     executor = ProcessExecutor(2)
     try:
         pool = run_procedure1(pts, mesh, tmp_path / "pool", config=config, executor=executor,

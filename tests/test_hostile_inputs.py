@@ -45,9 +45,14 @@ def _as_in_a_terminal() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+#: A run of eight hypotheses on two workers, each the controller's grasp alone (the signal
+#: handling is the same for every finish; the grasp's own is the quickest to wait through).
+RUN = ("hypotheses", "torus", "--workers", "2", "--max-hypotheses", "8", "--record-best", "0",
+       "--finish", "controller", "--no-score", "--no-grasp-search", "--no-force-closure")
+
+
 def _start(out: Path) -> subprocess.Popen:
-    return subprocess.Popen([str(HOLEGRASP), "hypotheses", "torus", "--out", str(out),
-                             "--workers", "2", "--max-hypotheses", "8", "--record-best", "0"],
+    return subprocess.Popen([str(HOLEGRASP), *RUN, "--out", str(out)],
                             start_new_session=True, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, preexec_fn=_as_in_a_terminal)
 
@@ -91,9 +96,8 @@ def test_a_signal_mid_run_stops_the_workers_and_keeps_what_finished(tmp_path, si
     assert _group_processes(proc.pid) == []
     kept = _stored_keys(out)
     assert kept
-    again = subprocess.run([str(HOLEGRASP), "hypotheses", "torus", "--out", str(out),
-                            "--workers", "2", "--max-hypotheses", "8", "--record-best", "0"],
-                           capture_output=True, text=True)
+    again = subprocess.run([str(HOLEGRASP), *RUN, "--out", str(out)], capture_output=True,
+                           text=True)
     assert again.returncode == 0, again.stderr
     lines = (out / RECORDS).read_text().splitlines()
     keys = [json.loads(line)["key"] for line in lines]

@@ -77,7 +77,10 @@ def test_batch_runs_a_manifest_with_each_objects_units_and_mass(tmp_path, cup_mm
         "objects:\n  - {file: cup_mm.stl, units: mm, mass: 0.3, name: my_cup}\n")
     out = tmp_path / "out"
     assert main(["batch", "torus", "--manifest", str(tmp_path / "set.yaml"), "--out", str(out),
-                 "--max-hypotheses", "1", "--workers", "1", "--max-time", "2"]) == 0
+                 "--max-hypotheses", "1", "--workers", "1", "--max-time", "2",
+                 # what is read is the test: no search, grip or score to wait through
+                 "--no-grasp-search", "--no-force-closure", "--finish", "controller",
+                 "--no-score"]) == 0
     rows = {r["object"]: r for r in csv.DictReader((out / "summary.csv").open())}
     assert set(rows) == {"torus", "my_cup"} and rows["my_cup"]["units"] == "mm"
     assert float(rows["my_cup"]["scale"]) == pytest.approx(0.001)

@@ -170,7 +170,7 @@ def _keys_and_results(folder):
 def _hypotheses_cmd(out):
     return [sys.executable, "-m", "drake_holegrasp.cli", "hypotheses", "torus", "--out",
             str(out), "--max-hypotheses", "4", "--workers", "1", "--record-best", "0",
-            "--max-time", "3"]
+            "--max-time", "3", "--no-grasp-search", "--no-force-closure"]
 
 
 def test_kill_9_at_random_instants_then_rerun_gives_every_record_once(tmp_path):

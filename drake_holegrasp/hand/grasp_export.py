@@ -6,7 +6,9 @@ Frames (every pose a translation in m, a unit quaternion (w, x, y, z, Drake's or
 same as a 4 x 4):
 
 - the object frame ``O``: the input file's frame after ``--units`` and ``--scale``. Every
-  simulation here holds the object at the world origin, so ``X_WO`` is the identity;
+  simulation here holds the object at the world origin, turned by ``--object-pose``
+  (:mod:`drake_holegrasp.objects.object_pose`) or not: ``X_WO`` is that turn (the identity
+  when none);
 - the hand's ``base`` frame: its root link (the BH8-280's ``bh_palm``, the Shadow hand's
   ``sh_palm``), where an arm's flange mounts it; z is the palm normal and the approach
   direction;
@@ -132,7 +134,7 @@ def export_grasp(grasp, *, p_start, X_WO: RigidTransform | None = None,
             ``final_distal``.
         p_start: (10,) the hand's state as the simulation started (the controller's
             pre-shape, ``ControllerParams.initial_state()``): the pre-grasp.
-        X_WO: the object's pose in the world (None: the identity, as simulated here).
+        X_WO: the object's pose in the world (None: the identity, an object not turned).
         hand: the hand (None: the grasp's own, the BH8-280 for a record that names none).
 
     Returns:
