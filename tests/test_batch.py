@@ -127,7 +127,8 @@ def test_an_object_with_nothing_simulated_says_why_in_the_summary_and_report(tmp
 
     make_object("cup", 0.2).export(tmp_path / "small_cup.stl")
     argv = ["batch", str(tmp_path / "small_cup.stl"), "torus", "--out", str(tmp_path / "out"),
-            "--max-hypotheses", "1", "--workers", "1", "--max-time", "2"]
+            "--max-hypotheses", "1", "--workers", "1", "--max-time", "2",
+            "--no-grasp-search", "--no-force-closure"]  # the reasons are the test
     assert main(argv) == 0
     rows = {r["object"]: r for r in csv.DictReader((tmp_path / "out" / "summary.csv").open())}
     assert rows["small_cup"]["simulated"] == "0"
