@@ -5,7 +5,7 @@ A mesh file's frame is often not the frame it stands in (a ring modelled standin
 a mug lying on its side): on a table under its lowest point such an object falls over, and
 the table run warns of it (:mod:`drake_holegrasp.evaluation.rest`). ``--object-pose stable``
 turns it into the pose it most likely comes to rest in when dropped on a table
-(:func:`trimesh.poses.compute_stable_poses`: the faces of the convex hull the centre of mass
+(trimesh's ``compute_stable_poses``: the faces of the convex hull the centre of mass
 projects inside, weighted by the solid angle that topples onto each), ``stable:K`` into the
 K-th most likely, ``settled`` into the resting pose nearest the file's (the least turn: the
 file's own pose where it rests, and about what the object settles into when it is put down as
