@@ -77,8 +77,11 @@ def test_a_ring_stood_on_its_rim_is_laid_flat_by_its_stable_pose():
     assert object_pose("stable", torus).is_identity  # flat already: not turned at all
     assert object_pose((0.0, 0.0, 0.0), torus).is_identity
     assert object_pose("file", None).is_identity
-    with pytest.raises(ObjectError, match="resting pose"):
+    with pytest.raises(ObjectError, match="resting pose") as err:
         object_pose("stable:9", torus)
+    # the poses there are, listed so a user can choose: flat either way up
+    assert "1 (probability 0.50, turned 0 deg), 2 (probability 0.50, turned 180 deg)" in \
+        str(err.value) and "\n" not in str(err.value)
 
 
 def test_turned_by_its_stable_pose_the_ring_rests_on_the_table():

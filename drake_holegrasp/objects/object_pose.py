@@ -180,8 +180,10 @@ def object_pose(spec: str | tuple, mesh: trimesh.Trimesh | None,
         return ObjectPose(rotations[k], how)
     k = int(spec.split(":", 1)[1]) if ":" in spec else 1
     if k > len(rotations):
+        listed = ", ".join(f"{i + 1} (probability {p:.2f}, turned {np.degrees(a):.0f} deg)"
+                           for i, (p, a) in enumerate(zip(probs, _angles(rotations))))
         raise ObjectError(f"object pose {spec!r}: the object has {len(rotations)} resting "
-                          f"pose(s) on a table; give K from 1 to {len(rotations)}")
+                          f"pose(s) on a table: {listed}; give K from 1 to {len(rotations)}")
     return ObjectPose(rotations[k - 1], f"stable pose {k} of {len(rotations)}, probability "
                       f"{probs[k - 1]:.2f}")
 
