@@ -216,6 +216,8 @@ def test_a_turned_objects_grasps_are_exported_in_its_files_frame(tmp_path):
                             progress=False, label="turned torus", X_WO=src.X_WO)
     doc = json.loads((tmp_path / GRASPS_JSON).read_text())
     np.testing.assert_allclose(doc["X_WO"], src.X_WO, atol=1e-12)
+    beside = json.loads((tmp_path / "hypotheses.json").read_text())  # the records' frame too
+    np.testing.assert_allclose(beside["X_WO"], src.X_WO, atol=1e-12)
     assert not np.allclose(doc["X_WO"], np.eye(4)) and "--object-pose" in doc["object"]["frame"]
     grasps = read_grasps(tmp_path / GRASPS_JSON, resolve_input("torus", pose="90,0,30").mesh)
     records = {r.key: r for r in result.simulated}

@@ -217,7 +217,7 @@ def run_planned(plan: Procedure1Plan, points: np.ndarray, mesh: trimesh.Trimesh,
                               search=None if search is None else search.to_json(),
                               run_order=[r.key for r in hypotheses],
                               table_rest=None if rest is None else rest.to_json())
-    write_results(out, result, config)
+    write_results(out, result, config, X_WO=X_WO)
     write_grasps(out, result.records + ([grip] if grip is not None else []), config, mesh,
                  label=label, X_WO=X_WO)
     return result
@@ -239,14 +239,19 @@ def _csv_row(r: HypothesisRecord) -> dict:
             "caged_with_friction": r.caged_with_friction, "kind": r.kind or "cage"}
 
 
-def write_results(out: Path, result: Procedure1Result, config: Procedure1Config) -> None:
-    """Write a run's ``hypotheses.json`` and ``hypotheses.csv`` (atomically)."""
+def write_results(out: Path, result: Procedure1Result, config: Procedure1Config, *,
+                  X_WO: np.ndarray | None = None) -> None:
+    """Write a run's ``hypotheses.json`` and ``hypotheses.csv`` (atomically); ``X_WO``, the
+    turn of an object turned into the world (``--object-pose``), goes in beside the records,
+    which are in the world."""
     doc = {"config": config.to_json(), "provenance": provenance(),
            "betti": list(result.betti), "resolution": result.resolution,
            "loops": [lp.to_json() for lp in result.loops],
            "hypotheses": [r.to_json() for r in result.records], "timings": result.timings}
     if result.table_rest is not None:
         doc["table_rest"] = result.table_rest
+    if X_WO is not None and not np.allclose(X_WO, np.eye(4)):
+        doc["X_WO"] = np.asarray(X_WO, float).tolist()
     if result.grip is not None:
         doc["force_closure"] = result.grip.to_json()
     if result.search is not None:
