@@ -74,6 +74,11 @@ def test_a_ring_stood_on_its_rim_is_laid_flat_by_its_stable_pose():
             laid = _turned(stood, pose.rotation)
             assert laid.extents[2] == pytest.approx(thick, abs=2e-3), pose.how
             assert "stable pose 1 of" in pose.how
+        # the nearest resting pose too, the noisy cloud's hull facets (1e-4 of the drops
+        # each) passed over
+        cloud = stood.sample(3000, seed=2) + np.random.default_rng(2).normal(0, 0.002, (3000, 3))
+        laid = _turned(stood, object_pose("settled", None, cloud).rotation)
+        assert laid.extents[2] == pytest.approx(thick, abs=2e-3)
     assert object_pose("stable", torus).is_identity  # flat already: not turned at all
     assert object_pose((0.0, 0.0, 0.0), torus).is_identity
     assert object_pose("file", None).is_identity

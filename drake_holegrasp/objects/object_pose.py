@@ -32,6 +32,10 @@ POSE_FILE = "file"
 POSE_STABLE = "stable"
 #: The resting pose nearest the file's.
 POSE_SETTLED = "settled"
+#: A turned resting pose ``settled`` may choose catches at least this share of random drops:
+#: below it are a noisy cloud's hull facets (1e-4 on a ring's) and knife-edge stands; the
+#: file's own pose is kept whatever its share when it is a resting pose at all.
+SETTLED_MIN_PROBABILITY = 0.01
 
 
 @dataclass(frozen=True)
@@ -174,8 +178,11 @@ def object_pose(spec: str | tuple, mesh: trimesh.Trimesh | None,
     rotations, probs = _stable_of(mesh, points)
     if spec == POSE_SETTLED:
         turned = _angles(rotations)
+        if turned.min() > 0.0:  # the file's pose does not rest: the nearest one that does
+            turned = np.where(probs >= SETTLED_MIN_PROBABILITY, turned, np.inf)
         k = int(np.argmin(turned))
-        how = (f"the resting pose nearest the file's (turned {np.degrees(turned[k]):.0f} deg; "
+        how = (f"the resting pose nearest the file's (turned "
+               f"{np.degrees(_angles(rotations)[k]):.0f} deg; "
                f"stable pose {k + 1} of {len(rotations)}, probability {probs[k]:.2f})")
         return ObjectPose(rotations[k], how)
     k = int(spec.split(":", 1)[1]) if ":" in spec else 1
