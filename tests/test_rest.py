@@ -65,4 +65,7 @@ def test_a_run_with_a_table_records_and_warns_when_the_object_does_not_rest(tmp_
     assert result.table_rest is not None and result.table_rest["rests"] is False
     doc = json.loads((tmp_path / "hypotheses.json").read_text())
     assert doc["table_rest"]["turned"] == pytest.approx(result.table_rest["turned"])
-    assert any("does not rest on the table" in r.getMessage() for r in caplog.records)
+    said = [r.getMessage() for r in caplog.records if "does not rest" in r.getMessage()]
+    assert len(said) == 1 and "\n" not in said[0]
+    # with what the settled pose would do: lay the ring flat, a quarter turn
+    assert "--object-pose settled" in said[0] and "turned 90 deg" in said[0], said[0]

@@ -59,13 +59,29 @@ def warn_unless_at_rest(mesh: trimesh.Trimesh, table: float | None, *,
                         density: float = DEFAULT_DENSITY, label: str | None = None
                         ) -> RestCheck | None:
     """With a table (None: none, nothing done): :func:`rest_on_table`, logged as a warning
-    (after ``label``) when the object does not rest."""
+    (after ``label``) when the object does not rest, with the turn ``--object-pose settled``
+    would give it."""
     if table is None:
         return None
     rest = rest_on_table(mesh, table, density=density)
     if rest.warning:
-        log.warning("%s", rest.warning if label is None else f"{label}: {rest.warning}")
+        said = rest.warning + _settled_words(mesh)
+        log.warning("%s", said if label is None else f"{label}: {said}")
     return rest
+
+
+def _settled_words(mesh: trimesh.Trimesh) -> str:
+    """What ``--object-pose settled`` would do to ``mesh``, as the warning's last words."""
+    from ..errors import ObjectError
+    from ..objects.object_pose import object_pose
+
+    try:
+        turn = object_pose("settled", mesh)
+    except ObjectError:
+        return ""
+    if turn.is_identity:  # a resting pose by the hull that the simulation still sees move
+        return ", which keeps its pose here: the hull rests, the contact does not quite"
+    return f", which would turn it by {turn.how}"
 
 
 def table_size(mesh: trimesh.Trimesh) -> float:
