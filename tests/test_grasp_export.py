@@ -220,6 +220,10 @@ def test_a_turned_objects_grasps_are_exported_in_its_files_frame(tmp_path):
     np.testing.assert_allclose(beside["X_WO"], src.X_WO, atol=1e-12)
     assert not np.allclose(doc["X_WO"], np.eye(4)) and "--object-pose" in doc["object"]["frame"]
     grasps = read_grasps(tmp_path / GRASPS_JSON, resolve_input("torus", pose="90,0,30").mesh)
+    # the torus in its file's frame is the same object: accepted, turned by the file's X_WO
+    assert read_grasps(tmp_path / GRASPS_JSON, resolve_input("torus").mesh) == grasps
+    with pytest.raises(InputFileError, match="another object"):  # turned otherwise, not
+        read_grasps(tmp_path / GRASPS_JSON, resolve_input("torus", pose="0,90,30").mesh)
     records = {r.key: r for r in result.simulated}
     X_OW = np.linalg.inv(src.X_WO)
     assert len(grasps) == len(records) >= 1

@@ -99,7 +99,9 @@ def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[d
     :func:`~drake_holegrasp.hand.grasp_export.held_state`).
 
     Args:
-        mesh: the object as loaded now; its digest must be the file's.
+        mesh: the object as loaded now, as simulated (turned as ``--object-pose`` did) or in
+            its file's frame (turned here by the file's ``X_WO``); its digest must be the
+            file's.
 
     Raises:
         InputFileError: unreadable, another format or hand, or (``mesh``) another object.
@@ -117,9 +119,20 @@ def read_grasps(path: str | Path, mesh: trimesh.Trimesh | None = None) -> list[d
     if not isinstance(doc, dict) or doc.get("format") != GRASP_FORMAT:
         raise InputFileError(f"{path}: not a {GRASP_FORMAT} grasp file")
     hand_of(doc, f"{path}: its grasps")  # a hand of this package's, or refused
-    if mesh is not None and (doc.get("object") or {}).get("mesh_digest") != mesh_digest(mesh):
+    if mesh is not None and (doc.get("object") or {}).get("mesh_digest") not in _digests(
+            mesh, doc):
         raise InputFileError(f"{path}: its grasps are for another object (mesh digest "
                              f"{(doc.get('object') or {}).get('mesh_digest')}, this one's "
                              f"{mesh_digest(mesh)}): load the object with the same file, "
                              "--units, --scale, --object-pose and sampling")
     return [{**g, "hand": doc["hand"]} for g in doc.get("grasps") or []]
+
+
+def _digests(mesh: trimesh.Trimesh, doc: dict) -> tuple[str, str]:
+    """The digests ``mesh`` may match: as it is, and turned by the document's ``X_WO`` (the
+    file's mesh, turned as the run turned it: the same operation, the same bits)."""
+    try:
+        X_WO = np.asarray(doc.get("X_WO", np.eye(4)), float).reshape(4, 4)
+    except ValueError:
+        X_WO = np.eye(4)
+    return mesh_digest(mesh), mesh_digest(mesh.copy().apply_transform(X_WO))
