@@ -174,16 +174,14 @@ def _plan_objects(objects, config: Procedure1Config, out: Path, rows: dict, *,
             if isinstance(obj, UserObject):  # read as a batch reads its manifest
                 obj, mesh, points, own, mass = read_user_object(
                     obj, config, table_under=table_under if table else None)
-                turned = ObjectPose(np.asarray(obj.X_WO)[:3, :3], obj.pose_how)
                 planned.append(_Planned(obj.name, obj, mesh, points,
                                         plan_procedure1(points, own, obj.name), mass, own,
-                                        turned))
+                                        obj.pose))
                 thumbnail(obj.name, mesh, out)
                 continue
             mesh = load_benchmark_mesh(obj)
             turned = object_pose(pose, mesh)
-            if not turned.is_identity:
-                mesh.apply_transform(turned.X_WO)
+            turned.turn(mesh)
             points = sample_mesh(mesh, config.grasp.planning.finger_thickness,
                                  points=sampling.points, noise=sampling.noise,
                                  seed=sampling.seed, cap=sampling.points_cap).points

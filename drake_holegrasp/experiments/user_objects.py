@@ -10,13 +10,14 @@ its row says where it came from (the file) and what the voxel oracle finds of it
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..config import override
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS
 from ..objects.io import is_object_name
 from ..objects.mass import mass_properties
+from ..objects.object_pose import FILE_POSE, ObjectPose
 from ..objects.voxel_topology import voxel_holes
 from ..procedure1.manifest import ObjectEntry, load_manifest, read_entry
 
@@ -33,8 +34,8 @@ class UserObject:
     entry: ObjectEntry
     genus_voxel: int | None = None  # the voxel oracle's, once read
     extents_m: tuple = ()  # (m), once read
-    X_WO: tuple = ()  # (4, 4) as nested tuples: how its entry turned it, once read ...
-    pose_how: str = ""  # ... in words
+    #: how its entry turned it, once read (an array inside: not compared)
+    pose: ObjectPose = field(default=FILE_POSE, compare=False)
 
     procedural = False
 
@@ -104,6 +105,5 @@ def read_user_object(obj: UserObject, config, *, table_under=None):
         props = replace(props, mass=float(mass), inertia=props.inertia * mass / props.mass,
                         rule="given")
     genus = voxel_holes(mesh, radius=config.grasp.planning.finger_thickness / 2).genus
-    read = UserObject(entry, genus, tuple(float(e) for e in mesh.extents),
-                      tuple(map(tuple, src.X_WO)), src.pose.how)
+    read = UserObject(entry, genus, tuple(float(e) for e in mesh.extents), src.pose)
     return read, mesh, src.points, own, props

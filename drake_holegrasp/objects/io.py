@@ -197,8 +197,9 @@ def resolve_input(
         package_paths: folders of packages for ``package://`` URIs in .sdf / .urdf models.
         strict_paths: refuse a model whose meshes lie outside its folder and packages.
         pose: how to turn the object into the world (:func:`.object_pose.object_pose`):
-            "file" as it is, "stable" the pose it most likely rests in on a table,
-            "stable:K" the K-th, or (roll, pitch, yaw) degrees; the result's ``pose`` says
+            "file" as it is, "settled" the resting pose on a table nearest the file's,
+            "stable" the pose it most likely rests in, "stable:K" the K-th, or (roll,
+            pitch, yaw) degrees; the result's ``pose`` says
             which rotation, and its points and mesh are turned.
 
     Example:
@@ -230,7 +231,7 @@ def resolve_input(
     if not src.pose.is_identity:
         src.points = src.pose.apply(src.points)
         if src.mesh is not None:
-            src.mesh.apply_transform(src.pose.X_WO)
+            src.pose.turn(src.mesh)
         log.info("%s: turned into the world by %s", spec, src.pose.how)
     src.points = _reduce(src.points, voxel, max_points, seed)
     if len(src.points) > MAX_CLOUD_POINTS:

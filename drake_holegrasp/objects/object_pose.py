@@ -66,6 +66,11 @@ class ObjectPose:
         """(N, 3) points of the object frame, in the world."""
         return np.asarray(points, float) @ self.rotation.T
 
+    def turn(self, mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+        """``mesh`` (the object frame) turned into the world, in place (untouched by the
+        identity, so an unturned object keeps its exact vertices and digest)."""
+        return mesh if self.is_identity else mesh.apply_transform(self.X_WO)
+
     def to_json(self) -> dict:
         return {"how": self.how, "X_WO": self.X_WO.tolist()}
 

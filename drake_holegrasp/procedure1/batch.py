@@ -32,6 +32,7 @@ from ..evaluation.records import HypothesisRecord  # noqa: E402
 from ..objects import BUILTIN_OBJECTS, THIRD_PARTY_OBJECTS  # noqa: E402
 from ..objects.cache import write_atomically  # noqa: E402
 from ..objects.io import MESH_SUFFIXES, is_object_name  # noqa: E402
+from ..objects.object_pose import POSE_FILE  # noqa: E402
 from ..objects.sampling import DENSE_POINTS_CAP, PAPER_NOISE  # noqa: E402
 from ..provenance import provenance, provenance_line  # noqa: E402
 from ..reports.index_page import write_index  # noqa: E402
@@ -47,11 +48,10 @@ log = logging.getLogger(__name__)
 CLOUD_SUFFIXES = (".npy", ".xyz", ".txt", ".pcd")
 MODEL_FILE_SUFFIXES = (".sdf", ".urdf")
 SUMMARY_FIELDS = ("object", "status", "error", "scale", "units", "object_pose", "points",
-                  "sampling", "loops",
-                  "initial_poses",
-                  "rejected", "simulated", "failed", "share_075", "share_100", "cage_rate",
-                  "wall_s", "why_nothing", "picked", "best_picked", "not_run", "best",
-                  "best_load_g", "best_caged", "best_dexgraspbench", "grip", "grip_dexgraspbench")
+                  "sampling", "loops", "initial_poses", "rejected", "simulated", "failed",
+                  "share_075", "share_100", "cage_rate", "wall_s", "why_nothing", "picked",
+                  "best_picked", "not_run", "best", "best_load_g", "best_caged",
+                  "best_dexgraspbench", "grip", "grip_dexgraspbench")
 
 
 def expand_inputs(inputs: list[str]) -> list[str]:
@@ -112,7 +112,8 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
               units: str | None = None, voxel: float | None = None,
               max_points: int | None = None, package_paths: tuple | list = (),
               strict_paths: bool = False, table_under_each: bool = False,
-              entries: list[ObjectEntry] | None = None, pose: str | tuple = "file") -> Path:
+              entries: list[ObjectEntry] | None = None,
+              pose: str | tuple = POSE_FILE) -> Path:
     """Procedure 1 on every object of ``inputs`` (see :func:`expand_inputs`) and of
     ``entries`` (a manifest's, :func:`~.manifest.load_manifest`: each with its own name,
     units, scale and mass or density); the input options are those of
@@ -172,7 +173,7 @@ def run_batch(inputs: list[str], out: str | Path, config: Procedure1Config, exec
 
 
 def _batch_objects(inputs: list[str], entries, *, units: str | None,
-                   scale: float, pose: str | tuple = "file") -> list[ObjectEntry]:
+                   scale: float, pose: str | tuple = POSE_FILE) -> list[ObjectEntry]:
     """The inputs (with the command's units and scale) and the manifest's entries, as one
     list of entries with distinct names."""
     specs = expand_inputs(inputs) if inputs else []

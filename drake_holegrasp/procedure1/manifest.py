@@ -23,6 +23,7 @@ from pathlib import Path
 
 from ..errors import InputFileError
 from ..objects.io import UNITS, is_object_name
+from ..objects.object_pose import POSE_FILE
 
 #: A manifest lists at most this many objects (a larger set is a benchmark of its own).
 MAX_OBJECTS = 10_000
@@ -41,7 +42,8 @@ class ObjectEntry:
         mass: the object's mass (kg) for the physics tests, or None.
         density: its density (kg/m^3) when no mass is given, or None (the default).
         pose: how it is turned into the world (``objects.object_pose``): "file" (the
-            default), "stable", "stable:K", or roll, pitch, yaw in degrees (a list of three).
+            default), "settled", "stable", "stable:K", or roll, pitch, yaw in degrees (a
+            list of three).
     """
 
     file: str
@@ -50,7 +52,7 @@ class ObjectEntry:
     scale: float = 1.0
     mass: float | None = None
     density: float | None = None
-    pose: str | tuple = "file"
+    pose: str | tuple = POSE_FILE
 
 
 def load_manifest(path: str | Path) -> list[ObjectEntry]:
@@ -134,7 +136,7 @@ def _entry(raw, folder: Path) -> tuple[ObjectEntry | None, list[str], str | None
             wrong.append(f"{key} must be a positive number, got {value!r}")
     if raw.get("mass") is not None and raw.get("density") is not None:
         wrong.append("mass and density both given; keep one")
-    pose = _pose(raw.get("pose", "file"), wrong)
+    pose = _pose(raw.get("pose", POSE_FILE), wrong)
     name = raw.get("name", spec if named else Path(spec).stem)
     if not isinstance(name, str) or not name.strip() or "/" in name:
         wrong.append(f"name must be a folder name, got {name!r}")
@@ -158,7 +160,7 @@ def _pose(raw, wrong: list[str]) -> str | tuple:
         return parse_object_pose(str(raw))
     except ObjectError as exc:
         wrong.append(str(exc))
-        return "file"
+        return POSE_FILE
 
 
 def read_entry(entry: ObjectEntry, config, **read):
