@@ -229,7 +229,8 @@ def flat_ring_on_table():
     grasp = override(Procedure1Config(), table=table).grasp
     reach = hand_deepest_reach(grasp.scene.hand)
     g = build_grasp_diagram(points, ring, loops=girth_loops(ring),
-                            config=grip_config(grasp, 0.0, 0.8 * reach), extract_loops=False)
+                            config=grip_config(grasp, 0.0, 0.8 * reach, mesh=ring),
+                            extract_loops=False)
     return ring, table, g, reach
 
 
@@ -319,4 +320,40 @@ def test_top_down_attempts_close_round_a_flat_ring_and_lift_it(flat_ring_on_tabl
     assert sum(e > 0 for e in epsilons) >= 2  # of 8
     best, _ = max(tries, key=lambda t: t[1])
     tester = GraspTester(ring, density=600.0)
+    assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held
+
+
+def test_a_thin_washer_is_pinched_from_the_table_only_with_the_tips_kept_level():
+    """A washer 15 mm high and 77 mm across (the benchmark's button ring's size) lying flat:
+    the BH8-280's closing lifts the fingertips past its deepest reach, so closed one by one
+    from a contact (the paper's auto-grasp) the top-down attempts push it away or ride over
+    it; closed together with the tips kept level over the table, they pinch it in force
+    closure and the best lifts it (the pick test). Counted over 6 seeded attempts each."""
+    from drake_holegrasp.config import table_under
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.evaluation.protocols import pick_protocol
+    from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
+    from drake_holegrasp.grasping.grasp_quality import object_centre_and_radius
+    from drake_holegrasp.procedure1.grip import attempt_grasp, grip_config, hand_deepest_reach
+
+    washer = trimesh.creation.annulus(r_min=0.025, r_max=0.0385, height=0.015)
+    table = table_under(washer.vertices)
+    points = trimesh.sample.sample_surface(washer, 2000, seed=0)[0]
+    grasp = override(Procedure1Config(), table=table).grasp
+    reach = hand_deepest_reach(grasp.scene.hand)
+    frame = object_centre_and_radius(washer)
+    found = {}
+    for name, mesh in (("one by one", None), ("level", washer)):
+        config = grip_config(grasp, 0.0, reach, mesh=mesh)
+        assert config.auto_grasp.level_tips == (mesh is not None)
+        g = build_grasp_diagram(points, washer, loops=girth_loops(washer), config=config,
+                                extract_loops=False)
+        scratch = g.scene.plant.CreateDefaultContext()
+        found[name] = [attempt_grasp(g, washer, np.random.default_rng([0, 0, k, 102]), scratch,
+                                     object_frame=frame, top_down=True) for k in range(6)]
+    counts = {k: sum(eps > 0 for _, eps in v) for k, v in found.items()}
+    print("attempts in force closure", counts)
+    assert counts["level"] >= 2 and counts["level"] > counts["one by one"]
+    best, _ = max(found["level"], key=lambda t: t[1])
+    tester = GraspTester(washer, density=600.0)
     assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held

@@ -11,6 +11,7 @@ from pydrake.systems.analysis import Simulator
 
 from drake_holegrasp.diagrams.scene import make_hand_scene
 from drake_holegrasp.grasping import ControllerParams, jacobian_transpose_step, segment_frame
+from drake_holegrasp.grasping.closing import AutoGraspParams
 from drake_holegrasp.grasping.task_map import task_map
 from drake_holegrasp.hand.layout import STATE_LOWER, STATE_SIZE, STATE_UPPER
 from drake_holegrasp.systems import (
@@ -166,6 +167,65 @@ def test_auto_grasp_passes_through_then_approaches(scene):
     assert system.GetOutputPort("done").Eval(ctx)[0] == 1.0
     np.testing.assert_allclose(system.GetOutputPort("motor_command").Eval(ctx)[8:],
                                np.deg2rad(140))
+
+
+def test_auto_grasp_closes_together_and_keeps_the_tips_level(scene):
+    """close_together: once the approach ends every motor advances in the same update, a
+    stalled one stops while the others go on; level_tips: the palm command moves along the
+    normal by what closing takes off the hand's reach, checked against an independent
+    evaluation of the reach (the collision samples of Hand.kinematics)."""
+    from pydrake.math import RigidTransform
+
+    params = AutoGraspParams(max_travel=0.01, close_together=True, level_tips=True)
+    system = AutoGrasp(scene.hand, object_geometries=[], period=0.01, params=params)
+    ctx = system.CreateDefaultContext()
+    curl = np.deg2rad(50.0)
+    p0 = np.r_[np.zeros(7), [curl] * 3]
+    x, _ = _plant_state(scene, p0)
+    system.GetInputPort("p_command").FixValue(ctx, p0)
+    system.GetInputPort("converged").FixValue(ctx, [1.0])
+    system.GetInputPort("plant_state").FixValue(ctx, x)
+    system.GetInputPort("contact_results").FixValue(ctx, AbstractValue.Make(ContactResults()))
+    motors = np.full(3, curl)
+    system.GetInputPort("motor_position").FixValue(ctx, motors)
+    sim = Simulator(system, ctx)
+    travel_time = params.max_travel / params.approach_speed
+    sim.AdvanceTo(travel_time + 0.025)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.CLOSE_ALL
+    p_cmd = system.GetOutputPort("motor_command").Eval(ctx).copy()
+    assert np.ptp(p_cmd[7:]) < 1e-12 and p_cmd[7] > curl  # all three at once
+
+    def reach(angle):  # the hand's farthest collision sample along the palm normal
+        hand, c = scene.hand, scene.plant.CreateDefaultContext()
+        hand.set_start(c, RigidTransform())
+        hand.set_positions(c, np.r_[np.zeros(7), [angle] * 3])
+        k = hand.kinematics(c)
+        return float((k.samples[:, 2] + k.sample_radius).max())
+
+    closed = p_cmd[7] - curl
+    drop = reach(curl) - reach(p_cmd[7])
+    travel = p_cmd[2]
+    print(f"closed {np.rad2deg(closed):.1f} deg, reach change {drop * 1000:.2f} mm")
+    step = params.approach_speed * 0.01
+    approached = np.ceil(params.max_travel / step - 1e-9) * step  # the guarded move's travel
+    assert abs(drop) > 0.5e-3  # the hand's reach changed while it closed ...
+    assert travel - drop == pytest.approx(approached, abs=0.1e-3)  # ... and the palm followed
+    # F1 stalls (its motor held back past the stall lag): F2 and F3 go on, and the phase stays.
+    system.GetInputPort("motor_position").FixValue(ctx, [p_cmd[7] - 0.31, p_cmd[8], p_cmd[9]])
+    sim.AdvanceTo(sim.get_context().get_time() + 0.05)
+    later = system.GetOutputPort("motor_command").Eval(ctx)
+    assert later[7] == pytest.approx(p_cmd[7]) and later[8] > p_cmd[8] + 0.05
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.CLOSE_ALL
+    # Every motor following its command to the limit ends the grasp.
+    system.GetInputPort("motor_position").FixValue(ctx, np.full(3, 2.443))
+    sim.AdvanceTo(sim.get_context().get_time() + 2.45 / params.close_speed + 0.1)
+    assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.DONE
+
+
+def test_auto_grasp_refuses_level_tips_without_closing_together(scene):
+    with pytest.raises(ValueError, match="close_together"):
+        AutoGrasp(scene.hand, object_geometries=[], period=0.01,
+                  params=AutoGraspParams(level_tips=True))
 
 
 def test_linking_monitor(scene):

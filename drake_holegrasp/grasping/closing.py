@@ -18,6 +18,17 @@ class AutoGraspParams:
         stall: motor lag (rad) that means the finger is blocked.
         period: update period (s); None: the plant's step (it acts on contacts and motor
             angles, which change only then).
+        close_together: close every finger at once, each until it stalls or reaches its
+            limit (the BH8-280's ``close`` command, GraspIt!'s auto-grasp), instead of one
+            after another as the paper's auto-grasp does. A light object on a table is
+            pushed away by a finger closing alone; closed together, the fingers meet it
+            from both sides.
+        level_tips: with ``close_together``, the palm follows the fingertips along its
+            normal as they close, so that the hand's reach along it stays where the approach
+            left it (``Hand.reach_profile`` at the mean motor angle): past the BH8-280's
+            deepest reach closing lifts the tips, and over a table they would ride over a
+            flat object's top instead of pinching its sides (tips kept level on the table,
+            as a robot picks a washer).
 
     The speeds trade simulated time against outcomes; ``benchmarks/tuning.py`` measures
     both against slower settings.
@@ -28,3 +39,5 @@ class AutoGraspParams:
     close_speed: float = 2.4
     stall: float = 0.3
     period: float | None = None
+    close_together: bool = False
+    level_tips: bool = False

@@ -290,6 +290,23 @@ class Hand:
         return HandKinematics(curves, curve_jac, palm, palm_jac, np.concatenate(pts),
                               np.concatenate(jacs), np.concatenate(radii))
 
+    def reach_profile(self, context, angles, spread: float = 0.0) -> np.ndarray:
+        """(k,) how far the hand reaches along its palm normal (m, from its base: the farthest
+        collision sample's centre plus radius) with every finger motor at each of ``angles``
+        (k,) rad and the spread at ``spread``. ``context``: a scratch plant context (its
+        start and positions are overwritten)."""
+        plant, world = self.plant, self.plant.world_frame()
+        self.set_start(context, RigidTransform())
+        out = []
+        for angle in np.asarray(angles, float):
+            p = np.zeros(STATE_SIZE)
+            p[STATE_NAMES.index("spread")], p[MOTOR_INDEX] = spread, angle
+            self.set_positions(context, p)
+            out.append(max(float((plant.CalcPointsPositions(context, self.frame(name),
+                                                           local.T, world)[2] + radius).max())
+                           for name, local, radius in self.spec.collision_samples))
+        return np.array(out)
+
     def point_jacobian(self, context, frame_name: str, point=(0.0, 0.0, 0.0)) -> np.ndarray:
         """(3, 10) Jacobian with respect to p of a point fixed in a hand frame."""
         plant = self.plant

@@ -66,7 +66,7 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
     X = np.eye(4) if X_WO is None else np.asarray(X_WO, float)
     grasps = []
     for rank, r in enumerate(ranked([r for r in records if r.simulated]), 1):
-        grasp_config = record_config(r, config.grasp)
+        grasp_config = record_config(r, config.grasp, mesh)
         exported = export_grasp(r, p_start=grasp_config.controller.initial_state(),
                                 hand=config.grasp.scene.hand, X_WO=RigidTransform(X))
         del exported["hand"]  # one hand for every grasp: said once, at the top

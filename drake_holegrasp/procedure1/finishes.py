@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import trimesh
+
 from ..config import GraspConfig, straight_finish
 from ..evaluation.records import HypothesisRecord
 from .grip import grip_config, grip_preshape
@@ -24,8 +26,10 @@ def finish_config(grasp: GraspConfig, finish: str, spread: float | None = None) 
     return replace(config, controller=replace(config.controller, preshape_spread=float(spread)))
 
 
-def record_config(record: HypothesisRecord, grasp: GraspConfig) -> GraspConfig:
-    """The grasp config ``record``'s grasp ran with, in a run whose config is ``grasp``."""
+def record_config(record: HypothesisRecord, grasp: GraspConfig,
+                  mesh: trimesh.Trimesh | None = None) -> GraspConfig:
+    """The grasp config ``record``'s grasp ran with, in a run whose config is ``grasp``
+    (``mesh``: the object's, which a top-down grip's approach on a table depends on)."""
     if record.is_grip:
-        return grip_config(grasp, *grip_preshape(record.grip))
+        return grip_config(grasp, *grip_preshape(record.grip), mesh=mesh)
     return finish_config(grasp, record.finish or CONTROLLER, record.preshape_spread)

@@ -18,8 +18,12 @@ straight down over the object's centre (tilted at most ``TOP_DOWN_TILT``, any ro
 fingers curled to ``TOP_DOWN_CURLS`` of their deepest reach (:func:`deepest_reach`: the curl
 at which the fingertips are farthest along the palm normal, where closing stops driving them
 down), the hand ``TOP_DOWN_CLEARANCE`` above the object's top; the guarded approach descends
-to the first contact, the object's or the table's, and the auto-grasp closes. One task per
-curl, in the tight pre-shape (spread 0), each a share of the budget like a pre-shape's.
+to the first contact with the object, or until the hand's reach is ``TOP_DOWN_HOVER`` above
+the table, and every finger closes at once while the palm follows the fingertips so that they
+stay that high (``AutoGraspParams.close_together`` and ``level_tips``: the BH8-280's closing
+lifts the tips past its deepest reach, and closed one by one, or lifting, the fingers pushed
+a washer away or rode over its top). One task per curl, in the tight pre-shape (spread 0),
+each a share of the budget like a pre-shape's.
 
 The diagram needs a loop to measure linking against; an object without one is given its
 *girth circle* (:func:`girth_loops`), far outside it, and its grip's linking is recorded as
@@ -60,16 +64,28 @@ TOP_DOWN_CURLS = (0.8, 0.9, 1.0)
 TOP_DOWN_TILT = np.deg2rad(10.0)  # the approach's largest tilt off straight down
 TOP_DOWN_JITTER = 0.01  # m: the palm axis within this of the object's centre
 TOP_DOWN_CLEARANCE = 0.02  # m: the hand's lowest point above the object's top at the start
+TOP_DOWN_HOVER = 0.003  # m: the fingertips above the table while they close
+#: How the top-down attempts close (kept in a grip's record: a stored grip searched otherwise
+#: is searched again).
+TOP_DOWN_CLOSE = "together, tips level"
 
 
-def grip_config(config: GraspConfig, spread: float, curl: float = 0.0) -> GraspConfig:
+def grip_config(config: GraspConfig, spread: float, curl: float = 0.0, *,
+                mesh: trimesh.Trimesh | None = None) -> GraspConfig:
     """The search's grasp run for one pre-shape: the straight approach-and-close of
     ``config`` from an open hand at ``spread`` (rad), its fingers at ``curl`` (rad; 0: flat
-    open, GraspIt!'s pre-shape)."""
+    open, GraspIt!'s pre-shape). A curled pre-shape is a top-down attempt's: with the
+    object's ``mesh`` on the config's table, its approach stops ``TOP_DOWN_HOVER`` above the
+    table and its fingers close together, kept level (see the module)."""
     straight = straight_finish(config)
     controller = replace(straight.controller, preshape_spread=spread, preshape_fingers=curl)
-    return replace(straight, controller=controller,
-                   auto_grasp=replace(straight.auto_grasp, max_travel=STANDOFF + 0.1))
+    auto = replace(straight.auto_grasp, max_travel=STANDOFF + 0.1)
+    table = config.scene.table
+    if curl > 0.0 and mesh is not None and table is not None:
+        top = float(np.asarray(mesh.vertices)[:, 2].max())
+        auto = replace(auto, max_travel=top + TOP_DOWN_CLEARANCE - table - TOP_DOWN_HOVER,
+                       close_together=True, level_tips=True)
+    return replace(straight, controller=controller, auto_grasp=auto)
 
 
 def deepest_reach(hand, scratch, *, steps: int = 141) -> float:
@@ -258,6 +274,7 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int,
                "wall_time": sum(p.wall_time for p in parts)}
     if any(p.top_down for p in parts):
         summary["top_down_attempts"] = sum(p.attempts for p in parts if p.top_down)
+        summary["top_down_close"] = TOP_DOWN_CLOSE
     done = [p for p in parts if p.best is not None]
     if not done:
         return HypothesisRecord(FORCE_CLOSURE_KEY, None, None, False, kind=FORCE_CLOSURE,
@@ -294,7 +311,7 @@ def record_grip(points: np.ndarray, mesh: trimesh.Trimesh, grip, loops: LoopSet,
     start = StartPose(X[:3, :3], X[:3, 3], X[:3, 3] + palm * X[:3, 2], 1, np.zeros(2))
     return grasp_object(points, mesh, 0, 0, loops=loops if loops.loops else girth_loops(mesh),
                         record_html=path, log_period=0.05, start=start, extract_loops=False,
-                        config=grip_config(config, *grip_preshape(grip.grip)))
+                        config=grip_config(config, *grip_preshape(grip.grip), mesh=mesh))
 
 
 def grip_preshape(summary: dict) -> tuple[float, float]:

@@ -284,7 +284,7 @@ def record_best(points, mesh, result: Procedure1Result, out: Path, *, count: int
         path = out / f"best_{r.key}.html"
         rerun = grasp_object(points, mesh, r.loop, r.segment, loops=loops,
                           record_html=path, log_period=0.05,
-                          config=record_config(r, config.grasp),
+                          config=record_config(r, config.grasp, mesh),
                           approach=float(np.deg2rad(r.approach_deg or 0.0)),
                           rolled=r.rolled)
         trace_plot(rerun.traces, path.with_suffix(".png"),

@@ -16,7 +16,7 @@ from ..runs.executors import Executor, TaskFailure
 from ..runs.store import RunStore
 from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
-from .grip import PRESHAPE_SPREADS, TOP_DOWN_CURLS, grip_record
+from .grip import PRESHAPE_SPREADS, TOP_DOWN_CLOSE, TOP_DOWN_CURLS, grip_record
 from .plan import Procedure1Plan, Task, task_key
 from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, holds_full_load, needs_search, run_search
 from .worker import confirm_grasp, init_worker, judge_grip, run_hypothesis, search_grip
@@ -125,10 +125,9 @@ def _force_closure_grip(store: RunStore, executor: Executor, initargs,
     stored = store.records().get(FORCE_CLOSURE_KEY)
     table = config.grasp.scene.table
     searched = {"budget": settings.force_closure_budget, "seed": settings.force_closure_seed,
-                "table": table}
+                "table": table, "top_down_close": None if table is None else TOP_DOWN_CLOSE}
     summary = (stored.grip or {}) if stored is not None else {}
-    if stored is not None and all(summary.get(k) == v for k, v in searched.items()) and \
-            ("top_down_attempts" in summary) == (table is not None):
+    if stored is not None and all(summary.get(k) == v for k, v in searched.items()):
         return stored
     log.info("%s: no cage found: searching %g simulated s for a force-closure grip", label,
              settings.force_closure_budget)

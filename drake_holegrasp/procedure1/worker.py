@@ -188,7 +188,7 @@ def _grip_diagram(spread_index: int, curl_index: int | None = None):
         spread = hand_spec(grasp.scene.hand).preshape_spreads[spread_index]
         curl = 0.0 if curl_index is None else _top_down_curl(curl_index)
         w[key] = build_grasp_diagram(w["points"], w["mesh"], loops=loops,
-                                     config=grip_config(grasp, spread, curl),
+                                     config=grip_config(grasp, spread, curl, mesh=w["mesh"]),
                                      extract_loops=False)
         w[f"scratch_{key}"] = w[key].scene.plant.CreateDefaultContext()
     return w[key], w[f"scratch_{key}"]

@@ -12,11 +12,13 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.closing import AutoGraspParams
-from ..hand.layout import MOTOR_INDEX, STATE_SIZE
+from ..hand.layout import MOTOR_INDEX, STATE_NAMES, STATE_SIZE
 from ..hand.plant import Hand
 from .hand_state_reader import HandStateReader
 
 __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
+
+SPREAD = STATE_NAMES.index("spread")
 
 
 class Phase(IntEnum):
@@ -41,10 +43,14 @@ class Phase(IntEnum):
     CLOSE_F3 = 4
     #: every finger closed and the hand settled: the grasp is final
     DONE = 5
+    #: every finger closes at once, each until its motor stalls or reaches its limit
+    #: (``AutoGraspParams.close_together``)
+    CLOSE_ALL = 6
 
 
 class AutoGrasp(LeafSystem):
-    """Approach, then close F1, F2, F3 in turn.
+    """Approach, then close F1, F2, F3 in turn (or all at once: ``close_together``, the
+    palm following the fingertips with ``level_tips``).
 
     A finger closes like the BH8-280's ``close`` command: its motor runs until
     it stalls (the commanded angle leads the motor's real angle by ``stall``)
@@ -111,6 +117,10 @@ class AutoGrasp(LeafSystem):
         self.params = params = params or AutoGraspParams()
         self._approach_step = params.approach_speed * period
         self._close_step = params.close_speed * period
+        if params.level_tips and not params.close_together:
+            raise ValueError("level_tips keeps the fingertips level while every finger "
+                             "closes at once: set close_together too")
+        self._reach = {}  # level_tips: (angles, reach) by pre-shape spread
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
         self._p_in = self.DeclareVectorInputPort("p_command", STATE_SIZE)
@@ -182,11 +192,9 @@ class AutoGrasp(LeafSystem):
             # a guarded move: it ends at the first contact, with the object or the table
             if any_contact or travel >= self.params.max_travel or (
                     self._obstacles and self.touching_obstacle(results)):
-                phase = Phase.CLOSE_F1
+                phase = Phase.CLOSE_ALL if self.params.close_together else Phase.CLOSE_F1
             else:
-                _, normal = self._hand.palm_centre_and_normal(self._reader.hand_context(context))
-                direction = self._reader.start(context).rotation().inverse().multiply(normal)
-                p_cmd[:3] += self._approach_step * direction
+                p_cmd[:3] += self._approach_step * self._approach_direction(context)
                 travel += self._approach_step
         if Phase.CLOSE_F1 <= phase <= Phase.CLOSE_F3:
             k = int(phase) - int(Phase.CLOSE_F1)
@@ -196,9 +204,44 @@ class AutoGrasp(LeafSystem):
                 phase = Phase(int(phase) + 1)
             else:
                 p_cmd[i] = min(p_cmd[i] + self._close_step, self._upper[i])
+        if phase == Phase.CLOSE_ALL:
+            before = self._reach_at(p_cmd)
+            phase = self._close_all(p_cmd, self._motor.Eval(context))
+            if self.params.level_tips:
+                p_cmd[:3] += (before - self._reach_at(p_cmd)) * self._approach_direction(context)
         p_cmd = np.clip(p_cmd, self._lower, self._upper)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([[float(phase)], p_cmd, [travel]]))
+
+    def _approach_direction(self, context) -> np.ndarray:
+        """(3,) the palm normal in the start frame (the approach's direction in p)."""
+        _, normal = self._hand.palm_centre_and_normal(self._reader.hand_context(context))
+        return self._reader.start(context).rotation().inverse().multiply(normal)
+
+    def _close_all(self, p_cmd: np.ndarray, motor: np.ndarray) -> Phase:
+        """Advance (in place) every finger whose motor neither stalls nor is at its limit;
+        DONE when none is left to advance."""
+        moving = False
+        for k, i in enumerate(MOTOR_INDEX):
+            if p_cmd[i] - motor[k] > self.params.stall or p_cmd[i] >= self._upper[i] - 1e-9:
+                continue
+            p_cmd[i] = min(p_cmd[i] + self._close_step, self._upper[i])
+            moving = True
+        return Phase.CLOSE_ALL if moving else Phase.DONE
+
+    def _reach_at(self, p_cmd: np.ndarray) -> float:
+        """The hand's reach along its palm normal at the commanded pre-shape spread and mean
+        motor angle (level_tips; the profile is computed once per spread, 1 deg apart)."""
+        if not self.params.level_tips:
+            return 0.0
+        spread = round(float(p_cmd[SPREAD]), 6)
+        if spread not in self._reach:
+            upper = float(self._upper[MOTOR_INDEX].max())
+            angles = np.linspace(0.0, upper, int(np.ceil(np.rad2deg(upper))) + 1)
+            scratch = self._hand.plant.CreateDefaultContext()
+            self._reach[spread] = (angles, self._hand.reach_profile(scratch, angles, spread))
+        angles, reach = self._reach[spread]
+        return float(np.interp(p_cmd[MOTOR_INDEX].mean(), angles, reach))
 
     def _out_command(self, context, output: BasicVector) -> None:
         xd = context.get_discrete_state(self._state).get_value()
