@@ -357,3 +357,52 @@ def test_a_thin_washer_is_pinched_from_the_table_only_with_the_tips_kept_level()
     best, _ = max(found["level"], key=lambda t: t[1])
     tester = GraspTester(washer, density=600.0)
     assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held
+
+
+def test_a_ring_wider_than_the_open_hand_is_pinched_across_its_band():
+    """A burner-rim-sized ring (270 mm across, a band 25 mm wide and 17 mm high, the
+    benchmark's burner rim's) does not fit between the open
+    fingertips: the top-down starts are over its band, the fingers closing across it (the
+    closing axis within 10 deg of the radial direction at the palm), and closed there with
+    the tips level they hold it in force closure and lift it (the pick test)."""
+    from drake_holegrasp.config import table_under
+    from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
+    from drake_holegrasp.evaluation.protocols import pick_protocol
+    from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
+    from drake_holegrasp.grasping.grasp_quality import object_centre_and_radius
+    from drake_holegrasp.procedure1.grip import (
+        attempt_grasp,
+        footprint_width,
+        grip_config,
+        hand_aperture,
+        hand_deepest_reach,
+        top_down_start,
+    )
+
+    rim = trimesh.creation.annulus(r_min=0.110, r_max=0.135, height=0.017)
+    table = table_under(rim.vertices)
+    points = trimesh.sample.sample_surface(rim, 2000, seed=0)[0]
+    grasp = override(Procedure1Config(), table=table).grasp
+    g = build_grasp_diagram(points, rim, loops=girth_loops(rim), extract_loops=False,
+                            config=grip_config(grasp, 0.0, hand_deepest_reach(
+                                grasp.scene.hand), mesh=rim))
+    scratch = g.scene.plant.CreateDefaultContext()
+    p0 = g.config.controller.initial_state()
+    gap, axis = hand_aperture(g.scene.hand, scratch, p0)
+    assert footprint_width(rim) == pytest.approx(0.27, abs=3e-3) and gap < 0.26  # a polygon
+    for seed in range(8):
+        start = top_down_start(g, rim, np.random.default_rng(seed), p0=p0, scratch=scratch)
+        r = np.linalg.norm(start.palm_centre[:2])
+        closing = start.rotation @ axis
+        radial = np.r_[start.palm_centre[:2] / r, 0.0]
+        assert 0.110 - 1e-3 <= r <= 0.135 + 1e-3  # over the band
+        assert abs(closing @ radial) >= np.cos(np.deg2rad(10.0))
+    frame = object_centre_and_radius(rim)
+    tries = [attempt_grasp(g, rim, np.random.default_rng([0, 0, k, 102]), scratch,
+                           object_frame=frame, top_down=True) for k in range(6)]
+    epsilons = [eps for _, eps in tries]
+    print("epsilons", np.round(epsilons, 3))
+    assert sum(e > 0 for e in epsilons) >= 2
+    best, _ = max(tries, key=lambda t: t[1])
+    tester = GraspTester(rim, density=600.0)
+    assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held

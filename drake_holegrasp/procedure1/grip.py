@@ -14,7 +14,10 @@ closure at all) go to more contacts.
 
 On a table the search also makes top-down attempts, what a robot tries first on an object
 lying there (a sampled approach from the side cannot get under a flat ring): the hand
-straight down over the object's centre (tilted at most ``TOP_DOWN_TILT``, any roll), its
+straight down over the object's centre (tilted at most ``TOP_DOWN_TILT``, any roll), or,
+where the object is wider than the gap between the open fingertips, over a point of its
+upward surface with the fingers closing across its band there (a burner rim pinched, not
+spanned), its
 fingers curled to ``TOP_DOWN_CURLS`` of their deepest reach (:func:`deepest_reach`: the curl
 at which the fingertips are farthest along the palm normal, where closing stops driving them
 down), the hand ``TOP_DOWN_CLEARANCE`` above the object's top; the guarded approach descends
@@ -67,7 +70,7 @@ TOP_DOWN_CLEARANCE = 0.02  # m: the hand's lowest point above the object's top a
 TOP_DOWN_HOVER = 0.003  # m: the fingertips above the table while they close
 #: How the top-down attempts close (kept in a grip's record: a stored grip searched otherwise
 #: is searched again).
-TOP_DOWN_CLOSE = "together, tips level"
+TOP_DOWN_CLOSE = "together, tips level; across the band where the object is wider"
 
 
 def grip_config(config: GraspConfig, spread: float, curl: float = 0.0, *,
@@ -164,27 +167,90 @@ def draw_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, *, p0: np.nda
     return None
 
 
+def footprint_width(mesh: trimesh.Trimesh, directions: int = 90) -> float:
+    """The object's narrowest width seen from above (m): the least extent of its vertices
+    along horizontal directions ``directions`` apart over half a turn."""
+    xy = np.asarray(mesh.vertices, float)[:, :2]
+    t = np.linspace(0.0, np.pi, directions, endpoint=False)
+    return float(np.ptp(xy @ np.stack([np.cos(t), np.sin(t)]), axis=0).min())
+
+
+def hand_aperture(hand, scratch, p0: np.ndarray) -> tuple[float, np.ndarray]:
+    """(gap, axis) of the open hand in state ``p0``: the distance between F3's fingertip and
+    the midpoint of F1's and F2's less one finger's width (m), and the unit direction from
+    the one to the other in the palm frame (3,), along which the fingers close on an object
+    below the palm. ``scratch``: a plant context (its start and positions overwritten)."""
+    from pydrake.math import RigidTransform
+
+    hand.set_start(scratch, RigidTransform())
+    hand.set_positions(scratch, p0)
+    curves = hand.control_curves(scratch)
+    across = 0.5 * (curves[0][0] + curves[1][0]) - curves[0][-1]
+    across[2] = 0.0
+    gap = float(np.linalg.norm(across))
+    return gap - 2.0 * hand.spec.finger_radius, across / gap
+
+
+def band_point(mesh: trimesh.Trimesh, rng: np.random.Generator, *, samples: int = 2000,
+               patch: float = 0.03):
+    """A point of the object's upward-facing surface (area-uniform) and the horizontal
+    direction across its band there (the minor axis of the upward surface within ``patch``
+    of it, seen from above): where a hand too narrow for the whole object pinches it. None
+    if no face looks up."""
+    up = np.clip(mesh.face_normals[:, 2], 0.0, None)
+    up[up < 0.5] = 0.0
+    if not (up * mesh.area_faces).sum() > 0:
+        return None
+    cloud, _ = trimesh.sample.sample_surface(mesh, samples, face_weight=up * mesh.area_faces,
+                                             seed=rng)
+    point = cloud[rng.integers(len(cloud))]
+    near = cloud[np.linalg.norm(cloud[:, :2] - point[:2], axis=1) < patch, :2]
+    _, vectors = np.linalg.eigh(np.cov((near - near.mean(axis=0)).T))
+    return point, np.r_[vectors[:, 0], 0.0]
+
+
+def _top_down_rotation(rng: np.random.Generator, across: np.ndarray | None,
+                       axis_palm: np.ndarray) -> np.ndarray:
+    """A palm rotation facing down within TOP_DOWN_TILT: about the vertical at random, or
+    (``across`` given) turned so that the fingers close along ``across``."""
+    tilt, azimuth = TOP_DOWN_TILT * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
+    z = -np.array([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth),
+                   np.cos(tilt)])
+    if across is None:
+        x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0, 0], z)
+        roll = rng.uniform(0, 2 * np.pi)
+    else:  # x turned back by the closing axis's angle in the palm maps that axis on across
+        x = across - (across @ z) * z
+        roll = -np.arctan2(axis_palm[1], axis_palm[0]) + np.pi * rng.integers(2)
+    x /= np.linalg.norm(x)
+    x = np.cos(roll) * x + np.sin(roll) * np.cross(z, x)
+    return np.stack([x, np.cross(z, x), z], axis=1)
+
+
 def top_down_start(g, mesh: trimesh.Trimesh, rng: np.random.Generator, *, p0: np.ndarray,
                    scratch):
-    """A top-down start over the object's centre (see the module), its open hand clear of
-    the object and the table, or None after MAX_REDRAWS draws."""
+    """A top-down start (see the module), its open hand clear of the object and the table,
+    or None after MAX_REDRAWS draws: over the object's centre where its footprint fits
+    between the open fingertips (:func:`footprint_width`, :func:`hand_aperture`), else over
+    a point of its upward surface, the fingers closing across the band there
+    (:func:`band_point`)."""
     from pydrake.math import RigidTransform, RotationMatrix
 
     hand = g.scene.hand
     centre = np.asarray(mesh.vertices, float).mean(axis=0)
     top = float(np.asarray(mesh.vertices)[:, 2].max())
     palm_height = hand_spec(g.config.scene.hand).palm_height
+    gap, axis_palm = hand_aperture(hand, scratch, p0)
+    pinch = footprint_width(mesh) > gap
     for _ in range(MAX_REDRAWS):
-        tilt, azimuth = TOP_DOWN_TILT * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
-        z = -np.array([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth),
-                       np.cos(tilt)])
-        x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0, 0], z)
-        x /= np.linalg.norm(x)
-        roll = rng.uniform(0, 2 * np.pi)
-        x = np.cos(roll) * x + np.sin(roll) * np.cross(z, x)
-        R = np.stack([x, np.cross(z, x), z], axis=1)
-        r, a = TOP_DOWN_JITTER * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
-        palm = centre + [r * np.cos(a), r * np.sin(a), 0.0]
+        band = band_point(mesh, rng) if pinch else None
+        R = _top_down_rotation(rng, None if band is None else band[1], axis_palm)
+        if band is None:
+            r, a = TOP_DOWN_JITTER * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi)
+            palm = centre + [r * np.cos(a), r * np.sin(a), 0.0]
+        else:
+            palm = np.array(band[0], float)
+        z = R[:, 2]
         palm[2] = top + 0.5  # far above, then lowered to the clearance
         hand.set_start(scratch, RigidTransform(RotationMatrix(R), palm - palm_height * z))
         hand.set_positions(scratch, p0)
