@@ -55,6 +55,15 @@ grasp the pick test passed, the arm picks 15: the same 14 objects as above (the 
 lying flat: L00S012, 10.1 mm in the hand) and the hoop (hypothesis L00S005, which the pick test
 passed; its grip no longer does); the same four fail as above.
 
+Measured (2026-12-25, results/benchmark_table at 18cf128: top-down grips close together with
+the fingertips kept level, and pinch a band where the object is wider than the open hand): of
+23 objects with a grasp the pick test passed, the arm picks 18: the 15 above and the button
+ring, the stop-button rim and the ring gear (their grips); not picked: the bicycle frame, the
+hockey rim and the plug wall as above, and the burner rim's grip, whose palm came down 3 cm
+while its fingers closed: arriving at its final pose with the fingers open puts them in the
+table. With ``--follow simulated`` (the fingers closing along the simulated path) the arm
+picks 19: the burner rim too, and the hockey rim's path is out of reach (as before).
+
     python benchmarks/arm_pick.py [--folder results/benchmark_table] [--follow simulated]
 """
 

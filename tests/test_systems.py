@@ -222,10 +222,16 @@ def test_auto_grasp_closes_together_and_keeps_the_tips_level(scene):
     assert system.GetOutputPort("phase").Eval(ctx)[0] == Phase.DONE
 
 
-def test_auto_grasp_refuses_level_tips_without_closing_together(scene):
-    with pytest.raises(ValueError, match="close_together"):
-        AutoGrasp(scene.hand, object_geometries=[], period=0.01,
-                  params=AutoGraspParams(level_tips=True))
+def test_auto_grasp_refuses_level_tips_without_closing_together(tmp_path):
+    from drake_holegrasp.config.files import load_config
+    from drake_holegrasp.errors import HolegraspError, SettingError
+
+    with pytest.raises(SettingError, match="close_together"):
+        AutoGraspParams(level_tips=True)
+    path = tmp_path / "levels.yaml"
+    path.write_text("auto_grasp:\n  level_tips: true\n")
+    with pytest.raises(HolegraspError, match="close_together"):
+        load_config(path)
 
 
 def test_linking_monitor(scene):

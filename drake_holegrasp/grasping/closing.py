@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..errors import SettingError
+
 
 @dataclass(frozen=True)
 class AutoGraspParams:
@@ -41,3 +43,8 @@ class AutoGraspParams:
     period: float | None = None
     close_together: bool = False
     level_tips: bool = False
+
+    def __post_init__(self):
+        if self.level_tips and not self.close_together:
+            raise SettingError("auto_grasp.level_tips keeps the fingertips level while every "
+                               "finger closes at once: set auto_grasp.close_together too")

@@ -117,9 +117,6 @@ class AutoGrasp(LeafSystem):
         self.params = params = params or AutoGraspParams()
         self._approach_step = params.approach_speed * period
         self._close_step = params.close_speed * period
-        if params.level_tips and not params.close_together:
-            raise ValueError("level_tips keeps the fingertips level while every finger "
-                             "closes at once: set close_together too")
         self._reach = {}  # level_tips: (angles, reach) by pre-shape spread
         # State: [phase, p_cmd (10), travel].
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(STATE_SIZE), 0.0])
