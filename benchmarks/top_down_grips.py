@@ -19,6 +19,7 @@ vertices' mean: 25 of 54 and 10 objects (the drawer pull on two seeds, the hoop 
 ring gear on two); not kept.
 
     python benchmarks/top_down_grips.py [--seeds 3] [--objects NAME ...] [--workers 2]
+        [--per-curl S] [--json OUT]
 """
 
 from __future__ import annotations
@@ -41,8 +42,9 @@ def grip_objects(folder: Path = FOLDER) -> list[str]:
     return [o["object"] for o in summary["objects"] if o.get("grip")]
 
 
-def judge(task: tuple[str, int]) -> dict:
-    """One object, one seed: the top-down parts of the grip search and its best judged."""
+def judge(task: tuple) -> dict:
+    """One object, one seed (and the simulated s per curl, None: the default budget's
+    share): the top-down parts of the grip search and its best judged."""
     from drake_holegrasp.config import override, table_under
     from drake_holegrasp.objects.caging_set import benchmark_object, load_benchmark_mesh
     from drake_holegrasp.objects.object_pose import object_pose
@@ -52,7 +54,7 @@ def judge(task: tuple[str, int]) -> dict:
     from drake_holegrasp.procedure1.config import Procedure1Config
 
     logging.getLogger("drake").setLevel(logging.ERROR)
-    name, seed = task
+    name, seed, per_curl = task
     t0 = time.perf_counter()
     mesh = load_benchmark_mesh(benchmark_object(name))
     mesh = object_pose("settled", mesh, None).turn(mesh)
@@ -62,8 +64,12 @@ def judge(task: tuple[str, int]) -> dict:
     W.init_worker(W.WorkerSetup(points, np.asarray(mesh.vertices), np.asarray(mesh.faces),
                                 G.girth_loops(mesh), config))
     budget = config.grip.force_closure_budget
-    share = budget / (len(G.PRESHAPE_SPREADS) + len(G.TOP_DOWN_CURLS))
-    parts = [W.search_grip((0, share, seed, c)) for c in range(len(G.TOP_DOWN_CURLS))]
+    share = per_curl or budget / (len(G.PRESHAPE_SPREADS) + len(G.TOP_DOWN_CURLS))
+    try:
+        parts = [W.search_grip((0, share, seed, c)) for c in range(len(G.TOP_DOWN_CURLS))]
+    except RuntimeError as exc:  # a simulation that fails: said, and counted as no grip
+        return {"object": name, "seed": seed, "epsilon": 0.0, "attempts": None, "held": {},
+                "error": str(exc).splitlines()[0], "wall_s": time.perf_counter() - t0}
     record = W.judge_grip(G.grip_record(parts, budget=budget, seed=seed,
                                         table=config.grasp.scene.table))
     held = {k: bool(v.held) for k, v in (record.validation or {}).items()}
@@ -77,10 +83,12 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--objects", nargs="*")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--per-curl", type=float, help="simulated s per curl (default: the "
+                        "grip budget's share, as a run gives it)")
     parser.add_argument("--json", type=Path, help="write every result here")
     args = parser.parse_args()
     names = args.objects or grip_objects()
-    tasks = [(n, s) for n in names for s in range(args.seeds)]
+    tasks = [(n, s, args.per_curl) for n in names for s in range(args.seeds)]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(judge, tasks))
     picked_total = 0
@@ -91,6 +99,9 @@ def main() -> None:
         cells = ", ".join(f"{r['epsilon']:.3f} {'P' if r['held'].get('pick') else '-'}"
                           f"{'D' if r['held'].get('dexgraspbench') else '-'}" for r in rows)
         print(f"{name:22s} picked {picked}/{len(rows)}  [{cells}]")
+        for r in rows:
+            if r.get("error"):
+                print(f"  seed {r['seed']} failed: {r['error']}")
     objects = sum(any(r["held"].get("pick") for r in results if r["object"] == n) for n in names)
     print(f"{len(names)} objects x {args.seeds} seeds: {picked_total} of {len(tasks)} grips "
           f"picked; {objects} objects picked on at least one seed; "

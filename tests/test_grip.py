@@ -406,3 +406,47 @@ def test_a_ring_wider_than_the_open_hand_is_pinched_across_its_band():
     best, _ = max(tries, key=lambda t: t[1])
     tester = GraspTester(rim, density=600.0)
     assert tester.run(pick_protocol(table), HeldGrasp.of(best, np.zeros((0, 3)))).held
+
+
+def test_a_band_point_on_a_wide_thinly_sampled_top_has_a_direction():
+    """On a top far wider than the hand (a 1.4 x 0.8 m slab, as the benchmark's table top),
+    the few samples within 3 cm of a point still give a horizontal unit direction (it is
+    taken from the nearest samples instead), never NaN (a NaN pose once failed a search)."""
+    from drake_holegrasp.procedure1.grip import band_point
+
+    slab = trimesh.creation.box(extents=(1.4, 0.8, 0.05))
+    for seed in range(20):
+        point, across = band_point(slab, np.random.default_rng(seed))
+        assert np.all(np.isfinite(across)) and abs(across[2]) < 1e-12
+        assert np.linalg.norm(across) == pytest.approx(1.0)
+        assert point[2] == pytest.approx(0.025)
+
+
+def test_an_attempt_whose_simulation_fails_spoils_only_itself(monkeypatch, caplog):
+    """A grip attempt whose simulation raises is counted (``failed``), said in a warning, and
+    the part goes on with its next attempts until it stops as a blocked one would."""
+    from drake_holegrasp.procedure1 import worker as W
+    from drake_holegrasp.procedure1.grip import MAX_BLOCKED
+
+    calls = []
+
+    def attempt(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise RuntimeError("SceneGraph encountered a non-finite value\nmore")
+        return None, 0.0
+
+    class Diagram:
+        class config:
+            class controller:
+                preshape_fingers = 0.0
+
+    monkeypatch.setattr(W, "attempt_grasp", attempt)
+    monkeypatch.setattr(W, "_grip_diagram", lambda *a: (Diagram, None))
+    monkeypatch.setitem(W._WORKER, "config", Procedure1Config())
+    monkeypatch.setitem(W._WORKER, "mesh", trimesh.creation.box())
+    monkeypatch.setitem(W._WORKER, "loops", girth_loops(trimesh.creation.box()))
+    with caplog.at_level("WARNING"):
+        part = W.search_grip((0, 5.0, 0))
+    assert part.failed == 1 and part.attempts == MAX_BLOCKED and part.best is None
+    assert "grip attempt 1 (pre-shape 0) failed: SceneGraph encountered" in caplog.text

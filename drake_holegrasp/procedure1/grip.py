@@ -192,11 +192,12 @@ def hand_aperture(hand, scratch, p0: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def band_point(mesh: trimesh.Trimesh, rng: np.random.Generator, *, samples: int = 2000,
-               patch: float = 0.03):
+               patch: float = 0.03, least: int = 12):
     """A point of the object's upward-facing surface (area-uniform) and the horizontal
     direction across its band there (the minor axis of the upward surface within ``patch``
-    of it, seen from above): where a hand too narrow for the whole object pinches it. None
-    if no face looks up."""
+    of it, seen from above, or of its ``least`` samples nearest it where fewer are that near:
+    a wide top is sampled thinly): where a hand too narrow for the whole object pinches it.
+    None if no face looks up."""
     up = np.clip(mesh.face_normals[:, 2], 0.0, None)
     up[up < 0.5] = 0.0
     if not (up * mesh.area_faces).sum() > 0:
@@ -204,7 +205,9 @@ def band_point(mesh: trimesh.Trimesh, rng: np.random.Generator, *, samples: int 
     cloud, _ = trimesh.sample.sample_surface(mesh, samples, face_weight=up * mesh.area_faces,
                                              seed=rng)
     point = cloud[rng.integers(len(cloud))]
-    near = cloud[np.linalg.norm(cloud[:, :2] - point[:2], axis=1) < patch, :2]
+    distance = np.linalg.norm(cloud[:, :2] - point[:2], axis=1)
+    near = cloud[distance < max(patch, float(np.sort(distance)[min(least, len(cloud)) - 1])),
+                 :2]
     _, vectors = np.linalg.eigh(np.cov((near - near.mean(axis=0)).T))
     return point, np.r_[vectors[:, 0], 0.0]
 
@@ -298,7 +301,8 @@ class SpreadSearch:
         spread: the pre-shape's spread (rad).
         curl: the fingers' curl (rad): 0 for the sampled approaches of the flat open hand,
             a top-down part's otherwise (``top_down``).
-        attempts: attempts made; blocked: those with no clear start.
+        attempts: attempts made; blocked: those with no clear start, or whose simulation
+            failed (``failed`` of them, each said in a warning).
         with_force_closure: attempts whose contacts are in force closure (epsilon > 0).
         simulated_time, wall_time: seconds of this part.
         best: the best attempt's GraspResult (None if every attempt was blocked) and
@@ -310,6 +314,7 @@ class SpreadSearch:
     top_down: bool = False
     attempts: int = 0
     blocked: int = 0
+    failed: int = 0
     with_force_closure: int = 0
     simulated_time: float = 0.0
     wall_time: float = 0.0
@@ -338,6 +343,8 @@ def grip_record(parts: list[SpreadSearch], *, budget: float, seed: int,
                "with_force_closure": sum(p.with_force_closure for p in parts),
                "simulated_time": sum(p.simulated_time for p in parts),
                "wall_time": sum(p.wall_time for p in parts)}
+    if any(p.failed for p in parts):
+        summary["failed"] = sum(p.failed for p in parts)
     if any(p.top_down for p in parts):
         summary["top_down_attempts"] = sum(p.attempts for p in parts if p.top_down)
         summary["top_down_close"] = TOP_DOWN_CLOSE

@@ -30,6 +30,7 @@ from .grip import (
 )
 from .plan import task_key
 
+log = logging.getLogger(__name__)
 _WORKER: dict = {}
 
 
@@ -221,8 +222,15 @@ def search_grip(task: tuple) -> SpreadSearch:
     blocked_in_a_row = 0
     while part.simulated_time < budget and blocked_in_a_row < MAX_BLOCKED:
         rng = np.random.default_rng([seed, spread_index, part.attempts, *stream])
-        result, epsilon = attempt_grasp(g, w["mesh"], rng, scratch, object_frame=centre,
-                                        top_down=part.top_down)
+        try:
+            result, epsilon = attempt_grasp(g, w["mesh"], rng, scratch, object_frame=centre,
+                                            top_down=part.top_down)
+        except RuntimeError as exc:  # a simulation that fails spoils one attempt, not the part
+            log.warning("grip attempt %d (pre-shape %d%s) failed: %s", part.attempts,
+                        spread_index, "" if curl_index is None else f", curl {curl_index}",
+                        str(exc).splitlines()[0])
+            result, epsilon = None, 0.0
+            part.failed += 1
         part.attempts += 1
         if result is None:
             part.blocked, blocked_in_a_row = part.blocked + 1, blocked_in_a_row + 1
