@@ -132,7 +132,11 @@ def rows() -> list[tuple[str, str]]:
                     f"{b['simulated']} grasps; solved (best-ranked grasp holds): cage "
                     f"{share(b['cage']['solved_share'])}, DexGraspBench "
                     f"{share(b['dexgraspbench']['solved_share'])}, picked from the table "
-                    f"{share(b['pick']['solved_share'])}"))
+                    f"{share(b['pick']['solved_share'])}" + (
+                        "; with the force-closure grips: picked "
+                        f"{share(b['grip']['pick_solved_with_grips_share'])}, DexGraspBench "
+                        f"{share(b['grip']['dexgraspbench_solved_with_grips_share'])}"
+                        if "pick_solved_with_grips_share" in (b.get("grip") or {}) else "")))
     if (RESULTS / "benchmark_shadow" / "summary.json").exists():
         b = _load("benchmark_shadow/summary.json")["pooled"]
         out.append(("caging benchmark with the Shadow hand", f"{b['objects']} objects, "
@@ -175,8 +179,12 @@ def short_rows() -> list[tuple[str, str]]:
     if (RESULTS / "benchmark_table" / "summary.json").exists():
         b = _load("benchmark_table/summary.json")["pooled"]
         pick = b["pick"]["solved_share"]
+        with_grips = (b.get("grip") or {}).get("pick_solved_with_grips_share")
         out.append(("the same on a table", f"best-ranked grasp picked from the table: "
-                    f"{pick['k']} ({_pct(pick['share'])})"))
+                    f"{pick['k']} ({_pct(pick['share'])})" + (
+                        f"; the run's answer (its force-closure grip where no grasp is "
+                        f"picked) {with_grips['k']} ({_pct(with_grips['share'])})"
+                        if with_grips else "")))
     if (RESULTS / "benchmark_shadow" / "summary.json").exists():
         b = _load("benchmark_shadow/summary.json")["pooled"]
         cage, dex = b["cage"]["solved_share"], b["dexgraspbench"]["solved_share"]
