@@ -50,6 +50,7 @@ def judge(task: tuple) -> dict:
     from drake_holegrasp.objects.object_pose import object_pose
     from drake_holegrasp.objects.sampling import sample_surface
     from drake_holegrasp.procedure1 import grip as G
+    from drake_holegrasp.procedure1 import top_down as T
     from drake_holegrasp.procedure1 import worker as W
     from drake_holegrasp.procedure1.config import Procedure1Config
 
@@ -64,9 +65,9 @@ def judge(task: tuple) -> dict:
     W.init_worker(W.WorkerSetup(points, np.asarray(mesh.vertices), np.asarray(mesh.faces),
                                 G.girth_loops(mesh), config))
     budget = config.grip.force_closure_budget
-    share = per_curl or budget / (len(G.PRESHAPE_SPREADS) + len(G.TOP_DOWN_CURLS))
+    share = per_curl or budget / (len(G.PRESHAPE_SPREADS) + len(T.TOP_DOWN_CURLS))
     try:
-        parts = [W.search_grip((0, share, seed, c)) for c in range(len(G.TOP_DOWN_CURLS))]
+        parts = [W.search_grip((0, share, seed, c)) for c in range(len(T.TOP_DOWN_CURLS))]
     except RuntimeError as exc:  # a simulation that fails: said, and counted as no grip
         return {"object": name, "seed": seed, "epsilon": 0.0, "attempts": None, "held": {},
                 "error": str(exc).splitlines()[0], "wall_s": time.perf_counter() - t0}

@@ -221,7 +221,8 @@ def flat_ring_on_table():
     the top-down pre-shape (curl 0.8 of the deepest reach)."""
     from drake_holegrasp.config import table_under
     from drake_holegrasp.diagrams.grasp_diagram import build_grasp_diagram
-    from drake_holegrasp.procedure1.grip import grip_config, hand_deepest_reach
+    from drake_holegrasp.procedure1.grip import grip_config
+    from drake_holegrasp.procedure1.top_down import hand_deepest_reach
 
     ring = trimesh.creation.annulus(r_min=0.037, r_max=0.066, height=0.029)
     table = table_under(ring.vertices)
@@ -262,7 +263,7 @@ def test_a_top_down_start_is_over_the_centre_facing_down_and_clear_above_the_top
         flat_ring_on_table):
     from pydrake.math import RigidTransform, RotationMatrix
 
-    from drake_holegrasp.procedure1.grip import (
+    from drake_holegrasp.procedure1.top_down import (
         TOP_DOWN_CLEARANCE,
         TOP_DOWN_JITTER,
         TOP_DOWN_TILT,
@@ -290,7 +291,7 @@ def test_a_top_down_start_is_over_the_centre_facing_down_and_clear_above_the_top
 def test_on_a_table_the_search_also_goes_top_down_and_a_replay_keeps_its_curl(box, tmp_path):
     from drake_holegrasp.config import table_under
     from drake_holegrasp.procedure1.finishes import record_config
-    from drake_holegrasp.procedure1.grip import TOP_DOWN_CURLS
+    from drake_holegrasp.procedure1.top_down import TOP_DOWN_CURLS
 
     pts, mesh = box
     config = override(Procedure1Config(), force_closure_budget=BUDGET,
@@ -334,7 +335,8 @@ def test_a_thin_washer_is_pinched_from_the_table_only_with_the_tips_kept_level()
     from drake_holegrasp.evaluation.protocols import pick_protocol
     from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
     from drake_holegrasp.grasping.grasp_quality import object_centre_and_radius
-    from drake_holegrasp.procedure1.grip import attempt_grasp, grip_config, hand_deepest_reach
+    from drake_holegrasp.procedure1.grip import attempt_grasp, grip_config
+    from drake_holegrasp.procedure1.top_down import hand_deepest_reach
 
     washer = trimesh.creation.annulus(r_min=0.025, r_max=0.0385, height=0.015)
     table = table_under(washer.vertices)
@@ -370,10 +372,9 @@ def test_a_ring_wider_than_the_open_hand_is_pinched_across_its_band():
     from drake_holegrasp.evaluation.protocols import pick_protocol
     from drake_holegrasp.evaluation.tester import GraspTester, HeldGrasp
     from drake_holegrasp.grasping.grasp_quality import object_centre_and_radius
-    from drake_holegrasp.procedure1.grip import (
-        attempt_grasp,
+    from drake_holegrasp.procedure1.grip import attempt_grasp, grip_config
+    from drake_holegrasp.procedure1.top_down import (
         footprint_width,
-        grip_config,
         hand_aperture,
         hand_deepest_reach,
         top_down_start,
@@ -412,7 +413,7 @@ def test_a_band_point_on_a_wide_thinly_sampled_top_has_a_direction():
     """On a top far wider than the hand (a 1.4 x 0.8 m slab, as the benchmark's table top),
     the few samples within 3 cm of a point still give a horizontal unit direction (it is
     taken from the nearest samples instead), never NaN (a NaN pose once failed a search)."""
-    from drake_holegrasp.procedure1.grip import band_point
+    from drake_holegrasp.procedure1.top_down import band_point
 
     slab = trimesh.creation.box(extents=(1.4, 0.8, 0.05))
     for seed in range(20):

@@ -16,9 +16,10 @@ from ..runs.executors import Executor, TaskFailure
 from ..runs.store import RunStore
 from ..topology.linking import LINKED_GLI
 from .config import Procedure1Config
-from .grip import PRESHAPE_SPREADS, TOP_DOWN_CLOSE, TOP_DOWN_CURLS, grip_record
+from .grip import PRESHAPE_SPREADS, grip_record
 from .plan import Procedure1Plan, Task, task_key
 from .search import NO_CONFIRMED_CAGE, NO_FULL_LOAD, holds_full_load, needs_search, run_search
+from .top_down import TOP_DOWN_CLOSE, TOP_DOWN_CURLS
 from .worker import confirm_grasp, init_worker, judge_grip, run_hypothesis, search_grip
 
 log = logging.getLogger(__name__)

@@ -19,16 +19,15 @@ from ..hand.spec import hand_spec
 from .finishes import finish_config
 from .grip import (
     MAX_BLOCKED,
-    TOP_DOWN_CURLS,
     SpreadSearch,
     attempt_grasp,
     girth_loops,
     grip_config,
     grip_rank,
-    hand_deepest_reach,
     loop_linking,
 )
 from .plan import task_key
+from .top_down import TOP_DOWN_CURLS, hand_deepest_reach
 
 log = logging.getLogger(__name__)
 _WORKER: dict = {}
@@ -197,14 +196,14 @@ def _grip_diagram(spread_index: int, curl_index: int | None = None):
 
 def _top_down_curl(curl_index: int) -> float:
     """Top-down curl ``curl_index``'s finger angle (rad): its fraction of the hand's deepest
-    reach (grip.hand_deepest_reach, found once per process on the hand alone)."""
+    reach (top_down.hand_deepest_reach, found once per process on the hand alone)."""
     return TOP_DOWN_CURLS[curl_index] * hand_deepest_reach(_WORKER["config"].grasp.scene.hand)
 
 
 def search_grip(task: tuple) -> SpreadSearch:
     """One part of the grip search on this worker's object: attempts until ``budget``
     simulated seconds are spent. ``task``: (pre-shape index, budget, seed), and for a
-    top-down part its curl's index (grip.TOP_DOWN_CURLS) fourth; attempt k's generator is
+    top-down part its curl's index (top_down.TOP_DOWN_CURLS) fourth; attempt k's generator is
     seeded (seed, pre-shape, k) (a top-down part's with 100 + its curl's index after), so the
     search does not depend on the number of workers."""
     from ..grasping.grasp_quality import object_centre_and_radius
