@@ -238,3 +238,38 @@ def test_a_turned_objects_grasps_are_exported_in_its_files_frame(tmp_path):
         np.testing.assert_allclose(X_WS.GetAsMatrix4(), src.X_WO @ X_OS.GetAsMatrix4(),
                                    atol=1e-12)
         assert not np.allclose(X_WS.GetAsMatrix4(), X_OS.GetAsMatrix4(), atol=1e-3)
+
+
+def test_each_exported_grasp_says_how_its_fingers_closed(torus_run, caplog, monkeypatch):
+    """Procedure 1's grasps close one by one, the palm still (the paper's auto-grasp); a
+    top-down grip on a table closes together with the palm following the tips, and the arm,
+    asked to approach it straight, says in a warning that this meets the table."""
+    import trimesh
+
+    from drake_holegrasp.config import override, table_under
+    from drake_holegrasp.evaluation import arm_pick
+    from drake_holegrasp.procedure1 import Procedure1Config
+    from drake_holegrasp.procedure1.export import closing_doc
+    from drake_holegrasp.procedure1.grip import grip_config
+
+    out, _ = torus_run
+    doc = json.loads((out / "grasps.json").read_text())
+    assert {json.dumps(g["closing"]) for g in doc["grasps"]} == {
+        json.dumps({"fingers": "one by one", "palm_follows_tips": False})}
+    washer = trimesh.creation.annulus(r_min=0.025, r_max=0.0385, height=0.015)
+    grasp = override(Procedure1Config(), table=table_under(washer.vertices)).grasp
+    top_down = closing_doc(grip_config(grasp, 0.0, 1.0, mesh=washer))
+    assert top_down == {"fingers": "together", "palm_follows_tips": True}
+
+    class Planned(Exception):
+        pass
+
+    def plan(*args, **kwargs):
+        raise Planned
+
+    monkeypatch.setattr(arm_pick, "arm_plan", plan)  # the warning comes before any plan
+    grip = {**doc["grasps"][0], "key": "FC", "closing": top_down}
+    with caplog.at_level("WARNING"), pytest.raises(Planned):
+        arm_pick.execute_grasp(grip, washer, table=-0.0075)
+    assert "grasp FC: its palm followed its fingertips" in caplog.text
+    assert "follow='simulated'" in caplog.text

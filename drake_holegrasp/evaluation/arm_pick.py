@@ -11,6 +11,7 @@ wrist as the pick test does, and the pick test's rule judges it.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -26,6 +27,8 @@ from .arm_planning import ArmPlan, arm_plan
 from .perturbation_run import com_in_hand
 from .protocols import PICK_FAIL_DISTANCE, PICK_LIFT, PICK_MAX_LAG, PICK_SETTLE
 from .rest import table_size
+
+log = logging.getLogger(__name__)
 
 #: How often the in-hand motion is sampled over the hold and the shake (s).
 MOTION_STEP = 0.02
@@ -83,7 +86,8 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
     ``export``) with the arm, the object (``mesh``, its frame at ``X_WO``, None: the world's)
     resting on a table at height ``table``; judged by the pick test's rule. ``follow``: the
     straight approach (the default) or the grasp's simulated path replayed ("simulated";
-    ``arm_planning.FOLLOW_MODES``).
+    ``arm_planning.FOLLOW_MODES``); a grasp whose palm followed its fingertips as they closed
+    (its ``closing``) is warned of when followed straight.
 
     Raises:
         ReachError: the arm reaches the grasp's path from none of the places tried (it is
@@ -95,6 +99,11 @@ def execute_grasp(doc: dict, mesh: trimesh.Trimesh, *, table: float,
     from pydrake.trajectories import PiecewisePolynomial
 
     X_WO = RigidTransform() if X_WO is None else X_WO
+    if follow == "straight" and (doc.get("closing") or {}).get("palm_follows_tips"):
+        log.warning("grasp %s: its palm followed its fingertips down as they closed (a "
+                    "top-down grip): a straight approach to its final pose with the fingers "
+                    "open meets the table; follow='simulated' replays its closing",
+                    doc.get("key", "?"))
     plan = arm_plan(doc, X_WO, table, lift=lift, distance=_object_distance(mesh, X_WO),
                     follow=follow)
     builder, plant, graph, arm, hand, body = new_arm_scene(mesh, plan, table=table,

@@ -53,6 +53,16 @@ def grasp_quality(record: HypothesisRecord) -> dict:
     return out
 
 
+def closing_doc(config) -> dict:
+    """How a grasp's fingers closed (its GraspConfig's auto-grasp): one by one or together,
+    and whether the palm followed the fingertips along its normal as they closed (a top-down
+    grip on a table): then its final pose is not reached by a straight approach with the
+    fingers open, and a robot replays its approach's waypoints instead."""
+    auto = config.auto_grasp
+    return {"fingers": "together" if auto.close_together else "one by one",
+            "palm_follows_tips": bool(auto.level_tips)}
+
+
 def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
                     mesh: trimesh.Trimesh, *, label: str = "",
                     X_WO: np.ndarray | None = None) -> dict:
@@ -71,7 +81,8 @@ def grasps_document(records: list[HypothesisRecord], config: Procedure1Config,
                                 hand=config.grasp.scene.hand, X_WO=RigidTransform(X))
         del exported["hand"]  # one hand for every grasp: said once, at the top
         grasps.append({"rank": rank, "key": r.key, "loop": r.loop, "segment": r.segment,
-                       "quality": grasp_quality(r), **exported})
+                       "quality": grasp_quality(r), "closing": closing_doc(grasp_config),
+                       **exported})
     return {"format": GRASP_FORMAT, "hand": hand_model(config.grasp.scene.hand),
             "object": object_doc(label, mesh),
             "X_WO": X.tolist(),
