@@ -36,6 +36,7 @@ STATE_SIZE = 10
 
 
 MOTOR_INDEX = np.array([STATE_NAMES.index(f) for f in ("f1", "f2", "f3")])
+SPREAD_INDEX = STATE_NAMES.index("spread")
 
 
 @dataclass(frozen=True)

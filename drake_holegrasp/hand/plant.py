@@ -33,7 +33,7 @@ from pydrake.multibody.tree import (
 )
 
 from ..grasping.task_map import HandKinematics
-from .layout import MOTOR_INDEX, STATE_NAMES, STATE_SIZE
+from .layout import MOTOR_INDEX, SPREAD_INDEX, STATE_NAMES, STATE_SIZE
 from .spec import BARRETT, HandSpec
 
 # p by name: HandState(p).spread, HandState(p).f3, ... (a view: writes go to p).
@@ -300,7 +300,7 @@ class Hand:
         out = []
         for angle in np.asarray(angles, float):
             p = np.zeros(STATE_SIZE)
-            p[STATE_NAMES.index("spread")], p[MOTOR_INDEX] = spread, angle
+            p[SPREAD_INDEX], p[MOTOR_INDEX] = spread, angle
             self.set_positions(context, p)
             out.append(max(float((plant.CalcPointsPositions(context, self.frame(name),
                                                            local.T, world)[2] + radius).max())

@@ -12,13 +12,11 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..grasping.closing import AutoGraspParams
-from ..hand.layout import MOTOR_INDEX, STATE_NAMES, STATE_SIZE
+from ..hand.layout import MOTOR_INDEX, SPREAD_INDEX, STATE_SIZE
 from ..hand.plant import Hand
 from .hand_state_reader import HandStateReader
 
 __all__ = ["AutoGrasp", "AutoGraspParams", "Phase"]
-
-SPREAD = STATE_NAMES.index("spread")
 
 
 class Phase(IntEnum):
@@ -231,7 +229,7 @@ class AutoGrasp(LeafSystem):
         motor angle (level_tips; the profile is computed once per spread, 1 deg apart)."""
         if not self.params.level_tips:
             return 0.0
-        spread = round(float(p_cmd[SPREAD]), 6)
+        spread = round(float(p_cmd[SPREAD_INDEX]), 6)
         if spread not in self._reach:
             upper = float(self._upper[MOTOR_INDEX].max())
             angles = np.linspace(0.0, upper, int(np.ceil(np.rad2deg(upper))) + 1)
